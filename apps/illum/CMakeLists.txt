@@ -1,0 +1,1 @@
+# placeholder: the illum command is being written

@@ -1,0 +1,1 @@
+# placeholder: benchmarks are being written

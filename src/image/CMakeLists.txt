@@ -1,0 +1,2 @@
+add_library(illum_image image.cpp encode.cpp metrics.cpp)
+target_link_libraries(illum_image PUBLIC illum_core)

@@ -1,0 +1,65 @@
+#include "scene/primitives.h"
+
+#include <cmath>
+
+namespace illum::scene {
+
+Mesh make_sphere(float radius, int stacks, int slices) {
+    Mesh mesh;
+    // (stacks + 1) rings of (slices + 1) vertices: the seam and the poles are duplicated so that
+    // every vertex can later carry its own texture coordinate.
+    for (int i = 0; i <= stacks; ++i) {
+        float theta = pi * static_cast<float>(i) / static_cast<float>(stacks);  // from +y
+        float y = std::cos(theta);
+        float ring = std::sin(theta);
+        for (int j = 0; j <= slices; ++j) {
+            float phi = 2.0f * pi * static_cast<float>(j) / static_cast<float>(slices);
+            // phi = 0 on +z, increasing towards +x: counter-clockwise seen from outside.
+            Vec3 n(ring * std::sin(phi), y, ring * std::cos(phi));
+            if (i == 0 || i == stacks) n = Vec3(0.0f, y, 0.0f);
+            mesh.positions.push_back(radius * n);
+            mesh.normals.push_back(n);
+        }
+    }
+    auto vertex = [slices](int i, int j) { return static_cast<uint32_t>(i * (slices + 1) + j); };
+    for (int i = 0; i < stacks; ++i) {
+        for (int j = 0; j < slices; ++j) {
+            uint32_t a = vertex(i, j), b = vertex(i + 1, j);
+            uint32_t c = vertex(i + 1, j + 1), d = vertex(i, j + 1);
+            if (i != 0) mesh.indices.insert(mesh.indices.end(), {a, b, d});
+            if (i != stacks - 1) mesh.indices.insert(mesh.indices.end(), {b, c, d});
+        }
+    }
+    return mesh;
+}
+
+Mesh make_plane() {
+    Mesh mesh;
+    mesh.positions = {{-1, 0, 1}, {1, 0, 1}, {1, 0, -1}, {-1, 0, -1}};
+    mesh.normals.assign(4, Vec3(0, 1, 0));
+    mesh.indices = {0, 1, 2, 0, 2, 3};
+    return mesh;
+}
+
+Mesh make_cube() {
+    Mesh mesh;
+    // For each face: its normal and two in-plane axes u, v with u x v = normal.
+    const Vec3 faces[6][3] = {
+        {{1, 0, 0}, {0, 0, -1}, {0, 1, 0}},  {{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}},
+        {{0, 1, 0}, {1, 0, 0}, {0, 0, -1}},  {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}},
+        {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}},   {{0, 0, -1}, {-1, 0, 0}, {0, 1, 0}},
+    };
+    for (const auto& f : faces) {
+        const Vec3 &n = f[0], &u = f[1], &v = f[2];
+        auto base = static_cast<uint32_t>(mesh.positions.size());
+        for (Vec2 c : {Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1)}) {
+            mesh.positions.push_back(n + c.x * u + c.y * v);
+            mesh.normals.push_back(n);
+        }
+        mesh.indices.insert(mesh.indices.end(),
+                            {base, base + 1, base + 2, base, base + 2, base + 3});
+    }
+    return mesh;
+}
+
+}  // namespace illum::scene

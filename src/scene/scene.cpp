@@ -1,0 +1,113 @@
+#include "scene/scene.h"
+
+#include <fmt/format.h>
+
+namespace illum::scene {
+
+LightKind Light::kind() const {
+    if (is_spot()) return LightKind::Spot;
+    return is_directional() ? LightKind::Directional : LightKind::Point;
+}
+
+std::string to_string(LightKind kind) {
+    switch (kind) {
+        case LightKind::Point: return "point";
+        case LightKind::Directional: return "directional";
+        case LightKind::Spot: return "spot";
+    }
+    return "?";
+}
+
+std::string Light::to_string() const {
+    return fmt::format(
+        "Light{{{}name=\"{}\" position={} ambient={} diffuse={} specular={} attenuation={} "
+        "spot_direction={} spot_exponent={:g} spot_cutoff={:g}}}",
+        illum::scene::to_string(kind()) + " ", name, illum::to_string(position),
+        illum::to_string(ambient), illum::to_string(diffuse), illum::to_string(specular),
+        illum::to_string(attenuation), illum::to_string(spot_direction), spot_exponent,
+        spot_cutoff);
+}
+
+std::string Material::to_string() const {
+    return fmt::format(
+        "Material{{name=\"{}\" ambient={} diffuse={} specular={} emission={} shininess={:g}}}",
+        name, illum::to_string(ambient), illum::to_string(diffuse), illum::to_string(specular),
+        illum::to_string(emission), shininess);
+}
+
+Vec3 Mesh::face_normal(size_t t) const {
+    const Vec3& a = positions[indices[3 * t]];
+    const Vec3& b = positions[indices[3 * t + 1]];
+    const Vec3& c = positions[indices[3 * t + 2]];
+    Vec3 n = glm::cross(b - a, c - a);
+    float len = glm::length(n);
+    return len > 0.0f ? n / len : Vec3(0.0f);
+}
+
+std::string Mesh::to_string() const {
+    return fmt::format("Mesh{{vertices={} triangles={} normals={}}}", vertex_count(),
+                       triangle_count(), normals.size());
+}
+
+Mat4 Object::world_from_object() const {
+    Mat4 m = glm::translate(Mat4(1.0f), translate);
+    m = glm::rotate(m, radians(rotate.z), Vec3(0, 0, 1));
+    m = glm::rotate(m, radians(rotate.y), Vec3(0, 1, 0));
+    m = glm::rotate(m, radians(rotate.x), Vec3(1, 0, 0));
+    return glm::scale(m, scale);
+}
+
+std::string Object::to_string() const {
+    return fmt::format("Object{{name=\"{}\" shape={} {} translate={} rotate={} scale={} material={}}}",
+                       name, illum::scene::to_string(shape), mesh.to_string(),
+                       illum::to_string(translate), illum::to_string(rotate),
+                       illum::to_string(scale), material);
+}
+
+std::string to_string(Encoding e) { return e == Encoding::Raw ? "raw" : "srgb"; }
+std::string to_string(ShadingMode s) {
+    switch (s) {
+        case ShadingMode::Flat: return "flat";
+        case ShadingMode::Gouraud: return "gouraud";
+        case ShadingMode::Phong: return "phong";
+    }
+    return "?";
+}
+std::string to_string(IlluminationModel m) {
+    switch (m) {
+        case IlluminationModel::Phong: return "phong";
+        case IlluminationModel::BlinnPhong: return "blinn-phong";
+        case IlluminationModel::Lambert: return "lambert";
+        case IlluminationModel::OpenGL: return "opengl";
+    }
+    return "?";
+}
+std::string to_string(FlatRule r) { return r == FlatRule::Face ? "face" : "provoking"; }
+std::string to_string(ShapeKind s) {
+    switch (s) {
+        case ShapeKind::Sphere: return "sphere";
+        case ShapeKind::Plane: return "plane";
+        case ShapeKind::Cube: return "cube";
+        case ShapeKind::Mesh: return "mesh";
+    }
+    return "?";
+}
+
+std::string Scene::to_string() const {
+    std::string s = fmt::format("Scene{{file=\"{}\"\n  {}\n  image {}x{} background={} encoding={}\n"
+                                "  render shading={} model={} global_ambient={} local_viewer={} "
+                                "two_sided={} flat_rule={}\n",
+                                source_file, camera.to_string(), image.width, image.height,
+                                illum::to_string(image.background),
+                                illum::scene::to_string(image.encoding),
+                                illum::scene::to_string(render.shading),
+                                illum::scene::to_string(render.model),
+                                illum::to_string(render.global_ambient), render.local_viewer,
+                                render.two_sided, illum::scene::to_string(render.flat_rule));
+    for (const Light& l : lights) s += "  " + l.to_string() + "\n";
+    for (const Material& m : materials) s += "  " + m.to_string() + "\n";
+    for (const Object& o : objects) s += "  " + o.to_string() + "\n";
+    return s + "}";
+}
+
+}  // namespace illum::scene

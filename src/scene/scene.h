@@ -1,0 +1,84 @@
+// The scene: a plain value that loaders fill in and renderers read (ARCHITECTURE.md).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/color.h"
+#include "core/math.h"
+#include "core/source_loc.h"
+#include "scene/camera.h"
+#include "scene/light.h"
+#include "scene/material.h"
+#include "scene/mesh.h"
+
+namespace illum::scene {
+
+enum class Encoding { Raw, Srgb };
+enum class ShadingMode { Flat, Gouraud, Phong };
+enum class IlluminationModel { Phong, BlinnPhong, Lambert, OpenGL };
+enum class FlatRule { Face, Provoking };
+enum class ShapeKind { Sphere, Plane, Cube, Mesh };
+
+struct ImageSettings {
+    int width = 640;   ///< pixels, >= 1
+    int height = 480;  ///< pixels, >= 1
+    Color background{0.0f};
+    Encoding encoding = Encoding::Srgb;
+    SourceLoc loc;
+};
+
+struct RenderSettings {
+    ShadingMode shading = ShadingMode::Phong;
+    IlluminationModel model = IlluminationModel::Phong;
+    Color global_ambient{0.2f};  ///< GL_LIGHT_MODEL_AMBIENT
+    bool local_viewer = false;   ///< GL_LIGHT_MODEL_LOCAL_VIEWER
+    bool two_sided = false;      ///< GL_LIGHT_MODEL_TWO_SIDE: back faces lit with -n
+    FlatRule flat_rule = FlatRule::Face;
+    SourceLoc loc;
+};
+
+/// An object placed in the world. Every shape is kept as a mesh in object space; the shape
+/// kind and its parameters are kept too, for renderers that can use them exactly.
+struct Object {
+    std::string name;
+    ShapeKind shape = ShapeKind::Mesh;
+    float radius = 1.0f;  ///< sphere only
+    int stacks = 16;      ///< sphere only
+    int slices = 32;      ///< sphere only
+    std::string file;     ///< mesh only: the path as written in the scene file
+    Mesh mesh;            ///< object space
+    Vec3 translate{0.0f};
+    Vec3 rotate{0.0f};  ///< degrees about x, then y, then z (applied in that order)
+    Vec3 scale{1.0f};
+    uint32_t material = 0;  ///< index into Scene::materials
+    SourceLoc loc;
+
+    /// translate * Rz * Ry * Rx * scale: object -> world.
+    Mat4 world_from_object() const;
+    std::string to_string() const;
+};
+
+struct Scene {
+    Camera camera;
+    ImageSettings image;
+    RenderSettings render;
+    std::vector<Light> lights;
+    std::vector<Material> materials;  ///< never empty: [0] is "default" unless the file defines it
+    std::vector<Object> objects;
+    std::string source_file;  ///< the file the scene was read from, if any
+
+    float aspect() const {
+        return static_cast<float>(image.width) / static_cast<float>(image.height);
+    }
+    std::string to_string() const;
+};
+
+std::string to_string(Encoding e);
+std::string to_string(ShadingMode s);
+std::string to_string(IlluminationModel m);
+std::string to_string(FlatRule r);
+std::string to_string(ShapeKind s);
+
+}  // namespace illum::scene

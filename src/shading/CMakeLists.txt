@@ -1,0 +1,2 @@
+add_library(illum_shading illumination.cpp)
+target_link_libraries(illum_shading PUBLIC illum_scene)

@@ -1,0 +1,156 @@
+// The local illumination models: Phong, Blinn-Phong, Lambert and OpenGL's fixed-function
+// equation (OpenGL 2.1, section 2.14.1). This file is the one place these equations live; the
+// rasterizer, `illum explain` and (later) the ray tracers and the viewer's GLSL all follow it.
+//
+// Every model is evaluated in world space at a point p with unit normal n and unit view vector
+// v (from p towards the eye), and returns the colour split into its terms:
+//
+//   I = emission + global_ambient * ka
+//       + sum_i att_i * spot_i * (La_i ka + Ld_i kd max(0, n.l_i) + Ls_i ks f_i spec_i^s)
+//
+// with, per model,
+//   phong:        spec = max(0, r.v),  r = 2 (n.l) n - l          (the lecture's reflection vector)
+//   blinn-phong:  spec = max(0, n.h),  h = (l + v) / |l + v|
+//   opengl:       spec = max(0, n.h),  h as blinn-phong; each channel of I clamped to [0, 1]
+//   lambert:      no specular term
+//
+// Rules shared by all models (they are OpenGL's, kept so the models differ only in the
+// specular lobe):
+//   - l_i is the unit vector from p to a w != 0 light, or normalize(position.xyz) for w = 0.
+//   - att_i = 1 / (kc + kl d + kq d^2) for w != 0 lights, d = |light - p|; 1 for w = 0 lights.
+//   - spot_i = 1 if spot_cutoff = 180; else, with c = max(0, -l_i . normalize(spot_direction)):
+//     c^spot_exponent if c >= cos(spot_cutoff), else 0. Applied to w = 0 lights too, as OpenGL.
+//   - f_i = 1 if n.l_i > 0, else 0: no highlight on a surface facing away from the light.
+//   - x^0 = 1 (shininess 0 gives a constant specular term where f_i = 1, also for x = 0).
+//   - Only `opengl` clamps; the other models return unclamped (HDR) colours, and the image
+//     writers clamp when they encode 8-bit output.
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "core/color.h"
+#include "core/math.h"
+#include "scene/light.h"
+#include "scene/material.h"
+#include "scene/scene.h"
+
+namespace illum::shading {
+
+using scene::IlluminationModel;
+
+/// A light with its derived constants computed once (unit spot direction, cos of the cut-off),
+/// so that per-pixel evaluation does no trigonometry.
+struct PreparedLight {
+    Vec3 position;      ///< point (w != 0 lights), or unit direction towards the light (w = 0)
+    bool directional;   ///< w = 0
+    Color ambient, diffuse, specular;
+    Vec3 attenuation;   ///< kc, kl, kq
+    bool spot;          ///< spot_cutoff != 180
+    Vec3 spot_direction;  ///< unit
+    float spot_exponent;
+    float cos_cutoff;
+};
+
+PreparedLight prepare_light(const scene::Light& light);
+std::vector<PreparedLight> prepare_lights(std::span<const scene::Light> lights);
+
+/// Where the viewer is: OpenGL's local viewer (v = normalize(eye - p)) or infinite viewer
+/// (v = the camera's backward direction, (0, 0, 1) in eye space).
+struct Viewer {
+    Vec3 eye;
+    Vec3 backward;  ///< unit
+    bool local;
+
+    Vec3 view_vector(const Vec3& p) const { return local ? glm::normalize(eye - p) : backward; }
+};
+
+/// One light's contribution at a point, with every intermediate value of the equation.
+struct LightTerm {
+    Vec3 l{0.0f};         ///< unit vector from the point towards the light
+    Vec3 r_or_h{0.0f};    ///< r (phong) or h (blinn-phong, opengl); zero for lambert
+    float n_dot_l = 0.0f;  ///< n.l, unclamped
+    float spec_cos = 0.0f;  ///< max(0, r.v) or max(0, n.h): the base of the specular power
+    float distance = 0.0f;  ///< |light - p|; 0 for w = 0 lights
+    float attenuation = 1.0f;  ///< att_i
+    float spot = 1.0f;         ///< spot_i
+    bool highlight = false;    ///< f_i
+    Color ambient{0.0f};   ///< att spot La ka
+    Color diffuse{0.0f};   ///< att spot Ld kd max(0, n.l)
+    Color specular{0.0f};  ///< att spot Ls ks f_i spec_cos^s
+
+    Color sum() const { return ambient + diffuse + specular; }
+};
+
+/// The colour of one light at p. n and v unit length. The core of every model.
+inline LightTerm light_term(IlluminationModel model, const Vec3& p, const Vec3& n, const Vec3& v,
+                            const scene::Material& m, const PreparedLight& light) {
+    LightTerm t;
+    if (light.directional) {
+        t.l = light.position;
+    } else {
+        Vec3 to_light = light.position - p;
+        t.distance = glm::length(to_light);
+        t.l = t.distance > 0.0f ? to_light / t.distance : n;
+        // f_att = 1 / (kc + kl d + kq d^2)
+        float d = t.distance;
+        t.attenuation =
+            1.0f / (light.attenuation.x + light.attenuation.y * d + light.attenuation.z * d * d);
+    }
+    if (light.spot) {
+        // The cosine between the spot axis and the ray from the light to the point.
+        float c = glm::max(0.0f, -glm::dot(t.l, light.spot_direction));
+        t.spot = c >= light.cos_cutoff ? std::pow(c, light.spot_exponent) : 0.0f;
+    }
+    t.n_dot_l = glm::dot(n, t.l);
+    float scale = t.attenuation * t.spot;
+    t.ambient = scale * light.ambient * m.ambient;
+    t.diffuse = scale * glm::max(0.0f, t.n_dot_l) * light.diffuse * m.diffuse;
+    if (model == IlluminationModel::Lambert) return t;
+
+    if (model == IlluminationModel::Phong) {
+        t.r_or_h = 2.0f * t.n_dot_l * n - t.l;  // r = 2 (n.l) n - l
+        t.spec_cos = glm::max(0.0f, glm::dot(t.r_or_h, v));
+    } else {
+        Vec3 l_plus_v = t.l + v;
+        float len = glm::length(l_plus_v);
+        t.r_or_h = len > 0.0f ? l_plus_v / len : Vec3(0.0f);  // h = (l + v) / |l + v|
+        t.spec_cos = glm::max(0.0f, glm::dot(n, t.r_or_h));
+    }
+    t.highlight = t.n_dot_l > 0.0f;  // f_i
+    if (t.highlight) {
+        // std::pow(0, 0) = 1, as OpenGL's shininess 0 requires.
+        t.specular = scale * std::pow(t.spec_cos, m.shininess) * light.specular * m.specular;
+    }
+    return t;
+}
+
+/// The settings the models read from the scene's [render] table.
+struct LightingSettings {
+    IlluminationModel model = IlluminationModel::Phong;
+    Color global_ambient{0.2f};
+};
+
+/// The colour at p: emission + global ambient + every light, clamped for `opengl`.
+inline Color shade(const LightingSettings& s, const Vec3& p, const Vec3& n, const Vec3& v,
+                   const scene::Material& m, std::span<const PreparedLight> lights) {
+    Color c = m.emission + s.global_ambient * m.ambient;
+    for (const PreparedLight& light : lights) c += light_term(s.model, p, n, v, m, light).sum();
+    return s.model == IlluminationModel::OpenGL ? clamp01(c) : c;
+}
+
+/// The same evaluation as `shade`, keeping every term: what `illum explain` prints.
+struct Breakdown {
+    Color emission{0.0f};
+    Color global_ambient{0.0f};  ///< global_ambient * ka
+    std::vector<LightTerm> lights;
+    Color unclamped{0.0f};  ///< the sum of all terms
+    Color total{0.0f};      ///< what `shade` returns
+};
+
+Breakdown shade_explained(const LightingSettings& s, const Vec3& p, const Vec3& n,
+                          const Vec3& v, const scene::Material& m,
+                          std::span<const PreparedLight> lights);
+
+}  // namespace illum::shading

@@ -1,0 +1,23 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# illum_test(NAME SOURCES a.cpp b.cpp LIBS illum_x ... LABEL unit|golden)
+function(illum_test name)
+  cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  if(NOT T_LABEL)
+    set(T_LABEL unit)
+  endif()
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main illum_options)
+  target_compile_definitions(${name} PRIVATE
+    ILLUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ILLUM_TEST_OUTPUT_DIR="${PROJECT_BINARY_DIR}/test-output")
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS ${T_LABEL})
+endfunction()
+
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/test-output)
+
+foreach(dir support core scene shading image io raster conformance apps)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
