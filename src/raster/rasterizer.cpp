@@ -1,1 +1,608 @@
-// placeholder
+#include "raster/rasterizer.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <bit>
+#include <cmath>
+#include <limits>
+
+#include "raster/pipeline.h"
+
+namespace illum::raster {
+
+namespace detail {
+
+LightingContext LightingContext::from_scene(const scene::Scene& scene) {
+    LightingContext ctx;
+    ctx.settings.model = scene.render.model;
+    ctx.settings.global_ambient = scene.render.global_ambient;
+    ctx.viewer = {scene.camera.eye, scene.camera.backward(), scene.render.local_viewer};
+    ctx.lights = shading::prepare_lights(scene.lights);
+    ctx.two_sided = scene.render.two_sided;
+    return ctx;
+}
+
+ObjectTransform::ObjectTransform(const scene::Object& object)
+    : world_from_object(object.world_from_object()),
+      normal_from_object(glm::transpose(glm::inverse(Mat3(world_from_object)))) {}
+
+FacePoint face_point(const Vec3& p0, const Vec3& p1, const Vec3& p2) {
+    Vec3 n = glm::cross(p1 - p0, p2 - p0);
+    float len = glm::length(n);
+    return {(p0 + p1 + p2) / 3.0f, len > 0.0f ? n / len : Vec3(0.0f)};
+}
+
+}  // namespace detail
+
+using namespace detail;
+
+namespace {
+
+/// The visibility buffer holds, per pixel, (depth bits << 32) | triangle: the smallest such key
+/// wins. Positive floats order like their bit patterns, so this is the depth test GL_LESS with
+/// ties going to the triangle drawn first, which is what drawing in order gives. Because a
+/// minimum does not depend on the order its candidates arrive in, triangles can be rasterized
+/// in parallel in any order and the image is still the same at any thread count.
+using VisKey = uint64_t;
+constexpr VisKey make_key(float depth, uint32_t triangle) {
+    return (static_cast<VisKey>(std::bit_cast<uint32_t>(depth)) << 32) | triangle;
+}
+/// The cleared buffer: depth 1.0. No fragment at depth 1.0 passes GL_LESS against it, so no
+/// triangle can write this key and it means "background".
+constexpr VisKey empty_key = make_key(1.0f, 0);
+constexpr uint32_t key_triangle(VisKey key) { return static_cast<uint32_t>(key); }
+constexpr float key_depth(VisKey key) { return std::bit_cast<float>(static_cast<uint32_t>(key >> 32)); }
+
+/// A vertex after the perspective division and the viewport mapping.
+struct WindowVertex {
+    int32_t x, y;  ///< fixed point, 1/256 pixel, row 0 at the top
+    float z;       ///< window depth in [0, 1]
+};
+
+/// Clip-plane outcode bits: near, far, then the guard band left, right, bottom, top.
+constexpr int n_clip_planes = 6;
+
+/// A clipped vertex: its clip-space position and its weights over the original triangle's
+/// corners.
+struct ClipVertex {
+    Vec4 clip;
+    Vec3 weights;
+};
+
+/// A triangle ready to rasterize: fixed-point window coordinates ordered so that its doubled
+/// signed area is positive, and the pixels whose centres its bounding box holds.
+struct TriangleSetup {
+    int32_t x[3], y[3];
+    float z[3];
+    float inv_area;       ///< 1 / doubled area, fixed-point units
+    int px0, px1, py0, py1;  ///< inclusive pixel bounds, clamped to the frame
+    uint32_t triangle;    ///< global index: objects in order, then triangles in mesh order
+};
+
+/// Edge function of edge a -> b at P, in fixed point: positive inside a positive-area
+/// triangle. 64-bit: coordinates use up to 29 bits.
+inline int64_t edge(int32_t ax, int32_t ay, int32_t bx, int32_t by, int64_t px, int64_t py) {
+    return static_cast<int64_t>(bx - ax) * (py - ay) - static_cast<int64_t>(by - ay) * (px - ax);
+}
+
+/// The top-left fill rule in y-down window coordinates for positive-area (clockwise on screen)
+/// triangles: a pixel centre exactly on an edge belongs to the triangle only if the edge is a
+/// top edge (horizontal, interior below) or a left edge. Every shared edge is then drawn once.
+inline bool is_top_left(int32_t ax, int32_t ay, int32_t bx, int32_t by) {
+    return (ay == by && bx > ax) || by < ay;
+}
+
+/// Triangles whose bounding box is at most this many pixels wide and high are rasterized
+/// right where they are set up; larger ones are binned into tiles so that threads share them.
+constexpr int small_triangle_pixels = 32;
+
+struct Frame {
+    int width = 0, height = 0;  ///< render resolution (supersampled)
+    int tiles_x = 0, tiles_y = 0;
+    float guard = 1.0f;  ///< guard band: clip at |x|, |y| <= guard * w
+    std::vector<VisKey> visibility;
+
+    /// The clip planes as dot(plane, v) >= 0: near, far, and the guard band at the sides.
+    std::array<Vec4, n_clip_planes> clip_planes() const {
+        return {{{0, 0, 1, 1}, {0, 0, -1, 1}, {1, 0, 0, guard}, {-1, 0, 0, guard},
+                 {0, 1, 0, guard}, {0, -1, 0, guard}}};
+    }
+    /// Bit p set when v is outside plane p; all bits set for a NaN or infinite vertex.
+    static unsigned outcode(const std::array<Vec4, n_clip_planes>& planes, const Vec4& v) {
+        if (!is_finite(v)) return (1u << n_clip_planes) - 1;
+        unsigned code = 0;
+        for (int p = 0; p < n_clip_planes; ++p) {
+            code |= (glm::dot(planes[static_cast<size_t>(p)], v) < 0.0f ? 1u : 0u) << p;
+        }
+        return code;
+    }
+    /// Perspective division and OpenGL's viewport mapping, then y flipped so that row 0 is the
+    /// top. Only for vertices inside the near plane and the guard band.
+    WindowVertex to_window(const Vec4& clip) const {
+        float inv_w = 1.0f / clip.w;
+        Vec3 ndc = Vec3(clip) * inv_w;
+        float fx = (ndc.x * 0.5f + 0.5f) * static_cast<float>(width);
+        float fy = (0.5f - ndc.y * 0.5f) * static_cast<float>(height);
+        // Round to the nearest 1/256 pixel (lrint: one instruction with -fno-math-errno).
+        return {static_cast<int32_t>(std::lrint(fx * subpixel_one)),
+                static_cast<int32_t>(std::lrint(fy * subpixel_one)),
+                glm::clamp(ndc.z * 0.5f + 0.5f, 0.0f, 1.0f)};
+    }
+    /// Pixel (x, y)'s centre in normalized device coordinates.
+    Vec2 ndc_of_pixel(int x, int y) const {
+        return {(2.0f * (static_cast<float>(x) + 0.5f)) / static_cast<float>(width) - 1.0f,
+                1.0f - (2.0f * (static_cast<float>(y) + 0.5f)) / static_cast<float>(height)};
+    }
+};
+
+/// Per-vertex outputs of the vertex stage, for all objects, in one array each.
+struct Vertices {
+    std::vector<Vec4> clip;
+    std::vector<WindowVertex> window;  ///< valid where outcode is 0
+    std::vector<uint8_t> outcode;
+    std::vector<Vec3> position;  ///< world space
+    std::vector<Vec3> normal;    ///< world space, unit
+    std::vector<Color> front;    ///< Gouraud / provoking flat: lit with n
+    std::vector<Color> back;     ///< the same lit with -n, two-sided only
+};
+
+/// Sets `slot` to min(slot, key); safe against other threads doing the same.
+inline void visibility_min(VisKey& slot, VisKey key) {
+    std::atomic_ref<VisKey> ref(slot);
+    VisKey current = ref.load(std::memory_order_relaxed);
+    while (key < current && !ref.compare_exchange_weak(current, key, std::memory_order_relaxed)) {
+    }
+}
+
+}  // namespace
+
+struct Rasterizer::Impl {
+    std::unique_ptr<tbb::task_arena> arena;
+    int arena_concurrency = 0;
+    Frame frame;
+    Vertices vertices;
+    image::Image supersampled;  ///< the render target when anti-aliasing
+    std::vector<uint32_t> object_vertex_base;    ///< prefix sums over objects
+    std::vector<uint32_t> object_triangle_base;  ///< prefix sums, one past the end at back
+    std::vector<uint8_t> back_facing;            ///< per global triangle
+    std::vector<uint8_t> triangle_visible;       ///< per global triangle, flat shading only
+    std::vector<Color> flat_colors;              ///< per global triangle, flat shading only
+    std::vector<std::vector<TriangleSetup>> large;  ///< per triangle task
+    std::vector<std::vector<uint64_t>> tile_entries;
+
+    template <typename F>
+    auto in_arena(int threads, F&& f);
+    void run(const scene::Scene& scene, int width, int height, const LightingContext& ctx);
+    void vertex_stage(const scene::Scene& scene, const Mat4& clip_from_world,
+                      const LightingContext& ctx);
+    void triangle_stage(const scene::Scene& scene);
+    void setup_triangle(std::vector<TriangleSetup>& large_out, uint32_t triangle,
+                        const uint32_t corner[3]);
+    void emit(std::vector<TriangleSetup>& large_out, uint32_t triangle, const WindowVertex* v);
+    void rasterize(const TriangleSetup& s, int x0, int y0, int x1, int y1);
+    void large_stage();
+    void compute_flat_colors(const scene::Scene& scene, const LightingContext& ctx);
+    void resolve_rows(const scene::Scene& scene, const LightingContext& ctx, int y0, int y1,
+                      image::Image& out) const;
+
+    uint32_t object_of(uint32_t triangle) const {
+        return static_cast<uint32_t>(std::upper_bound(object_triangle_base.begin(),
+                                                      object_triangle_base.end(), triangle) -
+                                     object_triangle_base.begin()) - 1;
+    }
+    /// Global vertex indices of a global triangle.
+    std::array<uint32_t, 3> corners(const scene::Scene& scene, uint32_t object,
+                                    uint32_t triangle) const {
+        const uint32_t* idx =
+            &scene.objects[object].mesh.indices[3 * (triangle - object_triangle_base[object])];
+        uint32_t base = object_vertex_base[object];
+        return {base + idx[0], base + idx[1], base + idx[2]};
+    }
+    Vec3 perspective_weights(const std::array<uint32_t, 3>& c, int x, int y) const;
+};
+
+Rasterizer::Rasterizer() : m_impl(std::make_unique<Impl>()) {}
+Rasterizer::~Rasterizer() = default;
+
+void Rasterizer::Impl::vertex_stage(const scene::Scene& scene, const Mat4& clip_from_world,
+                                    const LightingContext& ctx) {
+    object_vertex_base.assign(1, 0);
+    object_triangle_base.assign(1, 0);
+    for (const scene::Object& o : scene.objects) {
+        object_vertex_base.push_back(object_vertex_base.back() +
+                                     static_cast<uint32_t>(o.mesh.vertex_count()));
+        object_triangle_base.push_back(object_triangle_base.back() +
+                                       static_cast<uint32_t>(o.mesh.triangle_count()));
+    }
+    size_t n = object_vertex_base.back();
+    bool lit_per_vertex = scene.render.shading == scene::ShadingMode::Gouraud ||
+                          (scene.render.shading == scene::ShadingMode::Flat &&
+                           scene.render.flat_rule == scene::FlatRule::Provoking);
+    vertices.clip.resize(n);
+    vertices.window.resize(n);
+    vertices.outcode.resize(n);
+    vertices.position.resize(n);
+    vertices.normal.resize(n);
+    vertices.front.resize(lit_per_vertex ? n : 0);
+    vertices.back.resize(lit_per_vertex && ctx.two_sided ? n : 0);
+
+    const auto planes = frame.clip_planes();
+    for (size_t o = 0; o < scene.objects.size(); ++o) {
+        const scene::Object& object = scene.objects[o];
+        const scene::Material& material = scene.materials[object.material];
+        ObjectTransform transform(object);
+        size_t base = object_vertex_base[o];
+        tbb::parallel_for(
+            tbb::blocked_range<size_t>(0, object.mesh.vertex_count(), 4096),
+            [&](const tbb::blocked_range<size_t>& r) {
+                for (size_t i = r.begin(); i != r.end(); ++i) {
+                    Vec3 p = transform.position(object.mesh.positions[i]);
+                    Vec3 nrm = transform.normal(object.mesh.normals[i]);
+                    vertices.position[base + i] = p;
+                    vertices.normal[base + i] = nrm;
+                    Vec4 clip = clip_from_world * Vec4(p, 1.0f);
+                    vertices.clip[base + i] = clip;
+                    auto code = static_cast<uint8_t>(Frame::outcode(planes, clip));
+                    vertices.outcode[base + i] = code;
+                    if (code == 0) vertices.window[base + i] = frame.to_window(clip);
+                    if (lit_per_vertex) {
+                        vertices.front[base + i] = ctx.shade(p, nrm, material);
+                        if (ctx.two_sided) vertices.back[base + i] = ctx.shade(p, -nrm, material);
+                    }
+                }
+            });
+    }
+}
+
+void Rasterizer::Impl::rasterize(const TriangleSetup& s, int x0, int y0, int x1, int y1) {
+    constexpr int32_t half = subpixel_one / 2;
+    // Edge k is opposite vertex k; a pixel centre on it is inside only on a top-left edge.
+    const int64_t bias0 = is_top_left(s.x[1], s.y[1], s.x[2], s.y[2]) ? 0 : 1;
+    const int64_t bias1 = is_top_left(s.x[2], s.y[2], s.x[0], s.y[0]) ? 0 : 1;
+    const int64_t bias2 = is_top_left(s.x[0], s.y[0], s.x[1], s.y[1]) ? 0 : 1;
+    // Per-pixel steps of each edge function.
+    const int64_t dx0 = -int64_t(s.y[2] - s.y[1]) * subpixel_one;
+    const int64_t dx1 = -int64_t(s.y[0] - s.y[2]) * subpixel_one;
+    const int64_t dx2 = -int64_t(s.y[1] - s.y[0]) * subpixel_one;
+    const int64_t dy0 = int64_t(s.x[2] - s.x[1]) * subpixel_one;
+    const int64_t dy1 = int64_t(s.x[0] - s.x[2]) * subpixel_one;
+    const int64_t dy2 = int64_t(s.x[1] - s.x[0]) * subpixel_one;
+    int64_t cx = int64_t(x0) * subpixel_one + half;
+    int64_t cy = int64_t(y0) * subpixel_one + half;
+    int64_t row0 = edge(s.x[1], s.y[1], s.x[2], s.y[2], cx, cy);
+    int64_t row1 = edge(s.x[2], s.y[2], s.x[0], s.y[0], cx, cy);
+    int64_t row2 = edge(s.x[0], s.y[0], s.x[1], s.y[1], cx, cy);
+    const float dz1 = (s.z[1] - s.z[0]) * s.inv_area, dz2 = (s.z[2] - s.z[0]) * s.inv_area;
+    for (int y = y0; y <= y1; ++y) {
+        int64_t e0 = row0, e1 = row1, e2 = row2;
+        VisKey* slot = &frame.visibility[static_cast<size_t>(y) * frame.width + x0];
+        for (int x = x0; x <= x1; ++x, ++slot) {
+            if (e0 >= bias0 && e1 >= bias1 && e2 >= bias2) {
+                // Window depth is linear in screen space (not perspective-corrected).
+                float z = s.z[0] + static_cast<float>(e1) * dz1 + static_cast<float>(e2) * dz2;
+                visibility_min(*slot, make_key(glm::clamp(z, 0.0f, 1.0f), s.triangle));
+            }
+            e0 += dx0;
+            e1 += dx1;
+            e2 += dx2;
+        }
+        row0 += dy0;
+        row1 += dy1;
+        row2 += dy2;
+    }
+}
+
+void Rasterizer::Impl::emit(std::vector<TriangleSetup>& large_out, uint32_t triangle,
+                            const WindowVertex* v) {
+    TriangleSetup s;
+    for (int k = 0; k < 3; ++k) {
+        s.x[k] = v[k].x;
+        s.y[k] = v[k].y;
+        s.z[k] = v[k].z;
+    }
+    int64_t area = edge(s.x[0], s.y[0], s.x[1], s.y[1], s.x[2], s.y[2]);
+    if (area == 0) return;  // no pixel of a zero-area triangle is drawn
+    if (area < 0) {
+        std::swap(s.x[1], s.x[2]);
+        std::swap(s.y[1], s.y[2]);
+        std::swap(s.z[1], s.z[2]);
+        area = -area;
+    }
+    s.inv_area = 1.0f / static_cast<float>(area);
+    s.triangle = triangle;
+    // Pixels whose centres (x + 0.5) lie in the bounding box, clamped to the frame.
+    constexpr int32_t half = subpixel_one / 2;
+    int32_t min_x = std::min({s.x[0], s.x[1], s.x[2]}), max_x = std::max({s.x[0], s.x[1], s.x[2]});
+    int32_t min_y = std::min({s.y[0], s.y[1], s.y[2]}), max_y = std::max({s.y[0], s.y[1], s.y[2]});
+    s.px0 = std::max(0, (min_x - half + subpixel_one - 1) >> subpixel_bits);
+    s.px1 = std::min(frame.width - 1, (max_x - half) >> subpixel_bits);
+    s.py0 = std::max(0, (min_y - half + subpixel_one - 1) >> subpixel_bits);
+    s.py1 = std::min(frame.height - 1, (max_y - half) >> subpixel_bits);
+    if (s.px0 > s.px1 || s.py0 > s.py1) return;  // covers no pixel centre
+    if (s.px1 - s.px0 < small_triangle_pixels && s.py1 - s.py0 < small_triangle_pixels) {
+        rasterize(s, s.px0, s.py0, s.px1, s.py1);
+    } else {
+        large_out.push_back(s);
+    }
+}
+
+void Rasterizer::Impl::setup_triangle(std::vector<TriangleSetup>& large_out, uint32_t triangle,
+                                      const uint32_t corner[3]) {
+    unsigned c0 = vertices.outcode[corner[0]], c1 = vertices.outcode[corner[1]],
+             c2 = vertices.outcode[corner[2]];
+    if (c0 & c1 & c2) return;  // entirely outside one plane (or not finite)
+    const Vec4 &a = vertices.clip[corner[0]], &b = vertices.clip[corner[1]],
+               &c = vertices.clip[corner[2]];
+    if (!is_finite(a) || !is_finite(b) || !is_finite(c)) return;  // NaN or infinite: nothing
+    // Facing from the homogeneous determinant det[xyw]: its sign is the window-space
+    // orientation of the visible part, also when the triangle crosses the near plane.
+    // Counter-clockwise in OpenGL's y-up window is front.
+    float det = glm::dot(Vec3(a.x, a.y, a.w), glm::cross(Vec3(b.x, b.y, b.w), Vec3(c.x, c.y, c.w)));
+    back_facing[triangle] = det < 0.0f;
+    unsigned outside_any = c0 | c1 | c2;
+    if (!outside_any) {
+        WindowVertex w[3] = {vertices.window[corner[0]], vertices.window[corner[1]],
+                             vertices.window[corner[2]]};
+        emit(large_out, triangle, w);
+        return;
+    }
+    // Sutherland-Hodgman in homogeneous clip space. A triangle clipped by 6 planes has at most
+    // 9 vertices.
+    const auto planes = frame.clip_planes();
+    Vec4 buf_a[12] = {a, b, c}, buf_b[12];
+    Vec4* in = buf_a;
+    Vec4* out = buf_b;
+    int count = 3;
+    for (int p = 0; p < n_clip_planes && count > 0; ++p) {
+        if (!(outside_any & (1u << p))) continue;
+        const Vec4& plane = planes[static_cast<size_t>(p)];
+        int n_out = 0;
+        for (int i = 0; i < count; ++i) {
+            const Vec4& va = in[i];
+            const Vec4& vb = in[(i + 1) % count];
+            float da = glm::dot(plane, va), db = glm::dot(plane, vb);
+            if (da >= 0.0f) out[n_out++] = va;
+            if ((da >= 0.0f) != (db >= 0.0f)) out[n_out++] = va + (da / (da - db)) * (vb - va);
+        }
+        std::swap(in, out);
+        count = n_out;
+    }
+    for (int i = 1; i + 1 < count; ++i) {
+        WindowVertex w[3] = {frame.to_window(in[0]), frame.to_window(in[i]),
+                             frame.to_window(in[i + 1])};
+        emit(large_out, triangle, w);
+    }
+}
+
+void Rasterizer::Impl::triangle_stage(const scene::Scene& scene) {
+    size_t total = object_triangle_base.back();
+    back_facing.resize(total);
+    // The split into tasks only affects speed: the visibility minimum is order-independent.
+    size_t n_tasks = std::clamp<size_t>(total / 4096, 1, 256);
+    large.resize(n_tasks);
+    tbb::parallel_for(size_t(0), n_tasks, [&](size_t task) {
+        std::vector<TriangleSetup>& large_out = large[task];
+        large_out.clear();
+        size_t first = total * task / n_tasks, end = total * (task + 1) / n_tasks;
+        uint32_t o = object_of(static_cast<uint32_t>(first));
+        for (size_t t = first; t < end; ++t) {
+            while (t >= object_triangle_base[o + 1]) ++o;
+            auto c = corners(scene, o, static_cast<uint32_t>(t));
+            setup_triangle(large_out, static_cast<uint32_t>(t), c.data());
+        }
+    });
+}
+
+void Rasterizer::Impl::large_stage() {
+    size_t n_tiles = static_cast<size_t>(frame.tiles_x) * frame.tiles_y;
+    tile_entries.resize(n_tiles);
+    for (auto& bin : tile_entries) bin.clear();
+    bool any = false;
+    for (size_t task = 0; task < large.size(); ++task) {
+        for (size_t i = 0; i < large[task].size(); ++i) {
+            const TriangleSetup& s = large[task][i];
+            any = true;
+            for (int ty = s.py0 / tile_size; ty <= s.py1 / tile_size; ++ty) {
+                for (int tx = s.px0 / tile_size; tx <= s.px1 / tile_size; ++tx) {
+                    tile_entries[static_cast<size_t>(ty * frame.tiles_x + tx)].push_back(
+                        (static_cast<uint64_t>(task) << 32) | i);
+                }
+            }
+        }
+    }
+    if (!any) return;
+    tbb::parallel_for(size_t(0), n_tiles, [&](size_t tile) {
+        int tx0 = static_cast<int>(tile % frame.tiles_x) * tile_size;
+        int ty0 = static_cast<int>(tile / frame.tiles_x) * tile_size;
+        for (uint64_t entry : tile_entries[tile]) {
+            const TriangleSetup& s = large[entry >> 32][entry & 0xffffffffu];
+            rasterize(s, std::max(s.px0, tx0), std::max(s.py0, ty0),
+                      std::min(s.px1, tx0 + tile_size - 1), std::min(s.py1, ty0 + tile_size - 1));
+        }
+    });
+}
+
+Vec3 Rasterizer::Impl::perspective_weights(const std::array<uint32_t, 3>& c, int x, int y) const {
+    // Homogeneous rasterization (Olano and Greer 1997): the clip-space point sum(b_i V_i) that
+    // projects onto the pixel centre has b proportional to (X, Y, 1) M^-1, M's rows being the
+    // vertices' (x, y, w). These b weight clip-space-linear attributes, so they are the
+    // perspective-correct weights, valid also for a triangle crossing the near plane.
+    const Vec4 &a = vertices.clip[c[0]], &b = vertices.clip[c[1]], &d = vertices.clip[c[2]];
+    Vec3 r0(a.x, a.y, a.w), r1(b.x, b.y, b.w), r2(d.x, d.y, d.w);
+    // Columns of the adjugate of M (rows r0, r1, r2) are the cross products of row pairs.
+    Vec3 c0 = glm::cross(r1, r2), c1 = glm::cross(r2, r0), c2 = glm::cross(r0, r1);
+    Vec2 ndc = frame.ndc_of_pixel(x, y);
+    Vec3 p(ndc, 1.0f);
+    Vec3 w(glm::dot(p, c0), glm::dot(p, c1), glm::dot(p, c2));
+    float sum = w.x + w.y + w.z;
+    return sum != 0.0f ? w / sum : Vec3(1.0f / 3.0f);
+}
+
+void Rasterizer::Impl::compute_flat_colors(const scene::Scene& scene,
+                                           const LightingContext& ctx) {
+    size_t total = object_triangle_base.back();
+    triangle_visible.assign(total, 0);
+    flat_colors.resize(total);
+    // Marking from several threads: every writer stores the same value 1.
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, frame.visibility.size(), 16384),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                          for (size_t i = r.begin(); i != r.end(); ++i) {
+                              VisKey key = frame.visibility[i];
+                              if (key == empty_key) continue;
+                              std::atomic_ref<uint8_t>(triangle_visible[key_triangle(key)])
+                                  .store(1, std::memory_order_relaxed);
+                          }
+                      });
+    bool provoking = scene.render.flat_rule == scene::FlatRule::Provoking;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, total, 4096),
+                      [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t t = r.begin(); t != r.end(); ++t) {
+            if (!triangle_visible[t]) continue;
+            auto tri = static_cast<uint32_t>(t);
+            uint32_t o = object_of(tri);
+            auto c = corners(scene, o, tri);
+            bool flip = back_facing[t] && ctx.two_sided;
+            if (provoking) {
+                // GL_FLAT: the colour computed at the triangle's last vertex.
+                flat_colors[t] = flip ? vertices.back[c[2]] : vertices.front[c[2]];
+            } else {
+                FacePoint f = face_point(vertices.position[c[0]], vertices.position[c[1]],
+                                         vertices.position[c[2]]);
+                flat_colors[t] = ctx.shade(f.centroid, flip ? -f.normal : f.normal,
+                                           scene.materials[scene.objects[o].material]);
+            }
+        }
+    });
+}
+
+void Rasterizer::Impl::resolve_rows(const scene::Scene& scene, const LightingContext& ctx,
+                                    int y0, int y1, image::Image& out) const {
+    const scene::ShadingMode mode = scene.render.shading;
+    uint32_t object = 0;
+    for (int y = y0; y < y1; ++y) {
+        for (int x = 0; x < frame.width; ++x) {
+            VisKey key = frame.visibility[static_cast<size_t>(y) * frame.width + x];
+            if (key == empty_key) {
+                out.at(x, y) = scene.image.background;
+                continue;
+            }
+            uint32_t t = key_triangle(key);
+            if (mode == scene::ShadingMode::Flat) {
+                out.at(x, y) = flat_colors[t];
+                continue;
+            }
+            // Neighbouring pixels mostly show the same object: check before searching.
+            if (t < object_triangle_base[object] || t >= object_triangle_base[object + 1]) {
+                object = object_of(t);
+            }
+            auto c = corners(scene, object, t);
+            Vec3 w = perspective_weights(c, x, y);
+            bool flip = back_facing[t] && ctx.two_sided;
+            if (mode == scene::ShadingMode::Gouraud) {
+                const std::vector<Color>& col = flip ? vertices.back : vertices.front;
+                out.at(x, y) = w.x * col[c[0]] + w.y * col[c[1]] + w.z * col[c[2]];
+                continue;
+            }
+            // Phong shading: position and normal interpolated, the normal renormalised.
+            Vec3 p = w.x * vertices.position[c[0]] + w.y * vertices.position[c[1]] +
+                     w.z * vertices.position[c[2]];
+            Vec3 n = glm::normalize(w.x * vertices.normal[c[0]] + w.y * vertices.normal[c[1]] +
+                                    w.z * vertices.normal[c[2]]);
+            out.at(x, y) =
+                ctx.shade(p, flip ? -n : n, scene.materials[scene.objects[object].material]);
+        }
+    }
+}
+
+void Rasterizer::Impl::run(const scene::Scene& scene, int width, int height,
+                           const LightingContext& ctx) {
+    frame.width = width;
+    frame.height = height;
+    frame.tiles_x = (width + tile_size - 1) / tile_size;
+    frame.tiles_y = (height + tile_size - 1) / tile_size;
+    // Keep fixed-point coordinates within 2^28 so that edge products fit in 64 bits: window
+    // coordinates stay within (guard + 1) / 2 frame sizes of the origin.
+    frame.guard = std::max(
+        1.0f, std::floor(static_cast<float>(1 << 20) / static_cast<float>(std::max(width, height))) -
+                  1.0f);
+    size_t pixels = static_cast<size_t>(width) * static_cast<size_t>(height);
+    frame.visibility.resize(pixels);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, pixels, 65536),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                          std::fill(frame.visibility.begin() + static_cast<ptrdiff_t>(r.begin()),
+                                    frame.visibility.begin() + static_cast<ptrdiff_t>(r.end()),
+                                    empty_key);
+                      });
+
+    float aspect = static_cast<float>(width) / static_cast<float>(height);
+    Mat4 clip_from_world = scene.camera.clip_from_view(aspect) * scene.camera.view_from_world();
+    vertex_stage(scene, clip_from_world, ctx);
+    triangle_stage(scene);
+    large_stage();
+    if (scene.render.shading == scene::ShadingMode::Flat) compute_flat_colors(scene, ctx);
+}
+
+namespace {
+
+}  // namespace
+
+template <typename F>
+auto Rasterizer::Impl::in_arena(int threads, F&& f) {
+    // Kept between frames: making an arena per frame costs thread start-up each time.
+    int concurrency = threads > 0 ? threads : tbb::task_arena::automatic;
+    if (!arena || arena_concurrency != concurrency) {
+        arena = std::make_unique<tbb::task_arena>(concurrency);
+        arena_concurrency = concurrency;
+    }
+    return arena->execute(std::forward<F>(f));
+}
+
+void Rasterizer::render_into(const scene::Scene& scene, const RasterOptions& options,
+                             image::Image& out) {
+    int aa = std::max(1, options.aa);
+    int width = scene.image.width * aa, height = scene.image.height * aa;
+    LightingContext ctx = LightingContext::from_scene(scene);
+    image::Image& target = aa == 1 ? out : m_impl->supersampled;
+    if (target.width != width || target.height != height) target = image::Image(width, height);
+    m_impl->in_arena(options.threads, [&] {
+        m_impl->run(scene, width, height, ctx);
+        tbb::parallel_for(tbb::blocked_range<int>(0, height, 8),
+                          [&](const tbb::blocked_range<int>& r) {
+                              m_impl->resolve_rows(scene, ctx, r.begin(), r.end(), target);
+                          });
+    });
+    if (aa != 1) out = image::downsample_box(target, aa);
+}
+
+image::Image Rasterizer::render(const scene::Scene& scene, const RasterOptions& options) {
+    image::Image out;
+    render_into(scene, options, out);
+    return out;
+}
+
+std::optional<PixelProbe> Rasterizer::probe(const scene::Scene& scene, int x, int y,
+                                            const RasterOptions& options) {
+    if (x < 0 || y < 0 || x >= scene.image.width || y >= scene.image.height) return std::nullopt;
+    LightingContext ctx = LightingContext::from_scene(scene);
+    return m_impl->in_arena(options.threads, [&]() -> std::optional<PixelProbe> {
+        m_impl->run(scene, scene.image.width, scene.image.height, ctx);
+        VisKey key = m_impl->frame.visibility[static_cast<size_t>(y) * scene.image.width + x];
+        if (key == empty_key) return std::nullopt;
+        uint32_t t = key_triangle(key);
+        uint32_t object = m_impl->object_of(t);
+        return PixelProbe{object, t - m_impl->object_triangle_base[object],
+                          m_impl->perspective_weights(m_impl->corners(scene, object, t), x, y),
+                          m_impl->back_facing[t] != 0, key_depth(key)};
+    });
+}
+
+image::Image render(const scene::Scene& scene, const RasterOptions& options) {
+    return Rasterizer().render(scene, options);
+}
+
+}  // namespace illum::raster

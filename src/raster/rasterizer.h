@@ -44,6 +44,9 @@ public:
 
     /// Renders the scene at scene.image.width x height.
     image::Image render(const scene::Scene& scene, const RasterOptions& options = {});
+    /// The same into `out`, reusing its memory when it already has the right size (for
+    /// repeated frames, as an OpenGL framebuffer is reused).
+    void render_into(const scene::Scene& scene, const RasterOptions& options, image::Image& out);
 
     /// The triangle visible at the centre of pixel (x, y) (row 0 at the top), or nothing when
     /// the background shows there. Same pipeline as `render`, without anti-aliasing.

@@ -1,0 +1,55 @@
+// Internal to the rasterizer: the per-frame data every stage shares, and the shading rules that
+// `illum explain` must mirror. Not part of the public API.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/color.h"
+#include "core/math.h"
+#include "scene/scene.h"
+#include "shading/illumination.h"
+
+namespace illum::raster::detail {
+
+/// Fixed-point precision of window coordinates: 1/256 pixel, as Mesa's llvmpipe.
+inline constexpr int subpixel_bits = 8;
+inline constexpr int32_t subpixel_one = 1 << subpixel_bits;
+/// Screen tiles: the unit of parallel work and of binning.
+inline constexpr int tile_size = 32;
+
+/// How every renderer stage lights a point: the scene's settings resolved once per frame.
+struct LightingContext {
+    shading::LightingSettings settings;
+    shading::Viewer viewer;
+    std::vector<shading::PreparedLight> lights;
+    bool two_sided = false;
+
+    static LightingContext from_scene(const scene::Scene& scene);
+
+    Color shade(const Vec3& p, const Vec3& n, const scene::Material& m) const {
+        return shading::shade(settings, p, n, viewer.view_vector(p), m, lights);
+    }
+};
+
+/// Object -> world transform for positions and (inverse transpose) for normals.
+struct ObjectTransform {
+    Mat4 world_from_object;
+    Mat3 normal_from_object;  ///< inverse transpose of the upper 3x3; normals renormalised after
+
+    explicit ObjectTransform(const scene::Object& object);
+    Vec3 position(const Vec3& p) const { return Vec3(world_from_object * Vec4(p, 1.0f)); }
+    /// GL_NORMALIZE: the transformed normal renormalised.
+    Vec3 normal(const Vec3& n) const { return glm::normalize(normal_from_object * n); }
+};
+
+/// The flat shading rule `face`: the face normal (counter-clockwise front) at the centroid of
+/// the world-space triangle. Returns the centroid and the unit normal.
+struct FacePoint {
+    Vec3 centroid;
+    Vec3 normal;
+};
+FacePoint face_point(const Vec3& p0, const Vec3& p1, const Vec3& p2);
+
+}  // namespace illum::raster::detail
