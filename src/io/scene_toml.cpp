@@ -1,1 +1,836 @@
-// placeholder: being written
+// Scene files in TOML. Every key is documented in docs/scene-format.md; keep the two in step.
+//
+// The parser reads each section into the plain scene types, checking every value where it is
+// read. Errors do not stop the parse: each becomes a Diagnostic with the offending value's
+// file:line:column and source line, and all of them are thrown together at the end as one
+// InputError (pbrt's deferred errors), so a user fixes a file in one round.
+#include "io/scene_toml.h"
+
+#include <fmt/format.h>
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <optional>
+#include <span>
+#include <sstream>
+#include <utility>
+
+#include "io/mesh_import.h"
+#include "scene/primitives.h"
+
+namespace illum::io {
+
+namespace {
+
+namespace fs = std::filesystem;
+using scene::Scene;
+
+/// Largest image accepted: 2^28 pixels (16384 x 16384) is 3 GiB of float RGB already.
+constexpr int64_t max_pixels = int64_t{1} << 28;
+/// Most stacks or slices of a sphere: 4096 x 4096 is 33 million triangles.
+constexpr int64_t max_sphere_divisions = 4096;
+
+using Names = std::span<const std::string_view>;
+
+constexpr std::string_view top_keys[] = {"camera", "image",    "render",
+                                         "light",  "material", "object"};
+constexpr std::string_view camera_keys[] = {"eye",  "target", "up",         "fov",
+                                            "near", "far",    "projection", "ortho_height"};
+constexpr std::string_view image_keys[] = {"width", "height", "background", "encoding"};
+constexpr std::string_view render_keys[] = {"shading",      "model",     "global_ambient",
+                                            "local_viewer", "two_sided", "flat_rule"};
+constexpr std::string_view light_keys[] = {"name",           "position",      "ambient",
+                                           "diffuse",        "specular",      "attenuation",
+                                           "spot_direction", "spot_exponent", "spot_cutoff"};
+constexpr std::string_view material_keys[] = {"ambient", "diffuse", "specular", "emission",
+                                              "shininess"};
+constexpr std::string_view object_keys[] = {"name", "shape",     "radius", "stacks", "slices",
+                                            "file", "translate", "rotate", "scale",  "material"};
+
+template <class E>
+struct EnumName {
+    std::string_view name;
+    E value;
+};
+
+constexpr EnumName<scene::Projection> projection_names[] = {
+    {"perspective", scene::Projection::Perspective},
+    {"orthographic", scene::Projection::Orthographic}};
+constexpr EnumName<scene::Encoding> encoding_names[] = {{"raw", scene::Encoding::Raw},
+                                                        {"srgb", scene::Encoding::Srgb}};
+constexpr EnumName<scene::ShadingMode> shading_names[] = {{"flat", scene::ShadingMode::Flat},
+                                                          {"gouraud", scene::ShadingMode::Gouraud},
+                                                          {"phong", scene::ShadingMode::Phong}};
+constexpr EnumName<scene::IlluminationModel> model_names[] = {
+    {"phong", scene::IlluminationModel::Phong},
+    {"blinn-phong", scene::IlluminationModel::BlinnPhong},
+    {"lambert", scene::IlluminationModel::Lambert},
+    {"opengl", scene::IlluminationModel::OpenGL}};
+constexpr EnumName<scene::FlatRule> flat_rule_names[] = {{"face", scene::FlatRule::Face},
+                                                         {"provoking", scene::FlatRule::Provoking}};
+constexpr EnumName<scene::ShapeKind> shape_names[] = {{"sphere", scene::ShapeKind::Sphere},
+                                                      {"plane", scene::ShapeKind::Plane},
+                                                      {"cube", scene::ShapeKind::Cube},
+                                                      {"mesh", scene::ShapeKind::Mesh}};
+
+/// Optimal-string-alignment distance: Levenshtein plus adjacent transpositions, so that the
+/// common typo "raidus" is one edit from "radius".
+size_t edit_distance(std::string_view a, std::string_view b) {
+    std::vector<std::vector<size_t>> d(a.size() + 1, std::vector<size_t>(b.size() + 1));
+    for (size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+    for (size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+    for (size_t i = 1; i <= a.size(); ++i) {
+        for (size_t j = 1; j <= b.size(); ++j) {
+            size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+            d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+            if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
+                d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+            }
+        }
+    }
+    return d[a.size()][b.size()];
+}
+
+/// The candidate closest to `word`, if it is close enough to be a plausible typo.
+std::optional<std::string_view> closest_name(std::string_view word, Names candidates) {
+    std::optional<std::string_view> best;
+    size_t best_distance = 0;
+    for (std::string_view c : candidates) {
+        size_t dist = edit_distance(word, c);
+        if (!best || dist < best_distance) {
+            best = c;
+            best_distance = dist;
+        }
+    }
+    // Up to a third of the word may be wrong (at least 2 edits), but never all of it.
+    size_t allowed = std::max<size_t>(2, word.size() / 3);
+    if (best && best_distance <= allowed && best_distance < word.size()) return best;
+    return std::nullopt;
+}
+
+std::string did_you_mean(std::string_view word, Names candidates) {
+    auto best = closest_name(word, candidates);
+    return best ? fmt::format(" (did you mean \"{}\"?)", *best) : std::string();
+}
+
+std::string join_names(Names names) {
+    std::string s;
+    for (std::string_view n : names) {
+        if (!s.empty()) s += ", ";
+        s += n;
+    }
+    return s;
+}
+
+template <class E>
+std::vector<std::string_view> enum_names(std::span<const EnumName<E>> names) {
+    std::vector<std::string_view> out;
+    for (const auto& n : names) out.push_back(n.name);
+    return out;
+}
+
+std::string type_name(const toml::node& n) {
+    switch (n.type()) {
+        case toml::node_type::table: return "a table";
+        case toml::node_type::array: return "an array";
+        case toml::node_type::string: return "a string";
+        case toml::node_type::integer: return "an integer";
+        case toml::node_type::floating_point: return "a floating-point number";
+        case toml::node_type::boolean: return "a boolean";
+        case toml::node_type::date: return "a date";
+        case toml::node_type::time: return "a time";
+        case toml::node_type::date_time: return "a date-time";
+        case toml::node_type::none: break;
+    }
+    return "nothing";
+}
+
+/// A number as the user would have written it: "120", "0.5", "nan", "-inf".
+std::string format_number(const toml::node& n) {
+    if (const auto* i = n.as_integer()) return fmt::format("{}", i->get());
+    if (const auto* f = n.as_floating_point()) return fmt::format("{}", f->get());
+    return "?";
+}
+
+/// A TOML key as it would be written in a dotted path: bare when it can be, quoted otherwise.
+std::string key_text(std::string_view key) {
+    bool bare = !key.empty() && std::all_of(key.begin(), key.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+    });
+    return bare ? std::string(key) : fmt::format("\"{}\"", key);
+}
+
+/// An allowed interval for a number; either end may be open or absent (infinite).
+struct Range {
+    double lo = -std::numeric_limits<double>::infinity();
+    double hi = std::numeric_limits<double>::infinity();
+    bool lo_open = false;
+    bool hi_open = false;
+
+    static Range closed(double lo, double hi) { return {lo, hi, false, false}; }
+    static Range open(double lo, double hi) { return {lo, hi, true, true}; }
+    static Range at_least(double lo) { return {lo, std::numeric_limits<double>::infinity()}; }
+    static Range above(double lo) {
+        return {lo, std::numeric_limits<double>::infinity(), true, true};
+    }
+    static Range any() { return {}; }
+
+    bool contains(double x) const {
+        bool lo_ok = lo_open ? x > lo : x >= lo;
+        bool hi_ok = hi_open ? x < hi : x <= hi;
+        return lo_ok && hi_ok;
+    }
+    /// "[0, 128]", "(0, 180)", "> 0", ">= 1".
+    std::string to_string() const {
+        if (std::isinf(hi)) return fmt::format("{} {}", lo_open ? ">" : ">=", lo);
+        return fmt::format("{}{}, {}{}", lo_open ? '(' : '[', lo, hi, hi_open ? ')' : ']');
+    }
+};
+
+/// Which vectors a key accepts beyond "finite".
+enum class VecRule { Any, NonZero, NoZeroComponent };
+
+/// Position of a TOML node in file order, for keeping tables in the order they were written
+/// (toml++ keeps a table's keys sorted by name).
+std::pair<uint32_t, uint32_t> file_order(const toml::node& n) {
+    return {n.source().begin.line, n.source().begin.column};
+}
+
+class SceneParser {
+public:
+    SceneParser(std::string_view text, std::string source_name, fs::path base_dir)
+        : m_text(text), m_file(std::move(source_name)), m_base_dir(std::move(base_dir)) {
+        std::string line;
+        std::istringstream in{std::string(text)};
+        while (std::getline(in, line)) {
+            if (!line.empty() && line.back() == '\r') line.pop_back();
+            m_lines.push_back(line);
+        }
+    }
+
+    Scene parse(std::vector<Diagnostic>* warnings) {
+        Scene scene;
+        scene.source_file = m_file;
+        parse_into(scene);
+        // Sections are read in a fixed order; report in the file's order, as a compiler does.
+        auto by_position = [](const Diagnostic& a, const Diagnostic& b) {
+            return std::pair(a.loc.line, a.loc.column) < std::pair(b.loc.line, b.loc.column);
+        };
+        std::stable_sort(m_errors.begin(), m_errors.end(), by_position);
+        std::stable_sort(m_warnings.begin(), m_warnings.end(), by_position);
+        if (warnings) warnings->insert(warnings->end(), m_warnings.begin(), m_warnings.end());
+        if (!m_errors.empty()) throw InputError(std::move(m_errors));
+        return scene;
+    }
+
+private:
+    std::string_view m_text;
+    std::string m_file;
+    fs::path m_base_dir;
+    std::vector<std::string> m_lines;
+    std::vector<Diagnostic> m_errors;
+    std::vector<Diagnostic> m_warnings;
+    /// Imports by resolved path, so that a mesh used by several objects is read once.
+    std::map<fs::path, ImportedMesh> m_imports;
+    /// Index of the material added for a mesh file's MTL material, by resolved path.
+    std::map<fs::path, uint32_t> m_import_materials;
+
+    // ---- diagnostics ----------------------------------------------------------------------
+
+    Diagnostic make_diagnostic(Severity severity, const toml::source_region& where,
+                               std::string message) const {
+        Diagnostic d;
+        d.severity = severity;
+        d.loc.file = m_file;
+        d.loc.line = static_cast<int>(where.begin.line);
+        d.loc.column = static_cast<int>(where.begin.column);
+        d.message = std::move(message);
+        if (d.loc.line >= 1 && static_cast<size_t>(d.loc.line) <= m_lines.size()) {
+            d.source_line = m_lines[static_cast<size_t>(d.loc.line - 1)];
+        }
+        return d;
+    }
+    void error(const toml::source_region& where, std::string message) {
+        m_errors.push_back(make_diagnostic(Severity::Error, where, std::move(message)));
+    }
+    void warning(const toml::source_region& where, std::string message) {
+        m_warnings.push_back(make_diagnostic(Severity::Warning, where, std::move(message)));
+    }
+    SourceLoc loc_of(const toml::node& n) const {
+        return make_diagnostic(Severity::Error, n.source(), {}).loc;
+    }
+
+    static std::string path_of(std::string_view prefix, std::string_view key) {
+        return fmt::format("{}.{}", prefix, key_text(key));
+    }
+
+    /// Reports every key of `t` that is not in `known`, with a did-you-mean or the valid list.
+    void check_keys(const toml::table& t, std::string_view prefix, Names known) {
+        for (auto&& [key, value] : t) {
+            std::string_view k = key.str();
+            if (std::find(known.begin(), known.end(), k) != known.end()) continue;
+            std::string hint = did_you_mean(k, known);
+            if (hint.empty()) hint = fmt::format("; expected one of: {}", join_names(known));
+            error(key.source(), fmt::format("unknown key \"{}\" in {}{}", k, prefix, hint));
+        }
+    }
+
+    // ---- values ---------------------------------------------------------------------------
+
+    /// A finite number that fits a float, from an integer or a float node.
+    std::optional<double> number(const toml::node& n, const std::string& path) {
+        double x = 0.0;
+        if (const auto* i = n.as_integer()) {
+            x = static_cast<double>(i->get());
+        } else if (const auto* f = n.as_floating_point()) {
+            x = f->get();
+        } else {
+            error(n.source(), fmt::format("{}: expected a number, got {}", path, type_name(n)));
+            return std::nullopt;
+        }
+        if (!std::isfinite(x)) {
+            error(n.source(), fmt::format("{}: {} is not a finite number", path, format_number(n)));
+            return std::nullopt;
+        }
+        if (std::abs(x) > static_cast<double>(std::numeric_limits<float>::max())) {
+            error(n.source(), fmt::format("{}: {} is too large", path, format_number(n)));
+            return std::nullopt;
+        }
+        return x;
+    }
+
+    std::optional<double> number_in(const toml::node& n, const std::string& path,
+                                    const Range& range) {
+        auto x = number(n, path);
+        if (x && !range.contains(*x)) {
+            error(n.source(), fmt::format("{}: {} is out of range; allowed {}", path,
+                                          format_number(n), range.to_string()));
+            return std::nullopt;
+        }
+        return x;
+    }
+
+    /// Reads `key` into `out` when present. Returns false (and leaves `out`) on an error.
+    bool read_float(const toml::table& t, std::string_view prefix, std::string_view key, float& out,
+                    const Range& range) {
+        const toml::node* n = t.get(key);
+        if (!n) return true;
+        auto x = number_in(*n, path_of(prefix, key), range);
+        if (x) out = static_cast<float>(*x);
+        return x.has_value();
+    }
+
+    bool read_int(const toml::table& t, std::string_view prefix, std::string_view key, int& out,
+                  int64_t lo, int64_t hi) {
+        const toml::node* n = t.get(key);
+        if (!n) return true;
+        std::string path = path_of(prefix, key);
+        const auto* i = n->as_integer();
+        if (!i) {
+            error(n->source(), fmt::format("{}: expected an integer, got {}", path, type_name(*n)));
+            return false;
+        }
+        if (i->get() < lo || i->get() > hi) {
+            error(n->source(),
+                  fmt::format("{}: {} is out of range; allowed [{}, {}]", path, i->get(), lo, hi));
+            return false;
+        }
+        out = static_cast<int>(i->get());
+        return true;
+    }
+
+    bool read_bool(const toml::table& t, std::string_view prefix, std::string_view key, bool& out) {
+        const toml::node* n = t.get(key);
+        if (!n) return true;
+        if (const auto* b = n->as_boolean()) {
+            out = b->get();
+            return true;
+        }
+        error(n->source(), fmt::format("{}: expected a boolean (true or false), got {}",
+                                       path_of(prefix, key), type_name(*n)));
+        return false;
+    }
+
+    bool read_string(const toml::table& t, std::string_view prefix, std::string_view key,
+                     std::string& out) {
+        const toml::node* n = t.get(key);
+        if (!n) return true;
+        if (const auto* s = n->as_string()) {
+            out = s->get();
+            return true;
+        }
+        error(n->source(),
+              fmt::format("{}: expected a string, got {}", path_of(prefix, key), type_name(*n)));
+        return false;
+    }
+
+    template <class E>
+    bool read_enum(const toml::table& t, std::string_view prefix, std::string_view key, E& out,
+                   std::span<const EnumName<E>> names) {
+        const toml::node* n = t.get(key);
+        if (!n) return true;
+        std::string path = path_of(prefix, key);
+        std::vector<std::string_view> valid = enum_names(names);
+        const auto* s = n->as_string();
+        if (!s) {
+            error(n->source(), fmt::format("{}: expected a string (one of: {}), got {}", path,
+                                           join_names(valid), type_name(*n)));
+            return false;
+        }
+        for (const auto& entry : names) {
+            if (entry.name == s->get()) {
+                out = entry.value;
+                return true;
+            }
+        }
+        error(n->source(), fmt::format("{}: unknown value \"{}\"{}; expected one of: {}", path,
+                                       s->get(), did_you_mean(s->get(), valid), join_names(valid)));
+        return false;
+    }
+
+    /// Reads exactly `count` numbers, or with `allow_scalar` one number for all of them.
+    bool read_numbers(const toml::node& n, const std::string& path, size_t count, bool allow_scalar,
+                      float* out, const Range& range = Range::any()) {
+        std::string expected = allow_scalar
+                                   ? fmt::format("a number or an array of {} numbers", count)
+                                   : fmt::format("an array of {} numbers", count);
+        if (allow_scalar && n.is_number()) {
+            auto x = number_in(n, path, range);
+            if (!x) return false;
+            std::fill(out, out + count, static_cast<float>(*x));
+            return true;
+        }
+        const auto* a = n.as_array();
+        if (!a) {
+            error(n.source(), fmt::format("{}: expected {}, got {}", path, expected, type_name(n)));
+            return false;
+        }
+        if (a->size() != count) {
+            error(n.source(), fmt::format("{}: expected {}, got {} value{}", path, expected,
+                                          a->size(), a->size() == 1 ? "" : "s"));
+            return false;
+        }
+        bool ok = true;
+        for (size_t i = 0; i < count; ++i) {
+            auto x = number_in(*a->get(i), fmt::format("{}[{}]", path, i), range);
+            if (x) {
+                out[i] = static_cast<float>(*x);
+            } else {
+                ok = false;
+            }
+        }
+        return ok;
+    }
+
+    bool read_vec3(const toml::table& t, std::string_view prefix, std::string_view key, Vec3& out,
+                   VecRule rule = VecRule::Any, bool allow_scalar = false) {
+        const toml::node* n = t.get(key);
+        if (!n) return true;
+        std::string path = path_of(prefix, key);
+        Vec3 v;
+        if (!read_numbers(*n, path, 3, allow_scalar, &v.x)) return false;
+        if (rule == VecRule::NonZero && v == Vec3(0.0f)) {
+            error(n->source(), fmt::format("{}: {} has zero length", path, to_string(v)));
+            return false;
+        }
+        if (rule == VecRule::NoZeroComponent && (v.x == 0.0f || v.y == 0.0f || v.z == 0.0f)) {
+            error(n->source(), fmt::format("{}: {} has a zero component", path, to_string(v)));
+            return false;
+        }
+        out = v;
+        return true;
+    }
+
+    /// A colour: three numbers, or one number meaning grey. Any finite values, as in OpenGL.
+    bool read_color(const toml::table& t, std::string_view prefix, std::string_view key,
+                    Color& out) {
+        return read_vec3(t, prefix, key, out, VecRule::Any, /*allow_scalar=*/true);
+    }
+
+    // ---- sections -------------------------------------------------------------------------
+
+    void parse_into(Scene& scene) {
+        toml::table root;
+        try {
+            root = toml::parse(m_text, m_file);
+        } catch (const toml::parse_error& e) {
+            error(e.source(), fmt::format("syntax error: {}", e.description()));
+            return;
+        }
+        for (auto&& [key, value] : root) {
+            std::string_view k = key.str();
+            if (std::find(std::begin(top_keys), std::end(top_keys), k) != std::end(top_keys)) {
+                continue;
+            }
+            std::string hint = did_you_mean(k, top_keys);
+            if (hint.empty()) hint = fmt::format("; expected one of: {}", join_names(top_keys));
+            error(key.source(),
+                  fmt::format("unknown {} \"{}\"{}",
+                              value.is_table() || value.is_array_of_tables() ? "table" : "key", k,
+                              hint));
+        }
+        if (const toml::table* t = section(root, "camera")) parse_camera(*t, scene.camera);
+        if (const toml::table* t = section(root, "image")) parse_image(*t, scene.image);
+        if (const toml::table* t = section(root, "render")) parse_render(*t, scene.render);
+        for (const toml::table* t : array_of_tables(root, "light")) {
+            scene.lights.push_back(parse_light(*t, scene.lights.size()));
+        }
+        parse_materials(root, scene.materials);
+        for (const toml::table* t : array_of_tables(root, "object")) {
+            scene.objects.push_back(parse_object(*t, scene.objects.size(), scene.materials));
+        }
+    }
+
+    const toml::table* section(const toml::table& root, std::string_view key) {
+        const toml::node* n = root.get(key);
+        if (!n) return nullptr;
+        if (const auto* t = n->as_table()) return t;
+        error(n->source(),
+              fmt::format("{}: expected a table ([{}]), got {}", key, key, type_name(*n)));
+        return nullptr;
+    }
+
+    std::vector<const toml::table*> array_of_tables(const toml::table& root, std::string_view key) {
+        std::vector<const toml::table*> out;
+        const toml::node* n = root.get(key);
+        if (!n) return out;
+        const auto* a = n->as_array();
+        if (!a) {
+            error(n->source(), fmt::format("{}: expected an array of tables ([[{}]]), got {}", key,
+                                           key, type_name(*n)));
+            return out;
+        }
+        for (size_t i = 0; i < a->size(); ++i) {
+            const toml::node& e = *a->get(i);
+            if (const auto* t = e.as_table()) {
+                out.push_back(t);
+            } else {
+                error(e.source(),
+                      fmt::format("{}[{}]: expected a table, got {}", key, i, type_name(e)));
+            }
+        }
+        return out;
+    }
+
+    void parse_camera(const toml::table& t, scene::Camera& cam) {
+        constexpr std::string_view p = "camera";
+        check_keys(t, p, camera_keys);
+        cam.loc = loc_of(t);
+        bool ok = true;
+        ok &= read_vec3(t, p, "eye", cam.eye);
+        ok &= read_vec3(t, p, "target", cam.target);
+        ok &= read_vec3(t, p, "up", cam.up, VecRule::NonZero);
+        ok &= read_float(t, p, "fov", cam.fov, Range::open(0.0, 180.0));
+        ok &= read_float(t, p, "near", cam.near, Range::above(0.0));
+        ok &= read_float(t, p, "far", cam.far, Range::above(0.0));
+        ok &= read_enum<scene::Projection>(t, p, "projection", cam.projection, projection_names);
+        ok &= read_float(t, p, "ortho_height", cam.ortho_height, Range::above(0.0));
+        // The checks between keys only make sense once each key is valid on its own.
+        if (!ok) return;
+        if (cam.far <= cam.near) {
+            if (const toml::node* far = t.get("far")) {
+                error(far->source(), fmt::format("camera.far: {} must be greater than camera.near "
+                                                 "({})",
+                                                 format_number(*far), cam.near));
+            } else {
+                error(t.get("near")->source(),
+                      fmt::format("camera.near: {} must be less than camera.far ({})",
+                                  format_number(*t.get("near")), cam.far));
+            }
+        }
+        Vec3 view = cam.target - cam.eye;
+        if (view == Vec3(0.0f)) {
+            const toml::node* n = t.get("target") ? t.get("target") : t.get("eye");
+            error(n->source(), fmt::format("camera: eye and target are the same point {}; the "
+                                           "view direction is undefined",
+                                           to_string(cam.eye)));
+            return;
+        }
+        // sin(angle) between up and the view direction; gluLookAt needs them apart.
+        float sin_angle = glm::length(glm::cross(glm::normalize(cam.up), glm::normalize(view)));
+        if (sin_angle < 1e-5f) {
+            const toml::node* n = t.get("up");
+            if (!n) n = t.get("target") ? t.get("target") : t.get("eye");
+            error(n->source(), fmt::format("camera.up: {} is parallel to the view direction "
+                                           "target - eye = {}",
+                                           to_string(cam.up), to_string(view)));
+        }
+    }
+
+    void parse_image(const toml::table& t, scene::ImageSettings& image) {
+        constexpr std::string_view p = "image";
+        check_keys(t, p, image_keys);
+        image.loc = loc_of(t);
+        bool ok = read_int(t, p, "width", image.width, 1, max_pixels);
+        ok &= read_int(t, p, "height", image.height, 1, max_pixels);
+        int64_t pixels = int64_t{image.width} * int64_t{image.height};
+        if (ok && pixels > max_pixels) {
+            const toml::node* n = t.get("height") ? t.get("height") : t.get("width");
+            error(n->source(), fmt::format("image: {} x {} = {} pixels is too large; at most {} "
+                                           "(2^28) pixels are allowed",
+                                           image.width, image.height, pixels, max_pixels));
+        }
+        read_color(t, p, "background", image.background);
+        read_enum<scene::Encoding>(t, p, "encoding", image.encoding, encoding_names);
+    }
+
+    void parse_render(const toml::table& t, scene::RenderSettings& render) {
+        constexpr std::string_view p = "render";
+        check_keys(t, p, render_keys);
+        render.loc = loc_of(t);
+        read_enum<scene::ShadingMode>(t, p, "shading", render.shading, shading_names);
+        read_enum<scene::IlluminationModel>(t, p, "model", render.model, model_names);
+        read_color(t, p, "global_ambient", render.global_ambient);
+        read_bool(t, p, "local_viewer", render.local_viewer);
+        read_bool(t, p, "two_sided", render.two_sided);
+        read_enum<scene::FlatRule>(t, p, "flat_rule", render.flat_rule, flat_rule_names);
+    }
+
+    scene::Light parse_light(const toml::table& t, size_t index) {
+        std::string p = fmt::format("light[{}]", index);
+        check_keys(t, p, light_keys);
+        scene::Light light;
+        light.loc = loc_of(t);
+        read_string(t, p, "name", light.name);
+        if (const toml::node* n = t.get("position")) {
+            std::string path = path_of(p, "position");
+            Vec4 pos;
+            if (read_numbers(*n, path, 4, false, &pos.x)) {
+                if (pos.w == 0.0f && Vec3(pos) == Vec3(0.0f)) {
+                    error(n->source(), fmt::format("{}: {} is a directional light (w = 0) with "
+                                                   "no direction",
+                                                   path, to_string(pos)));
+                } else {
+                    light.position = pos;
+                }
+            }
+        }
+        read_color(t, p, "ambient", light.ambient);
+        read_color(t, p, "diffuse", light.diffuse);
+        read_color(t, p, "specular", light.specular);
+        if (const toml::node* n = t.get("attenuation")) {
+            std::string path = path_of(p, "attenuation");
+            Vec3 att;
+            if (read_numbers(*n, path, 3, false, &att.x, Range::at_least(0.0))) {
+                if (att == Vec3(0.0f)) {
+                    error(n->source(), fmt::format("{}: [constant, linear, quadratic] must not "
+                                                   "all be zero",
+                                                   path));
+                } else {
+                    light.attenuation = att;
+                }
+            }
+        }
+        read_vec3(t, p, "spot_direction", light.spot_direction, VecRule::NonZero);
+        read_float(t, p, "spot_exponent", light.spot_exponent, Range::closed(0.0, 128.0));
+        if (const toml::node* n = t.get("spot_cutoff")) {
+            std::string path = path_of(p, "spot_cutoff");
+            auto x = number(*n, path);
+            if (x && !((*x >= 0.0 && *x <= 90.0) || *x == 180.0)) {
+                error(n->source(), fmt::format("{}: {} is out of range; allowed [0, 90] or 180",
+                                               path, format_number(*n)));
+            } else if (x) {
+                light.spot_cutoff = static_cast<float>(*x);
+            }
+        }
+        return light;
+    }
+
+    void parse_materials(const toml::table& root, std::vector<scene::Material>& materials) {
+        materials.assign(1, scene::Material{});  // "default" with OpenGL's values
+        const toml::table* all = section(root, "material");
+        if (!all) return;
+        // toml++ sorts keys by name; keep the file's order so indices follow the file.
+        std::vector<std::pair<std::string_view, const toml::node*>> entries;
+        for (auto&& [key, value] : *all) entries.emplace_back(key.str(), &value);
+        std::stable_sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {
+            return file_order(*a.second) < file_order(*b.second);
+        });
+        for (const auto& [name, node] : entries) {
+            std::string p = path_of("material", name);
+            const toml::table* t = node->as_table();
+            if (!t) {
+                error(node->source(),
+                      fmt::format("{}: expected a table ([{}]), got {}", p, p, type_name(*node)));
+                continue;
+            }
+            check_keys(*t, p, material_keys);
+            scene::Material m;
+            m.name = std::string(name);
+            m.loc = loc_of(*t);
+            read_color(*t, p, "ambient", m.ambient);
+            read_color(*t, p, "diffuse", m.diffuse);
+            read_color(*t, p, "specular", m.specular);
+            read_color(*t, p, "emission", m.emission);
+            read_float(*t, p, "shininess", m.shininess, Range::at_least(0.0));
+            if (name == "default") {
+                materials[0] = std::move(m);
+            } else {
+                materials.push_back(std::move(m));
+            }
+        }
+    }
+
+    static std::optional<uint32_t> find_material(const std::vector<scene::Material>& materials,
+                                                 std::string_view name) {
+        for (size_t i = 0; i < materials.size(); ++i) {
+            if (materials[i].name == name) return static_cast<uint32_t>(i);
+        }
+        return std::nullopt;
+    }
+
+    /// Warns about a key that the object's shape does not use.
+    void warn_unused(const toml::table& t, std::string_view prefix, std::string_view key,
+                     std::string_view shape) {
+        if (const toml::node* n = t.get(key)) {
+            warning(n->source(),
+                    fmt::format("{}: ignored for shape \"{}\"", path_of(prefix, key), shape));
+        }
+    }
+
+    scene::Object parse_object(const toml::table& t, size_t index,
+                               std::vector<scene::Material>& materials) {
+        std::string p = fmt::format("object[{}]", index);
+        check_keys(t, p, object_keys);
+        scene::Object obj;
+        obj.loc = loc_of(t);
+        read_string(t, p, "name", obj.name);
+        bool shape_ok = false;
+        if (!t.get("shape")) {
+            error(t.source(), fmt::format("{}: missing key \"shape\"; expected one of: {}", p,
+                                          join_names(enum_names<scene::ShapeKind>(shape_names))));
+        } else {
+            shape_ok = read_enum<scene::ShapeKind>(t, p, "shape", obj.shape, shape_names);
+        }
+        std::string_view shape_name =
+            shape_ok ? shape_names[static_cast<int>(obj.shape)].name : std::string_view();
+        bool sphere_ok = read_float(t, p, "radius", obj.radius, Range::above(0.0));
+        sphere_ok &= read_int(t, p, "stacks", obj.stacks, 2, max_sphere_divisions);
+        sphere_ok &= read_int(t, p, "slices", obj.slices, 3, max_sphere_divisions);
+        bool file_ok = read_string(t, p, "file", obj.file);
+        read_vec3(t, p, "translate", obj.translate);
+        read_vec3(t, p, "rotate", obj.rotate);
+        read_vec3(t, p, "scale", obj.scale, VecRule::NoZeroComponent, /*allow_scalar=*/true);
+
+        std::string material_name = "default";
+        bool material_given = t.get("material") != nullptr;
+        if (read_string(t, p, "material", material_name) && material_given) {
+            if (auto i = find_material(materials, material_name)) {
+                obj.material = *i;
+            } else {
+                std::vector<std::string_view> defined;
+                for (const auto& m : materials) defined.push_back(m.name);
+                error(t.get("material")->source(),
+                      fmt::format("{}: unknown material \"{}\"{}; defined materials: {}",
+                                  path_of(p, "material"), material_name,
+                                  did_you_mean(material_name, defined), join_names(defined)));
+            }
+        }
+        if (!shape_ok) return obj;
+
+        if (obj.shape != scene::ShapeKind::Sphere) {
+            for (std::string_view key : {"radius", "stacks", "slices"}) {
+                warn_unused(t, p, key, shape_name);
+            }
+        }
+        if (obj.shape != scene::ShapeKind::Mesh) warn_unused(t, p, "file", shape_name);
+
+        switch (obj.shape) {
+            case scene::ShapeKind::Sphere:
+                if (sphere_ok) obj.mesh = scene::make_sphere(obj.radius, obj.stacks, obj.slices);
+                break;
+            case scene::ShapeKind::Plane: obj.mesh = scene::make_plane(); break;
+            case scene::ShapeKind::Cube: obj.mesh = scene::make_cube(); break;
+            case scene::ShapeKind::Mesh:
+                if (!t.get("file")) {
+                    error(t.get("shape")->source(),
+                          fmt::format("{}: shape \"mesh\" needs a \"file\" key", p));
+                } else if (file_ok) {
+                    load_mesh(*t.get("file"), p, obj, material_given, materials);
+                }
+                break;
+        }
+        return obj;
+    }
+
+    void load_mesh(const toml::node& file_node, const std::string& prefix, scene::Object& obj,
+                   bool material_given, std::vector<scene::Material>& materials) {
+        fs::path resolved = fs::path(obj.file);
+        if (resolved.is_relative()) resolved = m_base_dir / resolved;
+        // Absolute, so that the message names the file whatever the working directory is.
+        std::error_code ec;
+        fs::path absolute = fs::absolute(resolved, ec);
+        if (!ec) resolved = absolute;
+        resolved = resolved.lexically_normal();
+
+        auto cached = m_imports.find(resolved);
+        if (cached == m_imports.end()) {
+            try {
+                cached = m_imports.emplace(resolved, import_mesh(resolved)).first;
+            } catch (const IoError& e) {
+                error(file_node.source(), fmt::format("{}: {}", path_of(prefix, "file"), e.what()));
+                return;
+            }
+        }
+        const ImportedMesh& imported = cached->second;
+        obj.mesh = imported.mesh;
+        if (material_given || !imported.material) return;
+
+        // The file's own material, added once per file and named after the object or the file.
+        auto added = m_import_materials.find(resolved);
+        if (added == m_import_materials.end()) {
+            scene::Material m = *imported.material;
+            std::string base = obj.name.empty() ? obj.file : obj.name;
+            m.name = base;
+            for (int n = 2; find_material(materials, m.name); ++n) {
+                m.name = fmt::format("{}#{}", base, n);
+            }
+            m.loc = loc_of(file_node);
+            materials.push_back(std::move(m));
+            added =
+                m_import_materials.emplace(resolved, static_cast<uint32_t>(materials.size() - 1))
+                    .first;
+        }
+        obj.material = added->second;
+    }
+};
+
+}  // namespace
+
+scene::Scene parse_scene(std::string_view text, const std::string& source_name,
+                         const std::filesystem::path& base_dir, std::vector<Diagnostic>* warnings) {
+    return SceneParser(text, source_name, base_dir).parse(warnings);
+}
+
+scene::Scene load_scene(const std::filesystem::path& path, std::vector<Diagnostic>* warnings) {
+    std::error_code ec;
+    fs::file_status status = fs::status(path, ec);
+    if (!fs::exists(status)) {
+        throw IoError(fmt::format("cannot open scene file \"{}\": no such file", path.string()));
+    }
+    if (fs::is_directory(status)) {
+        throw IoError(fmt::format("cannot open scene file \"{}\": is a directory", path.string()));
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        throw IoError(
+            fmt::format("cannot open scene file \"{}\": {}", path.string(), std::strerror(errno)));
+    }
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad()) {
+        throw IoError(
+            fmt::format("cannot read scene file \"{}\": {}", path.string(), std::strerror(errno)));
+    }
+    return parse_scene(text.str(), path.string(), path.parent_path(), warnings);
+}
+
+}  // namespace illum::io

@@ -82,6 +82,7 @@ struct TriangleSetup {
     float inv_area;       ///< 1 / doubled area, fixed-point units
     int px0, px1, py0, py1;  ///< inclusive pixel bounds, clamped to the frame
     uint32_t triangle;    ///< global index: objects in order, then triangles in mesh order
+    bool small;           ///< extent below 2^14 fixed-point units: 32-bit edge functions
 };
 
 /// Edge function of edge a -> b at P, in fixed point: positive inside a positive-area
@@ -97,15 +98,11 @@ inline bool is_top_left(int32_t ax, int32_t ay, int32_t bx, int32_t by) {
     return (ay == by && bx > ax) || by < ay;
 }
 
-/// Triangles whose bounding box is at most this many pixels wide and high are rasterized
-/// right where they are set up; larger ones are binned into tiles so that threads share them.
-constexpr int small_triangle_pixels = 32;
-
 struct Frame {
     int width = 0, height = 0;  ///< render resolution (supersampled)
     int tiles_x = 0, tiles_y = 0;
     float guard = 1.0f;  ///< guard band: clip at |x|, |y| <= guard * w
-    std::vector<VisKey> visibility;
+    std::vector<VisKey> visibility;  ///< kept only for a probe
 
     /// The clip planes as dot(plane, v) >= 0: near, far, and the guard band at the sides.
     std::array<Vec4, n_clip_planes> clip_planes() const {
@@ -151,13 +148,16 @@ struct Vertices {
     std::vector<Color> back;     ///< the same lit with -n, two-sided only
 };
 
-/// Sets `slot` to min(slot, key); safe against other threads doing the same.
-inline void visibility_min(VisKey& slot, VisKey key) {
-    std::atomic_ref<VisKey> ref(slot);
-    VisKey current = ref.load(std::memory_order_relaxed);
-    while (key < current && !ref.compare_exchange_weak(current, key, std::memory_order_relaxed)) {
-    }
-}
+/// The triangles one task set up, and per screen tile which of them touch it, in order.
+struct Bins {
+    std::vector<TriangleSetup> setups;
+    std::vector<std::vector<uint32_t>> tiles;
+};
+
+/// One tile's visibility keys while it is rasterized: small enough to stay in the L1 cache.
+struct TileBuffer {
+    VisKey keys[tile_size * tile_size];
+};
 
 }  // namespace
 
@@ -170,25 +170,23 @@ struct Rasterizer::Impl {
     std::vector<uint32_t> object_vertex_base;    ///< prefix sums over objects
     std::vector<uint32_t> object_triangle_base;  ///< prefix sums, one past the end at back
     std::vector<uint8_t> back_facing;            ///< per global triangle
-    std::vector<uint8_t> triangle_visible;       ///< per global triangle, flat shading only
-    std::vector<Color> flat_colors;              ///< per global triangle, flat shading only
-    std::vector<std::vector<TriangleSetup>> large;  ///< per triangle task
-    std::vector<std::vector<uint64_t>> tile_entries;
+    std::vector<Bins> bins;                      ///< per triangle task
 
     template <typename F>
     auto in_arena(int threads, F&& f);
-    void run(const scene::Scene& scene, int width, int height, const LightingContext& ctx);
+    /// Everything up to binned triangles; `tile_stage` then draws the tiles.
+    void prepare(const scene::Scene& scene, int width, int height, const LightingContext& ctx);
     void vertex_stage(const scene::Scene& scene, const Mat4& clip_from_world,
                       const LightingContext& ctx);
     void triangle_stage(const scene::Scene& scene);
-    void setup_triangle(std::vector<TriangleSetup>& large_out, uint32_t triangle,
-                        const uint32_t corner[3]);
-    void emit(std::vector<TriangleSetup>& large_out, uint32_t triangle, const WindowVertex* v);
-    void rasterize(const TriangleSetup& s, int x0, int y0, int x1, int y1);
-    void large_stage();
-    void compute_flat_colors(const scene::Scene& scene, const LightingContext& ctx);
-    void resolve_rows(const scene::Scene& scene, const LightingContext& ctx, int y0, int y1,
-                      image::Image& out) const;
+    void setup_triangle(Bins& out, uint32_t triangle, const uint32_t corner[3]) const;
+    void emit(Bins& out, uint32_t triangle, const WindowVertex* v) const;
+    /// Rasterizes and shades one tile into `out` (when given) and, when `keep_visibility`,
+    /// copies its keys to frame.visibility.
+    void tile_stage(const scene::Scene& scene, const LightingContext& ctx, int tile,
+                    image::Image* out, bool keep_visibility);
+    void resolve_tile(const scene::Scene& scene, const LightingContext& ctx, const TileBuffer& b,
+                      int x0, int y0, int x1, int y1, image::Image& out) const;
 
     uint32_t object_of(uint32_t triangle) const {
         return static_cast<uint32_t>(std::upper_bound(object_triangle_base.begin(),
@@ -203,8 +201,82 @@ struct Rasterizer::Impl {
         uint32_t base = object_vertex_base[object];
         return {base + idx[0], base + idx[1], base + idx[2]};
     }
-    Vec3 perspective_weights(const std::array<uint32_t, 3>& c, int x, int y) const;
 };
+
+namespace {
+
+/// Adjugate columns of a triangle's clip-space (x, y, w) matrix: the pixel-independent part of
+/// its perspective-correct weights (see `perspective_weights`).
+struct WeightPlanes {
+    Vec3 c0, c1, c2;
+};
+
+WeightPlanes weight_planes(const Vec4& a, const Vec4& b, const Vec4& d) {
+    Vec3 r0(a.x, a.y, a.w), r1(b.x, b.y, b.w), r2(d.x, d.y, d.w);
+    return {glm::cross(r1, r2), glm::cross(r2, r0), glm::cross(r0, r1)};
+}
+
+/// Homogeneous rasterization (Olano and Greer 1997): the clip-space point sum(b_i V_i) that
+/// projects onto NDC point (X, Y) has b proportional to (X, Y, 1) M^-1, M's rows being the
+/// vertices' (x, y, w); the columns of M^-1 are those of the adjugate, up to a common factor.
+/// These b weight clip-space-linear attributes, so they are the perspective-correct weights,
+/// valid also for a triangle crossing the near plane.
+Vec3 perspective_weights(const WeightPlanes& planes, Vec2 ndc) {
+    Vec3 p(ndc, 1.0f);
+    Vec3 w(glm::dot(p, planes.c0), glm::dot(p, planes.c1), glm::dot(p, planes.c2));
+    float sum = w.x + w.y + w.z;
+    return sum != 0.0f ? w / sum : Vec3(1.0f / 3.0f);
+}
+
+/// Draws triangle `s` over pixels [x0, x1] x [y0, y1] of a tile whose top-left pixel is
+/// (tx, ty): the top-left fill rule, then the depth test as a minimum of visibility keys.
+/// Int is the type of the edge functions: int32_t is exact when every coordinate difference
+/// within the triangle's bounding box is below 2^14 (values below 2^29), int64_t always.
+template <typename Int>
+void rasterize(const TriangleSetup& s, int x0, int y0, int x1, int y1, int tx, int ty,
+               TileBuffer& tile) {
+    constexpr int32_t half = subpixel_one / 2;
+    // Edge k is opposite vertex k; a pixel centre on it is inside only on a top-left edge.
+    const Int bias0 = is_top_left(s.x[1], s.y[1], s.x[2], s.y[2]) ? 0 : 1;
+    const Int bias1 = is_top_left(s.x[2], s.y[2], s.x[0], s.y[0]) ? 0 : 1;
+    const Int bias2 = is_top_left(s.x[0], s.y[0], s.x[1], s.y[1]) ? 0 : 1;
+    // Per-pixel steps of each edge function.
+    const Int dx0 = static_cast<Int>(-(int64_t(s.y[2] - s.y[1]) * subpixel_one));
+    const Int dx1 = static_cast<Int>(-(int64_t(s.y[0] - s.y[2]) * subpixel_one));
+    const Int dx2 = static_cast<Int>(-(int64_t(s.y[1] - s.y[0]) * subpixel_one));
+    const Int dy0 = static_cast<Int>(int64_t(s.x[2] - s.x[1]) * subpixel_one);
+    const Int dy1 = static_cast<Int>(int64_t(s.x[0] - s.x[2]) * subpixel_one);
+    const Int dy2 = static_cast<Int>(int64_t(s.x[1] - s.x[0]) * subpixel_one);
+    int64_t cx = int64_t(x0) * subpixel_one + half;
+    int64_t cy = int64_t(y0) * subpixel_one + half;
+    Int row0 = static_cast<Int>(edge(s.x[1], s.y[1], s.x[2], s.y[2], cx, cy));
+    Int row1 = static_cast<Int>(edge(s.x[2], s.y[2], s.x[0], s.y[0], cx, cy));
+    Int row2 = static_cast<Int>(edge(s.x[0], s.y[0], s.x[1], s.y[1], cx, cy));
+    // Window depth is linear in screen space (not perspective-corrected): its value at the
+    // row's first pixel from the exact edge values, then stepped along the row.
+    const float dz1 = (s.z[1] - s.z[0]) * s.inv_area, dz2 = (s.z[2] - s.z[0]) * s.inv_area;
+    const float dz_dx = static_cast<float>(dx1) * dz1 + static_cast<float>(dx2) * dz2;
+    for (int y = y0; y <= y1; ++y) {
+        Int e0 = row0, e1 = row1, e2 = row2;
+        float z = s.z[0] + static_cast<float>(e1) * dz1 + static_cast<float>(e2) * dz2;
+        VisKey* key = &tile.keys[(y - ty) * tile_size + (x0 - tx)];
+        for (int x = x0; x <= x1; ++x, ++key) {
+            if (e0 >= bias0 && e1 >= bias1 && e2 >= bias2) {
+                VisKey k = make_key(glm::clamp(z, 0.0f, 1.0f), s.triangle);
+                if (k < *key) *key = k;
+            }
+            e0 += dx0;
+            e1 += dx1;
+            e2 += dx2;
+            z += dz_dx;
+        }
+        row0 += dy0;
+        row1 += dy1;
+        row2 += dy2;
+    }
+}
+
+}  // namespace
 
 Rasterizer::Rasterizer() : m_impl(std::make_unique<Impl>()) {}
 Rasterizer::~Rasterizer() = default;
@@ -259,46 +331,7 @@ void Rasterizer::Impl::vertex_stage(const scene::Scene& scene, const Mat4& clip_
     }
 }
 
-void Rasterizer::Impl::rasterize(const TriangleSetup& s, int x0, int y0, int x1, int y1) {
-    constexpr int32_t half = subpixel_one / 2;
-    // Edge k is opposite vertex k; a pixel centre on it is inside only on a top-left edge.
-    const int64_t bias0 = is_top_left(s.x[1], s.y[1], s.x[2], s.y[2]) ? 0 : 1;
-    const int64_t bias1 = is_top_left(s.x[2], s.y[2], s.x[0], s.y[0]) ? 0 : 1;
-    const int64_t bias2 = is_top_left(s.x[0], s.y[0], s.x[1], s.y[1]) ? 0 : 1;
-    // Per-pixel steps of each edge function.
-    const int64_t dx0 = -int64_t(s.y[2] - s.y[1]) * subpixel_one;
-    const int64_t dx1 = -int64_t(s.y[0] - s.y[2]) * subpixel_one;
-    const int64_t dx2 = -int64_t(s.y[1] - s.y[0]) * subpixel_one;
-    const int64_t dy0 = int64_t(s.x[2] - s.x[1]) * subpixel_one;
-    const int64_t dy1 = int64_t(s.x[0] - s.x[2]) * subpixel_one;
-    const int64_t dy2 = int64_t(s.x[1] - s.x[0]) * subpixel_one;
-    int64_t cx = int64_t(x0) * subpixel_one + half;
-    int64_t cy = int64_t(y0) * subpixel_one + half;
-    int64_t row0 = edge(s.x[1], s.y[1], s.x[2], s.y[2], cx, cy);
-    int64_t row1 = edge(s.x[2], s.y[2], s.x[0], s.y[0], cx, cy);
-    int64_t row2 = edge(s.x[0], s.y[0], s.x[1], s.y[1], cx, cy);
-    const float dz1 = (s.z[1] - s.z[0]) * s.inv_area, dz2 = (s.z[2] - s.z[0]) * s.inv_area;
-    for (int y = y0; y <= y1; ++y) {
-        int64_t e0 = row0, e1 = row1, e2 = row2;
-        VisKey* slot = &frame.visibility[static_cast<size_t>(y) * frame.width + x0];
-        for (int x = x0; x <= x1; ++x, ++slot) {
-            if (e0 >= bias0 && e1 >= bias1 && e2 >= bias2) {
-                // Window depth is linear in screen space (not perspective-corrected).
-                float z = s.z[0] + static_cast<float>(e1) * dz1 + static_cast<float>(e2) * dz2;
-                visibility_min(*slot, make_key(glm::clamp(z, 0.0f, 1.0f), s.triangle));
-            }
-            e0 += dx0;
-            e1 += dx1;
-            e2 += dx2;
-        }
-        row0 += dy0;
-        row1 += dy1;
-        row2 += dy2;
-    }
-}
-
-void Rasterizer::Impl::emit(std::vector<TriangleSetup>& large_out, uint32_t triangle,
-                            const WindowVertex* v) {
+void Rasterizer::Impl::emit(Bins& out, uint32_t triangle, const WindowVertex* v) const {
     TriangleSetup s;
     for (int k = 0; k < 3; ++k) {
         s.x[k] = v[k].x;
@@ -324,15 +357,18 @@ void Rasterizer::Impl::emit(std::vector<TriangleSetup>& large_out, uint32_t tria
     s.py0 = std::max(0, (min_y - half + subpixel_one - 1) >> subpixel_bits);
     s.py1 = std::min(frame.height - 1, (max_y - half) >> subpixel_bits);
     if (s.px0 > s.px1 || s.py0 > s.py1) return;  // covers no pixel centre
-    if (s.px1 - s.px0 < small_triangle_pixels && s.py1 - s.py0 < small_triangle_pixels) {
-        rasterize(s, s.px0, s.py0, s.px1, s.py1);
-    } else {
-        large_out.push_back(s);
+    s.small = max_x - min_x < (1 << 14) && max_y - min_y < (1 << 14);
+    auto index = static_cast<uint32_t>(out.setups.size());
+    out.setups.push_back(s);
+    for (int ty = s.py0 / tile_size; ty <= s.py1 / tile_size; ++ty) {
+        for (int tx = s.px0 / tile_size; tx <= s.px1 / tile_size; ++tx) {
+            out.tiles[static_cast<size_t>(ty * frame.tiles_x + tx)].push_back(index);
+        }
     }
 }
 
-void Rasterizer::Impl::setup_triangle(std::vector<TriangleSetup>& large_out, uint32_t triangle,
-                                      const uint32_t corner[3]) {
+void Rasterizer::Impl::setup_triangle(Bins& bins_out, uint32_t triangle,
+                                      const uint32_t corner[3]) const {
     unsigned c0 = vertices.outcode[corner[0]], c1 = vertices.outcode[corner[1]],
              c2 = vertices.outcode[corner[2]];
     if (c0 & c1 & c2) return;  // entirely outside one plane (or not finite)
@@ -343,12 +379,13 @@ void Rasterizer::Impl::setup_triangle(std::vector<TriangleSetup>& large_out, uin
     // orientation of the visible part, also when the triangle crosses the near plane.
     // Counter-clockwise in OpenGL's y-up window is front.
     float det = glm::dot(Vec3(a.x, a.y, a.w), glm::cross(Vec3(b.x, b.y, b.w), Vec3(c.x, c.y, c.w)));
-    back_facing[triangle] = det < 0.0f;
+    // One task writes each triangle's byte.
+    const_cast<uint8_t&>(back_facing[triangle]) = det < 0.0f;
     unsigned outside_any = c0 | c1 | c2;
     if (!outside_any) {
         WindowVertex w[3] = {vertices.window[corner[0]], vertices.window[corner[1]],
                              vertices.window[corner[2]]};
-        emit(large_out, triangle, w);
+        emit(bins_out, triangle, w);
         return;
     }
     // Sutherland-Hodgman in homogeneous clip space. A triangle clipped by 6 planes has at most
@@ -375,134 +412,110 @@ void Rasterizer::Impl::setup_triangle(std::vector<TriangleSetup>& large_out, uin
     for (int i = 1; i + 1 < count; ++i) {
         WindowVertex w[3] = {frame.to_window(in[0]), frame.to_window(in[i]),
                              frame.to_window(in[i + 1])};
-        emit(large_out, triangle, w);
+        emit(bins_out, triangle, w);
     }
 }
 
 void Rasterizer::Impl::triangle_stage(const scene::Scene& scene) {
     size_t total = object_triangle_base.back();
     back_facing.resize(total);
-    // The split into tasks only affects speed: the visibility minimum is order-independent.
-    size_t n_tasks = std::clamp<size_t>(total / 4096, 1, 256);
-    large.resize(n_tasks);
+    size_t n_tiles = static_cast<size_t>(frame.tiles_x) * frame.tiles_y;
+    // The split into tasks only affects speed: each tile takes the minimum of its keys, which
+    // does not depend on the order the triangles arrive in.
+    size_t n_tasks = std::clamp<size_t>(total / 4096, 1, 32);
+    bins.resize(n_tasks);
     tbb::parallel_for(size_t(0), n_tasks, [&](size_t task) {
-        std::vector<TriangleSetup>& large_out = large[task];
-        large_out.clear();
+        Bins& out = bins[task];
+        out.setups.clear();
+        out.tiles.resize(n_tiles);
+        for (auto& tile : out.tiles) tile.clear();
         size_t first = total * task / n_tasks, end = total * (task + 1) / n_tasks;
         uint32_t o = object_of(static_cast<uint32_t>(first));
         for (size_t t = first; t < end; ++t) {
             while (t >= object_triangle_base[o + 1]) ++o;
             auto c = corners(scene, o, static_cast<uint32_t>(t));
-            setup_triangle(large_out, static_cast<uint32_t>(t), c.data());
+            setup_triangle(out, static_cast<uint32_t>(t), c.data());
         }
     });
 }
 
-void Rasterizer::Impl::large_stage() {
-    size_t n_tiles = static_cast<size_t>(frame.tiles_x) * frame.tiles_y;
-    tile_entries.resize(n_tiles);
-    for (auto& bin : tile_entries) bin.clear();
-    bool any = false;
-    for (size_t task = 0; task < large.size(); ++task) {
-        for (size_t i = 0; i < large[task].size(); ++i) {
-            const TriangleSetup& s = large[task][i];
-            any = true;
-            for (int ty = s.py0 / tile_size; ty <= s.py1 / tile_size; ++ty) {
-                for (int tx = s.px0 / tile_size; tx <= s.px1 / tile_size; ++tx) {
-                    tile_entries[static_cast<size_t>(ty * frame.tiles_x + tx)].push_back(
-                        (static_cast<uint64_t>(task) << 32) | i);
-                }
+void Rasterizer::Impl::tile_stage(const scene::Scene& scene, const LightingContext& ctx,
+                                  int tile, image::Image* out, bool keep_visibility) {
+    int tx = (tile % frame.tiles_x) * tile_size, ty = (tile / frame.tiles_x) * tile_size;
+    int tx1 = std::min(tx + tile_size, frame.width) - 1;
+    int ty1 = std::min(ty + tile_size, frame.height) - 1;
+    TileBuffer buffer;
+    std::fill(std::begin(buffer.keys), std::end(buffer.keys), empty_key);
+    for (const Bins& b : bins) {
+        for (uint32_t index : b.tiles[static_cast<size_t>(tile)]) {
+            const TriangleSetup& s = b.setups[index];
+            int x0 = std::max(s.px0, tx), y0 = std::max(s.py0, ty);
+            int x1 = std::min(s.px1, tx1), y1 = std::min(s.py1, ty1);
+            if (s.small) {
+                rasterize<int32_t>(s, x0, y0, x1, y1, tx, ty, buffer);
+            } else {
+                rasterize<int64_t>(s, x0, y0, x1, y1, tx, ty, buffer);
             }
         }
     }
-    if (!any) return;
-    tbb::parallel_for(size_t(0), n_tiles, [&](size_t tile) {
-        int tx0 = static_cast<int>(tile % frame.tiles_x) * tile_size;
-        int ty0 = static_cast<int>(tile / frame.tiles_x) * tile_size;
-        for (uint64_t entry : tile_entries[tile]) {
-            const TriangleSetup& s = large[entry >> 32][entry & 0xffffffffu];
-            rasterize(s, std::max(s.px0, tx0), std::max(s.py0, ty0),
-                      std::min(s.px1, tx0 + tile_size - 1), std::min(s.py1, ty0 + tile_size - 1));
+    if (keep_visibility) {
+        for (int y = ty; y <= ty1; ++y) {
+            std::copy_n(&buffer.keys[(y - ty) * tile_size], tx1 - tx + 1,
+                        &frame.visibility[static_cast<size_t>(y) * frame.width + tx]);
         }
-    });
+    }
+    if (out) resolve_tile(scene, ctx, buffer, tx, ty, tx1, ty1, *out);
 }
 
-Vec3 Rasterizer::Impl::perspective_weights(const std::array<uint32_t, 3>& c, int x, int y) const {
-    // Homogeneous rasterization (Olano and Greer 1997): the clip-space point sum(b_i V_i) that
-    // projects onto the pixel centre has b proportional to (X, Y, 1) M^-1, M's rows being the
-    // vertices' (x, y, w). These b weight clip-space-linear attributes, so they are the
-    // perspective-correct weights, valid also for a triangle crossing the near plane.
-    const Vec4 &a = vertices.clip[c[0]], &b = vertices.clip[c[1]], &d = vertices.clip[c[2]];
-    Vec3 r0(a.x, a.y, a.w), r1(b.x, b.y, b.w), r2(d.x, d.y, d.w);
-    // Columns of the adjugate of M (rows r0, r1, r2) are the cross products of row pairs.
-    Vec3 c0 = glm::cross(r1, r2), c1 = glm::cross(r2, r0), c2 = glm::cross(r0, r1);
-    Vec2 ndc = frame.ndc_of_pixel(x, y);
-    Vec3 p(ndc, 1.0f);
-    Vec3 w(glm::dot(p, c0), glm::dot(p, c1), glm::dot(p, c2));
-    float sum = w.x + w.y + w.z;
-    return sum != 0.0f ? w / sum : Vec3(1.0f / 3.0f);
-}
-
-void Rasterizer::Impl::compute_flat_colors(const scene::Scene& scene,
-                                           const LightingContext& ctx) {
-    size_t total = object_triangle_base.back();
-    triangle_visible.assign(total, 0);
-    flat_colors.resize(total);
-    // Marking from several threads: every writer stores the same value 1.
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, frame.visibility.size(), 16384),
-                      [&](const tbb::blocked_range<size_t>& r) {
-                          for (size_t i = r.begin(); i != r.end(); ++i) {
-                              VisKey key = frame.visibility[i];
-                              if (key == empty_key) continue;
-                              std::atomic_ref<uint8_t>(triangle_visible[key_triangle(key)])
-                                  .store(1, std::memory_order_relaxed);
-                          }
-                      });
-    bool provoking = scene.render.flat_rule == scene::FlatRule::Provoking;
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, total, 4096),
-                      [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t t = r.begin(); t != r.end(); ++t) {
-            if (!triangle_visible[t]) continue;
-            auto tri = static_cast<uint32_t>(t);
-            uint32_t o = object_of(tri);
-            auto c = corners(scene, o, tri);
-            bool flip = back_facing[t] && ctx.two_sided;
-            if (provoking) {
-                // GL_FLAT: the colour computed at the triangle's last vertex.
-                flat_colors[t] = flip ? vertices.back[c[2]] : vertices.front[c[2]];
-            } else {
-                FacePoint f = face_point(vertices.position[c[0]], vertices.position[c[1]],
-                                         vertices.position[c[2]]);
-                flat_colors[t] = ctx.shade(f.centroid, flip ? -f.normal : f.normal,
-                                           scene.materials[scene.objects[o].material]);
-            }
-        }
-    });
-}
-
-void Rasterizer::Impl::resolve_rows(const scene::Scene& scene, const LightingContext& ctx,
-                                    int y0, int y1, image::Image& out) const {
+void Rasterizer::Impl::resolve_tile(const scene::Scene& scene, const LightingContext& ctx,
+                                    const TileBuffer& buffer, int x0, int y0, int x1, int y1,
+                                    image::Image& out) const {
     const scene::ShadingMode mode = scene.render.shading;
+    const bool provoking = scene.render.flat_rule == scene::FlatRule::Provoking;
+    // Neighbouring pixels mostly show the same triangle: keep what depends on it alone.
+    uint32_t last = std::numeric_limits<uint32_t>::max();
     uint32_t object = 0;
-    for (int y = y0; y < y1; ++y) {
-        for (int x = 0; x < frame.width; ++x) {
-            VisKey key = frame.visibility[static_cast<size_t>(y) * frame.width + x];
+    std::array<uint32_t, 3> c{};
+    WeightPlanes planes{};
+    bool flip = false;
+    Color flat{0.0f};
+    for (int y = y0; y <= y1; ++y) {
+        for (int x = x0; x <= x1; ++x) {
+            VisKey key = buffer.keys[(y - y0) * tile_size + (x - x0)];
             if (key == empty_key) {
                 out.at(x, y) = scene.image.background;
                 continue;
             }
             uint32_t t = key_triangle(key);
+            if (t != last) {
+                last = t;
+                if (t < object_triangle_base[object] || t >= object_triangle_base[object + 1]) {
+                    object = object_of(t);
+                }
+                c = corners(scene, object, t);
+                flip = back_facing[t] && ctx.two_sided;
+                if (mode == scene::ShadingMode::Flat) {
+                    // One evaluation per triangle (recomputed, identically, in another tile).
+                    if (provoking) {
+                        // GL_FLAT: the colour computed at the triangle's last vertex.
+                        flat = flip ? vertices.back[c[2]] : vertices.front[c[2]];
+                    } else {
+                        FacePoint f = face_point(vertices.position[c[0]],
+                                                 vertices.position[c[1]],
+                                                 vertices.position[c[2]]);
+                        flat = ctx.shade(f.centroid, flip ? -f.normal : f.normal,
+                                         scene.materials[scene.objects[object].material]);
+                    }
+                } else {
+                    planes = weight_planes(vertices.clip[c[0]], vertices.clip[c[1]],
+                                           vertices.clip[c[2]]);
+                }
+            }
             if (mode == scene::ShadingMode::Flat) {
-                out.at(x, y) = flat_colors[t];
+                out.at(x, y) = flat;
                 continue;
             }
-            // Neighbouring pixels mostly show the same object: check before searching.
-            if (t < object_triangle_base[object] || t >= object_triangle_base[object + 1]) {
-                object = object_of(t);
-            }
-            auto c = corners(scene, object, t);
-            Vec3 w = perspective_weights(c, x, y);
-            bool flip = back_facing[t] && ctx.two_sided;
+            Vec3 w = perspective_weights(planes, frame.ndc_of_pixel(x, y));
             if (mode == scene::ShadingMode::Gouraud) {
                 const std::vector<Color>& col = flip ? vertices.back : vertices.front;
                 out.at(x, y) = w.x * col[c[0]] + w.y * col[c[1]] + w.z * col[c[2]];
@@ -519,8 +532,8 @@ void Rasterizer::Impl::resolve_rows(const scene::Scene& scene, const LightingCon
     }
 }
 
-void Rasterizer::Impl::run(const scene::Scene& scene, int width, int height,
-                           const LightingContext& ctx) {
+void Rasterizer::Impl::prepare(const scene::Scene& scene, int width, int height,
+                               const LightingContext& ctx) {
     frame.width = width;
     frame.height = height;
     frame.tiles_x = (width + tile_size - 1) / tile_size;
@@ -530,26 +543,11 @@ void Rasterizer::Impl::run(const scene::Scene& scene, int width, int height,
     frame.guard = std::max(
         1.0f, std::floor(static_cast<float>(1 << 20) / static_cast<float>(std::max(width, height))) -
                   1.0f);
-    size_t pixels = static_cast<size_t>(width) * static_cast<size_t>(height);
-    frame.visibility.resize(pixels);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, pixels, 65536),
-                      [&](const tbb::blocked_range<size_t>& r) {
-                          std::fill(frame.visibility.begin() + static_cast<ptrdiff_t>(r.begin()),
-                                    frame.visibility.begin() + static_cast<ptrdiff_t>(r.end()),
-                                    empty_key);
-                      });
-
     float aspect = static_cast<float>(width) / static_cast<float>(height);
     Mat4 clip_from_world = scene.camera.clip_from_view(aspect) * scene.camera.view_from_world();
     vertex_stage(scene, clip_from_world, ctx);
     triangle_stage(scene);
-    large_stage();
-    if (scene.render.shading == scene::ShadingMode::Flat) compute_flat_colors(scene, ctx);
 }
-
-namespace {
-
-}  // namespace
 
 template <typename F>
 auto Rasterizer::Impl::in_arena(int threads, F&& f) {
@@ -570,11 +568,10 @@ void Rasterizer::render_into(const scene::Scene& scene, const RasterOptions& opt
     image::Image& target = aa == 1 ? out : m_impl->supersampled;
     if (target.width != width || target.height != height) target = image::Image(width, height);
     m_impl->in_arena(options.threads, [&] {
-        m_impl->run(scene, width, height, ctx);
-        tbb::parallel_for(tbb::blocked_range<int>(0, height, 8),
-                          [&](const tbb::blocked_range<int>& r) {
-                              m_impl->resolve_rows(scene, ctx, r.begin(), r.end(), target);
-                          });
+        m_impl->prepare(scene, width, height, ctx);
+        tbb::parallel_for(0, m_impl->frame.tiles_x * m_impl->frame.tiles_y, [&](int tile) {
+            m_impl->tile_stage(scene, ctx, tile, &target, false);
+        });
     });
     if (aa != 1) out = image::downsample_box(target, aa);
 }
@@ -590,14 +587,22 @@ std::optional<PixelProbe> Rasterizer::probe(const scene::Scene& scene, int x, in
     if (x < 0 || y < 0 || x >= scene.image.width || y >= scene.image.height) return std::nullopt;
     LightingContext ctx = LightingContext::from_scene(scene);
     return m_impl->in_arena(options.threads, [&]() -> std::optional<PixelProbe> {
-        m_impl->run(scene, scene.image.width, scene.image.height, ctx);
+        Impl& impl = *m_impl;
+        impl.prepare(scene, scene.image.width, scene.image.height, ctx);
+        impl.frame.visibility.assign(static_cast<size_t>(impl.frame.width) * impl.frame.height,
+                                     empty_key);
+        impl.tile_stage(scene, ctx, (y / tile_size) * impl.frame.tiles_x + x / tile_size, nullptr,
+                        true);
         VisKey key = m_impl->frame.visibility[static_cast<size_t>(y) * scene.image.width + x];
         if (key == empty_key) return std::nullopt;
         uint32_t t = key_triangle(key);
         uint32_t object = m_impl->object_of(t);
-        return PixelProbe{object, t - m_impl->object_triangle_base[object],
-                          m_impl->perspective_weights(m_impl->corners(scene, object, t), x, y),
-                          m_impl->back_facing[t] != 0, key_depth(key)};
+        auto c = impl.corners(scene, object, t);
+        WeightPlanes planes = weight_planes(impl.vertices.clip[c[0]], impl.vertices.clip[c[1]],
+                                            impl.vertices.clip[c[2]]);
+        return PixelProbe{object, t - impl.object_triangle_base[object],
+                          perspective_weights(planes, impl.frame.ndc_of_pixel(x, y)),
+                          impl.back_facing[t] != 0, key_depth(key)};
     });
 }
 

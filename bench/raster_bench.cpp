@@ -1,0 +1,163 @@
+// Frames per second of illum's rasterizer beside Mesa's llvmpipe on the same scenes, in the
+// same run, and the ratio between them.
+//
+//   build/bench/raster_bench                       # all scenes, 2 threads each
+//   ILLUM_BENCH_THREADS=1 build/bench/raster_bench --benchmark_filter=sphere16k
+//
+// Scenes (issue 2, item 10): (a) a UV sphere of 1,000,000 triangles (501 stacks x 1000
+// slices) at 1920x1080, (b) a sphere of 16,128 triangles (64 x 128) at 512x512; one point and
+// one directional light, model = opengl. illum renders flat, Gouraud and Phong shading;
+// llvmpipe draws the same geometry from buffer objects with the fixed-function pipeline
+// (GL_FLAT, GL_SMOOTH) and with the GLSL per-fragment program for Phong shading. A frame is
+// clear + draw to completion (illum: the linear float image in memory; llvmpipe: glFinish, no
+// read-back). Both use the same number of threads (llvmpipe: LP_NUM_THREADS).
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <string>
+#include <thread>
+
+#include "image/image.h"
+#include "raster/rasterizer.h"
+#include "scene/primitives.h"
+#include "support/gl_reference.h"
+
+using namespace illum;
+
+namespace {
+
+int bench_threads() {
+    const char* env = std::getenv("ILLUM_BENCH_THREADS");
+    if (env && std::atoi(env) > 0) return std::atoi(env);
+    return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+struct SceneSpec {
+    const char* name;
+    int width, height, stacks, slices;
+};
+constexpr SceneSpec sphere1m = {"sphere1M_1080p", 1920, 1080, 501, 1000};
+constexpr SceneSpec sphere16k = {"sphere16k_512", 512, 512, 64, 128};
+
+scene::Scene make_scene(const SceneSpec& spec, scene::ShadingMode shading) {
+    scene::Scene s;
+    s.image.width = spec.width;
+    s.image.height = spec.height;
+    s.image.encoding = scene::Encoding::Raw;
+    s.camera.eye = {0.0f, 0.0f, 3.0f};
+    s.camera.fov = 45.0f;
+    s.camera.near = 0.5f;
+    s.camera.far = 10.0f;
+    s.render.shading = shading;
+    s.render.model = scene::IlluminationModel::OpenGL;
+    s.render.flat_rule = scene::FlatRule::Provoking;  // what GL_FLAT does
+    scene::Material m;
+    m.ambient = m.diffuse = {0.3f, 0.8f, 0.1f};
+    m.specular = Vec3(0.9f);
+    m.shininess = 30.0f;
+    s.materials = {m};
+    scene::Light point;
+    point.position = {2.0f, 3.0f, 4.0f, 1.0f};
+    point.ambient = Vec3(0.1f);
+    scene::Light sun;
+    sun.position = {-1.0f, 0.5f, 1.0f, 0.0f};
+    sun.diffuse = sun.specular = Vec3(0.4f);
+    s.lights = {point, sun};
+    scene::Object sphere;
+    sphere.shape = scene::ShapeKind::Sphere;
+    sphere.stacks = spec.stacks;
+    sphere.slices = spec.slices;
+    sphere.mesh = scene::make_sphere(1.0f, spec.stacks, spec.slices);
+    s.objects = {sphere};
+    return s;
+}
+
+void bm_illum(benchmark::State& state, SceneSpec spec, scene::ShadingMode shading) {
+    scene::Scene s = make_scene(spec, shading);
+    raster::Rasterizer rasterizer;
+    raster::RasterOptions options;
+    options.threads = bench_threads();
+    image::Image img;
+    rasterizer.render_into(s, options, img);  // warm-up: buffers allocated, pages touched
+    for (auto _ : state) {
+        rasterizer.render_into(s, options, img);
+        benchmark::DoNotOptimize(img.pixels.data());
+        benchmark::ClobberMemory();
+    }
+    state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()),
+                                               benchmark::Counter::kIsRate);
+    state.counters["threads"] = options.threads;
+}
+
+void bm_llvmpipe(benchmark::State& state, SceneSpec spec, scene::ShadingMode shading) {
+    scene::Scene s = make_scene(spec, shading);
+    test::GlReference gl(spec.width, spec.height);
+    gl.upload(s);
+    gl.draw();  // warm-up: shaders compiled, buffers resident
+    for (auto _ : state) gl.draw();
+    state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()),
+                                               benchmark::Counter::kIsRate);
+    state.SetLabel(gl.renderer());
+}
+
+/// Prints the usual console output, then illum's frame rate over llvmpipe's per scene and mode.
+class RatioReporter : public benchmark::ConsoleReporter {
+public:
+    void ReportRuns(const std::vector<Run>& runs) override {
+        for (const Run& run : runs) {
+            if (run.error_occurred || run.run_type != Run::RT_Iteration) continue;
+            m_seconds[run.benchmark_name()] = run.GetAdjustedRealTime();
+        }
+        ConsoleReporter::ReportRuns(runs);
+    }
+    void Finalize() override {
+        ConsoleReporter::Finalize();
+        std::printf("\nillum / llvmpipe frame-rate ratio (same run, %d threads each; > 1: illum "
+                    "faster)\n", bench_threads());
+        for (const auto& [name, seconds] : m_seconds) {
+            if (name.rfind("illum/", 0) != 0) continue;
+            std::string peer = "llvmpipe/" + name.substr(6);
+            auto it = m_seconds.find(peer);
+            if (it == m_seconds.end()) continue;
+            std::printf("  %-28s illum %8.2f fps   llvmpipe %8.2f fps   ratio %.2fx\n",
+                        name.substr(6).c_str(), 1.0 / seconds * time_unit_scale(),
+                        1.0 / it->second * time_unit_scale(), it->second / seconds);
+        }
+    }
+
+private:
+    // Adjusted times are in the benchmark's unit: milliseconds here.
+    static double time_unit_scale() { return 1e3; }
+    std::map<std::string, double> m_seconds;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    // llvmpipe reads its thread count when the context is made: match illum's.
+    std::string threads = std::to_string(bench_threads());
+    setenv("LP_NUM_THREADS", threads.c_str(), 0);
+
+    using scene::ShadingMode;
+    for (const SceneSpec& spec : {sphere1m, sphere16k}) {
+        for (ShadingMode mode : {ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong}) {
+            std::string suffix = std::string(spec.name) + "/" + scene::to_string(mode);
+            benchmark::RegisterBenchmark(("illum/" + suffix).c_str(), bm_illum, spec, mode)
+                ->Unit(benchmark::kMillisecond)
+                ->UseRealTime()
+                ->MinTime(2.0);
+            benchmark::RegisterBenchmark(("llvmpipe/" + suffix).c_str(), bm_llvmpipe, spec, mode)
+                ->Unit(benchmark::kMillisecond)
+                ->UseRealTime()
+                ->MinTime(2.0);
+        }
+    }
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    RatioReporter reporter;
+    benchmark::RunSpecifiedBenchmarks(&reporter);
+    benchmark::Shutdown();
+    return 0;
+}

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package illum needs to build, test and benchmark.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config git
+  libglm-dev libtbb-dev libfmt-dev libtomlplusplus-dev libcli11-dev libstb-dev libassimp-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libosmesa6-dev  # Mesa's OpenGL (llvmpipe): the independent reference in the tests
+)
+
+sudo=""
+if [ "$(id -u)" != 0 ]; then sudo="sudo"; fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}"
+  $sudo apt-get update
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends "${missing[@]}"
+fi
