@@ -11,7 +11,9 @@ namespace illum::scene {
 
 struct Mesh {
     std::vector<Vec3> positions;
-    std::vector<Vec3> normals;  ///< one per position (same index), unit length
+    /// One per position (same index): unit length for built-in shapes and computed normals;
+    /// normals read from a file are kept exactly as written (renderers renormalise).
+    std::vector<Vec3> normals;
     /// Three indices per triangle, in the file's order: the order decides the facing
     /// (counter-clockwise = front, as GL_CCW) and the provoking vertex (the last one, as GL).
     std::vector<uint32_t> indices;

@@ -1,0 +1,15 @@
+// The subcommands of `illum`, one source file each.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include "common.h"
+
+namespace illum::cli {
+
+/// `illum render SCENE [-o OUT] [overrides]`: render_command.cpp.
+Command add_render_command(CLI::App& parent);
+/// `illum explain SCENE --pixel X,Y [--json] [overrides]`: explain_command.cpp.
+Command add_explain_command(CLI::App& parent);
+
+}  // namespace illum::cli

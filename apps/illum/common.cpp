@@ -1,0 +1,94 @@
+#include "common.h"
+
+#include <fmt/format.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <vector>
+
+#include "core/error.h"
+#include "io/scene_toml.h"
+
+namespace illum::cli {
+
+namespace {
+
+// Any larger and the frame buffers (colour, depth, visibility: ~24 bytes a sample) outgrow
+// most machines; say so up front rather than fail inside an allocation.
+constexpr int64_t max_samples = int64_t{1} << 30;
+
+scene::ShadingMode parse_shading(const std::string& s) {
+    if (s == "flat") return scene::ShadingMode::Flat;
+    if (s == "gouraud") return scene::ShadingMode::Gouraud;
+    return scene::ShadingMode::Phong;
+}
+
+scene::IlluminationModel parse_model(const std::string& s) {
+    if (s == "blinn-phong") return scene::IlluminationModel::BlinnPhong;
+    if (s == "lambert") return scene::IlluminationModel::Lambert;
+    if (s == "opengl") return scene::IlluminationModel::OpenGL;
+    return scene::IlluminationModel::Phong;
+}
+
+}  // namespace
+
+void add_override_options(CLI::App& cmd, SceneOverrides& o) {
+    // CLI11 checks each value and names the flag in its message; IsMember with ignore_case
+    // also rewrites the value to the canonical spelling, so the parse_* above see it exactly.
+    cmd.add_option("--width", o.width, "Image width in pixels (overrides [image] width)")
+        ->check(CLI::Range(1, 32768))
+        ->group("Scene overrides");
+    cmd.add_option("--height", o.height, "Image height in pixels (overrides [image] height)")
+        ->check(CLI::Range(1, 32768))
+        ->group("Scene overrides");
+    cmd.add_option("--shading", o.shading, "Shading: flat, gouraud or phong (overrides [render])")
+        ->check(CLI::IsMember({"flat", "gouraud", "phong"}, CLI::ignore_case))
+        ->group("Scene overrides");
+    cmd.add_option("--model", o.model,
+                   "Illumination model: phong, blinn-phong, lambert or opengl (overrides [render])")
+        ->check(CLI::IsMember({"phong", "blinn-phong", "lambert", "opengl"}, CLI::ignore_case))
+        ->group("Scene overrides");
+    cmd.add_option("--encoding", o.encoding,
+                   "PNG encoding: raw or srgb (overrides [image] encoding)")
+        ->check(CLI::IsMember({"raw", "srgb"}, CLI::ignore_case))
+        ->group("Scene overrides");
+    cmd.add_option("--aa", o.aa, "Anti-aliasing: N x N samples per pixel, box-filtered")
+        ->check(CLI::Range(1, 16))
+        ->capture_default_str()
+        ->group("Rendering");
+    cmd.add_option("--threads", o.threads, "Worker threads; 0 = all cores")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str()
+        ->group("Rendering");
+}
+
+scene::Scene load_scene_with_overrides(const std::filesystem::path& path,
+                                       const SceneOverrides& o) {
+    std::vector<Diagnostic> warnings;
+    scene::Scene scene = io::load_scene(path, &warnings);
+    for (const Diagnostic& w : warnings) fmt::print(stderr, "{}\n", w.to_string());
+
+    if (o.width) scene.image.width = *o.width;
+    if (o.height) scene.image.height = *o.height;
+    if (o.shading) scene.render.shading = parse_shading(*o.shading);
+    if (o.model) scene.render.model = parse_model(*o.model);
+    if (o.encoding) scene.image.encoding = *o.encoding == "raw" ? scene::Encoding::Raw
+                                                                  : scene::Encoding::Srgb;
+
+    int64_t samples = int64_t{scene.image.width} * scene.image.height * o.aa * o.aa;
+    if (samples > max_samples) {
+        throw UsageError(fmt::format(
+            "{}x{} pixels with --aa {} is {} samples; the most illum renders is {} (2^30)",
+            scene.image.width, scene.image.height, o.aa, samples, max_samples));
+    }
+    return scene;
+}
+
+raster::RasterOptions raster_options(const SceneOverrides& o) {
+    raster::RasterOptions options;
+    options.aa = o.aa;
+    options.threads = o.threads;
+    return options;
+}
+
+}  // namespace illum::cli

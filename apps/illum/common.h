@@ -1,0 +1,58 @@
+// What the subcommands of `illum` share: the scene-overriding flags, scene loading with
+// warnings printed, the exit codes and the error that means "bad usage found after parsing".
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "raster/rasterizer.h"
+#include "scene/scene.h"
+
+namespace illum::cli {
+
+/// Exit codes (issue 2, section 4): 0 success, 1 bad input (scene file, I/O), 2 bad usage.
+inline constexpr int exit_ok = 0;
+inline constexpr int exit_input = 1;
+inline constexpr int exit_usage = 2;
+
+/// Bad usage that only shows once the scene is known (a pixel outside the image, an image too
+/// large to allocate): reported like CLI11's own errors, with exit code 2.
+class UsageError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+/// A subcommand: its CLI11 node and what to do when it was chosen.
+struct Command {
+    CLI::App* app = nullptr;
+    std::function<void()> run;
+};
+
+/// Flags that override the scene file's [image] and [render] settings, and the raster options.
+struct SceneOverrides {
+    std::optional<int> width;
+    std::optional<int> height;
+    std::optional<std::string> shading;   ///< flat | gouraud | phong
+    std::optional<std::string> model;     ///< phong | blinn-phong | lambert | opengl
+    std::optional<std::string> encoding;  ///< raw | srgb
+    int aa = 1;
+    int threads = 0;
+};
+
+/// Adds --width --height --shading --model --aa --threads --encoding to `cmd`, with their
+/// ranges checked by CLI11 (width, height >= 1; aa in [1, 16]; threads >= 0).
+void add_override_options(CLI::App& cmd, SceneOverrides& overrides);
+
+/// Loads the scene (warnings to stderr) and applies the overrides. Throws InputError or
+/// IoError from the loader, UsageError when the image would be too large to render.
+scene::Scene load_scene_with_overrides(const std::filesystem::path& path,
+                                       const SceneOverrides& overrides);
+
+raster::RasterOptions raster_options(const SceneOverrides& overrides);
+
+}  // namespace illum::cli

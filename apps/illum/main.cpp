@@ -1,0 +1,65 @@
+// The `illum` command: parses the command line (CLI11), runs one subcommand and turns errors
+// into messages on stderr and exit codes. The library throws; only this file catches.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "common.h"
+#include "core/error.h"
+
+int main(int argc, char** argv) {
+    using namespace illum::cli;
+
+    CLI::App app{"illum: a renderer for the classic illumination and shading models", "illum"};
+    app.set_version_flag("--version", ILLUM_VERSION);
+    app.require_subcommand(1);
+    std::vector<Command> commands = {add_render_command(app), add_explain_command(app)};
+
+    // CLI11 would report an unknown subcommand as a missing one; name it and the valid ones.
+    if (argc > 1 && argv[1][0] != '-') {
+        std::string name = argv[1];
+        bool known = false;
+        for (const Command& c : commands) known = known || c.app->get_name() == name;
+        if (!known) {
+            fmt::print(stderr,
+                       "illum: unknown command \"{}\"; expected one of: render, explain\n"
+                       "Run with --help for more information.\n",
+                       name);
+            return exit_usage;
+        }
+    }
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        // --help and --version come here too, with exit code 0 (CLI11 prints them to stdout).
+        int code = app.exit(e);
+        return code == 0 ? exit_ok : exit_usage;
+    }
+
+    try {
+        for (const Command& c : commands) {
+            if (c.app->parsed()) c.run();
+        }
+        return exit_ok;
+    } catch (const UsageError& e) {
+        fmt::print(stderr, "illum: usage error: {}\nRun with --help for more information.\n",
+                   e.what());
+        return exit_usage;
+    } catch (const illum::InputError& e) {
+        // Already in compiler format: "file:line:col: error: ...", with excerpt and caret.
+        fmt::print(stderr, "{}\n", e.what());
+        return exit_input;
+    } catch (const illum::IoError& e) {
+        fmt::print(stderr, "illum: error: {}\n", e.what());
+        return exit_input;
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "illum: error: {}\n", e.what());
+        return exit_input;
+    }
+}

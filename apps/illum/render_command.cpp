@@ -1,0 +1,77 @@
+// `illum render SCENE [-o OUT] [--width W] [--height H] [--shading S] [--model M] [--aa N]
+//               [--threads N] [--encoding raw|srgb]`
+//
+// Renders the scene with the rasterizer and writes the image (PNG or PFM by extension)
+// atomically; prints one summary line to stderr.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "commands.h"
+#include "io/image_io.h"
+#include "raster/rasterizer.h"
+
+namespace illum::cli {
+
+namespace {
+
+struct RenderArgs {
+    std::string scene_file;
+    std::string output;  ///< empty: <scene stem>.png in the current directory
+    SceneOverrides overrides;
+};
+
+size_t triangle_count(const scene::Scene& scene) {
+    size_t n = 0;
+    for (const scene::Object& o : scene.objects) n += o.mesh.triangle_count();
+    return n;
+}
+
+void run_render(const RenderArgs& args) {
+    using clock = std::chrono::steady_clock;
+    auto start = clock::now();
+    scene::Scene scene = load_scene_with_overrides(args.scene_file, args.overrides);
+    std::filesystem::path out =
+        args.output.empty()
+            ? std::filesystem::path(args.scene_file).stem().concat(".png")
+            : std::filesystem::path(args.output);
+
+    auto render_start = clock::now();
+    image::Image img = raster::render(scene, raster_options(args.overrides));
+    auto render_end = clock::now();
+    // Atomic: a failure here leaves any existing file at `out` untouched.
+    io::write_image(img, out, scene.image.encoding);
+    auto end = clock::now();
+
+    auto seconds = [](auto d) { return std::chrono::duration<double>(d).count(); };
+    fmt::print(stderr,
+               "illum: wrote {} ({}x{}, {} triangles, {} shading, {} model, aa {}, {}) in "
+               "{:.3f} s (render {:.3f} s)\n",
+               out.string(), img.width, img.height, triangle_count(scene),
+               scene::to_string(scene.render.shading), scene::to_string(scene.render.model),
+               args.overrides.aa, scene::to_string(scene.image.encoding), seconds(end - start),
+               seconds(render_end - render_start));
+}
+
+}  // namespace
+
+Command add_render_command(CLI::App& parent) {
+    auto args = std::make_shared<RenderArgs>();
+    CLI::App* cmd = parent.add_subcommand("render", "Render a scene file to an image");
+    cmd->add_option("scene", args->scene_file, "Scene file (TOML)")->required();
+    cmd->add_option("-o,--output", args->output,
+                    "Output image: .png (8-bit, encoded as --encoding says) or .pfm (float); "
+                    "default <scene name>.png in the current directory");
+    add_override_options(*cmd, args->overrides);
+    cmd->footer(
+        "Flags override the scene file. The image is written to a temporary file and renamed, "
+        "so a failed render never leaves a broken or clobbered output.\n"
+        "Exit codes: 0 success, 1 bad scene file or I/O error, 2 bad usage.");
+    return {cmd, [args] { run_render(*args); }};
+}
+
+}  // namespace illum::cli

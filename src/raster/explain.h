@@ -1,0 +1,102 @@
+// `illum explain`'s engine: what the rasterizer evaluates at one pixel, term by term.
+//
+// It finds the visible triangle with Rasterizer::probe and then redoes, for that pixel only,
+// the rasterizer's shading with shading::shade_explained, so every intermediate value can be
+// shown. It lives in the raster layer because it must follow the raster's shading rules
+// exactly; it uses the same helpers as the rasterizer (raster/pipeline.h), and the rules are:
+//
+//   - lighting happens in world space;
+//   - a vertex normal goes to world space by the inverse transpose of world_from_object and is
+//     renormalised (GL_NORMALIZE);
+//   - phong shading: the world position and the world normal are interpolated with the
+//     perspective-correct barycentrics, the normal renormalised, the model evaluated there;
+//   - gouraud shading: the model is evaluated at each of the three vertices and the colours are
+//     interpolated with the same barycentrics;
+//   - flat, face rule: one evaluation at the centroid of the world-space triangle with its face
+//     normal normalize(cross(b - a, c - a)) (counter-clockwise = front);
+//   - flat, provoking rule: one evaluation at the triangle's last vertex with its normal (GL_FLAT);
+//   - two_sided: a back-facing triangle is lit with -n (every normal above negated);
+//   - v = shading::Viewer{camera.eye, camera.backward(), render.local_viewer}.view_vector(p).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/color.h"
+#include "core/math.h"
+#include "raster/rasterizer.h"
+#include "scene/scene.h"
+#include "shading/illumination.h"
+
+namespace illum::raster {
+
+/// One vertex of a triangle in world space, as the rasterizer lights it.
+struct WorldVertex {
+    Vec3 position{0.0f};
+    Vec3 normal{0.0f};  ///< world_from_object's inverse transpose applied, renormalised
+};
+
+/// Where the model is evaluated and with which normal.
+struct SurfacePoint {
+    Vec3 position{0.0f};
+    Vec3 normal{0.0f};  ///< unit; already negated for a back face under two-sided lighting
+};
+
+// ---- explain -----------------------------------------------------------------------------------
+
+/// One evaluation of the illumination model: its inputs and the term-by-term result.
+struct Evaluation {
+    SurfacePoint point;    ///< world position and the normal the model saw (after two-sided)
+    Vec3 view{0.0f};       ///< unit v from the point towards the eye
+    shading::Breakdown breakdown;
+};
+
+/// Everything the rasterizer computes for one pixel, with every intermediate value.
+struct ExplainResult {
+    int x = 0, y = 0;     ///< the pixel (row 0 at the top)
+    bool hit = false;     ///< false: the background shows; only `color` is meaningful then
+    Color color{0.0f};    ///< what `render` writes at this pixel (before encoding), aa = 1
+
+    uint32_t object = 0;  ///< index into Scene::objects
+    std::string object_name;
+    uint32_t triangle = 0;  ///< triangle index in the object's mesh
+    std::array<uint32_t, 3> vertices{};  ///< the triangle's vertex indices, in order
+    Vec3 barycentric{0.0f};  ///< perspective-correct weights of those vertices
+    bool back_facing = false;
+    float depth = 0.0f;      ///< window depth in [0, 1]
+
+    scene::ShadingMode shading = scene::ShadingMode::Phong;
+    scene::IlluminationModel model = scene::IlluminationModel::Phong;
+    scene::FlatRule flat_rule = scene::FlatRule::Face;
+    bool two_sided = false;
+    bool local_viewer = false;
+    uint32_t material_index = 0;
+    scene::Material material;
+
+    /// The world-space triangle (normals as transformed, before any two-sided flip).
+    std::array<WorldVertex, 3> triangle_vertices{};
+    /// The point the pixel shows: interpolated position and (renormalised, two-sided) normal,
+    /// and v there. For phong shading this is where the model is evaluated.
+    Evaluation pixel;
+    /// flat and phong: one evaluation (flat: at the centroid or the provoking vertex; phong:
+    /// equal to `pixel`). gouraud: three, one per vertex, weighted by `barycentric`.
+    std::vector<Evaluation> evaluations;
+    /// The terms that make up `color`: for flat and phong the single evaluation's breakdown;
+    /// for gouraud each colour term is the barycentric blend of the vertices' terms (and the
+    /// scalars and vectors are blended too, for display), `unclamped` the blend of the vertices'
+    /// unclamped sums and `total` the blend of their totals, i.e. `color`. With the opengl model
+    /// each vertex is clamped before blending, so `total` may differ from the sum of the terms.
+    shading::Breakdown terms;
+};
+
+/// Explains pixel (x, y) of `scene` rendered with `options` (anti-aliasing is ignored: the
+/// explanation is for the sample at the pixel centre). (x, y) must lie inside the image;
+/// throws std::out_of_range otherwise.
+ExplainResult explain_pixel(Rasterizer& rasterizer, const scene::Scene& scene, int x, int y,
+                            const RasterOptions& options = {});
+ExplainResult explain_pixel(const scene::Scene& scene, int x, int y,
+                            const RasterOptions& options = {});
+
+}  // namespace illum::raster

@@ -1,0 +1,1 @@
+illum_test(scene_test SOURCES primitives_test.cpp camera_test.cpp LIBS illum_scene)
