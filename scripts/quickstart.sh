@@ -4,5 +4,5 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 bash "$root/scripts/install-deps.sh"
 bash "$root/scripts/build.sh" "$root/build"
-"$root/build/apps/illum/illum" render "$root/examples/lecture/all-three.toml" -o "$root/out/all-three.png"
+"$root/build/apps/illum/illum" render "$root/examples/lecture/all-three.toml" --aa 3 -o "$root/out/all-three.png"
 echo "wrote $root/out/all-three.png"

@@ -14,7 +14,5 @@ ctest --test-dir "$root/build" --output-on-failure -j "$jobs"
 echo "== AddressSanitizer + UndefinedBehaviorSanitizer build and tests"
 bash "$root/scripts/build.sh" "$root/build-sanitize" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DILLUM_SANITIZE=ON -DILLUM_BUILD_BENCH=OFF
-# Mesa's llvmpipe keeps some allocations until exit; LeakSanitizer would report those, not ours.
-export LSAN_OPTIONS="suppressions=$root/tests/support/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 ctest --test-dir "$root/build-sanitize" --output-on-failure -j "$jobs"

@@ -17,24 +17,27 @@ namespace {
 // most machines; say so up front rather than fail inside an allocation.
 constexpr int64_t max_samples = int64_t{1} << 30;
 
+// The values reach these already checked and lower-cased by CLI11 (add_override_options).
 scene::ShadingMode parse_shading(const std::string& s) {
     if (s == "flat") return scene::ShadingMode::Flat;
     if (s == "gouraud") return scene::ShadingMode::Gouraud;
-    return scene::ShadingMode::Phong;
+    if (s == "phong") return scene::ShadingMode::Phong;
+    throw UsageError(fmt::format("--shading: unknown shading \"{}\"", s));
 }
 
 scene::IlluminationModel parse_model(const std::string& s) {
+    if (s == "phong") return scene::IlluminationModel::Phong;
     if (s == "blinn-phong") return scene::IlluminationModel::BlinnPhong;
     if (s == "lambert") return scene::IlluminationModel::Lambert;
     if (s == "opengl") return scene::IlluminationModel::OpenGL;
-    return scene::IlluminationModel::Phong;
+    throw UsageError(fmt::format("--model: unknown model \"{}\"", s));
 }
 
 }  // namespace
 
 void add_override_options(CLI::App& cmd, SceneOverrides& o) {
-    // CLI11 checks each value and names the flag in its message; IsMember with ignore_case
-    // also rewrites the value to the canonical spelling, so the parse_* above see it exactly.
+    // CLI11 checks each value and names the flag in its message. IsMember as a transform (not
+    // a check, whose result CLI11 discards) rewrites "FLAT" to "flat" for the parse_* above.
     cmd.add_option("--width", o.width, "Image width in pixels (overrides [image] width)")
         ->check(CLI::Range(1, 32768))
         ->group("Scene overrides");
@@ -42,15 +45,15 @@ void add_override_options(CLI::App& cmd, SceneOverrides& o) {
         ->check(CLI::Range(1, 32768))
         ->group("Scene overrides");
     cmd.add_option("--shading", o.shading, "Shading: flat, gouraud or phong (overrides [render])")
-        ->check(CLI::IsMember({"flat", "gouraud", "phong"}, CLI::ignore_case))
+        ->transform(CLI::IsMember({"flat", "gouraud", "phong"}, CLI::ignore_case))
         ->group("Scene overrides");
     cmd.add_option("--model", o.model,
                    "Illumination model: phong, blinn-phong, lambert or opengl (overrides [render])")
-        ->check(CLI::IsMember({"phong", "blinn-phong", "lambert", "opengl"}, CLI::ignore_case))
+        ->transform(CLI::IsMember({"phong", "blinn-phong", "lambert", "opengl"}, CLI::ignore_case))
         ->group("Scene overrides");
     cmd.add_option("--encoding", o.encoding,
                    "PNG encoding: raw or srgb (overrides [image] encoding)")
-        ->check(CLI::IsMember({"raw", "srgb"}, CLI::ignore_case))
+        ->transform(CLI::IsMember({"raw", "srgb"}, CLI::ignore_case))
         ->group("Scene overrides");
     cmd.add_option("--aa", o.aa, "Anti-aliasing: N x N samples per pixel, box-filtered")
         ->check(CLI::Range(1, 16))

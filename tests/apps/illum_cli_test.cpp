@@ -171,13 +171,23 @@ TEST_F(IllumCli, RenderDefaultOutputIsSceneStemInCurrentDirectory) {
 
 TEST_F(IllumCli, RenderFlagsOverrideTheScene) {
     fs::path s = scene("wall.toml", plane_scene);
-    RunResult r = run("render wall.toml -o small.png --width 8 --height 4 --shading flat "
-                      "--model lambert --aa 2 --threads 1 --encoding srgb");
+    // The scene says phong shading, opengl model, raw encoding; names are case-insensitive.
+    RunResult r = run("render wall.toml -o small.png --width 8 --height 4 --shading FLAT "
+                      "--model Lambert --aa 2 --threads 1 --encoding sRGB");
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(png_size(read_file(dir() / "small.png")), std::make_pair(8, 4));
     EXPECT_NE(r.err.find("8x4"), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("flat"), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("lambert"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("flat shading"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("lambert model"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("aa 2"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("srgb"), std::string::npos) << r.err;
+    // explain takes the same overrides.
+    RunResult e = run("explain wall.toml --pixel 7,3 --json --width 8 --height 4 --shading Gouraud "
+                      "--model BLINN-PHONG");
+    ASSERT_EQ(e.code, 0) << e.err;
+    Json j = JsonParser::parse(e.out);
+    EXPECT_EQ(j["shading"].string(), "gouraud");
+    EXPECT_EQ(j["model"].string(), "blinn-phong");
 }
 
 TEST_F(IllumCli, RenderPfm) {

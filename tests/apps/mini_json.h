@@ -161,9 +161,8 @@ private:
         size_t start = m_pos;
         auto digits = [&] {
             size_t d = m_pos;
-            while (m_pos < m_text.size() && std::isdigit(static_cast<unsigned char>(m_text[m_pos]))) {
-                ++m_pos;
-            }
+            auto is_digit = [](char ch) { return std::isdigit(static_cast<unsigned char>(ch)); };
+            while (m_pos < m_text.size() && is_digit(m_text[m_pos])) ++m_pos;
             if (m_pos == d) fail("expected a digit");
         };
         if (m_text[m_pos] == '-') ++m_pos;

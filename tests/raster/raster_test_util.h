@@ -32,7 +32,8 @@ inline scene::Scene unlit_scene(int width, int height) {
 /// The colour that names object `id`: exact in float, distinct for id < 2^24 - 1.
 inline Color id_color(uint32_t id) {
     uint32_t v = id + 1;
-    return Color(static_cast<float>(v & 0xff) / 256.0f, static_cast<float>((v >> 8) & 0xff) / 256.0f,
+    return Color(static_cast<float>(v & 0xff) / 256.0f,
+                 static_cast<float>((v >> 8) & 0xff) / 256.0f,
                  static_cast<float>(v >> 16) / 256.0f);
 }
 
@@ -100,6 +101,20 @@ inline Ray pixel_ray(const scene::Scene& s, double x, double y) {
     double ndc_x = 2.0 * x / s.image.width - 1.0;   // x, y: window coordinates, y down
     double ndc_y = 1.0 - 2.0 * y / s.image.height;
     return {eye, glm::normalize(f + ndc_x * tan_half * aspect * side + ndc_y * tan_half * up)};
+}
+
+/// Window coordinates (pixels, y down) of world point p, by the same camera definition.
+inline glm::dvec2 window_of(const scene::Scene& s, const DVec3& p) {
+    const scene::Camera& c = s.camera;
+    DVec3 eye(c.eye), f = glm::normalize(DVec3(c.target) - eye);
+    DVec3 side = glm::normalize(glm::cross(f, DVec3(c.up)));
+    DVec3 up = glm::cross(side, f);
+    double aspect = static_cast<double>(s.image.width) / s.image.height;
+    double tan_half = std::tan(static_cast<double>(c.fov) * 3.14159265358979323846 / 360.0);
+    DVec3 v = p - eye;
+    double ndc_x = glm::dot(v, side) / (glm::dot(v, f) * tan_half * aspect);
+    double ndc_y = glm::dot(v, up) / (glm::dot(v, f) * tan_half);
+    return {(ndc_x + 1.0) * 0.5 * s.image.width, (1.0 - ndc_y) * 0.5 * s.image.height};
 }
 
 /// Möller-Trumbore: the ray parameter of the hit with triangle a, b, c, or a negative number.

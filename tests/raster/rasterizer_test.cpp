@@ -296,7 +296,7 @@ TEST(Depth, NearObjectHidesFarWhateverTheDrawOrder) {
                     }
                 }
                 if (unsure) continue;
-                int64_t expected = on_near ? near_id : on_far ? far_id : -1;
+                int64_t expected = on_near ? int64_t{near_id} : on_far ? int64_t{far_id} : -1;
                 ASSERT_EQ(decode_id(img.at(x, y)), expected)
                     << "pixel " << x << "," << y << (near_first ? " near drawn first" : "");
                 near_pixels += expected == near_id;
@@ -335,7 +335,9 @@ void check_coverage(const scene::Scene& s, const image::Image& img,
             bool c = covered(x + 0.5, y + 0.5);
             bool sure = true;
             for (double dx : {-0.1, 0.1}) {
-                for (double dy : {-0.1, 0.1}) sure = sure && covered(x + 0.5 + dx, y + 0.5 + dy) == c;
+                for (double dy : {-0.1, 0.1}) {
+                    sure = sure && covered(x + 0.5 + dx, y + 0.5 + dy) == c;
+                }
             }
             int64_t drawn = decode_id(img.at(x, y));
             ASSERT_TRUE(drawn == -1 || drawn == expected_id)
@@ -419,7 +421,7 @@ TEST(Interpolation, PerspectiveCorrectOnATiltedQuad) {
     // than its near edge), seen from z = 5. For each covered pixel the probe's barycentrics,
     // applied to the triangle's world vertices, must give the point where the pixel's ray meets
     // the plane. Screen-space (affine) weights miss by orders of magnitude more than the
-    // tolerance at this tilt (see AffineWeightsWouldFail).
+    // tolerance at this tilt (checked below).
     scene::Scene s = unlit_scene(64, 64);
     s.camera.eye = Vec3(0, 0, 5);
     s.camera.fov = 50.0f;
@@ -434,7 +436,7 @@ TEST(Interpolation, PerspectiveCorrectOnATiltedQuad) {
 
     Rasterizer r;
     int checked = 0;
-    double worst = 0.0;
+    double worst = 0.0, worst_affine = 0.0;
     for (int y = 0; y < 64; y += 2) {
         for (int x = 0; x < 64; x += 2) {
             std::optional<PixelProbe> p = r.probe(s, x, y);
@@ -444,15 +446,27 @@ TEST(Interpolation, PerspectiveCorrectOnATiltedQuad) {
             EXPECT_NEAR(b.x + b.y + b.z, 1.0f, 1e-5f);
             EXPECT_GE(std::min({b.x, b.y, b.z}), -1e-4f) << x << "," << y;
             const uint32_t* idx = &o.mesh.indices[3 * p->triangle];
-            DVec3 at(0.0);
+            DVec3 v[3];
             for (int k = 0; k < 3; ++k) {
-                at += static_cast<double>(b[k]) * DVec3(Vec3(world * Vec4(o.mesh.positions[idx[k]], 1)));
+                v[k] = DVec3(Vec3(world * Vec4(o.mesh.positions[idx[k]], 1.0f)));
             }
+            DVec3 at = double(b.x) * v[0] + double(b.y) * v[1] + double(b.z) * v[2];
             Ray ray = pixel_ray(s, x + 0.5, y + 0.5);
             double t = glm::dot(origin - ray.origin, normal) / glm::dot(ray.direction, normal);
             DVec3 expected = ray.origin + t * ray.direction;
             double err = glm::length(at - expected);
             worst = std::max(worst, err);
+            // What screen-space (affine) weights would give, to show the test can tell.
+            glm::dvec2 w[3];
+            for (int k = 0; k < 3; ++k) w[k] = window_of(s, v[k]);
+            glm::dvec2 c(x + 0.5, y + 0.5);
+            auto area = [](glm::dvec2 a, glm::dvec2 b2, glm::dvec2 p2) {
+                return (b2.x - a.x) * (p2.y - a.y) - (b2.y - a.y) * (p2.x - a.x);
+            };
+            double total = area(w[0], w[1], w[2]);
+            DVec3 affine = area(w[1], w[2], c) / total * v[0] + area(w[2], w[0], c) / total * v[1] +
+                           area(w[0], w[1], c) / total * v[2];
+            worst_affine = std::max(worst_affine, glm::length(affine - expected));
             EXPECT_LT(err, 2e-4) << "pixel " << x << "," << y << ": interpolated "
                                  << to_string(Vec3(at)) << ", ray-plane "
                                  << to_string(Vec3(expected));
@@ -460,7 +474,9 @@ TEST(Interpolation, PerspectiveCorrectOnATiltedQuad) {
         }
     }
     EXPECT_GT(checked, 200);
+    EXPECT_GT(worst_affine, 50 * 2e-4) << "the scene does not tell perspective from affine";
     RecordProperty("worst_error", std::to_string(worst));
+    RecordProperty("worst_affine_error", std::to_string(worst_affine));
 }
 
 TEST(Interpolation, DepthIsTheWindowDepthOfTheRayHit) {

@@ -484,7 +484,8 @@ TEST(Shininess, ZeroGivesConstantSpecular) {
 }
 
 TEST(Shininess, HighExponentNarrowsTheLobe) {
-    // n.h = cos 22.5° = 0.92387953 (the UsesNDotH geometry): s = 10 -> 0.45305764, s = 30 -> 0.09299517.
+    // n.h = cos 22.5° = 0.92387953 (the UsesNDotH geometry):
+    //   s = 10 -> 0.45305764, s = 30 -> 0.09299517.
     scene::Light light = directional(Vec3(0, 1, 1));
     scene::Material m = black();
     m.specular = Color(1.0f);
@@ -591,8 +592,9 @@ TEST(ShadeExplained, TermsSumToTheTotalOfShade) {
         Color sum = br.emission + br.global_ambient;
         for (const LightTerm& t : br.lights) sum += t.ambient + t.diffuse + t.specular;
         expect_color_near(sum, br.unclamped);
-        expect_color_near(br.total,
-                          model == IlluminationModel::OpenGL ? clamp01(br.unclamped) : br.unclamped);
+        Color expected_total =
+            model == IlluminationModel::OpenGL ? clamp01(br.unclamped) : br.unclamped;
+        expect_color_near(br.total, expected_total);
         EXPECT_EQ(br.total, shade(s, p, n, v, m, lights)) << to_string(model);
     }
 }

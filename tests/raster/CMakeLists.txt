@@ -1,0 +1,1 @@
+illum_test(raster_test SOURCES rasterizer_test.cpp explain_test.cpp LIBS illum_raster LABEL unit)
