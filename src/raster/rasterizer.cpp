@@ -4,12 +4,17 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <array>
 #include <atomic>
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "raster/pipeline.h"
 
@@ -43,20 +48,8 @@ using namespace detail;
 
 namespace {
 
-/// The visibility buffer holds, per pixel, (depth bits << 32) | triangle: the smallest such key
-/// wins. Positive floats order like their bit patterns, so this is the depth test GL_LESS with
-/// ties going to the triangle drawn first, which is what drawing in order gives. Because a
-/// minimum does not depend on the order its candidates arrive in, triangles can be rasterized
-/// in parallel in any order and the image is still the same at any thread count.
-using VisKey = uint64_t;
-constexpr VisKey make_key(float depth, uint32_t triangle) {
-    return (static_cast<VisKey>(std::bit_cast<uint32_t>(depth)) << 32) | triangle;
-}
-/// The cleared buffer: depth 1.0. No fragment at depth 1.0 passes GL_LESS against it, so no
-/// triangle can write this key and it means "background".
-constexpr VisKey empty_key = make_key(1.0f, 0);
-constexpr uint32_t key_triangle(VisKey key) { return static_cast<uint32_t>(key); }
-constexpr float key_depth(VisKey key) { return std::bit_cast<float>(static_cast<uint32_t>(key >> 32)); }
+/// No triangle covers the pixel: the background shows.
+constexpr uint32_t no_triangle = std::numeric_limits<uint32_t>::max();
 
 /// A vertex after the perspective division and the viewport mapping.
 struct WindowVertex {
@@ -80,9 +73,24 @@ struct TriangleSetup {
     int32_t x[3], y[3];
     float z[3];
     float inv_area;       ///< 1 / doubled area, fixed-point units
-    int px0, px1, py0, py1;  ///< inclusive pixel bounds, clamped to the frame
     uint32_t triangle;    ///< global index: objects in order, then triangles in mesh order
     bool small;           ///< extent below 2^14 fixed-point units: 32-bit edge functions
+
+    /// The pixels whose centres (x + 0.5) lie in the bounding box, clamped to a frame (not
+    /// stored: recomputing it is cheaper than moving it through memory).
+    struct Box {
+        int x0, y0, x1, y1;  ///< inclusive
+        bool empty() const { return x0 > x1 || y0 > y1; }
+    };
+    Box pixel_box(int width, int height) const {
+        constexpr int32_t half = subpixel_one / 2;
+        int32_t min_x = std::min({x[0], x[1], x[2]}), max_x = std::max({x[0], x[1], x[2]});
+        int32_t min_y = std::min({y[0], y[1], y[2]}), max_y = std::max({y[0], y[1], y[2]});
+        return {std::max(0, (min_x - half + subpixel_one - 1) >> subpixel_bits),
+                std::max(0, (min_y - half + subpixel_one - 1) >> subpixel_bits),
+                std::min(width - 1, (max_x - half) >> subpixel_bits),
+                std::min(height - 1, (max_y - half) >> subpixel_bits)};
+    }
 };
 
 /// Edge function of edge a -> b at P, in fixed point: positive inside a positive-area
@@ -102,7 +110,8 @@ struct Frame {
     int width = 0, height = 0;  ///< render resolution (supersampled)
     int tiles_x = 0, tiles_y = 0;
     float guard = 1.0f;  ///< guard band: clip at |x|, |y| <= guard * w
-    std::vector<VisKey> visibility;  ///< kept only for a probe
+    std::vector<float> depth;         ///< kept only for a probe
+    std::vector<uint32_t> visible;    ///< kept only for a probe: the triangle, or no_triangle
 
     /// The clip planes as dot(plane, v) >= 0: near, far, and the guard band at the sides.
     std::array<Vec4, n_clip_planes> clip_planes() const {
@@ -132,9 +141,10 @@ struct Frame {
     }
     /// Pixel (x, y)'s centre in normalized device coordinates.
     Vec2 ndc_of_pixel(int x, int y) const {
-        return {(2.0f * (static_cast<float>(x) + 0.5f)) / static_cast<float>(width) - 1.0f,
-                1.0f - (2.0f * (static_cast<float>(y) + 0.5f)) / static_cast<float>(height)};
+        return {(static_cast<float>(x) + 0.5f) * ndc_per_pixel.x - 1.0f,
+                1.0f - (static_cast<float>(y) + 0.5f) * ndc_per_pixel.y};
     }
+    Vec2 ndc_per_pixel{0.0f};  ///< (2 / width, 2 / height)
 };
 
 /// Per-vertex outputs of the vertex stage, for all objects, in one array each.
@@ -150,13 +160,22 @@ struct Vertices {
 
 /// The triangles one task set up, and per screen tile which of them touch it, in order.
 struct Bins {
-    std::vector<TriangleSetup> setups;
-    std::vector<std::vector<uint32_t>> tiles;
+    /// Per screen tile, a copy of each triangle that touches it, in order: the tile then reads
+    /// its triangles sequentially (most touch one tile only, so little is copied twice).
+    std::vector<std::vector<TriangleSetup>> tiles;
 };
 
-/// One tile's visibility keys while it is rasterized: small enough to stay in the L1 cache.
+/// One tile's depth buffer and visible triangle per pixel while it is rasterized: small
+/// enough to stay in the L1 cache. Four elements of padding let the last row's SIMD groups
+/// read and write (unchanged) past the end.
 struct TileBuffer {
-    VisKey keys[tile_size * tile_size];
+    alignas(16) float depth[tile_size * tile_size + 4];
+    alignas(16) uint32_t triangle[tile_size * tile_size + 4];
+
+    void clear() {
+        std::fill(std::begin(depth), std::end(depth), 1.0f);
+        std::fill(std::begin(triangle), std::end(triangle), no_triangle);
+    }
 };
 
 }  // namespace
@@ -182,7 +201,7 @@ struct Rasterizer::Impl {
     void setup_triangle(Bins& out, uint32_t triangle, const uint32_t corner[3]) const;
     void emit(Bins& out, uint32_t triangle, const WindowVertex* v) const;
     /// Rasterizes and shades one tile into `out` (when given) and, when `keep_visibility`,
-    /// copies its keys to frame.visibility.
+    /// copies its depth and visible triangles to the frame's.
     void tile_stage(const scene::Scene& scene, const LightingContext& ctx, int tile,
                     image::Image* out, bool keep_visibility);
     void resolve_tile(const scene::Scene& scene, const LightingContext& ctx, const TileBuffer& b,
@@ -225,11 +244,18 @@ Vec3 perspective_weights(const WeightPlanes& planes, Vec2 ndc) {
     Vec3 p(ndc, 1.0f);
     Vec3 w(glm::dot(p, planes.c0), glm::dot(p, planes.c1), glm::dot(p, planes.c2));
     float sum = w.x + w.y + w.z;
-    return sum != 0.0f ? w / sum : Vec3(1.0f / 3.0f);
+    return sum != 0.0f ? w * (1.0f / sum) : Vec3(1.0f / 3.0f);
 }
 
+#if defined(__SSE2__)
+/// (0, 1, 2, 3) * d (SSE2 has no 32-bit multiply).
+inline __m128i lane_multiples(int32_t d) {
+    return _mm_setr_epi32(0, d, 2 * d, 3 * d);
+}
+#endif
+
 /// Draws triangle `s` over pixels [x0, x1] x [y0, y1] of a tile whose top-left pixel is
-/// (tx, ty): the top-left fill rule, then the depth test as a minimum of visibility keys.
+/// (tx, ty): the top-left fill rule, then the depth test GL_LESS.
 /// Int is the type of the edge functions: int32_t is exact when every coordinate difference
 /// within the triangle's bounding box is below 2^14 (values below 2^29), int64_t always.
 template <typename Int>
@@ -256,14 +282,80 @@ void rasterize(const TriangleSetup& s, int x0, int y0, int x1, int y1, int tx, i
     // row's first pixel from the exact edge values, then stepped along the row.
     const float dz1 = (s.z[1] - s.z[0]) * s.inv_area, dz2 = (s.z[2] - s.z[0]) * s.inv_area;
     const float dz_dx = static_cast<float>(dx1) * dz1 + static_cast<float>(dx2) * dz2;
+#if defined(__SSE2__)
+    // 32-bit edge functions: four pixels at a time, coverage and depth test in SIMD.
+    if constexpr (std::is_same_v<Int, int32_t>) {
+        __m128i r0 = _mm_add_epi32(_mm_set1_epi32(row0), lane_multiples(dx0));
+        __m128i r1 = _mm_add_epi32(_mm_set1_epi32(row1), lane_multiples(dx1));
+        __m128i r2 = _mm_add_epi32(_mm_set1_epi32(row2), lane_multiples(dx2));
+        const __m128i step0 = _mm_set1_epi32(dx0 * 4), step1 = _mm_set1_epi32(dx1 * 4),
+                      step2 = _mm_set1_epi32(dx2 * 4);
+        const __m128i down0 = _mm_set1_epi32(dy0), down1 = _mm_set1_epi32(dy1),
+                      down2 = _mm_set1_epi32(dy2);
+        // e >= bias  <=>  e > bias - 1
+        const __m128i min0 = _mm_set1_epi32(bias0 - 1), min1 = _mm_set1_epi32(bias1 - 1),
+                      min2 = _mm_set1_epi32(bias2 - 1);
+        const __m128i id = _mm_set1_epi32(static_cast<int>(s.triangle));
+        const __m128 z_step = _mm_set1_ps(4.0f * dz_dx), z_down = _mm_set1_ps(
+            static_cast<float>(dy1) * dz1 + static_cast<float>(dy2) * dz2);
+        const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
+        __m128 z_row = _mm_add_ps(
+            _mm_set1_ps(s.z[0] + static_cast<float>(row1) * dz1 + static_cast<float>(row2) * dz2),
+            _mm_mul_ps(_mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f), _mm_set1_ps(dz_dx)));
+        for (int y = y0; y <= y1; ++y) {
+            int first = (y - ty) * tile_size + (x0 - tx);
+            float* depth = &tile.depth[first];
+            uint32_t* tri = &tile.triangle[first];
+            __m128i v0 = r0, v1 = r1, v2 = r2;
+            __m128 z = z_row;
+            for (int x = x0; x <= x1; x += 4, depth += 4, tri += 4) {
+                __m128i inside = _mm_and_si128(
+                    _mm_and_si128(_mm_cmpgt_epi32(v0, min0), _mm_cmpgt_epi32(v1, min1)),
+                    _mm_cmpgt_epi32(v2, min2));
+                if (x1 - x < 3) {  // lanes past the box
+                    static const int32_t tail[7] = {-1, -1, -1, -1, 0, 0, 0};
+                    inside = _mm_and_si128(inside, _mm_loadu_si128(reinterpret_cast<const __m128i*>(
+                                                       &tail[3 - (x1 - x)])));
+                }
+                if (_mm_movemask_ps(_mm_castsi128_ps(inside))) {
+                    __m128 zc = _mm_min_ps(_mm_max_ps(z, zero), one);
+                    __m128 old = _mm_loadu_ps(depth);
+                    // GL_LESS; the tile sees its triangles in primitive order.
+                    __m128i pass = _mm_and_si128(inside, _mm_castps_si128(_mm_cmplt_ps(zc, old)));
+                    __m128 pass_ps = _mm_castsi128_ps(pass);
+                    _mm_storeu_ps(depth, _mm_or_ps(_mm_and_ps(pass_ps, zc),
+                                                   _mm_andnot_ps(pass_ps, old)));
+                    __m128i old_id = _mm_loadu_si128(reinterpret_cast<const __m128i*>(tri));
+                    _mm_storeu_si128(reinterpret_cast<__m128i*>(tri),
+                                     _mm_or_si128(_mm_and_si128(pass, id),
+                                                  _mm_andnot_si128(pass, old_id)));
+                }
+                v0 = _mm_add_epi32(v0, step0);
+                v1 = _mm_add_epi32(v1, step1);
+                v2 = _mm_add_epi32(v2, step2);
+                z = _mm_add_ps(z, z_step);
+            }
+            r0 = _mm_add_epi32(r0, down0);
+            r1 = _mm_add_epi32(r1, down1);
+            r2 = _mm_add_epi32(r2, down2);
+            z_row = _mm_add_ps(z_row, z_down);
+        }
+        return;
+    }
+#endif
     for (int y = y0; y <= y1; ++y) {
         Int e0 = row0, e1 = row1, e2 = row2;
         float z = s.z[0] + static_cast<float>(e1) * dz1 + static_cast<float>(e2) * dz2;
-        VisKey* key = &tile.keys[(y - ty) * tile_size + (x0 - tx)];
-        for (int x = x0; x <= x1; ++x, ++key) {
+        int first = (y - ty) * tile_size + (x0 - tx);
+        float* depth = &tile.depth[first];
+        uint32_t* tri = &tile.triangle[first];
+        for (int x = x0; x <= x1; ++x, ++depth, ++tri) {
             if (e0 >= bias0 && e1 >= bias1 && e2 >= bias2) {
-                VisKey k = make_key(glm::clamp(z, 0.0f, 1.0f), s.triangle);
-                if (k < *key) *key = k;
+                float zc = glm::clamp(z, 0.0f, 1.0f);
+                if (zc < *depth) {  // GL_LESS; the tile sees its triangles in primitive order
+                    *depth = zc;
+                    *tri = s.triangle;
+                }
             }
             e0 += dx0;
             e1 += dx1;
@@ -310,7 +402,7 @@ void Rasterizer::Impl::vertex_stage(const scene::Scene& scene, const Mat4& clip_
         ObjectTransform transform(object);
         size_t base = object_vertex_base[o];
         tbb::parallel_for(
-            tbb::blocked_range<size_t>(0, object.mesh.vertex_count(), 4096),
+            tbb::blocked_range<size_t>(0, object.mesh.vertex_count(), 1024),
             [&](const tbb::blocked_range<size_t>& r) {
                 for (size_t i = r.begin(); i != r.end(); ++i) {
                     Vec3 p = transform.position(object.mesh.positions[i]);
@@ -348,21 +440,13 @@ void Rasterizer::Impl::emit(Bins& out, uint32_t triangle, const WindowVertex* v)
     }
     s.inv_area = 1.0f / static_cast<float>(area);
     s.triangle = triangle;
-    // Pixels whose centres (x + 0.5) lie in the bounding box, clamped to the frame.
-    constexpr int32_t half = subpixel_one / 2;
-    int32_t min_x = std::min({s.x[0], s.x[1], s.x[2]}), max_x = std::max({s.x[0], s.x[1], s.x[2]});
-    int32_t min_y = std::min({s.y[0], s.y[1], s.y[2]}), max_y = std::max({s.y[0], s.y[1], s.y[2]});
-    s.px0 = std::max(0, (min_x - half + subpixel_one - 1) >> subpixel_bits);
-    s.px1 = std::min(frame.width - 1, (max_x - half) >> subpixel_bits);
-    s.py0 = std::max(0, (min_y - half + subpixel_one - 1) >> subpixel_bits);
-    s.py1 = std::min(frame.height - 1, (max_y - half) >> subpixel_bits);
-    if (s.px0 > s.px1 || s.py0 > s.py1) return;  // covers no pixel centre
-    s.small = max_x - min_x < (1 << 14) && max_y - min_y < (1 << 14);
-    auto index = static_cast<uint32_t>(out.setups.size());
-    out.setups.push_back(s);
-    for (int ty = s.py0 / tile_size; ty <= s.py1 / tile_size; ++ty) {
-        for (int tx = s.px0 / tile_size; tx <= s.px1 / tile_size; ++tx) {
-            out.tiles[static_cast<size_t>(ty * frame.tiles_x + tx)].push_back(index);
+    TriangleSetup::Box box = s.pixel_box(frame.width, frame.height);
+    if (box.empty()) return;  // covers no pixel centre
+    s.small = std::max({s.x[0], s.x[1], s.x[2]}) - std::min({s.x[0], s.x[1], s.x[2]}) < (1 << 14) &&
+              std::max({s.y[0], s.y[1], s.y[2]}) - std::min({s.y[0], s.y[1], s.y[2]}) < (1 << 14);
+    for (int ty = box.y0 / tile_size; ty <= box.y1 / tile_size; ++ty) {
+        for (int tx = box.x0 / tile_size; tx <= box.x1 / tile_size; ++tx) {
+            out.tiles[static_cast<size_t>(ty * frame.tiles_x + tx)].push_back(s);
         }
     }
 }
@@ -420,13 +504,12 @@ void Rasterizer::Impl::triangle_stage(const scene::Scene& scene) {
     size_t total = object_triangle_base.back();
     back_facing.resize(total);
     size_t n_tiles = static_cast<size_t>(frame.tiles_x) * frame.tiles_y;
-    // The split into tasks only affects speed: each tile takes the minimum of its keys, which
-    // does not depend on the order the triangles arrive in.
-    size_t n_tasks = std::clamp<size_t>(total / 4096, 1, 32);
+    // The split into tasks only affects speed: every tile still receives its triangles in
+    // primitive order (tasks in order, each in order), so depth ties resolve as in OpenGL.
+    size_t n_tasks = std::clamp<size_t>(total / 1024, 1, 64);
     bins.resize(n_tasks);
     tbb::parallel_for(size_t(0), n_tasks, [&](size_t task) {
         Bins& out = bins[task];
-        out.setups.clear();
         out.tiles.resize(n_tiles);
         for (auto& tile : out.tiles) tile.clear();
         size_t first = total * task / n_tasks, end = total * (task + 1) / n_tasks;
@@ -445,12 +528,12 @@ void Rasterizer::Impl::tile_stage(const scene::Scene& scene, const LightingConte
     int tx1 = std::min(tx + tile_size, frame.width) - 1;
     int ty1 = std::min(ty + tile_size, frame.height) - 1;
     TileBuffer buffer;
-    std::fill(std::begin(buffer.keys), std::end(buffer.keys), empty_key);
+    buffer.clear();
     for (const Bins& b : bins) {
-        for (uint32_t index : b.tiles[static_cast<size_t>(tile)]) {
-            const TriangleSetup& s = b.setups[index];
-            int x0 = std::max(s.px0, tx), y0 = std::max(s.py0, ty);
-            int x1 = std::min(s.px1, tx1), y1 = std::min(s.py1, ty1);
+        for (const TriangleSetup& s : b.tiles[static_cast<size_t>(tile)]) {
+            TriangleSetup::Box box = s.pixel_box(frame.width, frame.height);
+            int x0 = std::max(box.x0, tx), y0 = std::max(box.y0, ty);
+            int x1 = std::min(box.x1, tx1), y1 = std::min(box.y1, ty1);
             if (s.small) {
                 rasterize<int32_t>(s, x0, y0, x1, y1, tx, ty, buffer);
             } else {
@@ -460,8 +543,9 @@ void Rasterizer::Impl::tile_stage(const scene::Scene& scene, const LightingConte
     }
     if (keep_visibility) {
         for (int y = ty; y <= ty1; ++y) {
-            std::copy_n(&buffer.keys[(y - ty) * tile_size], tx1 - tx + 1,
-                        &frame.visibility[static_cast<size_t>(y) * frame.width + tx]);
+            size_t row = static_cast<size_t>(y) * frame.width + tx;
+            std::copy_n(&buffer.depth[(y - ty) * tile_size], tx1 - tx + 1, &frame.depth[row]);
+            std::copy_n(&buffer.triangle[(y - ty) * tile_size], tx1 - tx + 1, &frame.visible[row]);
         }
     }
     if (out) resolve_tile(scene, ctx, buffer, tx, ty, tx1, ty1, *out);
@@ -472,62 +556,74 @@ void Rasterizer::Impl::resolve_tile(const scene::Scene& scene, const LightingCon
                                     image::Image& out) const {
     const scene::ShadingMode mode = scene.render.shading;
     const bool provoking = scene.render.flat_rule == scene::FlatRule::Provoking;
-    // Neighbouring pixels mostly show the same triangle: keep what depends on it alone.
-    uint32_t last = std::numeric_limits<uint32_t>::max();
-    uint32_t object = 0;
-    std::array<uint32_t, 3> c{};
-    WeightPlanes planes{};
-    bool flip = false;
-    Color flat{0.0f};
+    // What depends on the triangle alone, kept while neighbouring pixels show the same one.
+    struct Current {
+        uint32_t triangle = std::numeric_limits<uint32_t>::max();
+        uint32_t object = 0;
+        WeightPlanes planes{};
+        Color flat{0.0f};
+        Color color[3]{};             // Gouraud: the vertex colours
+        Vec3 position[3]{}, normal[3]{};  // Phong: the vertex attributes
+        const scene::Material* material = nullptr;
+        bool flip = false;
+    } cur;
     for (int y = y0; y <= y1; ++y) {
+        Color* row = &out.at(0, y);
+        const uint32_t* visible = &buffer.triangle[(y - y0) * tile_size];
         for (int x = x0; x <= x1; ++x) {
-            VisKey key = buffer.keys[(y - y0) * tile_size + (x - x0)];
-            if (key == empty_key) {
-                out.at(x, y) = scene.image.background;
+            uint32_t t = visible[x - x0];
+            if (t == no_triangle) {
+                row[x] = scene.image.background;
                 continue;
             }
-            uint32_t t = key_triangle(key);
-            if (t != last) {
-                last = t;
-                if (t < object_triangle_base[object] || t >= object_triangle_base[object + 1]) {
-                    object = object_of(t);
+            if (t != cur.triangle) {
+                cur.triangle = t;
+                if (t < object_triangle_base[cur.object] ||
+                    t >= object_triangle_base[cur.object + 1]) {
+                    cur.object = object_of(t);
                 }
-                c = corners(scene, object, t);
-                flip = back_facing[t] && ctx.two_sided;
+                auto c = corners(scene, cur.object, t);
+                cur.flip = back_facing[t] && ctx.two_sided;
+                cur.material = &scene.materials[scene.objects[cur.object].material];
                 if (mode == scene::ShadingMode::Flat) {
                     // One evaluation per triangle (recomputed, identically, in another tile).
                     if (provoking) {
                         // GL_FLAT: the colour computed at the triangle's last vertex.
-                        flat = flip ? vertices.back[c[2]] : vertices.front[c[2]];
+                        cur.flat = cur.flip ? vertices.back[c[2]] : vertices.front[c[2]];
                     } else {
                         FacePoint f = face_point(vertices.position[c[0]],
                                                  vertices.position[c[1]],
                                                  vertices.position[c[2]]);
-                        flat = ctx.shade(f.centroid, flip ? -f.normal : f.normal,
-                                         scene.materials[scene.objects[object].material]);
+                        cur.flat = ctx.shade(f.centroid, cur.flip ? -f.normal : f.normal,
+                                             *cur.material);
                     }
                 } else {
-                    planes = weight_planes(vertices.clip[c[0]], vertices.clip[c[1]],
-                                           vertices.clip[c[2]]);
+                    cur.planes = weight_planes(vertices.clip[c[0]], vertices.clip[c[1]],
+                                               vertices.clip[c[2]]);
+                    for (int k = 0; k < 3; ++k) {
+                        if (mode == scene::ShadingMode::Gouraud) {
+                            cur.color[k] = cur.flip ? vertices.back[c[k]] : vertices.front[c[k]];
+                        } else {
+                            cur.position[k] = vertices.position[c[k]];
+                            cur.normal[k] = vertices.normal[c[k]];
+                        }
+                    }
                 }
             }
             if (mode == scene::ShadingMode::Flat) {
-                out.at(x, y) = flat;
+                row[x] = cur.flat;
                 continue;
             }
-            Vec3 w = perspective_weights(planes, frame.ndc_of_pixel(x, y));
+            Vec3 w = perspective_weights(cur.planes, frame.ndc_of_pixel(x, y));
             if (mode == scene::ShadingMode::Gouraud) {
-                const std::vector<Color>& col = flip ? vertices.back : vertices.front;
-                out.at(x, y) = w.x * col[c[0]] + w.y * col[c[1]] + w.z * col[c[2]];
+                row[x] = w.x * cur.color[0] + w.y * cur.color[1] + w.z * cur.color[2];
                 continue;
             }
             // Phong shading: position and normal interpolated, the normal renormalised.
-            Vec3 p = w.x * vertices.position[c[0]] + w.y * vertices.position[c[1]] +
-                     w.z * vertices.position[c[2]];
-            Vec3 n = glm::normalize(w.x * vertices.normal[c[0]] + w.y * vertices.normal[c[1]] +
-                                    w.z * vertices.normal[c[2]]);
-            out.at(x, y) =
-                ctx.shade(p, flip ? -n : n, scene.materials[scene.objects[object].material]);
+            Vec3 p = w.x * cur.position[0] + w.y * cur.position[1] + w.z * cur.position[2];
+            Vec3 n = glm::normalize(w.x * cur.normal[0] + w.y * cur.normal[1] +
+                                    w.z * cur.normal[2]);
+            row[x] = ctx.shade(p, cur.flip ? -n : n, *cur.material);
         }
     }
 }
@@ -538,6 +634,7 @@ void Rasterizer::Impl::prepare(const scene::Scene& scene, int width, int height,
     frame.height = height;
     frame.tiles_x = (width + tile_size - 1) / tile_size;
     frame.tiles_y = (height + tile_size - 1) / tile_size;
+    frame.ndc_per_pixel = {2.0f / static_cast<float>(width), 2.0f / static_cast<float>(height)};
     // Keep fixed-point coordinates within 2^28 so that edge products fit in 64 bits: window
     // coordinates stay within (guard + 1) / 2 frame sizes of the origin.
     frame.guard = std::max(
@@ -589,20 +686,21 @@ std::optional<PixelProbe> Rasterizer::probe(const scene::Scene& scene, int x, in
     return m_impl->in_arena(options.threads, [&]() -> std::optional<PixelProbe> {
         Impl& impl = *m_impl;
         impl.prepare(scene, scene.image.width, scene.image.height, ctx);
-        impl.frame.visibility.assign(static_cast<size_t>(impl.frame.width) * impl.frame.height,
-                                     empty_key);
+        size_t pixels = static_cast<size_t>(impl.frame.width) * impl.frame.height;
+        impl.frame.depth.assign(pixels, 1.0f);
+        impl.frame.visible.assign(pixels, no_triangle);
         impl.tile_stage(scene, ctx, (y / tile_size) * impl.frame.tiles_x + x / tile_size, nullptr,
                         true);
-        VisKey key = m_impl->frame.visibility[static_cast<size_t>(y) * scene.image.width + x];
-        if (key == empty_key) return std::nullopt;
-        uint32_t t = key_triangle(key);
+        size_t pixel = static_cast<size_t>(y) * scene.image.width + x;
+        uint32_t t = impl.frame.visible[pixel];
+        if (t == no_triangle) return std::nullopt;
         uint32_t object = m_impl->object_of(t);
         auto c = impl.corners(scene, object, t);
         WeightPlanes planes = weight_planes(impl.vertices.clip[c[0]], impl.vertices.clip[c[1]],
                                             impl.vertices.clip[c[2]]);
         return PixelProbe{object, t - impl.object_triangle_base[object],
                           perspective_weights(planes, impl.frame.ndc_of_pixel(x, y)),
-                          impl.back_facing[t] != 0, key_depth(key)};
+                          impl.back_facing[t] != 0, impl.frame.depth[pixel]};
     });
 }
 

@@ -12,6 +12,7 @@ PreparedLight prepare_light(const scene::Light& light) {
     p.diffuse = light.diffuse;
     p.specular = light.specular;
     p.attenuation = light.attenuation;
+    p.attenuated = light.attenuation != Vec3(1.0f, 0.0f, 0.0f);
     p.spot = light.spot_cutoff != 180.0f;
     p.spot_direction = glm::normalize(light.spot_direction);
     p.spot_exponent = light.spot_exponent;

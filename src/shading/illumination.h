@@ -47,6 +47,7 @@ struct PreparedLight {
     bool directional;   ///< w = 0
     Color ambient, diffuse, specular;
     Vec3 attenuation;   ///< kc, kl, kq
+    bool attenuated;    ///< attenuation != (1, 0, 0)
     bool spot;          ///< spot_cutoff != 180
     Vec3 spot_direction;  ///< unit
     float spot_exponent;
@@ -92,11 +93,14 @@ inline LightTerm light_term(IlluminationModel model, const Vec3& p, const Vec3& 
     } else {
         Vec3 to_light = light.position - p;
         t.distance = glm::length(to_light);
-        t.l = t.distance > 0.0f ? to_light / t.distance : n;
-        // f_att = 1 / (kc + kl d + kq d^2)
-        float d = t.distance;
-        t.attenuation =
-            1.0f / (light.attenuation.x + light.attenuation.y * d + light.attenuation.z * d * d);
+        // One division and three products rather than three divisions.
+        t.l = t.distance > 0.0f ? to_light * (1.0f / t.distance) : n;
+        // f_att = 1 / (kc + kl d + kq d^2); skipped (exactly 1) for OpenGL's default [1, 0, 0].
+        if (light.attenuated) {
+            float d = t.distance;
+            t.attenuation = 1.0f / (light.attenuation.x + light.attenuation.y * d +
+                                    light.attenuation.z * d * d);
+        }
     }
     if (light.spot) {
         // The cosine between the spot axis and the ray from the light to the point.
