@@ -55,6 +55,9 @@ constexpr uint32_t no_triangle = std::numeric_limits<uint32_t>::max();
 struct WindowVertex {
     int32_t x, y;  ///< fixed point, 1/256 pixel, row 0 at the top
     float z;       ///< window depth in [0, 1]
+    /// Clip-plane bits the vertex is outside of; x, y, z are valid only where this is 0. Kept
+    /// here so that triangle setup reads one 16-byte record per vertex.
+    uint32_t outcode;
 };
 
 /// Clip-plane outcode bits: near, far, then the guard band left, right, bottom, top.
@@ -137,7 +140,7 @@ struct Frame {
         // Round to the nearest 1/256 pixel (lrint: one instruction with -fno-math-errno).
         return {static_cast<int32_t>(std::lrint(fx * subpixel_one)),
                 static_cast<int32_t>(std::lrint(fy * subpixel_one)),
-                glm::clamp(ndc.z * 0.5f + 0.5f, 0.0f, 1.0f)};
+                glm::clamp(ndc.z * 0.5f + 0.5f, 0.0f, 1.0f), 0};
     }
     /// Pixel (x, y)'s centre in normalized device coordinates.
     Vec2 ndc_of_pixel(int x, int y) const {
@@ -150,8 +153,7 @@ struct Frame {
 /// Per-vertex outputs of the vertex stage, for all objects, in one array each.
 struct Vertices {
     std::vector<Vec4> clip;
-    std::vector<WindowVertex> window;  ///< valid where outcode is 0
-    std::vector<uint8_t> outcode;
+    std::vector<WindowVertex> window;
     std::vector<Vec3> position;  ///< world space
     std::vector<Vec3> normal;    ///< world space, unit
     std::vector<Color> front;    ///< Gouraud / provoking flat: lit with n
@@ -199,7 +201,9 @@ struct Rasterizer::Impl {
                       const LightingContext& ctx);
     void triangle_stage(const scene::Scene& scene);
     void setup_triangle(Bins& out, uint32_t triangle, const uint32_t corner[3]) const;
-    void emit(Bins& out, uint32_t triangle, const WindowVertex* v) const;
+    /// Sets up and bins one (piece of a) triangle; `set_facing`: record its facing from the
+    /// window-space orientation (unclipped triangles).
+    void emit(Bins& out, uint32_t triangle, const WindowVertex* v, bool set_facing) const;
     /// Rasterizes and shades one tile into `out` (when given) and, when `keep_visibility`,
     /// copies its depth and visible triangles to the frame's.
     void tile_stage(const scene::Scene& scene, const LightingContext& ctx, int tile,
@@ -389,7 +393,6 @@ void Rasterizer::Impl::vertex_stage(const scene::Scene& scene, const Mat4& clip_
                            scene.render.flat_rule == scene::FlatRule::Provoking);
     vertices.clip.resize(n);
     vertices.window.resize(n);
-    vertices.outcode.resize(n);
     vertices.position.resize(n);
     vertices.normal.resize(n);
     vertices.front.resize(lit_per_vertex ? n : 0);
@@ -411,9 +414,10 @@ void Rasterizer::Impl::vertex_stage(const scene::Scene& scene, const Mat4& clip_
                     vertices.normal[base + i] = nrm;
                     Vec4 clip = clip_from_world * Vec4(p, 1.0f);
                     vertices.clip[base + i] = clip;
-                    auto code = static_cast<uint8_t>(Frame::outcode(planes, clip));
-                    vertices.outcode[base + i] = code;
-                    if (code == 0) vertices.window[base + i] = frame.to_window(clip);
+                    unsigned code = Frame::outcode(planes, clip);
+                    WindowVertex& w = vertices.window[base + i];
+                    if (code == 0) w = frame.to_window(clip);
+                    w.outcode = code;
                     if (lit_per_vertex) {
                         vertices.front[base + i] = ctx.shade(p, nrm, material);
                         if (ctx.two_sided) vertices.back[base + i] = ctx.shade(p, -nrm, material);
@@ -423,7 +427,8 @@ void Rasterizer::Impl::vertex_stage(const scene::Scene& scene, const Mat4& clip_
     }
 }
 
-void Rasterizer::Impl::emit(Bins& out, uint32_t triangle, const WindowVertex* v) const {
+void Rasterizer::Impl::emit(Bins& out, uint32_t triangle, const WindowVertex* v,
+                            bool set_facing) const {
     TriangleSetup s;
     for (int k = 0; k < 3; ++k) {
         s.x[k] = v[k].x;
@@ -432,6 +437,8 @@ void Rasterizer::Impl::emit(Bins& out, uint32_t triangle, const WindowVertex* v)
     }
     int64_t area = edge(s.x[0], s.y[0], s.x[1], s.y[1], s.x[2], s.y[2]);
     if (area == 0) return;  // no pixel of a zero-area triangle is drawn
+    // Counter-clockwise in OpenGL's y-up window is front: a negative area in y-down rows.
+    if (set_facing) const_cast<uint8_t&>(back_facing[triangle]) = area > 0;
     if (area < 0) {
         std::swap(s.x[1], s.x[2]);
         std::swap(s.y[1], s.y[2]);
@@ -453,25 +460,22 @@ void Rasterizer::Impl::emit(Bins& out, uint32_t triangle, const WindowVertex* v)
 
 void Rasterizer::Impl::setup_triangle(Bins& bins_out, uint32_t triangle,
                                       const uint32_t corner[3]) const {
-    unsigned c0 = vertices.outcode[corner[0]], c1 = vertices.outcode[corner[1]],
-             c2 = vertices.outcode[corner[2]];
-    if (c0 & c1 & c2) return;  // entirely outside one plane (or not finite)
+    WindowVertex w[3] = {vertices.window[corner[0]], vertices.window[corner[1]],
+                         vertices.window[corner[2]]};
+    if (w[0].outcode & w[1].outcode & w[2].outcode) return;  // outside one plane, or not finite
+    unsigned outside_any = w[0].outcode | w[1].outcode | w[2].outcode;
+    if (!outside_any) {
+        emit(bins_out, triangle, w, true);
+        return;
+    }
     const Vec4 &a = vertices.clip[corner[0]], &b = vertices.clip[corner[1]],
                &c = vertices.clip[corner[2]];
     if (!is_finite(a) || !is_finite(b) || !is_finite(c)) return;  // NaN or infinite: nothing
     // Facing from the homogeneous determinant det[xyw]: its sign is the window-space
     // orientation of the visible part, also when the triangle crosses the near plane.
-    // Counter-clockwise in OpenGL's y-up window is front.
+    // Counter-clockwise in OpenGL's y-up window is front. One task writes each triangle's byte.
     float det = glm::dot(Vec3(a.x, a.y, a.w), glm::cross(Vec3(b.x, b.y, b.w), Vec3(c.x, c.y, c.w)));
-    // One task writes each triangle's byte.
     const_cast<uint8_t&>(back_facing[triangle]) = det < 0.0f;
-    unsigned outside_any = c0 | c1 | c2;
-    if (!outside_any) {
-        WindowVertex w[3] = {vertices.window[corner[0]], vertices.window[corner[1]],
-                             vertices.window[corner[2]]};
-        emit(bins_out, triangle, w);
-        return;
-    }
     // Sutherland-Hodgman in homogeneous clip space. A triangle clipped by 6 planes has at most
     // 9 vertices.
     const auto planes = frame.clip_planes();
@@ -494,9 +498,9 @@ void Rasterizer::Impl::setup_triangle(Bins& bins_out, uint32_t triangle,
         count = n_out;
     }
     for (int i = 1; i + 1 < count; ++i) {
-        WindowVertex w[3] = {frame.to_window(in[0]), frame.to_window(in[i]),
-                             frame.to_window(in[i + 1])};
-        emit(bins_out, triangle, w);
+        WindowVertex piece[3] = {frame.to_window(in[0]), frame.to_window(in[i]),
+                                 frame.to_window(in[i + 1])};
+        emit(bins_out, triangle, piece, false);
     }
 }
 
