@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cctype>
 #include <cstdint>
 #include <cstdio>
 #include <vector>
@@ -17,15 +18,38 @@ namespace {
 // most machines; say so up front rather than fail inside an allocation.
 constexpr int64_t max_samples = int64_t{1} << 30;
 
-// The values reach these already checked and lower-cased by CLI11 (add_override_options).
-scene::ShadingMode parse_shading(const std::string& s) {
+std::string lower(std::string s) {
+    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+}
+
+/// A CLI11 check that accepts any of `names`, case-insensitively, and lists them otherwise.
+/// (Done here rather than with CLI::IsMember(..., CLI::ignore_case) as a transform, which gave
+/// the option no value in the sanitizer build.)
+CLI::Validator one_of(std::vector<std::string> names) {
+    std::string list;
+    for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+    return CLI::Validator(
+        [names, list](std::string& value) -> std::string {
+            for (const std::string& n : names) {
+                if (lower(value) == n) return {};
+            }
+            return fmt::format("\"{}\" is not one of: {}", value, list);
+        },
+        "{" + list + "}");
+}
+
+// The values reach these already checked by one_of (add_override_options), in any case.
+scene::ShadingMode parse_shading(const std::string& value) {
+    std::string s = lower(value);
     if (s == "flat") return scene::ShadingMode::Flat;
     if (s == "gouraud") return scene::ShadingMode::Gouraud;
     if (s == "phong") return scene::ShadingMode::Phong;
     throw UsageError(fmt::format("--shading: unknown shading \"{}\"", s));
 }
 
-scene::IlluminationModel parse_model(const std::string& s) {
+scene::IlluminationModel parse_model(const std::string& value) {
+    std::string s = lower(value);
     if (s == "phong") return scene::IlluminationModel::Phong;
     if (s == "blinn-phong") return scene::IlluminationModel::BlinnPhong;
     if (s == "lambert") return scene::IlluminationModel::Lambert;
@@ -36,8 +60,7 @@ scene::IlluminationModel parse_model(const std::string& s) {
 }  // namespace
 
 void add_override_options(CLI::App& cmd, SceneOverrides& o) {
-    // CLI11 checks each value and names the flag in its message. IsMember as a transform (not
-    // a check, whose result CLI11 discards) rewrites "FLAT" to "flat" for the parse_* above.
+    // CLI11 checks each value and names the flag in its message.
     cmd.add_option("--width", o.width, "Image width in pixels (overrides [image] width)")
         ->check(CLI::Range(1, 32768))
         ->group("Scene overrides");
@@ -45,15 +68,15 @@ void add_override_options(CLI::App& cmd, SceneOverrides& o) {
         ->check(CLI::Range(1, 32768))
         ->group("Scene overrides");
     cmd.add_option("--shading", o.shading, "Shading: flat, gouraud or phong (overrides [render])")
-        ->transform(CLI::IsMember({"flat", "gouraud", "phong"}, CLI::ignore_case))
+        ->check(one_of({"flat", "gouraud", "phong"}))
         ->group("Scene overrides");
     cmd.add_option("--model", o.model,
                    "Illumination model: phong, blinn-phong, lambert or opengl (overrides [render])")
-        ->transform(CLI::IsMember({"phong", "blinn-phong", "lambert", "opengl"}, CLI::ignore_case))
+        ->check(one_of({"phong", "blinn-phong", "lambert", "opengl"}))
         ->group("Scene overrides");
     cmd.add_option("--encoding", o.encoding,
                    "PNG encoding: raw or srgb (overrides [image] encoding)")
-        ->transform(CLI::IsMember({"raw", "srgb"}, CLI::ignore_case))
+        ->check(one_of({"raw", "srgb"}))
         ->group("Scene overrides");
     cmd.add_option("--aa", o.aa, "Anti-aliasing: N x N samples per pixel, box-filtered")
         ->check(CLI::Range(1, 16))
@@ -75,8 +98,10 @@ scene::Scene load_scene_with_overrides(const std::filesystem::path& path,
     if (o.height) scene.image.height = *o.height;
     if (o.shading) scene.render.shading = parse_shading(*o.shading);
     if (o.model) scene.render.model = parse_model(*o.model);
-    if (o.encoding) scene.image.encoding = *o.encoding == "raw" ? scene::Encoding::Raw
-                                                                  : scene::Encoding::Srgb;
+    if (o.encoding) {
+        scene.image.encoding = lower(*o.encoding) == "raw" ? scene::Encoding::Raw
+                                                           : scene::Encoding::Srgb;
+    }
 
     int64_t samples = int64_t{scene.image.width} * scene.image.height * o.aa * o.aa;
     if (samples > max_samples) {
