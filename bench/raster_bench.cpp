@@ -18,6 +18,7 @@
 #include <map>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "image/image.h"
 #include "raster/rasterizer.h"
@@ -107,8 +108,14 @@ class RatioReporter : public benchmark::ConsoleReporter {
 public:
     void ReportRuns(const std::vector<Run>& runs) override {
         for (const Run& run : runs) {
-            if (run.error_occurred || run.run_type != Run::RT_Iteration) continue;
-            m_seconds[run.benchmark_name()] = run.GetAdjustedRealTime();
+            // With repetitions, the median of each benchmark's repetitions; else its one run.
+            bool use = run.run_type == Run::RT_Aggregate ? run.aggregate_name == "median"
+                                                         : run.repetitions <= 1;
+            if (run.error_occurred || !use) continue;
+            // "illum/sphere16k_512/phong/min_time:2.000/real_time" -> "illum/sphere16k_512/phong"
+            std::string name = run.benchmark_name();
+            name = name.substr(0, name.find("/min_time"));
+            m_seconds[name] = run.GetAdjustedRealTime();
         }
         ConsoleReporter::ReportRuns(runs);
     }
@@ -121,7 +128,7 @@ public:
             std::string peer = "llvmpipe/" + name.substr(6);
             auto it = m_seconds.find(peer);
             if (it == m_seconds.end()) continue;
-            std::printf("  %-28s illum %8.2f fps   llvmpipe %8.2f fps   ratio %.2fx\n",
+            std::printf("  %-24s illum %8.2f fps   llvmpipe %8.2f fps   ratio %.2fx\n",
                         name.substr(6).c_str(), 1.0 / seconds * time_unit_scale(),
                         1.0 / it->second * time_unit_scale(), it->second / seconds);
         }
@@ -154,6 +161,19 @@ int main(int argc, char** argv) {
                 ->MinTime(2.0);
         }
     }
+    // Shared machines are noisy: by default each benchmark runs 3 times, the repetitions of all
+    // benchmarks randomly interleaved, and the ratio uses the medians. Flags given override.
+    std::vector<char*> args(argv, argv + argc);
+    bool has_repetitions = false;
+    for (char* a : args) has_repetitions |= std::string(a).rfind("--benchmark_repetitions", 0) == 0;
+    std::string repetitions = "--benchmark_repetitions=3";
+    std::string interleave = "--benchmark_enable_random_interleaving=true";
+    if (!has_repetitions) {
+        args.push_back(repetitions.data());
+        args.push_back(interleave.data());
+    }
+    argc = static_cast<int>(args.size());
+    argv = args.data();
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
     RatioReporter reporter;

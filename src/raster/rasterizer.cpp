@@ -63,13 +63,6 @@ struct WindowVertex {
 /// Clip-plane outcode bits: near, far, then the guard band left, right, bottom, top.
 constexpr int n_clip_planes = 6;
 
-/// A clipped vertex: its clip-space position and its weights over the original triangle's
-/// corners.
-struct ClipVertex {
-    Vec4 clip;
-    Vec3 weights;
-};
-
 /// A triangle ready to rasterize: fixed-point window coordinates ordered so that its doubled
 /// signed area is positive, and the pixels whose centres its bounding box holds.
 struct TriangleSetup {
@@ -393,8 +386,11 @@ void Rasterizer::Impl::vertex_stage(const scene::Scene& scene, const Mat4& clip_
                            scene.render.flat_rule == scene::FlatRule::Provoking);
     vertices.clip.resize(n);
     vertices.window.resize(n);
-    vertices.position.resize(n);
-    vertices.normal.resize(n);
+    // Shading from the interpolated point (Phong) or the face (flat, face rule) needs the
+    // world-space attributes; vertex-lit shading needs only the colours.
+    const bool keep_attributes = !lit_per_vertex;
+    vertices.position.resize(keep_attributes ? n : 0);
+    vertices.normal.resize(keep_attributes ? n : 0);
     vertices.front.resize(lit_per_vertex ? n : 0);
     vertices.back.resize(lit_per_vertex && ctx.two_sided ? n : 0);
 
@@ -410,8 +406,10 @@ void Rasterizer::Impl::vertex_stage(const scene::Scene& scene, const Mat4& clip_
                 for (size_t i = r.begin(); i != r.end(); ++i) {
                     Vec3 p = transform.position(object.mesh.positions[i]);
                     Vec3 nrm = transform.normal(object.mesh.normals[i]);
-                    vertices.position[base + i] = p;
-                    vertices.normal[base + i] = nrm;
+                    if (keep_attributes) {
+                        vertices.position[base + i] = p;
+                        vertices.normal[base + i] = nrm;
+                    }
                     Vec4 clip = clip_from_world * Vec4(p, 1.0f);
                     vertices.clip[base + i] = clip;
                     unsigned code = Frame::outcode(planes, clip);
