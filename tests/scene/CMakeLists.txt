@@ -1,1 +1,2 @@
-illum_test(scene_test SOURCES primitives_test.cpp camera_test.cpp LIBS illum_scene)
+illum_test(scene_test SOURCES primitives_test.cpp camera_test.cpp normals_test.cpp subdivision_test.cpp
+  LIBS illum_scene)

@@ -1,0 +1,364 @@
+#include "scene/normals.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace illum::scene {
+
+namespace {
+
+constexpr uint32_t none = std::numeric_limits<uint32_t>::max();
+
+// Union-find over a small local index range, smaller index as root (so the root is the first
+// corner in triangle order).
+struct LocalUnionFind {
+    std::vector<uint32_t> parent;
+    void reset(size_t n) {
+        parent.resize(n);
+        for (size_t i = 0; i < n; ++i) parent[i] = static_cast<uint32_t>(i);
+    }
+    uint32_t find(uint32_t i) {
+        while (parent[i] != i) {
+            parent[i] = parent[parent[i]];  // path halving
+            i = parent[i];
+        }
+        return i;
+    }
+    void join(uint32_t a, uint32_t b) {
+        a = find(a);
+        b = find(b);
+        if (a < b) {
+            parent[b] = a;
+        } else if (b < a) {
+            parent[a] = b;
+        }
+    }
+};
+
+bool usable_normal(const Vec3& n) {
+    float len = glm::length(n);
+    return std::isfinite(len) && len > 0.0f;
+}
+
+}  // namespace
+
+std::string to_string(NormalWeighting weighting) {
+    switch (weighting) {
+        case NormalWeighting::Average: return "average";
+        case NormalWeighting::Area: return "area";
+        case NormalWeighting::Angle: return "angle";
+    }
+    return "unknown";
+}
+
+std::optional<NormalWeighting> normal_weighting_from_string(std::string_view name) {
+    if (name == "average") return NormalWeighting::Average;
+    if (name == "area") return NormalWeighting::Area;
+    if (name == "angle") return NormalWeighting::Angle;
+    return std::nullopt;
+}
+
+std::vector<uint32_t> weld_positions(std::span<const Vec3> positions) {
+    const size_t n = positions.size();
+    if (n >= none) throw std::length_error("weld_positions: more than 2^32 - 1 positions");
+    std::vector<uint32_t> weld(n);
+    Vec3 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
+    uint32_t first_finite = none;
+    for (size_t i = 0; i < n; ++i) {
+        weld[i] = static_cast<uint32_t>(i);
+        if (!is_finite(positions[i])) continue;
+        if (first_finite == none) first_finite = static_cast<uint32_t>(i);
+        lo = glm::min(lo, positions[i]);
+        hi = glm::max(hi, positions[i]);
+    }
+    if (first_finite == none) return weld;
+    const float eps = weld_relative_tolerance * glm::length(hi - lo);
+    if (!(eps > 0.0f)) {
+        // All finite positions are one point (or the box overflowed float): exact comparison.
+        for (size_t i = 0; i < n; ++i) {
+            if (is_finite(positions[i]) && positions[i] == positions[first_finite]) {
+                weld[i] = first_finite;
+            }
+        }
+        return weld;
+    }
+    // Grid of cells 16 eps wide holding the representatives (first of each welded set), which lie
+    // more than eps apart; a point is compared with its own cell and, along each axis, with the
+    // neighbouring cell only when it lies within eps of that side (1 in 8 points per axis, so
+    // about 1.4 cells per point). At most 1e6 / 16 cells per axis, so a cell key packs exactly
+    // into 64 bits. The cells live in an open-addressing table
+    // (linear probing) of chain heads: std::unordered_map was ten times slower here.
+    const float cell = 16.0f * eps;
+    auto key = [](std::array<int64_t, 3> c) {
+        return static_cast<uint64_t>(c[0] + 1) | (static_cast<uint64_t>(c[1] + 1) << 21) |
+               (static_cast<uint64_t>(c[2] + 1) << 42);
+    };
+    int bits = 4;
+    while ((size_t{1} << bits) < 2 * n) ++bits;
+    const size_t mask = (size_t{1} << bits) - 1;
+    auto slot_of = [bits](uint64_t k) {
+        return static_cast<size_t>((k * 0x9E3779B97F4A7C15ull) >> (64 - bits));
+    };
+    std::vector<uint32_t> table(mask + 1, none);  // chain head per occupied slot
+    std::vector<uint64_t> rep_key(n);             // cell of each representative
+    std::vector<uint32_t> next(n, none);          // chain of representatives in a cell
+    // The slot holding cell k, or the empty slot where it would go.
+    auto find_slot = [&](uint64_t k) {
+        size_t s = slot_of(k);
+        while (table[s] != none && rep_key[table[s]] != k) s = (s + 1) & mask;
+        return s;
+    };
+    for (size_t i = 0; i < n; ++i) {
+        const Vec3& p = positions[i];
+        if (!is_finite(p)) continue;
+        Vec3 local = (p - lo) / cell;
+        std::array<int64_t, 3> c{};
+        std::array<int, 3> lo_side{}, hi_side{};
+        for (int a = 0; a < 3; ++a) {
+            float f = std::floor(local[a]);
+            c[a] = static_cast<int64_t>(f);
+            float frac = (local[a] - f) * cell;
+            lo_side[a] = frac <= eps ? -1 : 0;
+            hi_side[a] = frac >= cell - eps ? 1 : 0;
+        }
+        uint32_t found = none;
+        auto search = [&](size_t s) {
+            for (uint32_t r = table[s]; r != none; r = next[r]) {
+                Vec3 d = glm::abs(positions[r] - p);
+                if (d.x <= eps && d.y <= eps && d.z <= eps && r < found) found = r;
+            }
+        };
+        const uint64_t own = key(c);
+        const size_t own_slot = find_slot(own);
+        search(own_slot);  // the own cell first: exact duplicates end here
+        if (found == none) {
+            for (int dx = lo_side[0]; dx <= hi_side[0]; ++dx) {
+                for (int dy = lo_side[1]; dy <= hi_side[1]; ++dy) {
+                    for (int dz = lo_side[2]; dz <= hi_side[2]; ++dz) {
+                        if (dx == 0 && dy == 0 && dz == 0) continue;
+                        search(find_slot(key({c[0] + dx, c[1] + dy, c[2] + dz})));
+                    }
+                }
+            }
+        }
+        if (found != none) {
+            weld[i] = found;
+        } else {
+            rep_key[i] = own;
+            next[i] = table[own_slot];
+            table[own_slot] = static_cast<uint32_t>(i);
+        }
+    }
+    return weld;
+}
+
+std::vector<uint32_t> compute_normals(Mesh& mesh, NormalWeighting weighting,
+                                      float crease_angle_degrees,
+                                      std::span<const uint32_t> smoothing_groups) {
+    const size_t n = mesh.positions.size();
+    if (mesh.indices.size() % 3 != 0) {
+        throw std::invalid_argument(fmt::format(
+            "compute_normals: {} indices is not a whole number of triangles", mesh.indices.size()));
+    }
+    if (mesh.indices.size() >= none) {
+        throw std::length_error("compute_normals: more than 2^32 - 1 indices");
+    }
+    const size_t triangles = mesh.triangle_count();
+    for (size_t c = 0; c < mesh.indices.size(); ++c) {
+        if (mesh.indices[c] >= n) {
+            throw std::invalid_argument(
+                fmt::format("compute_normals: triangle {} uses vertex {}, but the mesh has {}",
+                            c / 3, mesh.indices[c], n));
+        }
+    }
+    if (!smoothing_groups.empty() && smoothing_groups.size() != triangles) {
+        throw std::invalid_argument(
+            fmt::format("compute_normals: {} smoothing groups for {} triangles",
+                        smoothing_groups.size(), triangles));
+    }
+    if (!(crease_angle_degrees >= 0.0f && crease_angle_degrees <= 180.0f)) {
+        throw std::invalid_argument(fmt::format(
+            "compute_normals: crease angle {} is out of range; allowed [0, 180]",
+            crease_angle_degrees));
+    }
+    const bool fully_smooth = crease_angle_degrees >= 180.0f;
+    const float cos_crease = std::cos(radians(crease_angle_degrees));
+    // Group 0 is flat; without groups every face is in group 1.
+    auto group = [&](size_t t) { return smoothing_groups.empty() ? 1u : smoothing_groups[t]; };
+
+    const std::vector<uint32_t> weld = weld_positions(mesh.positions);
+    const auto& idx = mesh.indices;
+    const auto& pos = mesh.positions;
+
+    // Face normals; a face is proper when it has three distinct welded corners and a finite,
+    // non-zero cross product.
+    std::vector<Vec3> face_normal(triangles);
+    std::vector<float> double_area(triangles, 0.0f);
+    std::vector<uint8_t> proper(triangles, 0);
+    for (size_t t = 0; t < triangles; ++t) {
+        uint32_t a = weld[idx[3 * t]], b = weld[idx[3 * t + 1]], c = weld[idx[3 * t + 2]];
+        if (a == b || b == c || c == a) continue;
+        Vec3 cr = glm::cross(pos[b] - pos[a], pos[c] - pos[a]);
+        float len = glm::length(cr);
+        if (!(std::isfinite(len) && len > 0.0f)) continue;
+        face_normal[t] = cr / len;
+        double_area[t] = len;
+        proper[t] = 1;
+    }
+    // Weight of corner (3t + k) of a proper face.
+    auto corner_weight = [&](size_t corner) -> float {
+        size_t t = corner / 3;
+        switch (weighting) {
+            case NormalWeighting::Average: return 1.0f;
+            case NormalWeighting::Area: return double_area[t];
+            case NormalWeighting::Angle: {
+                size_t k = corner % 3;
+                const Vec3& p = pos[weld[idx[corner]]];
+                Vec3 e1 = pos[weld[idx[3 * t + (k + 1) % 3]]] - p;
+                Vec3 e2 = pos[weld[idx[3 * t + (k + 2) % 3]]] - p;
+                // |e1 x e2| is twice the area at every corner; atan2 is accurate at all angles.
+                return std::atan2(double_area[t], glm::dot(e1, e2));
+            }
+        }
+        return 1.0f;
+    };
+
+    // Corners of proper faces around each welded vertex (compressed rows, triangle order).
+    std::vector<uint32_t> offset(n + 1, 0);
+    for (size_t c = 0; c < idx.size(); ++c) {
+        if (proper[c / 3]) ++offset[weld[idx[c]] + 1];
+    }
+    for (size_t v = 0; v < n; ++v) offset[v + 1] += offset[v];
+    std::vector<uint32_t> corners(offset[n]);
+    {
+        std::vector<uint32_t> fill(offset.begin(), offset.end() - 1);
+        for (size_t c = 0; c < idx.size(); ++c) {
+            if (proper[c / 3]) corners[fill[weld[idx[c]]]++] = static_cast<uint32_t>(c);
+        }
+    }
+
+    // Smooth fans around each welded vertex, each with its normal.
+    std::vector<Vec3> fan_normals;
+    std::vector<uint32_t> corner_fan(idx.size(), none);
+    std::vector<uint32_t> first_fan(n, none);  // per welded vertex
+    LocalUnionFind uf;
+    std::vector<std::pair<uint32_t, uint32_t>> across;  // (other welded vertex, local corner)
+    std::vector<std::pair<uint32_t, uint32_t>> group_root;
+    std::vector<Vec3> sum;
+    std::vector<float> weight_sum;
+    std::vector<uint32_t> fan_of_root;
+    for (size_t v = 0; v < n; ++v) {
+        const uint32_t begin = offset[v], k = offset[v + 1] - offset[v];
+        if (k == 0) continue;
+        const uint32_t* local = corners.data() + begin;
+        uf.reset(k);
+        if (fully_smooth) {
+            group_root.clear();
+            for (uint32_t j = 0; j < k; ++j) {
+                uint32_t g = group(local[j] / 3);
+                if (g == 0) continue;
+                auto it = std::find_if(group_root.begin(), group_root.end(),
+                                       [g](const auto& e) { return e.first == g; });
+                if (it == group_root.end()) {
+                    group_root.emplace_back(g, j);
+                } else {
+                    uf.join(it->second, j);
+                }
+            }
+        } else {
+            // Faces around v that share an edge (v, w) have the same other corner w.
+            across.clear();
+            for (uint32_t j = 0; j < k; ++j) {
+                size_t t = local[j] / 3, corner = local[j] % 3;
+                across.emplace_back(weld[idx[3 * t + (corner + 1) % 3]], j);
+                across.emplace_back(weld[idx[3 * t + (corner + 2) % 3]], j);
+            }
+            std::sort(across.begin(), across.end());
+            for (size_t r = 0; r < across.size();) {
+                size_t end = r + 1;
+                while (end < across.size() && across[end].first == across[r].first) ++end;
+                for (size_t i = r; i < end; ++i) {
+                    for (size_t j = i + 1; j < end; ++j) {
+                        size_t ti = local[across[i].second] / 3, tj = local[across[j].second] / 3;
+                        uint32_t g = group(ti);
+                        if (g != 0 && g == group(tj) &&
+                            glm::dot(face_normal[ti], face_normal[tj]) >= cos_crease) {
+                            uf.join(across[i].second, across[j].second);
+                        }
+                    }
+                }
+                r = end;
+            }
+        }
+        sum.assign(k, Vec3(0.0f));
+        weight_sum.assign(k, 0.0f);
+        for (uint32_t j = 0; j < k; ++j) {
+            float w = corner_weight(local[j]);
+            uint32_t root = uf.find(j);
+            sum[root] += w * face_normal[local[j] / 3];
+            weight_sum[root] += w;
+        }
+        fan_of_root.assign(k, none);
+        for (uint32_t j = 0; j < k; ++j) {
+            uint32_t root = uf.find(j);
+            if (fan_of_root[root] == none) {
+                fan_of_root[root] = static_cast<uint32_t>(fan_normals.size());
+                float len = glm::length(sum[root]);
+                // Opposite faces can cancel: fall back to the fan's first face.
+                fan_normals.push_back(std::isfinite(len) && len > 1e-6f * weight_sum[root]
+                                          ? sum[root] / len
+                                          : face_normal[local[root] / 3]);
+            }
+            corner_fan[local[j]] = fan_of_root[root];
+        }
+        first_fan[v] = corner_fan[local[0]];
+    }
+
+    // Give each corner its fan's vertex: the first fan that reaches an original vertex keeps its
+    // index, later different fans get a duplicate.
+    std::vector<Vec3> old_normals = std::move(mesh.normals);
+    old_normals.resize(n, Vec3(0.0f));
+    mesh.normals.assign(n, Vec3(0.0f, 0.0f, 1.0f));
+    std::vector<uint32_t> assigned(n, none);
+    std::unordered_map<uint64_t, uint32_t> split;
+    std::vector<uint32_t> duplicated_from;
+    for (size_t c = 0; c < idx.size(); ++c) {
+        if (!proper[c / 3]) continue;
+        const uint32_t orig = idx[c], fan = corner_fan[c];
+        if (assigned[orig] == none) {
+            assigned[orig] = fan;
+            mesh.normals[orig] = fan_normals[fan];
+        } else if (assigned[orig] != fan) {
+            auto [it, inserted] = split.try_emplace((uint64_t{orig} << 32) | fan, 0u);
+            if (inserted) {
+                if (mesh.positions.size() >= none) {
+                    throw std::length_error("compute_normals: more than 2^32 - 1 vertices");
+                }
+                it->second = static_cast<uint32_t>(mesh.positions.size());
+                Vec3 p = mesh.positions[orig];
+                mesh.positions.push_back(p);
+                mesh.normals.push_back(fan_normals[fan]);
+                duplicated_from.push_back(orig);
+            }
+            mesh.indices[c] = it->second;
+        }
+    }
+    for (size_t v = 0; v < n; ++v) {
+        if (assigned[v] != none) continue;
+        // Unused by proper faces: take the welded vertex's normal, else keep the old one.
+        if (first_fan[weld[v]] != none) {
+            mesh.normals[v] = fan_normals[first_fan[weld[v]]];
+        } else if (usable_normal(old_normals[v])) {
+            mesh.normals[v] = glm::normalize(old_normals[v]);
+        }
+    }
+    return duplicated_from;
+}
+
+}  // namespace illum::scene
