@@ -7,6 +7,8 @@ packages=(
   libglm-dev libtbb-dev libfmt-dev libtomlplusplus-dev libcli11-dev libstb-dev libassimp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libosmesa6-dev  # Mesa's OpenGL (llvmpipe): the independent reference in the tests
+  fonts-dejavu-core  # DejaVu Sans: the labels of `illum compare` sheets
+  assimp-testmodels  # valid and broken model files: tests/io/assimp_testmodels_test.cpp
 )
 
 sudo=""

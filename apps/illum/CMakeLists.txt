@@ -4,7 +4,8 @@ add_executable(illum
   common.cpp
   render_command.cpp
   explain_command.cpp
-  explain_report.cpp)
+  explain_report.cpp
+  compare_command.cpp)
 target_link_libraries(illum PRIVATE illum_io illum_raster illum_image CLI11::CLI11 fmt::fmt
   illum_options)
 target_compile_definitions(illum PRIVATE ILLUM_VERSION="${PROJECT_VERSION}")

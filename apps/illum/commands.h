@@ -11,5 +11,7 @@ namespace illum::cli {
 Command add_render_command(CLI::App& parent);
 /// `illum explain SCENE --pixel X,Y [--json] [overrides]`: explain_command.cpp.
 Command add_explain_command(CLI::App& parent);
+/// `illum compare SCENE --vary KEY=V1,V2,... [--diff] [-o OUT] [overrides]`: compare_command.cpp.
+Command add_compare_command(CLI::App& parent);
 
 }  // namespace illum::cli

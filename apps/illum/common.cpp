@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "io/scene_import.h"
 #include "io/scene_toml.h"
 
 namespace illum::cli {
@@ -90,9 +91,32 @@ void add_override_options(CLI::App& cmd, SceneOverrides& o) {
 
 scene::Scene load_scene_with_overrides(const std::filesystem::path& path,
                                        const SceneOverrides& o) {
-    std::vector<Diagnostic> warnings;
-    scene::Scene scene = io::load_scene(path, &warnings);
-    for (const Diagnostic& w : warnings) fmt::print(stderr, "{}\n", w.to_string());
+    scene::Scene scene;
+    if (lower(path.extension().string()) == ".toml") {
+        std::vector<Diagnostic> warnings;
+        scene = io::load_scene(path, &warnings);
+        for (const Diagnostic& w : warnings) fmt::print(stderr, "{}\n", w.to_string());
+    } else {
+        // A model file (OBJ, glTF, PLY, ...) as a whole scene: say what was made up for it, in
+        // TOML that can be pasted into a scene file.
+        io::ImportedScene imported = io::import_scene(path);
+        for (const std::string& w : imported.warnings) {
+            fmt::print(stderr, "{}: warning: {}\n", path.string(), w);
+        }
+        if (imported.degenerate_triangles > 0) {
+            fmt::print(stderr, "{}: warning: {} degenerate triangles dropped\n", path.string(),
+                       imported.degenerate_triangles);
+        }
+        scene = std::move(imported.scene);
+        std::string toml;
+        if (imported.image_from_file) toml += io::to_toml(scene.image);
+        toml += io::to_toml(scene.camera);
+        for (const scene::Light& light : scene.lights) toml += io::to_toml(light);
+        fmt::print(stderr, "# {} camera and {} used for {}:\n{}",
+                   imported.default_camera ? "default" : "the file's",
+                   imported.default_light ? "default light" : "the file's lights", path.string(),
+                   toml);
+    }
 
     if (o.width) scene.image.width = *o.width;
     if (o.height) scene.image.height = *o.height;

@@ -19,17 +19,22 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", ILLUM_VERSION);
     app.require_subcommand(1);
     std::vector<Command> commands = {add_render_command(app), add_explain_command(app)};
+    commands.push_back(add_compare_command(app));
 
     // CLI11 would report an unknown subcommand as a missing one; name it and the valid ones.
     if (argc > 1 && argv[1][0] != '-') {
         std::string name = argv[1];
         bool known = false;
-        for (const Command& c : commands) known = known || c.app->get_name() == name;
+        std::string names;
+        for (const Command& c : commands) {
+            known = known || c.app->get_name() == name;
+            names += (names.empty() ? "" : ", ") + c.app->get_name();
+        }
         if (!known) {
             fmt::print(stderr,
-                       "illum: unknown command \"{}\"; expected one of: render, explain\n"
+                       "illum: unknown command \"{}\"; expected one of: {}\n"
                        "Run with --help for more information.\n",
-                       name);
+                       name, names);
             return exit_usage;
         }
     }

@@ -1,2 +1,2 @@
-add_library(illum_image image.cpp encode.cpp metrics.cpp)
-target_link_libraries(illum_image PUBLIC illum_core)
+add_library(illum_image image.cpp encode.cpp metrics.cpp sheet.cpp)
+target_link_libraries(illum_image PUBLIC illum_core PRIVATE PkgConfig::STB)

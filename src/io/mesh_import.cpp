@@ -1,11 +1,12 @@
 // Mesh files through assimp, keeping what the file says: its normals, its triangles and their
-// vertex order.
+// vertex order. The material, camera and light mapping rules are in docs/import.md.
 //
 // Post-processing is limited to aiProcess_Triangulate on purpose. SortByPType, OptimizeMeshes,
 // PreTransformVertices and FindDegenerates reorder or drop triangles; GenNormals and
 // GenSmoothNormals replace the file's normals; JoinIdenticalVertices compares normals with a
 // 1e-5 tolerance, so it could merge (and so change) normals that differ in the file. Vertices
-// are joined here instead, only when position and normal are bit-identical.
+// are joined here instead, only when position and normal are bit-identical, and degenerate
+// triangles are dropped here, counted.
 #include "io/mesh_import.h"
 
 #include <fmt/format.h>
@@ -15,12 +16,17 @@
 #include <assimp/scene.h>
 #include <assimp/Importer.hpp>
 
+#include <algorithm>
 #include <array>
+#include <cctype>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <optional>
+#include <string_view>
 #include <unordered_map>
 
 #include "core/error.h"
@@ -31,7 +37,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// One vertex of the merged mesh, compared by the bits of its values.
+/// Deeper node hierarchies than this are taken as a cycle (a broken file), not recursed into.
+constexpr int max_node_depth = 1024;
+
+/// One vertex of a built mesh, compared by the bits of its values.
 struct VertexKey {
     std::array<uint32_t, 6> bits{};  // position xyz, normal xyz (zero when the file has none)
     bool has_normal = false;
@@ -57,47 +66,37 @@ bool is_finite(const aiVector3D& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
-class MeshMerger {
+/// Zero area: two corners at one position, or three collinear corners. The cross product is
+/// taken in double, where the products of floats are exact, so "zero" means zero.
+bool is_degenerate(const aiVector3D& a, const aiVector3D& b, const aiVector3D& c) {
+    if (a == b || b == c || a == c) return true;
+    double ux = double{b.x} - a.x, uy = double{b.y} - a.y, uz = double{b.z} - a.z;
+    double vx = double{c.x} - a.x, vy = double{c.y} - a.y, vz = double{c.z} - a.z;
+    return uy * vz - uz * vy == 0.0 && uz * vx - ux * vz == 0.0 && ux * vy - uy * vx == 0.0;
+}
+
+std::string lower(std::string s) {
+    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+}
+
+/// Builds one scene::Mesh from assimp meshes, joining bit-identical vertices.
+class MeshBuilder {
 public:
-    explicit MeshMerger(const fs::path& path) : m_path(path.string()) {}
+    explicit MeshBuilder(const std::string& path) : m_path(path) {}
 
-    /// Appends every triangle of the node's meshes, then of its children, in file order.
-    void add_node(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent) {
-        aiMatrix4x4 world_from_node = parent * node.mTransformation;
-        for (unsigned i = 0; i < node.mNumMeshes; ++i) {
-            add_mesh(scene, *scene.mMeshes[node.mMeshes[i]], world_from_node);
-        }
-        for (unsigned i = 0; i < node.mNumChildren; ++i) {
-            add_node(scene, *node.mChildren[i], world_from_node);
-        }
-    }
-
-    /// Index of the first material used by a triangle that is not assimp's stand-in.
-    std::optional<unsigned> first_material() const { return m_first_material; }
-
-    scene::Mesh finish() {
-        if (m_mesh.indices.empty()) {
-            throw IoError(fmt::format("mesh file \"{}\" has no triangles", m_path));
-        }
-        compute_missing_normals();
-        return std::move(m_mesh);
-    }
-
-private:
-    std::string m_path;
-    scene::Mesh m_mesh;
-    std::vector<bool> m_has_normal;  // per merged vertex: the normal came from the file
-    std::unordered_map<VertexKey, uint32_t, VertexKeyHash> m_index_of;
-    std::optional<unsigned> m_first_material;
-
-    void add_mesh(const aiScene& scene, const aiMesh& mesh, const aiMatrix4x4& world_from_mesh) {
+    /// Appends the mesh's triangles in world space; returns how many were dropped as degenerate.
+    /// `on_triangle` is called once per kept triangle.
+    template <class OnTriangle>
+    size_t add_mesh(const aiMesh& mesh, const aiMatrix4x4& world_from_mesh,
+                    OnTriangle&& on_triangle) {
+        if (!mesh.HasPositions()) return 0;
         bool identity = world_from_mesh.IsIdentity();
         // Normals transform by the inverse transpose; renormalised, as GL_NORMALIZE does.
         aiMatrix3x3 normal_matrix = aiMatrix3x3(world_from_mesh).Inverse().Transpose();
         std::vector<uint32_t> remap(mesh.mNumVertices, UINT32_MAX);
 
-        auto vertex = [&](unsigned v) -> uint32_t {
-            if (remap[v] != UINT32_MAX) return remap[v];
+        auto position = [&](unsigned v) {
             aiVector3D p = mesh.mVertices[v];
             if (!is_finite(p)) {
                 throw IoError(
@@ -106,6 +105,17 @@ private:
                                 m_path, p.x, p.y, p.z));
             }
             if (!identity) p = world_from_mesh * p;
+            if (!is_finite(p)) {
+                throw IoError(
+                    fmt::format("mesh file \"{}\": a vertex is not finite after the "
+                                "file's node transform",
+                                m_path));
+            }
+            return p;
+        };
+
+        auto vertex = [&](unsigned v, const aiVector3D& p) -> uint32_t {
+            if (remap[v] != UINT32_MAX) return remap[v];
             VertexKey key;
             aiVector3D n(0.0f);
             if (mesh.HasNormals()) {
@@ -119,12 +129,12 @@ private:
                 // A zero normal (OBJ faces without normals in a mesh with some) means "none".
                 key.has_normal = n.SquareLength() > 0.0f;
                 if (key.has_normal && !identity) n = (normal_matrix * n).Normalize();
-            }
-            if (!is_finite(p) || !is_finite(n)) {
-                throw IoError(
-                    fmt::format("mesh file \"{}\": a vertex is not finite after the "
-                                "file's node transform",
-                                m_path));
+                if (!is_finite(n)) {
+                    throw IoError(
+                        fmt::format("mesh file \"{}\": a vertex normal is not finite after "
+                                    "the file's node transform",
+                                    m_path));
+                }
             }
             if (!key.has_normal) n = aiVector3D(0.0f);
             key.bits = {float_bits(p.x), float_bits(p.y), float_bits(p.z),
@@ -140,7 +150,7 @@ private:
             return it->second;
         };
 
-        bool any_triangle = false;
+        size_t degenerate = 0;
         for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
             const aiFace& face = mesh.mFaces[f];
             if (face.mNumIndices != 3) continue;  // points and lines: nothing to shade
@@ -152,21 +162,40 @@ private:
                         m_path, f, mesh.mName.C_Str(), face.mIndices[k], mesh.mNumVertices));
                 }
             }
-            for (unsigned k = 0; k < 3; ++k) m_mesh.indices.push_back(vertex(face.mIndices[k]));
-            any_triangle = true;
-        }
-        if (any_triangle && !m_first_material && mesh.mMaterialIndex < scene.mNumMaterials) {
-            aiString name;
-            scene.mMaterials[mesh.mMaterialIndex]->Get(AI_MATKEY_NAME, name);
-            if (std::strcmp(name.C_Str(), AI_DEFAULT_MATERIAL_NAME) != 0) {
-                m_first_material = mesh.mMaterialIndex;
+            std::array<aiVector3D, 3> p;
+            for (unsigned k = 0; k < 3; ++k) p[k] = position(face.mIndices[k]);
+            if (is_degenerate(p[0], p[1], p[2])) {
+                ++degenerate;
+                continue;
             }
+            for (unsigned k = 0; k < 3; ++k) {
+                m_mesh.indices.push_back(vertex(face.mIndices[k], p[k]));
+            }
+            on_triangle();
         }
+        return degenerate;
     }
+
+    bool empty() const { return m_mesh.indices.empty(); }
+
+    scene::Mesh finish() {
+        compute_missing_normals();
+        m_index_of.clear();
+        return std::move(m_mesh);
+    }
+
+private:
+    const std::string& m_path;
+    scene::Mesh m_mesh;
+    std::vector<bool> m_has_normal;  // per built vertex: the normal came from the file
+    std::unordered_map<VertexKey, uint32_t, VertexKeyHash> m_index_of;
 
     /// Vertices without a normal from the file get the normalised average of the unit normals
     /// of the triangles around them. Vertices are joined by position, so neighbours share them.
     void compute_missing_normals() {
+        if (std::all_of(m_has_normal.begin(), m_has_normal.end(), [](bool b) { return b; })) {
+            return;
+        }
         std::vector<Vec3> sum(m_mesh.positions.size(), Vec3(0.0f));
         std::vector<Vec3> first(m_mesh.positions.size(), Vec3(0.0f));
         for (size_t t = 0; t < m_mesh.triangle_count(); ++t) {
@@ -181,7 +210,7 @@ private:
             if (m_has_normal[v]) continue;
             float len = glm::length(sum[v]);
             // Opposite faces cancel on thin sheets: fall back to one face's normal, and to +z
-            // for a vertex of degenerate triangles only (such triangles cover no pixel).
+            // for a vertex whose triangles all round to zero area in float.
             if (len > 1e-6f) {
                 m_mesh.normals[v] = sum[v] / len;
             } else if (first[v] != Vec3(0.0f)) {
@@ -193,58 +222,543 @@ private:
     }
 };
 
+/// Walks the node tree depth first, children in file order, with each node's world transform.
+template <class Visit>
+void walk_nodes(const std::string& path, const aiNode& node, const aiMatrix4x4& parent,
+                int depth, Visit&& visit) {
+    if (depth > max_node_depth) {
+        throw IoError(fmt::format(
+            "mesh file \"{}\": the node hierarchy is deeper than {} levels (a cycle?)", path,
+            max_node_depth));
+    }
+    aiMatrix4x4 world_from_node = parent * node.mTransformation;
+    visit(node, world_from_node);
+    for (unsigned i = 0; i < node.mNumChildren; ++i) {
+        if (node.mChildren[i]) {
+            walk_nodes(path, *node.mChildren[i], world_from_node, depth + 1, visit);
+        }
+    }
+}
+
+aiMatrix4x4 world_from_node(const aiNode* node) {
+    aiMatrix4x4 m;
+    for (int depth = 0; node && depth <= max_node_depth; node = node->mParent, ++depth) {
+        m = node->mTransformation * m;
+    }
+    return m;
+}
+
+// ---- What assimp does not keep from an MTL file ------------------------------------------
+
+/// Keys of one MTL material that assimp 5.2 merges or defaults: it stores d and Tr in one
+/// opacity (the last line wins) and reports illum 1 when the file gives none.
+struct MtlFacts {
+    std::optional<float> dissolve;  ///< d
+    std::optional<int> illum;
+};
+
+std::string_view trim(std::string_view s) {
+    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
+    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
+    return s;
+}
+
+/// The value after a keyword: "d -halo 0.5" gives "0.5" (the last word).
+std::string_view last_word(std::string_view rest) {
+    rest = trim(rest);
+    size_t space = rest.find_last_of(" \t");
+    return space == std::string_view::npos ? rest : rest.substr(space + 1);
+}
+
+template <class T>
+std::optional<T> parse_number(std::string_view s) {
+    T value{};
+    auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
+    if (ec != std::errc() || end != s.data() + s.size()) return std::nullopt;
+    return value;
+}
+
+/// If `line` is "keyword rest", the rest; keywords are case-sensitive, as assimp reads them.
+std::optional<std::string_view> after_keyword(std::string_view line, std::string_view keyword) {
+    line = trim(line);
+    if (line.size() <= keyword.size() || line.substr(0, keyword.size()) != keyword) return {};
+    char next = line[keyword.size()];
+    if (next != ' ' && next != '\t') return {};
+    return trim(line.substr(keyword.size()));
+}
+
+void read_mtl(const fs::path& path, std::map<std::string, MtlFacts>& facts) {
+    std::ifstream in(path);
+    std::string line;
+    MtlFacts* current = nullptr;
+    while (std::getline(in, line)) {
+        if (auto name = after_keyword(line, "newmtl")) {
+            current = &facts[std::string(*name)];
+        } else if (!current) {
+            continue;
+        } else if (auto d = after_keyword(line, "d")) {
+            if (auto v = parse_number<float>(last_word(*d))) current->dissolve = *v;
+        } else if (auto illum = after_keyword(line, "illum")) {
+            if (auto v = parse_number<int>(last_word(*illum))) current->illum = *v;
+        }
+    }
+}
+
+/// The MTL libraries an OBJ file names, read for MtlFacts. The OBJ is scanned in large blocks
+/// for "mtllib" (it may come anywhere, even after the faces), which costs far less than
+/// assimp's own parse.
+std::map<std::string, MtlFacts> read_mtl_facts(const fs::path& obj_path) {
+    std::map<std::string, MtlFacts> facts;
+    std::ifstream in(obj_path, std::ios::binary);
+    std::vector<std::string> libraries;
+    auto scan = [&](std::string_view text) {
+        for (size_t at = text.find("mtllib"); at != std::string_view::npos;
+             at = text.find("mtllib", at + 6)) {
+            size_t begin = text.rfind('\n', at);
+            begin = begin == std::string_view::npos ? 0 : begin + 1;
+            size_t end = std::min(text.find('\n', at), text.size());
+            if (auto name = after_keyword(text.substr(begin, end - begin), "mtllib")) {
+                libraries.emplace_back(*name);
+            }
+        }
+    };
+    // Only whole lines are searched; a block's last partial line is carried into the next.
+    std::string carry;
+    std::vector<char> block(size_t{1} << 20);
+    while (in) {
+        in.read(block.data(), static_cast<std::streamsize>(block.size()));
+        std::string_view chunk(block.data(), static_cast<size_t>(in.gcount()));
+        size_t last_newline = chunk.find_last_of('\n');
+        if (last_newline == std::string_view::npos) {
+            carry += chunk;
+            continue;
+        }
+        std::string text = std::move(carry);
+        text += chunk.substr(0, last_newline + 1);
+        carry = std::string(chunk.substr(last_newline + 1));
+        scan(text);
+    }
+    scan(carry);
+    for (const std::string& library : libraries) {
+        fs::path mtl = obj_path.parent_path() / library;
+        std::error_code ec;
+        if (fs::is_regular_file(mtl, ec)) read_mtl(mtl, facts);
+    }
+    return facts;
+}
+
+// ---- Materials ------------------------------------------------------------------------------
+
 Color get_color(const aiMaterial& m, const char* key, unsigned type, unsigned index,
                 Color fallback) {
     aiColor3D c;
     if (m.Get(key, type, index, c) != AI_SUCCESS) return fallback;
-    return Color(c.r, c.g, c.b);
+    Color out(c.r, c.g, c.b);
+    return std::isfinite(out.x) && std::isfinite(out.y) && std::isfinite(out.z) ? out : fallback;
 }
 
-scene::Material convert_material(const aiMaterial& m) {
-    scene::Material out;  // OpenGL's defaults for anything the file leaves out
-    aiString name;
-    if (m.Get(AI_MATKEY_NAME, name) == AI_SUCCESS) out.name = name.C_Str();
+std::optional<float> get_float(const aiMaterial& m, const char* key, unsigned type,
+                               unsigned index) {
+    float value = 0.0f;
+    if (m.Get(key, type, index, value) != AI_SUCCESS || !std::isfinite(value)) return {};
+    return value;
+}
+
+/// The texture path as the later texture step can open it: relative paths resolved against
+/// the model's folder; assimp's "*N" (texture N embedded in the file) kept as it is.
+std::string texture_path(const aiMaterial& m, aiTextureType type, const fs::path& model) {
+    aiString file;
+    if (m.GetTextureCount(type) == 0 || m.GetTexture(type, 0, &file) != AI_SUCCESS) return {};
+    std::string s = file.C_Str();
+    if (s.empty() || s[0] == '*') return s;
+    fs::path p(s);
+    return p.is_absolute() ? s : (model.parent_path() / p).lexically_normal().string();
+}
+
+Color mix(Color a, Color b, float t) { return a * (1.0f - t) + b * t; }
+
+/// glTF 2.0 pbrMetallicRoughness -> Phong (docs/import.md): kd = base (1 - metallic),
+/// ks = mix(0.04, base, metallic), s = 2 / roughness^4 - 2 (the Blinn-Phong exponent whose lobe
+/// matches a GGX/Beckmann lobe of that roughness), clamped to [1, 128]; ka = kd.
+void convert_pbr(const aiMaterial& m, const fs::path& model, scene::Material& out) {
+    Color base = get_color(m, AI_MATKEY_BASE_COLOR, Color(1.0f));
+    float metallic = std::clamp(get_float(m, AI_MATKEY_METALLIC_FACTOR).value_or(1.0f), 0.0f, 1.0f);
+    float roughness =
+        std::clamp(get_float(m, AI_MATKEY_ROUGHNESS_FACTOR).value_or(1.0f), 0.0f, 1.0f);
+    out.diffuse = base * (1.0f - metallic);
+    out.ambient = out.diffuse;
+    out.specular = mix(Color(0.04f), base, metallic);
+    float r4 = roughness * roughness * roughness * roughness;
+    out.shininess = r4 > 0.0f ? std::clamp(2.0f / r4 - 2.0f, 1.0f, 128.0f) : 128.0f;
+    out.emission = get_color(m, AI_MATKEY_COLOR_EMISSIVE, Color(0.0f));
+    out.opacity = std::clamp(get_float(m, AI_MATKEY_OPACITY).value_or(1.0f), 0.0f, 1.0f);
+    if (auto t = get_float(m, AI_MATKEY_TRANSMISSION_FACTOR)) out.transmission = Color(*t);
+    out.diffuse_texture = texture_path(m, aiTextureType_BASE_COLOR, model);
+    if (out.diffuse_texture.empty()) {
+        out.diffuse_texture = texture_path(m, aiTextureType_DIFFUSE, model);
+    }
+}
+
+/// MTL's illum 0..10 (the MTL specification's table), applied after the colours are read.
+void apply_illum(int illum, scene::Material& out, Color transmission_filter) {
+    switch (illum) {
+        case 0:  // colour on, ambient off: the constant colour Kd, unlit
+            out.emission = out.diffuse;
+            out.ambient = out.diffuse = out.specular = Color(0.0f);
+            break;
+        case 1:  // colour on, ambient on: no highlight
+            out.specular = Color(0.0f);
+            break;
+        case 3:  // reflection on, ray trace on
+        case 5:  // + Fresnel
+        case 8:  // reflection on, ray trace off
+            out.reflectivity = out.specular;
+            break;
+        case 4:  // glass on (transparency from d), ray-traced reflection
+        case 9:  // glass on, reflection without ray tracing
+            out.reflectivity = out.specular;
+            out.transmission = Color(1.0f - out.opacity);
+            break;
+        case 6:  // refraction on (through Tf, with Ni)
+        case 7:  // + Fresnel
+            out.reflectivity = out.specular;
+            out.transmission = transmission_filter;
+            break;
+        default:  // 2: highlight on; 10: shadows on invisible surfaces; others: as given
+            break;
+    }
+}
+
+/// Classic (Phong) material keys: OBJ/MTL and the other formats assimp maps to them.
+void convert_classic(const aiMaterial& m, const fs::path& model, const MtlFacts* mtl,
+                     scene::Material& out) {
     out.ambient = get_color(m, AI_MATKEY_COLOR_AMBIENT, out.ambient);
     out.diffuse = get_color(m, AI_MATKEY_COLOR_DIFFUSE, out.diffuse);
     out.specular = get_color(m, AI_MATKEY_COLOR_SPECULAR, out.specular);
     out.emission = get_color(m, AI_MATKEY_COLOR_EMISSIVE, out.emission);
-    float shininess = 0.0f;
-    // MTL's Ns is the Phong exponent itself, so it is kept as it is.
-    if (m.Get(AI_MATKEY_SHININESS, shininess) == AI_SUCCESS && std::isfinite(shininess) &&
-        shininess >= 0.0f) {
-        out.shininess = shininess;
+    // MTL's Ns is the Phong exponent itself (0..1000), so it is kept as it is.
+    if (auto s = get_float(m, AI_MATKEY_SHININESS); s && *s >= 0.0f) out.shininess = *s;
+    if (auto ior = get_float(m, AI_MATKEY_REFRACTI); ior && *ior > 0.0f) out.ior = *ior;
+    // assimp's opacity is d or 1 - Tr, whichever line came last; the MTL specification has d
+    // only, so a d line wins when the file has one.
+    if (auto d = get_float(m, AI_MATKEY_OPACITY)) out.opacity = std::clamp(*d, 0.0f, 1.0f);
+    if (mtl && mtl->dissolve) out.opacity = std::clamp(*mtl->dissolve, 0.0f, 1.0f);
+    out.diffuse_texture = texture_path(m, aiTextureType_DIFFUSE, model);
+    if (mtl && mtl->illum) {
+        out.illum_model = *mtl->illum;
+        apply_illum(out.illum_model, out,
+                    get_color(m, AI_MATKEY_COLOR_TRANSPARENT, Color(1.0f)));
     }
-    return out;
+}
+
+// ---- Cameras and lights -----------------------------------------------------------------
+
+Vec3 to_vec3(const aiVector3D& v) { return Vec3(v.x, v.y, v.z); }
+
+void convert_camera(const aiScene& scene, bool gltf2, ImportedMesh& out) {
+    const aiCamera& c = *scene.mCameras[0];
+    aiMatrix4x4 world = world_from_node(scene.mRootNode->FindNode(c.mName));
+    aiMatrix3x3 rotation(world);
+    // assimp 5.2's glTF reader copies the node's translation into mPosition as well, so
+    // applying the node's transform to it would count the translation twice.
+    aiVector3D eye = world * (gltf2 ? aiVector3D(0.0f) : c.mPosition);
+    aiVector3D forward = (rotation * c.mLookAt).Normalize();
+    aiVector3D up = (rotation * c.mUp).Normalize();
+    if (!is_finite(eye) || !is_finite(forward) || !is_finite(up) ||
+        forward.SquareLength() == 0.0f || up.SquareLength() == 0.0f) {
+        out.warnings.push_back(fmt::format("camera \"{}\" has no usable position or direction; "
+                                           "the default camera is used",
+                                           c.mName.C_Str()));
+        return;
+    }
+    scene::Camera camera;
+    camera.eye = to_vec3(eye);
+    camera.target = to_vec3(eye + forward);
+    camera.up = to_vec3(up);
+    float aspect = std::isfinite(c.mAspect) && c.mAspect > 0.0f ? c.mAspect : 0.0f;
+    float hfov = c.mHorizontalFOV;
+    // assimp 5.2's glTF reader stores yfov * aspectRatio as the horizontal angle (not
+    // 2 atan(tan(yfov / 2) aspect)), so yfov is that divided by the aspect. Other readers store
+    // the full horizontal angle.
+    float yfov = gltf2 ? hfov / (aspect > 0.0f ? aspect : 1.0f)
+                       : 2.0f * std::atan(std::tan(hfov / 2.0f) / (aspect > 0.0f ? aspect : 1.0f));
+    if (std::isfinite(yfov) && yfov > 0.0f && yfov < pi) camera.fov = degrees(yfov);
+    if (std::isfinite(c.mClipPlaneNear) && c.mClipPlaneNear > 0.0f) {
+        camera.near = c.mClipPlaneNear;
+    }
+    camera.far = std::isfinite(c.mClipPlaneFar) && c.mClipPlaneFar > camera.near
+                     ? c.mClipPlaneFar
+                     : 0.0f;
+    if (c.mOrthographicWidth > 0.0f) {
+        out.warnings.push_back(fmt::format(
+            "camera \"{}\" is orthographic; it is imported as a perspective camera",
+            c.mName.C_Str()));
+    }
+    out.camera = camera;
+    out.camera_aspect = aspect;
+}
+
+/// The OpenGL spot exponent e for a glTF cone (inner, outer angles from the axis): glTF's
+/// smooth fall-off is 1/2 where cos θ is halfway between cos inner and cos outer, so e makes
+/// cos^e θ = 1/2 there: e = ln 2 / -ln((cos inner + cos outer) / 2), clamped to [0, 128].
+float spot_exponent_for(float inner, float outer) {
+    double c = (std::cos(double{inner}) + std::cos(double{outer})) / 2.0;
+    if (!(c < 1.0)) return 128.0f;
+    if (!(c > 0.0)) return 0.0f;
+    return static_cast<float>(std::clamp(std::log(2.0) / -std::log(c), 0.0, 128.0));
+}
+
+void convert_lights(const aiScene& scene, bool gltf2, ImportedMesh& out) {
+    for (unsigned i = 0; i < scene.mNumLights; ++i) {
+        const aiLight& l = *scene.mLights[i];
+        aiMatrix4x4 world = world_from_node(scene.mRootNode->FindNode(l.mName));
+        aiMatrix3x3 rotation(world);
+        scene::Light light;
+        light.name = l.mName.C_Str();
+        // glTF's colour * intensity, which assimp already multiplied (and also put in ambient,
+        // which glTF has not: ambient stays 0).
+        Color colour(l.mColorDiffuse.r, l.mColorDiffuse.g, l.mColorDiffuse.b);
+        light.diffuse = colour;
+        light.specular = Color(l.mColorSpecular.r, l.mColorSpecular.g, l.mColorSpecular.b);
+        light.ambient = Color(0.0f);
+        // glTF's lights fall off as 1 / d^2 (assimp sets quadratic = 1); the lecture's model
+        // with that would make a light 5 m away 25 times dimmer, so glTF lights get none.
+        if (!gltf2) {
+            Vec3 att(l.mAttenuationConstant, l.mAttenuationLinear, l.mAttenuationQuadratic);
+            if (std::isfinite(att.x) && std::isfinite(att.y) && std::isfinite(att.z) &&
+                att.x >= 0 && att.y >= 0 && att.z >= 0 && att != Vec3(0.0f)) {
+                light.attenuation = att;
+            }
+        }
+        aiVector3D position = world * l.mPosition;
+        aiVector3D direction = rotation * l.mDirection;
+        if (direction.SquareLength() > 0.0f) direction.Normalize();
+        switch (l.mType) {
+            case aiLightSource_DIRECTIONAL:
+                // + 0: no -0 in what `to_toml` prints
+                light.position = Vec4(Vec3(0.0f) - to_vec3(direction) + 0.0f, 0.0f);
+                break;
+            case aiLightSource_POINT:
+                light.position = Vec4(to_vec3(position), 1.0f);
+                break;
+            case aiLightSource_SPOT:
+                light.position = Vec4(to_vec3(position), 1.0f);
+                light.spot_direction = to_vec3(direction);
+                light.spot_cutoff = std::clamp(degrees(l.mAngleOuterCone), 0.0f, 90.0f);
+                light.spot_exponent = spot_exponent_for(l.mAngleInnerCone, l.mAngleOuterCone);
+                break;
+            case aiLightSource_AMBIENT:
+                light.ambient = Color(l.mColorAmbient.r, l.mColorAmbient.g, l.mColorAmbient.b);
+                light.diffuse = light.specular = Color(0.0f);
+                break;
+            default:
+                out.warnings.push_back(fmt::format(
+                    "light \"{}\" is an area light (or of unknown type), which illum does "
+                    "not have; it is left out",
+                    light.name));
+                continue;
+        }
+        bool finite = std::isfinite(light.position.x) && std::isfinite(light.position.y) &&
+                      std::isfinite(light.position.z) && std::isfinite(light.diffuse.x) &&
+                      std::isfinite(light.diffuse.y) && std::isfinite(light.diffuse.z);
+        if (!finite || (light.is_directional() && direction.SquareLength() == 0.0f)) {
+            out.warnings.push_back(
+                fmt::format("light \"{}\" has no usable position or direction; it is left out",
+                            light.name));
+            continue;
+        }
+        out.lights.push_back(std::move(light));
+    }
+}
+
+// ---- File checks --------------------------------------------------------------------------
+
+/// ASCII OFF files state their counts first; assimp 5.2 allocates for them before reading, so
+/// a file claiming 3.5e12 vertices (assimp-testmodels' invalid/OutOfMemory.off) takes many
+/// gigabytes. Counts that the file's size cannot hold are rejected here first.
+void check_off_counts(const fs::path& path, const std::string& shown) {
+    std::ifstream in(path, std::ios::binary);
+    std::string head(4096, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<size_t>(in.gcount()));
+    std::vector<std::string_view> words;
+    std::string_view rest(head);
+    while (!rest.empty() && words.size() < 4) {
+        size_t eol = rest.find('\n');
+        std::string_view line = rest.substr(0, eol);
+        rest = eol == std::string_view::npos ? std::string_view() : rest.substr(eol + 1);
+        line = line.substr(0, line.find('#'));
+        for (size_t at = 0; at < line.size() && words.size() < 4;) {
+            size_t begin = line.find_first_not_of(" \t\r", at);
+            if (begin == std::string_view::npos) break;
+            size_t end = line.find_first_of(" \t\r", begin);
+            if (end == std::string_view::npos) end = line.size();
+            words.push_back(line.substr(begin, end - begin));
+            at = end;
+        }
+    }
+    if (words.size() < 4 || words[0].size() < 3 ||
+        words[0].substr(words[0].size() - 3) != "OFF") {
+        return;  // no header or not ASCII OFF: left to assimp
+    }
+    auto vertices = parse_number<unsigned long long>(words[1]);
+    auto faces = parse_number<unsigned long long>(words[2]);
+    if (!vertices || !faces) return;
+    std::error_code ec;
+    auto size = static_cast<unsigned long long>(fs::file_size(path, ec));
+    if (ec) return;
+    // The shortest vertex line is "0 0 0\n" (6 bytes), the shortest face "3 0 0 0\n" (8 bytes).
+    constexpr unsigned long long limit = 1ull << 40;
+    if (*vertices > limit || *faces > limit || *vertices * 6 + *faces * 8 > size) {
+        throw IoError(fmt::format(
+            "cannot import mesh file \"{}\": it declares {} vertices and {} faces, more than "
+            "its {} bytes can hold",
+            shown, *vertices, *faces, size));
+    }
+}
+
+/// " (N degenerate triangles dropped)", or "" for none.
+std::string dropped_note(size_t degenerate) {
+    if (degenerate == 0) return {};
+    return fmt::format(" ({} degenerate triangle{} dropped)", degenerate,
+                       degenerate == 1 ? "" : "s");
+}
+
+std::string metadata_string(const aiScene& scene, const char* key) {
+    aiString value;
+    if (scene.mMetaData && scene.mMetaData->Get(key, value)) return value.C_Str();
+    return {};
 }
 
 }  // namespace
 
-ImportedMesh import_mesh(const std::filesystem::path& path) {
+ImportedMesh import_mesh(const std::filesystem::path& path, const MeshImportOptions& options) {
+    const std::string shown = path.string();
     std::error_code ec;
     fs::file_status status = fs::status(path, ec);
     if (!fs::exists(status)) {
-        throw IoError(fmt::format("cannot open mesh file \"{}\": no such file", path.string()));
+        throw IoError(fmt::format("cannot open mesh file \"{}\": no such file", shown));
     }
     if (fs::is_directory(status)) {
-        throw IoError(fmt::format("cannot open mesh file \"{}\": is a directory", path.string()));
+        throw IoError(fmt::format("cannot open mesh file \"{}\": is a directory", shown));
     }
     if (std::ifstream probe(path, std::ios::binary); !probe) {
         // assimp would only say "Unable to open file"; the system says why.
-        throw IoError(
-            fmt::format("cannot open mesh file \"{}\": {}", path.string(), std::strerror(errno)));
+        throw IoError(fmt::format("cannot open mesh file \"{}\": {}", shown, std::strerror(errno)));
     }
+    std::string extension = lower(path.extension().string());
+    if (extension == ".off") check_off_counts(path, shown);
 
     Assimp::Importer importer;
-    const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate);
+    const aiScene* scene = importer.ReadFile(shown, aiProcess_Triangulate);
     if (!scene || !scene->mRootNode) {
-        throw IoError(fmt::format("cannot import mesh file \"{}\": {}", path.string(),
+        throw IoError(fmt::format("cannot import mesh file \"{}\": {}", shown,
                                   importer.GetErrorString()));
     }
-    MeshMerger merger(path);
-    merger.add_node(*scene, *scene->mRootNode, aiMatrix4x4());
+
     ImportedMesh out;
-    out.mesh = merger.finish();
-    if (auto m = merger.first_material()) out.material = convert_material(*scene->mMaterials[*m]);
+    out.format = metadata_string(*scene, "SourceAsset_Format");
+    bool gltf2 = out.format.rfind("glTF2", 0) == 0;
+    bool obj = out.format.rfind("Wavefront Object", 0) == 0 || extension == ".obj";
+
+    // Materials, in assimp's order.
+    std::map<std::string, MtlFacts> mtl;
+    if (obj) mtl = read_mtl_facts(path);
+    for (unsigned i = 0; i < scene->mNumMaterials; ++i) {
+        const aiMaterial& m = *scene->mMaterials[i];
+        aiString name;
+        bool named = m.Get(AI_MATKEY_NAME, name) == AI_SUCCESS && name.length > 0;
+        // assimp's stand-in for faces without a material, and the unnamed one that PLY and STL
+        // readers make up, are not the file's; glTF materials may be unnamed.
+        bool file_material =
+            named ? std::strcmp(name.C_Str(), AI_DEFAULT_MATERIAL_NAME) != 0 : gltf2;
+        scene::Material material;  // OpenGL's defaults for anything the file leaves out
+        if (file_material) {
+            material.name = named ? name.C_Str() : fmt::format("material{}", i);
+            if (gltf2) {
+                convert_pbr(m, path, material);
+            } else {
+                auto facts = mtl.find(material.name);
+                convert_classic(m, path, facts == mtl.end() ? nullptr : &facts->second,
+                                material);
+            }
+        }
+        out.materials.push_back(std::move(material));
+        out.is_file_material.push_back(file_material);
+    }
+    if (out.materials.empty()) {
+        out.materials.emplace_back();
+        out.is_file_material.push_back(false);
+    }
+    auto material_of = [&](const aiMesh& mesh) -> uint32_t {
+        return mesh.mMaterialIndex < out.materials.size() ? mesh.mMaterialIndex : 0;
+    };
+
+    // Geometry: the merged mesh, the parts, or both, each in one walk over the nodes.
+    auto mesh_at = [&](const aiNode& node, unsigned i) -> const aiMesh* {
+        unsigned index = node.mMeshes[i];
+        if (index >= scene->mNumMeshes || !scene->mMeshes[index]) {
+            throw IoError(fmt::format("mesh file \"{}\": node \"{}\" uses mesh {}, but the file "
+                                      "has {} meshes",
+                                      shown, node.mName.C_Str(), index, scene->mNumMeshes));
+        }
+        return scene->mMeshes[index];
+    };
+    bool counted = false;
+    if (options.merged) {
+        MeshBuilder builder(shown);
+        std::optional<uint32_t> first_material;
+        walk_nodes(shown, *scene->mRootNode, aiMatrix4x4(), 0,
+                   [&](const aiNode& node, const aiMatrix4x4& world) {
+                       for (unsigned i = 0; i < node.mNumMeshes; ++i) {
+                           const aiMesh& mesh = *mesh_at(node, i);
+                           uint32_t material = material_of(mesh);
+                           out.degenerate_triangles += builder.add_mesh(mesh, world, [&] {
+                               out.triangle_material.push_back(material);
+                               if (!first_material && out.is_file_material[material]) {
+                                   first_material = material;
+                               }
+                           });
+                       }
+                   });
+        if (builder.empty()) {
+            throw IoError(fmt::format("mesh file \"{}\" has no triangles{}", shown,
+                                      dropped_note(out.degenerate_triangles)));
+        }
+        out.mesh = builder.finish();
+        if (first_material) out.material = out.materials[*first_material];
+        counted = true;
+    }
+    if (options.parts) {
+        size_t degenerate = 0;
+        walk_nodes(shown, *scene->mRootNode, aiMatrix4x4(), 0,
+                   [&](const aiNode& node, const aiMatrix4x4& world) {
+                       for (unsigned i = 0; i < node.mNumMeshes; ++i) {
+                           const aiMesh& mesh = *mesh_at(node, i);
+                           MeshBuilder builder(shown);
+                           degenerate += builder.add_mesh(mesh, world, [] {});
+                           if (builder.empty()) continue;
+                           MeshPart part;
+                           part.name = node.mName.C_Str();
+                           if (node.mNumMeshes > 1) {
+                               part.name += "/" + (mesh.mName.length > 0
+                                                       ? std::string(mesh.mName.C_Str())
+                                                       : std::to_string(i));
+                           }
+                           part.mesh = builder.finish();
+                           part.material = material_of(mesh);
+                           out.parts.push_back(std::move(part));
+                       }
+                   });
+        if (!counted) out.degenerate_triangles = degenerate;
+        if (out.parts.empty()) {
+            throw IoError(fmt::format("mesh file \"{}\" has no triangles{}", shown,
+                                      dropped_note(degenerate)));
+        }
+    }
+
+    if (scene->mNumCameras > 0 && scene->mCameras[0]) convert_camera(*scene, gltf2, out);
+    convert_lights(*scene, gltf2, out);
     return out;
 }
 

@@ -1,23 +1,68 @@
-// Mesh files through assimp.
+// Mesh files through assimp (docs/import.md lists what is read and the mapping rules).
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <string>
+#include <vector>
 
+#include "scene/camera.h"
+#include "scene/light.h"
 #include "scene/material.h"
 #include "scene/mesh.h"
 
 namespace illum::io {
 
+/// One assimp mesh as placed by one node: one material, positions and normals in world space
+/// (the node transforms applied, normals by the inverse transpose and renormalised).
+struct MeshPart {
+    std::string name;       ///< the node's name; "node/mesh" when the node holds several meshes
+    scene::Mesh mesh;       ///< world space, triangles in file order
+    uint32_t material = 0;  ///< index into ImportedMesh::materials
+};
+
+/// What import_mesh builds. Both layouts by default would hold the geometry twice, so the
+/// merged mesh is on and the parts are off unless asked for.
+struct MeshImportOptions {
+    bool merged = true;  ///< fill ImportedMesh::mesh and triangle_material
+    bool parts = false;  ///< fill ImportedMesh::parts
+};
+
 struct ImportedMesh {
     scene::Mesh mesh;  ///< all of the file's meshes merged, triangles in file order
-    /// The file's first material (OBJ: from its MTL), if it has one.
+    /// The file's first material used by a triangle (OBJ: from its MTL), if it has one.
     std::optional<scene::Material> material;
+    /// Every material of the file, in the file's order (assimp's index). Formats without
+    /// materials (PLY, STL) and assimp's stand-in for faces without one get illum's default
+    /// scene::Material{} here, with `is_file_material` false.
+    std::vector<scene::Material> materials;
+    std::vector<bool> is_file_material;  ///< per entry of `materials`
+    /// Per triangle of `mesh`: index into `materials`.
+    std::vector<uint32_t> triangle_material;
+    /// One per (node, assimp mesh), in depth-first node order; empty unless options.parts.
+    std::vector<MeshPart> parts;
+    /// Zero-area triangles (two corners at one position, or three collinear corners) that
+    /// were dropped; the caller reports the count.
+    size_t degenerate_triangles = 0;
+    std::string format;  ///< assimp's name for the importer that read the file
+
+    /// The file's first camera (glTF), world space; `far` is 0 when the file gives none
+    /// (glTF's infinite projection), for the caller to choose.
+    std::optional<scene::Camera> camera;
+    float camera_aspect = 0.0f;  ///< the camera's width / height; 0 = not given
+    /// The file's lights (glTF KHR_lights_punctual), world space, mapped as docs/import.md says.
+    std::vector<scene::Light> lights;
+    /// Things read but not honoured (an area light, an orthographic camera), one line each.
+    std::vector<std::string> warnings;
 };
 
 /// Loads a mesh file. Per-vertex normals from the file are kept exactly; without them, normals
-/// are the average of the neighbouring face normals. Throws IoError naming the path and
-/// assimp's reason when the file is missing, unreadable or empty.
-ImportedMesh import_mesh(const std::filesystem::path& path);
+/// are the average of the neighbouring face normals. Degenerate triangles are dropped and
+/// counted. Throws IoError naming the path and assimp's reason when the file is missing,
+/// unreadable or empty, and naming the path and the problem for non-finite positions,
+/// out-of-range indices or a file without triangles.
+ImportedMesh import_mesh(const std::filesystem::path& path, const MeshImportOptions& options = {});
 
 }  // namespace illum::io

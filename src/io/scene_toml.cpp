@@ -22,6 +22,7 @@
 #include <span>
 #include <sstream>
 #include <utility>
+#include <variant>
 
 #include "io/mesh_import.h"
 #include "scene/primitives.h"
@@ -52,8 +53,9 @@ constexpr std::string_view light_keys[] = {"name",           "position",      "a
                                            "spot_direction", "spot_exponent", "spot_cutoff"};
 constexpr std::string_view material_keys[] = {"ambient", "diffuse", "specular", "emission",
                                               "shininess"};
-constexpr std::string_view object_keys[] = {"name", "shape",     "radius", "stacks", "slices",
-                                            "file", "translate", "rotate", "scale",  "material"};
+constexpr std::string_view object_keys[] = {
+    "name",  "shape",  "radius",      "stacks",    "slices", "file",  "translate", "rotate",
+    "scale", "material", "normals", "crease_angle", "subdivide", "scheme"};
 
 template <class E>
 struct EnumName {
@@ -76,6 +78,18 @@ constexpr EnumName<scene::IlluminationModel> model_names[] = {
     {"opengl", scene::IlluminationModel::OpenGL}};
 constexpr EnumName<scene::FlatRule> flat_rule_names[] = {{"face", scene::FlatRule::Face},
                                                          {"provoking", scene::FlatRule::Provoking}};
+/// `normals`: "file" keeps the shape's or file's own normals (no weighting).
+constexpr EnumName<std::optional<scene::NormalWeighting>> normals_names[] = {
+    {"file", std::nullopt},
+    {"average", scene::NormalWeighting::Average},
+    {"area", scene::NormalWeighting::Area},
+    {"angle", scene::NormalWeighting::Angle}};
+constexpr EnumName<scene::SubdivisionScheme> scheme_names[] = {
+    {"midpoint", scene::SubdivisionScheme::Midpoint}, {"loop", scene::SubdivisionScheme::Loop}};
+/// Most subdivision levels: each multiplies the triangle count by 4.
+constexpr int max_subdivide = 8;
+/// Most triangles an object may have after subdivision.
+constexpr size_t max_subdivided_triangles = size_t{1} << 27;
 constexpr EnumName<scene::ShapeKind> shape_names[] = {{"sphere", scene::ShapeKind::Sphere},
                                                       {"plane", scene::ShapeKind::Plane},
                                                       {"cube", scene::ShapeKind::Cube},
@@ -204,10 +218,81 @@ std::pair<uint32_t, uint32_t> file_order(const toml::node& n) {
     return {n.source().begin.line, n.source().begin.column};
 }
 
+// ---- overrides (KeyOverride) ----------------------------------------------------------------
+
+/// One step of an override path: `name` or `name[index]`.
+struct PathSegment {
+    std::string name;
+    std::optional<size_t> index;
+};
+
+/// "a.b[2].c" -> segments, or the reason it is not a path.
+std::variant<std::vector<PathSegment>, std::string> split_override_path(std::string_view key) {
+    std::vector<PathSegment> out;
+    size_t i = 0;
+    auto name_char = [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+    };
+    while (true) {
+        PathSegment seg;
+        while (i < key.size() && name_char(key[i])) seg.name += key[i++];
+        if (seg.name.empty()) {
+            return fmt::format("\"{}\": expected a key name at position {}", key, i + 1);
+        }
+        if (i < key.size() && key[i] == '[') {
+            size_t close = key.find(']', i);
+            std::string_view digits =
+                close == std::string_view::npos ? std::string_view() : key.substr(i + 1, close - i - 1);
+            bool ok = !digits.empty() && digits.size() < 10 &&
+                      std::all_of(digits.begin(), digits.end(),
+                                  [](char c) { return c >= '0' && c <= '9'; });
+            if (!ok) return fmt::format("\"{}\": expected [N] with N = 0, 1, ... after \"{}\"", key, seg.name);
+            seg.index = std::stoul(std::string(digits));
+            i = close + 1;
+        }
+        out.push_back(std::move(seg));
+        if (i == key.size()) break;
+        if (key[i] != '.') {
+            return fmt::format("\"{}\": unexpected '{}' at position {}", key, key[i], i + 1);
+        }
+        ++i;
+    }
+    if (out.back().index) {
+        return fmt::format("\"{}\": the last part must be a key, not an index", key);
+    }
+    return out;
+}
+
+/// Where each bare key goes; material keys go to every material.
+constexpr std::pair<Names, std::string_view> bare_key_sections[] = {
+    {render_keys, "render"}, {material_keys, "material"}, {image_keys, "image"},
+    {camera_keys, "camera"}};
+
+std::optional<std::string_view> bare_key_section(std::string_view key) {
+    for (const auto& [keys, section] : bare_key_sections) {
+        if (std::find(keys.begin(), keys.end(), key) != keys.end()) return section;
+    }
+    return std::nullopt;
+}
+
+/// A value's text as a TOML basic string.
+std::string toml_quoted(std::string_view text) {
+    std::string out = "\"";
+    for (char c : text) {
+        if (c == '"' || c == '\\') out += '\\';
+        out += c;
+    }
+    return out + '"';
+}
+
 class SceneParser {
 public:
-    SceneParser(std::string_view text, std::string source_name, fs::path base_dir)
-        : m_text(text), m_file(std::move(source_name)), m_base_dir(std::move(base_dir)) {
+    SceneParser(std::string_view text, std::string source_name, fs::path base_dir,
+                std::vector<KeyOverride> overrides = {})
+        : m_text(text),
+          m_file(std::move(source_name)),
+          m_base_dir(std::move(base_dir)),
+          m_overrides(std::move(overrides)) {
         std::string line;
         std::istringstream in{std::string(text)};
         while (std::getline(in, line)) {
@@ -242,6 +327,14 @@ private:
     std::map<fs::path, ImportedMesh> m_imports;
     /// Index of the material added for a mesh file's MTL material, by resolved path.
     std::map<fs::path, uint32_t> m_import_materials;
+    std::vector<KeyOverride> m_overrides;
+    /// Each override target parsed as its own TOML "file", by that file's internal name: what
+    /// messages show instead (the override's origin, and "path = value" as the source line).
+    struct OverrideSource {
+        std::string origin;
+        std::string line;
+    };
+    std::map<std::string, OverrideSource, std::less<>> m_override_sources;
 
     // ---- diagnostics ----------------------------------------------------------------------
 
@@ -253,6 +346,15 @@ private:
         d.loc.line = static_cast<int>(where.begin.line);
         d.loc.column = static_cast<int>(where.begin.column);
         d.message = std::move(message);
+        if (where.path && *where.path != m_file) {
+            // From an override: name its origin; a line number would mean nothing there.
+            if (auto it = m_override_sources.find(*where.path); it != m_override_sources.end()) {
+                d.loc.file = it->second.origin;
+                d.loc.line = 0;
+                d.source_line = it->second.line;
+            }
+            return d;
+        }
         if (d.loc.line >= 1 && static_cast<size_t>(d.loc.line) <= m_lines.size()) {
             d.source_line = m_lines[static_cast<size_t>(d.loc.line - 1)];
         }
@@ -465,6 +567,7 @@ private:
             error(e.source(), fmt::format("syntax error: {}", e.description()));
             return;
         }
+        for (size_t i = 0; i < m_overrides.size(); ++i) apply_override(root, m_overrides[i], i);
         for (auto&& [key, value] : root) {
             std::string_view k = key.str();
             if (std::find(std::begin(top_keys), std::end(top_keys), k) != std::end(top_keys)) {
@@ -487,6 +590,134 @@ private:
         for (const toml::table* t : array_of_tables(root, "object")) {
             scene.objects.push_back(parse_object(*t, scene.objects.size(), scene.materials));
         }
+    }
+
+    // ---- overrides ------------------------------------------------------------------------
+
+    void override_error(const KeyOverride& o, std::string message) {
+        Diagnostic d;
+        d.loc.file = o.origin;
+        d.message = std::move(message);
+        d.source_line = fmt::format("{}={}", o.key, o.value);
+        m_errors.push_back(std::move(d));
+    }
+
+    /// Sets `o` in `root`: at its path, or for a bare key at every place it applies.
+    void apply_override(toml::table& root, const KeyOverride& o, size_t index) {
+        if (std::string problem = check_override_key(o.key); !problem.empty()) {
+            override_error(o, problem);
+            return;
+        }
+        std::vector<std::vector<PathSegment>> targets;
+        if (auto section = bare_key_section(o.key)) {
+            std::vector<std::string> names;
+            if (*section == "material") {
+                if (const toml::table* all = root["material"].as_table()) {
+                    for (auto&& [name, value] : *all) {
+                        if (value.is_table()) names.emplace_back(name.str());
+                    }
+                }
+                if (names.empty()) names.emplace_back("default");
+            }
+            if (names.empty()) {
+                targets.push_back({{std::string(*section), {}}, {o.key, {}}});
+            }
+            for (const std::string& name : names) {
+                targets.push_back({{"material", {}}, {name, {}}, {o.key, {}}});
+            }
+        } else {
+            targets.push_back(std::get<std::vector<PathSegment>>(split_override_path(o.key)));
+        }
+        for (size_t t = 0; t < targets.size(); ++t) {
+            apply_override_at(root, o, targets[t], fmt::format("override#{}.{}", index, t));
+        }
+    }
+
+    void apply_override_at(toml::table& root, const KeyOverride& o,
+                           const std::vector<PathSegment>& path, const std::string& source_id) {
+        std::string shown;  // the path as messages name it: "material.gold.shininess"
+        toml::table* table = &root;
+        for (size_t i = 0; i + 1 < path.size(); ++i) {
+            const PathSegment& seg = path[i];
+            std::string here = shown.empty() ? seg.name : shown + "." + seg.name;
+            toml::node* n = table->get(seg.name);
+            if (seg.index) {
+                toml::array* a = n ? n->as_array() : nullptr;
+                size_t count = a ? a->size() : 0;
+                if (*seg.index >= count) {
+                    override_error(o, fmt::format("{}: {}[{}] does not exist; the scene has {} "
+                                                  "[[{}]] table{}",
+                                                  o.key, here, *seg.index, count, here,
+                                                  count == 1 ? "" : "s"));
+                    return;
+                }
+                n = a->get(*seg.index);
+                here += fmt::format("[{}]", *seg.index);
+            } else if (!n) {
+                // Optional sections may be created; a named material or a light may not, as a
+                // typo would then silently vary nothing.
+                bool creatable = i == 0 ? seg.name == "camera" || seg.name == "image" ||
+                                              seg.name == "render" || seg.name == "material"
+                                        : i == 1 && path[0].name == "material" &&
+                                              seg.name == "default";
+                if (!creatable) {
+                    std::vector<std::string_view> have;
+                    for (auto&& [k, v] : *table) {
+                        if (v.is_table() || v.is_array_of_tables()) have.push_back(k.str());
+                    }
+                    override_error(o, fmt::format("{}: \"{}\" is not in the scene{}{}{}", o.key,
+                                                  here, did_you_mean(seg.name, have),
+                                                  have.empty() ? "" : "; it has: ",
+                                                  join_names(have)));
+                    return;
+                }
+                n = table->insert(seg.name, toml::table{}).first->second.as_table();
+            }
+            if (!n->is_table()) {
+                override_error(o, fmt::format("{}: {} is {}, not a table", o.key, here,
+                                              type_name(*n)));
+                return;
+            }
+            table = n->as_table();
+            shown = here;
+        }
+        const std::string& key = path.back().name;
+        shown = shown.empty() ? key : shown + "." + key;
+
+        // Parsed as "<shown> = <value>" would read (padded so that columns match), so that a
+        // message's caret points into the line it shows.
+        std::string line = fmt::format("{} = {}", shown, o.value);
+        std::string padding(shown.size() - 1, ' ');
+        m_override_sources[source_id] = {o.origin, line};
+        toml::table parsed;
+        try {
+            parsed = toml::parse(padding + "v = " + o.value, std::string_view(source_id));
+        } catch (const toml::parse_error& e) {
+            std::string_view v = o.value;
+            bool bare_word = !v.empty() && std::string_view("[{\"'").find(v[0]) == v.npos;
+            if (!bare_word) {
+                error(e.source(), fmt::format("{}: {} is not a TOML value: {}", shown, o.value,
+                                              e.description()));
+                return;
+            }
+            try {
+                parsed = toml::parse(padding + "v = " + toml_quoted(v), std::string_view(source_id));
+            } catch (const toml::parse_error& e2) {
+                error(e2.source(), fmt::format("{}: {} is not a TOML value: {}", shown, o.value,
+                                               e2.description()));
+                return;
+            }
+        }
+        if (parsed.size() != 1 || !parsed.get("v")) {
+            override_error(o, fmt::format("{}: \"{}\" is not one TOML value", shown, o.value));
+            return;
+        }
+        toml::source_region key_region = parsed.get("v")->source();
+        key_region.begin.column = static_cast<toml::source_index>(shown.size() - key.size() + 1);
+        key_region.end = key_region.begin;
+        // Moved, not copied: toml++ keeps a node's source region only on a move.
+        table->insert_or_assign(toml::key(key, std::move(key_region)),
+                                std::move(*parsed.get("v")));
     }
 
     const toml::table* section(const toml::table& root, std::string_view key) {
@@ -719,6 +950,11 @@ private:
         read_vec3(t, p, "translate", obj.translate);
         read_vec3(t, p, "rotate", obj.rotate);
         read_vec3(t, p, "scale", obj.scale, VecRule::NoZeroComponent, /*allow_scalar=*/true);
+        read_enum<std::optional<scene::NormalWeighting>>(t, p, "normals", obj.normals,
+                                                         normals_names);
+        read_float(t, p, "crease_angle", obj.crease_angle, Range::closed(0.0, 180.0));
+        read_int(t, p, "subdivide", obj.subdivide, 0, max_subdivide);
+        read_enum<scene::SubdivisionScheme>(t, p, "scheme", obj.scheme, scheme_names);
 
         std::string material_name = "default";
         bool material_given = t.get("material") != nullptr;
@@ -758,7 +994,36 @@ private:
                 }
                 break;
         }
+        apply_geometry_options(t, p, obj);
         return obj;
+    }
+
+    /// Normals, then subdivision (which recomputes or interpolates the normals it makes).
+    void apply_geometry_options(const toml::table& t, const std::string& prefix,
+                                scene::Object& obj) {
+        if (obj.mesh.indices.empty()) return;
+        const toml::node* where = t.get("subdivide") ? t.get("subdivide") : t.get("normals");
+        try {
+            if (obj.normals) scene::compute_normals(obj.mesh, *obj.normals, obj.crease_angle);
+            if (obj.subdivide > 0) {
+                size_t triangles = obj.mesh.triangle_count() << (2 * obj.subdivide);
+                if (triangles > max_subdivided_triangles) {
+                    error(t.get("subdivide")->source(),
+                          fmt::format("{}: {} levels would make {} triangles; the most is {}",
+                                      path_of(prefix, "subdivide"), obj.subdivide, triangles,
+                                      max_subdivided_triangles));
+                    return;
+                }
+                obj.mesh = scene::subdivide(obj.mesh, obj.scheme, obj.subdivide);
+            }
+        } catch (const std::exception& e) {
+            // E.g. Loop subdivision of a non-manifold mesh.
+            error(where ? where->source() : t.source(),
+                  fmt::format("{}: {}", path_of(prefix, where ? (t.get("subdivide") ? "subdivide"
+                                                                                    : "normals")
+                                                          : "shape"),
+                              e.what()));
+        }
     }
 
     void load_mesh(const toml::node& file_node, const std::string& prefix, scene::Object& obj,
@@ -803,14 +1068,7 @@ private:
     }
 };
 
-}  // namespace
-
-scene::Scene parse_scene(std::string_view text, const std::string& source_name,
-                         const std::filesystem::path& base_dir, std::vector<Diagnostic>* warnings) {
-    return SceneParser(text, source_name, base_dir).parse(warnings);
-}
-
-scene::Scene load_scene(const std::filesystem::path& path, std::vector<Diagnostic>* warnings) {
+std::string read_scene_text(const fs::path& path) {
     std::error_code ec;
     fs::file_status status = fs::status(path, ec);
     if (!fs::exists(status)) {
@@ -830,7 +1088,51 @@ scene::Scene load_scene(const std::filesystem::path& path, std::vector<Diagnosti
         throw IoError(
             fmt::format("cannot read scene file \"{}\": {}", path.string(), std::strerror(errno)));
     }
-    return parse_scene(text.str(), path.string(), path.parent_path(), warnings);
+    return text.str();
+}
+
+}  // namespace
+
+std::string check_override_key(std::string_view key) {
+    if (key.empty()) return "empty key";
+    if (key.find_first_of(".[") != std::string_view::npos) {
+        auto path = split_override_path(key);
+        if (auto* problem = std::get_if<std::string>(&path)) return *problem;
+        return {};
+    }
+    if (bare_key_section(key)) return {};
+    std::vector<std::string_view> all;
+    std::string list;
+    for (const auto& [keys, section] : bare_key_sections) {
+        all.insert(all.end(), keys.begin(), keys.end());
+        list += fmt::format("{}{} ([{}])", list.empty() ? "" : "; ", join_names(keys), section);
+    }
+    return fmt::format("unknown key \"{}\"{}; a key without a table is one of: {}; or give a "
+                       "dotted path such as material.NAME.shininess or light[0].position",
+                       key, did_you_mean(key, all), list);
+}
+
+scene::Scene parse_scene(std::string_view text, const std::string& source_name,
+                         const std::filesystem::path& base_dir, std::vector<Diagnostic>* warnings) {
+    return SceneParser(text, source_name, base_dir).parse(warnings);
+}
+
+scene::Scene parse_scene_with(std::string_view text, const std::string& source_name,
+                              const std::filesystem::path& base_dir,
+                              const std::vector<KeyOverride>& overrides,
+                              std::vector<Diagnostic>* warnings) {
+    return SceneParser(text, source_name, base_dir, overrides).parse(warnings);
+}
+
+scene::Scene load_scene(const std::filesystem::path& path, std::vector<Diagnostic>* warnings) {
+    return parse_scene(read_scene_text(path), path.string(), path.parent_path(), warnings);
+}
+
+scene::Scene load_scene_with(const std::filesystem::path& path,
+                             const std::vector<KeyOverride>& overrides,
+                             std::vector<Diagnostic>* warnings) {
+    return parse_scene_with(read_scene_text(path), path.string(), path.parent_path(), overrides,
+                            warnings);
 }
 
 }  // namespace illum::io

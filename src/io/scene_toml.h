@@ -24,4 +24,40 @@ scene::Scene parse_scene(std::string_view text, const std::string& source_name,
                          const std::filesystem::path& base_dir,
                          std::vector<Diagnostic>* warnings = nullptr);
 
+/// One `key = value` set on a scene file's TOML before the file is read (`illum compare
+/// --vary`), so that the value goes through the same checks as one written in the file.
+struct KeyOverride {
+    /// A dotted path into the TOML ("render.shading", "material.red.shininess",
+    /// "light[0].position", "object[1].subdivide") or a bare key, which is set everywhere it
+    /// means something: shading, model, flat_rule, global_ambient, local_viewer, two_sided ->
+    /// [render]; shininess, ambient, diffuse, specular, emission -> every [material.NAME] (or
+    /// [material.default] when the file has none; materials from mesh files are not reached);
+    /// width, height, encoding, background -> [image]; eye, target, up, fov, near, far,
+    /// projection, ortho_height -> [camera].
+    std::string key;
+    /// A TOML value: `3`, `0.5`, `[1, 0, 0]`, `true`, `"flat"`; a bare word (`flat`,
+    /// `blinn-phong`) is taken as a string.
+    std::string value;
+    /// Names the override in messages instead of the scene file, e.g. "--vary".
+    std::string origin = "override";
+};
+
+/// Empty when `key` is a well-formed KeyOverride::key; otherwise what is wrong with it (an
+/// unknown bare key lists the bare keys). Whether the path exists is only known with the file.
+std::string check_override_key(std::string_view key);
+
+/// parse_scene with `overrides` applied, in order, to the parsed TOML first. Errors in an
+/// override (a path that does not exist, such as a material or light the file lacks, a value
+/// that is not TOML, or one that the scene checks reject) are reported like errors in the
+/// file, with the override's origin and text in place of the file's position and line.
+scene::Scene parse_scene_with(std::string_view text, const std::string& source_name,
+                              const std::filesystem::path& base_dir,
+                              const std::vector<KeyOverride>& overrides,
+                              std::vector<Diagnostic>* warnings = nullptr);
+
+/// load_scene with overrides, as parse_scene_with.
+scene::Scene load_scene_with(const std::filesystem::path& path,
+                             const std::vector<KeyOverride>& overrides,
+                             std::vector<Diagnostic>* warnings = nullptr);
+
 }  // namespace illum::io

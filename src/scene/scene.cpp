@@ -30,9 +30,12 @@ std::string Light::to_string() const {
 
 std::string Material::to_string() const {
     return fmt::format(
-        "Material{{name=\"{}\" ambient={} diffuse={} specular={} emission={} shininess={:g}}}",
+        "Material{{name=\"{}\" ambient={} diffuse={} specular={} emission={} shininess={:g} "
+        "reflectivity={} transmission={} ior={:g} opacity={:g} diffuse_texture=\"{}\" "
+        "illum_model={}}}",
         name, illum::to_string(ambient), illum::to_string(diffuse), illum::to_string(specular),
-        illum::to_string(emission), shininess);
+        illum::to_string(emission), shininess, illum::to_string(reflectivity),
+        illum::to_string(transmission), ior, opacity, diffuse_texture, illum_model);
 }
 
 Vec3 Mesh::face_normal(size_t t) const {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,8 @@
 #include "scene/light.h"
 #include "scene/material.h"
 #include "scene/mesh.h"
+#include "scene/normals.h"
+#include "scene/subdivision.h"
 
 namespace illum::scene {
 
@@ -48,7 +51,13 @@ struct Object {
     int stacks = 16;      ///< sphere only
     int slices = 32;      ///< sphere only
     std::string file;     ///< mesh only: the path as written in the scene file
-    Mesh mesh;            ///< object space
+    /// Where the vertex normals come from: the shape or file itself, or recomputed from the
+    /// faces with a weighting (`normals`), split across edges sharper than `crease_angle`.
+    std::optional<NormalWeighting> normals;
+    float crease_angle = 180.0f;  ///< degrees, [0, 180]
+    int subdivide = 0;            ///< levels of subdivision applied after the normals
+    SubdivisionScheme scheme = SubdivisionScheme::Midpoint;
+    Mesh mesh;            ///< object space, as rendered (normals and subdivision applied)
     Vec3 translate{0.0f};
     Vec3 rotate{0.0f};  ///< degrees about x, then y, then z (applied in that order)
     Vec3 scale{1.0f};

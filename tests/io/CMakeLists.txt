@@ -1,2 +1,7 @@
 illum_test(io_scene_toml_test SOURCES scene_toml_test.cpp LIBS illum_io LABEL unit)
 illum_test(io_mesh_import_test SOURCES mesh_import_test.cpp LIBS illum_io LABEL unit)
+illum_test(io_scene_import_test SOURCES scene_import_test.cpp LIBS illum_io LABEL unit)
+# Loads every file of Debian's assimp-testmodels invalid/ folder and a sample of valid ones,
+# each in a child process with a time and memory budget; skipped when the package is missing.
+illum_test(io_assimp_testmodels_test SOURCES assimp_testmodels_test.cpp LIBS illum_io LABEL unit)
+illum_test(io_geometry_options_test SOURCES geometry_options_test.cpp LIBS illum_io LABEL unit)

@@ -1,0 +1,343 @@
+// `illum compare SCENE --vary KEY=V1,V2,... [--vary KEY2=...] [--diff] [-o OUT] [overrides]`
+//
+// Renders the scene once per value (the cartesian product of two --vary: rows = the first key,
+// columns = the second), lays the renders out in a labelled grid (image/sheet.h) and writes one
+// image, atomically, with the scene's encoding. --diff adds under each render a heat map of its
+// difference from the first, with a colour bar.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "core/error.h"
+#include "image/metrics.h"
+#include "image/sheet.h"
+#include "io/font.h"
+#include "io/image_io.h"
+#include "io/scene_toml.h"
+#include "raster/rasterizer.h"
+
+namespace illum::cli {
+
+namespace {
+
+struct CompareArgs {
+    std::string scene_file;
+    std::vector<std::string> vary;
+    bool diff = false;
+    std::string output;  ///< empty: <scene stem>-compare.png in the current directory
+    std::string font = io::default_font_path;
+    std::string title;
+    SceneOverrides overrides;
+};
+
+/// One --vary: the key and its values, as typed.
+struct Variation {
+    std::string key;
+    std::vector<std::string> values;
+};
+
+/// Splits "a,[1,2],\"x,y\"" at the commas outside brackets, braces and quotes.
+std::vector<std::string> split_values(const std::string& text) {
+    std::vector<std::string> out;
+    std::string current;
+    int depth = 0;
+    char quote = 0;
+    for (char c : text) {
+        if (quote) {
+            if (c == quote) quote = 0;
+        } else if (c == '"' || c == '\'') {
+            quote = c;
+        } else if (c == '[' || c == '{') {
+            ++depth;
+        } else if (c == ']' || c == '}') {
+            --depth;
+        } else if (c == ',' && depth == 0) {
+            out.push_back(current);
+            current.clear();
+            continue;
+        }
+        current += c;
+    }
+    out.push_back(current);
+    for (std::string& v : out) {
+        size_t b = v.find_first_not_of(" \t"), e = v.find_last_not_of(" \t");
+        v = b == std::string::npos ? std::string() : v.substr(b, e - b + 1);
+    }
+    return out;
+}
+
+Variation parse_vary(const std::string& arg) {
+    size_t eq = arg.find('=');
+    if (eq == std::string::npos) {
+        throw UsageError(fmt::format("--vary \"{}\": expected KEY=V1,V2,... (for example "
+                                     "shading=flat,gouraud,phong)",
+                                     arg));
+    }
+    Variation v;
+    v.key = arg.substr(0, eq);
+    v.key.erase(0, v.key.find_first_not_of(" \t"));
+    v.key.erase(v.key.find_last_not_of(" \t") + 1);
+    if (std::string problem = io::check_override_key(v.key); !problem.empty()) {
+        throw UsageError(fmt::format("--vary {}: {}", arg, problem));
+    }
+    v.values = split_values(arg.substr(eq + 1));
+    for (const std::string& value : v.values) {
+        if (value.empty()) {
+            throw UsageError(fmt::format("--vary {}: empty value in the list", arg));
+        }
+    }
+    return v;
+}
+
+std::string lower(std::string s) {
+    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+}
+
+std::string read_text(const std::filesystem::path& path) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) {
+        throw IoError(fmt::format("cannot open scene file \"{}\": {}", path.string(),
+                                  std::filesystem::exists(path, ec) ? "not a regular file"
+                                                                    : "no such file"));
+    }
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (!in && !in.eof()) throw IoError(fmt::format("cannot read \"{}\"", path.string()));
+    return text.str();
+}
+
+image::Transfer transfer_of(scene::Encoding e) {
+    return e == scene::Encoding::Srgb ? image::Transfer::Srgb : image::Transfer::Linear;
+}
+
+/// The same file as `from` would show it, as a linear value for a sheet encoded with `to`.
+image::Image reencode(const image::Image& img, image::Transfer from, image::Transfer to) {
+    if (from == to) return img;
+    image::Image out = img;
+    for (Color& c : out.pixels) {
+        c = image::linear_from_display(image::display_from_linear(c, from), to);
+    }
+    return out;
+}
+
+struct Cell {
+    std::string label;     ///< one line per key
+    std::string one_line;  ///< the same, comma-separated
+    scene::Scene scene;
+    image::Image image;
+};
+
+void run_compare(const CompareArgs& args) {
+    using clock = std::chrono::steady_clock;
+    auto start = clock::now();
+    std::vector<Variation> vary;
+    for (const std::string& a : args.vary) vary.push_back(parse_vary(a));
+    if (vary.size() > 2) {
+        throw UsageError(fmt::format("--vary given {} times; a sheet has rows and columns, so at "
+                                     "most 2",
+                                     vary.size()));
+    }
+    if (vary.size() == 2 && vary[0].key == vary[1].key) {
+        throw UsageError(fmt::format("--vary {} given twice", vary[0].key));
+    }
+    std::filesystem::path scene_path = args.scene_file;
+    std::filesystem::path out = args.output.empty()
+                                    ? std::filesystem::path(scene_path.stem().string() +
+                                                            "-compare.png")
+                                    : std::filesystem::path(args.output);
+    // Before rendering, so that a missing or broken font fails fast.
+    image::Font font(io::load_font(args.font));
+
+    // The render flags become overrides too, applied before --vary so that --vary wins.
+    const SceneOverrides& o = args.overrides;
+    std::vector<io::KeyOverride> base;
+    auto flag = [&](const char* key, const std::string& value) {
+        base.push_back({key, value, "command line"});
+    };
+    if (o.width) flag("image.width", std::to_string(*o.width));
+    if (o.height) flag("image.height", std::to_string(*o.height));
+    if (o.shading) flag("render.shading", lower(*o.shading));
+    if (o.model) flag("render.model", lower(*o.model));
+    if (o.encoding) flag("image.encoding", lower(*o.encoding));
+
+    const std::string text = read_text(scene_path);
+    // One key: one row. Two keys: rows = the first, columns = the second.
+    const size_t rows = vary.size() == 2 ? vary[0].values.size() : 1;
+    const size_t cols = vary.back().values.size();
+    std::vector<Cell> cells;
+    std::set<std::string> warned;
+    std::vector<Diagnostic> errors;
+    // Every variant is read before any is rendered: all bad values are reported at once.
+    for (size_t r = 0; r < rows; ++r) {
+        for (size_t c = 0; c < cols; ++c) {
+            std::vector<io::KeyOverride> overrides = base;
+            std::string label, one_line;
+            for (size_t k = 0; k < vary.size(); ++k) {
+                const std::string& value = vary[k].values[k + 1 == vary.size() ? c : r];
+                overrides.push_back({vary[k].key, value, "--vary"});
+                label += fmt::format("{}{} = {}", label.empty() ? "" : "\n", vary[k].key, value);
+                one_line +=
+                    fmt::format("{}{} = {}", one_line.empty() ? "" : ", ", vary[k].key, value);
+            }
+            std::vector<Diagnostic> warnings;
+            try {
+                Cell cell;
+                cell.label = label;
+                cell.one_line = one_line;
+                cell.scene = io::parse_scene_with(text, scene_path.string(),
+                                                  scene_path.parent_path(), overrides, &warnings);
+                cells.push_back(std::move(cell));
+            } catch (const InputError& e) {
+                for (const Diagnostic& d : e.diagnostics()) {
+                    // The same file error comes back for every variant; report it once.
+                    if (warned.insert(d.to_string()).second) errors.push_back(d);
+                }
+            }
+            for (const Diagnostic& w : warnings) {
+                if (warned.insert(w.to_string()).second) fmt::print(stderr, "{}\n", w.to_string());
+            }
+        }
+    }
+    if (!errors.empty()) throw InputError(std::move(errors));
+
+    int64_t max_samples = int64_t{1} << 30;
+    for (const Cell& cell : cells) {
+        int64_t samples =
+            int64_t{cell.scene.image.width} * cell.scene.image.height * o.aa * o.aa;
+        if (samples > max_samples) {
+            throw UsageError(fmt::format("{}: {}x{} pixels with --aa {} is {} samples; the most "
+                                         "illum renders is {} (2^30)",
+                                         cell.one_line, cell.scene.image.width,
+                                         cell.scene.image.height, o.aa, samples, max_samples));
+        }
+    }
+
+    // The sheet is encoded as the first render would be; a cell encoded otherwise (--vary
+    // encoding=...) is converted so that it shows as its own file would.
+    const scene::Encoding encoding = cells[0].scene.image.encoding;
+    const image::Transfer transfer = transfer_of(encoding);
+    raster::Rasterizer rasterizer;
+    auto render_start = clock::now();
+    for (Cell& cell : cells) {
+        cell.image = reencode(rasterizer.render(cell.scene, raster_options(o)),
+                              transfer_of(cell.scene.image.encoding), transfer);
+    }
+    auto render_end = clock::now();
+
+    image::SheetSpec spec;
+    spec.columns = static_cast<int>(cols);
+    if (!args.title.empty()) {
+        spec.title = args.title;
+    } else {
+        spec.title = scene_path.filename().string();
+        for (const Variation& v : vary) {
+            std::string list;
+            for (const std::string& value : v.values) list += (list.empty() ? "" : ", ") + value;
+            spec.title += fmt::format("{} {}: {}", &v == &vary[0] ? "   " : ";  ", v.key, list);
+        }
+    }
+
+    std::vector<double> errors_max(cells.size(), 0.0);
+    double worst = 0.0;
+    bool any_heat_map = false;
+    if (args.diff) {
+        for (size_t i = 1; i < cells.size(); ++i) {
+            const image::Image& a = cells[i].image;
+            const image::Image& b = cells[0].image;
+            if (a.width != b.width || a.height != b.height) continue;
+            errors_max[i] = image::max_error(a, b);
+            any_heat_map = true;
+            worst = std::max(worst, errors_max[i]);
+        }
+    }
+    const float scale = image::nice_ceiling(static_cast<float>(worst));
+    for (size_t r = 0; r < rows; ++r) {
+        for (size_t c = 0; c < cols; ++c) {
+            Cell& cell = cells[r * cols + c];
+            spec.cells.push_back({std::move(cell.image), cell.label});
+        }
+        if (!args.diff) continue;
+        // A row of heat maps under each row of renders.
+        for (size_t c = 0; c < cols; ++c) {
+            size_t i = r * cols + c;
+            image::SheetCell heat;
+            if (i > 0) {
+                const image::Image& img = spec.cells[(2 * r) * cols + c].image;
+                const image::Image& first = spec.cells[0].image;
+                if (img.width == first.width && img.height == first.height) {
+                    heat.image = image::heat_map(img, first, scale, transfer);
+                    heat.label = fmt::format("difference: max {:.3g}", errors_max[i]);
+                } else {
+                    heat.label = "(size differs from the first)";
+                }
+            }
+            spec.cells.push_back(std::move(heat));
+        }
+    }
+    spec.rows = static_cast<int>(spec.cells.size() / cols);
+    if (any_heat_map) {
+        spec.color_bar = image::ColorBar{
+            scale, "|cell \u2212 first cell|: largest channel difference (linear)"};
+    }
+
+    image::SheetStyle style;
+    style.transfer = transfer;
+    image::Image sheet = image::compose_sheet(spec, font, style);
+    io::write_image(sheet, out, encoding);
+    auto end = clock::now();
+
+    auto seconds = [](auto d) { return std::chrono::duration<double>(d).count(); };
+    fmt::print(stderr,
+               "illum: wrote {} ({}x{}, {} renders{}, {}) in {:.3f} s (render {:.3f} s)\n",
+               out.string(), sheet.width, sheet.height, cells.size(),
+               args.diff ? fmt::format(", largest difference {:.3g}", worst) : "",
+               scene::to_string(encoding), seconds(end - start),
+               seconds(render_end - render_start));
+}
+
+}  // namespace
+
+Command add_compare_command(CLI::App& parent) {
+    auto args = std::make_shared<CompareArgs>();
+    CLI::App* cmd = parent.add_subcommand(
+        "compare", "Render a scene under several settings into one labelled comparison sheet");
+    cmd->add_option("scene", args->scene_file, "Scene file (TOML)")->required();
+    cmd->add_option("--vary", args->vary,
+                    "KEY=V1,V2,...: render once per value. KEY is a dotted path into the scene "
+                    "file (render.shading, material.gold.shininess, light[0].position) or a bare "
+                    "key set everywhere it applies (shading, model, shininess, width, ...). "
+                    "Values are TOML (3, [1,0,0], \"flat\"; a bare word is a string). Give it "
+                    "twice for rows x columns")
+        ->required()
+        ->expected(1)
+        ->take_all();
+    cmd->add_flag("--diff", args->diff,
+                  "Add a heat map of each render's difference from the first, with a colour bar");
+    cmd->add_option("-o,--output", args->output,
+                    "Output image: .png (encoded as the scene says) or .pfm (linear float); "
+                    "default <scene name>-compare.png in the current directory");
+    cmd->add_option("--font", args->font, "TrueType font for the labels")->capture_default_str();
+    cmd->add_option("--title", args->title, "Title of the sheet (default: the file and keys)");
+    add_override_options(*cmd, args->overrides);
+    cmd->footer(
+        "Example: illum compare examples/lecture/phong.toml --vary shading=flat,gouraud,phong "
+        "-o sheet.png\n"
+        "Flags override the scene file; --vary overrides them. Exit codes: 0 success, 1 bad "
+        "scene file, bad value or I/O error, 2 bad usage.");
+    return {cmd, [args] { run_compare(*args); }};
+}
+
+}  // namespace illum::cli

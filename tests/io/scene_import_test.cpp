@@ -1,0 +1,253 @@
+#include "io/scene_import.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "core/error.h"
+#include "io/mesh_import.h"
+#include "io/scene_toml.h"
+
+namespace illum::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path data_dir = fs::path(ILLUM_SOURCE_DIR) / "tests/data/import";
+
+const scene::Light* find_light(const scene::Scene& s, const std::string& name) {
+    for (const scene::Light& l : s.lights) {
+        if (l.name == name) return &l;
+    }
+    ADD_FAILURE() << "no light \"" << name << "\"";
+    return nullptr;
+}
+
+/// The positions of the mesh's triangles, corner by corner.
+std::vector<Vec3> corners(const scene::Mesh& m) {
+    std::vector<Vec3> out;
+    for (uint32_t i : m.indices) out.push_back(m.positions[i]);
+    return out;
+}
+
+bool near(Vec3 a, Vec3 b, float eps = 1e-6f) { return glm::length(a - b) <= eps; }
+
+// ---- glTF: node transforms, camera, KHR_lights_punctual, pbrMetallicRoughness --------------
+
+TEST(SceneImport, GltfPartsHaveTheirNodeTransformsAndMaterials) {
+    ImportedScene imported = import_scene(data_dir / "lit.gltf");
+    const scene::Scene& s = imported.scene;
+    ASSERT_EQ(s.objects.size(), 3u);
+    EXPECT_EQ(s.objects[0].name, "scaled");
+    EXPECT_EQ(s.objects[1].name, "turned/two_part-0");
+    EXPECT_EQ(s.objects[2].name, "turned/two_part-1");
+    // translation [1, 2, 3], scale 2
+    EXPECT_EQ(corners(s.objects[0].mesh), (std::vector<Vec3>{{1, 2, 3}, {3, 2, 3}, {1, 4, 3}}));
+    // matrix: 90° about z, then x + 5
+    for (int i : {1, 2}) {
+        EXPECT_EQ(corners(s.objects[static_cast<size_t>(i)].mesh),
+                  (std::vector<Vec3>{{5, 0, 0}, {5, 1, 0}, {4, 0, 0}}));
+    }
+    // The file's normal, turned with the node (about z: unchanged); the computed one agrees.
+    for (const Vec3& n : s.objects[1].mesh.normals) EXPECT_TRUE(near(n, {0, 0, 1})) << to_string(n);
+    for (const Vec3& n : s.objects[2].mesh.normals) EXPECT_EQ(n, Vec3(0, 0, 1));
+    for (const scene::Object& o : s.objects) {
+        EXPECT_EQ(o.world_from_object(), Mat4(1.0f));  // the transform is in the vertices
+        EXPECT_EQ(o.file, (data_dir / "lit.gltf").string());
+    }
+
+    // materials: [0] default, then in first use: gold, plastic
+    ASSERT_EQ(s.materials.size(), 3u);
+    EXPECT_EQ(s.materials[0].name, "default");
+    EXPECT_EQ(s.objects[0].material, 1u);
+    EXPECT_EQ(s.objects[1].material, 2u);
+    EXPECT_EQ(s.objects[2].material, 1u);
+}
+
+TEST(SceneImport, PbrMetallicRoughnessMapsToPhong) {
+    ImportedScene imported = import_scene(data_dir / "lit.gltf");
+    const scene::Material& gold = imported.scene.materials[1];
+    EXPECT_EQ(gold.name, "gold");
+    // metallic 1: kd = ka = 0, ks = base; roughness 0.5: s = 2 / 0.5^4 - 2 = 30
+    EXPECT_EQ(gold.diffuse, Color(0.0f));
+    EXPECT_EQ(gold.ambient, Color(0.0f));
+    EXPECT_EQ(gold.specular, Color(1.0f, 0.75f, 0.25f));
+    EXPECT_EQ(gold.shininess, 30.0f);
+    EXPECT_EQ(gold.opacity, 1.0f);
+    EXPECT_EQ(gold.diffuse_texture, "");
+    EXPECT_EQ(gold.illum_model, -1);
+
+    const scene::Material& plastic = imported.scene.materials[2];
+    EXPECT_EQ(plastic.name, "plastic");
+    // metallic 0: kd = ka = base, ks = 0.04; roughness 1: s = 0, clamped to 1
+    EXPECT_EQ(plastic.diffuse, Color(0.5f));
+    EXPECT_EQ(plastic.ambient, Color(0.5f));
+    EXPECT_EQ(plastic.specular, Color(0.04f));
+    EXPECT_EQ(plastic.shininess, 1.0f);
+    EXPECT_EQ(plastic.emission, Color(0.25f, 0, 0));
+    EXPECT_EQ(plastic.opacity, 0.5f);  // base colour alpha
+    EXPECT_EQ(plastic.diffuse_texture, (data_dir / "textures/plastic.png").string());
+    EXPECT_EQ(plastic.reflectivity, Color(0.0f));
+    EXPECT_EQ(plastic.transmission, Color(0.0f));
+}
+
+TEST(SceneImport, GltfCamera) {
+    ImportedScene imported = import_scene(data_dir / "lit.gltf");
+    EXPECT_FALSE(imported.default_camera);
+    const scene::Camera& c = imported.scene.camera;
+    // node "eye" at (0, 1, 10) under "rig" at (0, 0, 2), looking down -z
+    EXPECT_EQ(c.eye, Vec3(0, 1, 12));
+    EXPECT_EQ(c.target, Vec3(0, 1, 11));
+    EXPECT_EQ(c.up, Vec3(0, 1, 0));
+    EXPECT_NEAR(c.fov, 0.5 * 180 / M_PI, 1e-4);  // yfov 0.5 rad
+    EXPECT_EQ(c.near, 0.25f);
+    EXPECT_EQ(c.far, 200.0f);
+    // aspectRatio 1.5: 640 x 427
+    EXPECT_TRUE(imported.image_from_file);
+    EXPECT_EQ(imported.scene.image.width, 640);
+    EXPECT_EQ(imported.scene.image.height, 427);
+}
+
+TEST(SceneImport, KhrLightsPunctual) {
+    ImportedScene imported = import_scene(data_dir / "lit.gltf");
+    const scene::Scene& s = imported.scene;
+    EXPECT_FALSE(imported.default_light);
+    ASSERT_EQ(s.lights.size(), 3u);
+
+    // Lights are named after their nodes (assimp's naming). colour * intensity -> Ld and Ls.
+    const scene::Light* bulb = find_light(s, "bulb_node");
+    ASSERT_TRUE(bulb);
+    EXPECT_EQ(bulb->kind(), scene::LightKind::Point);
+    EXPECT_EQ(bulb->position, Vec4(0, 5, 0, 1));
+    EXPECT_EQ(bulb->diffuse, Color(2, 1, 0.5f));
+    EXPECT_EQ(bulb->specular, Color(2, 1, 0.5f));
+    EXPECT_EQ(bulb->ambient, Color(0.0f));
+    EXPECT_EQ(bulb->attenuation, Vec3(1, 0, 0));  // no fall-off (docs/import.md)
+
+    const scene::Light* cone = find_light(s, "cone_node");
+    ASSERT_TRUE(cone);
+    EXPECT_EQ(cone->kind(), scene::LightKind::Spot);
+    EXPECT_EQ(cone->position, Vec4(0, 3, 0, 1));
+    EXPECT_TRUE(near(cone->spot_direction, {0, -1, 0})) << to_string(cone->spot_direction);
+    EXPECT_EQ(cone->diffuse, Color(4.0f));
+    EXPECT_NEAR(cone->spot_cutoff, 0.5 * 180 / M_PI, 1e-4);  // the outer cone
+    // cos^e θ = 1/2 where cos θ = (cos 0.25 + cos 0.5) / 2
+    double e = std::log(2.0) / -std::log((std::cos(0.25) + std::cos(0.5)) / 2);
+    EXPECT_NEAR(cone->spot_exponent, e, 1e-4);
+    EXPECT_NEAR(cone->spot_exponent, 8.68, 0.01);
+
+    const scene::Light* sun = find_light(s, "sun_node");
+    ASSERT_TRUE(sun);
+    EXPECT_EQ(sun->kind(), scene::LightKind::Directional);
+    EXPECT_EQ(sun->position, Vec4(0, 0, 1, 0));  // shines down -z
+    EXPECT_EQ(sun->diffuse, Color(0.5f));
+}
+
+// ---- OBJ/MTL as a whole scene --------------------------------------------------------------
+
+TEST(SceneImport, ObjPartsPerMaterialWithDefaultCameraAndLight) {
+    ImportedScene imported = import_scene(data_dir / "multi.obj");
+    const scene::Scene& s = imported.scene;
+    // assimp splits an OBJ object by material; smoothing groups split nothing.
+    ASSERT_EQ(s.objects.size(), 5u);
+    const char* names[] = {"panel/panel", "panel/shiny", "panel/glass", "extra/extra",
+                           "extra/lamp"};
+    const char* materials[] = {"matte", "shiny", "glass", "mirror", "lamp"};
+    size_t triangles[] = {2, 1, 2, 1, 1};
+    for (size_t i = 0; i < 5; ++i) {
+        EXPECT_EQ(s.objects[i].name, names[i]);
+        EXPECT_EQ(s.materials[s.objects[i].material].name, materials[i]);
+        EXPECT_EQ(s.objects[i].mesh.triangle_count(), triangles[i]);
+    }
+    EXPECT_EQ(s.materials.size(), 6u);  // default + five
+
+    // No camera: the bounding sphere (centre (1, 0.5, -0.5), radius √1.5) framed at 45°.
+    EXPECT_TRUE(imported.default_camera);
+    Vec3 centre(1, 0.5f, -0.5f);
+    float radius = std::sqrt(1.5f);
+    float d = radius / std::sin(radians(22.5f));
+    EXPECT_EQ(s.camera.target, centre);
+    EXPECT_TRUE(near(s.camera.eye, centre + d * glm::normalize(Vec3(0, 1, 1)), 1e-5f));
+    EXPECT_EQ(s.camera.fov, 45.0f);
+    EXPECT_NEAR(s.camera.near, (d - radius) / 2, 1e-5);
+    EXPECT_NEAR(s.camera.far, 2 * (d + radius), 1e-5);
+    // No light: a headlight from the camera.
+    EXPECT_TRUE(imported.default_light);
+    ASSERT_EQ(s.lights.size(), 1u);
+    EXPECT_TRUE(s.lights[0].is_directional());
+    EXPECT_TRUE(near(Vec3(s.lights[0].position), glm::normalize(Vec3(0, 1, 1))));
+    EXPECT_EQ(s.lights[0].ambient, Color(0.1f));
+    EXPECT_EQ(imported.degenerate_triangles, 0u);
+}
+
+TEST(SceneImport, PlyAndStlAreGeometryWithTheDefaultMaterial) {
+    for (const char* file : {"square.ply", "wedge.stl"}) {
+        SCOPED_TRACE(file);
+        ImportedScene imported = import_scene(data_dir / file);
+        ASSERT_EQ(imported.scene.objects.size(), 1u);
+        EXPECT_EQ(imported.scene.objects[0].mesh.triangle_count(), 2u);
+        EXPECT_EQ(imported.scene.objects[0].material, 0u);
+        EXPECT_EQ(imported.scene.materials.size(), 1u);
+        EXPECT_TRUE(imported.default_camera);
+        EXPECT_TRUE(imported.default_light);
+    }
+}
+
+TEST(SceneImport, DegenerateTrianglesAreCounted) {
+    ImportedScene imported = import_scene(data_dir / "degenerate.obj");
+    EXPECT_EQ(imported.degenerate_triangles, 2u);
+    ASSERT_EQ(imported.scene.objects.size(), 1u);
+    EXPECT_EQ(imported.scene.objects[0].mesh.triangle_count(), 2u);
+}
+
+TEST(SceneImport, ErrorsNameThePath) {
+    fs::path missing = data_dir / "no_such_model.gltf";
+    try {
+        import_scene(missing);
+        FAIL() << "no error";
+    } catch (const IoError& e) {
+        EXPECT_EQ(std::string(e.what()),
+                  "cannot open mesh file \"" + missing.string() + "\": no such file");
+    }
+}
+
+// ---- TOML output ---------------------------------------------------------------------------
+
+TEST(SceneImport, TomlOfCameraAndLightsReadsBack) {
+    ImportedScene imported = import_scene(data_dir / "lit.gltf");
+    const scene::Scene& s = imported.scene;
+    std::string text = to_toml(s.image) + to_toml(s.camera);
+    for (const scene::Light& l : s.lights) text += to_toml(l);
+    EXPECT_NE(text.find("[camera]\neye = [0, 1, 12]\ntarget = [0, 1, 11]\nup = [0, 1, 0]\n"),
+              std::string::npos)
+        << text;
+    EXPECT_NE(text.find("[[light]]\nname = \"bulb_node\"\nposition = [0, 5, 0, 1]\n"
+                        "ambient = [0, 0, 0]\ndiffuse = [2, 1, 0.5]\nspecular = [2, 1, 0.5]\n"
+                        "attenuation = [1, 0, 0]\n"),
+              std::string::npos)
+        << text;
+
+    std::vector<Diagnostic> warnings;
+    scene::Scene back = parse_scene(text, "pasted.toml", data_dir, &warnings);
+    EXPECT_TRUE(warnings.empty());
+    EXPECT_EQ(back.image.width, 640);
+    EXPECT_EQ(back.image.height, 427);
+    EXPECT_EQ(back.camera.eye, s.camera.eye);
+    EXPECT_EQ(back.camera.fov, s.camera.fov);
+    EXPECT_EQ(back.camera.near, s.camera.near);
+    EXPECT_EQ(back.camera.far, s.camera.far);
+    ASSERT_EQ(back.lights.size(), s.lights.size());
+    for (size_t i = 0; i < s.lights.size(); ++i) {
+        EXPECT_EQ(back.lights[i].to_string(), s.lights[i].to_string());
+    }
+}
+
+TEST(SceneImport, TomlStringsAreEscaped) {
+    scene::Light l;
+    l.name = "a \"quoted\" \\ name";
+    EXPECT_NE(to_toml(l).find("name = \"a \\\"quoted\\\" \\\\ name\"\n"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace illum::io
