@@ -11,6 +11,12 @@
 // (GL_FLAT, GL_SMOOTH) and with the GLSL per-fragment program for Phong shading. A frame is
 // clear + draw to completion (illum: the linear float image in memory; llvmpipe: glFinish, no
 // read-back). Both use the same number of threads (llvmpipe: LP_NUM_THREADS).
+//
+// (c) bunny_1080p (issue 3, item 6): examples/bunny/bunny.toml, the Stanford bunny from Debian's
+// glmark2-data (69,666 triangles, angle-weighted normals), loaded with io::load_scene and drawn
+// at 1920x1080 with model = opengl and flat_rule = provoking (what llvmpipe's fixed-function
+// path draws), by both renderers. Without the package the bunny benchmarks are skipped with an
+// error message; the others still run.
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -20,7 +26,9 @@
 #include <thread>
 #include <vector>
 
+#include "core/error.h"
 #include "image/image.h"
+#include "io/scene_toml.h"
 #include "raster/rasterizer.h"
 #include "scene/primitives.h"
 #include "support/gl_reference.h"
@@ -75,8 +83,7 @@ scene::Scene make_scene(const SceneSpec& spec, scene::ShadingMode shading) {
     return s;
 }
 
-void bm_illum(benchmark::State& state, SceneSpec spec, scene::ShadingMode shading) {
-    scene::Scene s = make_scene(spec, shading);
+void run_illum(benchmark::State& state, const scene::Scene& s) {
     raster::Rasterizer rasterizer;
     raster::RasterOptions options;
     options.threads = bench_threads();
@@ -92,15 +99,79 @@ void bm_illum(benchmark::State& state, SceneSpec spec, scene::ShadingMode shadin
     state.counters["threads"] = options.threads;
 }
 
-void bm_llvmpipe(benchmark::State& state, SceneSpec spec, scene::ShadingMode shading) {
-    scene::Scene s = make_scene(spec, shading);
-    test::GlReference gl(spec.width, spec.height);
-    gl.upload(s);
+void run_llvmpipe(benchmark::State& state, const scene::Scene& s) {
+    test::GlReference gl(s.image.width, s.image.height);
+    try {
+        gl.upload(s);
+    } catch (const std::exception& e) {
+        state.SkipWithError(("llvmpipe cannot draw this scene: " + std::string(e.what())).c_str());
+        return;
+    }
     gl.draw();  // warm-up: shaders compiled, buffers resident
     for (auto _ : state) gl.draw();
     state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()),
                                                benchmark::Counter::kIsRate);
     state.SetLabel(gl.renderer());
+}
+
+void bm_illum(benchmark::State& state, SceneSpec spec, scene::ShadingMode shading) {
+    run_illum(state, make_scene(spec, shading));
+}
+
+void bm_llvmpipe(benchmark::State& state, SceneSpec spec, scene::ShadingMode shading) {
+    run_llvmpipe(state, make_scene(spec, shading));
+}
+
+constexpr const char* bunny_scene_file = ILLUM_SOURCE_DIR "/examples/bunny/bunny.toml";
+
+/// examples/bunny/bunny.toml, loaded once (the import and the normals take a while), or why it
+/// could not be loaded.
+struct LoadedBunny {
+    scene::Scene scene;
+    std::string error;
+};
+const LoadedBunny& bunny_scene() {
+    static const LoadedBunny loaded = [] {
+        LoadedBunny b;
+        try {
+            b.scene = io::load_scene(bunny_scene_file);
+        } catch (const InputError& e) {
+            b.error = std::string("cannot load ") + bunny_scene_file + " (is Debian's glmark2-data "
+                      "installed? scripts/install-deps.sh): " + e.what();
+        } catch (const std::exception& e) {
+            b.error = std::string("cannot load ") + bunny_scene_file + ": " + e.what();
+        }
+        return b;
+    }();
+    return loaded;
+}
+
+/// The bunny scene at 1920x1080 with `shading`, set up so that llvmpipe draws the same thing.
+const scene::Scene* bunny_1080p(benchmark::State& state, scene::ShadingMode shading,
+                                scene::Scene& out) {
+    const LoadedBunny& b = bunny_scene();
+    if (!b.error.empty()) {
+        state.SkipWithError(b.error.c_str());
+        return nullptr;
+    }
+    out = b.scene;
+    out.image.width = 1920;
+    out.image.height = 1080;
+    out.image.encoding = scene::Encoding::Raw;
+    out.render.shading = shading;
+    out.render.model = scene::IlluminationModel::OpenGL;  // llvmpipe's fixed-function lighting
+    out.render.flat_rule = scene::FlatRule::Provoking;    // what GL_FLAT does
+    return &out;
+}
+
+void bm_illum_bunny(benchmark::State& state, scene::ShadingMode shading) {
+    scene::Scene s;
+    if (bunny_1080p(state, shading, s)) run_illum(state, s);
+}
+
+void bm_llvmpipe_bunny(benchmark::State& state, scene::ShadingMode shading) {
+    scene::Scene s;
+    if (bunny_1080p(state, shading, s)) run_llvmpipe(state, s);
 }
 
 /// Prints the usual console output, then illum's frame rate over llvmpipe's per scene and mode.
@@ -160,6 +231,17 @@ int main(int argc, char** argv) {
                 ->UseRealTime()
                 ->MinTime(2.0);
         }
+    }
+    for (ShadingMode mode : {ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong}) {
+        std::string suffix = std::string("bunny_1080p/") + scene::to_string(mode);
+        benchmark::RegisterBenchmark(("illum/" + suffix).c_str(), bm_illum_bunny, mode)
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime()
+            ->MinTime(2.0);
+        benchmark::RegisterBenchmark(("llvmpipe/" + suffix).c_str(), bm_llvmpipe_bunny, mode)
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime()
+            ->MinTime(2.0);
     }
     // Shared machines are noisy: by default each benchmark runs 3 times, the repetitions of all
     // benchmarks randomly interleaved, and the ratio uses the medians. Flags given override.
