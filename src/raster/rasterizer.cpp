@@ -193,10 +193,10 @@ struct Rasterizer::Impl {
     void vertex_stage(const scene::Scene& scene, const Mat4& clip_from_world,
                       const LightingContext& ctx);
     void triangle_stage(const scene::Scene& scene);
-    void setup_triangle(Bins& out, uint32_t triangle, const uint32_t corner[3]) const;
+    void setup_triangle(Bins& out, uint32_t triangle, const uint32_t corner[3]);
     /// Sets up and bins one (piece of a) triangle; `set_facing`: record its facing from the
     /// window-space orientation (unclipped triangles).
-    void emit(Bins& out, uint32_t triangle, const WindowVertex* v, bool set_facing) const;
+    void emit(Bins& out, uint32_t triangle, const WindowVertex* v, bool set_facing);
     /// Rasterizes and shades one tile into `out` (when given) and, when `keep_visibility`,
     /// copies its depth and visible triangles to the frame's.
     void tile_stage(const scene::Scene& scene, const LightingContext& ctx, int tile,
@@ -426,7 +426,7 @@ void Rasterizer::Impl::vertex_stage(const scene::Scene& scene, const Mat4& clip_
 }
 
 void Rasterizer::Impl::emit(Bins& out, uint32_t triangle, const WindowVertex* v,
-                            bool set_facing) const {
+                            bool set_facing) {
     TriangleSetup s;
     for (int k = 0; k < 3; ++k) {
         s.x[k] = v[k].x;
@@ -436,7 +436,7 @@ void Rasterizer::Impl::emit(Bins& out, uint32_t triangle, const WindowVertex* v,
     int64_t area = edge(s.x[0], s.y[0], s.x[1], s.y[1], s.x[2], s.y[2]);
     if (area == 0) return;  // no pixel of a zero-area triangle is drawn
     // Counter-clockwise in OpenGL's y-up window is front: a negative area in y-down rows.
-    if (set_facing) const_cast<uint8_t&>(back_facing[triangle]) = area > 0;
+    if (set_facing) back_facing[triangle] = area > 0;  // one task writes each triangle's byte
     if (area < 0) {
         std::swap(s.x[1], s.x[2]);
         std::swap(s.y[1], s.y[2]);
@@ -457,7 +457,7 @@ void Rasterizer::Impl::emit(Bins& out, uint32_t triangle, const WindowVertex* v,
 }
 
 void Rasterizer::Impl::setup_triangle(Bins& bins_out, uint32_t triangle,
-                                      const uint32_t corner[3]) const {
+                                      const uint32_t corner[3]) {
     WindowVertex w[3] = {vertices.window[corner[0]], vertices.window[corner[1]],
                          vertices.window[corner[2]]};
     if (w[0].outcode & w[1].outcode & w[2].outcode) return;  // outside one plane, or not finite
@@ -471,9 +471,9 @@ void Rasterizer::Impl::setup_triangle(Bins& bins_out, uint32_t triangle,
     if (!is_finite(a) || !is_finite(b) || !is_finite(c)) return;  // NaN or infinite: nothing
     // Facing from the homogeneous determinant det[xyw]: its sign is the window-space
     // orientation of the visible part, also when the triangle crosses the near plane.
-    // Counter-clockwise in OpenGL's y-up window is front. One task writes each triangle's byte.
+    // Counter-clockwise in OpenGL's y-up window is front.
     float det = glm::dot(Vec3(a.x, a.y, a.w), glm::cross(Vec3(b.x, b.y, b.w), Vec3(c.x, c.y, c.w)));
-    const_cast<uint8_t&>(back_facing[triangle]) = det < 0.0f;
+    back_facing[triangle] = det < 0.0f;
     // Sutherland-Hodgman in homogeneous clip space. A triangle clipped by 6 planes has at most
     // 9 vertices.
     const auto planes = frame.clip_planes();
