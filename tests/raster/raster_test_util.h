@@ -91,29 +91,36 @@ struct Ray {
     DVec3 origin, direction;
 };
 
+/// The camera's eye-space axes and frustum slope in double precision.
+struct CameraBasis {
+    DVec3 eye, forward, side, up;
+    double tan_half, aspect;
+
+    explicit CameraBasis(const scene::Scene& s) {
+        const scene::Camera& c = s.camera;
+        eye = DVec3(c.eye);
+        forward = glm::normalize(DVec3(c.target) - eye);
+        side = glm::normalize(glm::cross(forward, DVec3(c.up)));
+        up = glm::cross(side, forward);
+        aspect = static_cast<double>(s.image.width) / s.image.height;
+        tan_half = std::tan(static_cast<double>(c.fov) * 3.14159265358979323846 / 360.0);
+    }
+};
+
 inline Ray pixel_ray(const scene::Scene& s, double x, double y) {
-    const scene::Camera& c = s.camera;
-    DVec3 eye(c.eye), f = glm::normalize(DVec3(c.target) - eye);
-    DVec3 side = glm::normalize(glm::cross(f, DVec3(c.up)));
-    DVec3 up = glm::cross(side, f);
-    double aspect = static_cast<double>(s.image.width) / s.image.height;
-    double tan_half = std::tan(static_cast<double>(c.fov) * 3.14159265358979323846 / 360.0);
+    CameraBasis b(s);
     double ndc_x = 2.0 * x / s.image.width - 1.0;   // x, y: window coordinates, y down
     double ndc_y = 1.0 - 2.0 * y / s.image.height;
-    return {eye, glm::normalize(f + ndc_x * tan_half * aspect * side + ndc_y * tan_half * up)};
+    return {b.eye, glm::normalize(b.forward + ndc_x * b.tan_half * b.aspect * b.side +
+                                  ndc_y * b.tan_half * b.up)};
 }
 
 /// Window coordinates (pixels, y down) of world point p, by the same camera definition.
 inline glm::dvec2 window_of(const scene::Scene& s, const DVec3& p) {
-    const scene::Camera& c = s.camera;
-    DVec3 eye(c.eye), f = glm::normalize(DVec3(c.target) - eye);
-    DVec3 side = glm::normalize(glm::cross(f, DVec3(c.up)));
-    DVec3 up = glm::cross(side, f);
-    double aspect = static_cast<double>(s.image.width) / s.image.height;
-    double tan_half = std::tan(static_cast<double>(c.fov) * 3.14159265358979323846 / 360.0);
-    DVec3 v = p - eye;
-    double ndc_x = glm::dot(v, side) / (glm::dot(v, f) * tan_half * aspect);
-    double ndc_y = glm::dot(v, up) / (glm::dot(v, f) * tan_half);
+    CameraBasis b(s);
+    DVec3 v = p - b.eye;
+    double ndc_x = glm::dot(v, b.side) / (glm::dot(v, b.forward) * b.tan_half * b.aspect);
+    double ndc_y = glm::dot(v, b.up) / (glm::dot(v, b.forward) * b.tan_half);
     return {(ndc_x + 1.0) * 0.5 * s.image.width, (1.0 - ndc_y) * 0.5 * s.image.height};
 }
 
