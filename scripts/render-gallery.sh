@@ -22,4 +22,7 @@ sheet shininess        shininess-10.toml --vary shininess=3,10,30
 sheet phong-vs-blinn   phong-lobe.toml   --vary model=phong,blinn-phong --diff
 sheet model-x-shininess all-three.toml   --vary model=phong,blinn-phong,lambert --vary shininess=3,10,30
 sheet flat-rule        flat.toml         --vary flat_rule=face,provoking
+sheet textured         textured.toml     --vary shading=flat,gouraud,phong
+sheet texture-filtering texture-filtering.toml \
+  --vary material.floor.texture.min_filter=nearest,linear,linear_mipmap_linear
 echo "render-gallery: sheets in $out"

@@ -33,6 +33,11 @@ std::string vec(const Vec3& v) {
     return fmt::format("({: .4f}, {: .4f}, {: .4f})", u.x, u.y, u.z);
 }
 
+std::string vec(const Vec2& v) {
+    Vec2 u = v + Vec2(0.0f);
+    return fmt::format("({: .4f}, {: .4f})", u.x, u.y);
+}
+
 std::string fix(float x) { return fmt::format("{:.4f}", x); }
 
 std::string pad(const std::string& s, size_t width) {
@@ -402,6 +407,18 @@ std::string explain_text(const raster::ExplainResult& r, const scene::Scene& sce
         }
     }
 
+    if (r.textured) {
+        out += "\n";
+        Table tex;
+        tex.row({"texture", fmt::format("\"{}\" at uv {}; lod {} (d uv / dx {}, d uv / dy {})",
+                                        r.texture_name, vec(r.uv), fix(r.lod), vec(r.duv_dx),
+                                        vec(r.duv_dy))});
+        tex.row({"texel", "= " + vec(r.texel)});
+        tex.row({"modulated", "primary (emission + ambient + diffuse) = " + vec(r.split.primary)});
+        tex.row({"added", "secondary (specular) = " + vec(r.split.secondary)});
+        tex.row({"I", "= primary ⊙ texel + secondary (GL_MODULATE, separate specular)"});
+        tex.write(out, "  ");
+    }
     out += fmt::format("\n  final colour = {}  ->  {}\n", vec(r.color),
                        stored_values(r.color, scene.image.encoding));
     if (ctx.aa > 1) {
@@ -478,6 +495,17 @@ std::string explain_json(const raster::ExplainResult& r, const scene::Scene& sce
          {"total", jvec(r.terms.total)},
          {"color", jvec(r.color)},
          {"evaluations", evaluations}});
+    if (r.textured) {
+        top.push_back({"texture", jobject({{"name", jstr(r.texture_name)},
+                                           {"uv", fmt::format("[{}, {}]", jnum(r.uv.x), jnum(r.uv.y))},
+                                           {"duv_dx", fmt::format("[{}, {}]", jnum(r.duv_dx.x), jnum(r.duv_dx.y))},
+                                           {"duv_dy", fmt::format("[{}, {}]", jnum(r.duv_dy.x), jnum(r.duv_dy.y))},
+                                           {"lod", jnum(r.lod)},
+                                           {"texel", jvec(r.texel)},
+                                           {"primary", jvec(r.split.primary)},
+                                           {"secondary", jvec(r.split.secondary)}},
+                                          "  ", true)});
+    }
     return jobject(top, "", true) + "\n";
 }
 

@@ -1,5 +1,7 @@
 #include "image/encode.h"
 
+#include "core/srgb.h"
+
 #include <cmath>
 
 namespace illum::image {
@@ -20,9 +22,7 @@ float linear_from_srgb(float encoded) {
         return 0.0f;
     if (encoded >= 1.0f)
         return 1.0f;
-    if (encoded <= 0.04045f)
-        return encoded / 12.92f;
-    return std::pow((encoded + 0.055f) / 1.055f, 2.4f);
+    return srgb_to_linear(encoded);  // the one definition, in core
 }
 
 uint8_t unorm8_from_float(float value) {

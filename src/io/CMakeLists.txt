@@ -1,4 +1,5 @@
-add_library(illum_io scene_toml.cpp mesh_import.cpp scene_import.cpp image_io.cpp font.cpp)
+add_library(illum_io scene_toml.cpp mesh_import.cpp ply.cpp scene_import.cpp image_io.cpp font.cpp texture_io.cpp
+  material_textures.cpp)
 target_link_libraries(illum_io
   PUBLIC illum_scene illum_image
   PRIVATE tomlplusplus::tomlplusplus assimp::assimp PkgConfig::STB)

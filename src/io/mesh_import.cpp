@@ -30,6 +30,9 @@
 #include <unordered_map>
 
 #include "core/error.h"
+#include "io/ply.h"
+#include "io/texture_io.h"
+#include "scene/normals.h"
 
 namespace illum::io {
 
@@ -42,7 +45,9 @@ constexpr int max_node_depth = 1024;
 
 /// One vertex of a built mesh, compared by the bits of its values.
 struct VertexKey {
-    std::array<uint32_t, 6> bits{};  // position xyz, normal xyz (zero when the file has none)
+    /// position xyz, normal xyz (zero when the file has none), texture coordinate st (zero
+    /// when none)
+    std::array<uint32_t, 8> bits{};
     bool has_normal = false;
 
     bool operator==(const VertexKey&) const = default;
@@ -137,13 +142,28 @@ public:
                 }
             }
             if (!key.has_normal) n = aiVector3D(0.0f);
+            // Texture coordinates from channel 0; assimp already gives them with (0, 0) at the
+            // image's bottom left (its glTF reader flips t), as OpenGL and illum use them.
+            aiVector3D uv(0.0f);
+            if (mesh.HasTextureCoords(0)) {
+                uv = mesh.mTextureCoords[0][v];
+                if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) {
+                    throw IoError(
+                        fmt::format("mesh file \"{}\": a texture coordinate is not finite: "
+                                    "({}, {})",
+                                    m_path, uv.x, uv.y));
+                }
+                m_any_uv = true;
+            }
             key.bits = {float_bits(p.x), float_bits(p.y), float_bits(p.z),
-                        float_bits(n.x), float_bits(n.y), float_bits(n.z)};
+                        float_bits(n.x), float_bits(n.y), float_bits(n.z),
+                        float_bits(uv.x), float_bits(uv.y)};
             auto [it, inserted] =
                 m_index_of.try_emplace(key, static_cast<uint32_t>(m_mesh.positions.size()));
             if (inserted) {
                 m_mesh.positions.emplace_back(p.x, p.y, p.z);
                 m_mesh.normals.emplace_back(n.x, n.y, n.z);
+                m_mesh.uvs.emplace_back(uv.x, uv.y);
                 m_has_normal.push_back(key.has_normal);
             }
             remap[v] = it->second;
@@ -180,6 +200,9 @@ public:
 
     scene::Mesh finish() {
         compute_missing_normals();
+        // Meshes without coordinates merged with ones that have them get (0, 0), as OpenGL's
+        // default texture coordinate; with none at all the mesh has none.
+        if (!m_any_uv) m_mesh.uvs = {};
         m_index_of.clear();
         return std::move(m_mesh);
     }
@@ -188,6 +211,7 @@ private:
     const std::string& m_path;
     scene::Mesh m_mesh;
     std::vector<bool> m_has_normal;  // per built vertex: the normal came from the file
+    bool m_any_uv = false;           // some vertex has a texture coordinate from the file
     std::unordered_map<VertexKey, uint32_t, VertexKeyHash> m_index_of;
 
     /// Vertices without a normal from the file get the normalised average of the unit normals
@@ -371,8 +395,19 @@ std::string texture_path(const aiMaterial& m, aiTextureType type, const fs::path
     if (m.GetTextureCount(type) == 0 || m.GetTexture(type, 0, &file) != AI_SUCCESS) return {};
     std::string s = file.C_Str();
     if (s.empty() || s[0] == '*') return s;
-    fs::path p(s);
-    return p.is_absolute() ? s : (model.parent_path() / p).lexically_normal().string();
+    auto resolve = [&](const std::string& name) {
+        fs::path p(name);
+        return p.is_absolute() ? name : (model.parent_path() / p).lexically_normal().string();
+    };
+    std::string resolved = resolve(s);
+    // Files written on Windows name textures with backslashes (".\wood.jpg"): where the name as
+    // written is not there, read them as the folder separators they are.
+    std::error_code ec;
+    if (s.find('\\') != std::string::npos && !fs::exists(resolved, ec)) {
+        std::replace(s.begin(), s.end(), '\\', '/');
+        resolved = resolve(s);
+    }
+    return resolved;
 }
 
 Color mix(Color a, Color b, float t) { return a * (1.0f - t) + b * t; }
@@ -393,9 +428,9 @@ void convert_pbr(const aiMaterial& m, const fs::path& model, scene::Material& ou
     out.emission = get_color(m, AI_MATKEY_COLOR_EMISSIVE, Color(0.0f));
     out.opacity = std::clamp(get_float(m, AI_MATKEY_OPACITY).value_or(1.0f), 0.0f, 1.0f);
     if (auto t = get_float(m, AI_MATKEY_TRANSMISSION_FACTOR)) out.transmission = Color(*t);
-    out.diffuse_texture = texture_path(m, aiTextureType_BASE_COLOR, model);
-    if (out.diffuse_texture.empty()) {
-        out.diffuse_texture = texture_path(m, aiTextureType_DIFFUSE, model);
+    out.texture.file = texture_path(m, aiTextureType_BASE_COLOR, model);
+    if (out.texture.file.empty()) {
+        out.texture.file = texture_path(m, aiTextureType_DIFFUSE, model);
     }
 }
 
@@ -443,7 +478,7 @@ void convert_classic(const aiMaterial& m, const fs::path& model, const MtlFacts*
     // only, so a d line wins when the file has one.
     if (auto d = get_float(m, AI_MATKEY_OPACITY)) out.opacity = std::clamp(*d, 0.0f, 1.0f);
     if (mtl && mtl->dissolve) out.opacity = std::clamp(*mtl->dissolve, 0.0f, 1.0f);
-    out.diffuse_texture = texture_path(m, aiTextureType_DIFFUSE, model);
+    out.texture.file = texture_path(m, aiTextureType_DIFFUSE, model);
     if (mtl && mtl->illum) {
         out.illum_model = *mtl->illum;
         apply_illum(out.illum_model, out,
@@ -617,6 +652,47 @@ void check_off_counts(const fs::path& path, const std::string& shown) {
     }
 }
 
+/// Decodes the textures embedded in the file that materials use ("*N", or a name assimp
+/// matches to an embedded texture) into out.textures, once each. One that fails to decode is a
+/// warning; the material is then drawn untextured.
+void decode_embedded_textures(const aiScene& scene, const std::string& shown, ImportedMesh& out) {
+    std::map<const aiTexture*, int32_t> decoded;
+    for (scene::Material& m : out.materials) {
+        if (!m.texture.has_file()) continue;
+        const aiTexture* t = scene.GetEmbeddedTexture(m.texture.file.c_str());
+        if (!t || !t->pcData) continue;
+        auto [it, inserted] = decoded.try_emplace(t, -1);
+        if (inserted) {
+            std::string name = fmt::format("{} (embedded texture {})", shown, m.texture.file);
+            try {
+                if (t->mHeight == 0) {  // compressed (PNG, JPEG, ...): mWidth bytes
+                    out.textures.push_back(decode_texture(
+                        std::span(reinterpret_cast<const uint8_t*>(t->pcData), t->mWidth), name,
+                        scene::ColorSpace::Srgb));
+                } else {  // mWidth x mHeight texels, BGRA, top row first
+                    size_t count = size_t{t->mWidth} * t->mHeight;
+                    std::vector<uint8_t> rgba(4 * count);
+                    for (size_t i = 0; i < count; ++i) {
+                        const aiTexel& texel = t->pcData[i];
+                        rgba[4 * i] = texel.r;
+                        rgba[4 * i + 1] = texel.g;
+                        rgba[4 * i + 2] = texel.b;
+                        rgba[4 * i + 3] = texel.a;
+                    }
+                    out.textures.push_back(texture_from_rgba8(
+                        name, static_cast<int>(t->mWidth), static_cast<int>(t->mHeight), rgba,
+                        scene::ColorSpace::Srgb));
+                }
+                it->second = static_cast<int32_t>(out.textures.size() - 1);
+            } catch (const std::exception& e) {
+                out.warnings.push_back(
+                    fmt::format("material \"{}\": {}; drawn without it", m.name, e.what()));
+            }
+        }
+        m.texture.index = it->second;
+    }
+}
+
 /// " (N degenerate triangles dropped)", or "" for none.
 std::string dropped_note(size_t degenerate) {
     if (degenerate == 0) return {};
@@ -628,6 +704,30 @@ std::string metadata_string(const aiScene& scene, const char* key) {
     aiString value;
     if (scene.mMetaData && scene.mMetaData->Get(key, value)) return value.C_Str();
     return {};
+}
+
+/// PLY through io::read_ply: geometry only (no materials, cameras or lights in PLY).
+ImportedMesh import_ply(const fs::path& path, const MeshImportOptions& options) {
+    PlyMesh ply = read_ply(path);
+    ImportedMesh out;
+    out.format = std::move(ply.format);
+    out.degenerate_triangles = ply.degenerate_triangles;
+    out.warnings = std::move(ply.warnings);
+    out.materials.emplace_back();
+    out.is_file_material.push_back(false);
+    // As for other formats without normals: the average of the neighbouring face normals.
+    if (ply.mesh.normals.size() != ply.mesh.positions.size()) {
+        ply.mesh.normals.clear();
+        scene::compute_normals(ply.mesh, scene::NormalWeighting::Average, 180.0f);
+    }
+    if (options.parts) {
+        MeshPart part;
+        part.name = path.stem().string();
+        part.mesh = options.merged ? ply.mesh : std::move(ply.mesh);
+        out.parts.push_back(std::move(part));
+    }
+    if (options.merged) out.mesh = std::move(ply.mesh);
+    return out;
 }
 
 }  // namespace
@@ -647,6 +747,7 @@ ImportedMesh import_mesh(const std::filesystem::path& path, const MeshImportOpti
         throw IoError(fmt::format("cannot open mesh file \"{}\": {}", shown, std::strerror(errno)));
     }
     std::string extension = lower(path.extension().string());
+    if (extension == ".ply") return import_ply(path, options);
     if (extension == ".off") check_off_counts(path, shown);
 
     Assimp::Importer importer;
@@ -686,6 +787,7 @@ ImportedMesh import_mesh(const std::filesystem::path& path, const MeshImportOpti
         out.materials.push_back(std::move(material));
         out.is_file_material.push_back(file_material);
     }
+    decode_embedded_textures(*scene, shown, out);
     if (out.materials.empty()) {
         out.materials.emplace_back();
         out.is_file_material.push_back(false);

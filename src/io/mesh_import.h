@@ -39,7 +39,12 @@ struct ImportedMesh {
     /// scene::Material{} here, with `is_file_material` false.
     std::vector<scene::Material> materials;
     std::vector<bool> is_file_material;  ///< per entry of `materials`
-    /// Per triangle of `mesh`: index into `materials`.
+    /// Textures embedded in the file (glTF's GLB buffers and data URIs, FBX), decoded as sRGB;
+    /// a material's TextureMap::index refers here. Textures in separate files are only named
+    /// (TextureMap::file, resolved against the model's folder) and loaded by the caller.
+    std::vector<scene::Texture> textures;
+    /// Per triangle of `mesh`: index into `materials`. Empty when every triangle uses
+    /// materials[0] and the file has no materials (PLY: 4 bytes per triangle saved on scans).
     std::vector<uint32_t> triangle_material;
     /// One per (node, assimp mesh), in depth-first node order; empty unless options.parts.
     std::vector<MeshPart> parts;
@@ -58,7 +63,8 @@ struct ImportedMesh {
     std::vector<std::string> warnings;
 };
 
-/// Loads a mesh file. Per-vertex normals from the file are kept exactly; without them, normals
+/// Loads a mesh file: PLY with illum's own reader (io/ply.h: fast, and lean on memory for
+/// large scans), every other format through assimp. Per-vertex normals from the file are kept exactly; without them, normals
 /// are the average of the neighbouring face normals. Degenerate triangles are dropped and
 /// counted. Throws IoError naming the path and assimp's reason when the file is missing,
 /// unreadable or empty, and naming the path and the problem for non-finite positions,

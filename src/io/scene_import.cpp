@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 
+#include "io/material_textures.h"
 #include "io/mesh_import.h"
 
 namespace illum::io {
@@ -90,7 +91,14 @@ ImportedScene import_scene(const std::filesystem::path& path) {
         if (imported.is_file_material[part.material]) {
             auto [it, inserted] = scene_material.try_emplace(
                 part.material, static_cast<uint32_t>(scene.materials.size()));
-            if (inserted) scene.materials.push_back(imported.materials[part.material]);
+            if (inserted) {
+                scene::Material m = imported.materials[part.material];
+                if (m.texture.loaded()) {  // embedded in the file
+                    scene.textures.push_back(imported.textures[static_cast<size_t>(m.texture.index)]);
+                    m.texture.index = static_cast<int32_t>(scene.textures.size() - 1);
+                }
+                scene.materials.push_back(std::move(m));
+            }
             material = it->second;
         }
         for (const Vec3& p : part.mesh.positions) {
@@ -105,6 +113,19 @@ ImportedScene import_scene(const std::filesystem::path& path) {
         object.material = material;
         object.loc.file = path.string();
         scene.objects.push_back(std::move(object));
+    }
+
+    // Models often come without the textures they name: a warning, and no texture.
+    load_material_textures(scene, [&](size_t material, const IoError& e) {
+        out.warnings.push_back(fmt::format("material \"{}\": {}; drawn without its texture",
+                                           scene.materials[material].name, e.what()));
+    });
+    for (const scene::Object& object : scene.objects) {
+        if (!object.mesh.has_uvs() && scene.materials[object.material].texture.loaded()) {
+            out.warnings.push_back(fmt::format(
+                "mesh \"{}\" has no texture coordinates; material \"{}\" is drawn untextured",
+                object.name, scene.materials[object.material].name));
+        }
     }
 
     // The bounding sphere about the box's centre, for the default camera and far planes.

@@ -25,6 +25,7 @@
 #include <variant>
 
 #include "io/mesh_import.h"
+#include "io/material_textures.h"
 #include "scene/primitives.h"
 
 namespace illum::io {
@@ -51,8 +52,11 @@ constexpr std::string_view render_keys[] = {"shading",      "model",     "global
 constexpr std::string_view light_keys[] = {"name",           "position",      "ambient",
                                            "diffuse",        "specular",      "attenuation",
                                            "spot_direction", "spot_exponent", "spot_cutoff"};
-constexpr std::string_view material_keys[] = {"ambient", "diffuse", "specular", "emission",
-                                              "shininess"};
+constexpr std::string_view material_keys[] = {"ambient", "diffuse",   "specular",
+                                              "emission", "shininess", "texture"};
+constexpr std::string_view texture_keys[] = {"file",       "wrap",        "wrap_s",
+                                             "wrap_t",     "min_filter",  "mag_filter",
+                                             "color_space", "scale",      "offset"};
 constexpr std::string_view object_keys[] = {
     "name",  "shape",  "radius",      "stacks",    "slices", "file",  "translate", "rotate",
     "scale", "material", "normals", "crease_angle", "subdivide", "scheme"};
@@ -90,6 +94,21 @@ constexpr EnumName<scene::SubdivisionScheme> scheme_names[] = {
 constexpr int max_subdivide = 8;
 /// Most triangles an object may have after subdivision.
 constexpr size_t max_subdivided_triangles = size_t{1} << 27;
+constexpr EnumName<scene::TextureWrap> wrap_names[] = {
+    {"repeat", scene::TextureWrap::Repeat},
+    {"clamp", scene::TextureWrap::ClampToEdge},
+    {"mirrored_repeat", scene::TextureWrap::MirroredRepeat}};
+constexpr EnumName<scene::TextureFilter> min_filter_names[] = {
+    {"nearest", scene::TextureFilter::Nearest},
+    {"linear", scene::TextureFilter::Linear},
+    {"nearest_mipmap_nearest", scene::TextureFilter::NearestMipmapNearest},
+    {"linear_mipmap_nearest", scene::TextureFilter::LinearMipmapNearest},
+    {"nearest_mipmap_linear", scene::TextureFilter::NearestMipmapLinear},
+    {"linear_mipmap_linear", scene::TextureFilter::LinearMipmapLinear}};
+constexpr EnumName<scene::TextureFilter> mag_filter_names[] = {
+    {"nearest", scene::TextureFilter::Nearest}, {"linear", scene::TextureFilter::Linear}};
+constexpr EnumName<scene::ColorSpace> color_space_names[] = {
+    {"srgb", scene::ColorSpace::Srgb}, {"linear", scene::ColorSpace::Linear}};
 constexpr EnumName<scene::ShapeKind> shape_names[] = {{"sphere", scene::ShapeKind::Sphere},
                                                       {"plane", scene::ShapeKind::Plane},
                                                       {"cube", scene::ShapeKind::Cube},
@@ -327,6 +346,18 @@ private:
     std::map<fs::path, ImportedMesh> m_imports;
     /// Index of the material added for a mesh file's MTL material, by resolved path.
     std::map<fs::path, uint32_t> m_import_materials;
+    /// Objects still to come that use each mesh file: the last one takes the imported mesh
+    /// instead of a copy (a 10-million-triangle scan is not held twice).
+    std::map<fs::path, int> m_mesh_uses_left;
+    /// Where each material's texture was named, for messages: the scene file's `texture` key,
+    /// or (textures a model file names) the object's `file` key.
+    struct TextureOrigin {
+        toml::source_region where;
+        std::string path;  ///< "material.wood.texture" or "object[2].file"
+        bool from_model = false;
+    };
+    std::map<size_t, TextureOrigin> m_texture_origins;  ///< by material index
+    Scene* m_scene = nullptr;
     std::vector<KeyOverride> m_overrides;
     /// Each override target parsed as its own TOML "file", by that file's internal name: what
     /// messages show instead (the override's origin, and "path = value" as the source line).
@@ -587,9 +618,98 @@ private:
             scene.lights.push_back(parse_light(*t, scene.lights.size()));
         }
         parse_materials(root, scene.materials);
-        for (const toml::table* t : array_of_tables(root, "object")) {
+        m_scene = &scene;
+        std::vector<const toml::table*> objects = array_of_tables(root, "object");
+        for (const toml::table* t : objects) {
+            const toml::node* file = t->get("file");
+            const toml::node* shape = t->get("shape");
+            if (file && file->is_string() && shape && shape->value<std::string>() == "mesh") {
+                ++m_mesh_uses_left[resolve_path(file->value<std::string>().value_or(""))];
+            }
+        }
+        for (const toml::table* t : objects) {
             scene.objects.push_back(parse_object(*t, scene.objects.size(), scene.materials));
         }
+        load_textures(scene);
+        m_scene = nullptr;
+    }
+
+    /// A path from the scene file, absolute (so that messages name the file whatever the
+    /// working directory is): relative ones are relative to the scene file's folder.
+    fs::path resolve_path(const std::string& file) const {
+        fs::path resolved = fs::path(file);
+        if (resolved.is_relative()) resolved = m_base_dir / resolved;
+        std::error_code ec;
+        fs::path absolute = fs::absolute(resolved, ec);
+        if (!ec) resolved = absolute;
+        return resolved.lexically_normal();
+    }
+
+    // ---- textures -------------------------------------------------------------------------
+
+    /// `texture = "file.png"` or `texture = { file = "file.png", wrap = "clamp", ... }`.
+    void parse_texture(const toml::node& n, const std::string& path, scene::TextureMap& tex) {
+        std::string file;
+        if (const auto* s = n.as_string()) {
+            file = s->get();
+        } else if (const toml::table* t = n.as_table()) {
+            check_keys(*t, path, texture_keys);
+            if (!t->get("file")) {
+                error(t->source(), fmt::format("{}: missing key \"file\"", path));
+            }
+            read_string(*t, path, "file", file);
+            scene::TextureWrap wrap = tex.sampler.wrap_s;
+            if (read_enum<scene::TextureWrap>(*t, path, "wrap", wrap, wrap_names)) {
+                tex.sampler.wrap_s = tex.sampler.wrap_t = wrap;
+            }
+            read_enum<scene::TextureWrap>(*t, path, "wrap_s", tex.sampler.wrap_s, wrap_names);
+            read_enum<scene::TextureWrap>(*t, path, "wrap_t", tex.sampler.wrap_t, wrap_names);
+            read_enum<scene::TextureFilter>(*t, path, "min_filter", tex.sampler.min_filter,
+                                            min_filter_names);
+            read_enum<scene::TextureFilter>(*t, path, "mag_filter", tex.sampler.mag_filter,
+                                            mag_filter_names);
+            read_enum<scene::ColorSpace>(*t, path, "color_space", tex.color_space,
+                                         color_space_names);
+            if (const toml::node* scale = t->get("scale")) {
+                Vec2 v = tex.scale;
+                if (read_numbers(*scale, path_of(path, "scale"), 2, true, &v.x)) tex.scale = v;
+            }
+            if (const toml::node* offset = t->get("offset")) {
+                Vec2 v = tex.offset;
+                if (read_numbers(*offset, path_of(path, "offset"), 2, false, &v.x)) tex.offset = v;
+            }
+        } else {
+            error(n.source(), fmt::format("{}: expected a file name or a table ({{ file = ... }}), "
+                                          "got {}",
+                                          path, type_name(n)));
+            return;
+        }
+        if (file.empty()) {
+            if (n.is_string()) error(n.source(), fmt::format("{}: empty file name", path));
+            return;
+        }
+        tex.file = resolve_path(file).string();
+    }
+
+    /// Decodes every material's texture file into scene.textures, each (file, colour space)
+    /// once. A texture the scene file names must load (an error otherwise); one a model file
+    /// names may be missing, as downloaded models' textures often are (a warning, and the
+    /// material is drawn untextured).
+    void load_textures(Scene& scene) {
+        load_material_textures(scene, [&](size_t material, const IoError& e) {
+            const std::string& name = scene.materials[material].name;
+            auto origin = m_texture_origins.find(material);
+            if (origin == m_texture_origins.end()) {  // cannot happen: every texture has one
+                m_warnings.push_back(
+                    Diagnostic{Severity::Warning, scene.materials[material].loc, e.what(), {}});
+            } else if (origin->second.from_model) {
+                warning(origin->second.where,
+                        fmt::format("{}: material \"{}\": {}; drawn without its texture",
+                                    origin->second.path, name, e.what()));
+            } else {
+                error(origin->second.where, fmt::format("{}: {}", origin->second.path, e.what()));
+            }
+        });
     }
 
     // ---- overrides ------------------------------------------------------------------------
@@ -902,6 +1022,10 @@ private:
             read_color(*t, p, "specular", m.specular);
             read_color(*t, p, "emission", m.emission);
             read_float(*t, p, "shininess", m.shininess, Range::at_least(0.0));
+            const toml::node* texture = t->get("texture");
+            if (texture) parse_texture(*texture, path_of(p, "texture"), m.texture);
+            size_t index = name == "default" ? 0 : materials.size();
+            if (texture) m_texture_origins[index] = {texture->source(), path_of(p, "texture")};
             if (name == "default") {
                 materials[0] = std::move(m);
             } else {
@@ -995,6 +1119,12 @@ private:
                 break;
         }
         apply_geometry_options(t, p, obj);
+        if (!obj.mesh.indices.empty() && !obj.mesh.has_uvs() &&
+            materials[obj.material].texture.has_file()) {
+            warning(t.source(), fmt::format("{}: material \"{}\" has a texture, but this {} has no "
+                                            "texture coordinates; it is drawn untextured",
+                                            p, materials[obj.material].name, shape_name));
+        }
         return obj;
     }
 
@@ -1004,7 +1134,15 @@ private:
         if (obj.mesh.indices.empty()) return;
         const toml::node* where = t.get("subdivide") ? t.get("subdivide") : t.get("normals");
         try {
-            if (obj.normals) scene::compute_normals(obj.mesh, *obj.normals, obj.crease_angle);
+            if (obj.normals) {
+                std::vector<uint32_t> copied =
+                    scene::compute_normals(obj.mesh, *obj.normals, obj.crease_angle);
+                // Vertices split at creases keep their texture coordinates.
+                if (obj.mesh.has_uvs()) {
+                    obj.mesh.uvs.reserve(obj.mesh.positions.size());
+                    for (uint32_t from : copied) obj.mesh.uvs.push_back(Vec2(obj.mesh.uvs[from]));
+                }
+            }
             if (obj.subdivide > 0) {
                 size_t triangles = obj.mesh.triangle_count() << (2 * obj.subdivide);
                 if (triangles > max_subdivided_triangles) {
@@ -1028,14 +1166,7 @@ private:
 
     void load_mesh(const toml::node& file_node, const std::string& prefix, scene::Object& obj,
                    bool material_given, std::vector<scene::Material>& materials) {
-        fs::path resolved = fs::path(obj.file);
-        if (resolved.is_relative()) resolved = m_base_dir / resolved;
-        // Absolute, so that the message names the file whatever the working directory is.
-        std::error_code ec;
-        fs::path absolute = fs::absolute(resolved, ec);
-        if (!ec) resolved = absolute;
-        resolved = resolved.lexically_normal();
-
+        const fs::path resolved = resolve_path(obj.file);
         auto cached = m_imports.find(resolved);
         if (cached == m_imports.end()) {
             try {
@@ -1044,12 +1175,29 @@ private:
                 error(file_node.source(), fmt::format("{}: {}", path_of(prefix, "file"), e.what()));
                 return;
             }
+            for (const std::string& w : cached->second.warnings) {
+                warning(file_node.source(), fmt::format("{}: {}", path_of(prefix, "file"), w));
+            }
         }
-        const ImportedMesh& imported = cached->second;
-        obj.mesh = imported.mesh;
-        if (material_given || !imported.material) return;
+        ImportedMesh& imported = cached->second;
+        // The last object to use the file takes its mesh; the import is then forgotten.
+        bool last_use = --m_mesh_uses_left[resolved] <= 0;
+        if (last_use) {
+            obj.mesh = std::move(imported.mesh);
+        } else {
+            obj.mesh = imported.mesh;
+        }
+        if (!material_given && imported.material) {
+            use_file_material(file_node, prefix, resolved, imported, obj, materials);
+        }
+        if (last_use) m_imports.erase(cached);
+    }
 
-        // The file's own material, added once per file and named after the object or the file.
+    /// Gives `obj` its mesh file's own material: added once per file, named after the object or
+    /// the file.
+    void use_file_material(const toml::node& file_node, const std::string& prefix,
+                           const fs::path& resolved, const ImportedMesh& imported,
+                           scene::Object& obj, std::vector<scene::Material>& materials) {
         auto added = m_import_materials.find(resolved);
         if (added == m_import_materials.end()) {
             scene::Material m = *imported.material;
@@ -1059,6 +1207,15 @@ private:
                 m.name = fmt::format("{}#{}", base, n);
             }
             m.loc = loc_of(file_node);
+            if (m.texture.loaded()) {  // embedded in the model file, decoded by import_mesh
+                m_scene->textures.push_back(
+                    imported.textures[static_cast<size_t>(m.texture.index)]);
+                m.texture.index = static_cast<int32_t>(m_scene->textures.size() - 1);
+            }
+            if (m.texture.has_file()) {
+                m_texture_origins[materials.size()] = {file_node.source(),
+                                                       path_of(prefix, "file"), true};
+            }
             materials.push_back(std::move(m));
             added =
                 m_import_materials.emplace(resolved, static_cast<uint32_t>(materials.size() - 1))

@@ -92,6 +92,8 @@ ExplainResult explain_pixel(Rasterizer& rasterizer, const scene::Scene& scene, i
         e.view = ctx.viewer.view_vector(s.position);
         e.breakdown = shading::shade_explained(ctx.settings, s.position, s.normal, e.view,
                                                r.material, ctx.lights);
+        e.split = shading::shade_split(ctx.settings, s.position, s.normal, e.view, r.material,
+                                       ctx.lights);
         return e;
     };
     const std::array<WorldVertex, 3>& tri = r.triangle_vertices;
@@ -127,6 +129,25 @@ ExplainResult explain_pixel(Rasterizer& rasterizer, const scene::Scene& scene, i
             break;
     }
     r.color = r.terms.total;
+    if (probe->textured) {
+        r.textured = true;
+        r.texture_name = scene.textures[static_cast<size_t>(r.material.texture.index)].name;
+        r.uv = probe->uv;
+        r.duv_dx = probe->duv_dx;
+        r.duv_dy = probe->duv_dy;
+        r.lod = probe->lod;
+        r.texel = probe->texel;
+        if (r.shading == scene::ShadingMode::Gouraud) {
+            const auto& e = r.evaluations;
+            r.split.primary = w.x * e[0].split.primary + w.y * e[1].split.primary +
+                              w.z * e[2].split.primary;
+            r.split.secondary = w.x * e[0].split.secondary + w.y * e[1].split.secondary +
+                                w.z * e[2].split.secondary;
+        } else {
+            r.split = r.evaluations[0].split;
+        }
+        r.color = ctx.modulate(r.split, r.texel);
+    }
     return r;
 }
 ExplainResult explain_pixel(const scene::Scene& scene, int x, int y,

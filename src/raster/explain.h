@@ -16,6 +16,8 @@
 //     normal normalize(cross(b - a, c - a)) (counter-clockwise = front);
 //   - flat, provoking rule: one evaluation at the triangle's last vertex with its normal (GL_FLAT);
 //   - two_sided: a back-facing triangle is lit with -n (every normal above negated);
+//   - textured: the lit colour is split (shading::shade_split; gouraud interpolates both parts)
+//     and the texel, sampled at the pixel, modulates the primary part (shading::modulate);
 //   - v = shading::Viewer{camera.eye, camera.backward(), render.local_viewer}.view_vector(p).
 #pragma once
 
@@ -51,6 +53,7 @@ struct Evaluation {
     SurfacePoint point;    ///< world position and the normal the model saw (after two-sided)
     Vec3 view{0.0f};       ///< unit v from the point towards the eye
     shading::Breakdown breakdown;
+    shading::SplitColor split;  ///< the same colour split for texturing (shade_split)
 };
 
 /// Everything the rasterizer computes for one pixel, with every intermediate value.
@@ -89,6 +92,16 @@ struct ExplainResult {
     /// unclamped sums and `total` the blend of their totals, i.e. `color`. With the opengl model
     /// each vertex is clamped before blending, so `total` may differ from the sum of the terms.
     shading::Breakdown terms;
+
+    /// Textured objects: the texture sample, and the colour split it modulates. Then
+    /// color = primary * texel + secondary (GL_MODULATE with the separate specular colour).
+    bool textured = false;
+    std::string texture_name;
+    Vec2 uv{0.0f};            ///< interpolated texture coordinate (before scale and offset)
+    Vec2 duv_dx{0.0f}, duv_dy{0.0f};
+    float lod = 0.0f;         ///< OpenGL's lambda
+    Color texel{1.0f};
+    shading::SplitColor split;  ///< for gouraud, the barycentric blend of the vertices' splits
 };
 
 /// Explains pixel (x, y) of `scene` rendered with `options` (anti-aliasing is ignored: the

@@ -31,6 +31,36 @@ struct LightingContext {
     Color shade(const Vec3& p, const Vec3& n, const scene::Material& m) const {
         return shading::shade(settings, p, n, viewer.view_vector(p), m, lights);
     }
+    /// For textured surfaces: the part the texture modulates and the specular part.
+    shading::SplitColor shade_split(const Vec3& p, const Vec3& n, const scene::Material& m) const {
+        return shading::shade_split(settings, p, n, viewer.view_vector(p), m, lights);
+    }
+    Color modulate(const shading::SplitColor& c, const Color& texel) const {
+        return shading::modulate(settings.model, c, texel);
+    }
+};
+
+/// The texture an object is drawn with, or none: its material's decoded texture, when the
+/// mesh has texture coordinates.
+struct ObjectTexture {
+    const scene::Texture* texture = nullptr;
+    const scene::TextureMap* map = nullptr;
+
+    static ObjectTexture of(const scene::Scene& scene, const scene::Object& object) {
+        const scene::TextureMap& map = scene.materials[object.material].texture;
+        if (!map.loaded() || !object.mesh.has_uvs() ||
+            static_cast<size_t>(map.index) >= scene.textures.size()) {
+            return {};
+        }
+        return {&scene.textures[static_cast<size_t>(map.index)], &map};
+    }
+    explicit operator bool() const { return texture != nullptr; }
+    /// The texture colour at texture coordinate uv, with uv's derivatives per pixel (for the
+    /// mipmap level); the material's scale and offset applied first.
+    Color sample(Vec2 uv, Vec2 duv_dx, Vec2 duv_dy) const {
+        return texture->sample(map->sampler, uv * map->scale + map->offset, duv_dx * map->scale,
+                               duv_dy * map->scale);
+    }
 };
 
 /// Object -> world transform for positions and (inverse transpose) for normals.

@@ -151,6 +151,9 @@ struct Vertices {
     std::vector<Vec3> normal;    ///< world space, unit
     std::vector<Color> front;    ///< Gouraud / provoking flat: lit with n
     std::vector<Color> back;     ///< the same lit with -n, two-sided only
+    /// Textured objects, vertex-lit: front and back hold the part the texture modulates, these
+    /// the specular part added after it. Empty when no object is textured.
+    std::vector<Color> front_specular, back_specular;
 };
 
 /// The triangles one task set up, and per screen tile which of them touch it, in order.
@@ -185,6 +188,7 @@ struct Rasterizer::Impl {
     std::vector<uint32_t> object_triangle_base;  ///< prefix sums, one past the end at back
     std::vector<uint8_t> back_facing;            ///< per global triangle
     std::vector<Bins> bins;                      ///< per triangle task
+    std::vector<ObjectTexture> object_texture;   ///< per object
 
     template <typename F>
     auto in_arena(int threads, F&& f);
@@ -243,6 +247,45 @@ Vec3 perspective_weights(const WeightPlanes& planes, Vec2 ndc) {
     float sum = w.x + w.y + w.z;
     return sum != 0.0f ? w * (1.0f / sum) : Vec3(1.0f / 3.0f);
 }
+
+/// A triangle's texture coordinates, perspective-correct, with their exact screen-space
+/// derivatives for the mipmap level. With q_i = (X, Y, 1) . c_i the unnormalised weights and
+/// S = q_0 + q_1 + q_2, uv = sum(q_i uv_i) / S, so by the quotient rule
+/// d uv / dX = (sum(c_i.x uv_i) - uv sum(c_i.x)) / S (and the same in Y with c_i.y); times the
+/// NDC size of a pixel, that is per pixel (OpenGL approximates the same by differences over
+/// 2x2 pixel quads).
+struct TextureCoordinates {
+    Vec2 uv[3]{};
+    Vec2 uv_x{0.0f}, uv_y{0.0f};  ///< sum(c_i.x uv_i), sum(c_i.y uv_i)
+    float sum_x = 0.0f, sum_y = 0.0f;  ///< sum(c_i.x), sum(c_i.y)
+    Vec2 ndc_per_pixel{0.0f};
+
+    TextureCoordinates() = default;
+    TextureCoordinates(const WeightPlanes& p, Vec2 uv0, Vec2 uv1, Vec2 uv2, Vec2 pixel)
+        : uv{uv0, uv1, uv2},
+          uv_x(p.c0.x * uv0 + p.c1.x * uv1 + p.c2.x * uv2),
+          uv_y(p.c0.y * uv0 + p.c1.y * uv1 + p.c2.y * uv2),
+          sum_x(p.c0.x + p.c1.x + p.c2.x),
+          sum_y(p.c0.y + p.c1.y + p.c2.y),
+          ndc_per_pixel(pixel) {}
+
+    struct At {
+        Vec3 weights;  ///< perspective-correct, summing to 1
+        Vec2 uv, duv_dx, duv_dy;
+    };
+    At at(const WeightPlanes& planes, Vec2 ndc) const {
+        Vec3 p(ndc, 1.0f);
+        Vec3 q(glm::dot(p, planes.c0), glm::dot(p, planes.c1), glm::dot(p, planes.c2));
+        float sum = q.x + q.y + q.z;
+        if (sum == 0.0f) return {Vec3(1.0f / 3.0f), (uv[0] + uv[1] + uv[2]) / 3.0f, {}, {}};
+        float inv = 1.0f / sum;
+        Vec3 w = q * inv;
+        Vec2 t = w.x * uv[0] + w.y * uv[1] + w.z * uv[2];
+        // Rows go down the image while NDC y goes up; the sign does not matter to the level.
+        return {w, t, (uv_x - t * sum_x) * (inv * ndc_per_pixel.x),
+                (uv_y - t * sum_y) * (inv * ndc_per_pixel.y)};
+    }
+};
 
 #if defined(__SSE2__)
 /// (0, 1, 2, 3) * d (SSE2 has no 32-bit multiply).
@@ -393,6 +436,14 @@ void Rasterizer::Impl::vertex_stage(const scene::Scene& scene, const Mat4& clip_
     vertices.normal.resize(keep_attributes ? n : 0);
     vertices.front.resize(lit_per_vertex ? n : 0);
     vertices.back.resize(lit_per_vertex && ctx.two_sided ? n : 0);
+    object_texture.clear();
+    bool any_textured = false;
+    for (const scene::Object& o : scene.objects) {
+        object_texture.push_back(ObjectTexture::of(scene, o));
+        any_textured |= static_cast<bool>(object_texture.back());
+    }
+    vertices.front_specular.resize(lit_per_vertex && any_textured ? n : 0);
+    vertices.back_specular.resize(lit_per_vertex && any_textured && ctx.two_sided ? n : 0);
 
     const auto planes = frame.clip_planes();
     for (size_t o = 0; o < scene.objects.size(); ++o) {
@@ -400,6 +451,7 @@ void Rasterizer::Impl::vertex_stage(const scene::Scene& scene, const Mat4& clip_
         const scene::Material& material = scene.materials[object.material];
         ObjectTransform transform(object);
         size_t base = object_vertex_base[o];
+        const bool textured = static_cast<bool>(object_texture[o]);
         tbb::parallel_for(
             tbb::blocked_range<size_t>(0, object.mesh.vertex_count(), 1024),
             [&](const tbb::blocked_range<size_t>& r) {
@@ -416,7 +468,17 @@ void Rasterizer::Impl::vertex_stage(const scene::Scene& scene, const Mat4& clip_
                     WindowVertex& w = vertices.window[base + i];
                     if (code == 0) w = frame.to_window(clip);
                     w.outcode = code;
-                    if (lit_per_vertex) {
+                    if (lit_per_vertex && textured) {
+                        // GL_SEPARATE_SPECULAR_COLOR: the two colours interpolated apart.
+                        shading::SplitColor c = ctx.shade_split(p, nrm, material);
+                        vertices.front[base + i] = c.primary;
+                        vertices.front_specular[base + i] = c.secondary;
+                        if (ctx.two_sided) {
+                            c = ctx.shade_split(p, -nrm, material);
+                            vertices.back[base + i] = c.primary;
+                            vertices.back_specular[base + i] = c.secondary;
+                        }
+                    } else if (lit_per_vertex) {
                         vertices.front[base + i] = ctx.shade(p, nrm, material);
                         if (ctx.two_sided) vertices.back[base + i] = ctx.shade(p, -nrm, material);
                     }
@@ -568,6 +630,11 @@ void Rasterizer::Impl::resolve_tile(const scene::Scene& scene, const LightingCon
         Vec3 position[3]{}, normal[3]{};  // Phong: the vertex attributes
         const scene::Material* material = nullptr;
         bool flip = false;
+        // Textured triangles: the colour is split (primary, modulated; secondary, added).
+        ObjectTexture texture;
+        TextureCoordinates uv;
+        Color flat_specular{0.0f};
+        Color specular[3]{};          // Gouraud: the vertex specular colours
     } cur;
     for (int y = y0; y <= y1; ++y) {
         Color* row = &out.at(0, y);
@@ -587,24 +654,46 @@ void Rasterizer::Impl::resolve_tile(const scene::Scene& scene, const LightingCon
                 auto c = corners(scene, cur.object, t);
                 cur.flip = back_facing[t] && ctx.two_sided;
                 cur.material = &scene.materials[scene.objects[cur.object].material];
+                cur.texture = object_texture[cur.object];
+                const bool textured = static_cast<bool>(cur.texture);
+                if (mode != scene::ShadingMode::Flat || textured) {
+                    cur.planes = weight_planes(vertices.clip[c[0]], vertices.clip[c[1]],
+                                               vertices.clip[c[2]]);
+                }
+                if (textured) {
+                    const auto& uvs = scene.objects[cur.object].mesh.uvs;
+                    uint32_t base = object_vertex_base[cur.object];
+                    cur.uv = TextureCoordinates(cur.planes, uvs[c[0] - base], uvs[c[1] - base],
+                                                uvs[c[2] - base], frame.ndc_per_pixel);
+                }
+                const std::vector<Color>& lit = cur.flip ? vertices.back : vertices.front;
+                const std::vector<Color>& lit_specular =
+                    cur.flip ? vertices.back_specular : vertices.front_specular;
                 if (mode == scene::ShadingMode::Flat) {
                     // One evaluation per triangle (recomputed, identically, in another tile).
                     if (provoking) {
                         // GL_FLAT: the colour computed at the triangle's last vertex.
-                        cur.flat = cur.flip ? vertices.back[c[2]] : vertices.front[c[2]];
+                        cur.flat = lit[c[2]];
+                        if (textured) cur.flat_specular = lit_specular[c[2]];
                     } else {
                         FacePoint f = face_point(vertices.position[c[0]],
                                                  vertices.position[c[1]],
                                                  vertices.position[c[2]]);
-                        cur.flat = ctx.shade(f.centroid, cur.flip ? -f.normal : f.normal,
-                                             *cur.material);
+                        Vec3 n = cur.flip ? -f.normal : f.normal;
+                        if (textured) {
+                            shading::SplitColor split = ctx.shade_split(f.centroid, n,
+                                                                        *cur.material);
+                            cur.flat = split.primary;
+                            cur.flat_specular = split.secondary;
+                        } else {
+                            cur.flat = ctx.shade(f.centroid, n, *cur.material);
+                        }
                     }
                 } else {
-                    cur.planes = weight_planes(vertices.clip[c[0]], vertices.clip[c[1]],
-                                               vertices.clip[c[2]]);
                     for (int k = 0; k < 3; ++k) {
                         if (mode == scene::ShadingMode::Gouraud) {
-                            cur.color[k] = cur.flip ? vertices.back[c[k]] : vertices.front[c[k]];
+                            cur.color[k] = lit[c[k]];
+                            if (textured) cur.specular[k] = lit_specular[c[k]];
                         } else {
                             cur.position[k] = vertices.position[c[k]];
                             cur.normal[k] = vertices.normal[c[k]];
@@ -612,20 +701,41 @@ void Rasterizer::Impl::resolve_tile(const scene::Scene& scene, const LightingCon
                     }
                 }
             }
+            if (!cur.texture) {
+                if (mode == scene::ShadingMode::Flat) {
+                    row[x] = cur.flat;
+                    continue;
+                }
+                Vec3 w = perspective_weights(cur.planes, frame.ndc_of_pixel(x, y));
+                if (mode == scene::ShadingMode::Gouraud) {
+                    row[x] = w.x * cur.color[0] + w.y * cur.color[1] + w.z * cur.color[2];
+                    continue;
+                }
+                // Phong shading: position and normal interpolated, the normal renormalised.
+                Vec3 p = w.x * cur.position[0] + w.y * cur.position[1] + w.z * cur.position[2];
+                Vec3 n = glm::normalize(w.x * cur.normal[0] + w.y * cur.normal[1] +
+                                        w.z * cur.normal[2]);
+                row[x] = ctx.shade(p, cur.flip ? -n : n, *cur.material);
+                continue;
+            }
+            // Textured: the texture is sampled per pixel in every shading mode (as OpenGL's
+            // texturing follows rasterization), then modulates the primary colour.
+            TextureCoordinates::At at = cur.uv.at(cur.planes, frame.ndc_of_pixel(x, y));
+            Color texel = cur.texture.sample(at.uv, at.duv_dx, at.duv_dy);
+            shading::SplitColor lit;
+            const Vec3& w = at.weights;
             if (mode == scene::ShadingMode::Flat) {
-                row[x] = cur.flat;
-                continue;
+                lit = {cur.flat, cur.flat_specular};
+            } else if (mode == scene::ShadingMode::Gouraud) {
+                lit = {w.x * cur.color[0] + w.y * cur.color[1] + w.z * cur.color[2],
+                       w.x * cur.specular[0] + w.y * cur.specular[1] + w.z * cur.specular[2]};
+            } else {
+                Vec3 p = w.x * cur.position[0] + w.y * cur.position[1] + w.z * cur.position[2];
+                Vec3 n = glm::normalize(w.x * cur.normal[0] + w.y * cur.normal[1] +
+                                        w.z * cur.normal[2]);
+                lit = ctx.shade_split(p, cur.flip ? -n : n, *cur.material);
             }
-            Vec3 w = perspective_weights(cur.planes, frame.ndc_of_pixel(x, y));
-            if (mode == scene::ShadingMode::Gouraud) {
-                row[x] = w.x * cur.color[0] + w.y * cur.color[1] + w.z * cur.color[2];
-                continue;
-            }
-            // Phong shading: position and normal interpolated, the normal renormalised.
-            Vec3 p = w.x * cur.position[0] + w.y * cur.position[1] + w.z * cur.position[2];
-            Vec3 n = glm::normalize(w.x * cur.normal[0] + w.y * cur.normal[1] +
-                                    w.z * cur.normal[2]);
-            row[x] = ctx.shade(p, cur.flip ? -n : n, *cur.material);
+            row[x] = ctx.modulate(lit, texel);
         }
     }
 }
@@ -700,9 +810,25 @@ std::optional<PixelProbe> Rasterizer::probe(const scene::Scene& scene, int x, in
         auto c = impl.corners(scene, object, t);
         WeightPlanes planes = weight_planes(impl.vertices.clip[c[0]], impl.vertices.clip[c[1]],
                                             impl.vertices.clip[c[2]]);
-        return PixelProbe{object, t - impl.object_triangle_base[object],
-                          perspective_weights(planes, impl.frame.ndc_of_pixel(x, y)),
-                          impl.back_facing[t] != 0, impl.frame.depth[pixel]};
+        Vec2 ndc = impl.frame.ndc_of_pixel(x, y);
+        PixelProbe probe{object, t - impl.object_triangle_base[object],
+                         perspective_weights(planes, ndc), impl.back_facing[t] != 0,
+                         impl.frame.depth[pixel]};
+        if (const ObjectTexture& texture = impl.object_texture[object]) {
+            const auto& uvs = scene.objects[object].mesh.uvs;
+            uint32_t base = impl.object_vertex_base[object];
+            TextureCoordinates tc(planes, uvs[c[0] - base], uvs[c[1] - base], uvs[c[2] - base],
+                                  impl.frame.ndc_per_pixel);
+            TextureCoordinates::At at = tc.at(planes, ndc);
+            probe.textured = true;
+            probe.uv = at.uv;
+            probe.duv_dx = at.duv_dx;
+            probe.duv_dy = at.duv_dy;
+            probe.lod = texture.texture->lod(at.duv_dx * texture.map->scale,
+                                             at.duv_dy * texture.map->scale);
+            probe.texel = texture.sample(at.uv, at.duv_dx, at.duv_dy);
+        }
+        return probe;
     });
 }
 

@@ -32,6 +32,12 @@ struct PixelProbe {
     Vec3 barycentric{0.0f};  ///< perspective-correct weights of the triangle's three vertices
     bool back_facing = false;
     float depth = 0.0f;  ///< window depth in [0, 1]
+    /// Textured objects (a loaded texture and texture coordinates): what the pixel samples.
+    bool textured = false;
+    Vec2 uv{0.0f};                   ///< interpolated, before the material's scale and offset
+    Vec2 duv_dx{0.0f}, duv_dy{0.0f};  ///< per pixel, for the mipmap level
+    float lod = 0.0f;                ///< OpenGL's lambda (after scale)
+    Color texel{1.0f};               ///< the filtered texture colour
 };
 
 /// Holds the frame buffers between frames so that repeated renders reuse their memory.

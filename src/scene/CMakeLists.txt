@@ -1,2 +1,2 @@
-add_library(illum_scene camera.cpp normals.cpp primitives.cpp scene.cpp subdivision.cpp)
+add_library(illum_scene camera.cpp normals.cpp primitives.cpp scene.cpp subdivision.cpp texture.cpp)
 target_link_libraries(illum_scene PUBLIC illum_core)

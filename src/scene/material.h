@@ -1,12 +1,30 @@
 // A material with OpenGL's fields and defaults (glMaterial; the lecture's ka, kd, ks, s).
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "core/color.h"
 #include "core/source_loc.h"
+#include "scene/texture.h"
 
 namespace illum::scene {
+
+/// A material's texture: where its image comes from, how it is sampled, and (once the loader
+/// has decoded it) which of Scene::textures it is.
+struct TextureMap {
+    /// The image file, resolved against the scene's or model's folder; "*N" for texture N
+    /// embedded in a model file. Empty: no texture.
+    std::string file;
+    TextureSampler sampler;
+    ColorSpace color_space = ColorSpace::Srgb;  ///< how the file's values are decoded
+    Vec2 scale{1.0f};   ///< texture coordinates are scaled, then offset (a texture matrix)
+    Vec2 offset{0.0f};
+    int32_t index = -1;  ///< into Scene::textures; -1 = none (no file, or it failed to load)
+
+    bool has_file() const { return !file.empty(); }
+    bool loaded() const { return index >= 0; }
+};
 
 struct Material {
     std::string name = "default";
@@ -21,10 +39,9 @@ struct Material {
     Color transmission{0.0f};  ///< colour transmitted through the surface (MTL illum 4, 6, 7, 9)
     float ior = 1.0f;          ///< index of refraction (MTL Ni)
     float opacity = 1.0f;      ///< 1 = opaque, 0 = invisible (MTL d or 1 - Tr; glTF alpha)
-    /// Diffuse / base-colour texture (MTL map_Kd, glTF baseColorTexture): a path resolved
-    /// against the model's folder, or assimp's "*N" for texture N embedded in the file;
-    /// empty = none.
-    std::string diffuse_texture;
+    /// The texture that modulates emission, ambient and diffuse (GL_MODULATE): MTL map_Kd,
+    /// glTF baseColorTexture, or the scene file's `texture`.
+    TextureMap texture;
     int illum_model = -1;  ///< MTL illum as given (0..10); -1 = not given or not an MTL material
     SourceLoc loc;
 

@@ -46,6 +46,86 @@ bool usable_normal(const Vec3& n) {
     return std::isfinite(len) && len > 0.0f;
 }
 
+/// compute_normals at 180 degrees without smoothing groups, the case of every mesh file without
+/// normals: each welded vertex is a single fan, so its normal is the weighted sum over its proper
+/// faces, accumulated in one pass over the triangles. The general path keeps face normals,
+/// corner lists and fan tables (about 55 bytes per triangle on a 10-million-triangle grid);
+/// this one keeps 8 bytes per vertex beside the result. The sums run in triangle order, as the
+/// general path's do, so the normals are bit for bit the same.
+void compute_smooth_normals(Mesh& mesh, NormalWeighting weighting,
+                            const std::vector<uint32_t>& weld) {
+    const size_t n = mesh.positions.size();
+    const auto& idx = mesh.indices;
+    const auto& pos = mesh.positions;
+    // Per welded vertex (indexed by its representative): the sum, then the normal; the sum of
+    // the weights; the first proper face around it (for the fallback), none = no proper face.
+    std::vector<Vec3> old_normals;
+    if (!mesh.normals.empty()) {
+        old_normals = std::move(mesh.normals);
+        old_normals.resize(n, Vec3(0.0f));
+    }
+    std::vector<Vec3> normal(n, Vec3(0.0f));
+    std::vector<float> weight_sum(n, 0.0f);
+    std::vector<uint32_t> first_face(n, none);
+
+    // The unit normal and twice the area of triangle t, from its welded corners; false when the
+    // face is not proper (as in the general path).
+    auto face = [&](size_t t, Vec3& unit, float& double_area) {
+        uint32_t a = weld[idx[3 * t]], b = weld[idx[3 * t + 1]], c = weld[idx[3 * t + 2]];
+        if (a == b || b == c || c == a) return false;
+        Vec3 cr = glm::cross(pos[b] - pos[a], pos[c] - pos[a]);
+        float len = glm::length(cr);
+        if (!(std::isfinite(len) && len > 0.0f)) return false;
+        unit = cr / len;
+        double_area = len;
+        return true;
+    };
+    const size_t triangles = mesh.triangle_count();
+    for (size_t t = 0; t < triangles; ++t) {
+        Vec3 unit;
+        float double_area;
+        if (!face(t, unit, double_area)) continue;
+        for (size_t k = 0; k < 3; ++k) {
+            const uint32_t v = weld[idx[3 * t + k]];
+            float w = 1.0f;
+            if (weighting == NormalWeighting::Area) {
+                w = double_area;
+            } else if (weighting == NormalWeighting::Angle) {
+                const Vec3& p = pos[v];
+                Vec3 e1 = pos[weld[idx[3 * t + (k + 1) % 3]]] - p;
+                Vec3 e2 = pos[weld[idx[3 * t + (k + 2) % 3]]] - p;
+                w = std::atan2(double_area, glm::dot(e1, e2));
+            }
+            normal[v] += w * unit;
+            weight_sum[v] += w;
+            if (first_face[v] == none) first_face[v] = static_cast<uint32_t>(t);
+        }
+    }
+    // Representatives come first (weld[v] <= v), so a welded copy finds its normal done.
+    for (size_t v = 0; v < n; ++v) {
+        const uint32_t r = weld[v];
+        if (first_face[r] != none) {
+            if (r == v) {
+                float len = glm::length(normal[v]);
+                if (std::isfinite(len) && len > 1e-6f * weight_sum[v]) {
+                    normal[v] = normal[v] / len;
+                } else {
+                    // Opposite faces can cancel: fall back to the first face.
+                    float double_area;
+                    face(first_face[v], normal[v], double_area);
+                }
+            } else {
+                normal[v] = normal[r];
+            }
+        } else if (!old_normals.empty() && usable_normal(old_normals[v])) {
+            normal[v] = glm::normalize(old_normals[v]);
+        } else {
+            normal[v] = Vec3(0.0f, 0.0f, 1.0f);
+        }
+    }
+    mesh.normals = std::move(normal);
+}
+
 }  // namespace
 
 std::string to_string(NormalWeighting weighting) {
@@ -193,6 +273,10 @@ std::vector<uint32_t> compute_normals(Mesh& mesh, NormalWeighting weighting,
     auto group = [&](size_t t) { return smoothing_groups.empty() ? 1u : smoothing_groups[t]; };
 
     const std::vector<uint32_t> weld = weld_positions(mesh.positions);
+    if (fully_smooth && smoothing_groups.empty()) {
+        compute_smooth_normals(mesh, weighting, weld);
+        return {};
+    }
     const auto& idx = mesh.indices;
     const auto& pos = mesh.positions;
 

@@ -19,6 +19,9 @@ Mesh make_sphere(float radius, int stacks, int slices) {
             if (i == 0 || i == stacks) n = Vec3(0.0f, y, 0.0f);
             mesh.positions.push_back(radius * n);
             mesh.normals.push_back(n);
+            // s around from the seam, t from the south pole (0) to the north pole (1).
+            mesh.uvs.emplace_back(static_cast<float>(j) / static_cast<float>(slices),
+                                  1.0f - static_cast<float>(i) / static_cast<float>(stacks));
         }
     }
     auto vertex = [slices](int i, int j) { return static_cast<uint32_t>(i * (slices + 1) + j); };
@@ -37,6 +40,7 @@ Mesh make_plane() {
     Mesh mesh;
     mesh.positions = {{-1, 0, 1}, {1, 0, 1}, {1, 0, -1}, {-1, 0, -1}};
     mesh.normals.assign(4, Vec3(0, 1, 0));
+    mesh.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};  // (0, 0) at x = -1, z = +1; t grows towards -z
     mesh.indices = {0, 1, 2, 0, 2, 3};
     return mesh;
 }
@@ -55,6 +59,7 @@ Mesh make_cube() {
         for (Vec2 c : {Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1)}) {
             mesh.positions.push_back(n + c.x * u + c.y * v);
             mesh.normals.push_back(n);
+            mesh.uvs.push_back(0.5f * (c + 1.0f));  // the whole texture on each face, s along u
         }
         mesh.indices.insert(mesh.indices.end(),
                             {base, base + 1, base + 2, base, base + 2, base + 3});

@@ -31,11 +31,11 @@ std::string Light::to_string() const {
 std::string Material::to_string() const {
     return fmt::format(
         "Material{{name=\"{}\" ambient={} diffuse={} specular={} emission={} shininess={:g} "
-        "reflectivity={} transmission={} ior={:g} opacity={:g} diffuse_texture=\"{}\" "
+        "reflectivity={} transmission={} ior={:g} opacity={:g} texture=\"{}\" "
         "illum_model={}}}",
         name, illum::to_string(ambient), illum::to_string(diffuse), illum::to_string(specular),
         illum::to_string(emission), shininess, illum::to_string(reflectivity),
-        illum::to_string(transmission), ior, opacity, diffuse_texture, illum_model);
+        illum::to_string(transmission), ior, opacity, texture.file, illum_model);
 }
 
 Vec3 Mesh::face_normal(size_t t) const {
@@ -48,8 +48,8 @@ Vec3 Mesh::face_normal(size_t t) const {
 }
 
 std::string Mesh::to_string() const {
-    return fmt::format("Mesh{{vertices={} triangles={} normals={}}}", vertex_count(),
-                       triangle_count(), normals.size());
+    return fmt::format("Mesh{{vertices={} triangles={} normals={} uvs={}}}", vertex_count(),
+                       triangle_count(), normals.size(), uvs.size());
 }
 
 Mat4 Object::world_from_object() const {

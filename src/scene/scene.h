@@ -15,6 +15,7 @@
 #include "scene/mesh.h"
 #include "scene/normals.h"
 #include "scene/subdivision.h"
+#include "scene/texture.h"
 
 namespace illum::scene {
 
@@ -76,6 +77,8 @@ struct Scene {
     std::vector<Light> lights;
     std::vector<Material> materials;  ///< never empty: [0] is "default" unless the file defines it
     std::vector<Object> objects;
+    /// Decoded textures, linear, with their mipmaps; materials refer to them by index.
+    std::vector<Texture> textures;
     std::string source_file;  ///< the file the scene was read from, if any
 
     float aspect() const {

@@ -70,6 +70,11 @@ EdgeTable build_edges(size_t vertex_count, std::span<const uint32_t> idx) {
 }
 
 void check_mesh(const Mesh& mesh) {
+    if (mesh.has_uvs() && mesh.uvs.size() != mesh.positions.size()) {
+        throw std::invalid_argument(fmt::format(
+            "subdivide: {} texture coordinates for {} positions (expected one each or none)",
+            mesh.uvs.size(), mesh.positions.size()));
+    }
     if (mesh.indices.size() % 3 != 0) {
         throw std::invalid_argument(fmt::format(
             "subdivide: {} indices is not a whole number of triangles", mesh.indices.size()));
@@ -122,12 +127,14 @@ Mesh midpoint_once(const Mesh& mesh) {
     Mesh out;
     out.positions = mesh.positions;
     out.normals = mesh.normals;
+    out.uvs = mesh.uvs;
     out.positions.reserve(first + edges.edge_count());
     out.normals.reserve(first + edges.edge_count());
     for (size_t e = 0; e < edges.edge_count(); ++e) {
         size_t h = edges.first_halfedge[e];
         uint32_t a = halfedge_from(mesh.indices, h), b = halfedge_to(mesh.indices, h);
         out.positions.push_back(0.5f * (mesh.positions[a] + mesh.positions[b]));
+        if (mesh.has_uvs()) out.uvs.push_back(0.5f * (mesh.uvs[a] + mesh.uvs[b]));
         // Interpolate then renormalise (file normals need not be unit: normalise them first).
         Vec3 face = mesh.face_normal(h / 3);
         Vec3 na = unit_or(mesh.normals[a], face), nb = unit_or(mesh.normals[b], face);
@@ -219,6 +226,17 @@ Mesh loop_once(const Mesh& mesh, std::vector<uint32_t>& weld) {
         out_weld[v] = first_copy[se];
     }
     out.indices = split_triangles(mesh, edges, first);
+    // Texture coordinates are interpolated, not smoothed: edges are split per original index,
+    // so a seam's two sides keep their own coordinates (face-varying linear interpolation).
+    if (mesh.has_uvs()) {
+        out.uvs.resize(out.positions.size());
+        std::copy(mesh.uvs.begin(), mesh.uvs.end(), out.uvs.begin());
+        for (size_t e = 0; e < edges.edge_count(); ++e) {
+            size_t h = edges.first_halfedge[e];
+            out.uvs[first + e] = 0.5f * (mesh.uvs[halfedge_from(mesh.indices, h)] +
+                                         mesh.uvs[halfedge_to(mesh.indices, h)]);
+        }
+    }
     weld = std::move(out_weld);
     return out;
 }

@@ -50,7 +50,12 @@ inline constexpr std::string_view subdivision_scheme_names[] = {"midpoint", "loo
 /// are smoothed across and stay together, each keeping its own index. Afterwards the normals are
 /// recomputed, smooth: compute_normals(Average, 180).
 ///
-/// Throws std::invalid_argument for levels < 0, bad indices, and (Loop only) an edge shared by
+/// Texture coordinates (both schemes): old vertices keep theirs, an edge vertex gets the mean of
+/// the edge's two ends. Edges are split per vertex index, so at a UV seam each side keeps its
+/// own coordinates.
+///
+/// Throws std::invalid_argument for levels < 0, bad indices, a uv count other than 0 or the
+/// position count, and (Loop only) an edge shared by
 /// more than two triangles or a triangle with two corners at the same position; the message
 /// names the vertices. Throws std::length_error when the result would need more than 2^32 - 1
 /// vertices.

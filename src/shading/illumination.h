@@ -144,6 +144,40 @@ inline Color shade(const LightingSettings& s, const Vec3& p, const Vec3& n, cons
     return s.model == IlluminationModel::OpenGL ? clamp01(c) : c;
 }
 
+/// The colour split as OpenGL splits it for texturing with GL_SEPARATE_SPECULAR_COLOR:
+/// `primary` is what a GL_MODULATE texture multiplies (emission, ambient and diffuse terms),
+/// `secondary` the specular terms, added after the texture so highlights keep the light's
+/// colour. For `opengl` each is clamped to [0, 1], as OpenGL clamps both lit colours.
+struct SplitColor {
+    Color primary{0.0f};
+    Color secondary{0.0f};
+};
+
+inline SplitColor shade_split(const LightingSettings& s, const Vec3& p, const Vec3& n,
+                              const Vec3& v, const scene::Material& m,
+                              std::span<const PreparedLight> lights) {
+    SplitColor c;
+    c.primary = m.emission + s.global_ambient * m.ambient;
+    for (const PreparedLight& light : lights) {
+        LightTerm t = light_term(s.model, p, n, v, m, light);
+        c.primary += t.ambient + t.diffuse;
+        c.secondary += t.specular;
+    }
+    if (s.model == IlluminationModel::OpenGL) {
+        c.primary = clamp01(c.primary);
+        c.secondary = clamp01(c.secondary);
+    }
+    return c;
+}
+
+/// GL_MODULATE, then OpenGL's colour sum: primary * texel + secondary (clamped for `opengl`).
+/// With a white texel this equals `shade` (for non-negative terms clamping each part first
+/// changes nothing).
+inline Color modulate(IlluminationModel model, const SplitColor& c, const Color& texel) {
+    Color out = c.primary * texel + c.secondary;
+    return model == IlluminationModel::OpenGL ? clamp01(out) : out;
+}
+
 /// The same evaluation as `shade`, keeping every term: what `illum explain` prints.
 struct Breakdown {
     Color emission{0.0f};

@@ -14,8 +14,10 @@
 namespace illum::test {
 
 std::string Comparison::to_string() const {
-    return fmt::format("{:.4f} % of {} pixels within 1/255 ({} over), max error {}/255 at ({}, {})",
-                       100.0 * fraction_within, pixels, pixels_over, max_levels, worst_x, worst_y);
+    return fmt::format("{:.4f} % of {} pixels within 1/255 ({} over), {:.4f} % within 4/255, "
+                       "mean error {:.3f}/255, max error {}/255 at ({}, {})",
+                       100.0 * fraction_within, pixels, pixels_over, 100.0 * fraction_within_4,
+                       mean_levels, max_levels, worst_x, worst_y);
 }
 
 image::Image quantize_unorm8(const image::Image& img) {
@@ -36,10 +38,13 @@ Comparison compare_unorm8(const image::Image& a, const image::Image& b) {
     r.fraction_within = image::fraction_within(a, b, 1.5f / 255.0f);
     r.max_levels = static_cast<int>(std::lround(image::max_error(a, b) * 255.0));
     r.pixels_over = std::lround((1.0 - r.fraction_within) * static_cast<double>(r.pixels));
+    r.fraction_within_4 = image::fraction_within(a, b, 4.5f / 255.0f);
     float worst = -1.0f;
+    double sum = 0.0;
     for (int y = 0; y < a.height; ++y) {
         for (int x = 0; x < a.width; ++x) {
             Color d = glm::abs(a.at(x, y) - b.at(x, y));
+            sum += static_cast<double>(d.x + d.y + d.z) * 255.0;
             float m = std::max({d.x, d.y, d.z});
             if (m > worst) {
                 worst = m;
@@ -48,6 +53,7 @@ Comparison compare_unorm8(const image::Image& a, const image::Image& b) {
             }
         }
     }
+    r.mean_levels = sum / (3.0 * static_cast<double>(std::max<long>(r.pixels, 1)));
     return r;
 }
 

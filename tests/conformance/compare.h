@@ -17,6 +17,8 @@ struct Comparison {
     long pixels_over = 0;          ///< pixels with some channel more than one level off
     long pixels = 0;
     int worst_x = 0, worst_y = 0;  ///< where the largest difference is (row 0 at the top)
+    double fraction_within_4 = 0.0;  ///< pixels with every channel within four levels
+    double mean_levels = 0.0;        ///< mean absolute channel difference, in 8-bit levels
 
     bool passes() const { return fraction_within >= required_fraction; }
     std::string to_string() const;

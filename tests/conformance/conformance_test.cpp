@@ -51,6 +51,45 @@ TEST_P(Conformance, MatchesOpenGL) {
 INSTANTIATE_TEST_SUITE_P(Scenes, Conformance, ::testing::ValuesIn(conformance_scene_names()),
                          [](const auto& info) { return info.param; });
 
+// Textures against OpenGL's own sampling: the same images decoded by OpenGL (GL_SRGB8_ALPHA8
+// or GL_RGBA8), mipmapped by GL_GENERATE_MIPMAP and filtered by llvmpipe.
+std::vector<std::string> textured_scene_names() {
+    std::vector<std::string> names;
+    for (const ConformanceScene& c : textured_conformance_scenes()) names.push_back(c.name);
+    return names;
+}
+
+class TexturedConformance : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(TexturedConformance, MatchesOpenGL) {
+    ConformanceScene c = conformance_scene(GetParam());
+    image::Image gl = reference().render(c.scene, c.textures);
+    image::Image illum = quantize_unorm8(raster::render(c.scene));
+    Comparison cmp = compare_unorm8(illum, gl);
+    std::printf("%-32s %s\n", c.name.c_str(), cmp.to_string().c_str());
+    RecordProperty("fraction_within", std::to_string(cmp.fraction_within));
+    RecordProperty("max_error_levels", cmp.max_levels);
+    RecordProperty("fraction_within_4", std::to_string(cmp.fraction_within_4));
+    RecordProperty("mean_error_levels", std::to_string(cmp.mean_levels));
+    // Magnified textures: the usual criterion (bilinear filtering and wrapping are exact in
+    // OpenGL). Minified: where the level or the mipmaps differ the colour moves by a few
+    // levels, so most pixels within 4/255 and a mean error below half a level.
+    bool passes = c.minified ? cmp.fraction_within_4 >= 0.99 && cmp.mean_levels <= 0.5
+                             : cmp.passes();
+    const char* keep = std::getenv("ILLUM_CONFORMANCE_IMAGES");
+    if (!passes || (keep != nullptr && std::string(keep) == "1")) {
+        write_comparison_images(test_output_dir(), illum, gl);
+    }
+    if (!passes) {
+        ADD_FAILURE() << c.name << ": " << cmp.to_string() << "; images in "
+                      << test_output_dir().string();
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Textures, TexturedConformance,
+                         ::testing::ValuesIn(textured_scene_names()),
+                         [](const auto& info) { return info.param; });
+
 // The lecture's models (phong, blinn-phong, lambert) have no fixed-function equivalent; the
 // reference evaluates them in GLSL from the same GL light and material state, independently of
 // shading/. Same criterion as above.
@@ -62,7 +101,8 @@ struct ModelCase {
 std::vector<ModelCase> model_cases() {
     std::vector<ModelCase> cases;
     for (const char* name : {"sphere_s10", "lowpoly_flat", "lowpoly_gouraud", "lecture_both",
-                             "spot_plane", "local_viewer", "two_sided_gouraud"}) {
+                             "spot_plane", "local_viewer", "two_sided_gouraud",
+                             "textured_linear_gouraud", "textured_linear_phong"}) {
         for (auto model : {scene::IlluminationModel::Phong, scene::IlluminationModel::BlinnPhong,
                            scene::IlluminationModel::Lambert}) {
             cases.push_back({name, model});
@@ -85,7 +125,7 @@ class ModelConformance : public ::testing::TestWithParam<ModelCase> {};
 TEST_P(ModelConformance, MatchesGlsl) {
     ConformanceScene c = conformance_scene(GetParam().scene);
     c.scene.render.model = GetParam().model;
-    image::Image gl = reference().render(c.scene);
+    image::Image gl = reference().render(c.scene, c.textures);
     image::Image illum = quantize_unorm8(raster::render(c.scene));
     Comparison cmp = compare_unorm8(illum, gl);
     std::printf("%-32s %s\n", case_name(GetParam()).c_str(), cmp.to_string().c_str());

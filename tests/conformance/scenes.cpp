@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "io/texture_io.h"
 #include "scene/primitives.h"
 
 namespace illum::test {
@@ -263,7 +264,153 @@ Scene ortho_scene() {
     return s;
 }
 
+// ---- Textured scenes ----------------------------------------------------------------------
+// The texture images are made here as 8-bit RGBA bytes; illum decodes them with
+// io::texture_from_rgba8, OpenGL with its own sRGB (or linear) conversion and mipmap generation.
+
+/// Cells of distinct colours, `cell` texels square, with a one-texel dark border per cell, so
+/// that both smooth (bilinear) and sharp (nearest, borders) content is compared.
+TextureImage cells_image(int width, int height, int cell) {
+    TextureImage img{width, height, {}};
+    img.rgba.resize(4 * static_cast<size_t>(width) * static_cast<size_t>(height));
+    for (int y = 0; y < height; ++y) {
+        for (int x = 0; x < width; ++x) {
+            int i = x / cell, j = y / cell;
+            bool border = x % cell == 0 || y % cell == 0;
+            uint8_t* p = &img.rgba[4 * (static_cast<size_t>(y) * static_cast<size_t>(width) +
+                                        static_cast<size_t>(x))];
+            p[0] = border ? 25 : static_cast<uint8_t>(60 + (i * 53 + j * 19) % 190);
+            p[1] = border ? 30 : static_cast<uint8_t>(50 + (i * 29 + j * 71) % 200);
+            p[2] = border ? 35 : static_cast<uint8_t>(40 + (i * 97 + j * 37) % 210);
+            p[3] = 255;
+        }
+    }
+    return img;
+}
+
+/// Black and white checks `check` texels wide.
+TextureImage checker_image(int size, int check) {
+    TextureImage img{size, size, {}};
+    img.rgba.resize(4 * static_cast<size_t>(size) * static_cast<size_t>(size));
+    for (int y = 0; y < size; ++y) {
+        for (int x = 0; x < size; ++x) {
+            uint8_t v = ((x / check) + (y / check)) % 2 == 0 ? 235 : 20;
+            uint8_t* p = &img.rgba[4 * (static_cast<size_t>(y) * static_cast<size_t>(size) +
+                                        static_cast<size_t>(x))];
+            p[0] = v;
+            p[1] = v;
+            p[2] = v;
+            p[3] = 255;
+        }
+    }
+    return img;
+}
+
+/// Adds `image` to the scene's textures (decoded by illum) and to the reference's sources.
+int32_t add_texture(ConformanceScene& c, TextureImage image, scene::ColorSpace space) {
+    c.scene.textures.push_back(io::texture_from_rgba8("conformance", image.width, image.height,
+                                                      image.rgba, space));
+    c.textures.push_back(std::move(image));
+    return static_cast<int32_t>(c.scene.textures.size() - 1);
+}
+
+Material textured_material(int32_t texture, scene::TextureSampler sampler,
+                           scene::ColorSpace space = scene::ColorSpace::Srgb) {
+    Material m;
+    m.name = "textured";
+    m.ambient = Color(0.6f);
+    m.diffuse = Color(0.9f, 0.85f, 0.8f);
+    m.specular = Color(0.6f);
+    m.shininess = 20.0f;
+    m.emission = Color(0.05f, 0.02f, 0.0f);
+    m.texture.file = "conformance";
+    m.texture.index = texture;
+    m.texture.sampler = sampler;
+    m.texture.color_space = space;
+    return m;
+}
+
+// A tilted square close to the camera: a 16 x 16 texture magnified (each texel ~ 12 pixels),
+// repeated 1.5 times (scale), lit by a point light with a highlight on top of the texture.
+ConformanceScene textured_quad_scene(std::string name, ShadingMode shading,
+                                     scene::TextureSampler sampler,
+                                     scene::ColorSpace space = scene::ColorSpace::Srgb) {
+    ConformanceScene c{std::move(name), base_scene(shading), {}, false};
+    int32_t t = add_texture(c, cells_image(16, 16, 4), space);
+    Material m = textured_material(t, sampler, space);
+    m.texture.scale = Vec2(1.5f, 1.5f);
+    m.texture.offset = Vec2(-0.2f, 0.1f);
+    Object& quad = add_object(c.scene, "quad", make_grid(16), add_material(c.scene, m));
+    quad.rotate = Vec3(70.0f, 15.0f, 0.0f);  // facing the camera, tilted back
+    quad.scale = Vec3(1.3f);
+    c.scene.lights.push_back(point_light(Vec3(1.0f, 2.0f, 4.0f)));
+    return c;
+}
+
+// A textured sphere: the texture both magnified (centre) and minified (towards the rim and
+// the poles), trilinear, with the seam and the poles in view.
+ConformanceScene textured_sphere_scene(ShadingMode shading) {
+    ConformanceScene c{"textured_sphere", base_scene(shading), {}, true};
+    scene::TextureSampler sampler;  // repeat, trilinear, linear
+    int32_t t = add_texture(c, cells_image(128, 64, 8), scene::ColorSpace::Srgb);
+    Object& sphere = add_sphere(c.scene, 32, 64, add_material(c.scene, textured_material(t, sampler)));
+    sphere.rotate = Vec3(25.0f, 160.0f, 0.0f);  // the seam (s = 0) and the north pole in view
+    c.scene.lights.push_back(point_light(Vec3(3.0f, 4.0f, 6.0f)));
+    return c;
+}
+
+// A floor receding to the horizon under a 256 x 256 checker repeated 16 times: strong
+// minification, where the mipmap level follows the texture-coordinate derivatives.
+ConformanceScene textured_floor_scene(std::string name, scene::TextureFilter min_filter) {
+    ConformanceScene c{std::move(name), base_scene(ShadingMode::Gouraud, 320, 240), {}, true};
+    c.scene.camera.eye = Vec3(0.0f, 1.0f, 4.0f);
+    c.scene.camera.target = Vec3(0.0f, 0.2f, -10.0f);
+    c.scene.camera.far = 60.0f;
+    scene::TextureSampler sampler;
+    sampler.min_filter = min_filter;
+    int32_t t = add_texture(c, checker_image(256, 16), scene::ColorSpace::Srgb);
+    Material m = textured_material(t, sampler);
+    m.specular = Color(0.0f);
+    m.texture.scale = Vec2(16.0f);
+    Object& floor = add_object(c.scene, "floor", make_grid(32), add_material(c.scene, m));
+    floor.scale = Vec3(30.0f, 1.0f, 30.0f);
+    Light l;
+    l.position = Vec4(0.2f, 1.0f, 0.5f, 0.0f);
+    l.ambient = Color(0.2f);
+    c.scene.lights.push_back(l);
+    return c;
+}
+
 }  // namespace
+
+std::vector<ConformanceScene> textured_conformance_scenes() {
+    const ShadingMode flat = ShadingMode::Flat;
+    const ShadingMode gouraud = ShadingMode::Gouraud;
+    const ShadingMode phong = ShadingMode::Phong;
+    scene::TextureSampler linear;  // mag linear; the quads are magnified everywhere
+    scene::TextureSampler nearest;
+    nearest.mag_filter = scene::TextureFilter::Nearest;
+    nearest.min_filter = scene::TextureFilter::Nearest;
+    scene::TextureSampler clamp = linear;
+    clamp.wrap_s = clamp.wrap_t = scene::TextureWrap::ClampToEdge;
+    scene::TextureSampler mirrored = linear;
+    mirrored.wrap_s = mirrored.wrap_t = scene::TextureWrap::MirroredRepeat;
+    std::vector<ConformanceScene> scenes;
+    scenes.push_back(textured_quad_scene("textured_linear_phong", phong, linear));
+    scenes.push_back(textured_quad_scene("textured_linear_gouraud", gouraud, linear));
+    scenes.push_back(textured_quad_scene("textured_linear_flat", flat, linear));
+    scenes.push_back(textured_quad_scene("textured_nearest", phong, nearest));
+    scenes.push_back(textured_quad_scene("textured_clamp", gouraud, clamp));
+    scenes.push_back(textured_quad_scene("textured_mirrored", gouraud, mirrored));
+    scenes.push_back(
+        textured_quad_scene("textured_linear_space", phong, linear, scene::ColorSpace::Linear));
+    scenes.push_back(textured_sphere_scene(phong));
+    scenes.push_back(textured_floor_scene("textured_floor_trilinear",
+                                          scene::TextureFilter::LinearMipmapLinear));
+    scenes.push_back(textured_floor_scene("textured_floor_bilinear_mipmap",
+                                          scene::TextureFilter::LinearMipmapNearest));
+    return scenes;
+}
 
 Mesh make_grid(int segments) {
     Mesh mesh;
@@ -274,6 +421,7 @@ Mesh make_grid(int segments) {
             float x = -1.0f + 2.0f * static_cast<float>(i) / n;
             mesh.positions.emplace_back(x, 0.0f, z);
             mesh.normals.emplace_back(0.0f, 1.0f, 0.0f);
+            mesh.uvs.emplace_back((x + 1.0f) / 2.0f, (1.0f - z) / 2.0f);  // as make_plane
         }
     }
     auto vertex = [segments](int i, int j) {
@@ -328,6 +476,10 @@ std::vector<ConformanceScene> conformance_scenes() {
 
 ConformanceScene conformance_scene(const std::string& name) {
     for (ConformanceScene& c : conformance_scenes()) {
+        if (c.name == name)
+            return std::move(c);
+    }
+    for (ConformanceScene& c : textured_conformance_scenes()) {
         if (c.name == name)
             return std::move(c);
     }

@@ -5,3 +5,6 @@ illum_test(io_scene_import_test SOURCES scene_import_test.cpp LIBS illum_io LABE
 # each in a child process with a time and memory budget; skipped when the package is missing.
 illum_test(io_assimp_testmodels_test SOURCES assimp_testmodels_test.cpp LIBS illum_io LABEL unit)
 illum_test(io_geometry_options_test SOURCES geometry_options_test.cpp LIBS illum_io LABEL unit)
+illum_test(io_texture_test SOURCES texture_io_test.cpp LIBS illum_io LABEL unit)
+# io::read_ply; also compares with assimp's reading of the assimp-testmodels PLY files.
+illum_test(io_ply_test SOURCES ply_test.cpp LIBS illum_io assimp::assimp LABEL unit)

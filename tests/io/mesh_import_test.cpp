@@ -84,7 +84,7 @@ TEST(MeshImport, ReadsTheMtlMaterial) {
     EXPECT_EQ(m.material->illum_model, -1);
     EXPECT_EQ(m.material->opacity, 1.0f);
     EXPECT_EQ(m.material->ior, 1.0f);
-    EXPECT_EQ(m.material->diffuse_texture, "");
+    EXPECT_EQ(m.material->texture.file, "");
 }
 
 /// The material of `name` in the import, or a failure.
@@ -111,7 +111,7 @@ TEST(MeshImport, MtlKeysAndIllumModels) {
     EXPECT_EQ(shiny.specular, Color(0.5f));
     EXPECT_EQ(shiny.shininess, 500.0f);  // Ns kept beyond OpenGL's 128
     EXPECT_EQ(shiny.emission, Color(0.125f, 0, 0));
-    EXPECT_EQ(shiny.diffuse_texture, (import_dir / "textures/shiny.png").string());
+    EXPECT_EQ(shiny.texture.file, (import_dir / "textures/shiny.png").string());
     EXPECT_EQ(shiny.reflectivity, Color(0.0f));
     EXPECT_EQ(shiny.illum_model, 2);
 

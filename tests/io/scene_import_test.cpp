@@ -75,7 +75,7 @@ TEST(SceneImport, PbrMetallicRoughnessMapsToPhong) {
     EXPECT_EQ(gold.specular, Color(1.0f, 0.75f, 0.25f));
     EXPECT_EQ(gold.shininess, 30.0f);
     EXPECT_EQ(gold.opacity, 1.0f);
-    EXPECT_EQ(gold.diffuse_texture, "");
+    EXPECT_EQ(gold.texture.file, "");
     EXPECT_EQ(gold.illum_model, -1);
 
     const scene::Material& plastic = imported.scene.materials[2];
@@ -87,7 +87,7 @@ TEST(SceneImport, PbrMetallicRoughnessMapsToPhong) {
     EXPECT_EQ(plastic.shininess, 1.0f);
     EXPECT_EQ(plastic.emission, Color(0.25f, 0, 0));
     EXPECT_EQ(plastic.opacity, 0.5f);  // base colour alpha
-    EXPECT_EQ(plastic.diffuse_texture, (data_dir / "textures/plastic.png").string());
+    EXPECT_EQ(plastic.texture.file, (data_dir / "textures/plastic.png").string());
     EXPECT_EQ(plastic.reflectivity, Color(0.0f));
     EXPECT_EQ(plastic.transmission, Color(0.0f));
 }

@@ -1,2 +1,2 @@
-illum_test(scene_test SOURCES primitives_test.cpp camera_test.cpp normals_test.cpp subdivision_test.cpp
+illum_test(scene_test SOURCES primitives_test.cpp camera_test.cpp normals_test.cpp subdivision_test.cpp texture_test.cpp
   LIBS illum_scene)

@@ -45,6 +45,43 @@ TEST(Sphere, VerticesLieOnTheSphereWithAnalyticNormals) {
 
 TEST(Sphere, WindsCounterClockwiseFromOutside) { expect_outward_winding(make_sphere(1, 6, 9)); }
 
+TEST(Sphere, TextureCoordinatesRunAroundFromTheSeamAndUpFromTheSouthPole) {
+    Mesh m = make_sphere(2.0f, 4, 8);
+    ASSERT_EQ(m.uvs.size(), m.positions.size());
+    for (size_t i = 0; i < m.positions.size(); ++i) {
+        Vec3 d = m.positions[i] / 2.0f;
+        // t from the height: y = cos(pi (1 - t)) = -cos(pi t).
+        EXPECT_NEAR(m.uvs[i].y, std::acos(-d.y) / pi, 1e-5f) << i;
+        if (std::abs(d.y) < 0.999f) {
+            // s from the longitude: atan2(x, z) / 2 pi, in [0, 1), with the seam at s = 1 too.
+            float s = std::atan2(d.x, d.z) / (2.0f * pi);
+            if (s < 0.0f) s += 1.0f;
+            float u = m.uvs[i].x == 1.0f ? 0.0f : m.uvs[i].x;
+            EXPECT_NEAR(u, s, 1e-5f) << i;
+        }
+    }
+    // Ring 1 (first below the north pole), vertex 2: a quarter of the way round, t = 3/4.
+    EXPECT_EQ(m.uvs[1 * 9 + 2], Vec2(0.25f, 0.75f));
+}
+
+TEST(Plane, TextureCoversItOnceWithTTowardsMinusZ) {
+    Mesh m = make_plane();
+    ASSERT_EQ(m.uvs.size(), 4u);
+    for (size_t i = 0; i < 4; ++i) {
+        EXPECT_EQ(m.uvs[i], Vec2((m.positions[i].x + 1.0f) / 2.0f, (1.0f - m.positions[i].z) / 2.0f));
+    }
+}
+
+TEST(Cube, EachFaceShowsTheWholeTexture) {
+    Mesh m = make_cube();
+    ASSERT_EQ(m.uvs.size(), m.positions.size());
+    for (size_t f = 0; f < 6; ++f) {
+        std::vector<Vec2> corners(m.uvs.begin() + static_cast<long>(4 * f),
+                                  m.uvs.begin() + static_cast<long>(4 * f + 4));
+        EXPECT_EQ(corners, (std::vector<Vec2>{{0, 0}, {1, 0}, {1, 1}, {0, 1}})) << "face " << f;
+    }
+}
+
 TEST(Plane, IsTheUnitSquareFacingUp) {
     Mesh m = make_plane();
     EXPECT_EQ(m.triangle_count(), 2u);

@@ -380,6 +380,27 @@ TEST(Loop, NonManifoldEdgeThrowsButMidpointCopes) {
     EXPECT_THROW(subdivide(degenerate, SubdivisionScheme::Loop, 1), std::invalid_argument);
 }
 
+TEST(Subdivision, TextureCoordinatesAreInterpolatedAtEdgeMidpoints) {
+    for (auto scheme : {SubdivisionScheme::Midpoint, SubdivisionScheme::Loop}) {
+        Mesh m = make_sphere(1.0f, 6, 12);  // closed (Loop needs a manifold), with a uv seam
+        Mesh out = subdivide(m, scheme, 1);
+        ASSERT_EQ(out.uvs.size(), out.positions.size()) << to_string(scheme);
+        for (size_t v = 0; v < m.uvs.size(); ++v) EXPECT_EQ(out.uvs[v], m.uvs[v]);
+        // Each child triangle (a, ab, ca) of parent (a, b, c): ab's uv is the mean of a's and b's.
+        for (size_t t = 0; t < m.triangle_count(); ++t) {
+            uint32_t a = m.indices[3 * t], b = m.indices[3 * t + 1], c = m.indices[3 * t + 2];
+            uint32_t ab = out.indices[12 * t + 1], ca = out.indices[12 * t + 2];
+            uint32_t bc = out.indices[12 * t + 5];
+            EXPECT_EQ(out.uvs[ab], 0.5f * (m.uvs[a] + m.uvs[b]));
+            EXPECT_EQ(out.uvs[bc], 0.5f * (m.uvs[b] + m.uvs[c]));
+            EXPECT_EQ(out.uvs[ca], 0.5f * (m.uvs[c] + m.uvs[a]));
+        }
+    }
+    Mesh bad = make_plane();
+    bad.uvs.pop_back();
+    EXPECT_THROW(subdivide(bad, SubdivisionScheme::Midpoint, 1), std::invalid_argument);
+}
+
 TEST(Subdivision, NamesRoundTrip) {
     for (SubdivisionScheme s : both_schemes) {
         EXPECT_EQ(subdivision_scheme_from_string(to_string(s)), s);

@@ -599,5 +599,48 @@ TEST(ShadeExplained, TermsSumToTheTotalOfShade) {
     }
 }
 
+// The split for texturing: primary (emission, ambient, diffuse) plus secondary (specular) is
+// the colour `shade` gives, and modulate multiplies the primary part only.
+TEST(SplitColor, PartsSumToShadeAndTheTextureScalesThePrimaryOnly) {
+    std::vector<PreparedLight> lights =
+        prepare_lights(std::vector<scene::Light>{point(Vec3(1, 2, 3)), directional(Vec3(-1, 1, 2))});
+    scene::Material m;
+    m.emission = Color(0.1f, 0.0f, 0.05f);
+    m.specular = Color(0.9f);
+    m.shininess = 8.0f;
+    Vec3 p(0.1f, 0.2f, 0.0f);
+    Vec3 n = glm::normalize(Vec3(0.3f, 0.4f, 1.0f));
+    Vec3 v(0.0f, 0.0f, 1.0f);
+    for (IlluminationModel model : all_models) {
+        LightingSettings s{model, Color(0.2f)};
+        SplitColor c = shade_split(s, p, n, v, m, lights);
+        Breakdown br = shade_explained(s, p, n, v, m, lights);
+        Color diffuse_part = br.emission + br.global_ambient, specular_part(0.0f);
+        for (const LightTerm& t : br.lights) {
+            diffuse_part += t.ambient + t.diffuse;
+            specular_part += t.specular;
+        }
+        if (model == IlluminationModel::OpenGL) {
+            diffuse_part = clamp01(diffuse_part);
+            specular_part = clamp01(specular_part);
+        }
+        expect_color_near(c.primary, diffuse_part);
+        expect_color_near(c.secondary, specular_part);
+        // A white texel gives `shade`'s colour (also clamped: for non-negative parts,
+        // clamp(clamp(a) + clamp(b)) = clamp(a + b)).
+        expect_color_near(modulate(model, c, Color(1.0f)), shade(s, p, n, v, m, lights));
+        Color texel(0.5f, 0.25f, 0.0f);
+        Color expected = c.primary * texel + c.secondary;
+        if (model == IlluminationModel::OpenGL) expected = clamp01(expected);
+        expect_color_near(modulate(model, c, texel), expected);
+    }
+    // A black texel leaves the highlight: the specular colour is added after texturing.
+    SplitColor c{Color(0.4f), Color(0.3f)};
+    expect_color_near(modulate(IlluminationModel::Phong, c, Color(0.0f)), Color(0.3f));
+    expect_color_near(modulate(IlluminationModel::OpenGL, SplitColor{Color(0.9f), Color(0.8f)},
+                               Color(1.0f)),
+                      Color(1.0f));
+}
+
 }  // namespace
 }  // namespace illum::shading

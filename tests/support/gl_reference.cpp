@@ -9,6 +9,7 @@
 
 #include <glm/gtc/type_ptr.hpp>
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -37,11 +38,15 @@ uniform bool u_local_viewer;
 // x^y with OpenGL's 0^0 = 1 (GLSL leaves pow(0, 0) undefined).
 float power(float x, float y) { return y == 0.0 ? 1.0 : pow(x, y); }
 
-// The lit colour at eye-space point p with unit normal n, for material (ke, ka, kd, ks, s).
-vec3 lit_color(vec3 p, vec3 n, vec3 ke, vec3 ka, vec3 kd, vec3 ks, float s) {
+// The lit colour at eye-space point p with unit normal n, for material (ke, ka, kd, ks, s),
+// split as GL_SEPARATE_SPECULAR_COLOR splits it: primary (emission, ambient, diffuse), which a
+// GL_MODULATE texture multiplies, and secondary (specular), added after texturing.
+void lit_color(vec3 p, vec3 n, vec3 ke, vec3 ka, vec3 kd, vec3 ks, float s,
+               out vec3 primary, out vec3 secondary) {
     // Infinite viewer: v = (0, 0, 1) in eye space; local viewer: towards the eye at the origin.
     vec3 v = u_local_viewer ? normalize(-p) : vec3(0.0, 0.0, 1.0);
     vec3 c = ke + gl_LightModel.ambient.rgb * ka;
+    vec3 spec = vec3(0.0);
     for (int i = 0; i < gl_MaxLights; ++i) {
         if (i >= u_light_count) break;
         vec4 lp = gl_LightSource[i].position;
@@ -68,6 +73,7 @@ vec3 lit_color(vec3 p, vec3 n, vec3 ke, vec3 ka, vec3 kd, vec3 ks, float s) {
         float n_dot_l = dot(n, l);
         vec3 term = ka * gl_LightSource[i].ambient.rgb +
                     max(n_dot_l, 0.0) * kd * gl_LightSource[i].diffuse.rgb;
+        vec3 spec_term = vec3(0.0);
         if (n_dot_l > 0.0 && u_model != 3) {  // f_i = 1 only where n.l > 0
             float base;
             if (u_model == 1) {
@@ -78,22 +84,40 @@ vec3 lit_color(vec3 p, vec3 n, vec3 ke, vec3 ka, vec3 kd, vec3 ks, float s) {
                 float len = length(l_plus_v);
                 base = len > 0.0 ? max(dot(n, l_plus_v / len), 0.0) : 0.0;
             }
-            term += power(base, s) * ks * gl_LightSource[i].specular.rgb;
+            spec_term = power(base, s) * ks * gl_LightSource[i].specular.rgb;
         }
         c += att * spot * term;
+        spec += att * spot * spec_term;
     }
-    return u_model == 0 ? clamp(c, 0.0, 1.0) : c;
+    primary = u_model == 0 ? clamp(c, 0.0, 1.0) : c;
+    secondary = u_model == 0 ? clamp(spec, 0.0, 1.0) : spec;
 }
 
-vec3 lit_front(vec3 p, vec3 n) {
-    return lit_color(p, n, gl_FrontMaterial.emission.rgb, gl_FrontMaterial.ambient.rgb,
-                     gl_FrontMaterial.diffuse.rgb, gl_FrontMaterial.specular.rgb,
-                     gl_FrontMaterial.shininess);
+void lit_front(vec3 p, vec3 n, out vec3 primary, out vec3 secondary) {
+    lit_color(p, n, gl_FrontMaterial.emission.rgb, gl_FrontMaterial.ambient.rgb,
+              gl_FrontMaterial.diffuse.rgb, gl_FrontMaterial.specular.rgb,
+              gl_FrontMaterial.shininess, primary, secondary);
 }
-vec3 lit_back(vec3 p, vec3 n) {
-    return lit_color(p, n, gl_BackMaterial.emission.rgb, gl_BackMaterial.ambient.rgb,
-                     gl_BackMaterial.diffuse.rgb, gl_BackMaterial.specular.rgb,
-                     gl_BackMaterial.shininess);
+void lit_back(vec3 p, vec3 n, out vec3 primary, out vec3 secondary) {
+    lit_color(p, n, gl_BackMaterial.emission.rgb, gl_BackMaterial.ambient.rgb,
+              gl_BackMaterial.diffuse.rgb, gl_BackMaterial.specular.rgb,
+              gl_BackMaterial.shininess, primary, secondary);
+}
+
+// GL_MODULATE and the colour sum: texture * primary + secondary (texture unit 0).
+uniform bool u_textured;
+
+// Untextured, the two colours are one (GL_SINGLE_COLOR): summed, and clamped for opengl,
+// before they are interpolated.
+void single_color(inout vec3 primary, inout vec3 secondary) {
+    if (u_textured) return;
+    primary += secondary;
+    if (u_model == 0) primary = clamp(primary, 0.0, 1.0);
+    secondary = vec3(0.0);
+}
+uniform sampler2D u_texture;
+vec3 textured(vec3 primary, vec3 secondary, vec2 st) {
+    return (u_textured ? primary * texture2D(u_texture, st).rgb : primary) + secondary;
 }
 )";
 
@@ -106,6 +130,7 @@ void main() {
     v_position = p.xyz / p.w;
     // Normalised per vertex as GL_NORMALIZE does, then interpolated and renormalised.
     v_normal = normalize(gl_NormalMatrix * gl_Normal);
+    gl_TexCoord[0] = gl_TextureMatrix[0] * gl_MultiTexCoord0;
     gl_Position = ftransform();  // invariant with the fixed-function transform
 }
 )";
@@ -116,13 +141,14 @@ varying vec3 v_position;
 varying vec3 v_normal;
 void main() {
     vec3 n = normalize(v_normal);
-    vec3 c;
+    vec3 primary, secondary;
     if (u_two_sided && !gl_FrontFacing) {
-        c = lit_back(v_position, -n);  // back faces lit with -n and the back material
+        lit_back(v_position, -n, primary, secondary);  // back faces: -n and the back material
     } else {
-        c = lit_front(v_position, n);
+        lit_front(v_position, n, primary, secondary);
     }
-    gl_FragColor = vec4(c, gl_FrontMaterial.diffuse.a);
+    gl_FragColor = vec4(textured(primary, secondary, gl_TexCoord[0].st),
+                        gl_FrontMaterial.diffuse.a);
 }
 )";
 
@@ -134,14 +160,28 @@ void main() {
     vec4 pe = gl_ModelViewMatrix * gl_Vertex;
     vec3 p = pe.xyz / pe.w;
     vec3 n = normalize(gl_NormalMatrix * gl_Normal);
-    gl_FrontColor = vec4(lit_front(p, n), gl_FrontMaterial.diffuse.a);
-    gl_BackColor = vec4(lit_back(p, -n), gl_BackMaterial.diffuse.a);
+    vec3 primary, secondary;
+    lit_front(p, n, primary, secondary);
+    single_color(primary, secondary);
+    gl_FrontColor = vec4(primary, gl_FrontMaterial.diffuse.a);
+    gl_FrontSecondaryColor = vec4(secondary, 0.0);
+    lit_back(p, -n, primary, secondary);
+    single_color(primary, secondary);
+    gl_BackColor = vec4(primary, gl_BackMaterial.diffuse.a);
+    gl_BackSecondaryColor = vec4(secondary, 0.0);
+    gl_TexCoord[0] = gl_TextureMatrix[0] * gl_MultiTexCoord0;
     gl_Position = ftransform();
 }
 )";
 
 const char* const vertex_lit_fragment_glsl = R"(#version 120
-void main() { gl_FragColor = gl_Color; }
+uniform bool u_textured;
+uniform sampler2D u_texture;
+void main() {
+    vec3 primary = gl_Color.rgb, secondary = gl_SecondaryColor.rgb;
+    gl_FragColor = vec4((u_textured ? primary * texture2D(u_texture, gl_TexCoord[0].st).rgb
+                                    : primary) + secondary, gl_Color.a);
+}
 )";
 
 const char* gl_error_name(GLenum e) {
@@ -214,6 +254,7 @@ GLuint link_program(GLuint vs, GLuint fs, const char* name) {
 struct Program {
     GLuint id = 0;
     GLint light_count = -1, model = -1, local_viewer = -1, two_sided = -1;
+    GLint textured = -1, texture = -1;
 };
 
 Program make_program(const std::vector<const char*>& vs, const std::vector<const char*>& fs,
@@ -225,16 +266,49 @@ Program make_program(const std::vector<const char*>& vs, const std::vector<const
     p.model = glGetUniformLocation(p.id, "u_model");
     p.local_viewer = glGetUniformLocation(p.id, "u_local_viewer");
     p.two_sided = glGetUniformLocation(p.id, "u_two_sided");  // -1 in the per-vertex program
+    p.textured = glGetUniformLocation(p.id, "u_textured");
+    p.texture = glGetUniformLocation(p.id, "u_texture");
     return p;
 }
 
 struct GpuMesh {
-    GLuint vbo = 0;  ///< interleaved position, normal
+    GLuint vbo = 0;  ///< interleaved position, normal, texture coordinate
     GLuint ibo = 0;
     GLsizei index_count = 0;
     Mat4 world_from_object{1.0f};
     scene::Material material;
+    GLuint texture = 0;  ///< 0: untextured
 };
+
+GLint gl_wrap(scene::TextureWrap w) {
+    switch (w) {
+        case scene::TextureWrap::Repeat:
+            return GL_REPEAT;
+        case scene::TextureWrap::ClampToEdge:
+            return GL_CLAMP_TO_EDGE;
+        case scene::TextureWrap::MirroredRepeat:
+            return GL_MIRRORED_REPEAT;
+    }
+    return GL_REPEAT;
+}
+
+GLint gl_filter(scene::TextureFilter f) {
+    switch (f) {
+        case scene::TextureFilter::Nearest:
+            return GL_NEAREST;
+        case scene::TextureFilter::Linear:
+            return GL_LINEAR;
+        case scene::TextureFilter::NearestMipmapNearest:
+            return GL_NEAREST_MIPMAP_NEAREST;
+        case scene::TextureFilter::LinearMipmapNearest:
+            return GL_LINEAR_MIPMAP_NEAREST;
+        case scene::TextureFilter::NearestMipmapLinear:
+            return GL_NEAREST_MIPMAP_LINEAR;
+        case scene::TextureFilter::LinearMipmapLinear:
+            return GL_LINEAR_MIPMAP_LINEAR;
+    }
+    return GL_LINEAR;
+}
 
 void set_rgba(GLenum face, GLenum pname, const Color& c) {
     const GLfloat v[4] = {c.x, c.y, c.z, 1.0f};
@@ -286,6 +360,7 @@ struct GlReference::Impl {
         for (GpuMesh& m : meshes) {
             glDeleteBuffers(1, &m.vbo);
             glDeleteBuffers(1, &m.ibo);
+            if (m.texture != 0) glDeleteTextures(1, &m.texture);
         }
         meshes.clear();
     }
@@ -346,7 +421,7 @@ std::string GlReference::version() const {
     return s != nullptr ? s : "";
 }
 
-void GlReference::upload(const scene::Scene& scene) {
+void GlReference::upload(const scene::Scene& scene, std::span<const TextureImage> textures) {
     Impl& d = *m_impl;
     const scene::RenderSettings& r = scene.render;
     if (r.shading == scene::ShadingMode::Flat && r.flat_rule == scene::FlatRule::Face) {
@@ -381,6 +456,17 @@ void GlReference::upload(const scene::Scene& scene) {
             throw std::invalid_argument("GlReference: object '" + o.name +
                                         "' has not one normal per position");
         }
+        const scene::TextureMap& map = scene.materials[o.material].texture;
+        if (map.loaded() && o.mesh.has_uvs()) {
+            auto t = static_cast<size_t>(map.index);
+            if (t >= textures.size() ||
+                textures[t].rgba.size() != 4 * static_cast<size_t>(textures[t].width) *
+                                               static_cast<size_t>(textures[t].height)) {
+                throw std::invalid_argument("GlReference: object '" + o.name +
+                                            "' is textured, but texture " + std::to_string(t) +
+                                            " has no 8-bit source image to upload");
+            }
+        }
     }
 
     d.resize(scene.image.width, scene.image.height);
@@ -392,14 +478,41 @@ void GlReference::upload(const scene::Scene& scene) {
         m.material = scene.materials[o.material];
         m.index_count = static_cast<GLsizei>(o.mesh.indices.size());
         std::vector<float> interleaved;
-        interleaved.reserve(o.mesh.positions.size() * 6);
+        interleaved.reserve(o.mesh.positions.size() * 8);
         for (size_t i = 0; i < o.mesh.positions.size(); ++i) {
             const Vec3& p = o.mesh.positions[i];
             const Vec3& n = o.mesh.normals[i];
-            interleaved.insert(interleaved.end(), {p.x, p.y, p.z, n.x, n.y, n.z});
+            Vec2 uv = o.mesh.has_uvs() ? o.mesh.uvs[i] : Vec2(0.0f);
+            interleaved.insert(interleaved.end(), {p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y});
         }
         glGenBuffers(1, &m.vbo);
         glGenBuffers(1, &m.ibo);
+        const scene::TextureMap& map = m.material.texture;
+        if (map.loaded() && o.mesh.has_uvs()) {
+            // The source bytes, decoded by OpenGL itself (GL_SRGB8_ALPHA8: sRGB to linear before
+            // filtering, as GL 2.1 specifies), mipmaps made by OpenGL (GL_GENERATE_MIPMAP).
+            const TextureImage& image = textures[static_cast<size_t>(map.index)];
+            glGenTextures(1, &m.texture);
+            glBindTexture(GL_TEXTURE_2D, m.texture);
+            glTexParameteri(GL_TEXTURE_2D, GL_GENERATE_MIPMAP, GL_TRUE);
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, gl_wrap(map.sampler.wrap_s));
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, gl_wrap(map.sampler.wrap_t));
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, gl_filter(map.sampler.min_filter));
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, gl_filter(map.sampler.mag_filter));
+            glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+            // Rows go bottom first (t = 0), as glTexImage2D reads them.
+            std::vector<unsigned char> bottom_up(image.rgba.size());
+            size_t row = 4 * static_cast<size_t>(image.width);
+            for (int y = 0; y < image.height; ++y) {
+                std::copy_n(image.rgba.data() + static_cast<size_t>(image.height - 1 - y) * row,
+                            row, bottom_up.data() + static_cast<size_t>(y) * row);
+            }
+            GLint internal =
+                map.color_space == scene::ColorSpace::Srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8;
+            glTexImage2D(GL_TEXTURE_2D, 0, internal, image.width, image.height, 0, GL_RGBA,
+                         GL_UNSIGNED_BYTE, bottom_up.data());
+            glBindTexture(GL_TEXTURE_2D, 0);
+        }
         d.meshes.push_back(m);  // owned from here on, so a later failure frees them
         glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
         glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(interleaved.size() * sizeof(float)),
@@ -468,7 +581,7 @@ void GlReference::draw() {
     glLightModelfv(GL_LIGHT_MODEL_AMBIENT, ambient);
     glLightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, r.local_viewer ? GL_TRUE : GL_FALSE);
     glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, r.two_sided ? GL_TRUE : GL_FALSE);
-    glLightModeli(GL_LIGHT_MODEL_COLOR_CONTROL, GL_SINGLE_COLOR);
+    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
     glEnable(GL_LIGHTING);
     glDisable(GL_COLOR_MATERIAL);
     glEnable(GL_NORMALIZE);
@@ -503,6 +616,7 @@ void GlReference::draw() {
         glUniform1i(program->local_viewer, r.local_viewer ? 1 : 0);
         if (program->two_sided >= 0)
             glUniform1i(program->two_sided, r.two_sided ? 1 : 0);
+        glUniform1i(program->texture, 0);  // texture unit 0
         if (r.two_sided) {
             glEnable(GL_VERTEX_PROGRAM_TWO_SIDE);
         } else {
@@ -519,9 +633,28 @@ void GlReference::draw() {
 
     glEnableClientState(GL_VERTEX_ARRAY);
     glEnableClientState(GL_NORMAL_ARRAY);
+    glEnableClientState(GL_TEXTURE_COORD_ARRAY);
     for (const GpuMesh& m : d.meshes) {
         if (m.index_count == 0)
             continue;
+        // The material's scale and offset as the texture matrix: st' = offset + scale st.
+        glMatrixMode(GL_TEXTURE);
+        glLoadIdentity();
+        glTranslatef(m.material.texture.offset.x, m.material.texture.offset.y, 0.0f);
+        glScalef(m.material.texture.scale.x, m.material.texture.scale.y, 1.0f);
+        glMatrixMode(GL_MODELVIEW);
+        // Textured: the specular colour added after texturing; untextured, one colour (which
+        // matters for Gouraud: the two colours are clamped and interpolated separately).
+        glLightModeli(GL_LIGHT_MODEL_COLOR_CONTROL,
+                      m.texture != 0 ? GL_SEPARATE_SPECULAR_COLOR : GL_SINGLE_COLOR);
+        if (m.texture != 0) {
+            glEnable(GL_TEXTURE_2D);
+            glBindTexture(GL_TEXTURE_2D, m.texture);
+        } else {
+            glDisable(GL_TEXTURE_2D);
+            glBindTexture(GL_TEXTURE_2D, 0);
+        }
+        if (program != nullptr) glUniform1i(program->textured, m.texture != 0 ? 1 : 0);
         glPushMatrix();
         glMultMatrixf(glm::value_ptr(m.world_from_object));
         set_rgba(GL_FRONT_AND_BACK, GL_AMBIENT, m.material.ambient);
@@ -530,15 +663,20 @@ void GlReference::draw() {
         set_rgba(GL_FRONT_AND_BACK, GL_EMISSION, m.material.emission);
         glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, m.material.shininess);
         glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
-        glVertexPointer(3, GL_FLOAT, 6 * sizeof(float), nullptr);
-        glNormalPointer(GL_FLOAT, 6 * sizeof(float),
+        glVertexPointer(3, GL_FLOAT, 8 * sizeof(float), nullptr);
+        glNormalPointer(GL_FLOAT, 8 * sizeof(float),
                         reinterpret_cast<const void*>(3 * sizeof(float)));
+        glTexCoordPointer(2, GL_FLOAT, 8 * sizeof(float),
+                          reinterpret_cast<const void*>(6 * sizeof(float)));
         glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ibo);
         glDrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
         glPopMatrix();
     }
     glDisableClientState(GL_VERTEX_ARRAY);
     glDisableClientState(GL_NORMAL_ARRAY);
+    glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+    glDisable(GL_TEXTURE_2D);
+    glBindTexture(GL_TEXTURE_2D, 0);
     glBindBuffer(GL_ARRAY_BUFFER, 0);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
     glUseProgram(0);
@@ -569,8 +707,9 @@ image::Image GlReference::read_back() {
     return img;
 }
 
-image::Image GlReference::render(const scene::Scene& scene) {
-    upload(scene);
+image::Image GlReference::render(const scene::Scene& scene,
+                                 std::span<const TextureImage> textures) {
+    upload(scene, textures);
     draw();
     return read_back();
 }

@@ -17,13 +17,23 @@
 // LP_NUM_THREADS (default: all cores) and GALLIUM_DRIVER (llvmpipe or softpipe).
 #pragma once
 
+#include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "image/image.h"
 #include "scene/scene.h"
 
 namespace illum::test {
+
+/// A texture's source image as 8-bit RGBA, top row first: what the reference uploads for
+/// scene.textures[i] (OpenGL decodes it itself, sRGB or linear as the material says).
+struct TextureImage {
+    int width = 0, height = 0;
+    std::vector<uint8_t> rgba;
+};
 
 struct GlReferenceOptions {
     /// For model = opengl with flat or Gouraud shading: true draws with the fixed-function
@@ -42,11 +52,14 @@ public:
     GlReference& operator=(const GlReference&) = delete;
 
     /// upload + draw + read back. Resizes the frame buffer to scene.image if needed.
-    image::Image render(const scene::Scene& scene);
+    image::Image render(const scene::Scene& scene, std::span<const TextureImage> textures = {});
 
-    /// Copies the meshes into buffer objects and keeps the rest of the scene (camera, lights,
-    /// materials, settings) for `draw`. Throws std::invalid_argument for what GL cannot draw.
-    void upload(const scene::Scene& scene);
+    /// Copies the meshes (and, for textured objects, textures[material.texture.index]) into GL
+    /// objects and keeps the rest of the scene (camera, lights, materials, settings) for `draw`.
+    /// Textures: GL_MODULATE with GL_SEPARATE_SPECULAR_COLOR, mipmaps by GL_GENERATE_MIPMAP,
+    /// the material's sampler, scale and offset (as the texture matrix). Throws
+    /// std::invalid_argument for what GL cannot draw, or a textured object without its image.
+    void upload(const scene::Scene& scene, std::span<const TextureImage> textures = {});
     /// Clears, draws the uploaded scene and waits for it (glFinish); no read-back. For
     /// benchmarks: repeated calls re-send no vertex data.
     void draw();

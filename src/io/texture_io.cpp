@@ -1,0 +1,203 @@
+// stb_image's implementation is not compiled here: Debian's libstb (PkgConfig::STB) already
+// provides it, and image_io.cpp uses the same library.
+#include "io/texture_io.h"
+
+#include <fmt/format.h>
+#include <stb_image.h>
+
+#include <array>
+#include <cerrno>
+#include <climits>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "core/error.h"
+#include "core/srgb.h"
+
+namespace illum::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Thrown inside this file, without a subject; the public functions add the path or name.
+struct DecodeFailure {
+    std::string reason;
+};
+
+[[noreturn]] void fail(std::string reason) { throw DecodeFailure{std::move(reason)}; }
+
+struct StbiFree {
+    void operator()(void* data) const { stbi_image_free(data); }
+};
+
+std::string stb_reason() {
+    const char* reason = stbi_failure_reason();
+    return reason != nullptr ? reason : "unknown reason";
+}
+
+void check_size(int width, int height) {
+    if (width < 1 || height < 1 || width > max_texture_size || height > max_texture_size) {
+        fail(fmt::format("image size {}x{} is out of range; allowed 1x1 to {}x{}", width, height,
+                         max_texture_size, max_texture_size));
+    }
+}
+
+const std::array<float, 256>& srgb8_table() {
+    static const std::array<float, 256> table = [] {
+        std::array<float, 256> t{};
+        for (int i = 0; i < 256; ++i) t[static_cast<size_t>(i)] = srgb_to_linear(static_cast<float>(i) / 255.0f);
+        return t;
+    }();
+    return table;
+}
+
+const std::array<float, 256>& linear8_table() {
+    static const std::array<float, 256> table = [] {
+        std::array<float, 256> t{};
+        for (int i = 0; i < 256; ++i) t[static_cast<size_t>(i)] = static_cast<float>(i) / 255.0f;
+        return t;
+    }();
+    return table;
+}
+
+// Copies `rgb` (3 values per texel, top row first) into texels bottom row first, each value
+// mapped by `decode`.
+template <typename T, typename Decode>
+std::vector<Color> flip_rows(const T* rgb, int width, int height, Decode decode) {
+    std::vector<Color> texels(static_cast<size_t>(width) * static_cast<size_t>(height));
+    for (int j = 0; j < height; ++j) {
+        const T* row = rgb + static_cast<size_t>(height - 1 - j) * static_cast<size_t>(width) * 3;
+        Color* out = texels.data() + static_cast<size_t>(j) * static_cast<size_t>(width);
+        for (int i = 0; i < width; ++i) {
+            out[i] = Color(decode(row[3 * i]), decode(row[3 * i + 1]), decode(row[3 * i + 2]));
+        }
+    }
+    return texels;
+}
+
+scene::Texture decode(std::span<const uint8_t> encoded, std::string name, scene::ColorSpace cs) {
+    if (encoded.empty())
+        fail("no data (0 bytes)");
+    if (encoded.size() > static_cast<size_t>(INT_MAX))
+        fail(fmt::format("{} bytes is more than stb_image reads (2 GiB)", encoded.size()));
+    const auto* bytes = reinterpret_cast<const stbi_uc*>(encoded.data());
+    const int length = static_cast<int>(encoded.size());
+
+    // The size from the header first, so that a huge image is refused before it is decoded.
+    int width = 0, height = 0, channels = 0;
+    if (stbi_info_from_memory(bytes, length, &width, &height, &channels) == 0) {
+        fail("not a PNG, JPEG, TGA, BMP, GIF, PSD, PNM or Radiance HDR image (stb_image: " +
+             stb_reason() + ")");
+    }
+    check_size(width, height);
+
+    std::vector<Color> texels;
+    if (stbi_is_hdr_from_memory(bytes, length) != 0) {
+        std::unique_ptr<float, StbiFree> data(
+            stbi_loadf_from_memory(bytes, length, &width, &height, &channels, 3));
+        if (!data)
+            fail("corrupt or unsupported image (stb_image: " + stb_reason() + ")");
+        check_size(width, height);
+        texels = flip_rows(data.get(), width, height, [](float v) { return v; });
+    } else if (stbi_is_16_bit_from_memory(bytes, length) != 0) {
+        std::unique_ptr<stbi_us, StbiFree> data(
+            stbi_load_16_from_memory(bytes, length, &width, &height, &channels, 3));
+        if (!data)
+            fail("corrupt or unsupported image (stb_image: " + stb_reason() + ")");
+        check_size(width, height);
+        if (cs == scene::ColorSpace::Srgb) {
+            // A table is cheaper than a pow per value once an image has more than ~20k texels.
+            std::vector<float> table(65536);
+            for (size_t i = 0; i < table.size(); ++i) {
+                table[i] = srgb_to_linear(static_cast<float>(i) / 65535.0f);
+            }
+            texels = flip_rows(data.get(), width, height, [&](stbi_us v) { return table[v]; });
+        } else {
+            texels = flip_rows(data.get(), width, height,
+                               [](stbi_us v) { return static_cast<float>(v) / 65535.0f; });
+        }
+    } else {
+        std::unique_ptr<stbi_uc, StbiFree> data(
+            stbi_load_from_memory(bytes, length, &width, &height, &channels, 3));
+        if (!data)
+            fail("corrupt or unsupported image (stb_image: " + stb_reason() + ")");
+        check_size(width, height);
+        const std::array<float, 256>& table =
+            cs == scene::ColorSpace::Srgb ? srgb8_table() : linear8_table();
+        texels = flip_rows(data.get(), width, height, [&](stbi_uc v) { return table[v]; });
+    }
+    return scene::Texture::from_texels(std::move(name), width, height, std::move(texels));
+}
+
+std::vector<uint8_t> read_file(const fs::path& path) {
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
+                                                         &std::fclose);
+    if (!file)
+        fail(std::strerror(errno));
+    std::vector<uint8_t> bytes;
+    uint8_t buffer[1 << 16];
+    for (;;) {
+        size_t n = std::fread(buffer, 1, sizeof buffer, file.get());
+        bytes.insert(bytes.end(), buffer, buffer + n);
+        if (n < sizeof buffer) {
+            if (std::ferror(file.get()))
+                fail(std::strerror(errno));  // e.g. EISDIR for a folder
+            break;
+        }
+        if (bytes.size() > static_cast<size_t>(INT_MAX))
+            fail("the file is larger than stb_image reads (2 GiB)");
+    }
+    return bytes;
+}
+
+}  // namespace
+
+scene::Texture load_texture(const fs::path& path, scene::ColorSpace cs) {
+    try {
+        std::vector<uint8_t> bytes = read_file(path);
+        return decode(bytes, path.string(), cs);
+    } catch (const DecodeFailure& e) {
+        throw IoError("cannot read '" + path.string() + "': " + e.reason);
+    }
+}
+
+scene::Texture decode_texture(std::span<const uint8_t> encoded, const std::string& name,
+                              scene::ColorSpace cs) {
+    try {
+        return decode(encoded, name, cs);
+    } catch (const DecodeFailure& e) {
+        throw IoError("cannot decode texture '" + name + "': " + e.reason);
+    }
+}
+
+scene::Texture texture_from_rgba8(std::string name, int width, int height,
+                                  std::span<const uint8_t> rgba, scene::ColorSpace cs) {
+    try {
+        check_size(width, height);
+        size_t count = static_cast<size_t>(width) * static_cast<size_t>(height);
+        if (rgba.size() != 4 * count) {
+            fail(fmt::format("{} bytes of RGBA8 data for {}x{} texels (expected {})", rgba.size(),
+                             width, height, 4 * count));
+        }
+        const std::array<float, 256>& table =
+            cs == scene::ColorSpace::Srgb ? srgb8_table() : linear8_table();
+        std::vector<Color> texels(count);
+        for (int j = 0; j < height; ++j) {
+            const uint8_t* row =
+                rgba.data() + static_cast<size_t>(height - 1 - j) * static_cast<size_t>(width) * 4;
+            Color* out = texels.data() + static_cast<size_t>(j) * static_cast<size_t>(width);
+            for (int i = 0; i < width; ++i) {
+                out[i] = Color(table[row[4 * i]], table[row[4 * i + 1]], table[row[4 * i + 2]]);
+            }
+        }
+        return scene::Texture::from_texels(std::move(name), width, height, std::move(texels));
+    } catch (const DecodeFailure& e) {
+        throw IoError("cannot decode texture '" + name + "': " + e.reason);
+    }
+}
+
+}  // namespace illum::io
