@@ -24,6 +24,8 @@ find_package(CLI11 REQUIRED)
 find_package(assimp REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(glm REQUIRED)
+find_package(OpenEXR 3 REQUIRED)  # target OpenEXR::OpenEXR: EXR images in src/io
+find_package(embree 3 REQUIRED)  # target embree: ray intersection for src/trace
 
 add_subdirectory(src/core)
 add_subdirectory(src/scene)
@@ -31,6 +33,8 @@ add_subdirectory(src/shading)
 add_subdirectory(src/image)
 add_subdirectory(src/io)
 add_subdirectory(src/raster)
+add_subdirectory(src/trace)
+include(src/trace/path.cmake)  # illum_path: the path tracer
 add_subdirectory(apps/illum)
 
 if(ILLUM_BUILD_TESTS)

@@ -16,3 +16,21 @@ add_executable(scale_bench scale_bench.cpp)
 target_link_libraries(scale_bench PRIVATE illum_raster illum_io assimp::assimp
   benchmark::benchmark illum_options)
 target_compile_definitions(scale_bench PRIVATE ILLUM_BENCH_DATA_DIR="${CMAKE_BINARY_DIR}/bench-data")
+
+# The Whitted scene against POV-Ray (issue 4, item 7): whole-process times of both CLIs,
+# interleaved, and illum's ray rate against Embree's raw rtcIntersect1 on the same geometry.
+add_executable(whitted_bench whitted_bench.cpp)
+target_link_libraries(whitted_bench PRIVATE illum_trace illum_io embree TBB::tbb benchmark::benchmark
+  illum_options)
+target_compile_definitions(whitted_bench PRIVATE ILLUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ILLUM_CLI="$<TARGET_FILE:illum>")
+add_dependencies(whitted_bench illum)
+# PSNR of illum's Whitted render against POV-Ray's, with a difference image (README.md).
+add_executable(whitted_compare whitted_compare.cpp)
+target_link_libraries(whitted_compare PRIVATE illum_io illum_trace illum_image fmt::fmt illum_options)
+
+# Path tracer against Blender Cycles on the Cornell box (issue 4, item 7; README.md). Reads
+# examples/cornell/ and tests/data/cornell/ from the source tree; runs ../shared/peers/cycles.
+add_executable(path_bench path_bench.cpp)
+target_link_libraries(path_bench PRIVATE illum_path illum_io embree TBB::tbb illum_options)
+target_compile_definitions(path_bench PRIVATE ILLUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

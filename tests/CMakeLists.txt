@@ -16,7 +16,7 @@ endfunction()
 
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/test-output)
 
-foreach(dir support core scene shading image io raster conformance apps)
+foreach(dir support core scene shading image io raster trace conformance apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -15,6 +15,7 @@
 #include "commands.h"
 #include "explain_report.h"
 #include "raster/explain.h"
+#include "trace/whitted.h"
 
 namespace illum::cli {
 
@@ -25,6 +26,7 @@ struct ExplainArgs {
     std::string pixel;  ///< "X,Y", checked by pixel_validator
     bool json = false;
     SceneOverrides overrides;
+    std::string renderer = "raster";  ///< raster | whitted
 };
 
 struct PixelXY {
@@ -64,6 +66,12 @@ void run_explain(const ExplainArgs& args) {
             scene.image.width, scene.image.height, scene.image.width - 1,
             scene.image.height - 1));
     }
+    if (args.renderer == "whitted") {
+        trace::WhittedExplanation w = trace::explain_whitted(scene, p.x, p.y);
+        fmt::print("{}", args.json ? trace::whitted_explain_json(w, scene)
+                                   : trace::whitted_explain_text(w, scene));
+        return;
+    }
     raster::ExplainResult r =
         raster::explain_pixel(scene, p.x, p.y, raster_options(args.overrides));
     std::string report = args.json
@@ -84,6 +92,11 @@ Command add_explain_command(CLI::App& parent) {
         ->check(pixel_validator);
     cmd->add_flag("--json", args->json, "Print one JSON object instead of the text report");
     add_override_options(*cmd, args->overrides);
+    cmd->add_option("--renderer", args->renderer,
+                    "raster (default) or whitted: for whitted, the ray tree of the pixel "
+                    "centre (per light the shadow test and the terms, the reflected and "
+                    "refracted rays with their Fresnel weights)")
+        ->check(CLI::IsMember({"raster", "whitted"}));
     cmd->footer(
         "The report follows the rasterizer exactly: for flat shading the single evaluation per "
         "triangle, for gouraud the three vertex evaluations and their blend, for phong the "

@@ -13,7 +13,9 @@
 
 #include "commands.h"
 #include "io/image_io.h"
+#include "path_render.h"
 #include "raster/rasterizer.h"
+#include "trace/whitted.h"
 
 namespace illum::cli {
 
@@ -23,6 +25,8 @@ struct RenderArgs {
     std::string scene_file;
     std::string output;  ///< empty: <scene stem>.png in the current directory
     SceneOverrides overrides;
+    std::string renderer = "raster";  ///< raster | whitted | path
+    PathCliOptions path;              ///< --renderer path only
 };
 
 size_t triangle_count(const scene::Scene& scene) {
@@ -40,8 +44,18 @@ void run_render(const RenderArgs& args) {
             ? std::filesystem::path(args.scene_file).stem().concat(".png")
             : std::filesystem::path(args.output);
 
+    if (args.renderer == "path") {
+        // Progressive: writes checkpoints and the final image itself (path_render.cpp).
+        run_path_render(scene, out, args.path, args.overrides.threads);
+        return;
+    }
     auto render_start = clock::now();
-    image::Image img = raster::render(scene, raster_options(args.overrides));
+    image::Image img;
+    if (args.renderer == "whitted") {
+        img = trace::render_whitted(scene, {args.overrides.threads, args.overrides.aa});
+    } else {
+        img = raster::render(scene, raster_options(args.overrides));
+    }
     auto render_end = clock::now();
     // Atomic: a failure here leaves any existing file at `out` untouched.
     io::write_image(img, out, scene.image.encoding);
@@ -49,10 +63,14 @@ void run_render(const RenderArgs& args) {
 
     auto seconds = [](auto d) { return std::chrono::duration<double>(d).count(); };
     fmt::print(stderr,
-               "illum: wrote {} ({}x{}, {} triangles, {} shading, {} model, aa {}, {}) in "
+               "illum: wrote {} ({}x{}, {} triangles, {}, {} model, aa {}, {}) in "
                "{:.3f} s (render {:.3f} s)\n",
                out.string(), img.width, img.height, triangle_count(scene),
-               scene::to_string(scene.render.shading), scene::to_string(scene.render.model),
+               args.renderer == "raster"
+                   ? scene::to_string(scene.render.shading) + " shading"
+                   : fmt::format("{} renderer, max_depth {}", args.renderer,
+                                 scene.render.max_depth),
+               scene::to_string(scene.render.model),
                args.overrides.aa, scene::to_string(scene.image.encoding), seconds(end - start),
                seconds(render_end - render_start));
 }
@@ -67,6 +85,12 @@ Command add_render_command(CLI::App& parent) {
                     "Output image: .png (8-bit, encoded as --encoding says) or .pfm (float); "
                     "default <scene name>.png in the current directory");
     add_override_options(*cmd, args->overrides);
+    cmd->add_option("--renderer", args->renderer,
+                    "raster (the rasterizer, default) or whitted (the Whitted ray tracer: "
+                    "shadows, mirrors, refraction; --shading is not used) or path (the path tracer: "
+                    "global illumination; .exr/.pfm linear, .png tone-mapped)")
+        ->check(CLI::IsMember({"raster", "whitted", "path"}));
+    add_path_options(*cmd, args->path);
     cmd->footer(
         "Flags override the scene file. The image is written to a temporary file and renamed, "
         "so a failed render never leaves a broken or clobbered output.\n"

@@ -1,5 +1,5 @@
-add_library(illum_io scene_toml.cpp mesh_import.cpp ply.cpp scene_import.cpp image_io.cpp font.cpp texture_io.cpp
-  material_textures.cpp)
+add_library(illum_io scene_toml.cpp mesh_import.cpp import_rules.cpp obj.cpp ply.cpp scene_import.cpp image_io.cpp font.cpp texture_io.cpp
+  material_textures.cpp exr.cpp)
 target_link_libraries(illum_io
   PUBLIC illum_scene illum_image
-  PRIVATE tomlplusplus::tomlplusplus assimp::assimp PkgConfig::STB)
+  PRIVATE tomlplusplus::tomlplusplus assimp::assimp PkgConfig::STB OpenEXR::OpenEXR)

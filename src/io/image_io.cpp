@@ -18,6 +18,7 @@
 
 #include "core/error.h"
 #include "image/encode.h"
+#include "io/exr.h"
 
 namespace illum::io {
 
@@ -25,9 +26,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-enum class Format { Png, Pfm };
+enum class Format { Png, Pfm, Exr };
 
-constexpr const char* supported_extensions = ".png, .pfm";
+constexpr const char* supported_extensions = ".png, .pfm, .exr";
 
 std::string lower_extension(const fs::path& path) {
     std::string ext = path.extension().string();
@@ -244,6 +245,8 @@ void write_image(const image::Image& img, const fs::path& path, scene::Encoding 
         format = Format::Png;
     } else if (ext == ".pfm") {
         format = Format::Pfm;
+    } else if (ext == ".exr") {
+        format = Format::Exr;
     } else {
         fail_write(path, "unknown image extension '" + path.extension().string() +
                              "'; supported: " + supported_extensions);
@@ -255,8 +258,16 @@ void write_image(const image::Image& img, const fs::path& path, scene::Encoding 
                              " pixels)");
     }
     // Encode fully in memory first, so that nothing touches the disk if encoding fails.
-    std::vector<unsigned char> bytes =
-        format == Format::Png ? encode_png(img, encoding, path) : encode_pfm(img);
+    std::vector<unsigned char> bytes;
+    if (format == Format::Exr) {
+        try {
+            bytes = encode_exr(img, ExrPixelType::Float);  // linear float, unclamped
+        } catch (const IoError& e) {
+            fail_write(path, e.what());
+        }
+    } else {
+        bytes = format == Format::Png ? encode_png(img, encoding, path) : encode_pfm(img);
+    }
     write_atomically(path, bytes);
 }
 
@@ -269,7 +280,15 @@ image::Image read_image(const fs::path& path) {
     if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == 'F' || bytes[1] == 'f')) {
         return decode_pfm(bytes, path);
     }
-    fail_read(path, std::string("not a PNG or PFM file; supported: ") + supported_extensions);
+    static const unsigned char exr_magic[4] = {0x76, 0x2f, 0x31, 0x01};
+    if (bytes.size() >= 4 && std::memcmp(bytes.data(), exr_magic, 4) == 0) {
+        return decode_exr(bytes, path.string());
+    }
+    fail_read(path, std::string("not a PNG, PFM or EXR file; supported: ") + supported_extensions);
+}
+
+void write_file_atomically(const fs::path& path, const std::vector<unsigned char>& bytes) {
+    write_atomically(path, bytes);
 }
 
 }  // namespace illum::io

@@ -1,5 +1,7 @@
-// Mesh files through assimp, keeping what the file says: its normals, its triangles and their
-// vertex order. The material, camera and light mapping rules are in docs/import.md.
+// Mesh files through assimp (PLY and OBJ through illum's own readers, io/ply.h and io/obj.h),
+// keeping what the file says: its normals, its triangles and their vertex order. The material,
+// camera and light mapping rules are in docs/import.md; the ones every reader shares are in
+// io/import_rules.h.
 //
 // Post-processing is limited to aiProcess_Triangulate on purpose. SortByPType, OptimizeMeshes,
 // PreTransformVertices and FindDegenerates reorder or drop triangles; GenNormals and
@@ -30,6 +32,8 @@
 #include <unordered_map>
 
 #include "core/error.h"
+#include "io/import_rules.h"
+#include "io/obj.h"
 #include "io/ply.h"
 #include "io/texture_io.h"
 #include "scene/normals.h"
@@ -67,17 +71,10 @@ uint32_t float_bits(float x) {
     return b;
 }
 
+Vec3 to_vec3(const aiVector3D& v) { return Vec3(v.x, v.y, v.z); }
+
 bool is_finite(const aiVector3D& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
-
-/// Zero area: two corners at one position, or three collinear corners. The cross product is
-/// taken in double, where the products of floats are exact, so "zero" means zero.
-bool is_degenerate(const aiVector3D& a, const aiVector3D& b, const aiVector3D& c) {
-    if (a == b || b == c || a == c) return true;
-    double ux = double{b.x} - a.x, uy = double{b.y} - a.y, uz = double{b.z} - a.z;
-    double vx = double{c.x} - a.x, vy = double{c.y} - a.y, vz = double{c.z} - a.z;
-    return uy * vz - uz * vy == 0.0 && uz * vx - ux * vz == 0.0 && ux * vy - uy * vx == 0.0;
 }
 
 std::string lower(std::string s) {
@@ -184,7 +181,7 @@ public:
             }
             std::array<aiVector3D, 3> p;
             for (unsigned k = 0; k < 3; ++k) p[k] = position(face.mIndices[k]);
-            if (is_degenerate(p[0], p[1], p[2])) {
+            if (rules::is_degenerate(to_vec3(p[0]), to_vec3(p[1]), to_vec3(p[2]))) {
                 ++degenerate;
                 continue;
             }
@@ -215,30 +212,48 @@ private:
     std::unordered_map<VertexKey, uint32_t, VertexKeyHash> m_index_of;
 
     /// Vertices without a normal from the file get the normalised average of the unit normals
-    /// of the triangles around them. Vertices are joined by position, so neighbours share them.
+    /// of the triangles around their position: vertices split only by a texture coordinate
+    /// (a seam) or a file normal share the sum, so seams do not crease.
     void compute_missing_normals() {
         if (std::all_of(m_has_normal.begin(), m_has_normal.end(), [](bool b) { return b; })) {
             return;
+        }
+        // Each vertex's position, numbered by its first vertex (positions compared by bits).
+        struct PositionHash {
+            size_t operator()(const std::array<uint32_t, 3>& k) const {
+                return (size_t{k[0]} * 0x9e3779b97f4a7c15ull) ^ (size_t{k[1]} * 0xc2b2ae3d27d4eb4full) ^
+                       (size_t{k[2]} * 0x165667b19e3779f9ull);
+            }
+        };
+        std::unordered_map<std::array<uint32_t, 3>, uint32_t, PositionHash> first_at;
+        std::vector<uint32_t> position_of(m_mesh.positions.size());
+        for (size_t v = 0; v < m_mesh.positions.size(); ++v) {
+            const Vec3& p = m_mesh.positions[v];
+            position_of[v] = first_at
+                                 .try_emplace({float_bits(p.x), float_bits(p.y), float_bits(p.z)},
+                                              static_cast<uint32_t>(v))
+                                 .first->second;
         }
         std::vector<Vec3> sum(m_mesh.positions.size(), Vec3(0.0f));
         std::vector<Vec3> first(m_mesh.positions.size(), Vec3(0.0f));
         for (size_t t = 0; t < m_mesh.triangle_count(); ++t) {
             Vec3 n = m_mesh.face_normal(t);
             for (size_t k = 0; k < 3; ++k) {
-                uint32_t v = m_mesh.indices[3 * t + k];
+                uint32_t v = position_of[m_mesh.indices[3 * t + k]];
                 sum[v] += n;
                 if (first[v] == Vec3(0.0f)) first[v] = n;
             }
         }
         for (size_t v = 0; v < m_mesh.positions.size(); ++v) {
             if (m_has_normal[v]) continue;
-            float len = glm::length(sum[v]);
+            uint32_t at = position_of[v];
+            float len = glm::length(sum[at]);
             // Opposite faces cancel on thin sheets: fall back to one face's normal, and to +z
             // for a vertex whose triangles all round to zero area in float.
             if (len > 1e-6f) {
-                m_mesh.normals[v] = sum[v] / len;
-            } else if (first[v] != Vec3(0.0f)) {
-                m_mesh.normals[v] = first[v];
+                m_mesh.normals[v] = sum[at] / len;
+            } else if (first[at] != Vec3(0.0f)) {
+                m_mesh.normals[v] = first[at];
             } else {
                 m_mesh.normals[v] = Vec3(0.0f, 0.0f, 1.0f);
             }
@@ -272,27 +287,7 @@ aiMatrix4x4 world_from_node(const aiNode* node) {
     return m;
 }
 
-// ---- What assimp does not keep from an MTL file ------------------------------------------
-
-/// Keys of one MTL material that assimp 5.2 merges or defaults: it stores d and Tr in one
-/// opacity (the last line wins) and reports illum 1 when the file gives none.
-struct MtlFacts {
-    std::optional<float> dissolve;  ///< d
-    std::optional<int> illum;
-};
-
-std::string_view trim(std::string_view s) {
-    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
-    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
-    return s;
-}
-
-/// The value after a keyword: "d -halo 0.5" gives "0.5" (the last word).
-std::string_view last_word(std::string_view rest) {
-    rest = trim(rest);
-    size_t space = rest.find_last_of(" \t");
-    return space == std::string_view::npos ? rest : rest.substr(space + 1);
-}
+// ---- Numbers --------------------------------------------------------------------------------
 
 template <class T>
 std::optional<T> parse_number(std::string_view s) {
@@ -300,75 +295,6 @@ std::optional<T> parse_number(std::string_view s) {
     auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
     if (ec != std::errc() || end != s.data() + s.size()) return std::nullopt;
     return value;
-}
-
-/// If `line` is "keyword rest", the rest; keywords are case-sensitive, as assimp reads them.
-std::optional<std::string_view> after_keyword(std::string_view line, std::string_view keyword) {
-    line = trim(line);
-    if (line.size() <= keyword.size() || line.substr(0, keyword.size()) != keyword) return {};
-    char next = line[keyword.size()];
-    if (next != ' ' && next != '\t') return {};
-    return trim(line.substr(keyword.size()));
-}
-
-void read_mtl(const fs::path& path, std::map<std::string, MtlFacts>& facts) {
-    std::ifstream in(path);
-    std::string line;
-    MtlFacts* current = nullptr;
-    while (std::getline(in, line)) {
-        if (auto name = after_keyword(line, "newmtl")) {
-            current = &facts[std::string(*name)];
-        } else if (!current) {
-            continue;
-        } else if (auto d = after_keyword(line, "d")) {
-            if (auto v = parse_number<float>(last_word(*d))) current->dissolve = *v;
-        } else if (auto illum = after_keyword(line, "illum")) {
-            if (auto v = parse_number<int>(last_word(*illum))) current->illum = *v;
-        }
-    }
-}
-
-/// The MTL libraries an OBJ file names, read for MtlFacts. The OBJ is scanned in large blocks
-/// for "mtllib" (it may come anywhere, even after the faces), which costs far less than
-/// assimp's own parse.
-std::map<std::string, MtlFacts> read_mtl_facts(const fs::path& obj_path) {
-    std::map<std::string, MtlFacts> facts;
-    std::ifstream in(obj_path, std::ios::binary);
-    std::vector<std::string> libraries;
-    auto scan = [&](std::string_view text) {
-        for (size_t at = text.find("mtllib"); at != std::string_view::npos;
-             at = text.find("mtllib", at + 6)) {
-            size_t begin = text.rfind('\n', at);
-            begin = begin == std::string_view::npos ? 0 : begin + 1;
-            size_t end = std::min(text.find('\n', at), text.size());
-            if (auto name = after_keyword(text.substr(begin, end - begin), "mtllib")) {
-                libraries.emplace_back(*name);
-            }
-        }
-    };
-    // Only whole lines are searched; a block's last partial line is carried into the next.
-    std::string carry;
-    std::vector<char> block(size_t{1} << 20);
-    while (in) {
-        in.read(block.data(), static_cast<std::streamsize>(block.size()));
-        std::string_view chunk(block.data(), static_cast<size_t>(in.gcount()));
-        size_t last_newline = chunk.find_last_of('\n');
-        if (last_newline == std::string_view::npos) {
-            carry += chunk;
-            continue;
-        }
-        std::string text = std::move(carry);
-        text += chunk.substr(0, last_newline + 1);
-        carry = std::string(chunk.substr(last_newline + 1));
-        scan(text);
-    }
-    scan(carry);
-    for (const std::string& library : libraries) {
-        fs::path mtl = obj_path.parent_path() / library;
-        std::error_code ec;
-        if (fs::is_regular_file(mtl, ec)) read_mtl(mtl, facts);
-    }
-    return facts;
 }
 
 // ---- Materials ------------------------------------------------------------------------------
@@ -389,25 +315,14 @@ std::optional<float> get_float(const aiMaterial& m, const char* key, unsigned ty
 }
 
 /// The texture path as the later texture step can open it: relative paths resolved against
-/// the model's folder; assimp's "*N" (texture N embedded in the file) kept as it is.
+/// the model's folder (rules::resolve_model_file); assimp's "*N" (texture N embedded in the
+/// file) kept as it is.
 std::string texture_path(const aiMaterial& m, aiTextureType type, const fs::path& model) {
     aiString file;
     if (m.GetTextureCount(type) == 0 || m.GetTexture(type, 0, &file) != AI_SUCCESS) return {};
     std::string s = file.C_Str();
     if (s.empty() || s[0] == '*') return s;
-    auto resolve = [&](const std::string& name) {
-        fs::path p(name);
-        return p.is_absolute() ? name : (model.parent_path() / p).lexically_normal().string();
-    };
-    std::string resolved = resolve(s);
-    // Files written on Windows name textures with backslashes (".\wood.jpg"): where the name as
-    // written is not there, read them as the folder separators they are.
-    std::error_code ec;
-    if (s.find('\\') != std::string::npos && !fs::exists(resolved, ec)) {
-        std::replace(s.begin(), s.end(), '\\', '/');
-        resolved = resolve(s);
-    }
-    return resolved;
+    return rules::resolve_model_file(std::move(s), model);
 }
 
 Color mix(Color a, Color b, float t) { return a * (1.0f - t) + b * t; }
@@ -434,61 +349,29 @@ void convert_pbr(const aiMaterial& m, const fs::path& model, scene::Material& ou
     }
 }
 
-/// MTL's illum 0..10 (the MTL specification's table), applied after the colours are read.
-void apply_illum(int illum, scene::Material& out, Color transmission_filter) {
-    switch (illum) {
-        case 0:  // colour on, ambient off: the constant colour Kd, unlit
-            out.emission = out.diffuse;
-            out.ambient = out.diffuse = out.specular = Color(0.0f);
-            break;
-        case 1:  // colour on, ambient on: no highlight
-            out.specular = Color(0.0f);
-            break;
-        case 3:  // reflection on, ray trace on
-        case 5:  // + Fresnel
-        case 8:  // reflection on, ray trace off
-            out.reflectivity = out.specular;
-            break;
-        case 4:  // glass on (transparency from d), ray-traced reflection
-        case 9:  // glass on, reflection without ray tracing
-            out.reflectivity = out.specular;
-            out.transmission = Color(1.0f - out.opacity);
-            break;
-        case 6:  // refraction on (through Tf, with Ni)
-        case 7:  // + Fresnel
-            out.reflectivity = out.specular;
-            out.transmission = transmission_filter;
-            break;
-        default:  // 2: highlight on; 10: shadows on invisible surfaces; others: as given
-            break;
-    }
+std::optional<Color> find_color(const aiMaterial& m, const char* key, unsigned type,
+                                unsigned index) {
+    aiColor3D c;
+    if (m.Get(key, type, index, c) != AI_SUCCESS) return {};
+    return Color(c.r, c.g, c.b);
 }
 
-/// Classic (Phong) material keys: OBJ/MTL and the other formats assimp maps to them.
-void convert_classic(const aiMaterial& m, const fs::path& model, const MtlFacts* mtl,
-                     scene::Material& out) {
-    out.ambient = get_color(m, AI_MATKEY_COLOR_AMBIENT, out.ambient);
-    out.diffuse = get_color(m, AI_MATKEY_COLOR_DIFFUSE, out.diffuse);
-    out.specular = get_color(m, AI_MATKEY_COLOR_SPECULAR, out.specular);
-    out.emission = get_color(m, AI_MATKEY_COLOR_EMISSIVE, out.emission);
-    // MTL's Ns is the Phong exponent itself (0..1000), so it is kept as it is.
-    if (auto s = get_float(m, AI_MATKEY_SHININESS); s && *s >= 0.0f) out.shininess = *s;
-    if (auto ior = get_float(m, AI_MATKEY_REFRACTI); ior && *ior > 0.0f) out.ior = *ior;
-    // assimp's opacity is d or 1 - Tr, whichever line came last; the MTL specification has d
-    // only, so a d line wins when the file has one.
-    if (auto d = get_float(m, AI_MATKEY_OPACITY)) out.opacity = std::clamp(*d, 0.0f, 1.0f);
-    if (mtl && mtl->dissolve) out.opacity = std::clamp(*mtl->dissolve, 0.0f, 1.0f);
-    out.texture.file = texture_path(m, aiTextureType_DIFFUSE, model);
-    if (mtl && mtl->illum) {
-        out.illum_model = *mtl->illum;
-        apply_illum(out.illum_model, out,
-                    get_color(m, AI_MATKEY_COLOR_TRANSPARENT, Color(1.0f)));
-    }
+/// Classic (Phong) material keys of the formats assimp maps to them (Collada, FBX, 3DS, ...),
+/// through the same rules as illum's MTL reader. assimp's opacity is the format's own.
+void convert_classic(const aiMaterial& m, const fs::path& model, scene::Material& out) {
+    rules::ClassicMaterialKeys keys;
+    keys.ambient = find_color(m, AI_MATKEY_COLOR_AMBIENT);
+    keys.diffuse = find_color(m, AI_MATKEY_COLOR_DIFFUSE);
+    keys.specular = find_color(m, AI_MATKEY_COLOR_SPECULAR);
+    keys.emission = find_color(m, AI_MATKEY_COLOR_EMISSIVE);
+    keys.shininess = get_float(m, AI_MATKEY_SHININESS);
+    keys.ior = get_float(m, AI_MATKEY_REFRACTI);
+    keys.dissolve = get_float(m, AI_MATKEY_OPACITY);
+    keys.texture = texture_path(m, aiTextureType_DIFFUSE, model);
+    rules::apply_classic_material(keys, out);
 }
 
 // ---- Cameras and lights -----------------------------------------------------------------
-
-Vec3 to_vec3(const aiVector3D& v) { return Vec3(v.x, v.y, v.z); }
 
 void convert_camera(const aiScene& scene, bool gltf2, ImportedMesh& out) {
     const aiCamera& c = *scene.mCameras[0];
@@ -693,13 +576,6 @@ void decode_embedded_textures(const aiScene& scene, const std::string& shown, Im
     }
 }
 
-/// " (N degenerate triangles dropped)", or "" for none.
-std::string dropped_note(size_t degenerate) {
-    if (degenerate == 0) return {};
-    return fmt::format(" ({} degenerate triangle{} dropped)", degenerate,
-                       degenerate == 1 ? "" : "s");
-}
-
 std::string metadata_string(const aiScene& scene, const char* key) {
     aiString value;
     if (scene.mMetaData && scene.mMetaData->Get(key, value)) return value.C_Str();
@@ -747,7 +623,10 @@ ImportedMesh import_mesh(const std::filesystem::path& path, const MeshImportOpti
         throw IoError(fmt::format("cannot open mesh file \"{}\": {}", shown, std::strerror(errno)));
     }
     std::string extension = lower(path.extension().string());
+    // PLY and OBJ have illum's own readers: faster and leaner than assimp's, and the OBJ
+    // reader honours smoothing groups, which assimp 5.2 drops.
     if (extension == ".ply") return import_ply(path, options);
+    if (extension == ".obj") return read_obj(path, options);
     if (extension == ".off") check_off_counts(path, shown);
 
     Assimp::Importer importer;
@@ -760,11 +639,8 @@ ImportedMesh import_mesh(const std::filesystem::path& path, const MeshImportOpti
     ImportedMesh out;
     out.format = metadata_string(*scene, "SourceAsset_Format");
     bool gltf2 = out.format.rfind("glTF2", 0) == 0;
-    bool obj = out.format.rfind("Wavefront Object", 0) == 0 || extension == ".obj";
 
     // Materials, in assimp's order.
-    std::map<std::string, MtlFacts> mtl;
-    if (obj) mtl = read_mtl_facts(path);
     for (unsigned i = 0; i < scene->mNumMaterials; ++i) {
         const aiMaterial& m = *scene->mMaterials[i];
         aiString name;
@@ -779,9 +655,7 @@ ImportedMesh import_mesh(const std::filesystem::path& path, const MeshImportOpti
             if (gltf2) {
                 convert_pbr(m, path, material);
             } else {
-                auto facts = mtl.find(material.name);
-                convert_classic(m, path, facts == mtl.end() ? nullptr : &facts->second,
-                                material);
+                convert_classic(m, path, material);
             }
         }
         out.materials.push_back(std::move(material));
@@ -825,7 +699,7 @@ ImportedMesh import_mesh(const std::filesystem::path& path, const MeshImportOpti
                    });
         if (builder.empty()) {
             throw IoError(fmt::format("mesh file \"{}\" has no triangles{}", shown,
-                                      dropped_note(out.degenerate_triangles)));
+                                      rules::dropped_note(out.degenerate_triangles)));
         }
         out.mesh = builder.finish();
         if (first_material) out.material = out.materials[*first_material];
@@ -855,7 +729,7 @@ ImportedMesh import_mesh(const std::filesystem::path& path, const MeshImportOpti
         if (!counted) out.degenerate_triangles = degenerate;
         if (out.parts.empty()) {
             throw IoError(fmt::format("mesh file \"{}\" has no triangles{}", shown,
-                                      dropped_note(degenerate)));
+                                      rules::dropped_note(degenerate)));
         }
     }
 

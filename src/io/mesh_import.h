@@ -15,8 +15,9 @@
 
 namespace illum::io {
 
-/// One assimp mesh as placed by one node: one material, positions and normals in world space
-/// (the node transforms applied, normals by the inverse transpose and renormalised).
+/// One assimp mesh as placed by one node (OBJ: one (o/g name, material) of the file): one
+/// material, positions and normals in world space (the node transforms applied, normals by the
+/// inverse transpose and renormalised).
 struct MeshPart {
     std::string name;       ///< the node's name; "node/mesh" when the node holds several meshes
     scene::Mesh mesh;       ///< world space, triangles in file order
@@ -51,7 +52,9 @@ struct ImportedMesh {
     /// Zero-area triangles (two corners at one position, or three collinear corners) that
     /// were dropped; the caller reports the count.
     size_t degenerate_triangles = 0;
-    std::string format;  ///< assimp's name for the importer that read the file
+    /// assimp's name for the importer that read the file; "Wavefront Object (illum)" and
+    /// "PLY ..." for illum's own readers
+    std::string format;
 
     /// The file's first camera (glTF), world space; `far` is 0 when the file gives none
     /// (glTF's infinite projection), for the caller to choose.
@@ -63,11 +66,13 @@ struct ImportedMesh {
     std::vector<std::string> warnings;
 };
 
-/// Loads a mesh file: PLY with illum's own reader (io/ply.h: fast, and lean on memory for
-/// large scans), every other format through assimp. Per-vertex normals from the file are kept exactly; without them, normals
-/// are the average of the neighbouring face normals. Degenerate triangles are dropped and
-/// counted. Throws IoError naming the path and assimp's reason when the file is missing,
-/// unreadable or empty, and naming the path and the problem for non-finite positions,
+/// Loads a mesh file: PLY and OBJ (any case of the extension) with illum's own readers
+/// (io/ply.h, io/obj.h: fast and lean on memory for large files; OBJ's smoothing groups are
+/// honoured), every other format through assimp. Per-vertex normals from the file are kept
+/// exactly; without them, normals are the average of the neighbouring face normals.
+/// Degenerate triangles are dropped and counted. Throws IoError naming the path and assimp's
+/// reason when the file is missing, unreadable or empty, and naming the path and the problem
+/// (with the line, for OBJ and ASCII PLY) for malformed data, non-finite positions,
 /// out-of-range indices or a file without triangles.
 ImportedMesh import_mesh(const std::filesystem::path& path, const MeshImportOptions& options = {});
 

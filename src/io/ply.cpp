@@ -421,6 +421,8 @@ private:
         while (!line.empty() && (line.back() == ' ' || line.back() == '\t')) line.remove_suffix(1);
         if (line != "ply") fail("not a PLY file (it does not begin with a line \"ply\")");
         bool have_format = false;
+        constexpr int max_unknown_header_lines = 16;
+        int unknown_lines = 0;
         for (;;) {
             if (!header_line(line)) fail("the header has no end_header line");
             Words words(line);
@@ -467,7 +469,13 @@ private:
                 m_elements.back().properties.push_back(read_property(words));
             } else {
                 // Some writers put a bare line of text in the header (Blender 2.47: "Created by
-                // Blender3D..."); other readers pass over it, so this one does too.
+                // Blender3D..."); other readers pass over it, so this one does too. Many such
+                // lines are binary data after a missing end_header, not a header.
+                if (++unknown_lines > max_unknown_header_lines) {
+                    fail_at_line("more than {} header lines are not PLY keywords: the header "
+                                 "has no end_header line, or this is not a PLY file",
+                                 max_unknown_header_lines);
+                }
                 m_out.warnings.push_back(fmt::format(
                     "header line {} (\"{}\") is not a PLY keyword; it is ignored", m_line,
                     line.substr(0, std::min<size_t>(line.size(), 60))));
@@ -808,11 +816,16 @@ private:
     }
 
     uint32_t checked_index(int64_t index, uint64_t face) const {
-        if (index < 0 || static_cast<uint64_t>(index) >= m_vertex_count) {
-            fail_in_data("face {} uses vertex {}, but the file has {}", face, index,
-                         count_of(m_vertex_count, "vertex"));
+        // Negative indices wrap to huge ones: one comparison for both.
+        if (static_cast<uint64_t>(index) >= m_vertex_count) [[unlikely]] {
+            index_out_of_range(index, face);
         }
         return static_cast<uint32_t>(index);
+    }
+    [[noreturn, gnu::noinline, gnu::cold]] void index_out_of_range(int64_t index,
+                                                                   uint64_t face) const {
+        fail_in_data("face {} uses vertex {}, but the file has {}", face, index,
+                     count_of(m_vertex_count, "vertex"));
     }
 
     uint64_t checked_count(int64_t count, const Element& e, uint64_t index,

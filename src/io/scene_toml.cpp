@@ -48,12 +48,14 @@ constexpr std::string_view camera_keys[] = {"eye",  "target", "up",         "fov
                                             "near", "far",    "projection", "ortho_height"};
 constexpr std::string_view image_keys[] = {"width", "height", "background", "encoding"};
 constexpr std::string_view render_keys[] = {"shading",      "model",     "global_ambient",
-                                            "local_viewer", "two_sided", "flat_rule"};
+                                            "local_viewer", "two_sided", "flat_rule",
+                                            "max_depth"};
 constexpr std::string_view light_keys[] = {"name",           "position",      "ambient",
                                            "diffuse",        "specular",      "attenuation",
                                            "spot_direction", "spot_exponent", "spot_cutoff"};
-constexpr std::string_view material_keys[] = {"ambient", "diffuse",   "specular",
-                                              "emission", "shininess", "texture"};
+constexpr std::string_view material_keys[] = {"ambient",      "diffuse",      "specular",
+                                              "emission",     "shininess",    "texture",
+                                              "reflectivity", "transmission", "ior"};
 constexpr std::string_view texture_keys[] = {"file",       "wrap",        "wrap_s",
                                              "wrap_t",     "min_filter",  "mag_filter",
                                              "color_space", "scale",      "offset"};
@@ -588,6 +590,23 @@ private:
         return read_vec3(t, prefix, key, out, VecRule::Any, /*allow_scalar=*/true);
     }
 
+    /// A colour whose every channel is a fraction in [0, 1] (reflectivity, transmission).
+    bool read_unit_color(const toml::table& t, std::string_view prefix, std::string_view key,
+                         Color& out) {
+        Color c = out;
+        if (!read_color(t, prefix, key, c)) return false;
+        for (int i = 0; i < 3; ++i) {
+            if (!(c[i] >= 0.0f && c[i] <= 1.0f)) {
+                error(t.get(key)->source(),
+                      fmt::format("{}: {} is out of range; allowed [0, 1] in each channel",
+                                  path_of(prefix, key), to_string(c)));
+                return false;
+            }
+        }
+        out = c;
+        return true;
+    }
+
     // ---- sections -------------------------------------------------------------------------
 
     void parse_into(Scene& scene) {
@@ -648,11 +667,15 @@ private:
     // ---- textures -------------------------------------------------------------------------
 
     /// `texture = "file.png"` or `texture = { file = "file.png", wrap = "clamp", ... }`.
-    void parse_texture(const toml::node& n, const std::string& path, scene::TextureMap& tex) {
+    /// Returns the node that named the file (for messages about it), or null.
+    const toml::node* parse_texture(const toml::node& n, const std::string& path,
+                                    scene::TextureMap& tex) {
         std::string file;
+        const toml::node* file_node = &n;
         if (const auto* s = n.as_string()) {
             file = s->get();
         } else if (const toml::table* t = n.as_table()) {
+            file_node = t->get("file");
             check_keys(*t, path, texture_keys);
             if (!t->get("file")) {
                 error(t->source(), fmt::format("{}: missing key \"file\"", path));
@@ -682,13 +705,15 @@ private:
             error(n.source(), fmt::format("{}: expected a file name or a table ({{ file = ... }}), "
                                           "got {}",
                                           path, type_name(n)));
-            return;
+            return nullptr;
         }
+        if (!file_node || !file_node->is_string()) return nullptr;  // reported above
         if (file.empty()) {
-            if (n.is_string()) error(n.source(), fmt::format("{}: empty file name", path));
-            return;
+            error(file_node->source(), fmt::format("{}: empty file name", path));
+            return nullptr;
         }
         tex.file = resolve_path(file).string();
+        return file_node;
     }
 
     /// Decodes every material's texture file into scene.textures, each (file, colour space)
@@ -943,6 +968,7 @@ private:
         read_bool(t, p, "local_viewer", render.local_viewer);
         read_bool(t, p, "two_sided", render.two_sided);
         read_enum<scene::FlatRule>(t, p, "flat_rule", render.flat_rule, flat_rule_names);
+        read_int(t, p, "max_depth", render.max_depth, 1, 64);  // ray tracers only
     }
 
     scene::Light parse_light(const toml::table& t, size_t index) {
@@ -1022,10 +1048,16 @@ private:
             read_color(*t, p, "specular", m.specular);
             read_color(*t, p, "emission", m.emission);
             read_float(*t, p, "shininess", m.shininess, Range::at_least(0.0));
+            // Read by the ray tracers only (the OpenGL equation has no such terms).
+            read_unit_color(*t, p, "reflectivity", m.reflectivity);
+            read_unit_color(*t, p, "transmission", m.transmission);
+            read_float(*t, p, "ior", m.ior, Range::above(0.0));
             const toml::node* texture = t->get("texture");
-            if (texture) parse_texture(*texture, path_of(p, "texture"), m.texture);
+            const toml::node* file =
+                texture ? parse_texture(*texture, path_of(p, "texture"), m.texture) : nullptr;
             size_t index = name == "default" ? 0 : materials.size();
-            if (texture) m_texture_origins[index] = {texture->source(), path_of(p, "texture")};
+            // Messages about the file point at the value that named it (an override's, too).
+            if (file) m_texture_origins[index] = {file->source(), path_of(p, "texture")};
             if (name == "default") {
                 materials[0] = std::move(m);
             } else {

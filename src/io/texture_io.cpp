@@ -6,6 +6,7 @@
 #include <stb_image.h>
 
 #include <array>
+#include <cctype>
 #include <cerrno>
 #include <climits>
 #include <cstdio>
@@ -79,6 +80,41 @@ std::vector<Color> flip_rows(const T* rgb, int width, int height, Decode decode)
     return texels;
 }
 
+/// stb_image reads binary PNM pixel data without checking for a short file (it fills the rest
+/// from uninitialised memory), so the size is checked here: the header's width x height x
+/// channels x (1 or 2 bytes) must follow it.
+void check_pnm_size(std::span<const uint8_t> encoded) {
+    if (encoded.size() < 2 || encoded[0] != 'P' || (encoded[1] != '5' && encoded[1] != '6')) {
+        return;
+    }
+    size_t at = 2;
+    uint64_t values[3] = {0, 0, 0};  // width, height, maxval
+    for (uint64_t& v : values) {
+        // Whitespace and comments, then digits.
+        while (at < encoded.size()) {
+            if (encoded[at] == '#') {
+                while (at < encoded.size() && encoded[at] != '\n') ++at;
+            } else if (std::isspace(encoded[at])) {
+                ++at;
+            } else {
+                break;
+            }
+        }
+        if (at >= encoded.size() || !std::isdigit(encoded[at])) return;  // stb_image reports it
+        while (at < encoded.size() && std::isdigit(encoded[at]) && v < (uint64_t{1} << 40)) {
+            v = v * 10 + (encoded[at++] - '0');
+        }
+    }
+    ++at;  // the single whitespace character before the data
+    uint64_t channels = encoded[1] == '6' ? 3 : 1;
+    uint64_t needed = values[0] * values[1] * channels * (values[2] > 255 ? 2 : 1);
+    uint64_t have = at <= encoded.size() ? encoded.size() - at : 0;
+    if (have < needed) {
+        fail(fmt::format("truncated: the {}x{} image needs {} bytes of pixel data, the file has {}",
+                         values[0], values[1], needed, have));
+    }
+}
+
 scene::Texture decode(std::span<const uint8_t> encoded, std::string name, scene::ColorSpace cs) {
     if (encoded.empty())
         fail("no data (0 bytes)");
@@ -94,6 +130,7 @@ scene::Texture decode(std::span<const uint8_t> encoded, std::string name, scene:
              stb_reason() + ")");
     }
     check_size(width, height);
+    check_pnm_size(encoded);
 
     std::vector<Color> texels;
     if (stbi_is_hdr_from_memory(bytes, length) != 0) {

@@ -49,9 +49,10 @@ bool usable_normal(const Vec3& n) {
 /// compute_normals at 180 degrees without smoothing groups, the case of every mesh file without
 /// normals: each welded vertex is a single fan, so its normal is the weighted sum over its proper
 /// faces, accumulated in one pass over the triangles. The general path keeps face normals,
-/// corner lists and fan tables (about 55 bytes per triangle on a 10-million-triangle grid);
-/// this one keeps 8 bytes per vertex beside the result. The sums run in triangle order, as the
-/// general path's do, so the normals are bit for bit the same.
+/// corner lists and fan tables: 67 bytes per triangle at its peak beyond the mesh, 1.6 s, on a
+/// 10-million-triangle grid; this one keeps 8 bytes per vertex beside the result (and the old
+/// normals, if any), and peaks at 15 bytes per triangle (in the weld), 0.9 s. The sums run in
+/// triangle order, as the general path's do, so the normals are bit for bit the same.
 void compute_smooth_normals(Mesh& mesh, NormalWeighting weighting,
                             const std::vector<uint32_t>& weld) {
     const size_t n = mesh.positions.size();

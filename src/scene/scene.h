@@ -40,6 +40,9 @@ struct RenderSettings {
     bool local_viewer = false;   ///< GL_LIGHT_MODEL_LOCAL_VIEWER
     bool two_sided = false;      ///< GL_LIGHT_MODEL_TWO_SIDE: back faces lit with -n
     FlatRule flat_rule = FlatRule::Face;
+    /// Ray tracers: at most this many ray segments per path (the camera ray counts as one);
+    /// beyond, a ray returns black. [1, 64].
+    int max_depth = 10;
     SourceLoc loc;
 };
 

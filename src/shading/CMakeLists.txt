@@ -1,2 +1,2 @@
-add_library(illum_shading illumination.cpp)
+add_library(illum_shading illumination.cpp bsdf.cpp)
 target_link_libraries(illum_shading PUBLIC illum_scene)

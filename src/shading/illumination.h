@@ -170,6 +170,44 @@ inline SplitColor shade_split(const LightingSettings& s, const Vec3& p, const Ve
     return c;
 }
 
+/// shade_split with shadows, for ray tracers: light i's ambient term always counts, its diffuse
+/// and specular terms only where `visible(i, term)` is true (the Whitted rule: "diffuse and
+/// specular only where the light is visible, ambient always"). `visible` is asked only for the
+/// lights whose diffuse or specular term is non-zero, so a ray tracer traces no shadow ray
+/// towards a light behind the surface. The equation is light_term's; only the sum is masked.
+template <class Visible>
+inline SplitColor shade_split_shadowed(const LightingSettings& s, const Vec3& p, const Vec3& n,
+                                       const Vec3& v, const scene::Material& m,
+                                       std::span<const PreparedLight> lights,
+                                       Visible&& visible) {
+    SplitColor c;
+    c.primary = m.emission + s.global_ambient * m.ambient;
+    for (size_t i = 0; i < lights.size(); ++i) {
+        LightTerm t = light_term(s.model, p, n, v, m, lights[i]);
+        c.primary += t.ambient;
+        bool lit = t.diffuse != Color(0.0f) || t.specular != Color(0.0f);
+        if (lit && visible(i, static_cast<const LightTerm&>(t))) {
+            c.primary += t.diffuse;
+            c.secondary += t.specular;
+        }
+    }
+    if (s.model == IlluminationModel::OpenGL) {
+        c.primary = clamp01(c.primary);
+        c.secondary = clamp01(c.secondary);
+    }
+    return c;
+}
+
+/// shade_split_shadowed with a visibility mask: visible[i] for light i (visible.size() ==
+/// lights.size()).
+inline SplitColor shade_split_masked(const LightingSettings& s, const Vec3& p, const Vec3& n,
+                                     const Vec3& v, const scene::Material& m,
+                                     std::span<const PreparedLight> lights,
+                                     std::span<const bool> visible) {
+    return shade_split_shadowed(s, p, n, v, m, lights,
+                                [&](size_t i, const LightTerm&) { return visible[i]; });
+}
+
 /// GL_MODULATE, then OpenGL's colour sum: primary * texel + secondary (clamped for `opengl`).
 /// With a white texel this equals `shade` (for non-negative terms clamping each part first
 /// changes nothing).

@@ -8,3 +8,7 @@ illum_test(io_geometry_options_test SOURCES geometry_options_test.cpp LIBS illum
 illum_test(io_texture_test SOURCES texture_io_test.cpp LIBS illum_io LABEL unit)
 # io::read_ply; also compares with assimp's reading of the assimp-testmodels PLY files.
 illum_test(io_ply_test SOURCES ply_test.cpp LIBS illum_io assimp::assimp LABEL unit)
+illum_test(io_examples_test SOURCES examples_test.cpp LIBS illum_io illum_raster LABEL unit)
+# io::read_obj (illum's own OBJ/MTL reader); also compares triangle counts with assimp's reading
+# of the assimp-testmodels OBJ files.
+illum_test(io_obj_test SOURCES obj_test.cpp LIBS illum_io assimp::assimp LABEL unit)

@@ -2,7 +2,17 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
 
 #include "core/error.h"
 
@@ -225,9 +235,10 @@ TEST(MeshImport, RejectsNanPositions) {
 
 TEST(MeshImport, RejectsOutOfRangeIndices) {
     std::filesystem::path path = data_dir / "bad_index.obj";
-    // assimp's OBJ reader catches this one; the importer checks again for other formats.
-    EXPECT_EQ(import_error(path),
-              "cannot import mesh file \"" + path.string() + "\": OBJ: vertex index out of range");
+    // illum's OBJ reader names the line; the assimp path checks again for other formats.
+    EXPECT_EQ(import_error(path), "OBJ file \"" + path.string() +
+                                      "\": line 5: vertex index 9 is out of range: the file has 3 "
+                                      "vertices");
 }
 
 TEST(MeshImport, RejectsFilesWithoutTriangles) {
@@ -249,6 +260,387 @@ TEST(MeshImport, AllDegenerateIsNoTriangles) {
     std::filesystem::path path = import_dir / "all_degenerate.stl";
     EXPECT_EQ(import_error(path), "mesh file \"" + path.string() +
                                       "\" has no triangles (1 degenerate triangle dropped)");
+}
+
+
+// ---- texture coordinates and textures --------------------------------------------------------
+
+namespace fs = std::filesystem;
+using Bytes = std::vector<uint8_t>;
+
+/// Where Debian's assimp-testmodels puts its files; empty when it is not installed.
+fs::path testmodels_dir() {
+    for (const char* dir : {"/usr/share/assimp/models", "/usr/share/assimp-testmodels"}) {
+        if (fs::is_directory(fs::path(dir) / "glTF2")) return dir;
+    }
+    return {};
+}
+
+Bytes read_bytes(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return Bytes(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+uint32_t be32(const Bytes& b, size_t at) {
+    return uint32_t{b[at]} << 24 | uint32_t{b[at + 1]} << 16 | uint32_t{b[at + 2]} << 8 |
+           uint32_t{b[at + 3]};
+}
+
+/// The width and height in the IHDR of the first PNG found in `bytes` at or after `from`.
+std::pair<int, int> png_size(const Bytes& bytes, size_t from = 0) {
+    const uint8_t signature[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    auto it = std::search(bytes.begin() + static_cast<ptrdiff_t>(from), bytes.end(),
+                          std::begin(signature), std::end(signature));
+    size_t at = static_cast<size_t>(it - bytes.begin());
+    if (at + 24 > bytes.size()) {
+        ADD_FAILURE() << "no PNG found";
+        return {0, 0};
+    }
+    EXPECT_EQ(std::string(bytes.begin() + static_cast<ptrdiff_t>(at + 12),
+                          bytes.begin() + static_cast<ptrdiff_t>(at + 16)),
+              "IHDR");
+    return {static_cast<int>(be32(bytes, at + 16)), static_cast<int>(be32(bytes, at + 20))};
+}
+
+// A minimal PNG writer (stored deflate blocks), as in texture_io_test.cpp.
+uint32_t crc32(const uint8_t* data, size_t size) {
+    uint32_t crc = ~0u;
+    for (size_t i = 0; i < size; ++i) {
+        crc ^= data[i];
+        for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+    }
+    return ~crc;
+}
+
+void put_be32(Bytes& out, uint32_t v) {
+    for (int shift = 24; shift >= 0; shift -= 8) out.push_back(static_cast<uint8_t>(v >> shift));
+}
+
+void put_chunk(Bytes& out, const char* type, const Bytes& data) {
+    put_be32(out, static_cast<uint32_t>(data.size()));
+    size_t start = out.size();
+    out.insert(out.end(), type, type + 4);
+    out.insert(out.end(), data.begin(), data.end());
+    put_be32(out, crc32(out.data() + start, out.size() - start));
+}
+
+/// An 8-bit RGB PNG; `rgb` holds the rows top first.
+Bytes make_rgb_png(int width, int height, const Bytes& rgb) {
+    size_t row_bytes = rgb.size() / static_cast<size_t>(height);
+    Bytes raw;
+    for (int y = 0; y < height; ++y) {
+        raw.push_back(0);  // filter: none
+        auto row = rgb.begin() + static_cast<ptrdiff_t>(static_cast<size_t>(y) * row_bytes);
+        raw.insert(raw.end(), row, row + static_cast<ptrdiff_t>(row_bytes));
+    }
+    Bytes z = {0x78, 0x01, 0x01};  // zlib header, one final stored block
+    auto len = static_cast<uint16_t>(raw.size());
+    z.push_back(static_cast<uint8_t>(len));
+    z.push_back(static_cast<uint8_t>(len >> 8));
+    z.push_back(static_cast<uint8_t>(~len));
+    z.push_back(static_cast<uint8_t>(static_cast<uint16_t>(~len) >> 8));
+    z.insert(z.end(), raw.begin(), raw.end());
+    uint32_t a = 1, b = 0;
+    for (uint8_t c : raw) {
+        a = (a + c) % 65521;
+        b = (b + a) % 65521;
+    }
+    put_be32(z, (b << 16) | a);
+    Bytes png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    Bytes ihdr;
+    put_be32(ihdr, static_cast<uint32_t>(width));
+    put_be32(ihdr, static_cast<uint32_t>(height));
+    ihdr.insert(ihdr.end(), {8, 2, 0, 0, 0});
+    put_chunk(png, "IHDR", ihdr);
+    put_chunk(png, "IDAT", z);
+    put_chunk(png, "IEND", {});
+    return png;
+}
+
+std::string base64(const Bytes& data) {
+    static const char digits[] =
+        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    for (size_t i = 0; i < data.size(); i += 3) {
+        uint32_t n = uint32_t{data[i]} << 16;
+        if (i + 1 < data.size()) n |= uint32_t{data[i + 1]} << 8;
+        if (i + 2 < data.size()) n |= data[i + 2];
+        out += digits[(n >> 18) & 63];
+        out += digits[(n >> 12) & 63];
+        out += i + 1 < data.size() ? digits[(n >> 6) & 63] : '=';
+        out += i + 2 < data.size() ? digits[n & 63] : '=';
+    }
+    return out;
+}
+
+void append_floats(Bytes& out, std::initializer_list<float> values) {
+    for (float v : values) {
+        uint8_t b[4];
+        std::memcpy(b, &v, 4);
+        out.insert(out.end(), b, b + 4);
+    }
+}
+
+/// The texture coordinates of the mesh's triangles, corner by corner.
+std::vector<Vec2> corner_uvs(const scene::Mesh& m) {
+    std::vector<Vec2> out;
+    for (uint32_t i : m.indices) out.push_back(m.uvs[i]);
+    return out;
+}
+
+/// A fresh folder per test under ILLUM_TEST_OUTPUT_DIR for the files it writes.
+class MeshImportFiles : public ::testing::Test {
+protected:
+    void SetUp() override {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        m_dir = fs::path(ILLUM_TEST_OUTPUT_DIR) / "mesh_import_test" / info->name();
+        fs::remove_all(m_dir);
+        fs::create_directories(m_dir);
+    }
+    fs::path write(const std::string& name, std::string_view text) {
+        fs::path path = m_dir / name;
+        std::ofstream out(path, std::ios::binary);
+        out << text;
+        return path;
+    }
+    fs::path write(const std::string& name, const Bytes& bytes) {
+        return write(name, std::string_view(reinterpret_cast<const char*>(bytes.data()),
+                                            bytes.size()));
+    }
+    /// A glTF of unindexed triangles (no normals) with `positions` (xyz each) and glTF texture
+    /// coordinates `uvs` (st each; glTF: (0, 0) is the image's top left), its material's base
+    /// colour texture at `image_uri`.
+    fs::path write_gltf(const std::string& name, const std::string& image_uri,
+                        const std::vector<float>& positions, const std::vector<float>& uvs) {
+        size_t count = positions.size() / 3;
+        EXPECT_EQ(uvs.size(), 2 * count);
+        Bytes buffer;
+        for (float v : positions) append_floats(buffer, {v});
+        for (float v : uvs) append_floats(buffer, {v});
+        std::string json = R"({
+  "asset": {"version": "2.0"},
+  "scene": 0,
+  "scenes": [{"nodes": [0]}],
+  "nodes": [{"name": "tri", "mesh": 0}],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "material": 0}]}],
+  "materials": [{"name": "painted",
+                 "pbrMetallicRoughness": {"baseColorTexture": {"index": 0}, "metallicFactor": 0}}],
+  "textures": [{"source": 0}],
+  "images": [{"uri": ")" + image_uri + R"("}],
+  "buffers": [{"byteLength": )" + std::to_string(buffer.size()) +
+                           R"(, "uri": "data:application/octet-stream;base64,)" + base64(buffer) +
+                           R"("}],
+  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": )" +
+                           std::to_string(12 * count) + R"(},
+                  {"buffer": 0, "byteOffset": )" + std::to_string(12 * count) +
+                           R"(, "byteLength": )" + std::to_string(8 * count) + R"(}],
+  "accessors": [
+    {"bufferView": 0, "componentType": 5126, "count": )" + std::to_string(count) +
+                           R"(, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 1]},
+    {"bufferView": 1, "componentType": 5126, "count": )" + std::to_string(count) +
+                           R"(, "type": "VEC2"}
+  ]
+})";
+        return write(name, json);
+    }
+    /// One triangle: corners (0, 0, 0), (1, 0, 0), (0, 1, 0) with glTF texture coordinates
+    /// (0.25, 0.125), (0.75, 0.125), (0.25, 0.5).
+    fs::path write_gltf(const std::string& name, const std::string& image_uri) {
+        return write_gltf(name, image_uri, {0, 0, 0, 1, 0, 0, 0, 1, 0},
+                          {0.25f, 0.125f, 0.75f, 0.125f, 0.25f, 0.5f});
+    }
+    fs::path m_dir;
+};
+
+TEST(MeshImportTextures, GlbEmbeddedTextureIsDecoded) {
+    fs::path dir = testmodels_dir();
+    if (dir.empty()) GTEST_SKIP() << "assimp-testmodels is not installed";
+    fs::path glb = dir / "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb";
+    auto [width, height] = png_size(read_bytes(glb));  // the PNG in the GLB's binary chunk
+    ImportedMesh m = import_mesh(glb);
+    ASSERT_EQ(m.textures.size(), 1u);
+    ASSERT_TRUE(m.material.has_value());
+    EXPECT_EQ(m.material->texture.file, "*0");
+    EXPECT_EQ(m.material->texture.index, 0);
+    EXPECT_EQ(m.textures[0].width(), width);
+    EXPECT_EQ(m.textures[0].height(), height);
+    EXPECT_NE(m.textures[0].name.find(glb.string()), std::string::npos) << m.textures[0].name;
+    EXPECT_EQ(m.mesh.triangle_count(), 12u);
+    EXPECT_EQ(m.mesh.vertex_count(), 24u);  // 4 per face: each face has its own normal
+    ASSERT_EQ(m.mesh.uvs.size(), m.mesh.positions.size());
+    // TEXCOORD_0's accessor says min [0, 0], max [6, 1]: s repeats the logo, t stays in [0, 1]
+    // after the flip.
+    for (const Vec2& uv : m.mesh.uvs) {
+        EXPECT_TRUE(uv.x >= 0 && uv.x <= 6 && uv.y >= 0 && uv.y <= 1) << to_string(uv);
+    }
+}
+
+TEST(MeshImportTextures, GltfWithExternalTextureOnlyNamesIt) {
+    fs::path dir = testmodels_dir();
+    if (dir.empty()) GTEST_SKIP() << "assimp-testmodels is not installed";
+    fs::path folder = dir / "glTF2/BoxTextured-glTF";
+    ImportedMesh gltf = import_mesh(folder / "BoxTextured.gltf");
+    EXPECT_TRUE(gltf.textures.empty());
+    ASSERT_TRUE(gltf.material.has_value());
+    EXPECT_EQ(gltf.material->texture.file, (folder / "CesiumLogoFlat.png").string());
+    EXPECT_EQ(gltf.material->texture.index, -1);
+    // Corner k's coordinate is TEXCOORD_0[index k] with t flipped. From BoxTextured.gltf: the
+    // indices are 36 unsigned shorts at byte 768 of BoxTextured0.bin, TEXCOORD_0 24 float
+    // pairs at byte 576 (stride 8).
+    Bytes bin = read_bytes(folder / "BoxTextured0.bin");
+    ASSERT_GE(bin.size(), 840u);
+    ASSERT_EQ(gltf.mesh.indices.size(), 36u);
+    for (size_t k = 0; k < 36; ++k) {
+        uint16_t index;
+        std::memcpy(&index, bin.data() + 768 + 2 * k, 2);
+        ASSERT_LT(index, 24u);
+        float st[2];
+        std::memcpy(st, bin.data() + 576 + 8 * size_t{index}, 8);
+        EXPECT_EQ(gltf.mesh.uvs[gltf.mesh.indices[k]], Vec2(st[0], 1.0f - st[1])) << "corner " << k;
+    }
+    // The same box as the GLB, corner for corner.
+    ImportedMesh glb = import_mesh(dir / "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb");
+    ASSERT_EQ(gltf.mesh.indices.size(), glb.mesh.indices.size());
+    EXPECT_EQ(corner_uvs(gltf.mesh), corner_uvs(glb.mesh));
+    for (size_t k = 0; k < gltf.mesh.indices.size(); ++k) {
+        EXPECT_EQ(gltf.mesh.positions[gltf.mesh.indices[k]],
+                  glb.mesh.positions[glb.mesh.indices[k]]);
+    }
+}
+
+TEST_F(MeshImportFiles, GltfTexCoordsAreFlippedToOpenGLs) {
+    Bytes png = make_rgb_png(2, 1, {255, 0, 0, 0, 0, 255});
+    ImportedMesh m = import_mesh(write_gltf("tri.gltf", "data:image/png;base64," + base64(png)));
+    // t = 1 - glTF's t: (0, 0) is the image's bottom left.
+    EXPECT_EQ(corner_uvs(m.mesh),
+              (std::vector<Vec2>{{0.25f, 0.875f}, {0.75f, 0.875f}, {0.25f, 0.5f}}));
+    // The data URI image is embedded: decoded here.
+    ASSERT_EQ(m.textures.size(), 1u);
+    ASSERT_TRUE(m.material.has_value());
+    EXPECT_EQ(m.material->name, "painted");
+    EXPECT_EQ(m.material->texture.index, 0);
+    const scene::Texture& t = m.textures[0];
+    EXPECT_EQ(t.width(), 2);
+    EXPECT_EQ(t.height(), 1);
+    EXPECT_NEAR(t.levels[0].at(0, 0).x, 1.0f, 1e-6f);
+    EXPECT_NEAR(t.levels[0].at(0, 0).z, 0.0f, 1e-6f);
+    EXPECT_NEAR(t.levels[0].at(1, 0).x, 0.0f, 1e-6f);
+    EXPECT_NEAR(t.levels[0].at(1, 0).z, 1.0f, 1e-6f);
+
+    // An image file beside the model is only named, resolved against the model's folder.
+    ImportedMesh external = import_mesh(write_gltf("ext.gltf", "images/tex.png"));
+    EXPECT_TRUE(external.textures.empty());
+    ASSERT_TRUE(external.material.has_value());
+    EXPECT_EQ(external.material->texture.file, (m_dir / "images/tex.png").string());
+    EXPECT_EQ(external.material->texture.index, -1);
+}
+
+TEST_F(MeshImportFiles, ObjTexCoordsAreKeptExactly) {
+    fs::path obj = write("quad.obj",
+                         "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+                         "vt 0.125 0.25\nvt 0.75 0.25\nvt 0.75 0.875\nvt 0.125 0.875\n"
+                         "f 1/1 2/2 3/3\nf 1/1 3/3 4/4\n");
+    ImportedMesh m = import_mesh(obj);
+    ASSERT_EQ(m.mesh.vertex_count(), 4u);
+    ASSERT_EQ(m.mesh.uvs.size(), 4u);
+    // OBJ's t already has (0, 0) at the bottom left: not flipped.
+    EXPECT_EQ(corner_uvs(m.mesh), (std::vector<Vec2>{{0.125f, 0.25f},
+                                                     {0.75f, 0.25f},
+                                                     {0.75f, 0.875f},
+                                                     {0.125f, 0.25f},
+                                                     {0.75f, 0.875f},
+                                                     {0.125f, 0.875f}}));
+    // Without vt lines: no texture coordinates at all.
+    ImportedMesh plain = import_mesh(write("plain.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"));
+    EXPECT_FALSE(plain.mesh.has_uvs());
+}
+
+TEST_F(MeshImportFiles, VerticesWithDifferentTexCoordsAreNotJoined) {
+    // Corner 1 has vt 1 in the first face and vt 5 in the second; corner 3 has vt 3 in both.
+    fs::path obj = write("seam.obj",
+                         "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+                         "vn 0 0 1\n"
+                         "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvt 0.5 0.5\n"
+                         "f 1/1/1 2/2/1 3/3/1\nf 1/5/1 3/3/1 4/4/1\n");
+    ImportedMesh m = import_mesh(obj);
+    const std::vector<uint32_t>& i = m.mesh.indices;
+    ASSERT_EQ(i.size(), 6u);
+    EXPECT_EQ(m.mesh.vertex_count(), 5u);
+    EXPECT_NE(i[0], i[3]);  // same position and normal, different uv
+    EXPECT_EQ(i[2], i[4]);  // all three the same
+    EXPECT_EQ(m.mesh.positions[i[0]], m.mesh.positions[i[3]]);
+    EXPECT_EQ(m.mesh.normals[i[0]], m.mesh.normals[i[3]]);
+    EXPECT_EQ(m.mesh.uvs[i[0]], Vec2(0, 0));
+    EXPECT_EQ(m.mesh.uvs[i[3]], Vec2(0.5f, 0.5f));
+}
+
+TEST_F(MeshImportFiles, MeshesWithoutTexCoordsMergedWithOnesWithGetZero) {
+    fs::path obj = write("mixed.obj",
+                         "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 5 0 0\nv 6 0 0\nv 5 1 0\n"
+                         "vt 0.5 0.25\nvt 1 0.25\nvt 0.5 1\n"
+                         "o with\nf 1/1 2/2 3/3\no without\nf 4 5 6\n");
+    ImportedMesh m = import_mesh(obj);
+    ASSERT_EQ(m.mesh.triangle_count(), 2u);
+    ASSERT_EQ(m.mesh.uvs.size(), m.mesh.positions.size());
+    EXPECT_EQ(corner_uvs(m.mesh),
+              (std::vector<Vec2>{{0.5f, 0.25f}, {1, 0.25f}, {0.5f, 1}, {0, 0}, {0, 0}, {0, 0}}));
+}
+
+/// The normal at the corners of `m` at position `p`; they must all agree.
+Vec3 normal_at(const scene::Mesh& m, const Vec3& p) {
+    std::optional<Vec3> found;
+    for (size_t v = 0; v < m.vertex_count(); ++v) {
+        if (m.positions[v] != p) continue;
+        if (found) {
+            EXPECT_TRUE(glm::length(*found - m.normals[v]) < 1e-6f)
+                << "vertices at " << to_string(p) << " disagree: " << to_string(*found) << " and "
+                << to_string(m.normals[v]);
+        }
+        found = m.normals[v];
+    }
+    if (!found) ADD_FAILURE() << "no vertex at " << to_string(p);
+    return found.value_or(Vec3(0.0f));
+}
+
+TEST_F(MeshImportFiles, ComputedNormalsAverageAcrossSharedTexCoords) {
+    // Two faces at 90° (normals +z and +x) sharing the edge (0,0,0)-(0,1,0); no vn lines.
+    ImportedMesh m = import_mesh(write("fold.obj",
+                                       "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
+                                       "vt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\n"
+                                       "f 1/1 2/2 3/3\nf 1/1 3/3 4/4\n"));
+    const Vec3 mean = glm::normalize(Vec3(1, 0, 1));
+    EXPECT_LT(glm::length(normal_at(m.mesh, {0, 0, 0}) - mean), 1e-6f);
+    EXPECT_LT(glm::length(normal_at(m.mesh, {0, 1, 0}) - mean), 1e-6f);
+    EXPECT_EQ(normal_at(m.mesh, {1, 0, 0}), Vec3(0, 0, 1));
+    EXPECT_EQ(normal_at(m.mesh, {0, 0, 1}), Vec3(1, 0, 0));
+}
+
+TEST_F(MeshImportFiles, ObjComputedNormalsAverageAcrossTexCoordSeams) {
+    // As above, but each face has its own texture coordinates along the shared edge.
+    ImportedMesh m = import_mesh(write("seam.obj",
+                                       "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
+                                       "vt 0 0\nvt 1 0\nvt 0 1\nvt 0.5 0\nvt 0.5 1\nvt 1 1\n"
+                                       "f 1/1 2/2 3/3\nf 1/4 3/5 4/6\n"));
+    EXPECT_EQ(m.mesh.vertex_count(), 6u);  // the seam splits the shared corners
+    const Vec3 mean = glm::normalize(Vec3(1, 0, 1));
+    EXPECT_LT(glm::length(normal_at(m.mesh, {0, 0, 0}) - mean), 1e-6f);
+    EXPECT_LT(glm::length(normal_at(m.mesh, {0, 1, 0}) - mean), 1e-6f);
+}
+
+// Bug: for files read through assimp, MeshBuilder::compute_missing_normals (mesh_import.cpp)
+// averages over the built vertices, which are also split by texture coordinate, so a UV seam
+// becomes a normal crease (each copy gets only its own faces' normals). mesh_import.h promises
+// "the average of the neighbouring face normals".
+TEST_F(MeshImportFiles, GltfComputedNormalsAverageAcrossTexCoordSeams) {
+    // The same fold as a glTF without NORMAL: (0,0,0) (1,0,0) (0,1,0), then (0,0,0) (0,1,0)
+    // (0,0,1), the shared corners with other texture coordinates in the second triangle.
+    ImportedMesh m = import_mesh(write_gltf("seam.gltf", "tex.png",
+                                            {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1},
+                                            {0, 0, 1, 0, 0, 1, 0.5f, 0, 0.5f, 1, 1, 1}));
+    EXPECT_EQ(m.mesh.vertex_count(), 6u);
+    const Vec3 mean = glm::normalize(Vec3(1, 0, 1));
+    EXPECT_LT(glm::length(normal_at(m.mesh, {0, 0, 0}) - mean), 1e-6f);
+    EXPECT_LT(glm::length(normal_at(m.mesh, {0, 1, 0}) - mean), 1e-6f);
 }
 
 }  // namespace

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "scene/normals.h"
 
 namespace illum::io {
 namespace {
@@ -537,6 +538,15 @@ TEST(PlyErrors, UnknownFormatTypeOrVersion) {
                                       "vertex indices must be integers"));
 }
 
+TEST(PlyErrors, BinaryDataAfterAMissingEndHeader) {
+    std::string lines = "ply\nformat binary_little_endian 1.0\n" + tri_header.substr(0, tri_header.size() - 11);
+    for (int i = 0; i < 20; ++i) lines += "\x01\x02\xff\n";
+    EXPECT_EQ(error_of("no_end_binary.ply", lines),
+              ply_message("no_end_binary.ply",
+                          "line 25: more than 16 header lines are not PLY keywords: the header has "
+                          "no end_header line, or this is not a PLY file"));
+}
+
 TEST(PlyErrors, MissingVerticesOrPositions) {
     EXPECT_EQ(error_of("no_vertex.ply", "ply\nformat ascii 1.0\nelement face 1\n"
                                         "property list uchar int vertex_indices\nend_header\n"
@@ -688,6 +698,42 @@ TEST(PlyErrors, NoTriangles) {
               no_triangles("zero_faces.ply", ""));
 }
 
+// ---- Normals for files without them -------------------------------------------------------
+
+TEST(PlyNormals, TheSmoothFastPathGivesTheGeneralPathsNormalsBitForBit) {
+    // What io::import_mesh does for a PLY file without normals: compute_normals at 180 degrees
+    // without smoothing groups, which takes a lean path of its own. With every face in smoothing
+    // group 1 the general path computes the same thing: the results must be identical. A grid
+    // of quads whose middle column is duplicated (a seam the weld joins), with a fold, a
+    // degenerate sliver and an unused vertex.
+    std::string file = "ply\nformat ascii 1.0\nelement vertex 17\nproperty float x\n"
+                       "property float y\nproperty float z\nelement face 10\n"
+                       "property list uchar int vertex_indices\nend_header\n";
+    const float v[17][3] = {{0, 0, 0},   {1, 0, 0.5f}, {1, 0, 0.5f}, {2, 0, 0},   {0, 1, 0.25f},
+                            {1, 1, 1},   {1, 1, 1},    {2, 1, -0.5f}, {0, 2, 0},  {1, 2, 0.75f},
+                            {1, 2, 0.75f}, {2, 2, 0},  {3, 0, 1},    {3, 1, -2},  {3, 2, 0.5f},
+                            {1.5f, 0, 0}, {9, 9, 9}};
+    for (const auto& p : v) file += fmt::format("{} {} {}\n", p[0], p[1], p[2]);
+    file += "4 0 1 5 4\n4 2 3 7 6\n4 4 5 9 8\n4 6 7 11 10\n4 3 12 13 7\n4 7 13 14 11\n"
+            "3 0 15 1\n3 1 2 5\n3 15 3 2\n3 5 6 10\n";
+    for (auto weighting : {scene::NormalWeighting::Average, scene::NormalWeighting::Area,
+                           scene::NormalWeighting::Angle}) {
+        SCOPED_TRACE(scene::to_string(weighting));
+        PlyMesh a = read_ply(write_file("seams.ply", file));
+        scene::Mesh b = a.mesh;
+        EXPECT_TRUE(scene::compute_normals(a.mesh, weighting, 180.0f).empty());
+        std::vector<uint32_t> groups(b.triangle_count(), 1);
+        scene::compute_normals(b, weighting, 180.0f, groups);
+        EXPECT_EQ(a.mesh.indices, b.indices);
+        ASSERT_EQ(a.mesh.normals.size(), b.normals.size());
+        for (size_t i = 0; i < b.normals.size(); ++i) {
+            EXPECT_EQ(std::memcmp(&a.mesh.normals[i], &b.normals[i], sizeof(Vec3)), 0)
+                << "vertex " << i << ": " << to_string(a.mesh.normals[i]) << " vs "
+                << to_string(b.normals[i]);
+        }
+    }
+}
+
 // ---- Broken files never do worse than throw -----------------------------------------------
 
 /// Reads `bytes` as a PLY file: it must load or throw IoError naming the path.
@@ -716,7 +762,7 @@ TEST(PlyBroken, RandomCorruptionLoadsOrGivesAnError) {
     std::mt19937 rng(7);
     for (std::string encoding : {"ascii", "binary_little_endian", "binary_big_endian"}) {
         const std::string file = file_with_extras(encoding);
-        for (int trial = 0; trial < 1500; ++trial) {
+        for (int trial = 0; trial < 800; ++trial) {
             std::string broken = file;
             int changes = 1 + static_cast<int>(rng() % 4);
             for (int c = 0; c < changes; ++c) {

@@ -2,8 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "core/error.h"
 #include "io/mesh_import.h"
@@ -247,6 +254,201 @@ TEST(SceneImport, TomlStringsAreEscaped) {
     scene::Light l;
     l.name = "a \"quoted\" \\ name";
     EXPECT_NE(to_toml(l).find("name = \"a \\\"quoted\\\" \\\\ name\"\n"), std::string::npos);
+}
+
+
+// ---- textures ------------------------------------------------------------------------------
+
+/// Where Debian's assimp-testmodels puts its files; empty when it is not installed.
+fs::path testmodels_dir() {
+    for (const char* dir : {"/usr/share/assimp/models", "/usr/share/assimp-testmodels"}) {
+        if (fs::is_directory(fs::path(dir) / "glTF2")) return dir;
+    }
+    return {};
+}
+
+std::vector<uint8_t> read_bytes(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::vector<uint8_t>(std::istreambuf_iterator<char>(in),
+                                std::istreambuf_iterator<char>());
+}
+
+std::string joined(const std::vector<std::string>& lines) {
+    std::string out;
+    for (const std::string& l : lines) out += l + "\n";
+    return out;
+}
+
+TEST(SceneImportTextures, GltfExternalTextureIsLoaded) {
+    fs::path dir = testmodels_dir();
+    if (dir.empty()) GTEST_SKIP() << "assimp-testmodels is not installed";
+    fs::path folder = dir / "glTF2/BoxTextured-glTF";
+    // The PNG's own header: IHDR width and height, big-endian, at bytes 16 and 20.
+    std::vector<uint8_t> png = read_bytes(folder / "CesiumLogoFlat.png");
+    ASSERT_GE(png.size(), 24u);
+    auto be32 = [&](size_t at) {
+        return static_cast<int>(uint32_t{png[at]} << 24 | uint32_t{png[at + 1]} << 16 |
+                                uint32_t{png[at + 2]} << 8 | uint32_t{png[at + 3]});
+    };
+    ImportedScene imported = import_scene(folder / "BoxTextured.gltf");
+    const scene::Scene& s = imported.scene;
+    EXPECT_TRUE(imported.warnings.empty()) << joined(imported.warnings);
+    ASSERT_EQ(s.textures.size(), 1u);
+    EXPECT_EQ(s.textures[0].width(), be32(16));
+    EXPECT_EQ(s.textures[0].height(), be32(20));
+    EXPECT_EQ(s.textures[0].width(), 211);
+    ASSERT_EQ(s.materials.size(), 2u);
+    EXPECT_EQ(s.materials[1].name, "Texture");
+    EXPECT_EQ(s.materials[1].texture.file, (folder / "CesiumLogoFlat.png").string());
+    EXPECT_EQ(s.materials[1].texture.index, 0);
+    ASSERT_EQ(s.objects.size(), 1u);
+    EXPECT_EQ(s.objects[0].material, 1u);
+    EXPECT_EQ(s.objects[0].mesh.uvs.size(), s.objects[0].mesh.positions.size());
+}
+
+TEST(SceneImportTextures, GlbEmbeddedTextureIsInTheScene) {
+    fs::path dir = testmodels_dir();
+    if (dir.empty()) GTEST_SKIP() << "assimp-testmodels is not installed";
+    ImportedScene imported = import_scene(dir / "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb");
+    const scene::Scene& s = imported.scene;
+    EXPECT_TRUE(imported.warnings.empty()) << joined(imported.warnings);
+    ASSERT_EQ(s.textures.size(), 1u);
+    EXPECT_EQ(s.textures[0].width(), 211);  // the same logo as the .gltf's
+    EXPECT_EQ(s.textures[0].height(), 211);
+    ASSERT_EQ(s.materials.size(), 2u);
+    EXPECT_EQ(s.materials[1].texture.file, "*0");
+    EXPECT_EQ(s.materials[1].texture.index, 0);
+}
+
+TEST(SceneImportTextures, ColladaTgaTextureIsLoaded) {
+    fs::path dir = testmodels_dir();
+    if (dir.empty()) GTEST_SKIP() << "assimp-testmodels is not installed";
+    fs::path folder = dir / "Collada";
+    // TGA header: width and height little-endian at bytes 12 and 14.
+    std::vector<uint8_t> tga = read_bytes(folder / "duckCM.tga");
+    ASSERT_GE(tga.size(), 18u);
+    int width = tga[12] | tga[13] << 8, height = tga[14] | tga[15] << 8;
+    ImportedScene imported = import_scene(folder / "duck.dae");
+    const scene::Scene& s = imported.scene;
+    EXPECT_TRUE(imported.warnings.empty()) << joined(imported.warnings);
+    ASSERT_EQ(s.textures.size(), 1u);
+    EXPECT_EQ(s.textures[0].width(), width);
+    EXPECT_EQ(s.textures[0].height(), height);
+    bool used = false;
+    for (const scene::Object& o : s.objects) {
+        const scene::Material& m = s.materials[o.material];
+        if (!m.texture.has_file()) continue;
+        used = true;
+        EXPECT_EQ(m.texture.file, (folder / "duckCM.tga").string());  // "./duckCM.tga"
+        EXPECT_EQ(m.texture.index, 0);
+        EXPECT_TRUE(o.mesh.has_uvs()) << o.name;
+    }
+    EXPECT_TRUE(used);
+}
+
+TEST(SceneImportTextures, ObjWithBackslashTexturePathsLoadsThem) {
+    fs::path dir = testmodels_dir();
+    if (dir.empty()) GTEST_SKIP() << "assimp-testmodels is not installed";
+    fs::path folder = dir / "OBJ";
+    // spider.mtl names its five textures as ".\name.jpg"; all five are in the folder. Its
+    // faces use four of the materials (usemtl Skin, HLeibTex, BeinTex, Augentex; not Brusttex,
+    // wal69ar_small.jpg), and only materials that parts use are in the scene.
+    ImportedScene imported = import_scene(folder / "spider.obj");
+    const scene::Scene& s = imported.scene;
+    EXPECT_TRUE(imported.warnings.empty()) << joined(imported.warnings);
+    std::vector<std::string> files;
+    for (const scene::Material& m : s.materials) {
+        if (!m.texture.has_file()) continue;
+        EXPECT_TRUE(m.texture.loaded()) << m.name << ": " << m.texture.file;
+        if (std::find(files.begin(), files.end(), m.texture.file) == files.end()) {
+            files.push_back(m.texture.file);
+        }
+    }
+    std::sort(files.begin(), files.end());
+    std::vector<std::string> expected;
+    for (const char* f :
+         {"SpiderTex.jpg", "drkwood2.jpg", "engineflare1.jpg", "wal67ar_small.jpg"}) {
+        expected.push_back((folder / f).string());
+    }
+    std::sort(expected.begin(), expected.end());
+    EXPECT_EQ(files, expected);
+    EXPECT_EQ(s.textures.size(), 4u);
+}
+
+/// A fresh folder per test under ILLUM_TEST_OUTPUT_DIR for the models it writes.
+class SceneImportFiles : public ::testing::Test {
+protected:
+    void SetUp() override {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        m_dir = fs::path(ILLUM_TEST_OUTPUT_DIR) / "scene_import_test" / info->name();
+        fs::remove_all(m_dir);
+        fs::create_directories(m_dir);
+        // 1 x 1 white PPM
+        std::ofstream(m_dir / "white.ppm", std::ios::binary) << "P6\n1 1\n255\n\xff\xff\xff";
+    }
+    fs::path write(const std::string& name, std::string_view text) {
+        fs::path path = m_dir / name;
+        std::ofstream out(path, std::ios::binary);
+        out << text;
+        return path;
+    }
+    fs::path m_dir;
+};
+
+TEST_F(SceneImportFiles, MissingTextureIsAWarningNamingThePath) {
+    write("model.mtl", "newmtl painted\nKd 1 1 1\nmap_Kd textures/missing.png\n");
+    ImportedScene imported = import_scene(write("model.obj",
+                                                "mtllib model.mtl\n"
+                                                "v 0 0 0\nv 1 0 0\nv 0 1 0\n"
+                                                "vt 0 0\nvt 1 0\nvt 0 1\n"
+                                                "usemtl painted\nf 1/1 2/2 3/3\n"));
+    std::string missing = (m_dir / "textures/missing.png").string();
+    ASSERT_EQ(imported.warnings.size(), 1u) << joined(imported.warnings);
+    EXPECT_EQ(imported.warnings[0], "material \"painted\": cannot read '" + missing +
+                                        "': No such file or directory; drawn without its "
+                                        "texture");
+    const scene::Scene& s = imported.scene;
+    EXPECT_TRUE(s.textures.empty());
+    ASSERT_EQ(s.materials.size(), 2u);
+    EXPECT_EQ(s.materials[1].texture.file, missing);
+    EXPECT_EQ(s.materials[1].texture.index, -1);
+}
+
+TEST_F(SceneImportFiles, TexturedMeshWithoutTexCoordsWarns) {
+    write("model.mtl", "newmtl painted\nmap_Kd white.ppm\n");
+    ImportedScene imported = import_scene(write(
+        "model.obj", "mtllib model.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl painted\nf 1 2 3\n"));
+    const scene::Scene& s = imported.scene;
+    ASSERT_EQ(s.objects.size(), 1u);
+    EXPECT_EQ(s.materials[s.objects[0].material].texture.index, 0);
+    ASSERT_EQ(imported.warnings.size(), 1u) << joined(imported.warnings);
+    EXPECT_EQ(imported.warnings[0], "mesh \"" + s.objects[0].name +
+                                        "\" has no texture coordinates; material \"painted\" is "
+                                        "drawn untextured");
+}
+
+TEST_F(SceneImportFiles, MaterialsNamingOneFileShareOneTexture) {
+    write("model.mtl",
+          "newmtl a\nmap_Kd white.ppm\nnewmtl b\nmap_Kd ./white.ppm\nnewmtl c\nKd 1 0 0\n");
+    ImportedScene imported = import_scene(write("model.obj",
+                                                "mtllib model.mtl\n"
+                                                "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\n"
+                                                "vt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\n"
+                                                "usemtl a\nf 1/1 2/2 3/3\n"
+                                                "usemtl b\nf 2/2 4/4 3/3\n"
+                                                "usemtl c\nf 1/1 4/4 3/3\n"));
+    const scene::Scene& s = imported.scene;
+    EXPECT_TRUE(imported.warnings.empty()) << joined(imported.warnings);
+    ASSERT_EQ(s.textures.size(), 1u);
+    ASSERT_EQ(s.materials.size(), 4u);  // default, a, b, c
+    for (size_t i = 1; i < 4; ++i) {
+        const scene::Material& m = s.materials[i];
+        EXPECT_EQ(m.texture.index, m.name == "c" ? -1 : 0) << m.name;
+        if (m.name != "c") {
+            EXPECT_EQ(m.texture.file, (m_dir / "white.ppm").string()) << m.name;
+        }
+    }
+    EXPECT_EQ(s.textures[0].width(), 1);
 }
 
 }  // namespace

@@ -2,8 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/error.h"
@@ -662,6 +668,749 @@ TEST(LoadScene, MissingFileIsAnIoErrorNamingThePath) {
         EXPECT_EQ(std::string(e.what()),
                   "cannot open scene file \"" + path.string() + "\": no such file");
     }
+}
+
+
+// ---- textures ------------------------------------------------------------------------------
+
+namespace fs = std::filesystem;
+using scene::ColorSpace;
+using scene::TextureFilter;
+using scene::TextureWrap;
+
+/// Writes a binary PPM (P6, maxval 255); `rgb` holds width * height RGB triples, top row first.
+void write_ppm(const fs::path& path, int width, int height, const std::vector<uint8_t>& rgb) {
+    fs::create_directories(path.parent_path());
+    std::ofstream out(path, std::ios::binary);
+    out << "P6\n" << width << " " << height << "\n255\n";
+    out.write(reinterpret_cast<const char*>(rgb.data()), static_cast<std::streamsize>(rgb.size()));
+}
+
+void write_text(const fs::path& path, std::string_view text) {
+    fs::create_directories(path.parent_path());
+    std::ofstream out(path, std::ios::binary);
+    out << text;
+}
+
+std::string first_line(const std::string& s) { return s.substr(0, s.find('\n')); }
+
+void expect_color_near(const Color& got, const Color& want, const std::string& what = {}) {
+    EXPECT_NEAR(got.x, want.x, 1e-5f) << what;
+    EXPECT_NEAR(got.y, want.y, 1e-5f) << what;
+    EXPECT_NEAR(got.z, want.z, 1e-5f) << what;
+}
+
+/// Twice the signed area of the triangle's texture coordinates: > 0 when the texture is not
+/// mirrored on a counter-clockwise (front-facing) triangle.
+float uv_area2(const scene::Mesh& m, size_t t) {
+    Vec2 a = m.uvs[m.indices[3 * t]], b = m.uvs[m.indices[3 * t + 1]],
+         c = m.uvs[m.indices[3 * t + 2]];
+    return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+}
+
+/// A fresh folder per test under ILLUM_TEST_OUTPUT_DIR holding "t.ppm" (2 x 1: red, blue) and
+/// whatever else the test writes; scenes are parsed as "test.toml" in that folder.
+class SceneTomlTextures : public ::testing::Test {
+protected:
+    void SetUp() override {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        m_dir = fs::path(ILLUM_TEST_OUTPUT_DIR) / "scene_toml_test" / info->test_suite_name() /
+                info->name();
+        fs::remove_all(m_dir);
+        fs::create_directories(m_dir);
+        write_ppm(m_dir / "t.ppm", 2, 1, {255, 0, 0, 0, 0, 255});
+    }
+
+    /// A file in the folder as the loader names it: absolute and lexically normal.
+    std::string path(const std::string& name) const {
+        return (m_dir / name).lexically_normal().string();
+    }
+
+    Scene parse(std::string_view text, std::vector<Diagnostic>* warnings = nullptr,
+                const std::vector<KeyOverride>& overrides = {}) const {
+        if (overrides.empty()) return parse_scene(text, "test.toml", m_dir, warnings);
+        return parse_scene_with(text, "test.toml", m_dir, overrides, warnings);
+    }
+
+    std::vector<std::string> errors_of(std::string_view text,
+                                       const std::vector<KeyOverride>& overrides = {}) const {
+        std::vector<std::string> out;
+        try {
+            parse(text, nullptr, overrides);
+        } catch (const InputError& e) {
+            for (const Diagnostic& d : e.diagnostics()) out.push_back(d.to_string());
+        }
+        return out;
+    }
+
+    std::string error_of(std::string_view text,
+                         const std::vector<KeyOverride>& overrides = {}) const {
+        std::vector<std::string> errors = errors_of(text, overrides);
+        EXPECT_EQ(errors.size(), 1u) << ::testing::PrintToString(errors);
+        return errors.empty() ? std::string() : errors[0];
+    }
+
+    fs::path m_dir;
+};
+
+TEST_F(SceneTomlTextures, StringFormGetsTheDefaultsAndIsDecoded) {
+    // 3 x 2, top row red, green, blue; bottom row grey 128, black, white.
+    write_ppm(m_dir / "checker.ppm", 3, 2,
+              {255, 0, 0, 0, 255, 0, 0, 0, 255, 128, 128, 128, 0, 0, 0, 255, 255, 255});
+    Scene s = parse("[material.m]\ntexture = \"checker.ppm\"\n");
+    ASSERT_EQ(s.materials.size(), 2u);
+    EXPECT_FALSE(s.materials[0].texture.has_file());
+    EXPECT_EQ(s.materials[0].texture.index, -1);
+    const scene::TextureMap& tex = s.materials[1].texture;
+    EXPECT_EQ(tex.file, path("checker.ppm"));  // relative to the scene file's folder
+    EXPECT_EQ(tex.sampler.wrap_s, TextureWrap::Repeat);
+    EXPECT_EQ(tex.sampler.wrap_t, TextureWrap::Repeat);
+    EXPECT_EQ(tex.sampler.min_filter, TextureFilter::LinearMipmapLinear);
+    EXPECT_EQ(tex.sampler.mag_filter, TextureFilter::Linear);
+    EXPECT_EQ(tex.color_space, ColorSpace::Srgb);
+    EXPECT_EQ(tex.scale, Vec2(1.0f));
+    EXPECT_EQ(tex.offset, Vec2(0.0f));
+    EXPECT_EQ(tex.index, 0);
+
+    ASSERT_EQ(s.textures.size(), 1u);
+    const scene::Texture& t = s.textures[0];
+    EXPECT_EQ(t.width(), 3);
+    EXPECT_EQ(t.height(), 2);
+    EXPECT_EQ(t.levels.size(), 2u);  // 3 x 2, 1 x 1
+    // Row 0 is the image's bottom row; 8-bit values are sRGB-decoded:
+    // ((128 / 255 + 0.055) / 1.055)^2.4 = 0.21586.
+    expect_color_near(t.levels[0].at(0, 0), Color(0.21586f), "grey 128");
+    expect_color_near(t.levels[0].at(1, 0), Color(0.0f), "black");
+    expect_color_near(t.levels[0].at(2, 0), Color(1.0f), "white");
+    expect_color_near(t.levels[0].at(0, 1), Color(1, 0, 0), "red");
+    expect_color_near(t.levels[0].at(1, 1), Color(0, 1, 0), "green");
+    expect_color_near(t.levels[0].at(2, 1), Color(0, 0, 1), "blue");
+}
+
+TEST_F(SceneTomlTextures, TableFormReadsEveryKey) {
+    Scene s = parse(R"([material.m]
+texture = { file = "sub/../t.ppm", wrap = "mirrored_repeat", wrap_t = "clamp", min_filter = "nearest_mipmap_linear", mag_filter = "nearest", color_space = "linear", scale = [2, 0.5], offset = [0.25, -1] }
+[material.n]
+texture = { file = "t.ppm", wrap = "clamp", scale = 3 }
+)");
+    ASSERT_EQ(s.materials.size(), 3u);
+    const scene::TextureMap& m = s.materials[1].texture;
+    EXPECT_EQ(m.file, path("t.ppm"));
+    EXPECT_EQ(m.sampler.wrap_s, TextureWrap::MirroredRepeat);  // from wrap
+    EXPECT_EQ(m.sampler.wrap_t, TextureWrap::ClampToEdge);     // wrap_t wins over wrap
+    EXPECT_EQ(m.sampler.min_filter, TextureFilter::NearestMipmapLinear);
+    EXPECT_EQ(m.sampler.mag_filter, TextureFilter::Nearest);
+    EXPECT_EQ(m.color_space, ColorSpace::Linear);
+    EXPECT_EQ(m.scale, Vec2(2.0f, 0.5f));
+    EXPECT_EQ(m.offset, Vec2(0.25f, -1.0f));
+    const scene::TextureMap& n = s.materials[2].texture;
+    EXPECT_EQ(n.sampler.wrap_s, TextureWrap::ClampToEdge);
+    EXPECT_EQ(n.sampler.wrap_t, TextureWrap::ClampToEdge);
+    EXPECT_EQ(n.sampler.min_filter, TextureFilter::LinearMipmapLinear);
+    EXPECT_EQ(n.sampler.mag_filter, TextureFilter::Linear);
+    EXPECT_EQ(n.color_space, ColorSpace::Srgb);
+    EXPECT_EQ(n.scale, Vec2(3.0f));  // one number for both
+    EXPECT_EQ(n.offset, Vec2(0.0f));
+
+    // One file in two colour spaces: two textures.
+    ASSERT_EQ(s.textures.size(), 2u);
+    ASSERT_TRUE(m.loaded());
+    ASSERT_TRUE(n.loaded());
+    EXPECT_NE(m.index, n.index);
+    const scene::Texture& linear = s.textures[static_cast<size_t>(m.index)];
+    EXPECT_EQ(linear.width(), 2);
+    EXPECT_EQ(linear.height(), 1);
+    expect_color_near(linear.levels[0].at(0, 0), Color(1, 0, 0));
+    expect_color_near(linear.levels[0].at(1, 0), Color(0, 0, 1));
+}
+
+TEST_F(SceneTomlTextures, EveryWrapFilterAndColourSpaceName) {
+    const std::pair<const char*, TextureWrap> wraps[] = {{"repeat", TextureWrap::Repeat},
+                                                         {"clamp", TextureWrap::ClampToEdge},
+                                                         {"mirrored_repeat",
+                                                          TextureWrap::MirroredRepeat}};
+    for (const auto& [name, value] : wraps) {
+        SCOPED_TRACE(name);
+        Scene s = parse(std::string("[material.m]\ntexture = { file = \"t.ppm\", wrap_s = \"") +
+                        name + "\", wrap_t = \"" + name + "\" }\n");
+        EXPECT_EQ(s.materials[1].texture.sampler.wrap_s, value);
+        EXPECT_EQ(s.materials[1].texture.sampler.wrap_t, value);
+    }
+    const std::pair<const char*, TextureFilter> filters[] = {
+        {"nearest", TextureFilter::Nearest},
+        {"linear", TextureFilter::Linear},
+        {"nearest_mipmap_nearest", TextureFilter::NearestMipmapNearest},
+        {"linear_mipmap_nearest", TextureFilter::LinearMipmapNearest},
+        {"nearest_mipmap_linear", TextureFilter::NearestMipmapLinear},
+        {"linear_mipmap_linear", TextureFilter::LinearMipmapLinear}};
+    for (const auto& [name, value] : filters) {
+        SCOPED_TRACE(name);
+        Scene s = parse(std::string("[material.m]\ntexture = { file = \"t.ppm\", min_filter = \"") +
+                        name + "\" }\n");
+        EXPECT_EQ(s.materials[1].texture.sampler.min_filter, value);
+        if (value == TextureFilter::Nearest || value == TextureFilter::Linear) {
+            Scene mag = parse(
+                std::string("[material.m]\ntexture = { file = \"t.ppm\", mag_filter = \"") +
+                name + "\" }\n");
+            EXPECT_EQ(mag.materials[1].texture.sampler.mag_filter, value);
+        }
+    }
+    Scene srgb = parse("[material.m]\ntexture = { file = \"t.ppm\", color_space = \"srgb\" }\n");
+    EXPECT_EQ(srgb.materials[1].texture.color_space, ColorSpace::Srgb);
+    Scene linear =
+        parse("[material.m]\ntexture = { file = \"t.ppm\", color_space = \"linear\" }\n");
+    EXPECT_EQ(linear.materials[1].texture.color_space, ColorSpace::Linear);
+}
+
+TEST_F(SceneTomlTextures, MaterialsNamingOneFileShareOneTexture) {
+    Scene s = parse(R"([material.a]
+texture = "t.ppm"
+[material.b]
+texture = { file = "./t.ppm", wrap = "clamp" }
+[material.c]
+texture = "sub/../t.ppm"
+[material.plain]
+[material.default]
+texture = "t.ppm"
+)");
+    ASSERT_EQ(s.materials.size(), 5u);  // default, a, b, c, plain
+    ASSERT_EQ(s.textures.size(), 1u);
+    for (size_t i : {0, 1, 2, 3}) {
+        EXPECT_EQ(s.materials[i].texture.file, path("t.ppm")) << s.materials[i].name;
+        EXPECT_EQ(s.materials[i].texture.index, 0) << s.materials[i].name;
+    }
+    EXPECT_EQ(s.materials[4].name, "plain");
+    EXPECT_EQ(s.materials[4].texture.index, -1);
+    // Sharing the image does not share the sampler.
+    EXPECT_EQ(s.materials[2].texture.sampler.wrap_s, TextureWrap::ClampToEdge);
+    EXPECT_EQ(s.materials[1].texture.sampler.wrap_s, TextureWrap::Repeat);
+}
+
+TEST_F(SceneTomlTextures, OneFileInTwoColourSpacesIsTwoTextures) {
+    write_ppm(m_dir / "grey.ppm", 1, 1, {51, 51, 51});  // 0.2
+    Scene s = parse(R"([material.a]
+texture = "grey.ppm"
+[material.b]
+texture = { file = "grey.ppm", color_space = "linear" }
+[material.c]
+texture = { file = "grey.ppm", color_space = "srgb" }
+)");
+    ASSERT_EQ(s.textures.size(), 2u);
+    const scene::TextureMap& a = s.materials[1].texture;
+    const scene::TextureMap& b = s.materials[2].texture;
+    const scene::TextureMap& c = s.materials[3].texture;
+    ASSERT_TRUE(a.loaded() && b.loaded() && c.loaded());
+    EXPECT_NE(a.index, b.index);
+    EXPECT_EQ(a.index, c.index);
+    // ((0.2 + 0.055) / 1.055)^2.4 = 0.033105
+    expect_color_near(s.textures[static_cast<size_t>(a.index)].levels[0].at(0, 0),
+                      Color(0.033105f), "srgb");
+    expect_color_near(s.textures[static_cast<size_t>(b.index)].levels[0].at(0, 0), Color(0.2f),
+                      "linear");
+}
+
+TEST_F(SceneTomlTextures, SubTableForm) {
+    Scene s = parse(R"([material.m]
+diffuse = 1
+[material.m.texture]
+file = "t.ppm"
+wrap_s = "clamp"
+min_filter = "nearest"
+color_space = "linear"
+offset = [0.5, 0.25]
+)");
+    ASSERT_EQ(s.materials.size(), 2u);  // "texture" is not a material
+    const scene::Material& m = s.materials[1];
+    EXPECT_EQ(m.name, "m");
+    EXPECT_EQ(m.diffuse, Color(1.0f));
+    EXPECT_EQ(m.texture.file, path("t.ppm"));
+    EXPECT_EQ(m.texture.sampler.wrap_s, TextureWrap::ClampToEdge);
+    EXPECT_EQ(m.texture.sampler.wrap_t, TextureWrap::Repeat);
+    EXPECT_EQ(m.texture.sampler.min_filter, TextureFilter::Nearest);
+    EXPECT_EQ(m.texture.sampler.mag_filter, TextureFilter::Linear);
+    EXPECT_EQ(m.texture.color_space, ColorSpace::Linear);
+    EXPECT_EQ(m.texture.scale, Vec2(1.0f));
+    EXPECT_EQ(m.texture.offset, Vec2(0.5f, 0.25f));
+    EXPECT_EQ(m.texture.index, 0);
+    ASSERT_EQ(s.textures.size(), 1u);
+    EXPECT_EQ(s.textures[0].width(), 2);
+}
+
+// ---- texture errors --------------------------------------------------------------------------
+
+TEST_F(SceneTomlTextures, MissingTextureFileIsAnErrorNamingThePath) {
+    EXPECT_EQ(error_of("[material.m]\ntexture = \"nope.png\"\n"),
+              "test.toml:2:11: error: material.m.texture: cannot read '" + path("nope.png") +
+                  "': No such file or directory\n"
+                  "    texture = \"nope.png\"\n"
+                  "              ^");
+    EXPECT_EQ(first_line(error_of("[material.default]\ntexture = \"img/nope.png\"\n")),
+              "test.toml:2:11: error: material.default.texture: cannot read '" +
+                  path("img/nope.png") + "': No such file or directory");
+    EXPECT_EQ(first_line(error_of(
+                  "[material.m]\ntexture = { file = \"nope.png\", wrap = \"clamp\" }\n")),
+              "test.toml:2:20: error: material.m.texture: cannot read '" + path("nope.png") +
+                  "': No such file or directory");
+    // Table forms: at the `file` value, where the name is.
+    EXPECT_EQ(first_line(error_of("[material.m.texture]\nfile = \"nope.png\"\n")),
+              "test.toml:2:8: error: material.m.texture: cannot read '" + path("nope.png") +
+                  "': No such file or directory");
+    // Every material naming the missing file gets its error, also one no object uses.
+    std::vector<std::string> errors =
+        errors_of("[material.a]\ntexture = \"nope.png\"\n[material.b]\ntexture = \"nope.png\"\n");
+    ASSERT_EQ(errors.size(), 2u) << ::testing::PrintToString(errors);
+    EXPECT_EQ(first_line(errors[1]), "test.toml:4:11: error: material.b.texture: cannot read '" +
+                                         path("nope.png") + "': No such file or directory");
+}
+
+TEST_F(SceneTomlTextures, CorruptTextureFileIsAnError) {
+    write_text(m_dir / "text.png", "this is not a PNG\n");
+    write_text(m_dir / "empty.ppm", "");
+    fs::create_directories(m_dir / "folder.png");
+    for (const char* name : {"text.png", "empty.ppm", "folder.png"}) {
+        SCOPED_TRACE(name);
+        std::string e = first_line(
+            error_of(std::string("[material.m]\ntexture = \"") + name + "\"\n"));
+        std::string prefix = "test.toml:2:11: error: material.m.texture: cannot read '" +
+                             path(name) + "': ";
+        EXPECT_EQ(e.substr(0, prefix.size()), prefix) << e;
+        EXPECT_GT(e.size(), prefix.size()) << "no reason given: " << e;
+    }
+}
+
+TEST_F(SceneTomlTextures, TextureValueErrors) {
+    EXPECT_EQ(error_of("[material.m]\ntexture = 5\n"),
+              "test.toml:2:11: error: material.m.texture: expected a file name or a table "
+              "({ file = ... }), got an integer\n"
+              "    texture = 5\n"
+              "              ^");
+    EXPECT_EQ(first_line(error_of("[material.m]\ntexture = [\"t.ppm\"]\n")),
+              "test.toml:2:11: error: material.m.texture: expected a file name or a table "
+              "({ file = ... }), got an array");
+    EXPECT_EQ(first_line(error_of("[material.m]\ntexture = \"\"\n")),
+              "test.toml:2:11: error: material.m.texture: empty file name");
+    EXPECT_EQ(first_line(error_of("[material.m]\ntexture = { wrap = \"clamp\" }\n")),
+              "test.toml:2:11: error: material.m.texture: missing key \"file\"");
+    EXPECT_EQ(first_line(error_of("[material.m.texture]\nwrap = \"clamp\"\n")),
+              "test.toml:1:1: error: material.m.texture: missing key \"file\"");
+    EXPECT_EQ(first_line(error_of("[material.m]\ntexture = { file = 3 }\n")),
+              "test.toml:2:20: error: material.m.texture.file: expected a string, got an "
+              "integer");
+    EXPECT_EQ(error_of("[material.m]\ntexture = { file = \"t.ppm\", wrapp = \"clamp\" }\n"),
+              "test.toml:2:29: error: unknown key \"wrapp\" in material.m.texture (did you mean "
+              "\"wrap\"?)\n"
+              "    texture = { file = \"t.ppm\", wrapp = \"clamp\" }\n"
+              "                                ^");
+    EXPECT_EQ(first_line(error_of(
+                  "[material.m]\ntexture = { file = \"t.ppm\", sampler = \"nearest\" }\n")),
+              "test.toml:2:29: error: unknown key \"sampler\" in material.m.texture; expected "
+              "one of: file, wrap, wrap_s, wrap_t, min_filter, mag_filter, color_space, scale, "
+              "offset");
+    std::vector<std::string> errors = errors_of(
+        "[material.m]\ntexture = { file = \"t.ppm\", scale = [1, \"x\"], offset = [0, inf] }\n");
+    ASSERT_EQ(errors.size(), 2u) << ::testing::PrintToString(errors);
+    EXPECT_EQ(first_line(errors[0]),
+              "test.toml:2:41: error: material.m.texture.scale[1]: expected a number, got a "
+              "string");
+    EXPECT_EQ(first_line(errors[1]),
+              "test.toml:2:60: error: material.m.texture.offset[1]: inf is not a finite number");
+}
+
+TEST_F(SceneTomlTextures, TextureEnumAndShapeErrorsInFileOrder) {
+    std::vector<std::string> errors = errors_of(R"([material.m.texture]
+file = "t.ppm"
+wrap = "clamped"
+wrap_s = "mirror"
+wrap_t = 0
+min_filter = "bilinear"
+mag_filter = "linear_mipmap_linear"
+color_space = "sRGB"
+scale = [1, 2, 3]
+offset = 0.5
+)");
+    ASSERT_EQ(errors.size(), 8u) << ::testing::PrintToString(errors);
+    const char* expected[] = {
+        "test.toml:3:8: error: material.m.texture.wrap: unknown value \"clamped\" (did you "
+        "mean \"clamp\"?); expected one of: repeat, clamp, mirrored_repeat",
+        "test.toml:4:10: error: material.m.texture.wrap_s: unknown value \"mirror\"; expected "
+        "one of: repeat, clamp, mirrored_repeat",
+        "test.toml:5:10: error: material.m.texture.wrap_t: expected a string (one of: repeat, "
+        "clamp, mirrored_repeat), got an integer",
+        "test.toml:6:14: error: material.m.texture.min_filter: unknown value \"bilinear\" (did "
+        "you mean \"linear\"?); expected one of: nearest, linear, nearest_mipmap_nearest, "
+        "linear_mipmap_nearest, nearest_mipmap_linear, linear_mipmap_linear",
+        // A mipmap filter is no magnification filter (as in OpenGL).
+        "test.toml:7:14: error: material.m.texture.mag_filter: unknown value "
+        "\"linear_mipmap_linear\"; expected one of: nearest, linear",
+        // Names are exact, lower case.
+        "test.toml:8:15: error: material.m.texture.color_space: unknown value \"sRGB\"; "
+        "expected one of: srgb, linear",
+        "test.toml:9:9: error: material.m.texture.scale: expected a number or an array of 2 "
+        "numbers, got 3 values",
+        "test.toml:10:10: error: material.m.texture.offset: expected an array of 2 numbers, got "
+        "a floating-point number",
+    };
+    for (size_t i = 0; i < std::size(expected); ++i) EXPECT_EQ(first_line(errors[i]), expected[i]);
+}
+
+// Bug: stb_image 2.27 ignores a short read of PNM pixel data, so a truncated PPM loads with
+// uninitialised texels instead of failing (src/io/texture_io.cpp does not check the size).
+TEST_F(SceneTomlTextures, TruncatedPpmIsAnError) {
+    write_text(m_dir / "short.ppm", std::string("P6\n2 2\n255\n") + "abc");  // 9 bytes short
+    std::string e = first_line(error_of("[material.m]\ntexture = \"short.ppm\"\n"));
+    std::string prefix =
+        "test.toml:2:11: error: material.m.texture: cannot read '" + path("short.ppm") + "': ";
+    EXPECT_EQ(e.substr(0, prefix.size()), prefix) << e;
+}
+
+// Bug: parse_scene_with promises override errors at the override's origin and text; a missing
+// file set by an override of the `file` key is reported at the scene file's `texture` table,
+// whose source line shows the file's (good) name.
+TEST_F(SceneTomlTextures, MissingFileFromAnOverrideOfFileNamesTheOverride) {
+    std::string e = error_of("[material.m]\ntexture = { file = \"t.ppm\" }\n",
+                             {{"material.m.texture.file", "nope.png"}});
+    EXPECT_EQ(e.rfind("override: error: ", 0), 0u) << e;
+    EXPECT_NE(e.find("cannot read '" + path("nope.png") + "'"), std::string::npos) << e;
+}
+
+// Bug: `texture = ""` is an error, `texture = { file = "" }` is silently no texture.
+TEST_F(SceneTomlTextures, EmptyFileNameInTableFormIsAnError) {
+    std::vector<std::string> errors = errors_of("[material.m]\ntexture = { file = \"\" }\n");
+    ASSERT_EQ(errors.size(), 1u) << ::testing::PrintToString(errors);
+    EXPECT_NE(errors[0].find("empty file name"), std::string::npos) << errors[0];
+}
+
+// ---- textures and meshes ---------------------------------------------------------------------
+
+TEST_F(SceneTomlTextures, TexturedMaterialOnMeshWithoutTexCoordsWarns) {
+    write_text(m_dir / "flat.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    std::vector<Diagnostic> warnings;
+    Scene s = parse(R"([material.m]
+texture = "t.ppm"
+[[object]]
+shape = "mesh"
+file = "flat.obj"
+material = "m"
+[[object]]
+shape = "cube"
+material = "m"
+[[object]]
+shape = "mesh"
+file = "flat.obj"
+[[object]]
+shape = "sphere"
+material = "m"
+)",
+                    &warnings);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_EQ(warnings[0].to_string(),
+              "test.toml:3:1: warning: object[0]: material \"m\" has a texture, but this mesh has "
+              "no texture coordinates; it is drawn untextured\n"
+              "    [[object]]\n"
+              "    ^");
+    EXPECT_FALSE(s.objects[0].mesh.has_uvs());
+    EXPECT_TRUE(s.objects[1].mesh.has_uvs());
+    EXPECT_EQ(s.materials[1].texture.index, 0);  // still loaded, for the cube and sphere
+}
+
+/// A one-triangle OBJ with texture coordinates whose MTL material "painted" has `map_Kd`.
+void write_textured_obj(const fs::path& obj, const std::string& map_kd) {
+    write_text(obj,
+               "mtllib " + obj.stem().string() + ".mtl\n"
+               "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
+               "usemtl painted\nf 1/1 2/2 3/3\n");
+    write_text(obj.parent_path() / (obj.stem().string() + ".mtl"),
+               "newmtl painted\nKd 1 1 1\nmap_Kd " + map_kd + "\n");
+}
+
+TEST_F(SceneTomlTextures, MissingModelTextureIsAWarning) {
+    write_textured_obj(m_dir / "model.obj", "missing.png");
+    std::vector<Diagnostic> warnings;
+    Scene s = parse(R"([[object]]
+name = "thing"
+shape = "mesh"
+file = "model.obj"
+[[object]]
+shape = "mesh"
+file = "model.obj"
+)",
+                    &warnings);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_EQ(warnings[0].to_string(),
+              "test.toml:4:8: warning: object[0].file: material \"thing\": cannot read '" +
+                  path("missing.png") +
+                  "': No such file or directory; drawn without its texture\n"
+                  "    file = \"model.obj\"\n"
+                  "           ^");
+    ASSERT_EQ(s.materials.size(), 2u);
+    EXPECT_EQ(s.objects[0].material, 1u);
+    EXPECT_EQ(s.objects[1].material, 1u);
+    EXPECT_EQ(s.materials[1].texture.file, path("missing.png"));
+    EXPECT_EQ(s.materials[1].texture.index, -1);
+    EXPECT_TRUE(s.textures.empty());
+    // The object naming its own material does not use the model's, so it is not loaded at all.
+    std::vector<Diagnostic> none;
+    Scene own = parse(
+        "[[object]]\nshape = \"mesh\"\nfile = \"model.obj\"\nmaterial = \"default\"\n", &none);
+    EXPECT_TRUE(none.empty()) << none[0].to_string();
+    EXPECT_TRUE(own.textures.empty());
+}
+
+TEST_F(SceneTomlTextures, ModelTexturesResolveAgainstTheModelsFolder) {
+    write_ppm(m_dir / "models/tex/wood.ppm", 1, 2, {10, 20, 30, 40, 50, 60});
+    write_textured_obj(m_dir / "models/box.obj", "tex/wood.ppm");
+    std::vector<Diagnostic> warnings;
+    Scene s = parse(R"([material.s]
+texture = "models/tex/wood.ppm"
+[[object]]
+shape = "mesh"
+file = "models/box.obj"
+)",
+                    &warnings);
+    EXPECT_TRUE(warnings.empty()) << warnings[0].to_string();
+    ASSERT_EQ(s.materials.size(), 3u);  // default, s, the model's
+    EXPECT_EQ(s.objects[0].material, 2u);
+    EXPECT_EQ(s.materials[2].texture.file, path("models/tex/wood.ppm"));
+    // The same file from the scene and from the model: one texture.
+    ASSERT_EQ(s.textures.size(), 1u);
+    EXPECT_EQ(s.materials[1].texture.index, 0);
+    EXPECT_EQ(s.materials[2].texture.index, 0);
+    EXPECT_EQ(s.textures[0].width(), 1);
+    EXPECT_EQ(s.textures[0].height(), 2);
+    ASSERT_EQ(s.objects[0].mesh.uvs.size(), 3u);
+}
+
+TEST_F(SceneTomlTextures, ObjectsSharingAMeshFileEachGetTheWholeMesh) {
+    write_text(m_dir / "quad.obj",
+               "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+               "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+               "f 1/1 2/2 3/3\nf 1/1 3/3 4/4\n");
+    Scene s = parse(R"([[object]]
+shape = "mesh"
+file = "quad.obj"
+[[object]]
+shape = "cube"
+[[object]]
+shape = "mesh"
+file = "./quad.obj"
+translate = [1, 0, 0]
+[[object]]
+shape = "mesh"
+file = "sub/../quad.obj"
+)");
+    ASSERT_EQ(s.objects.size(), 4u);
+    for (size_t i : {0, 2, 3}) {
+        SCOPED_TRACE(i);
+        const scene::Mesh& m = s.objects[i].mesh;
+        ASSERT_EQ(m.triangle_count(), 2u);
+        ASSERT_EQ(m.vertex_count(), 4u);
+        ASSERT_EQ(m.uvs.size(), 4u);
+        EXPECT_EQ(m.normals.size(), 4u);
+        // Corners in file order: 1 2 3, 1 3 4; s = x and t = y here.
+        const Vec3 v[] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+        for (size_t k = 0; k < 6; ++k) {
+            EXPECT_EQ(m.positions[m.indices[k]], v[k]) << k;
+            EXPECT_EQ(m.uvs[m.indices[k]], Vec2(v[k].x, v[k].y)) << k;
+        }
+    }
+}
+
+TEST_F(SceneTomlTextures, CreaseSplitsKeepTextureCoordinates) {
+    // Two faces at 90° sharing the edge from vertex 1 to vertex 3, with one texture coordinate
+    // each there: a crease angle of 30° duplicates both shared vertices.
+    write_text(m_dir / "fold.obj",
+               "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
+               "vt 0.25 0.5\nvt 1 0\nvt 0.75 0.125\nvt 0 1\n"
+               "f 1/1 2/2 3/3\nf 1/1 3/3 4/4\n");
+    Scene s = parse(R"([[object]]
+shape = "mesh"
+file = "fold.obj"
+normals = "average"
+crease_angle = 30
+[[object]]
+shape = "mesh"
+file = "fold.obj"
+normals = "average"
+)");
+    const Vec2 uv[] = {{0.25f, 0.5f}, {1, 0},        {0.75f, 0.125f},
+                       {0.25f, 0.5f}, {0.75f, 0.125f}, {0, 1}};
+    const scene::Mesh& creased = s.objects[0].mesh;
+    ASSERT_EQ(creased.vertex_count(), 6u);  // 4 + 2 copies
+    ASSERT_EQ(creased.uvs.size(), 6u);
+    ASSERT_EQ(creased.normals.size(), 6u);
+    ASSERT_EQ(creased.indices.size(), 6u);
+    for (size_t k = 0; k < 6; ++k) {
+        EXPECT_EQ(creased.uvs[creased.indices[k]], uv[k]) << k;
+        EXPECT_EQ(creased.normals[creased.indices[k]], k < 3 ? Vec3(0, 0, 1) : Vec3(1, 0, 0))
+            << k;
+    }
+    const scene::Mesh& smooth = s.objects[1].mesh;  // crease angle 180: nothing split
+    ASSERT_EQ(smooth.vertex_count(), 4u);
+    ASSERT_EQ(smooth.uvs.size(), 4u);
+    for (size_t k = 0; k < 6; ++k) EXPECT_EQ(smooth.uvs[smooth.indices[k]], uv[k]) << k;
+}
+
+TEST(SceneToml, CreaseSplitsOfBuiltInShapesKeepTextureCoordinates) {
+    Scene s = parse(R"([[object]]
+shape = "cube"
+normals = "average"
+crease_angle = 30
+[[object]]
+shape = "sphere"
+stacks = 2
+slices = 4
+normals = "average"
+crease_angle = 30
+)");
+    const scene::Mesh& cube = s.objects[0].mesh;
+    EXPECT_EQ(cube.uvs.size(), cube.positions.size());
+    EXPECT_EQ(cube.normals.size(), cube.positions.size());
+    // An octahedron: faces 70.5° apart, so every face is its own fan and the ring vertices
+    // (each used by up to 4 faces) are duplicated.
+    const scene::Mesh& sphere = s.objects[1].mesh;
+    ASSERT_EQ(sphere.triangle_count(), 8u);
+    EXPECT_GT(sphere.vertex_count(), 15u);  // (2 + 1) rings of (4 + 1) vertices before
+    ASSERT_EQ(sphere.uvs.size(), sphere.positions.size());
+    // Corner uvs as make_sphere lays them out: first the 4 triangles at the +y pole
+    // (ring 1, j), (ring 1, j + 1), (pole, j + 1); then the 4 at the -y pole
+    // (ring 1, j), (pole, j), (ring 1, j + 1); s = j / 4, t = 1, 0.5, 0 from +y to -y.
+    std::vector<Vec2> expected;
+    for (int j = 0; j < 4; ++j) {
+        float s0 = static_cast<float>(j) / 4, s1 = static_cast<float>(j + 1) / 4;
+        expected.insert(expected.end(), {{s0, 0.5f}, {s1, 0.5f}, {s1, 1.0f}});
+    }
+    for (int j = 0; j < 4; ++j) {
+        float s0 = static_cast<float>(j) / 4, s1 = static_cast<float>(j + 1) / 4;
+        expected.insert(expected.end(), {{s0, 0.5f}, {s0, 0.0f}, {s1, 0.5f}});
+    }
+    for (size_t k = 0; k < expected.size(); ++k) {
+        EXPECT_EQ(sphere.uvs[sphere.indices[k]], expected[k]) << "corner " << k;
+    }
+}
+
+TEST(SceneToml, BuiltInShapesHaveTextureCoordinates) {
+    Scene s = parse(R"([[object]]
+shape = "plane"
+[[object]]
+shape = "sphere"
+radius = 2
+stacks = 3
+slices = 5
+[[object]]
+shape = "cube"
+)");
+    const scene::Mesh& plane = s.objects[0].mesh;
+    ASSERT_EQ(plane.uvs.size(), plane.positions.size());
+    for (size_t i = 0; i < plane.positions.size(); ++i) {
+        const Vec3& p = plane.positions[i];
+        // (-1, 0, 1) -> (0, 0), (1, 0, 1) -> (1, 0), (1, 0, -1) -> (1, 1), (-1, 0, -1) -> (0, 1)
+        EXPECT_EQ(plane.uvs[i], Vec2((p.x + 1) / 2, (1 - p.z) / 2)) << to_string(p);
+    }
+    const scene::Mesh& sphere = s.objects[1].mesh;
+    ASSERT_EQ(sphere.uvs.size(), sphere.positions.size());
+    for (size_t i = 0; i < sphere.positions.size(); ++i) {
+        const Vec3& p = sphere.positions[i];
+        const Vec2& uv = sphere.uvs[i];
+        // t = 0 at the -y pole, 1 at the +y pole, by the polar angle.
+        EXPECT_NEAR(uv.y, 1.0f - std::acos(std::clamp(p.y / 2, -1.0f, 1.0f)) / pi, 1e-5f)
+            << to_string(p);
+        if (std::hypot(p.x, p.z) < 1e-3f) continue;  // a pole: any s
+        // s from the +z seam towards +x.
+        float phi = std::atan2(p.x, p.z);
+        if (phi < -1e-4f) phi += 2 * pi;
+        float s_expected = phi / (2 * pi);
+        bool on_seam = std::abs(s_expected) < 1e-5f || std::abs(s_expected - 1) < 1e-5f;
+        if (on_seam) {
+            EXPECT_TRUE(uv.x == 0.0f || uv.x == 1.0f) << to_string(p) << " " << to_string(uv);
+        } else {
+            EXPECT_NEAR(uv.x, s_expected, 1e-5f) << to_string(p);
+        }
+    }
+    const scene::Mesh& cube = s.objects[2].mesh;
+    ASSERT_EQ(cube.uvs.size(), cube.positions.size());
+    for (const Vec2& uv : cube.uvs) {
+        EXPECT_TRUE((uv.x == 0 || uv.x == 1) && (uv.y == 0 || uv.y == 1)) << to_string(uv);
+    }
+    // Each face holds the whole texture once (uv area 1 over its triangles), and no triangle
+    // of any shape shows its texture mirrored.
+    std::vector<std::pair<Vec3, float>> face_area;
+    for (size_t t = 0; t < cube.triangle_count(); ++t) {
+        Vec3 n = cube.face_normal(t);
+        auto it = std::find_if(face_area.begin(), face_area.end(),
+                               [&](const auto& f) { return glm::length(f.first - n) < 1e-5f; });
+        if (it == face_area.end()) it = face_area.insert(face_area.end(), {n, 0.0f});
+        it->second += uv_area2(cube, t) / 2;
+    }
+    ASSERT_EQ(face_area.size(), 6u);
+    for (const auto& [n, area] : face_area) EXPECT_EQ(area, 1.0f) << to_string(n);
+    for (const scene::Object& o : s.objects) {
+        for (size_t t = 0; t < o.mesh.triangle_count(); ++t) {
+            EXPECT_GT(uv_area2(o.mesh, t), 0.0f)
+                << "triangle " << t << " of " << o.mesh.to_string();
+        }
+    }
+}
+
+// ---- overrides of texture keys ---------------------------------------------------------------
+
+TEST_F(SceneTomlTextures, OverridesReachTextureKeys) {
+    const char* sub_table = R"([material.m]
+[material.m.texture]
+file = "t.ppm"
+wrap = "clamp"
+)";
+    Scene s = parse(sub_table, nullptr,
+                    {{"material.m.texture.min_filter", "nearest"},
+                     {"material.m.texture.scale", "[2, 4]"}});
+    const scene::TextureMap& t = s.materials[1].texture;
+    EXPECT_EQ(t.sampler.min_filter, TextureFilter::Nearest);
+    EXPECT_EQ(t.scale, Vec2(2.0f, 4.0f));
+    EXPECT_EQ(t.sampler.wrap_s, TextureWrap::ClampToEdge);  // the file's, untouched
+    EXPECT_EQ(t.index, 0);
+
+    // An inline table is a table too.
+    Scene inline_table = parse("[material.m]\ntexture = { file = \"t.ppm\" }\n", nullptr,
+                               {{"material.m.texture.color_space", "linear"}});
+    EXPECT_EQ(inline_table.materials[1].texture.color_space, ColorSpace::Linear);
+
+    // The whole texture, in either form.
+    Scene whole = parse("[material.m]\ntexture = \"missing.png\"\n", nullptr,
+                        {{"material.m.texture",
+                          "{ file = \"t.ppm\", wrap_t = \"mirrored_repeat\" }"}});
+    EXPECT_EQ(whole.materials[1].texture.file, path("t.ppm"));
+    EXPECT_EQ(whole.materials[1].texture.sampler.wrap_t, TextureWrap::MirroredRepeat);
+    EXPECT_EQ(whole.materials[1].texture.index, 0);
+
+    // `texture` as a bare key: every material of the file.
+    Scene bare = parse("[material.a]\n[material.b]\n", nullptr, {{"texture", "t.ppm"}});
+    ASSERT_EQ(bare.materials.size(), 3u);
+    EXPECT_FALSE(bare.materials[0].texture.has_file());  // default: not in the file
+    EXPECT_EQ(bare.materials[1].texture.index, 0);
+    EXPECT_EQ(bare.materials[2].texture.index, 0);
+    EXPECT_EQ(bare.textures.size(), 1u);
+}
+
+TEST_F(SceneTomlTextures, OverrideErrorsInTextureKeys) {
+    EXPECT_EQ(error_of("[material.m.texture]\nfile = \"t.ppm\"\n",
+                       {{"material.m.texture.wrap_s", "bogus"}}),
+              "override: error: material.m.texture.wrap_s: unknown value \"bogus\"; expected one "
+              "of: repeat, clamp, mirrored_repeat\n"
+              "    material.m.texture.wrap_s = bogus\n"
+              "    " + std::string(28, ' ') + "^");
+    // A string texture has no sub-keys.
+    EXPECT_EQ(error_of("[material.m]\ntexture = \"t.ppm\"\n",
+                       {{"material.m.texture.wrap", "clamp"}}),
+              "override: error: material.m.texture.wrap: material.m.texture is a string, not a "
+              "table");
+    EXPECT_EQ(first_line(error_of("[material.m.texture]\nfile = \"t.ppm\"\n",
+                                  {{"material.m.texture.filter", "nearest"}})),
+              "override: error: unknown key \"filter\" in material.m.texture (did you mean "
+              "\"file\"?)");
+    // A missing file set by an override names the path.
+    std::string e = error_of("[material.m]\ntexture = \"t.ppm\"\n",
+                             {{"material.m.texture", "\"nope.png\""}});
+    EXPECT_EQ(first_line(e), "override: error: material.m.texture: cannot read '" +
+                                 path("nope.png") + "': No such file or directory");
 }
 
 }  // namespace

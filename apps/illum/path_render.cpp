@@ -1,0 +1,168 @@
+#include "path_render.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+
+#include "common.h"
+#include "image/tonemap.h"
+#include "io/image_io.h"
+#include "trace/path.h"
+#include "trace/trace_scene.h"
+
+namespace illum::cli {
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+
+extern "C" void on_sigint(int) {
+    g_stop = 1;
+    // A second Ctrl-C kills the process as usual.
+    std::signal(SIGINT, SIG_DFL);
+}
+
+std::string lower_ext(const std::filesystem::path& p) {
+    std::string e = p.extension().string();
+    for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return e;
+}
+
+void write_output(const image::Image& linear, const std::filesystem::path& out,
+                  const scene::Scene& scene, const PathCliOptions& o) {
+    std::string ext = lower_ext(out);
+    if (ext == ".png") {
+        image::ToneMap tm = image::tone_map_from_string(o.tonemap).value_or(image::ToneMap::None);
+        io::write_image(image::tone_mapped(linear, tm, o.exposure), out, scene.image.encoding);
+    } else {
+        io::write_image(linear, out, scene.image.encoding);  // linear radiance
+    }
+}
+
+std::string format_count(double n) {
+    if (n >= 1e9) return fmt::format("{:.2f}G", n / 1e9);
+    if (n >= 1e6) return fmt::format("{:.2f}M", n / 1e6);
+    if (n >= 1e3) return fmt::format("{:.1f}k", n / 1e3);
+    return fmt::format("{:.0f}", n);
+}
+
+}  // namespace
+
+void add_path_options(CLI::App& cmd, PathCliOptions& o) {
+    const char* group = "Path tracer (--renderer path)";
+    cmd.add_option("--spp", o.spp, "Samples per pixel; 0 = as many as --time-limit allows")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str()
+        ->group(group);
+    cmd.add_option("--seed", o.seed, "Seed of the sample sequence")->capture_default_str()->group(group);
+    cmd.add_option("--time-limit", o.time_limit,
+                   "Stop after this many seconds (between passes); 0 = no limit")
+        ->check(CLI::NonNegativeNumber)
+        ->group(group);
+    cmd.add_option("--checkpoint", o.checkpoint,
+                   "Write the image so far every K seconds (atomically); 0 = only at the end")
+        ->check(CLI::NonNegativeNumber)
+        ->group(group);
+    cmd.add_option("--filter", o.filter, "Pixel filter: box (1 pixel), tent (radius 1), gaussian")
+        ->check(CLI::IsMember({"box", "tent", "gaussian"}))
+        ->capture_default_str()
+        ->group(group);
+    cmd.add_option("--exposure", o.exposure, "PNG only: scale by 2^EXPOSURE before tone mapping")
+        ->capture_default_str()
+        ->group(group);
+    cmd.add_option("--tonemap", o.tonemap, "PNG only: none (clip), reinhard or aces")
+        ->check(CLI::IsMember({"none", "reinhard", "aces"}))
+        ->capture_default_str()
+        ->group(group);
+    cmd.add_option("--sampler", o.sampler,
+                   "Sample sequence: sobol (Owen-scrambled, the default) or independent")
+        ->check(CLI::IsMember({"sobol", "independent"}))
+        ->capture_default_str()
+        ->group(group);
+}
+
+void run_path_render(const scene::Scene& scene, const std::filesystem::path& out,
+                     const PathCliOptions& o, int threads) {
+    using clock = std::chrono::steady_clock;
+    if (o.spp == 0 && !(o.time_limit > 0.0))
+        throw UsageError("--spp 0 needs a --time-limit");
+    std::string ext = lower_ext(out);
+    if (ext != ".png" && ext != ".pfm" && ext != ".exr")
+        throw UsageError(fmt::format("-o {}: the path tracer writes .png, .pfm or .exr", out.string()));
+
+    trace::TraceScene ts(scene);
+    trace::PathOptions options;
+    options.spp = o.spp;
+    options.seed = o.seed;
+    options.time_limit = o.time_limit;
+    options.max_depth = scene.render.max_depth;
+    options.filter = trace::pixel_filter_from_string(o.filter).value_or(trace::PixelFilter::Box);
+    options.sequence = o.sampler == "independent" ? SampleSequence::Independent
+                                                  : SampleSequence::Sobol;
+    options.threads = threads;
+    options.stop = &g_stop;
+
+    const bool tty = ::isatty(::fileno(stderr)) != 0;
+    auto last_write = clock::now();
+    auto last_line = clock::now();
+    bool printed_bar = false;
+    options.on_pass = [&](const trace::PathProgress& p, const trace::Film& film) {
+        auto now = clock::now();
+        if (o.checkpoint > 0.0 &&
+            std::chrono::duration<double>(now - last_write).count() >= o.checkpoint) {
+            write_output(film.image(), out, scene, o);
+            last_write = now;
+        }
+        double fraction = p.spp_target > 0 ? static_cast<double>(p.spp_done) / p.spp_target
+                          : o.time_limit > 0.0 ? std::min(1.0, p.elapsed / o.time_limit)
+                                               : 0.0;
+        std::string left = p.remaining >= 0.0 ? fmt::format("{:.1f} s left", p.remaining) : "";
+        std::string spp = p.spp_target > 0 ? fmt::format("{}/{} spp", p.spp_done, p.spp_target)
+                                           : fmt::format("{} spp", p.spp_done);
+        if (tty) {
+            constexpr int bar_width = 30;
+            int filled = static_cast<int>(fraction * bar_width);
+            fmt::print(stderr, "\r[{}{}] {:3.0f}% {}  {} samples/s  {:.1f} s  {}   ",
+                       std::string(static_cast<size_t>(filled), '#'),
+                       std::string(static_cast<size_t>(bar_width - filled), ' '), 100.0 * fraction,
+                       spp, format_count(p.samples_per_second), p.elapsed, left);
+            printed_bar = true;
+        } else if (std::chrono::duration<double>(now - last_line).count() >= 1.0) {
+            fmt::print(stderr, "illum: path {} ({:.0f}%), {} samples/s, {:.1f} s, {}\n", spp,
+                       100.0 * fraction, format_count(p.samples_per_second), p.elapsed, left);
+            last_line = now;
+        }
+    };
+
+    g_stop = 0;
+    auto previous = std::signal(SIGINT, on_sigint);
+    trace::PathResult result;
+    try {
+        result = trace::render_path(ts, options);
+    } catch (...) {
+        std::signal(SIGINT, previous);
+        throw;
+    }
+    std::signal(SIGINT, previous);
+    if (printed_bar) fmt::print(stderr, "\n");
+
+    write_output(result.film.image(), out, scene, o);
+    const trace::PathStats& s = result.stats;
+    if (s.nonfinite_samples > 0) {
+        fmt::print(stderr, "illum: warning: {} samples were NaN or infinite; counted as 0\n",
+                   s.nonfinite_samples);
+    }
+    fmt::print(stderr,
+               "illum: path tracer: {} spp{}, {} paths/s, {} rays/s, {:.3f} s, seed {}, filter "
+               "{}, max_depth {}\n",
+               s.spp, s.stopped ? " (stopped by Ctrl-C)" : s.timed_out ? " (time limit)" : "",
+               format_count(static_cast<double>(s.paths) / std::max(s.seconds, 1e-9)),
+               format_count(static_cast<double>(s.rays) / std::max(s.seconds, 1e-9)), s.seconds,
+               o.seed, o.filter, options.max_depth);
+}
+
+}  // namespace illum::cli

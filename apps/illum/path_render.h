@@ -1,0 +1,33 @@
+// `illum render --renderer path`: the path tracer's options and its progressive render loop
+// (progress on stderr, checkpoints, Ctrl-C), kept apart from render_command.cpp.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <string>
+
+#include "scene/scene.h"
+
+namespace illum::cli {
+
+struct PathCliOptions {
+    int spp = 64;
+    uint32_t seed = 0;
+    double time_limit = 0.0;  ///< seconds; 0 = none
+    double checkpoint = 0.0;  ///< seconds between writes of the image so far; 0 = never
+    std::string filter = "box";
+    float exposure = 0.0f;  ///< stops, PNG only
+    std::string tonemap = "none";
+    std::string sampler = "sobol";
+};
+
+/// Adds --spp --seed --time-limit --checkpoint --filter --exposure --tonemap --sampler.
+void add_path_options(CLI::App& cmd, PathCliOptions& options);
+
+/// Renders `scene` with the path tracer and writes `out` (.exr/.pfm linear, .png tone-mapped
+/// and sRGB-encoded as the scene's encoding says). Prints progress and a summary to stderr.
+void run_path_render(const scene::Scene& scene, const std::filesystem::path& out,
+                     const PathCliOptions& options, int threads);
+
+}  // namespace illum::cli

@@ -1,0 +1,249 @@
+// The Whitted scene (examples/whitted/whitted.toml, 1920x1080, one ray per pixel) against its
+// peers, in the same run (issue 4, item 7):
+//   process/illum    `illum render examples/whitted/whitted.toml --renderer whitted` as a
+//                    child process: the whole process (load, build, render, PNG write);
+//   process/povray   ../shared/peers/povray/run.sh noaa 1920 1080 (POV-Ray 3.7, 2 threads,
+//                    whole process), skipped with a message when povray is not installed;
+//   rays/illum       render_whitted on an already built TraceScene: all rays it traces
+//                    (camera, reflected, refracted, shadow) per second;
+//   rays/embree      Embree's raw rtcIntersect1 on the same Embree scene, on the same camera
+//                    rays (the limit illum's intersection calls can reach).
+// Each runs 5 times, repetitions randomly interleaved; ratios compare medians.
+//
+//   build-trace/bench/whitted_bench
+//   ILLUM_BENCH_THREADS=1 build-trace/bench/whitted_bench   (default 2 threads, as POV-Ray's)
+#include <benchmark/benchmark.h>
+#include <embree3/rtcore.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include "io/scene_toml.h"
+#include "trace/trace_scene.h"
+#include "trace/whitted.h"
+
+namespace {
+
+using namespace illum;
+
+int bench_threads() {
+    const char* t = std::getenv("ILLUM_BENCH_THREADS");
+    return t != nullptr && std::atoi(t) > 0 ? std::atoi(t) : 2;
+}
+
+const std::string scene_file = ILLUM_SOURCE_DIR "/examples/whitted/whitted.toml";
+
+std::string povray_script() {
+    const char* env = std::getenv("ILLUM_POVRAY_RUN");
+    return env != nullptr ? env : ILLUM_SOURCE_DIR "/../shared/peers/povray/run.sh";
+}
+
+std::filesystem::path out_dir() {
+    auto dir = std::filesystem::temp_directory_path() / "illum-whitted-bench";
+    std::filesystem::create_directories(dir);
+    return dir;
+}
+
+double wall_seconds_of(const std::string& command) {
+    auto t0 = std::chrono::steady_clock::now();
+    int rc = std::system(command.c_str());
+    auto t1 = std::chrono::steady_clock::now();
+    if (rc != 0) return -1.0;
+    return std::chrono::duration<double>(t1 - t0).count();
+}
+
+void run_process(benchmark::State& state, const std::string& command) {
+    for (auto _ : state) {
+        double s = wall_seconds_of(command);
+        if (s < 0) {
+            state.SkipWithError(("command failed: " + command).c_str());
+            return;
+        }
+        state.SetIterationTime(s);
+    }
+}
+
+void bm_process_illum(benchmark::State& state) {
+    std::string cmd = std::string(ILLUM_CLI) + " render " + scene_file +
+                      " --renderer whitted --threads " + std::to_string(bench_threads()) +
+                      " -o " + (out_dir() / "illum.png").string() + " 2>/dev/null";
+    run_process(state, cmd);
+}
+
+void bm_process_povray(benchmark::State& state) {
+    if (std::system("command -v povray >/dev/null 2>&1") != 0) {
+        state.SkipWithError("povray is not installed (bash scripts/install-peers.sh): skipped");
+        return;
+    }
+    if (bench_threads() != 2) {
+        state.SkipWithError("run.sh always uses 2 threads (+WT2): set ILLUM_BENCH_THREADS=2");
+        return;
+    }
+    std::string cmd = "bash " + povray_script() + " noaa 1920 1080 " +
+                      (out_dir() / "povray.png").string() + " >/dev/null 2>&1";
+    run_process(state, cmd);
+}
+
+/// The scene and its Embree scene, built once for the in-process benchmarks.
+struct Loaded {
+    scene::Scene scene;
+    std::unique_ptr<trace::TraceScene> ts;
+};
+Loaded& loaded() {
+    static Loaded l = [] {
+        Loaded x;
+        x.scene = io::load_scene(scene_file);
+        x.ts = std::make_unique<trace::TraceScene>(x.scene);
+        return x;
+    }();
+    return l;
+}
+
+void bm_rays_illum(benchmark::State& state) {
+    Loaded& l = loaded();
+    trace::WhittedOptions options{bench_threads(), 1};
+    trace::render_whitted(*l.ts, options);  // warm-up
+    uint64_t rays = 0;
+    for (auto _ : state) {
+        trace::WhittedStats stats;
+        benchmark::DoNotOptimize(trace::render_whitted(*l.ts, options, &stats));
+        rays += stats.total();
+    }
+    state.counters["rays/s"] = benchmark::Counter(double(rays), benchmark::Counter::kIsRate);
+}
+
+void bm_rays_embree(benchmark::State& state) {
+    Loaded& l = loaded();
+    const scene::Scene& s = l.scene;
+    const int w = s.image.width, h = s.image.height;
+    trace::CameraRays camera(s.camera, w, h);
+    RTCScene rtc = l.ts->rtc_scene();
+    tbb::task_arena arena(bench_threads());
+    std::atomic<uint64_t> hits{0};
+    auto pass = [&] {
+        arena.execute([&] {
+            tbb::parallel_for(tbb::blocked_range<int>(0, h, 16), [&](const tbb::blocked_range<int>& r) {
+                uint64_t n = 0;
+                RTCIntersectContext ctx;
+                rtcInitIntersectContext(&ctx);
+                for (int y = r.begin(); y < r.end(); ++y) {
+                    for (int x = 0; x < w; ++x) {
+                        Ray ray = camera.ray({float(x) + 0.5f, float(y) + 0.5f});
+                        RTCRayHit rh;
+                        rh.ray.org_x = ray.origin.x, rh.ray.org_y = ray.origin.y,
+                        rh.ray.org_z = ray.origin.z;
+                        rh.ray.dir_x = ray.direction.x, rh.ray.dir_y = ray.direction.y,
+                        rh.ray.dir_z = ray.direction.z;
+                        rh.ray.tnear = ray.tmin, rh.ray.tfar = ray.tmax;
+                        rh.ray.time = 0, rh.ray.mask = ~0u, rh.ray.id = 0, rh.ray.flags = 0;
+                        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+                        rtcIntersect1(rtc, &ctx, &rh);
+                        n += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+                    }
+                }
+                hits += n;
+            });
+        });
+    };
+    pass();  // warm-up
+    uint64_t rays = 0;
+    for (auto _ : state) {
+        pass();
+        rays += uint64_t(w) * uint64_t(h);
+    }
+    benchmark::DoNotOptimize(hits.load());
+    state.counters["rays/s"] = benchmark::Counter(double(rays), benchmark::Counter::kIsRate);
+}
+
+using Run = benchmark::BenchmarkReporter::Run;
+
+/// The console output, then illum / POV-Ray process time and illum / Embree ray rate.
+class RatioReporter : public benchmark::ConsoleReporter {
+public:
+    void ReportRuns(const std::vector<Run>& runs) override {
+        for (const Run& run : runs) {
+            bool use = run.run_type == Run::RT_Aggregate ? run.aggregate_name == "median"
+                                                         : run.repetitions <= 1;
+            if (run.error_occurred || !use) continue;
+            std::string name = run.benchmark_name();
+            name = name.substr(0, name.find("/min_time"));
+            name = name.substr(0, name.find("/iterations"));
+            name = name.substr(0, name.find("/repeats"));
+            name = name.substr(0, name.find("/manual_time"));
+            name = name.substr(0, name.find("/real_time"));
+            name = name.substr(0, name.find("_median"));
+            m_seconds[name] = run.GetAdjustedRealTime() / 1e3;  // milliseconds
+            auto it = run.counters.find("rays/s");
+            if (it != run.counters.end()) m_rate[name] = it->second.value;
+        }
+        ConsoleReporter::ReportRuns(runs);
+    }
+    void Finalize() override {
+        ConsoleReporter::Finalize();
+        std::printf("\nWhitted scene 1920x1080, %d threads, medians of the same run:\n",
+                    bench_threads());
+        auto illum = m_seconds.find("process/illum"), pov = m_seconds.find("process/povray");
+        if (illum != m_seconds.end() && pov != m_seconds.end()) {
+            std::printf("  whole process: illum %.3f s, POV-Ray %.3f s, ratio %.3f (target <= 0.33)\n",
+                        illum->second, pov->second, illum->second / pov->second);
+        } else {
+            std::printf("  whole process: POV-Ray not measured (not installed?)\n");
+        }
+        auto ri = m_rate.find("rays/illum"), re = m_rate.find("rays/embree");
+        if (ri != m_rate.end() && re != m_rate.end()) {
+            std::printf("  rays: illum %.2f M/s (all Whitted rays), Embree rtcIntersect1 %.2f M/s "
+                        "(camera rays), ratio %.0f %% (target >= 70 %%)\n",
+                        ri->second / 1e6, re->second / 1e6, 100.0 * ri->second / re->second);
+        }
+    }
+
+private:
+    std::map<std::string, double> m_seconds, m_rate;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    benchmark::RegisterBenchmark("process/illum", bm_process_illum)
+        ->Unit(benchmark::kMillisecond)
+        ->UseManualTime()
+        ->Iterations(1);
+    benchmark::RegisterBenchmark("process/povray", bm_process_povray)
+        ->Unit(benchmark::kMillisecond)
+        ->UseManualTime()
+        ->Iterations(1);
+    benchmark::RegisterBenchmark("rays/illum", bm_rays_illum)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime()
+        ->Iterations(2);
+    benchmark::RegisterBenchmark("rays/embree", bm_rays_embree)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime()
+        ->Iterations(5);
+    std::vector<char*> args(argv, argv + argc);
+    bool has_repetitions = false;
+    for (char* a : args) has_repetitions |= std::string(a).rfind("--benchmark_repetitions", 0) == 0;
+    std::string repetitions = "--benchmark_repetitions=5";
+    std::string interleave = "--benchmark_enable_random_interleaving=true";
+    if (!has_repetitions) {
+        args.push_back(repetitions.data());
+        args.push_back(interleave.data());
+    }
+    argc = static_cast<int>(args.size());
+    argv = args.data();
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    RatioReporter reporter;
+    benchmark::RunSpecifiedBenchmarks(&reporter);
+    benchmark::Shutdown();
+    return 0;
+}

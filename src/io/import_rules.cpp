@@ -1,0 +1,104 @@
+#include "io/import_rules.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <system_error>
+
+namespace illum::io::rules {
+
+namespace fs = std::filesystem;
+
+bool is_degenerate(const Vec3& a, const Vec3& b, const Vec3& c) {
+    if (a == b || b == c || a == c) return true;
+    double ux = double{b.x} - a.x, uy = double{b.y} - a.y, uz = double{b.z} - a.z;
+    double vx = double{c.x} - a.x, vy = double{c.y} - a.y, vz = double{c.z} - a.z;
+    return uy * vz - uz * vy == 0.0 && uz * vx - ux * vz == 0.0 && ux * vy - uy * vx == 0.0;
+}
+
+std::string dropped_note(size_t degenerate) {
+    if (degenerate == 0) return {};
+    return fmt::format(" ({} degenerate triangle{} dropped)", degenerate,
+                       degenerate == 1 ? "" : "s");
+}
+
+std::string resolve_model_file(std::string name, const fs::path& model) {
+    auto resolve = [&](const std::string& n) {
+        fs::path p(n);
+        return p.is_absolute() ? n : (model.parent_path() / p).lexically_normal().string();
+    };
+    std::string resolved = resolve(name);
+    std::error_code ec;
+    if (name.find('\\') != std::string::npos && !fs::exists(resolved, ec)) {
+        std::replace(name.begin(), name.end(), '\\', '/');
+        resolved = resolve(name);
+    }
+    return resolved;
+}
+
+namespace {
+
+std::optional<Color> finite(const std::optional<Color>& c) {
+    if (c && std::isfinite(c->x) && std::isfinite(c->y) && std::isfinite(c->z)) return c;
+    return std::nullopt;
+}
+
+std::optional<float> finite(const std::optional<float>& x) {
+    if (x && std::isfinite(*x)) return x;
+    return std::nullopt;
+}
+
+}  // namespace
+
+void apply_classic_material(const ClassicMaterialKeys& keys, scene::Material& out) {
+    if (auto c = finite(keys.ambient)) out.ambient = *c;
+    if (auto c = finite(keys.diffuse)) out.diffuse = *c;
+    if (auto c = finite(keys.specular)) out.specular = *c;
+    if (auto c = finite(keys.emission)) out.emission = *c;
+    // MTL's Ns is the Phong exponent itself (0..1000), so it is kept as it is.
+    if (auto s = finite(keys.shininess); s && *s >= 0.0f) out.shininess = *s;
+    if (auto ior = finite(keys.ior); ior && *ior > 0.0f) out.ior = *ior;
+    // The MTL specification has d only; Tr (1 - d, from other programs) counts without a d.
+    if (auto d = finite(keys.dissolve)) {
+        out.opacity = std::clamp(*d, 0.0f, 1.0f);
+    } else if (auto tr = finite(keys.transparency)) {
+        out.opacity = std::clamp(1.0f - *tr, 0.0f, 1.0f);
+    }
+    out.texture.file = keys.texture;
+    if (keys.illum) {
+        out.illum_model = *keys.illum;
+        apply_illum(out.illum_model, out, finite(keys.transmission_filter).value_or(Color(1.0f)));
+    }
+}
+
+void apply_illum(int illum, scene::Material& out, Color transmission_filter) {
+    switch (illum) {
+        case 0:  // colour on, ambient off: the constant colour Kd, unlit
+            out.emission = out.diffuse;
+            out.ambient = out.diffuse = out.specular = Color(0.0f);
+            break;
+        case 1:  // colour on, ambient on: no highlight
+            out.specular = Color(0.0f);
+            break;
+        case 3:  // reflection on, ray trace on
+        case 5:  // + Fresnel
+        case 8:  // reflection on, ray trace off
+            out.reflectivity = out.specular;
+            break;
+        case 4:  // glass on (transparency from d), ray-traced reflection
+        case 9:  // glass on, reflection without ray tracing
+            out.reflectivity = out.specular;
+            out.transmission = Color(1.0f - out.opacity);
+            break;
+        case 6:  // refraction on (through Tf, with Ni)
+        case 7:  // + Fresnel
+            out.reflectivity = out.specular;
+            out.transmission = transmission_filter;
+            break;
+        default:  // 2: highlight on; 10: shadows on invisible surfaces; others: as given
+            break;
+    }
+}
+
+}  // namespace illum::io::rules

@@ -1,0 +1,62 @@
+// Rules that every mesh reader of the io layer applies in the same way (the assimp path in
+// mesh_import.cpp and illum's own OBJ reader, obj.cpp): one place for each, so that a model
+// converted from one format to another imports the same. Internal to illum_io; the rules are
+// documented for users in docs/import.md.
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "core/color.h"
+#include "core/math.h"
+#include "scene/material.h"
+
+namespace illum::io::rules {
+
+// ---- Triangles ---------------------------------------------------------------------------
+
+/// Zero area: two corners at one position, or three collinear corners. The cross product is
+/// taken in double, where the products of floats are exact, so "zero" means zero.
+bool is_degenerate(const Vec3& a, const Vec3& b, const Vec3& c);
+
+/// " (N degenerate triangles dropped)", or "" for none: the tail of "has no triangles".
+std::string dropped_note(size_t degenerate);
+
+// ---- Files named inside model files -------------------------------------------------------
+
+/// A file named inside `model` (a texture, an MTL library) as the loader can open it:
+/// relative names are resolved against the model's folder. Files written on Windows name
+/// them with backslashes (".\wood.jpg"): where the name as written is not there, the
+/// backslashes are read as the folder separators they are.
+std::string resolve_model_file(std::string name, const std::filesystem::path& model);
+
+// ---- Classic (Phong) materials ------------------------------------------------------------
+
+/// What a format says about a classic material, each key only when the file gives it: MTL's
+/// keys by their MTL names, or what assimp maps from other formats. Non-finite values count
+/// as not given.
+struct ClassicMaterialKeys {
+    std::optional<Color> ambient;   ///< Ka
+    std::optional<Color> diffuse;   ///< Kd
+    std::optional<Color> specular;  ///< Ks
+    std::optional<Color> emission;  ///< Ke
+    std::optional<float> shininess;  ///< Ns: the Phong exponent itself, kept as it is (>= 0)
+    std::optional<float> ior;        ///< Ni (> 0)
+    std::optional<float> dissolve;   ///< d, or another format's opacity
+    std::optional<float> transparency;  ///< Tr: opacity = 1 - Tr, only without a d
+    std::optional<Color> transmission_filter;  ///< Tf, for illum 6 and 7 (1 1 1 when absent)
+    std::optional<int> illum;  ///< MTL illum 0..10
+    std::string texture;       ///< map_Kd (or the format's diffuse texture), already resolved
+};
+
+/// Sets `out`'s fields from the keys given; what the file leaves out keeps `out`'s value
+/// (OpenGL's defaults for a fresh scene::Material). illum is applied last (apply_illum).
+void apply_classic_material(const ClassicMaterialKeys& keys, scene::Material& out);
+
+/// MTL's illum 0..10 (the MTL specification's table, docs/import.md), applied after the
+/// colours and the opacity are set.
+void apply_illum(int illum, scene::Material& out, Color transmission_filter);
+
+}  // namespace illum::io::rules

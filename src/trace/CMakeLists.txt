@@ -1,0 +1,6 @@
+# The ray tracers on Embree 3 (ARCHITECTURE.md: core, scene, shading, Embree, oneTBB).
+add_library(illum_trace trace_scene.cpp whitted.cpp whitted_explain.cpp)
+target_link_libraries(illum_trace PUBLIC illum_scene illum_shading illum_image
+  PRIVATE embree TBB::tbb fmt::fmt)
+# No errno from math functions: lets sqrt compile to a single instruction.
+target_compile_options(illum_trace PRIVATE -fno-math-errno)

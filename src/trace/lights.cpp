@@ -1,0 +1,178 @@
+#include "trace/lights.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/warp.h"
+#include "shading/bsdf.h"
+
+namespace illum::trace {
+
+namespace {
+
+float bounding_radius(const TraceScene& ts) {
+    Vec3 lo(std::numeric_limits<float>::infinity());
+    Vec3 hi(-std::numeric_limits<float>::infinity());
+    for (size_t o = 0; o < ts.object_count(); ++o) {
+        for (const Vec3& p : ts.mesh(o).positions) {
+            if (!is_finite(p)) continue;
+            lo = glm::min(lo, p);
+            hi = glm::max(hi, p);
+        }
+    }
+    if (!(lo.x <= hi.x)) return 1.0f;
+    return std::max(1e-3f, 0.5f * glm::length(hi - lo));
+}
+
+}  // namespace
+
+LightSampler::LightSampler(const TraceScene& ts) {
+    const scene::Scene& scene = ts.scene();
+    std::vector<float> power;
+    m_first_triangle.assign(ts.object_count(), -1);
+    for (size_t o = 0; o < ts.object_count(); ++o) {
+        const scene::Object& object = scene.objects[o];
+        const scene::Material& m = scene.materials[object.material];
+        Color le = glm::max(m.emission, Color(0.0f));
+        if (!(shading::channel_mean(le) > 0.0f) || !is_finite(le)) continue;
+        if (ts.sphere(o) != nullptr) continue;  // analytic: found by BSDF sampling only
+        const WorldMesh& mesh = ts.mesh(o);
+        if (mesh.triangle_count() == 0) continue;
+        m_first_triangle[o] = static_cast<int64_t>(m_triangles.size());
+        for (size_t t = 0; t < mesh.triangle_count(); ++t) {
+            Vec3 p0 = mesh.positions[mesh.indices[3 * t]];
+            Vec3 p1 = mesh.positions[mesh.indices[3 * t + 1]];
+            Vec3 p2 = mesh.positions[mesh.indices[3 * t + 2]];
+            Triangle tri;
+            tri.p0 = p0;
+            tri.e1 = p1 - p0;
+            tri.e2 = p2 - p0;
+            Vec3 c = glm::cross(tri.e1, tri.e2);
+            float len = glm::length(c);
+            tri.area = 0.5f * len;
+            bool ok = std::isfinite(len) && len > 0.0f;
+            tri.normal = ok ? c / len : Vec3(0.0f, 0.0f, 1.0f);
+            if (!ok) tri.area = 0.0f;
+            tri.le = le;
+            m_triangles.push_back(tri);
+            // Power of a one-sided Lambertian emitter: pi * area * Le.
+            power.push_back(pi * tri.area * shading::channel_mean(le));
+        }
+    }
+    float radius = bounding_radius(ts);
+    for (const scene::Light& light : scene.lights) {
+        DeltaLight d{};
+        Color intensity = pi * glm::max(light.diffuse, Color(0.0f));
+        if (!(shading::channel_mean(intensity) > 0.0f) || !is_finite(intensity)) continue;
+        d.directional = light.is_directional();
+        d.intensity = intensity;
+        if (d.directional) {
+            Vec3 dir = Vec3(light.position);
+            if (!(glm::length(dir) > 0.0f)) continue;
+            d.position = glm::normalize(dir);
+        } else {
+            d.position = Vec3(light.position) / light.position.w;
+            if (!is_finite(d.position)) continue;
+        }
+        d.spot = light.is_spot();
+        if (d.spot) {
+            d.spot_direction = glm::normalize(light.spot_direction);
+            d.spot_exponent = light.spot_exponent;
+            d.cos_cutoff = std::cos(radians(light.spot_cutoff));
+        }
+        float mean = shading::channel_mean(intensity);
+        float p = d.directional ? pi * radius * radius * mean
+                  : d.spot      ? two_pi * (1.0f - d.cos_cutoff) * mean
+                                : 4.0f * pi * mean;
+        m_deltas.push_back(d);
+        power.push_back(p);
+    }
+    double total = 0.0;
+    for (float p : power) total += p;
+    if (!(total > 0.0)) {
+        m_triangles.clear();
+        m_deltas.clear();
+        m_first_triangle.assign(ts.object_count(), -1);
+        return;
+    }
+    m_cdf.resize(power.size());
+    m_probability.resize(power.size());
+    double running = 0.0;
+    for (size_t i = 0; i < power.size(); ++i) {
+        m_probability[i] = static_cast<float>(power[i] / total);
+        running += power[i];
+        m_cdf[i] = static_cast<float>(running / total);
+    }
+    m_cdf.back() = 1.0f;
+}
+
+std::optional<LightSample> LightSampler::sample(const Vec3& p, Vec2 u) const {
+    if (m_cdf.empty()) return std::nullopt;
+    // The light is chosen with u.x, which is then stretched back to [0, 1) inside the chosen
+    // entry's interval: one stratified 2D sample stays stratified over all emitters together
+    // (a quad's two triangles are not sampled independently).
+    size_t i = static_cast<size_t>(std::upper_bound(m_cdf.begin(), m_cdf.end(), u.x) -
+                                   m_cdf.begin());
+    i = std::min(i, m_cdf.size() - 1);
+    float p_select = m_probability[i];
+    if (!(p_select > 0.0f)) return std::nullopt;
+    float lo = i > 0 ? m_cdf[i - 1] : 0.0f;
+    u.x = std::clamp((u.x - lo) / p_select, 0.0f, 0x1.fffffep-1f);
+    LightSample s;
+    if (i < m_triangles.size()) {
+        const Triangle& tri = m_triangles[i];
+        Vec2 b = square_to_uniform_triangle(u);
+        s.point = tri.p0 + b.x * tri.e1 + b.y * tri.e2;
+        s.normal = tri.normal;
+        Vec3 d = s.point - p;
+        float dist2 = glm::dot(d, d);
+        if (!(dist2 > 0.0f)) return std::nullopt;
+        s.distance = std::sqrt(dist2);
+        s.wi = d / s.distance;
+        float cos_light = -glm::dot(s.wi, tri.normal);
+        if (cos_light <= 0.0f) return std::nullopt;  // the back side emits nothing
+        // Area density 1 / A to solid angle: d^2 / cos.
+        s.pdf = p_select * dist2 / (tri.area * cos_light);
+        s.li = tri.le;
+        return s;
+    }
+    const DeltaLight& d = m_deltas[i - m_triangles.size()];
+    s.delta = true;
+    s.pdf = p_select;
+    if (d.directional) {
+        s.wi = d.position;
+        s.distance = std::numeric_limits<float>::infinity();
+        s.li = d.intensity;
+        return s;
+    }
+    Vec3 to_light = d.position - p;
+    float dist2 = glm::dot(to_light, to_light);
+    if (!(dist2 > 0.0f)) return std::nullopt;
+    s.distance = std::sqrt(dist2);
+    s.wi = to_light / s.distance;
+    s.point = d.position;
+    float spot = 1.0f;
+    if (d.spot) {
+        float c = std::max(0.0f, -glm::dot(s.wi, d.spot_direction));
+        if (c < d.cos_cutoff) return std::nullopt;
+        spot = std::pow(c, d.spot_exponent);
+    }
+    s.li = d.intensity * (spot / dist2);
+    return s;
+}
+
+float LightSampler::pdf(uint32_t object, uint32_t primitive, const Vec3& p,
+                        const Vec3& light_point, const Vec3& light_normal) const {
+    if (!is_sampled_emitter(object)) return 0.0f;
+    size_t i = static_cast<size_t>(m_first_triangle[object]) + primitive;
+    if (i >= m_triangles.size()) return 0.0f;
+    const Triangle& tri = m_triangles[i];
+    Vec3 d = light_point - p;
+    float dist2 = glm::dot(d, d);
+    float cos_light = std::abs(glm::dot(d, light_normal)) / std::sqrt(dist2);
+    if (!(cos_light > 0.0f) || !(tri.area > 0.0f)) return 0.0f;
+    return m_probability[i] * dist2 / (tri.area * cos_light);
+}
+
+}  // namespace illum::trace

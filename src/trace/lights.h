@@ -1,0 +1,96 @@
+// Light sampling for the path tracer: emissive triangles as area lights, and the scene's
+// OpenGL lights as delta lights with radiometric meaning (docs/path-tracing.md).
+//
+// Area lights: every triangle of a mesh object whose material has emission > 0 emits the
+// constant radiance Le = emission from its FRONT side only (counter-clockwise winding seen from
+// the front; SurfaceHit::front_face), in every direction of that side. Sampled uniformly by
+// area on the triangle (Heitz's area-preserving square-to-triangle map) after choosing the
+// triangle by its power pi * area * mean(Le). Emissive analytic spheres are not sampled (their
+// emission is found by BSDF sampling only, with full weight).
+//
+// Delta lights, from OpenGL's record (scene/light.h), mapped so that a Lambertian surface lit
+// head-on by a directional light has the radiance kd * Ld of OpenGL's diffuse term:
+//   point (w != 0):   intensity I = pi * Ld [W/sr]; irradiance I cos / d^2 (inverse square)
+//   spot:             I = pi * Ld * spot factor (OpenGL's c^spot_exponent inside the cut-off)
+//   directional:      irradiance E = pi * Ld on a surface facing the light
+// La (ambient) has no place in a physically based model and is ignored, as is the global
+// ambient; Ls is ignored (one light has one intensity; OpenGL's separate specular colour is a
+// shading trick); constant/linear/quadratic attenuation is ignored in favour of 1 / d^2.
+// Delta lights are chosen with probability proportional to their power: 4 pi mean(I) for
+// points, 2 pi (1 - cos cutoff) mean(I) for spots, pi R^2 mean(E) for directional lights (R =
+// the radius of the scene's bounding sphere).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "core/color.h"
+#include "core/math.h"
+#include "trace/trace_scene.h"
+
+namespace illum::trace {
+
+/// A sampled point on a light, seen from a shading point.
+struct LightSample {
+    Vec3 wi{0.0f};        ///< unit direction from the shading point towards the light
+    float distance = 0.0f;  ///< to the light point; infinity for directional lights
+    /// What arrives along wi: the radiance Le for area lights; for delta lights the irradiance
+    /// on a surface facing the light (I / d^2, or E), so contribution = f |cos| Li / pdf.
+    Color li{0.0f};
+    /// Solid-angle pdf of wi (choice of the light included) for area lights; for delta lights
+    /// the discrete probability of choosing the light.
+    float pdf = 0.0f;
+    bool delta = false;
+    Vec3 point{0.0f};   ///< the point on the light (area and point/spot lights)
+    Vec3 normal{0.0f};  ///< the light's front normal at `point` (area lights)
+};
+
+class LightSampler {
+public:
+    explicit LightSampler(const TraceScene& scene);
+
+    bool empty() const { return m_cdf.empty(); }
+    size_t area_light_count() const { return m_triangles.size(); }
+    size_t delta_light_count() const { return m_deltas.size(); }
+
+    /// One light sample for the shading point p: u.x chooses the light (by power) and, stretched
+    /// back to [0, 1) within the light's share, u is the point on it (so that one stratified 2D
+    /// sample stays stratified over all emitters). Nothing when there are no lights, when p sees
+    /// the back of the chosen area light, or when the light gives nothing at p.
+    std::optional<LightSample> sample(const Vec3& p, Vec2 u) const;
+
+    /// Whether hits on `object` are area lights that sample() can choose (for MIS).
+    bool is_sampled_emitter(uint32_t object) const {
+        return object < m_first_triangle.size() && m_first_triangle[object] >= 0;
+    }
+    /// The solid-angle pdf with which sample() from p would produce the point `light_point`
+    /// (front normal `light_normal`) on triangle `primitive` of `object`; 0 if not sampled.
+    float pdf(uint32_t object, uint32_t primitive, const Vec3& p, const Vec3& light_point,
+              const Vec3& light_normal) const;
+
+private:
+    struct Triangle {
+        Vec3 p0, e1, e2;  ///< p0 and the edges p1 - p0, p2 - p0
+        Vec3 normal;      ///< unit, front side
+        float area;
+        Color le;
+    };
+    struct DeltaLight {
+        bool directional;
+        Vec3 position;   ///< point, or unit direction towards the light
+        Color intensity;  ///< I (point, spot) or E (directional)
+        bool spot;
+        Vec3 spot_direction;
+        float spot_exponent, cos_cutoff;
+    };
+
+    std::vector<Triangle> m_triangles;
+    std::vector<DeltaLight> m_deltas;
+    std::vector<int64_t> m_first_triangle;  ///< per object: index of its first triangle, or -1
+    /// Cumulative selection probabilities: triangles first, then delta lights; back() = 1.
+    std::vector<float> m_cdf;
+    std::vector<float> m_probability;  ///< per entry of m_cdf
+};
+
+}  // namespace illum::trace

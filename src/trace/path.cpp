@@ -1,0 +1,323 @@
+#include "trace/path.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "core/frame.h"
+#include "core/ray.h"
+#include "shading/bsdf.h"
+#include "trace/lights.h"
+
+namespace illum::trace {
+
+namespace {
+
+constexpr int tile_size = 16;
+/// Dimension pairs per path vertex: light choice and point, BSDF direction, (lobe choice,
+/// Russian roulette).
+constexpr uint32_t pairs_per_vertex = 3;
+constexpr uint32_t camera_pairs = 1;  // the film point inside the pixel
+
+struct Counters {
+    uint64_t rays = 0;
+    uint64_t shadow_rays = 0;
+    uint64_t nonfinite = 0;
+};
+
+struct ObjectTexture {
+    const scene::Texture* texture = nullptr;
+    const scene::TextureMap* map = nullptr;
+};
+
+inline float power_heuristic(float a, float b) {
+    float a2 = a * a;
+    float b2 = b * b;
+    return a2 + b2 > 0.0f ? a2 / (a2 + b2) : 0.0f;
+}
+
+inline float max_channel(const Color& c) { return std::max({c.x, c.y, c.z}); }
+
+class Integrator {
+public:
+    Integrator(const TraceScene& ts, const PathOptions& options)
+        : m_ts(ts), m_scene(ts.scene()), m_options(options), m_lights(ts) {
+        m_background = m_scene.image.background;
+        m_bsdfs.reserve(m_scene.materials.size());
+        for (const scene::Material& m : m_scene.materials) {
+            m_bsdfs.push_back(shading::bsdf_from_material(m, m_scene.render.model));
+        }
+        m_textures.resize(m_scene.objects.size());
+        for (size_t o = 0; o < m_scene.objects.size(); ++o) {
+            const scene::Object& object = m_scene.objects[o];
+            const scene::TextureMap& map = m_scene.materials[object.material].texture;
+            bool has_uvs = o < ts.object_count() && !ts.mesh(o).uvs.empty();
+            bool sphere = o < ts.object_count() && ts.sphere(o) != nullptr;
+            if (map.loaded() && (has_uvs || sphere) &&
+                static_cast<size_t>(map.index) < m_scene.textures.size()) {
+                m_textures[o] = {&m_scene.textures[static_cast<size_t>(map.index)], &map};
+            }
+        }
+    }
+
+    /// The radiance arriving along `ray` (one path), with the sample stream positioned after
+    /// the camera's dimensions.
+    Color radiance(Ray ray, SampleStream& rng, Counters& counters) const {
+        const bool use_light = m_options.strategy != PathStrategy::BsdfOnly;
+        const bool use_bsdf_emission = m_options.strategy != PathStrategy::LightOnly;
+        const bool mis = m_options.strategy == PathStrategy::Mis;
+        Color l(0.0f);
+        Color beta(1.0f);
+        float eta_scale = 1.0f;
+        bool prev_delta = true;  // the camera ray counts as a delta "bounce"
+        float prev_pdf = 0.0f;
+        Vec3 prev_p(0.0f);
+        for (int segment = 1;; ++segment) {
+            ++counters.rays;
+            std::optional<SurfaceHit> hit = m_ts.intersect(ray);
+            if (!hit) {
+                l += beta * m_background;
+                break;
+            }
+            const scene::Material& material = m_scene.materials[hit->material];
+            // Emission: front faces only.
+            if (hit->front_face && (material.emission.x > 0.0f || material.emission.y > 0.0f ||
+                                    material.emission.z > 0.0f || !is_finite(material.emission))) {
+                bool sampled = use_light && m_lights.is_sampled_emitter(hit->object);
+                if (prev_delta || !sampled) {
+                    l += beta * material.emission;
+                } else if (use_bsdf_emission) {
+                    float w = 1.0f;
+                    if (mis) {
+                        float light_pdf = m_lights.pdf(hit->object, hit->primitive, prev_p,
+                                                       hit->position, hit->geometric_normal);
+                        w = power_heuristic(prev_pdf, light_pdf);
+                    }
+                    l += beta * material.emission * w;
+                }
+            }
+            if (segment >= m_options.max_depth) break;
+
+            uint32_t base = camera_pairs + static_cast<uint32_t>(segment - 1) * pairs_per_vertex;
+            const shading::Bsdf* bsdf = &m_bsdfs[hit->material];
+            shading::Bsdf textured;
+            if (const ObjectTexture& tex = m_textures[hit->object]; tex.texture != nullptr) {
+                Color texel = tex.texture->sample(tex.map->sampler,
+                                                  hit->uv * tex.map->scale + tex.map->offset, 0.0f);
+                textured = shading::bsdf_from_material(material, m_scene.render.model, texel);
+                bsdf = &textured;
+            }
+            if (bsdf->is_black()) break;
+
+            const Vec3 ng = hit->geometric_normal;
+            Vec3 ns = hit->shading_normal;
+            if (glm::dot(ns, ng) < 0.0f) ns = -ns;
+            const Frame frame = Frame::from_normal(ns);
+            const Vec3 wo_world = -ray.direction;
+            const Vec3 wo = frame.to_local(wo_world);
+            const float wo_ng = glm::dot(wo_world, ng);
+
+            // Next-event estimation.
+            if (use_light && bsdf->has_continuous()) {
+                rng.seek(base);
+                Vec2 u_light = rng.next_2d();
+                if (std::optional<LightSample> ls = m_lights.sample(hit->position, u_light)) {
+                    const Vec3 wi = frame.to_local(ls->wi);
+                    // Reflection only, on the geometric side wo is on (no light leaks through
+                    // shading normals).
+                    if (glm::dot(ls->wi, ng) * wo_ng > 0.0f) {
+                        Color f = bsdf->eval(wo, wi);
+                        if (f.x > 0.0f || f.y > 0.0f || f.z > 0.0f) {
+                            float w = 1.0f;
+                            if (!ls->delta && mis) w = power_heuristic(ls->pdf, bsdf->pdf(wo, wi));
+                            Color contribution = beta * f * (std::abs(wi.z) * w / ls->pdf) * ls->li;
+                            if (max_channel(contribution) > 0.0f &&
+                                !shadowed(hit->position, ng, *ls, counters)) {
+                                l += contribution;
+                            }
+                        }
+                    }
+                }
+            }
+
+            // BSDF sampling.
+            rng.seek(base + 1);
+            Vec2 u_dir = rng.next_2d();
+            Vec2 u_lobe_rr = rng.next_2d();
+            float u_lobe = u_lobe_rr.x;
+            std::optional<shading::BsdfSample> bs = bsdf->sample(wo, u_lobe, u_dir);
+            if (!bs) break;
+            const Vec3 wi_world = frame.to_world(bs->wi);
+            bool local_reflect = bs->wi.z * wo.z > 0.0f;
+            bool geometric_reflect = glm::dot(wi_world, ng) * wo_ng > 0.0f;
+            if (local_reflect != geometric_reflect) break;
+            beta *= bs->weight;
+            eta_scale *= bs->eta * bs->eta;
+            prev_delta = bs->delta;
+            prev_pdf = bs->pdf;
+            prev_p = hit->position;
+            ray = Ray{offset_ray_origin(hit->position, ng, wi_world), wi_world, 0.0f,
+                      std::numeric_limits<float>::infinity()};
+
+            // Russian roulette, on the throughput without refraction's radiance scaling.
+            if (segment > m_options.rr_depth) {
+                float q = std::min(1.0f, max_channel(beta) * eta_scale);
+                if (!(u_lobe_rr.y < q)) break;
+                beta /= q;
+            }
+            if (!(max_channel(beta) > 0.0f)) break;
+        }
+        return l;
+    }
+
+private:
+    bool shadowed(const Vec3& p, const Vec3& ng, const LightSample& ls, Counters& counters) const {
+        ++counters.rays;
+        ++counters.shadow_rays;
+        Vec3 origin = offset_ray_origin(p, ng, ls.wi);
+        Ray shadow;
+        if (!std::isfinite(ls.distance)) {
+            shadow = Ray{origin, ls.wi, 0.0f, std::numeric_limits<float>::infinity()};
+        } else {
+            Vec3 target = ls.delta ? ls.point : offset_ray_origin(ls.point, ls.normal, -ls.wi);
+            Vec3 d = target - origin;
+            float dist = glm::length(d);
+            if (!(dist > 0.0f)) return false;
+            shadow = Ray{origin, d / dist, 0.0f, dist};
+        }
+        return m_ts.occluded(shadow, Occluders::All);
+    }
+
+    const TraceScene& m_ts;
+    const scene::Scene& m_scene;
+    const PathOptions& m_options;
+    LightSampler m_lights;
+    Color m_background{0.0f};
+    std::vector<shading::Bsdf> m_bsdfs;
+    std::vector<ObjectTexture> m_textures;
+};
+
+}  // namespace
+
+PathResult render_path(const TraceScene& ts, const PathOptions& options) {
+    using clock = std::chrono::steady_clock;
+    if (options.spp < 0) throw std::invalid_argument("spp must be >= 0");
+    if (options.spp == 0 && !(options.time_limit > 0.0))
+        throw std::invalid_argument("spp = 0 needs a time limit");
+    if (options.max_depth < 1) throw std::invalid_argument("max_depth must be >= 1");
+    const scene::Scene& scene = ts.scene();
+    const int width = scene.image.width;
+    const int height = scene.image.height;
+    const auto start = clock::now();
+
+    Integrator integrator(ts, options);
+    PathResult result;
+    result.film = Film(width, height);
+    Film& film = result.film;
+
+    const int tiles_x = (width + tile_size - 1) / tile_size;
+    const int tiles_y = (height + tile_size - 1) / tile_size;
+    const int tile_count = tiles_x * tiles_y;
+    std::atomic<uint64_t> rays{0}, shadow_rays{0}, nonfinite{0};
+
+    auto run_pass = [&](uint32_t first, uint32_t count) {
+        tbb::parallel_for(tbb::blocked_range<int>(0, tile_count, 1), [&](const auto& range) {
+            Counters counters;
+            for (int tile = range.begin(); tile != range.end(); ++tile) {
+                int x0 = (tile % tiles_x) * tile_size;
+                int y0 = (tile / tiles_x) * tile_size;
+                int x1 = std::min(x0 + tile_size, width);
+                int y1 = std::min(y0 + tile_size, height);
+                for (int y = y0; y < y1; ++y) {
+                    for (int x = x0; x < x1; ++x) {
+                        size_t pixel = static_cast<size_t>(y) * static_cast<size_t>(width) +
+                                       static_cast<size_t>(x);
+                        for (uint32_t s = first; s < first + count; ++s) {
+                            SampleStream rng(options.sequence, options.seed,
+                                             static_cast<uint32_t>(pixel), s);
+                            Vec2 offset = sample_pixel_filter(options.filter, rng.next_2d());
+                            Vec2 film_point(static_cast<float>(x) + 0.5f + offset.x,
+                                            static_cast<float>(y) + 0.5f + offset.y);
+                            Ray ray = primary_ray(scene.camera, width, height, film_point);
+                            Color c = integrator.radiance(ray, rng, counters);
+                            if (!film.add(pixel, c)) ++counters.nonfinite;
+                        }
+                    }
+                }
+            }
+            rays.fetch_add(counters.rays, std::memory_order_relaxed);
+            shadow_rays.fetch_add(counters.shadow_rays, std::memory_order_relaxed);
+            nonfinite.fetch_add(counters.nonfinite, std::memory_order_relaxed);
+        });
+    };
+
+    const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
+    tbb::task_arena arena(threads);
+    const double pixels = static_cast<double>(width) * height;
+    const int target = options.spp;
+    int done = 0;
+    int pass = options.pass_spp > 0 ? options.pass_spp : 1;
+    PathStats& stats = result.stats;
+    auto seconds_since_start = [&] {
+        return std::chrono::duration<double>(clock::now() - start).count();
+    };
+    for (;;) {
+        int n = target > 0 ? std::min(pass, target - done) : pass;
+        auto pass_start = clock::now();
+        arena.execute([&] { run_pass(static_cast<uint32_t>(done), static_cast<uint32_t>(n)); });
+        double pass_seconds = std::chrono::duration<double>(clock::now() - pass_start).count();
+        done += n;
+        double elapsed = seconds_since_start();
+        double per_spp = std::max(pass_seconds / n, 1e-6);
+
+        PathProgress progress;
+        progress.spp_done = done;
+        progress.spp_target = target;
+        progress.elapsed = elapsed;
+        progress.samples_per_second = static_cast<double>(done) * pixels / std::max(elapsed, 1e-9);
+        if (target > 0) {
+            progress.remaining = per_spp * (target - done);
+            if (options.time_limit > 0.0)
+                progress.remaining = std::min(progress.remaining, options.time_limit - elapsed);
+        } else {
+            progress.remaining = std::max(0.0, options.time_limit - elapsed);
+        }
+        stats.nonfinite_samples = nonfinite.load();
+        if (options.on_pass) options.on_pass(progress, film);
+
+        if (target > 0 && done >= target) break;
+        if (options.stop != nullptr && *options.stop != 0) {
+            stats.stopped = true;
+            break;
+        }
+        if (options.time_limit > 0.0 && elapsed + per_spp > options.time_limit) {
+            stats.timed_out = true;
+            break;
+        }
+        // Passes of about a quarter second: often enough for progress and Ctrl-C, long enough
+        // that the per-pass overhead does not matter.
+        pass = options.pass_spp > 0 ? options.pass_spp
+                                    : std::clamp(static_cast<int>(0.25 / per_spp), 1, 256);
+        if (options.time_limit > 0.0) {
+            int left = static_cast<int>((options.time_limit - elapsed) / per_spp);
+            pass = std::clamp(left, 1, pass);
+        }
+    }
+    stats.spp = done;
+    stats.paths = static_cast<uint64_t>(done) * static_cast<uint64_t>(width) *
+                  static_cast<uint64_t>(height);
+    stats.rays = rays.load();
+    stats.shadow_rays = shadow_rays.load();
+    stats.nonfinite_samples = nonfinite.load();
+    stats.seconds = seconds_since_start();
+    return result;
+}
+
+}  // namespace illum::trace

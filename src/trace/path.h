@@ -1,0 +1,89 @@
+// The path tracer: unidirectional path tracing with next-event estimation and multiple
+// importance sampling (Veach 1997), Russian roulette and a maximum depth, progressive over
+// passes of samples (docs/path-tracing.md).
+//
+// Per camera sample: a ray through the film point the pixel filter chooses; at each hit,
+//   - emission Le of a front face (area light), weighted by the power heuristic against light
+//     sampling when the hit was reached by a non-delta BSDF sample and the light can be
+//     sampled; the background radiance (image.background) when the ray escapes;
+//   - one light sample (next-event estimation) with a shadow ray, weighted by the power
+//     heuristic against BSDF sampling (delta lights: weight 1);
+//   - one BSDF sample for the next ray;
+//   - Russian roulette from `rr_depth` bounces on: continue with probability
+//     min(1, max channel of the throughput), the throughput divided by it.
+// Paths have at most `max_depth` segments (scene [render] max_depth; the camera ray counts).
+//
+// Samples: SampleSequence (core/sampler.h), a pure function of (seed, pixel, sample index,
+// dimension); pixels are accumulated in sample order, so the image is bit-identical for any
+// thread count and any split of the samples into passes. Samples with a NaN or infinite value
+// are counted (PathStats::nonfinite_samples) and added as 0.
+#pragma once
+
+#include <csignal>
+#include <cstdint>
+#include <functional>
+#include <optional>
+
+#include "core/sampler.h"
+#include "trace/film.h"
+#include "trace/trace_scene.h"
+
+namespace illum::trace {
+
+/// Which estimators of direct light are combined (for tests: all three agree in expectation
+/// on scenes with area lights only).
+enum class PathStrategy {
+    Mis,        ///< light sampling and BSDF sampling, power heuristic (the default)
+    BsdfOnly,   ///< emission found by BSDF sampling only (delta lights are then never seen)
+    LightOnly,  ///< direct light by light sampling only (emission hit by a BSDF ray after a
+                ///< non-delta bounce is ignored)
+};
+
+struct PathProgress {
+    int spp_done = 0;       ///< samples per pixel finished (all pixels)
+    int spp_target = 0;     ///< 0 = none (time limit only)
+    double elapsed = 0.0;   ///< seconds since rendering started
+    double remaining = -1.0;  ///< estimated seconds left; negative = unknown
+    double samples_per_second = 0.0;  ///< camera samples (paths) per second so far
+};
+
+struct PathOptions {
+    int spp = 16;  ///< samples per pixel; 0 = until time_limit (which must then be > 0)
+    uint32_t seed = 0;
+    int max_depth = 10;   ///< segments per path, >= 1 (1 = emission seen directly only)
+    int rr_depth = 3;     ///< Russian roulette after this many bounces
+    PixelFilter filter = PixelFilter::Box;
+    SampleSequence sequence = SampleSequence::Sobol;
+    PathStrategy strategy = PathStrategy::Mis;
+    int threads = 0;           ///< 0 = all cores
+    double time_limit = 0.0;   ///< seconds; 0 = none. Checked between passes.
+    /// Samples per pixel in each pass: 0 = automatic (1, then passes of about 1/4 s).
+    int pass_spp = 0;
+    /// Checked between passes: when it becomes non-zero, rendering stops after the current pass
+    /// (set by a SIGINT handler in the command-line tool). May be null.
+    const volatile std::sig_atomic_t* stop = nullptr;
+    /// Called after every pass (from the calling thread), with the film so far.
+    std::function<void(const PathProgress&, const Film&)> on_pass;
+};
+
+struct PathStats {
+    int spp = 0;                  ///< samples per pixel done
+    uint64_t paths = 0;           ///< camera samples
+    uint64_t rays = 0;            ///< intersect + occluded calls
+    uint64_t shadow_rays = 0;     ///< occluded calls
+    uint64_t nonfinite_samples = 0;
+    double seconds = 0.0;
+    bool stopped = false;     ///< by `stop`
+    bool timed_out = false;   ///< by `time_limit`
+};
+
+struct PathResult {
+    Film film;
+    PathStats stats;
+};
+
+/// Renders the TraceScene's scene (its camera and image size). Throws std::invalid_argument
+/// for bad options (spp < 0, spp = 0 without a time limit, max_depth < 1).
+PathResult render_path(const TraceScene& scene, const PathOptions& options);
+
+}  // namespace illum::trace

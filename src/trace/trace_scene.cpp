@@ -1,0 +1,470 @@
+#include "trace/trace_scene.h"
+
+#include <embree3/rtcore.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <mutex>
+
+namespace illum::trace {
+
+namespace {
+
+/// Errors reported by the device callback, collected until the caller checks them. The callback
+/// runs inside Embree's C code, so it must not throw; the constructor throws instead.
+struct ErrorState {
+    std::mutex mutex;
+    std::string message;  ///< the first error since the last check; empty = none
+};
+
+void on_embree_error(void* user, RTCError code, const char* str) {
+    auto* state = static_cast<ErrorState*>(user);
+    std::lock_guard lock(state->mutex);
+    if (state->message.empty()) {
+        state->message = fmt::format("Embree error {}: {}", static_cast<int>(code),
+                                     str != nullptr ? str : "(no message)");
+    }
+}
+
+/// The occlusion query's context: Embree's, extended with the shadow rule (Embree passes the
+/// pointer through to filter and user-geometry callbacks unchanged).
+struct OcclusionContext {
+    RTCIntersectContext rtc;
+    Occluders occluders = Occluders::All;
+};
+
+/// Per-sphere data that Embree's callbacks read through the geometry's user pointer.
+struct SphereGeometry {
+    WorldSphere sphere;
+    Mat3 normal_from_object{1.0f};
+    glm::dmat3 object_from_world_linear{1.0};  ///< inverse of world_from_object's 3x3 part
+    DVec3 center{0.0};                         ///< world_from_object's translation
+    bool transmissive = false;
+    unsigned geom_id = 0;
+};
+
+/// The two roots of |o + t d|^2 = r^2 in object space (double precision, the numerically stable
+/// quadratic form: q = -(b + sign(b) sqrt(disc)) / 2, t0 = q / a, t1 = c / q). False when the
+/// ray misses.
+bool sphere_roots(const SphereGeometry& g, const Vec3& world_o, const Vec3& world_d, double& t0,
+                  double& t1) {
+    // Object space: o' = A^-1 (o - c), d' = A^-1 d, in double (A = the linear part).
+    DVec3 o = g.object_from_world_linear * (DVec3(world_o) - g.center);
+    DVec3 d = g.object_from_world_linear * DVec3(world_d);
+    double r = g.sphere.radius;
+    double a = glm::dot(d, d);
+    if (!(a > 0.0)) return false;
+    // disc / 4 written as r^2 a - |o x d|^2 ... via the projection: f = o - (o.d / a) d is the
+    // closest point to the centre; r^2 - |f|^2 is accurate even for distant origins (Ray
+    // Tracing Gems, ch. 7).
+    double b = glm::dot(o, d);  // half of the usual b
+    DVec3 f = o - (b / a) * d;
+    double disc = a * (r * r - glm::dot(f, f));  // (b^2 - a c), the quarter discriminant
+    if (disc < 0.0) return false;
+    double c = glm::dot(o, o) - r * r;
+    double q = -(b + std::copysign(std::sqrt(disc), b));
+    if (q == 0.0) {
+        t0 = t1 = 0.0;
+        return true;
+    }
+    t0 = q / a;
+    t1 = c / q;
+    if (t0 > t1) std::swap(t0, t1);
+    return true;
+}
+
+void sphere_bounds(const RTCBoundsFunctionArguments* args) {
+    const auto* g = static_cast<const SphereGeometry*>(args->geometryUserPtr);
+    float r = g->sphere.radius;
+    Vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+    for (int i = 0; i < 8; ++i) {
+        Vec3 corner((i & 1) ? r : -r, (i & 2) ? r : -r, (i & 4) ? r : -r);
+        Vec3 w = Vec3(g->sphere.world_from_object * Vec4(corner, 1.0f));
+        lo = glm::min(lo, w);
+        hi = glm::max(hi, w);
+    }
+    // Widen by a few ulps: the transformed corners are rounded.
+    Vec3 pad = 1e-6f * (glm::abs(lo) + glm::abs(hi)) + 1e-30f;
+    lo -= pad;
+    hi += pad;
+    RTCBounds* b = args->bounds_o;
+    b->lower_x = lo.x, b->lower_y = lo.y, b->lower_z = lo.z;
+    b->upper_x = hi.x, b->upper_y = hi.y, b->upper_z = hi.z;
+}
+
+void sphere_intersect(const RTCIntersectFunctionNArguments* args) {
+    if (args->valid[0] == 0) return;
+    const auto* g = static_cast<const SphereGeometry*>(args->geometryUserPtr);
+    RTCRayHit* rh = reinterpret_cast<RTCRayHit*>(args->rayhit);  // N == 1 (rtcIntersect1)
+    RTCRay& ray = rh->ray;
+    Vec3 o(ray.org_x, ray.org_y, ray.org_z), d(ray.dir_x, ray.dir_y, ray.dir_z);
+    double t0 = 0, t1 = 0;
+    if (!sphere_roots(*g, o, d, t0, t1)) return;
+    double t = t0;
+    if (!(t >= ray.tnear && t <= ray.tfar)) t = t1;
+    if (!(t >= ray.tnear && t <= ray.tfar)) return;
+    ray.tfar = static_cast<float>(t);
+    RTCHit& hit = rh->hit;
+    hit.geomID = g->geom_id;
+    hit.primID = args->primID;
+    hit.instID[0] = args->context->instID[0];
+    hit.u = hit.v = 0.0f;
+    hit.Ng_x = hit.Ng_y = hit.Ng_z = 0.0f;  // computed in intersect()
+}
+
+void sphere_occluded(const RTCOccludedFunctionNArguments* args) {
+    if (args->valid[0] == 0) return;
+    const auto* g = static_cast<const SphereGeometry*>(args->geometryUserPtr);
+    const auto* ctx = reinterpret_cast<const OcclusionContext*>(args->context);
+    if (ctx->occluders == Occluders::Opaque && g->transmissive) return;
+    RTCRay* ray = reinterpret_cast<RTCRay*>(args->ray);
+    Vec3 o(ray->org_x, ray->org_y, ray->org_z), d(ray->dir_x, ray->dir_y, ray->dir_z);
+    double t0 = 0, t1 = 0;
+    if (!sphere_roots(*g, o, d, t0, t1)) return;
+    bool hit = (t0 >= ray->tnear && t0 <= ray->tfar) || (t1 >= ray->tnear && t1 <= ray->tfar);
+    if (hit) ray->tfar = -std::numeric_limits<float>::infinity();  // Embree's "occluded"
+}
+
+/// Occlusion filter on transmissive triangle meshes: rejects every hit under Occluders::Opaque.
+void transmissive_occlusion_filter(const RTCFilterFunctionNArguments* args) {
+    const auto* ctx = reinterpret_cast<const OcclusionContext*>(args->context);
+    if (ctx->occluders != Occluders::Opaque) return;
+    for (unsigned i = 0; i < args->N; ++i) args->valid[i] = 0;
+}
+
+bool is_transmissive(const scene::Material& m) {
+    return m.transmission.x > 0.0f || m.transmission.y > 0.0f || m.transmission.z > 0.0f;
+}
+
+}  // namespace
+
+struct TraceScene::Impl {
+    const scene::Scene* scene = nullptr;
+    ErrorState errors;
+    RTCDevice device = nullptr;
+    RTCScene rtc_scene = nullptr;
+    std::vector<WorldMesh> meshes;
+    /// One per object; nullptr unless the object is an analytic sphere. unique_ptr: Embree
+    /// keeps the address.
+    std::vector<std::unique_ptr<SphereGeometry>> spheres;
+    std::vector<uint8_t> transmissive;
+    std::vector<uint32_t> materials;
+
+    ~Impl() {
+        if (rtc_scene != nullptr) rtcReleaseScene(rtc_scene);
+        if (device != nullptr) rtcReleaseDevice(device);
+    }
+
+    /// Throws the first error the callback recorded, if any.
+    void check(const char* what) {
+        std::string message;
+        {
+            std::lock_guard lock(errors.mutex);
+            message.swap(errors.message);
+        }
+        if (message.empty() && device != nullptr) {
+            RTCError code = rtcGetDeviceError(device);
+            if (code != RTC_ERROR_NONE) {
+                message = fmt::format("Embree error {}", static_cast<int>(code));
+            }
+        }
+        if (!message.empty()) throw EmbreeError(fmt::format("{}: {}", what, message));
+    }
+};
+
+TraceScene::TraceScene(const scene::Scene& scene, const TraceSceneOptions& options)
+    : m_impl(std::make_unique<Impl>()) {
+    Impl& im = *m_impl;
+    im.scene = &scene;
+    im.device = rtcNewDevice(options.device_config.empty() ? nullptr
+                                                           : options.device_config.c_str());
+    if (im.device == nullptr) {
+        RTCError code = rtcGetDeviceError(nullptr);
+        throw EmbreeError(fmt::format("cannot create the Embree device (config \"{}\"): error {}",
+                                      options.device_config, static_cast<int>(code)));
+    }
+    // First thing after creation (Embree's minimal.cpp): every later error reaches us.
+    rtcSetDeviceErrorFunction(im.device, on_embree_error, &im.errors);
+    im.rtc_scene = rtcNewScene(im.device);
+    im.check("rtcNewScene");
+    rtcSetSceneBuildQuality(im.rtc_scene, RTC_BUILD_QUALITY_HIGH);
+    rtcSetSceneFlags(im.rtc_scene, RTC_SCENE_FLAG_ROBUST);
+
+    const size_t n = scene.objects.size();
+    im.meshes.resize(n);
+    im.spheres.resize(n);
+    im.transmissive.assign(n, 0);
+    im.materials.assign(n, 0);
+    for (size_t i = 0; i < n; ++i) {
+        const scene::Object& obj = scene.objects[i];
+        const scene::Mesh& mesh = obj.mesh;
+        if (obj.material >= scene.materials.size()) {
+            throw std::invalid_argument(fmt::format(
+                "object {} (\"{}\"): material index {} out of range ({} materials)", i, obj.name,
+                obj.material, scene.materials.size()));
+        }
+        if (mesh.indices.size() % 3 != 0) {
+            throw std::invalid_argument(fmt::format(
+                "object {} (\"{}\"): {} indices, not a multiple of 3", i, obj.name,
+                mesh.indices.size()));
+        }
+        for (uint32_t idx : mesh.indices) {
+            if (idx >= mesh.positions.size()) {
+                throw std::invalid_argument(
+                    fmt::format("object {} (\"{}\"): vertex index {} out of range ({} vertices)",
+                                i, obj.name, idx, mesh.positions.size()));
+            }
+        }
+        im.materials[i] = obj.material;
+        im.transmissive[i] = is_transmissive(scene.materials[obj.material]) ? 1 : 0;
+
+        // World-space mesh: positions by M, normals by M^-T and renormalised, as the rasterizer.
+        Mat4 world_from_object = obj.world_from_object();
+        Mat3 normal_from_object = glm::transpose(glm::inverse(Mat3(world_from_object)));
+        WorldMesh& wm = im.meshes[i];
+        wm.positions.reserve(mesh.positions.size());
+        for (const Vec3& p : mesh.positions) {
+            wm.positions.push_back(Vec3(world_from_object * Vec4(p, 1.0f)));
+        }
+        if (mesh.normals.size() == mesh.positions.size()) {
+            wm.normals.reserve(mesh.normals.size());
+            for (const Vec3& nn : mesh.normals) {
+                Vec3 w = normal_from_object * nn;
+                float len = glm::length(w);
+                wm.normals.push_back(len > 0.0f ? w / len : Vec3(0.0f));
+            }
+        }
+        if (mesh.uvs.size() == mesh.positions.size()) wm.uvs = mesh.uvs;
+        wm.indices = mesh.indices;
+
+        auto id = static_cast<unsigned>(i);
+        if (obj.shape == scene::ShapeKind::Sphere) {
+            if (!(obj.radius > 0.0f) || !std::isfinite(obj.radius)) {
+                throw std::invalid_argument(fmt::format(
+                    "object {} (\"{}\"): sphere radius {} is not positive", i, obj.name,
+                    obj.radius));
+            }
+            auto g = std::make_unique<SphereGeometry>();
+            g->sphere.world_from_object = world_from_object;
+            g->sphere.object_from_world = glm::inverse(world_from_object);
+            g->sphere.radius = obj.radius;
+            g->normal_from_object = normal_from_object;
+            g->object_from_world_linear = glm::inverse(glm::dmat3(Mat3(world_from_object)));
+            g->center = DVec3(Vec3(world_from_object[3]));
+            g->transmissive = im.transmissive[i] != 0;
+            g->geom_id = id;
+            RTCGeometry geom = rtcNewGeometry(im.device, RTC_GEOMETRY_TYPE_USER);
+            im.check("rtcNewGeometry(user)");
+            rtcSetGeometryUserPrimitiveCount(geom, 1);
+            rtcSetGeometryUserData(geom, g.get());
+            rtcSetGeometryBoundsFunction(geom, sphere_bounds, nullptr);
+            rtcSetGeometryIntersectFunction(geom, sphere_intersect);
+            rtcSetGeometryOccludedFunction(geom, sphere_occluded);
+            rtcCommitGeometry(geom);
+            rtcAttachGeometryByID(im.rtc_scene, geom, id);
+            rtcReleaseGeometry(geom);
+            im.check("sphere geometry");
+            im.spheres[i] = std::move(g);
+            continue;
+        }
+        if (wm.indices.empty()) continue;
+        RTCGeometry geom = rtcNewGeometry(im.device, RTC_GEOMETRY_TYPE_TRIANGLE);
+        im.check("rtcNewGeometry(triangle)");
+        auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(
+            geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+            wm.positions.size()));
+        auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+            geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
+            wm.triangle_count()));
+        if (vb == nullptr || ib == nullptr) {
+            rtcReleaseGeometry(geom);
+            im.check("rtcSetNewGeometryBuffer");
+            throw EmbreeError("rtcSetNewGeometryBuffer: no buffer");
+        }
+        for (size_t v = 0; v < wm.positions.size(); ++v) {
+            vb[3 * v] = wm.positions[v].x;
+            vb[3 * v + 1] = wm.positions[v].y;
+            vb[3 * v + 2] = wm.positions[v].z;
+        }
+        std::copy(wm.indices.begin(), wm.indices.end(), ib);
+        if (im.transmissive[i] != 0) {
+            rtcSetGeometryOccludedFilterFunction(geom, transmissive_occlusion_filter);
+        }
+        rtcCommitGeometry(geom);
+        rtcAttachGeometryByID(im.rtc_scene, geom, id);
+        rtcReleaseGeometry(geom);
+        im.check("triangle geometry");
+    }
+    rtcCommitScene(im.rtc_scene);
+    im.check("rtcCommitScene");
+}
+
+TraceScene::~TraceScene() = default;
+TraceScene::TraceScene(TraceScene&&) noexcept = default;
+TraceScene& TraceScene::operator=(TraceScene&&) noexcept = default;
+
+const scene::Scene& TraceScene::scene() const { return *m_impl->scene; }
+size_t TraceScene::object_count() const { return m_impl->meshes.size(); }
+const WorldMesh& TraceScene::mesh(size_t object) const { return m_impl->meshes.at(object); }
+const WorldSphere* TraceScene::sphere(size_t object) const {
+    const auto& g = m_impl->spheres.at(object);
+    return g ? &g->sphere : nullptr;
+}
+bool TraceScene::transmissive(size_t object) const { return m_impl->transmissive.at(object) != 0; }
+RTCScene TraceScene::rtc_scene() const { return m_impl->rtc_scene; }
+
+namespace {
+
+RTCRay to_rtc(const Ray& ray) {
+    RTCRay r;
+    r.org_x = ray.origin.x, r.org_y = ray.origin.y, r.org_z = ray.origin.z;
+    r.dir_x = ray.direction.x, r.dir_y = ray.direction.y, r.dir_z = ray.direction.z;
+    r.tnear = ray.tmin;
+    r.tfar = ray.tmax;
+    r.time = 0.0f;
+    r.mask = 0xFFFFFFFFu;
+    r.id = 0;
+    r.flags = 0;
+    return r;
+}
+
+}  // namespace
+
+std::optional<SurfaceHit> TraceScene::intersect(const Ray& ray) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    RTCRayHit rh;
+    rh.ray = to_rtc(ray);
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(m_impl->rtc_scene, &ctx, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+
+    SurfaceHit h;
+    h.t = rh.ray.tfar;
+    h.object = rh.hit.geomID;
+    h.material = m_impl->materials[h.object];
+    if (const SphereGeometry* g = m_impl->spheres[h.object].get()) {
+        // Reproject the hit onto the sphere in object space: accurate to a few ulps, as
+        // offset_ray_origin needs (origin + t d alone carries the error of t).
+        const WorldSphere& s = g->sphere;
+        Vec3 p_obj = Vec3(s.object_from_world * Vec4(ray.at(h.t), 1.0f));
+        float len = glm::length(p_obj);
+        Vec3 n_obj = len > 0.0f ? p_obj / len : Vec3(0.0f, 1.0f, 0.0f);
+        h.position = Vec3(s.world_from_object * Vec4(s.radius * n_obj, 1.0f));
+        h.geometric_normal = glm::normalize(g->normal_from_object * n_obj);
+        h.shading_normal = h.geometric_normal;
+        // make_sphere: n = (sin(theta) sin(phi), cos(theta), sin(theta) cos(phi)), theta from +y,
+        // phi from +z towards +x; s = phi / 2 pi, t = 1 - theta / pi.
+        float phi = std::atan2(n_obj.x, n_obj.z);
+        if (phi < 0.0f) phi += 2.0f * pi;
+        float theta = std::acos(glm::clamp(n_obj.y, -1.0f, 1.0f));
+        h.uv = Vec2(phi / (2.0f * pi), 1.0f - theta / pi);
+    } else {
+        const WorldMesh& m = m_impl->meshes[h.object];
+        h.primitive = rh.hit.primID;
+        uint32_t i0 = m.indices[3 * h.primitive], i1 = m.indices[3 * h.primitive + 1],
+                 i2 = m.indices[3 * h.primitive + 2];
+        const Vec3 &p0 = m.positions[i0], &p1 = m.positions[i1], &p2 = m.positions[i2];
+        // Embree's float barycentrics carry an error relative to the triangle's size (a 10^4
+        // floor triangle: ~10^-3 near the camera), too much for texture edges and for
+        // offset_ray_origin. Recompute them for the one hit triangle in double (Moller-Trumbore)
+        // and interpolate: the position is then exact to the rounding of the vertices.
+        double u = rh.hit.u, v = rh.hit.v;
+        {
+            DVec3 e1 = DVec3(p1) - DVec3(p0), e2 = DVec3(p2) - DVec3(p0);
+            DVec3 d = DVec3(ray.direction);
+            DVec3 pvec = glm::cross(d, e2);
+            double det = glm::dot(e1, pvec);
+            if (det != 0.0 && std::isfinite(det)) {
+                DVec3 tvec = DVec3(ray.origin) - DVec3(p0);
+                DVec3 qvec = glm::cross(tvec, e1);
+                double uu = glm::dot(tvec, pvec) / det, vv = glm::dot(d, qvec) / det;
+                if (std::isfinite(uu) && std::isfinite(vv)) {
+                    u = glm::clamp(uu, 0.0, 1.0);
+                    v = glm::clamp(vv, 0.0, 1.0 - u);
+                }
+            }
+            DVec3 pd = DVec3(p0) + u * e1 + v * e2;
+            h.position = Vec3(pd);
+        }
+        h.barycentric = Vec3(static_cast<float>(1.0 - u - v), static_cast<float>(u),
+                             static_cast<float>(v));
+        Vec3 ng = glm::cross(p1 - p0, p2 - p0);
+        float ng_len = glm::length(ng);
+        h.geometric_normal = ng_len > 0.0f ? ng / ng_len : Vec3(0.0f, 0.0f, 1.0f);
+        h.shading_normal = h.geometric_normal;
+        if (!m.normals.empty()) {
+            Vec3 ns = h.barycentric.x * m.normals[i0] + h.barycentric.y * m.normals[i1] +
+                      h.barycentric.z * m.normals[i2];
+            float ns_len = glm::length(ns);
+            if (ns_len > 0.0f && std::isfinite(ns_len)) h.shading_normal = ns / ns_len;
+        }
+        if (!m.uvs.empty()) {
+            h.uv = h.barycentric.x * m.uvs[i0] + h.barycentric.y * m.uvs[i1] +
+                   h.barycentric.z * m.uvs[i2];
+        }
+    }
+    h.front_face = glm::dot(ray.direction, h.geometric_normal) < 0.0f;
+    return h;
+}
+
+bool TraceScene::occluded(const Ray& ray, Occluders occluders) const {
+    OcclusionContext ctx;
+    rtcInitIntersectContext(&ctx.rtc);
+    ctx.occluders = occluders;
+    RTCRay r = to_rtc(ray);
+    rtcOccluded1(m_impl->rtc_scene, &ctx.rtc, &r);
+    return r.tfar < 0.0f && std::isinf(r.tfar);
+}
+
+CameraRays::CameraRays(const scene::Camera& camera, int width, int height) {
+    float aspect = static_cast<float>(width) / static_cast<float>(height);
+    Mat4 clip_from_view = camera.clip_from_view(aspect);
+    m_world_from_view = glm::inverse(camera.view_from_world());
+    m_inv_width = 1.0f / static_cast<float>(width);
+    m_inv_height = 1.0f / static_cast<float>(height);
+    m_m00 = clip_from_view[0][0];
+    m_m11 = clip_from_view[1][1];
+    m_m30 = clip_from_view[3][0];
+    m_m31 = clip_from_view[3][1];
+    m_near = camera.near;
+    m_far = camera.far;
+    m_orthographic = camera.projection == scene::Projection::Orthographic;
+    m_ortho_direction = glm::normalize(Vec3(m_world_from_view * Vec4(0.0f, 0.0f, -1.0f, 0.0f)));
+    m_eye = camera.eye;
+}
+
+Ray CameraRays::ray(Vec2 film_point) const {
+    // The rasterizer's viewport mapping inverted: fx = (ndc.x / 2 + 1/2) W, fy = (1/2 - ndc.y / 2) H.
+    float ndc_x = 2.0f * film_point.x * m_inv_width - 1.0f;
+    float ndc_y = 1.0f - 2.0f * film_point.y * m_inv_height;
+    Ray ray;
+    if (m_orthographic) {
+        // glOrtho: ndc = m00 x + m30 (m30 = 0 for the symmetric volume).
+        Vec3 pv((ndc_x - m_m30) / m_m00, (ndc_y - m_m31) / m_m11, 0.0f);
+        ray.origin = Vec3(m_world_from_view * Vec4(pv, 1.0f));
+        ray.direction = m_ortho_direction;
+        ray.tmin = m_near;
+        ray.tmax = m_far;
+        return ray;
+    }
+    // gluPerspective: ndc.x = m00 x / -z, ndc.y = m11 y / -z; the point at z = -1.
+    Vec3 dv(ndc_x / m_m00, ndc_y / m_m11, -1.0f);
+    float len_v = glm::length(dv);
+    ray.origin = m_eye;
+    ray.direction = glm::normalize(Vec3(m_world_from_view * Vec4(dv, 0.0f)));
+    // Along the unit direction, the near and far planes (z = -near, -far) lie at near |dv|, far |dv|.
+    ray.tmin = m_near * len_v;
+    ray.tmax = m_far * len_v;
+    return ray;
+}
+
+Ray primary_ray(const scene::Camera& camera, int width, int height, Vec2 film_point) {
+    return CameraRays(camera, width, height).ray(film_point);
+}
+
+}  // namespace illum::trace

@@ -1,0 +1,173 @@
+// The render-ready scene of the ray tracers: Embree 3 geometry built once from a scene::Scene
+// (Tungsten's Scene -> TraceableScene), and the camera rays.
+//
+// API stability: the Whitted ray tracer and the path tracer both build on this header.
+// Additions are fine; any change to an existing declaration is announced here first.
+//
+// Geometry:
+//   - Every object becomes a world-space triangle mesh (object transforms applied: positions by
+//     world_from_object, normals by its inverse transpose and renormalised, uvs copied), except
+//   - objects whose shape is Sphere, which are Embree user geometry intersected exactly (the
+//     ray-quadric equation solved in object space, so scaled and rotated spheres are exact
+//     ellipsoids). The ray tracer's sphere is therefore exact, while the rasterizer draws the
+//     tessellated mesh (scene::Object::mesh) of the same object; silhouettes differ by the
+//     tessellation error. The world mesh of a sphere object is still built and exposed (for
+//     whoever wants triangles, e.g. sampling), but intersect() never reports it.
+//   - Embree's geometry ID of an object is its index in scene.objects; objects with no
+//     triangles (and no sphere) have no geometry.
+//
+// Thread safety: intersect() and occluded() may be called concurrently from any number of
+// threads (rtcIntersect1 / rtcOccluded1 on a committed scene); construction is not concurrent.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/math.h"
+#include "core/ray.h"
+#include "scene/camera.h"
+#include "scene/scene.h"
+
+// Embree's opaque handle, so that users of this header need not include Embree.
+typedef struct RTCSceneTy* RTCScene;
+
+namespace illum::trace {
+
+/// An error reported by Embree (through the device's error callback, or a failed device
+/// creation), turned into an exception: the library never aborts.
+class EmbreeError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+/// The closest surface a ray hits.
+struct SurfaceHit {
+    float t = 0.0f;           ///< ray parameter of the hit (a distance for unit directions)
+    uint32_t object = 0;      ///< index into Scene::objects
+    uint32_t primitive = 0;   ///< triangle index in the object's mesh; 0 for an analytic sphere
+    /// Weights of the triangle's three vertices (sum 1) at the hit; (0, 0, 0) for a sphere.
+    Vec3 barycentric{0.0f};
+    Vec3 position{0.0f};  ///< world space, interpolated from the vertices (not origin + t d)
+    /// Unit geometric normal on the FRONT side: counter-clockwise winding as seen from the front
+    /// (as GL_CCW) for triangles, outward for spheres. Not flipped towards the ray.
+    Vec3 geometric_normal{0.0f, 0.0f, 1.0f};
+    /// Unit shading normal: the interpolated (then renormalised) vertex normals, or the
+    /// geometric normal where the mesh has none; the analytic normal for spheres. On the front
+    /// side as given by the mesh; not flipped towards the ray.
+    Vec3 shading_normal{0.0f, 0.0f, 1.0f};
+    /// Texture coordinate: interpolated vertex uvs ((0, 0) without uvs); for spheres the
+    /// (s, t) of scene::make_sphere: s = longitude / 2 pi from +z towards +x, t = 0 at the -y
+    /// pole to 1 at +y (in object space).
+    Vec2 uv{0.0f};
+    /// The ray arrives on the front side: dot(direction, geometric_normal) < 0.
+    bool front_face = true;
+    uint32_t material = 0;  ///< index into Scene::materials
+};
+
+/// One object's geometry in world space, read-only (for area-light sampling of emissive
+/// triangles). normals: one per position (unit), or empty; uvs: one per position, or empty.
+struct WorldMesh {
+    std::vector<Vec3> positions;
+    std::vector<Vec3> normals;
+    std::vector<Vec2> uvs;
+    std::vector<uint32_t> indices;  ///< three per triangle, the scene mesh's order and winding
+
+    size_t triangle_count() const { return indices.size() / 3; }
+};
+
+/// An analytic sphere: the object's sphere of `radius` about its object-space origin, placed by
+/// world_from_object (which may scale it into an ellipsoid).
+struct WorldSphere {
+    Mat4 world_from_object{1.0f};
+    Mat4 object_from_world{1.0f};
+    float radius = 1.0f;
+};
+
+/// Which surfaces block an occlusion (shadow) ray.
+enum class Occluders {
+    All,     ///< every surface
+    /// Only surfaces whose material's transmission is zero in every channel: transmissive
+    /// (glass) surfaces let shadow rays pass unchanged. This is the Whitted ray tracer's shadow
+    /// rule, as POV-Ray's for a filter colour of (1, 1, 1) (../shared/scenes/whitted.json).
+    Opaque,
+};
+
+struct TraceSceneOptions {
+    /// Embree device configuration string (rtcNewDevice), e.g. "threads=2"; empty = defaults.
+    std::string device_config;
+};
+
+/// Embree's device and scene for one scene::Scene, with the world-space geometry.
+///
+/// Lifetime: keeps `scene` by reference. The Scene must outlive the TraceScene and must not be
+/// changed while it exists (materials, textures and lights are read from it while rendering).
+/// Non-copyable, movable (moving keeps every pointer that Embree holds valid).
+class TraceScene {
+public:
+    /// Builds the geometry and commits the Embree scene. Throws EmbreeError for an Embree
+    /// failure (device creation, a bad device_config, out of memory) and std::invalid_argument
+    /// for invalid geometry (an index out of range, an index count that is not a multiple of 3,
+    /// a material index out of range, a non-positive sphere radius).
+    explicit TraceScene(const scene::Scene& scene, const TraceSceneOptions& options = {});
+    ~TraceScene();
+    TraceScene(TraceScene&&) noexcept;
+    TraceScene& operator=(TraceScene&&) noexcept;
+    TraceScene(const TraceScene&) = delete;
+    TraceScene& operator=(const TraceScene&) = delete;
+
+    const scene::Scene& scene() const;
+
+    /// The closest hit with t in [ray.tmin, ray.tmax], or nothing.
+    std::optional<SurfaceHit> intersect(const Ray& ray) const;
+    /// True when some surface (of the given kind) lies on the ray with t in [tmin, tmax].
+    bool occluded(const Ray& ray, Occluders occluders = Occluders::All) const;
+
+    size_t object_count() const;
+    /// Object `object`'s world-space triangles (for sphere objects: the tessellated mesh, which
+    /// intersect() does not use).
+    const WorldMesh& mesh(size_t object) const;
+    /// The analytic sphere of a Sphere object, or nullptr for other objects.
+    const WorldSphere* sphere(size_t object) const;
+    /// Whether the object's material is transmissive (transmission > 0 in some channel).
+    bool transmissive(size_t object) const;
+
+    /// The committed Embree scene, for benchmarks that call Embree directly.
+    RTCScene rtc_scene() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> m_impl;
+};
+
+/// The camera's rays for one image size, with everything per-frame computed once (the same
+/// rays as primary_ray, which builds one of these per call).
+class CameraRays {
+public:
+    CameraRays(const scene::Camera& camera, int width, int height);
+    /// The ray through film_point (pixels, (x + 0.5, y + 0.5) = centre of pixel (x, y)).
+    Ray ray(Vec2 film_point) const;
+
+private:
+    Mat4 m_world_from_view{1.0f};
+    float m_inv_width = 1.0f, m_inv_height = 1.0f;
+    float m_m00 = 1.0f, m_m11 = 1.0f, m_m30 = 0.0f, m_m31 = 0.0f;  ///< clip_from_view entries
+    float m_near = 0.1f, m_far = 100.0f;
+    bool m_orthographic = false;
+    Vec3 m_ortho_direction{0.0f, 0.0f, -1.0f};
+    Vec3 m_eye{0.0f};
+};
+
+/// The camera ray through `film_point` (in pixels: (x + 0.5, y + 0.5) is the centre of pixel
+/// (x, y), row 0 at the top) of a width x height image, exactly the inverse of the rasterizer's
+/// projection (gluLookAt, gluPerspective / glOrtho, OpenGL's viewport mapping): perspective
+/// rays start at the eye, orthographic ones on the view plane through the eye. Unit direction;
+/// tmin and tmax are the near and far planes along the ray, so the ray sees what the
+/// rasterizer's clipped view volume holds.
+Ray primary_ray(const scene::Camera& camera, int width, int height, Vec2 film_point);
+
+}  // namespace illum::trace

@@ -1,0 +1,129 @@
+// The Whitted ray tracer (Whitted 1980): the scene's local illumination model with shadow rays,
+// perfect mirror reflection and refraction with Fresnel, on Embree (trace_scene.h).
+//
+// Radiance along a ray with segment number k (the camera ray is segment 1):
+//   - k > render.max_depth: black (the path has at most max_depth segments).
+//   - the ray misses: image.background.
+//   - it hits a surface with material m at p:
+//       n = the shading normal turned to face the incoming ray (by the geometric side: a
+//           surface hit from behind is lit as its back side with -n, whatever
+//           render.two_sided says; Whitted has no culling or GL two-sided rule);
+//       v = -d (the viewer is the ray's origin: render.local_viewer is not read);
+//       local = shading::modulate(model, shading::shade_split_shadowed(...), texel): emission,
+//           global ambient and every light's ambient term always; each light's diffuse and
+//           specular term only when a shadow ray from p to the light (to infinity for w = 0
+//           lights) is unblocked. Shadow rule (TraceScene Occluders::Opaque): only surfaces
+//           whose material transmission is zero block shadow rays, so glass casts no shadow
+//           (as POV-Ray with filter 1, ../shared/scenes/whitted/whitted.json). The texture is
+//           the material's, sampled with its sampler at level of detail 0 (lambda = 0).
+//       I = local + R * L(reflected) + T * (F L(reflected) + (1 - F) L(refracted))
+//           R = material.reflectivity (a mirror, not tinted by the surface colour);
+//           T = material.transmission, F = shading::fresnel_dielectric(cos_i, eta), with
+//           eta = ior when the ray enters through the front side and 1 / ior when it leaves
+//           (the outside is air, index 1; no nested media, no absorption); under total
+//           internal reflection F = 1 and no refracted ray is traced.
+//     Reflected and refracted rays start at offset_ray_origin(p, geometric normal, dir) and
+//     are segment k + 1; a term whose weight is zero traces no ray.
+// Anti-aliasing: aa x aa samples per pixel on a regular (stratified, unjittered) grid, box
+// filtered. Tiles of pixels run in parallel on oneTBB; every pixel is computed the same way
+// whatever the thread count, so the image is identical at any thread count.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/color.h"
+#include "core/ray.h"
+#include "image/image.h"
+#include "scene/scene.h"
+#include "shading/illumination.h"
+#include "trace/trace_scene.h"
+
+namespace illum::trace {
+
+struct WhittedOptions {
+    int threads = 0;  ///< worker threads; 0 = all cores
+    int aa = 1;       ///< aa x aa samples per pixel, box-filtered; >= 1
+};
+
+/// Ray counts of one render (for rays per second).
+struct WhittedStats {
+    uint64_t camera_rays = 0;
+    uint64_t secondary_rays = 0;  ///< reflected and refracted
+    uint64_t shadow_rays = 0;
+
+    uint64_t total() const { return camera_rays + secondary_rays + shadow_rays; }
+};
+
+/// Renders scene.image.width x height. Builds a TraceScene; throws what its constructor throws
+/// and std::invalid_argument for aa < 1.
+image::Image render_whitted(const scene::Scene& scene, const WhittedOptions& options = {},
+                            WhittedStats* stats = nullptr);
+/// The same on an already built TraceScene (for repeated renders and benchmarks).
+image::Image render_whitted(const TraceScene& scene, const WhittedOptions& options = {},
+                            WhittedStats* stats = nullptr);
+
+/// One light's part in a Whitted hit.
+struct WhittedLight {
+    size_t index = 0;
+    shading::LightTerm term;  ///< the local model's values before the shadow test
+    bool shadow_ray = false;  ///< a shadow ray was traced (the light could contribute)
+    bool visible = false;     ///< it was unblocked (false when no ray was needed)
+};
+
+/// One ray of the tree that makes a pixel, with everything its colour is made of.
+struct WhittedNode {
+    int segment = 1;           ///< 1 = camera ray
+    std::string kind;          ///< "camera", "reflected" or "refracted"
+    Color weight{1.0f};        ///< its factor in the pixel colour (product along the tree)
+    Ray ray;
+    bool beyond_max_depth = false;  ///< black: the path is longer than render.max_depth
+    std::optional<SurfaceHit> hit;  ///< nothing: the background
+    Vec3 normal{0.0f};  ///< n, facing the ray
+    Vec3 view{0.0f};    ///< v = -d
+    bool textured = false;
+    Color texel{1.0f};
+    Color emission{0.0f}, global_ambient{0.0f};
+    std::vector<WhittedLight> lights;
+    Color local{0.0f};   ///< the local model's colour (modulated and, for opengl, clamped)
+    Color reflectivity{0.0f}, transmission{0.0f};
+    float cos_i = 0.0f;
+    float eta = 1.0f;      ///< n_t / n_i of the refraction (transmissive materials)
+    float fresnel = 0.0f;  ///< F (1 under total internal reflection)
+    bool total_internal_reflection = false;
+    Color reflected_weight{0.0f};  ///< R + T F
+    Color refracted_weight{0.0f};  ///< T (1 - F)
+    int reflected_child = -1;      ///< index into WhittedExplanation::nodes, or -1
+    int refracted_child = -1;
+    Color reflected{0.0f}, refracted{0.0f};  ///< the children's radiance
+    Color radiance{0.0f};                    ///< local + weighted children
+};
+
+struct WhittedExplanation {
+    int x = 0, y = 0;
+    /// The ray tree in depth-first order, nodes[0] the camera ray through the pixel centre;
+    /// nodes deeper than `max_explained_segments` are computed but not recorded.
+    std::vector<WhittedNode> nodes;
+    Color color{0.0f};  ///< nodes[0].radiance: the pixel at aa = 1
+};
+
+inline constexpr int max_explained_segments = 4;
+
+/// The ray tree of the camera ray through the centre of pixel (x, y) (with aa > 1 a render
+/// averages several; this explains the centre one).
+WhittedExplanation explain_whitted(const scene::Scene& scene, int x, int y);
+
+/// The report of `illum explain --renderer whitted`: text, and one JSON object (both end in a
+/// newline). JSON: {"renderer": "whitted", "pixel": [x, y], "color": [...], "max_depth": N,
+/// "nodes": [{segment, kind, weight, origin, direction, hit, (when hit:) object {index, name,
+/// shape}, material, t, position, normal, front_face, textured, texel, emission,
+/// global_ambient, lights [{index, name, n_dot_l, ambient, diffuse, specular, shadow_ray,
+/// visible}], local, reflectivity, transmission, cos_i, eta, fresnel,
+/// total_internal_reflection, reflected_weight, refracted_weight, reflected_child,
+/// refracted_child, reflected, refracted, radiance}]}.
+std::string whitted_explain_text(const WhittedExplanation& e, const scene::Scene& scene);
+std::string whitted_explain_json(const WhittedExplanation& e, const scene::Scene& scene);
+
+}  // namespace illum::trace

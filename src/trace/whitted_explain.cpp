@@ -1,0 +1,176 @@
+// The text and JSON reports of `illum explain --renderer whitted`.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <string>
+
+#include "trace/whitted.h"
+
+namespace illum::trace {
+
+namespace {
+
+std::string vec(const Vec3& v) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", v.x, v.y, v.z); }
+std::string vec2(const Vec2& v) { return fmt::format("({:.6g}, {:.6g})", v.x, v.y); }
+
+std::string jnum(float f) {
+    if (!std::isfinite(f)) return "null";  // JSON has no infinity
+    return fmt::format("{:.9g}", f);
+}
+std::string jvec(const Vec3& v) {
+    return fmt::format("[{}, {}, {}]", jnum(v.x), jnum(v.y), jnum(v.z));
+}
+std::string jvec2(const Vec2& v) { return fmt::format("[{}, {}]", jnum(v.x), jnum(v.y)); }
+std::string jstr(const std::string& s) {
+    std::string out = "\"";
+    for (char ch : s) {
+        switch (ch) {
+            case '"': out += "\\\""; break;
+            case '\\': out += "\\\\"; break;
+            case '\n': out += "\\n"; break;
+            case '\t': out += "\\t"; break;
+            default:
+                if (static_cast<unsigned char>(ch) < 0x20) {
+                    out += fmt::format("\\u{:04x}", static_cast<int>(ch));
+                } else {
+                    out += ch;
+                }
+        }
+    }
+    return out + "\"";
+}
+
+std::string light_name(const scene::Scene& scene, size_t i) {
+    const std::string& name = scene.lights[i].name;
+    return name.empty() ? fmt::format("light[{}]", i) : name;
+}
+
+}  // namespace
+
+std::string whitted_explain_text(const WhittedExplanation& e, const scene::Scene& scene) {
+    std::string s = fmt::format("pixel ({}, {}), Whitted ray tracer, model {}, max_depth {}\n",
+                                e.x, e.y, scene::to_string(scene.render.model),
+                                scene.render.max_depth);
+    s += "  I = local + R L(reflected) + T (F L(reflected) + (1 - F) L(refracted))\n";
+    for (size_t k = 0; k < e.nodes.size(); ++k) {
+        const WhittedNode& n = e.nodes[k];
+        std::string indent(static_cast<size_t>(2 * n.segment), ' ');
+        s += fmt::format("\n{}[{}] {} ray, segment {}, weight {}\n", indent, k, n.kind, n.segment,
+                         vec(n.weight));
+        s += fmt::format("{}  origin {} direction {}\n", indent, vec(n.ray.origin),
+                         vec(n.ray.direction));
+        if (n.beyond_max_depth) {
+            s += fmt::format("{}  beyond max_depth {}: black\n", indent, scene.render.max_depth);
+            continue;
+        }
+        if (!n.hit) {
+            s += fmt::format("{}  misses everything: background {}\n", indent, vec(n.radiance));
+            continue;
+        }
+        const SurfaceHit& h = *n.hit;
+        const scene::Object& obj = scene.objects[h.object];
+        const scene::Material& m = scene.materials[h.material];
+        s += fmt::format("{}  hits object {} \"{}\" ({}{}) at t = {:.6g}, material \"{}\"\n",
+                         indent, h.object, obj.name, scene::to_string(obj.shape),
+                         obj.shape == scene::ShapeKind::Sphere
+                             ? ", analytic"
+                             : fmt::format(", triangle {}", h.primitive),
+                         h.t, m.name);
+        s += fmt::format("{}  p = {}  n = {} ({} side)  v = {}\n", indent, vec(h.position),
+                         vec(n.normal), h.front_face ? "front" : "back", vec(n.view));
+        if (n.textured) {
+            s += fmt::format("{}  texture at uv {}: texel {}\n", indent, vec2(h.uv),
+                             vec(n.texel));
+        }
+        s += fmt::format("{}  emission {} + global ambient * ka {}\n", indent, vec(n.emission),
+                         vec(n.global_ambient));
+        for (const WhittedLight& l : n.lights) {
+            std::string shadow = !l.shadow_ray ? "no shadow ray (no diffuse or specular term)"
+                                 : l.visible   ? "shadow ray: visible"
+                                               : "shadow ray: BLOCKED (ambient only)";
+            s += fmt::format(
+                "{}  {}: n.l = {:.6g}; {}; ambient {} diffuse {} specular {}{}\n", indent,
+                light_name(scene, l.index), l.term.n_dot_l, shadow, vec(l.term.ambient),
+                vec(l.term.diffuse), vec(l.term.specular),
+                l.shadow_ray && !l.visible ? " (diffuse and specular dropped)" : "");
+        }
+        s += fmt::format("{}  local = {}\n", indent, vec(n.local));
+        if (n.transmission != Color(0.0f)) {
+            s += fmt::format(
+                "{}  dielectric: cos_i = {:.6g}, eta = n_t/n_i = {:.6g}, Fresnel F = {:.6g}{}\n",
+                indent, n.cos_i, n.eta, n.fresnel,
+                n.total_internal_reflection ? " (total internal reflection)" : "");
+        }
+        if (n.reflected_weight != Color(0.0f)) {
+            s += fmt::format("{}  reflected: weight R + T F = {} x L = {}{}\n", indent,
+                             vec(n.reflected_weight), vec(n.reflected),
+                             n.reflected_child >= 0 ? fmt::format(" (ray [{}])", n.reflected_child)
+                                                    : "");
+        }
+        if (n.refracted_weight != Color(0.0f)) {
+            s += fmt::format("{}  refracted: weight T (1 - F) = {} x L = {}{}\n", indent,
+                             vec(n.refracted_weight), vec(n.refracted),
+                             n.refracted_child >= 0 ? fmt::format(" (ray [{}])", n.refracted_child)
+                                                    : "");
+        }
+        s += fmt::format("{}  I = {}\n", indent, vec(n.radiance));
+    }
+    s += fmt::format("\ncolour {} (linear; rays deeper than segment {} are not listed)\n",
+                     vec(e.color), max_explained_segments);
+    return s;
+}
+
+std::string whitted_explain_json(const WhittedExplanation& e, const scene::Scene& scene) {
+    std::string s = fmt::format(
+        "{{\"renderer\": \"whitted\", \"pixel\": [{}, {}], \"color\": {}, \"max_depth\": {}, "
+        "\"model\": {}, \"nodes\": [",
+        e.x, e.y, jvec(e.color), scene.render.max_depth,
+        jstr(scene::to_string(scene.render.model)));
+    for (size_t k = 0; k < e.nodes.size(); ++k) {
+        const WhittedNode& n = e.nodes[k];
+        if (k > 0) s += ", ";
+        s += fmt::format(
+            "{{\"segment\": {}, \"kind\": {}, \"weight\": {}, \"origin\": {}, \"direction\": {}, "
+            "\"beyond_max_depth\": {}, \"hit\": {}",
+            n.segment, jstr(n.kind), jvec(n.weight), jvec(n.ray.origin), jvec(n.ray.direction),
+            n.beyond_max_depth, n.hit.has_value());
+        if (n.hit) {
+            const SurfaceHit& h = *n.hit;
+            const scene::Object& obj = scene.objects[h.object];
+            const scene::Material& m = scene.materials[h.material];
+            s += fmt::format(
+                ", \"object\": {{\"index\": {}, \"name\": {}, \"shape\": {}}}, \"triangle\": {}, "
+                "\"material\": {{\"index\": {}, \"name\": {}}}, \"t\": {}, \"position\": {}, "
+                "\"normal\": {}, \"view\": {}, \"front_face\": {}, \"uv\": {}, \"textured\": {}, "
+                "\"texel\": {}, \"emission\": {}, \"global_ambient\": {}, \"lights\": [",
+                h.object, jstr(obj.name), jstr(scene::to_string(obj.shape)), h.primitive,
+                h.material, jstr(m.name), jnum(h.t), jvec(h.position), jvec(n.normal),
+                jvec(n.view), h.front_face, jvec2(h.uv), n.textured, jvec(n.texel),
+                jvec(n.emission), jvec(n.global_ambient));
+            for (size_t i = 0; i < n.lights.size(); ++i) {
+                const WhittedLight& l = n.lights[i];
+                if (i > 0) s += ", ";
+                s += fmt::format(
+                    "{{\"index\": {}, \"name\": {}, \"l\": {}, \"n_dot_l\": {}, \"ambient\": {}, "
+                    "\"diffuse\": {}, \"specular\": {}, \"shadow_ray\": {}, \"visible\": {}}}",
+                    l.index, jstr(light_name(scene, l.index)), jvec(l.term.l),
+                    jnum(l.term.n_dot_l), jvec(l.term.ambient), jvec(l.term.diffuse),
+                    jvec(l.term.specular), l.shadow_ray, l.visible);
+            }
+            s += fmt::format(
+                "], \"local\": {}, \"reflectivity\": {}, \"transmission\": {}, \"cos_i\": {}, "
+                "\"eta\": {}, \"fresnel\": {}, \"total_internal_reflection\": {}, "
+                "\"reflected_weight\": {}, \"refracted_weight\": {}, \"reflected_child\": {}, "
+                "\"refracted_child\": {}, \"reflected\": {}, \"refracted\": {}",
+                jvec(n.local), jvec(n.reflectivity), jvec(n.transmission), jnum(n.cos_i),
+                jnum(n.eta), jnum(n.fresnel), n.total_internal_reflection,
+                jvec(n.reflected_weight), jvec(n.refracted_weight), n.reflected_child,
+                n.refracted_child, jvec(n.reflected), jvec(n.refracted));
+        }
+        s += fmt::format(", \"radiance\": {}}}", jvec(n.radiance));
+    }
+    s += "]}\n";
+    return s;
+}
+
+}  // namespace illum::trace

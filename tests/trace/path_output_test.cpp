@@ -1,0 +1,119 @@
+// The path tracer's outputs: OpenEXR round trips (io/exr.h, also through write_image), tone
+// mapping (image/tonemap.h) and the pixel filters' offset distributions (trace/film.h).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "core/error.h"
+#include "image/tonemap.h"
+#include "io/exr.h"
+#include "io/image_io.h"
+#include "trace/film.h"
+
+namespace illum {
+namespace {
+
+image::Image hdr_image() {
+    image::Image img(5, 3);
+    for (int y = 0; y < 3; ++y)
+        for (int x = 0; x < 5; ++x) img.at(x, y) = Color(0.1f * static_cast<float>(x), 17.0f * static_cast<float>(y),
+                                 1e-3f + static_cast<float>(x * y));
+    img.at(4, 2) = Color(1e4f, -0.5f, 0.0f);  // unclamped, negative kept
+    return img;
+}
+
+TEST(Exr, FloatRoundTripIsExactAndRowZeroIsTheTop) {
+    std::filesystem::path dir = std::filesystem::path(ILLUM_TEST_OUTPUT_DIR) / "exr";
+    std::filesystem::create_directories(dir);
+    image::Image img = hdr_image();
+    io::write_exr(img, dir / "float.exr");
+    image::Image back = io::read_exr(dir / "float.exr");
+    ASSERT_EQ(back.width, 5);
+    ASSERT_EQ(back.height, 3);
+    for (size_t i = 0; i < img.pixels.size(); ++i) EXPECT_EQ(back.pixels[i], img.pixels[i]);
+    // Through write_image / read_image by extension, too.
+    io::write_image(img, dir / "by_extension.exr", scene::Encoding::Srgb);
+    image::Image again = io::read_image(dir / "by_extension.exr");
+    for (size_t i = 0; i < img.pixels.size(); ++i) EXPECT_EQ(again.pixels[i], img.pixels[i]);
+    // No temporary file left behind.
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+        EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos);
+}
+
+TEST(Exr, HalfRoundTripWithinHalfPrecision) {
+    image::Image img = hdr_image();
+    image::Image back = io::decode_exr(io::encode_exr(img, io::ExrPixelType::Half), "half");
+    for (size_t i = 0; i < img.pixels.size(); ++i) {
+        for (int c = 0; c < 3; ++c) {
+            float v = img.pixels[i][c];
+            EXPECT_NEAR(back.pixels[i][c], v, std::abs(v) * 1e-3f + 1e-7f);
+        }
+    }
+}
+
+TEST(Exr, ErrorsNameTheFile) {
+    std::vector<unsigned char> junk = {0x76, 0x2f, 0x31, 0x01, 1, 2, 3};
+    try {
+        io::decode_exr(junk, "junk.exr");
+        FAIL() << "no error";
+    } catch (const IoError& e) {
+        EXPECT_NE(std::string(e.what()).find("junk.exr"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(io::read_exr("/nonexistent/x.exr"), IoError);
+    EXPECT_THROW(io::write_exr(hdr_image(), "/nonexistent/dir/x.exr"), IoError);
+}
+
+TEST(ToneMap, Operators) {
+    using image::ToneMap;
+    EXPECT_FLOAT_EQ(image::tone_map_value(ToneMap::None, 0.25f), 0.25f);
+    EXPECT_FLOAT_EQ(image::tone_map_value(ToneMap::Reinhard, 1.0f), 0.5f);
+    EXPECT_FLOAT_EQ(image::tone_map_value(ToneMap::Reinhard, 3.0f), 0.75f);
+    // Narkowicz's ACES fit: x (2.51 x + 0.03) / (x (2.43 x + 0.59) + 0.14).
+    EXPECT_NEAR(image::tone_map_value(ToneMap::Aces, 1.0f), 2.54f / 3.16f, 1e-6f);
+    EXPECT_FLOAT_EQ(image::tone_map_value(ToneMap::Aces, 1e6f), 1.0f);
+    EXPECT_EQ(image::tone_map_value(ToneMap::Aces, 0.0f), 0.0f);
+    EXPECT_EQ(image::tone_map_value(ToneMap::Reinhard, std::nanf("")), 0.0f);
+    EXPECT_EQ(image::tone_map_value(ToneMap::Reinhard,
+                                    std::numeric_limits<float>::infinity()), 1.0f);
+    // Exposure in stops, before the operator.
+    image::Image img(1, 1, Color(0.5f));
+    EXPECT_FLOAT_EQ(image::tone_mapped(img, ToneMap::Reinhard, 1.0f).pixels[0].x, 0.5f);
+    EXPECT_EQ(image::tone_map_from_string("aces"), ToneMap::Aces);
+    EXPECT_FALSE(image::tone_map_from_string("filmic"));
+}
+
+TEST(PixelFilter, OffsetsFollowTheFilter) {
+    using trace::PixelFilter;
+    // Moments from a fine stratified grid: box and tent E[x^2] = 1/12 and 1/6; Gaussian
+    // truncated at 1.5 = 3 sigma, E[r^2] = 2 sigma^2 (1 - (1 + R^2/2s^2) e^(-R^2/2s^2)) / (1 - e^(-R^2/2s^2)).
+    const int n = 400;
+    double box2 = 0, tent2 = 0, gauss_r2 = 0, box_max = 0, tent_max = 0, gauss_max = 0;
+    for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+            Vec2 u((static_cast<float>(i) + 0.5f) / n, (static_cast<float>(j) + 0.5f) / n);
+            Vec2 b = trace::sample_pixel_filter(PixelFilter::Box, u);
+            Vec2 t = trace::sample_pixel_filter(PixelFilter::Tent, u);
+            Vec2 g = trace::sample_pixel_filter(PixelFilter::Gaussian, u);
+            box2 += b.x * b.x;
+            tent2 += t.x * t.x;
+            gauss_r2 += glm::dot(g, g);
+            box_max = std::max(box_max, static_cast<double>(std::abs(b.x)));
+            tent_max = std::max(tent_max, static_cast<double>(std::abs(t.x)));
+            gauss_max = std::max(gauss_max, static_cast<double>(glm::length(g)));
+        }
+    }
+    double count = static_cast<double>(n) * n;
+    EXPECT_NEAR(box2 / count, 1.0 / 12.0, 1e-4);
+    EXPECT_NEAR(tent2 / count, 1.0 / 6.0, 1e-4);
+    double s2 = 0.25, k = 1.5 * 1.5 / (2 * s2), e = std::exp(-k);
+    EXPECT_NEAR(gauss_r2 / count, 2 * s2 * (1 - (1 + k) * e) / (1 - e), 1e-3);
+    EXPECT_LE(box_max, 0.5);
+    EXPECT_LE(tent_max, 1.0);
+    EXPECT_LE(gauss_max, 1.5 + 1e-6);
+    EXPECT_EQ(trace::pixel_filter_from_string("tent"), PixelFilter::Tent);
+}
+
+}  // namespace
+}  // namespace illum
