@@ -23,6 +23,7 @@
 #include <string_view>
 
 #include "core/error.h"
+#include "io/import_rules.h"
 
 namespace illum::io {
 
@@ -318,15 +319,6 @@ std::string count_of(uint64_t count, const std::string& element) {
     if (element == "vertex") return fmt::format("{} {}", count, count == 1 ? "vertex" : "vertices");
     if (element == "face") return fmt::format("{} face{}", count, count == 1 ? "" : "s");
     return fmt::format("{} \"{}\" element{}", count, element, count == 1 ? "" : "s");
-}
-
-/// Zero area: two corners at one position, or three collinear corners, decided as
-/// io::import_mesh does: the cross product in double, where the products of floats are exact.
-bool is_degenerate(const Vec3& a, const Vec3& b, const Vec3& c) {
-    if (a == b || b == c || a == c) return true;
-    double ux = double{b.x} - a.x, uy = double{b.y} - a.y, uz = double{b.z} - a.z;
-    double vx = double{c.x} - a.x, vy = double{c.y} - a.y, vz = double{c.z} - a.z;
-    return uy * vz - uz * vy == 0.0 && uz * vx - ux * vz == 0.0 && ux * vy - uy * vx == 0.0;
 }
 
 // The vertex attributes that are read, as slots.
@@ -804,7 +796,7 @@ private:
     void add_triangle(uint32_t a, uint32_t b, uint32_t c) {
         if (m_vertices_read) {
             const auto& pos = m_out.mesh.positions;
-            if (is_degenerate(pos[a], pos[b], pos[c])) {
+            if (rules::is_degenerate(pos[a], pos[b], pos[c])) {
                 ++m_out.degenerate_triangles;
                 return;
             }
@@ -1136,7 +1128,7 @@ private:
         size_t kept = 0;
         for (size_t t = 0; t < mesh.indices.size(); t += 3) {
             uint32_t a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
-            if (is_degenerate(mesh.positions[a], mesh.positions[b], mesh.positions[c])) {
+            if (rules::is_degenerate(mesh.positions[a], mesh.positions[b], mesh.positions[c])) {
                 ++m_out.degenerate_triangles;
                 continue;
             }

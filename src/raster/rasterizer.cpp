@@ -432,18 +432,27 @@ void Rasterizer::Impl::vertex_stage(const scene::Scene& scene, const Mat4& clip_
     // Shading from the interpolated point (Phong) or the face (flat, face rule) needs the
     // world-space attributes; vertex-lit shading needs only the colours.
     const bool keep_attributes = !lit_per_vertex;
-    vertices.position.resize(keep_attributes ? n : 0);
-    vertices.normal.resize(keep_attributes ? n : 0);
-    vertices.front.resize(lit_per_vertex ? n : 0);
-    vertices.back.resize(lit_per_vertex && ctx.two_sided ? n : 0);
+    // Arrays this frame does not use are freed, not just emptied: a 10-million-triangle mesh
+    // switching from Gouraud to Phong would otherwise keep both sets.
+    auto size_or_free = [](auto& v, size_t size) {
+        if (size == 0) {
+            std::remove_reference_t<decltype(v)>().swap(v);
+        } else {
+            v.resize(size);
+        }
+    };
+    size_or_free(vertices.position, keep_attributes ? n : 0);
+    size_or_free(vertices.normal, keep_attributes ? n : 0);
+    size_or_free(vertices.front, lit_per_vertex ? n : 0);
+    size_or_free(vertices.back, lit_per_vertex && ctx.two_sided ? n : 0);
     object_texture.clear();
     bool any_textured = false;
     for (const scene::Object& o : scene.objects) {
         object_texture.push_back(ObjectTexture::of(scene, o));
         any_textured |= static_cast<bool>(object_texture.back());
     }
-    vertices.front_specular.resize(lit_per_vertex && any_textured ? n : 0);
-    vertices.back_specular.resize(lit_per_vertex && any_textured && ctx.two_sided ? n : 0);
+    size_or_free(vertices.front_specular, lit_per_vertex && any_textured ? n : 0);
+    size_or_free(vertices.back_specular, lit_per_vertex && any_textured && ctx.two_sided ? n : 0);
 
     const auto planes = frame.clip_planes();
     for (size_t o = 0; o < scene.objects.size(); ++o) {
