@@ -9,6 +9,8 @@ function(illum_test name)
   endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main illum_options)
+  # Shared test helpers: #include "support/....h".
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
   target_compile_definitions(${name} PRIVATE
     ILLUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ILLUM_TEST_OUTPUT_DIR="${PROJECT_BINARY_DIR}/test-output")
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS ${T_LABEL})
@@ -16,7 +18,7 @@ endfunction()
 
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/test-output)
 
-foreach(dir support core scene shading image io raster trace conformance apps)
+foreach(dir support core scene shading image io raster trace conformance apps viewer)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

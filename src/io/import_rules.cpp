@@ -3,12 +3,34 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <system_error>
+
+#include "core/error.h"
 
 namespace illum::io::rules {
 
 namespace fs = std::filesystem;
+
+File open_mesh_file(const fs::path& path) {
+    const std::string shown = path.string();
+    std::error_code ec;
+    fs::file_status status = fs::status(path, ec);
+    if (!fs::exists(status)) {
+        throw IoError(fmt::format("cannot open mesh file \"{}\": no such file", shown));
+    }
+    if (fs::is_directory(status)) {
+        throw IoError(fmt::format("cannot open mesh file \"{}\": is a directory", shown));
+    }
+    File file(std::fopen(shown.c_str(), "rb"));
+    if (!file) {
+        throw IoError(fmt::format("cannot open mesh file \"{}\": {}", shown, std::strerror(errno)));
+    }
+    std::setvbuf(file.get(), nullptr, _IONBF, 0);
+    return file;
+}
 
 bool is_degenerate(const Vec3& a, const Vec3& b, const Vec3& c) {
     if (a == b || b == c || a == c) return true;

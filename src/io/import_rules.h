@@ -5,7 +5,9 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -23,6 +25,18 @@ bool is_degenerate(const Vec3& a, const Vec3& b, const Vec3& c);
 
 /// " (N degenerate triangles dropped)", or "" for none: the tail of "has no triangles".
 std::string dropped_note(size_t degenerate);
+
+// ---- Opening model files ------------------------------------------------------------------
+
+struct FileCloser {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+};
+using File = std::unique_ptr<std::FILE, FileCloser>;
+
+/// Opens a mesh file for reading, unbuffered (the readers read large blocks themselves).
+/// IoError naming the path: "cannot open mesh file "P": no such file", "...: is a directory",
+/// or the system's reason.
+File open_mesh_file(const std::filesystem::path& path);
 
 // ---- Files named inside model files -------------------------------------------------------
 

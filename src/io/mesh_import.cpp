@@ -610,18 +610,9 @@ ImportedMesh import_ply(const fs::path& path, const MeshImportOptions& options) 
 
 ImportedMesh import_mesh(const std::filesystem::path& path, const MeshImportOptions& options) {
     const std::string shown = path.string();
-    std::error_code ec;
-    fs::file_status status = fs::status(path, ec);
-    if (!fs::exists(status)) {
-        throw IoError(fmt::format("cannot open mesh file \"{}\": no such file", shown));
-    }
-    if (fs::is_directory(status)) {
-        throw IoError(fmt::format("cannot open mesh file \"{}\": is a directory", shown));
-    }
-    if (std::ifstream probe(path, std::ios::binary); !probe) {
-        // assimp would only say "Unable to open file"; the system says why.
-        throw IoError(fmt::format("cannot open mesh file \"{}\": {}", shown, std::strerror(errno)));
-    }
+    // The same checks and messages as the own readers (assimp would only say "Unable to open
+    // file"; the system says why).
+    rules::open_mesh_file(path);
     std::string extension = lower(path.extension().string());
     // PLY and OBJ have illum's own readers: faster and leaner than assimp's, and the OBJ
     // reader honours smoothing groups, which assimp 5.2 drops.

@@ -46,9 +46,6 @@ constexpr size_t block_bytes = size_t{1} << 20;
 
 // ---- Lines ------------------------------------------------------------------------------
 
-struct FileCloser {
-    void operator()(std::FILE* f) const { std::fclose(f); }
-};
 
 /// The logical lines of a text file, read through one buffer of about a MiB (or from memory):
 /// without their "\n" or "\r\n", and with lines that end in a backslash joined to the next (the
@@ -863,7 +860,7 @@ void ObjReader::read_materials(ImportedMesh& out, std::vector<uint32_t>& part_ma
         if (!read.insert(file.string()).second) continue;
         std::error_code ec;
         std::string why;
-        std::unique_ptr<std::FILE, FileCloser> f;
+        rules::File f;
         if (!fs::exists(file, ec)) {
             why = "no such file";
         } else if (fs::is_directory(file, ec)) {
@@ -1124,19 +1121,7 @@ void ObjReader::carve_parts(ImportedMesh& out, const std::vector<Run>& runs,
 
 ImportedMesh read_obj(const std::filesystem::path& path, const MeshImportOptions& options) {
     const std::string shown = path.string();
-    std::error_code ec;
-    fs::file_status status = fs::status(path, ec);
-    if (!fs::exists(status)) {
-        throw IoError(fmt::format("cannot open mesh file \"{}\": no such file", shown));
-    }
-    if (fs::is_directory(status)) {
-        throw IoError(fmt::format("cannot open mesh file \"{}\": is a directory", shown));
-    }
-    std::unique_ptr<std::FILE, FileCloser> file(std::fopen(shown.c_str(), "rb"));
-    if (!file) {
-        throw IoError(fmt::format("cannot open mesh file \"{}\": {}", shown, std::strerror(errno)));
-    }
-    std::setvbuf(file.get(), nullptr, _IONBF, 0);  // reads go straight into the line buffer
+    rules::File file = rules::open_mesh_file(path);
     try {
         ObjReader reader(path, shown, options);
         // UTF-16 (with its byte-order mark) is converted whole; everything else streams.

@@ -273,9 +273,6 @@ private:
     }
 };
 
-struct FileCloser {
-    void operator()(std::FILE* f) const { std::fclose(f); }
-};
 
 /// Splits a line at spaces and tabs.
 class Words {
@@ -1144,20 +1141,8 @@ private:
 
 PlyMesh read_ply(const std::filesystem::path& path) {
     const std::string shown = path.string();
+    rules::File file = rules::open_mesh_file(path);
     std::error_code ec;
-    fs::file_status status = fs::status(path, ec);
-    if (!fs::exists(status)) {
-        throw IoError(fmt::format("cannot open mesh file \"{}\": no such file", shown));
-    }
-    if (fs::is_directory(status)) {
-        throw IoError(fmt::format("cannot open mesh file \"{}\": is a directory", shown));
-    }
-    std::unique_ptr<std::FILE, FileCloser> file(std::fopen(shown.c_str(), "rb"));
-    if (!file) {
-        throw IoError(fmt::format("cannot open mesh file \"{}\": {}", shown, std::strerror(errno)));
-    }
-    // Reads go straight into the reader's own buffer.
-    std::setvbuf(file.get(), nullptr, _IONBF, 0);
     uint64_t size = fs::file_size(path, ec);
     if (ec) throw IoError(fmt::format("cannot read mesh file \"{}\": {}", shown, ec.message()));
     try {

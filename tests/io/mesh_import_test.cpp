@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "support/test_png.h"
 
 namespace illum::io {
 namespace {
@@ -302,59 +303,9 @@ std::pair<int, int> png_size(const Bytes& bytes, size_t from = 0) {
     return {static_cast<int>(be32(bytes, at + 16)), static_cast<int>(be32(bytes, at + 20))};
 }
 
-// A minimal PNG writer (stored deflate blocks), as in texture_io_test.cpp.
-uint32_t crc32(const uint8_t* data, size_t size) {
-    uint32_t crc = ~0u;
-    for (size_t i = 0; i < size; ++i) {
-        crc ^= data[i];
-        for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
-    }
-    return ~crc;
-}
-
-void put_be32(Bytes& out, uint32_t v) {
-    for (int shift = 24; shift >= 0; shift -= 8) out.push_back(static_cast<uint8_t>(v >> shift));
-}
-
-void put_chunk(Bytes& out, const char* type, const Bytes& data) {
-    put_be32(out, static_cast<uint32_t>(data.size()));
-    size_t start = out.size();
-    out.insert(out.end(), type, type + 4);
-    out.insert(out.end(), data.begin(), data.end());
-    put_be32(out, crc32(out.data() + start, out.size() - start));
-}
-
 /// An 8-bit RGB PNG; `rgb` holds the rows top first.
 Bytes make_rgb_png(int width, int height, const Bytes& rgb) {
-    size_t row_bytes = rgb.size() / static_cast<size_t>(height);
-    Bytes raw;
-    for (int y = 0; y < height; ++y) {
-        raw.push_back(0);  // filter: none
-        auto row = rgb.begin() + static_cast<ptrdiff_t>(static_cast<size_t>(y) * row_bytes);
-        raw.insert(raw.end(), row, row + static_cast<ptrdiff_t>(row_bytes));
-    }
-    Bytes z = {0x78, 0x01, 0x01};  // zlib header, one final stored block
-    auto len = static_cast<uint16_t>(raw.size());
-    z.push_back(static_cast<uint8_t>(len));
-    z.push_back(static_cast<uint8_t>(len >> 8));
-    z.push_back(static_cast<uint8_t>(~len));
-    z.push_back(static_cast<uint8_t>(static_cast<uint16_t>(~len) >> 8));
-    z.insert(z.end(), raw.begin(), raw.end());
-    uint32_t a = 1, b = 0;
-    for (uint8_t c : raw) {
-        a = (a + c) % 65521;
-        b = (b + a) % 65521;
-    }
-    put_be32(z, (b << 16) | a);
-    Bytes png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-    Bytes ihdr;
-    put_be32(ihdr, static_cast<uint32_t>(width));
-    put_be32(ihdr, static_cast<uint32_t>(height));
-    ihdr.insert(ihdr.end(), {8, 2, 0, 0, 0});
-    put_chunk(png, "IHDR", ihdr);
-    put_chunk(png, "IDAT", z);
-    put_chunk(png, "IEND", {});
-    return png;
+    return test::make_png(width, height, 8, 2, rgb);
 }
 
 std::string base64(const Bytes& data) {
