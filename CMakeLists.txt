@@ -12,6 +12,7 @@ endif()
 option(ILLUM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ILLUM_BUILD_TESTS "Build the tests" ON)
 option(ILLUM_BUILD_BENCH "Build the benchmarks" ON)
+option(ILLUM_BUILD_VIEWER "Build illum-view, the OpenGL viewer (GLFW, libepoxy, Dear ImGui)" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(IllumWarnings)
@@ -36,6 +37,9 @@ add_subdirectory(src/raster)
 add_subdirectory(src/trace)
 include(src/trace/path.cmake)  # illum_path: the path tracer
 add_subdirectory(apps/illum)
+if(ILLUM_BUILD_VIEWER)
+  add_subdirectory(apps/illum-view)  # finds glfw3, epoxy and imgui itself
+endif()
 
 if(ILLUM_BUILD_TESTS)
   enable_testing()

@@ -34,3 +34,6 @@ target_link_libraries(whitted_compare PRIVATE illum_io illum_trace illum_image f
 add_executable(path_bench path_bench.cpp)
 target_link_libraries(path_bench PRIVATE illum_path illum_io embree TBB::tbb illum_options)
 target_compile_definitions(path_bench PRIVATE ILLUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Averages two Cycles renders into the Cornell reference and prints its noise.
+add_executable(path_reference path_reference.cpp)
+target_link_libraries(path_reference PRIVATE illum_io illum_options)

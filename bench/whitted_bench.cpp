@@ -1,14 +1,21 @@
 // The Whitted scene (examples/whitted/whitted.toml, 1920x1080, one ray per pixel) against its
 // peers, in the same run (issue 4, item 7):
-//   process/illum    `illum render examples/whitted/whitted.toml --renderer whitted` as a
-//                    child process: the whole process (load, build, render, PNG write);
+//   process/illum    `illum render examples/whitted/whitted.toml --renderer whitted
+//                    --threads N -o OUT.png` as a child process, the command a user types (N =
+//                    2 as POV-Ray's +WT2; the default, all cores, is 2 on the 2-core machine):
+//                    the whole process (start-up, load, Embree build, render, PNG write);
 //   process/povray   ../shared/peers/povray/run.sh noaa 1920 1080 (POV-Ray 3.7, 2 threads,
 //                    whole process), skipped with a message when povray is not installed;
 //   rays/illum       render_whitted on an already built TraceScene: all rays it traces
 //                    (camera, reflected, refracted, shadow) per second;
-//   rays/embree      Embree's raw rtcIntersect1 on the same Embree scene, on the same camera
-//                    rays (the limit illum's intersection calls can reach).
-// Each runs 5 times, repetitions randomly interleaved; ratios compare medians.
+//   rays/embree_mix  the same rays (recorded from one render_whitted) replayed through Embree's
+//                    raw rtcIntersect1 (camera, reflected, refracted) and rtcOccluded1 (shadow
+//                    rays, with the Opaque rule's ray mask), one ray per call, on the same
+//                    Embree scene and thread count: what the ray queries alone cost;
+//   rays/embree_camera  raw rtcIntersect1 on the camera rays only (the issue's original
+//                    comparison: coherent rays, one per call).
+// Both Embree rates include illum's sphere callbacks (the spheres are user geometry). Each
+// benchmark runs 5 times, repetitions randomly interleaved; ratios compare medians.
 //
 //   build-trace/bench/whitted_bench
 //   ILLUM_BENCH_THREADS=1 build-trace/bench/whitted_bench   (default 2 threads, as POV-Ray's)
@@ -120,7 +127,69 @@ void bm_rays_illum(benchmark::State& state) {
     state.counters["rays/s"] = benchmark::Counter(double(rays), benchmark::Counter::kIsRate);
 }
 
-void bm_rays_embree(benchmark::State& state) {
+/// The rays of one render, recorded once.
+const trace::WhittedRayLog& ray_log() {
+    static trace::WhittedRayLog log = [] {
+        trace::WhittedRayLog l;
+        trace::WhittedOptions options{bench_threads(), 1, &l};
+        trace::render_whitted(*loaded().ts, options);
+        return l;
+    }();
+    return log;
+}
+
+void bm_rays_embree_mix(benchmark::State& state) {
+    const trace::WhittedRayLog& log = ray_log();
+    RTCScene rtc = loaded().ts->rtc_scene();
+    const unsigned opaque = trace::rtc_ray_mask(trace::Occluders::Opaque);
+    const size_t n_rays = log.rays.size(), n_shadow = log.shadow_rays.size();
+    tbb::task_arena arena(bench_threads());
+    std::atomic<uint64_t> hits{0};
+    auto to_rtc = [](const Ray& ray, RTCRay& r) {
+        r.org_x = ray.origin.x, r.org_y = ray.origin.y, r.org_z = ray.origin.z;
+        r.dir_x = ray.direction.x, r.dir_y = ray.direction.y, r.dir_z = ray.direction.z;
+        r.tnear = ray.tmin, r.tfar = ray.tmax;
+        r.time = 0, r.mask = ~0u, r.id = 0, r.flags = 0;
+    };
+    auto pass = [&] {
+        arena.execute([&] {
+            const size_t total = n_rays + n_shadow;
+            tbb::parallel_for(tbb::blocked_range<size_t>(0, total, 4096),
+                              [&](const tbb::blocked_range<size_t>& r) {
+                uint64_t n = 0;
+                RTCIntersectContext ctx;
+                rtcInitIntersectContext(&ctx);
+                for (size_t i = r.begin(); i < r.end(); ++i) {
+                    if (i < n_rays) {
+                        RTCRayHit rh;
+                        to_rtc(log.rays[i], rh.ray);
+                        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+                        rtcIntersect1(rtc, &ctx, &rh);
+                        n += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+                    } else {
+                        RTCRay ray;
+                        to_rtc(log.shadow_rays[i - n_rays], ray);
+                        ray.mask = opaque;
+                        rtcOccluded1(rtc, &ctx, &ray);
+                        n += ray.tfar < 0.0f;
+                    }
+                }
+                hits += n;
+            });
+        });
+    };
+    pass();  // warm-up
+    uint64_t rays = 0;
+    for (auto _ : state) {
+        pass();
+        rays += n_rays + n_shadow;
+    }
+    benchmark::DoNotOptimize(hits.load());
+    state.counters["rays/s"] = benchmark::Counter(double(rays), benchmark::Counter::kIsRate);
+}
+
+void bm_rays_embree_camera(benchmark::State& state) {
     Loaded& l = loaded();
     const scene::Scene& s = l.scene;
     const int w = s.image.width, h = s.image.height;
@@ -198,11 +267,24 @@ public:
         } else {
             std::printf("  whole process: POV-Ray not measured (not installed?)\n");
         }
-        auto ri = m_rate.find("rays/illum"), re = m_rate.find("rays/embree");
-        if (ri != m_rate.end() && re != m_rate.end()) {
-            std::printf("  rays: illum %.2f M/s (all Whitted rays), Embree rtcIntersect1 %.2f M/s "
-                        "(camera rays), ratio %.0f %% (target >= 70 %%)\n",
-                        ri->second / 1e6, re->second / 1e6, 100.0 * ri->second / re->second);
+        if (m_rate.count("rays/embree_mix") != 0) {
+            const trace::WhittedRayLog& log = ray_log();
+            size_t camera =
+                size_t(loaded().scene.image.width) * size_t(loaded().scene.image.height);
+            std::printf("  rays of one frame: %zu camera, %zu reflected/refracted, %zu shadow\n",
+                        camera, log.rays.size() - camera, log.shadow_rays.size());
+        }
+        auto ri = m_rate.find("rays/illum"), rm = m_rate.find("rays/embree_mix"),
+             rc = m_rate.find("rays/embree_camera");
+        if (ri != m_rate.end() && rc != m_rate.end()) {
+            std::printf("  rays: illum %.2f M/s (all Whitted rays, shaded) against Embree raw "
+                        "rtcIntersect1 on the camera rays %.2f M/s: %.0f %% (target >= 70 %%)\n",
+                        ri->second / 1e6, rc->second / 1e6, 100.0 * ri->second / rc->second);
+        }
+        if (ri != m_rate.end() && rm != m_rate.end()) {
+            std::printf("  rays: illum %.2f M/s against Embree raw rtcIntersect1/rtcOccluded1 on "
+                        "the same ray mix %.2f M/s: %.0f %%\n",
+                        ri->second / 1e6, rm->second / 1e6, 100.0 * ri->second / rm->second);
         }
     }
 
@@ -225,7 +307,11 @@ int main(int argc, char** argv) {
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime()
         ->Iterations(2);
-    benchmark::RegisterBenchmark("rays/embree", bm_rays_embree)
+    benchmark::RegisterBenchmark("rays/embree_mix", bm_rays_embree_mix)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime()
+        ->Iterations(2);
+    benchmark::RegisterBenchmark("rays/embree_camera", bm_rays_embree_camera)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime()
         ->Iterations(5);

@@ -43,11 +43,11 @@ inline constexpr uint32_t hash_u32(uint32_t a, uint32_t b, uint32_t c) {
 }
 
 inline constexpr uint32_t reverse_bits(uint32_t x) {
+    x = __builtin_bswap32(x);  // bytes, then bits within each byte (no std::byteswap in C++20)
     x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
     x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
     x = ((x >> 4) & 0x0f0f0f0fu) | ((x & 0x0f0f0f0fu) << 4);
-    x = ((x >> 8) & 0x00ff00ffu) | ((x & 0x00ff00ffu) << 8);
-    return (x >> 16) | (x << 16);
+    return x;
 }
 
 /// A bijection of 32-bit words in which output bit b depends only on input bits <= b: applied
@@ -70,13 +70,50 @@ inline constexpr uint32_t nested_uniform_scramble(uint32_t x, uint32_t seed) {
 /// Sobol dimension 0 (the van der Corput sequence), 32-bit fixed point.
 inline constexpr uint32_t sobol_0(uint32_t index) { return reverse_bits(index); }
 
+namespace detail {
+/// Sobol dimension 1's direction numbers (primitive polynomial x + 1): v_0 = 2^31,
+/// v_k = v_{k-1} ^ (v_{k-1} >> 1).
+inline constexpr uint32_t sobol_1_direction(int k) {
+    uint32_t v = 1u << 31;
+    for (int i = 0; i < k; ++i) v ^= v >> 1;
+    return v;
+}
+/// sobol_1 is linear over GF(2) in the index bits: one table of 256 XOR-sums per index byte
+/// (4 KiB, stays in L1), instead of 32 data-dependent branches.
+struct Sobol1Tables {
+    uint32_t t[4][256];
+};
+inline constexpr Sobol1Tables make_sobol_1_tables() {
+    Sobol1Tables tables{};
+    for (int b = 0; b < 4; ++b) {
+        for (int byte = 0; byte < 256; ++byte) {
+            uint32_t r = 0;
+            for (int bit = 0; bit < 8; ++bit) {
+                if (byte & (1 << bit)) r ^= sobol_1_direction(8 * b + bit);
+            }
+            tables.t[b][byte] = r;
+        }
+    }
+    return tables;
+}
+inline constexpr Sobol1Tables sobol_1_tables = make_sobol_1_tables();
+/// reverse_bits(sobol_1(j)) per byte of j (reversal is linear over GF(2) too), for the Owen
+/// scramble that works on reversed numbers.
+inline constexpr Sobol1Tables make_sobol_1_reversed_tables() {
+    Sobol1Tables tables = make_sobol_1_tables();
+    for (auto& row : tables.t) {
+        for (uint32_t& v : row) v = reverse_bits(v);
+    }
+    return tables;
+}
+inline constexpr Sobol1Tables sobol_1_reversed_tables = make_sobol_1_reversed_tables();
+}  // namespace detail
+
 /// Sobol dimension 1 (primitive polynomial x + 1: direction numbers v_k = v_{k-1} ^ v_{k-1}/2).
 inline constexpr uint32_t sobol_1(uint32_t index) {
-    uint32_t result = 0;
-    for (uint32_t v = 1u << 31; index != 0; index >>= 1, v ^= v >> 1) {
-        if (index & 1u) result ^= v;
-    }
-    return result;
+    const auto& t = detail::sobol_1_tables.t;
+    return t[0][index & 0xffu] ^ t[1][(index >> 8) & 0xffu] ^ t[2][(index >> 16) & 0xffu] ^
+           t[3][index >> 24];
 }
 
 /// 32-bit fixed point -> float in [0, 1) with 24 bits (exactly representable, never 1).
@@ -92,18 +129,33 @@ enum class SampleSequence {
 /// The per-(seed, pixel) hash that sample_2d_hashed starts from.
 inline constexpr uint32_t pixel_hash(uint32_t seed, uint32_t pixel) { return hash_u32(seed, pixel); }
 
+/// Dimension pair `pair` of sample `index`, from the pixel's hash (pixel_hash) and the
+/// bit-reversed index (reverse_bits(index), computed once per sample by SampleStream).
+///
+/// Sobol: with LK = laine_karras_permutation and rev = reverse_bits, the shuffled index is
+/// j = rev(LK(rev(i), h)); x = rev(LK(rev(sobol_0(j)), h_x)) = rev(LK(j, h_x)) since
+/// sobol_0 = rev; y = rev(LK(rev(sobol_1(j)), h_y)) with rev(sobol_1(.)) tabulated. The same
+/// values as the textbook composition (nested_uniform_scramble), with reversals cancelled.
+inline Vec2 sample_2d_reversed(SampleSequence sequence, uint32_t pixel_hash,
+                               uint32_t reversed_index, uint32_t pair) {
+    uint32_t h = hash_u32(pixel_hash, pair);
+    if (sequence == SampleSequence::Independent) {
+        uint32_t a = hash_u32(h, reversed_index);
+        return {unit_float(a), unit_float(hash_u32(a ^ 0x68e31da4u))};
+    }
+    uint32_t j = reverse_bits(laine_karras_permutation(reversed_index, h));
+    uint32_t x = reverse_bits(laine_karras_permutation(j, hash_u32(h ^ 0xa511e9b3u)));
+    const auto& t = detail::sobol_1_reversed_tables.t;
+    uint32_t y_rev = t[0][j & 0xffu] ^ t[1][(j >> 8) & 0xffu] ^ t[2][(j >> 16) & 0xffu] ^
+                     t[3][j >> 24];
+    uint32_t y = reverse_bits(laine_karras_permutation(y_rev, hash_u32(h ^ 0x63d83595u)));
+    return {unit_float(x), unit_float(y)};
+}
+
 /// Dimension pair `pair` of sample `index`, from the pixel's hash (pixel_hash).
 inline Vec2 sample_2d_hashed(SampleSequence sequence, uint32_t pixel_hash, uint32_t index,
                              uint32_t pair) {
-    uint32_t h = hash_u32(pixel_hash, pair);
-    if (sequence == SampleSequence::Independent) {
-        uint32_t a = hash_u32(h, index);
-        return {unit_float(a), unit_float(hash_u32(a ^ 0x68e31da4u))};
-    }
-    uint32_t j = nested_uniform_scramble(index, h);
-    uint32_t x = nested_uniform_scramble(sobol_0(j), hash_u32(h ^ 0xa511e9b3u));
-    uint32_t y = nested_uniform_scramble(sobol_1(j), hash_u32(h ^ 0x63d83595u));
-    return {unit_float(x), unit_float(y)};
+    return sample_2d_reversed(sequence, pixel_hash, reverse_bits(index), pair);
 }
 
 /// Dimension pair `pair` of sample `index` of pixel `pixel`: a pure function.
@@ -119,9 +171,13 @@ inline Vec2 sample_2d(SampleSequence sequence, uint32_t seed, uint32_t pixel, ui
 class SampleStream {
 public:
     SampleStream(SampleSequence sequence, uint32_t seed, uint32_t pixel, uint32_t index)
-        : m_sequence(sequence), m_pixel_hash(pixel_hash(seed, pixel)), m_index(index) {}
+        : m_sequence(sequence),
+          m_pixel_hash(pixel_hash(seed, pixel)),
+          m_reversed_index(reverse_bits(index)) {}
 
-    Vec2 next_2d() { return sample_2d_hashed(m_sequence, m_pixel_hash, m_index, m_pair++); }
+    Vec2 next_2d() {
+        return sample_2d_reversed(m_sequence, m_pixel_hash, m_reversed_index, m_pair++);
+    }
     float next_1d() { return next_2d().x; }
     /// Skips to pair `pair` (to give each bounce a fixed block of dimensions).
     void seek(uint32_t pair) { m_pair = pair; }
@@ -129,7 +185,7 @@ public:
 
 private:
     SampleSequence m_sequence;
-    uint32_t m_pixel_hash, m_index;
+    uint32_t m_pixel_hash, m_reversed_index;
     uint32_t m_pair = 0;
 };
 

@@ -2,9 +2,9 @@
 
 #include <fcntl.h>
 #include <stb_image.h>
-#include <stb_image_write.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <bit>
@@ -13,7 +13,9 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/error.h"
@@ -45,27 +47,188 @@ std::string lower_extension(const fs::path& path) {
     throw IoError("cannot read '" + path.string() + "': " + reason);
 }
 
-std::vector<unsigned char> encode_png(const image::Image& img, scene::Encoding encoding,
-                                      const fs::path& path) {
-    std::vector<unsigned char> rgb(img.pixels.size() * 3);
-    for (size_t i = 0; i < img.pixels.size(); ++i) {
-        for (int c = 0; c < 3; ++c) {
-            float v = img.pixels[i][c];
-            if (encoding == scene::Encoding::Srgb)
-                v = image::srgb_from_linear(v);
-            rgb[3 * i + static_cast<size_t>(c)] = image::unorm8_from_float(v);
+/// The 8-bit value of every float, as `encode(v)` gives it, without evaluating it: encode(v) =
+/// the number of k in 1..255 with v >= threshold[k]. Exact for any non-decreasing encode that
+/// maps NaN and v <= 0 to 0 and v >= 1 to 255 (unorm8 and sRGB + unorm8 are; checked
+/// exhaustively over every float in [0, 1] for both): threshold[k] is found by bisection on
+/// the bit patterns of the floats in [0, 1], the smallest v with encode(v) >= k. A lookup: the
+/// count at the start of v's bucket of 2^15 consecutive floats, plus the few thresholds inside
+/// the bucket that v passes (usually none), where the sRGB encoding costs a powf per channel.
+class Unorm8Table {
+public:
+    template <class Encode>
+    explicit Unorm8Table(Encode&& encode) {
+        m_threshold[0] = -std::numeric_limits<float>::infinity();
+        for (int k = 1; k < 256; ++k) {
+            uint32_t lo = 0, hi = std::bit_cast<uint32_t>(1.0f);  // encode(hi) = 255 >= k
+            while (lo < hi) {
+                uint32_t mid = lo + (hi - lo) / 2;
+                if (encode(std::bit_cast<float>(mid)) >= k) {
+                    hi = mid;
+                } else {
+                    lo = mid + 1;
+                }
+            }
+            m_threshold[k] = std::bit_cast<float>(lo);
+        }
+        m_threshold[256] = std::numeric_limits<float>::infinity();
+        unsigned k = 0;
+        for (uint32_t bucket = 0; bucket < buckets; ++bucket) {
+            float start = std::bit_cast<float>(bucket << bucket_shift);
+            while (k < 255 && start >= m_threshold[k + 1]) ++k;
+            m_start[bucket] = static_cast<uint8_t>(k);
         }
     }
-    std::vector<unsigned char> bytes;
-    auto append = [](void* context, void* data, int size) {
-        auto* out = static_cast<std::vector<unsigned char>*>(context);
-        auto* p = static_cast<unsigned char*>(data);
-        out->insert(out->end(), p, p + size);
-    };
-    if (stbi_write_png_to_func(append, &bytes, img.width, img.height, 3, rgb.data(),
-                               img.width * 3) == 0) {
-        fail_write(path, "PNG encoding failed");
+    uint8_t operator()(float v) const {
+        if (!(v > 0.0f)) return 0;  // also NaN
+        if (v >= 1.0f) return 255;
+        unsigned k = m_start[std::bit_cast<uint32_t>(v) >> bucket_shift];
+        while (v >= m_threshold[k + 1]) ++k;  // threshold[256] = inf ends it
+        return static_cast<uint8_t>(k);
     }
+
+private:
+    static constexpr unsigned bucket_shift = 15;
+    static constexpr uint32_t buckets = (0x3F800000u >> bucket_shift) + 1;
+    float m_threshold[257];
+    uint8_t m_start[buckets];
+};
+
+const Unorm8Table& unorm8_table(scene::Encoding encoding) {
+    static const Unorm8Table linear([](float v) { return image::unorm8_from_float(v); });
+    static const Unorm8Table srgb(
+        [](float v) { return image::unorm8_from_float(image::srgb_from_linear(v)); });
+    return encoding == scene::Encoding::Srgb ? srgb : linear;
+}
+
+void put_be32(unsigned char* p, uint32_t v) {
+    p[0] = static_cast<unsigned char>(v >> 24);
+    p[1] = static_cast<unsigned char>(v >> 16);
+    p[2] = static_cast<unsigned char>(v >> 8);
+    p[3] = static_cast<unsigned char>(v);
+}
+
+void append_png_chunk(std::vector<unsigned char>& out, const char type[4],
+                      const unsigned char* data, size_t size) {
+    unsigned char head[8];
+    put_be32(head, static_cast<uint32_t>(size));
+    std::memcpy(head + 4, type, 4);
+    out.insert(out.end(), head, head + 8);
+    if (size > 0) out.insert(out.end(), data, data + size);
+    uLong crc = crc32(0L, reinterpret_cast<const Bytef*>(type), 4);
+    if (size > 0) crc = crc32_z(crc, data, size);
+    unsigned char tail[4];
+    put_be32(tail, static_cast<uint32_t>(crc));
+    out.insert(out.end(), tail, tail + 4);
+}
+
+/// Raw deflate of `size` bytes at zlib's fastest level; the last part ends the stream
+/// (Z_FINISH), the others end on a byte boundary (Z_FULL_FLUSH: no back-references across
+/// parts), so that the parts concatenate into one valid deflate stream (as pigz does).
+bool deflate_part(const unsigned char* data, size_t size, bool last,
+                  std::vector<unsigned char>& out) {
+    z_stream zs{};
+    if (deflateInit2(&zs, 1, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK) return false;
+    out.resize(deflateBound(&zs, size) + 16);
+    zs.next_in = const_cast<Bytef*>(data);
+    zs.avail_in = static_cast<uInt>(size);
+    zs.next_out = out.data();
+    zs.avail_out = static_cast<uInt>(out.size());
+    int rc = deflate(&zs, last ? Z_FINISH : Z_FULL_FLUSH);
+    bool ok = last ? rc == Z_STREAM_END : (rc == Z_OK && zs.avail_in == 0);
+    out.resize(zs.total_out);
+    deflateEnd(&zs);
+    return ok;
+}
+
+/// 8-bit RGB PNG: rows with filter Up (each byte minus the one above: the sky and the floor of
+/// a render are mostly vertical runs), deflated at zlib's fastest level in parts compressed
+/// in parallel. Any PNG decoder reads the same pixels as from stb_image_write's files.
+std::vector<unsigned char> encode_png(const image::Image& img, scene::Encoding encoding,
+                                      const fs::path& path) {
+    const size_t w = static_cast<size_t>(img.width), h = static_cast<size_t>(img.height);
+    const size_t stride = 3 * w + 1;
+    const Unorm8Table& table = unorm8_table(encoding);
+    std::vector<unsigned char> filtered(stride * h);
+    // Parts: whole rows, at most one per hardware thread, none smaller than ~1 MB.
+    const size_t raw = stride * h;
+    size_t parts = std::clamp<size_t>(raw >> 20, 1, std::max(1u, std::thread::hardware_concurrency()));
+    parts = std::min<size_t>(parts, 8);
+    std::vector<size_t> first_row(parts + 1);
+    for (size_t p = 0; p <= parts; ++p) first_row[p] = h * p / parts;
+
+    auto filter_rows = [&](size_t y0, size_t y1) {
+        std::vector<unsigned char> prev(3 * w, 0), cur(3 * w);
+        if (y0 > 0) {
+            const Color* src = &img.pixels[(y0 - 1) * w];
+            for (size_t i = 0; i < w; ++i) {
+                for (int c = 0; c < 3; ++c) prev[3 * i + c] = table(src[i][c]);
+            }
+        }
+        for (size_t y = y0; y < y1; ++y) {
+            const Color* src = &img.pixels[y * w];
+            for (size_t i = 0; i < w; ++i) {
+                for (int c = 0; c < 3; ++c) cur[3 * i + c] = table(src[i][c]);
+            }
+            unsigned char* dst = &filtered[y * stride];
+            dst[0] = 2;  // Up
+            for (size_t i = 0; i < 3 * w; ++i) {
+                dst[1 + i] = static_cast<unsigned char>(cur[i] - prev[i]);
+            }
+            prev.swap(cur);
+        }
+    };
+    std::vector<std::vector<unsigned char>> compressed(parts);
+    std::vector<uLong> adlers(parts);
+    std::vector<char> ok(parts, 0);
+    auto work = [&](size_t p) {
+        size_t y0 = first_row[p], y1 = first_row[p + 1];
+        filter_rows(y0, y1);
+        const unsigned char* data = filtered.data() + y0 * stride;
+        size_t size = (y1 - y0) * stride;
+        adlers[p] = adler32_z(1L, data, size);
+        ok[p] = deflate_part(data, size, p + 1 == parts, compressed[p]) ? 1 : 0;
+    };
+    {
+        std::vector<std::thread> threads;
+        for (size_t p = 1; p < parts; ++p) threads.emplace_back(work, p);
+        work(0);
+        for (std::thread& t : threads) t.join();
+    }
+    uLong adler = adlers[0];
+    for (size_t p = 1; p < parts; ++p) {
+        size_t size = (first_row[p + 1] - first_row[p]) * stride;
+        adler = adler32_combine(adler, adlers[p], static_cast<z_off_t>(size));
+    }
+    for (char k : ok) {
+        if (k == 0) fail_write(path, "PNG encoding failed (zlib)");
+    }
+
+    std::vector<unsigned char> idat;
+    size_t total = 6;
+    for (const auto& c : compressed) total += c.size();
+    idat.reserve(total);
+    idat.push_back(0x78);  // zlib header: deflate, 32K window, fastest level (FLEVEL 0)
+    idat.push_back(0x01);  // FCHECK: 0x7801 is a multiple of 31
+    for (const auto& c : compressed) idat.insert(idat.end(), c.begin(), c.end());
+    unsigned char trailer[4];
+    put_be32(trailer, static_cast<uint32_t>(adler));
+    idat.insert(idat.end(), trailer, trailer + 4);
+
+    static const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    std::vector<unsigned char> bytes(signature, signature + 8);
+    bytes.reserve(idat.size() + 64);
+    unsigned char ihdr[13];
+    put_be32(ihdr, static_cast<uint32_t>(w));
+    put_be32(ihdr + 4, static_cast<uint32_t>(h));
+    ihdr[8] = 8;   // bit depth
+    ihdr[9] = 2;   // colour type: RGB
+    ihdr[10] = 0;  // deflate
+    ihdr[11] = 0;  // adaptive filtering (per-row filter bytes)
+    ihdr[12] = 0;  // no interlace
+    append_png_chunk(bytes, "IHDR", ihdr, sizeof ihdr);
+    append_png_chunk(bytes, "IDAT", idat.data(), idat.size());
+    append_png_chunk(bytes, "IEND", nullptr, 0);
     return bytes;
 }
 

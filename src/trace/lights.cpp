@@ -107,61 +107,6 @@ LightSampler::LightSampler(const TraceScene& ts) {
     m_cdf.back() = 1.0f;
 }
 
-std::optional<LightSample> LightSampler::sample(const Vec3& p, Vec2 u) const {
-    if (m_cdf.empty()) return std::nullopt;
-    // The light is chosen with u.x, which is then stretched back to [0, 1) inside the chosen
-    // entry's interval: one stratified 2D sample stays stratified over all emitters together
-    // (a quad's two triangles are not sampled independently).
-    size_t i = static_cast<size_t>(std::upper_bound(m_cdf.begin(), m_cdf.end(), u.x) -
-                                   m_cdf.begin());
-    i = std::min(i, m_cdf.size() - 1);
-    float p_select = m_probability[i];
-    if (!(p_select > 0.0f)) return std::nullopt;
-    float lo = i > 0 ? m_cdf[i - 1] : 0.0f;
-    u.x = std::clamp((u.x - lo) / p_select, 0.0f, 0x1.fffffep-1f);
-    LightSample s;
-    if (i < m_triangles.size()) {
-        const Triangle& tri = m_triangles[i];
-        Vec2 b = square_to_uniform_triangle(u);
-        s.point = tri.p0 + b.x * tri.e1 + b.y * tri.e2;
-        s.normal = tri.normal;
-        Vec3 d = s.point - p;
-        float dist2 = glm::dot(d, d);
-        if (!(dist2 > 0.0f)) return std::nullopt;
-        s.distance = std::sqrt(dist2);
-        s.wi = d / s.distance;
-        float cos_light = -glm::dot(s.wi, tri.normal);
-        if (cos_light <= 0.0f) return std::nullopt;  // the back side emits nothing
-        // Area density 1 / A to solid angle: d^2 / cos.
-        s.pdf = p_select * dist2 / (tri.area * cos_light);
-        s.li = tri.le;
-        return s;
-    }
-    const DeltaLight& d = m_deltas[i - m_triangles.size()];
-    s.delta = true;
-    s.pdf = p_select;
-    if (d.directional) {
-        s.wi = d.position;
-        s.distance = std::numeric_limits<float>::infinity();
-        s.li = d.intensity;
-        return s;
-    }
-    Vec3 to_light = d.position - p;
-    float dist2 = glm::dot(to_light, to_light);
-    if (!(dist2 > 0.0f)) return std::nullopt;
-    s.distance = std::sqrt(dist2);
-    s.wi = to_light / s.distance;
-    s.point = d.position;
-    float spot = 1.0f;
-    if (d.spot) {
-        float c = std::max(0.0f, -glm::dot(s.wi, d.spot_direction));
-        if (c < d.cos_cutoff) return std::nullopt;
-        spot = std::pow(c, d.spot_exponent);
-    }
-    s.li = d.intensity * (spot / dist2);
-    return s;
-}
-
 float LightSampler::pdf(uint32_t object, uint32_t primitive, const Vec3& p,
                         const Vec3& light_point, const Vec3& light_normal) const {
     if (!is_sampled_emitter(object)) return 0.0f;

@@ -1,5 +1,6 @@
 #include "trace/path.h"
 
+#include <embree3/rtcore.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -45,10 +46,39 @@ inline float power_heuristic(float a, float b) {
 
 inline float max_channel(const Color& c) { return std::max({c.x, c.y, c.z}); }
 
+/// Per triangle, what the lean hit path needs: the unit front normal, and whether the triangle
+/// is large enough that Embree's float barycentrics could misplace the hit by more than
+/// offset_ray_origin covers (then TraceScene::intersect's double-precision path is used).
+struct TriangleInfo {
+    Vec3 normal;
+    bool large;
+};
+
+/// Triangles longer than this (in scene units) take TraceScene::intersect's exact path.
+constexpr float large_triangle = 64.0f;
+
 class Integrator {
 public:
     Integrator(const TraceScene& ts, const PathOptions& options)
         : m_ts(ts), m_scene(ts.scene()), m_options(options), m_lights(ts) {
+        m_rtc = ts.rtc_scene();
+        m_triangles.resize(ts.object_count());
+        for (size_t o = 0; o < ts.object_count(); ++o) {
+            const WorldMesh& m = ts.mesh(o);
+            if (ts.sphere(o) != nullptr) continue;
+            std::vector<TriangleInfo>& info = m_triangles[o];
+            info.resize(m.triangle_count());
+            for (size_t t = 0; t < m.triangle_count(); ++t) {
+                Vec3 p0 = m.positions[m.indices[3 * t]], p1 = m.positions[m.indices[3 * t + 1]],
+                     p2 = m.positions[m.indices[3 * t + 2]];
+                Vec3 c = glm::cross(p1 - p0, p2 - p0);
+                float len = glm::length(c);
+                float edge = std::max({glm::length(p1 - p0), glm::length(p2 - p1),
+                                       glm::length(p0 - p2)});
+                info[t].normal = len > 0.0f && std::isfinite(len) ? c / len : Vec3(0, 0, 1);
+                info[t].large = !(edge <= large_triangle);
+            }
+        }
         m_background = m_scene.image.background;
         m_bsdfs.reserve(m_scene.materials.size());
         for (const scene::Material& m : m_scene.materials) {
@@ -81,7 +111,7 @@ public:
         Vec3 prev_p(0.0f);
         for (int segment = 1;; ++segment) {
             ++counters.rays;
-            std::optional<SurfaceHit> hit = m_ts.intersect(ray);
+            std::optional<SurfaceHit> hit = intersect(ray);
             if (!hit) {
                 l += beta * m_background;
                 break;
@@ -178,6 +208,58 @@ public:
     }
 
 private:
+    /// The closest hit, as TraceScene::intersect reports it, from one rtcIntersect1: for
+    /// ordinary triangles the hit point comes from Embree's barycentrics (a few ulps off, which
+    /// offset_ray_origin covers) and the normal from a table; spheres and very large triangles
+    /// go through TraceScene::intersect (exact reprojection, double-precision barycentrics).
+    std::optional<SurfaceHit> intersect(const Ray& ray) const {
+        RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
+        RTCRayHit rh;
+        rh.ray.org_x = ray.origin.x;
+        rh.ray.org_y = ray.origin.y;
+        rh.ray.org_z = ray.origin.z;
+        rh.ray.dir_x = ray.direction.x;
+        rh.ray.dir_y = ray.direction.y;
+        rh.ray.dir_z = ray.direction.z;
+        rh.ray.tnear = ray.tmin;
+        rh.ray.tfar = ray.tmax;
+        rh.ray.time = 0.0f;
+        rh.ray.mask = 0xFFFFFFFFu;
+        rh.ray.id = 0;
+        rh.ray.flags = 0;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(m_rtc, &ctx, &rh);
+        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+        const uint32_t object = rh.hit.geomID;
+        const std::vector<TriangleInfo>& info = m_triangles[object];
+        if (info.empty() || info[rh.hit.primID].large) return m_ts.intersect(ray);
+        const TriangleInfo& tri = info[rh.hit.primID];
+        const WorldMesh& m = m_ts.mesh(object);
+        const uint32_t* idx = &m.indices[3 * static_cast<size_t>(rh.hit.primID)];
+        const float u = rh.hit.u, v = rh.hit.v, w = 1.0f - u - v;
+        SurfaceHit h;
+        h.t = rh.ray.tfar;
+        h.object = object;
+        h.primitive = rh.hit.primID;
+        h.material = m_scene.objects[object].material;
+        h.barycentric = Vec3(w, u, v);
+        const Vec3& p0 = m.positions[idx[0]];
+        h.position = p0 + u * (m.positions[idx[1]] - p0) + v * (m.positions[idx[2]] - p0);
+        h.geometric_normal = tri.normal;
+        h.shading_normal = tri.normal;
+        if (!m.normals.empty()) {
+            Vec3 n = w * m.normals[idx[0]] + u * m.normals[idx[1]] + v * m.normals[idx[2]];
+            float len = glm::length(n);
+            if (len > 0.0f && std::isfinite(len)) h.shading_normal = n / len;
+        }
+        if (!m.uvs.empty()) h.uv = w * m.uvs[idx[0]] + u * m.uvs[idx[1]] + v * m.uvs[idx[2]];
+        h.front_face = glm::dot(ray.direction, tri.normal) < 0.0f;
+        return h;
+    }
+
     bool shadowed(const Vec3& p, const Vec3& ng, const LightSample& ls, Counters& counters) const {
         ++counters.rays;
         ++counters.shadow_rays;
@@ -196,6 +278,8 @@ private:
     }
 
     const TraceScene& m_ts;
+    RTCScene m_rtc = nullptr;
+    std::vector<std::vector<TriangleInfo>> m_triangles;  ///< per object; empty for spheres
     const scene::Scene& m_scene;
     const PathOptions& m_options;
     LightSampler m_lights;
@@ -218,6 +302,7 @@ PathResult render_path(const TraceScene& ts, const PathOptions& options) {
     const auto start = clock::now();
 
     Integrator integrator(ts, options);
+    const CameraRays camera(scene.camera, width, height);
     PathResult result;
     result.film = Film(width, height);
     Film& film = result.film;
@@ -245,7 +330,7 @@ PathResult render_path(const TraceScene& ts, const PathOptions& options) {
                             Vec2 offset = sample_pixel_filter(options.filter, rng.next_2d());
                             Vec2 film_point(static_cast<float>(x) + 0.5f + offset.x,
                                             static_cast<float>(y) + 0.5f + offset.y);
-                            Ray ray = primary_ray(scene.camera, width, height, film_point);
+                            Ray ray = camera.ray(film_point);
                             Color c = integrator.radiance(ray, rng, counters);
                             if (!film.add(pixel, c)) ++counters.nonfinite;
                         }

@@ -28,12 +28,11 @@ void on_embree_error(void* user, RTCError code, const char* str) {
     }
 }
 
-/// The occlusion query's context: Embree's, extended with the shadow rule (Embree passes the
-/// pointer through to filter and user-geometry callbacks unchanged).
-struct OcclusionContext {
-    RTCIntersectContext rtc;
-    Occluders occluders = Occluders::All;
-};
+/// The shadow rule travels in the ray's mask (Embree passes it to the callbacks unchanged), so
+/// that the callbacks need no extended context and any rtcOccluded call obeys it.
+constexpr unsigned mask_all = 0xFFFFFFFFu;
+constexpr unsigned mask_opaque = 0xFFFFFFFEu;  ///< Occluders::Opaque; non-zero in every
+                                               ///< geometry's mask (0xFFFFFFFF)
 
 /// Per-sphere data that Embree's callbacks read through the geometry's user pointer.
 struct SphereGeometry {
@@ -41,6 +40,10 @@ struct SphereGeometry {
     Mat3 normal_from_object{1.0f};
     glm::dmat3 object_from_world_linear{1.0};  ///< inverse of world_from_object's 3x3 part
     DVec3 center{0.0};                         ///< world_from_object's translation
+    /// world_from_object is a pure translation (its and its inverse's 3x3 parts exactly the
+    /// identity): object space is world space minus `center`, with no matrix products (the
+    /// products with the identity would give the same values).
+    bool translation_only = false;
     bool transmissive = false;
     unsigned geom_id = 0;
 };
@@ -51,8 +54,12 @@ struct SphereGeometry {
 bool sphere_roots(const SphereGeometry& g, const Vec3& world_o, const Vec3& world_d, double& t0,
                   double& t1) {
     // Object space: o' = A^-1 (o - c), d' = A^-1 d, in double (A = the linear part).
-    DVec3 o = g.object_from_world_linear * (DVec3(world_o) - g.center);
-    DVec3 d = g.object_from_world_linear * DVec3(world_d);
+    DVec3 o = DVec3(world_o) - g.center;
+    DVec3 d = DVec3(world_d);
+    if (!g.translation_only) {
+        o = g.object_from_world_linear * o;
+        d = g.object_from_world_linear * d;
+    }
     double r = g.sphere.radius;
     double a = glm::dot(d, d);
     if (!(a > 0.0)) return false;
@@ -94,44 +101,60 @@ void sphere_bounds(const RTCBoundsFunctionArguments* args) {
     b->upper_x = hi.x, b->upper_y = hi.y, b->upper_z = hi.z;
 }
 
+/// Embree calls these with N = 1 (rtcIntersect1 / rtcOccluded1) or the packet width (N = 4, 8,
+/// 16: rtcIntersect8 etc.), the rays in SOA layout (an N = 1 "packet" is the RTCRayHit struct);
+/// every valid lane is intersected exactly as a single ray.
 void sphere_intersect(const RTCIntersectFunctionNArguments* args) {
-    if (args->valid[0] == 0) return;
     const auto* g = static_cast<const SphereGeometry*>(args->geometryUserPtr);
-    RTCRayHit* rh = reinterpret_cast<RTCRayHit*>(args->rayhit);  // N == 1 (rtcIntersect1)
-    RTCRay& ray = rh->ray;
-    Vec3 o(ray.org_x, ray.org_y, ray.org_z), d(ray.dir_x, ray.dir_y, ray.dir_z);
-    double t0 = 0, t1 = 0;
-    if (!sphere_roots(*g, o, d, t0, t1)) return;
-    double t = t0;
-    if (!(t >= ray.tnear && t <= ray.tfar)) t = t1;
-    if (!(t >= ray.tnear && t <= ray.tfar)) return;
-    ray.tfar = static_cast<float>(t);
-    RTCHit& hit = rh->hit;
-    hit.geomID = g->geom_id;
-    hit.primID = args->primID;
-    hit.instID[0] = args->context->instID[0];
-    hit.u = hit.v = 0.0f;
-    hit.Ng_x = hit.Ng_y = hit.Ng_z = 0.0f;  // computed in intersect()
+    const unsigned n = args->N;
+    RTCRayN* rays = RTCRayHitN_RayN(args->rayhit, n);
+    RTCHitN* hits = RTCRayHitN_HitN(args->rayhit, n);
+    for (unsigned i = 0; i < n; ++i) {
+        if (args->valid[i] == 0) continue;
+        Vec3 o(RTCRayN_org_x(rays, n, i), RTCRayN_org_y(rays, n, i), RTCRayN_org_z(rays, n, i));
+        Vec3 d(RTCRayN_dir_x(rays, n, i), RTCRayN_dir_y(rays, n, i), RTCRayN_dir_z(rays, n, i));
+        double t0 = 0, t1 = 0;
+        if (!sphere_roots(*g, o, d, t0, t1)) continue;
+        const float tnear = RTCRayN_tnear(rays, n, i);
+        float& tfar = RTCRayN_tfar(rays, n, i);
+        double t = t0;
+        if (!(t >= tnear && t <= tfar)) t = t1;
+        if (!(t >= tnear && t <= tfar)) continue;
+        tfar = static_cast<float>(t);
+        RTCHitN_geomID(hits, n, i) = g->geom_id;
+        RTCHitN_primID(hits, n, i) = args->primID;
+        RTCHitN_instID(hits, n, i, 0) = args->context->instID[0];
+        RTCHitN_u(hits, n, i) = 0.0f;
+        RTCHitN_v(hits, n, i) = 0.0f;
+        RTCHitN_Ng_x(hits, n, i) = 0.0f;  // computed in intersect()
+        RTCHitN_Ng_y(hits, n, i) = 0.0f;
+        RTCHitN_Ng_z(hits, n, i) = 0.0f;
+    }
 }
 
 void sphere_occluded(const RTCOccludedFunctionNArguments* args) {
-    if (args->valid[0] == 0) return;
     const auto* g = static_cast<const SphereGeometry*>(args->geometryUserPtr);
-    const auto* ctx = reinterpret_cast<const OcclusionContext*>(args->context);
-    if (ctx->occluders == Occluders::Opaque && g->transmissive) return;
-    RTCRay* ray = reinterpret_cast<RTCRay*>(args->ray);
-    Vec3 o(ray->org_x, ray->org_y, ray->org_z), d(ray->dir_x, ray->dir_y, ray->dir_z);
-    double t0 = 0, t1 = 0;
-    if (!sphere_roots(*g, o, d, t0, t1)) return;
-    bool hit = (t0 >= ray->tnear && t0 <= ray->tfar) || (t1 >= ray->tnear && t1 <= ray->tfar);
-    if (hit) ray->tfar = -std::numeric_limits<float>::infinity();  // Embree's "occluded"
+    const unsigned n = args->N;
+    RTCRayN* rays = args->ray;
+    for (unsigned i = 0; i < n; ++i) {
+        if (args->valid[i] == 0) continue;
+        if (g->transmissive && RTCRayN_mask(rays, n, i) == mask_opaque) continue;
+        Vec3 o(RTCRayN_org_x(rays, n, i), RTCRayN_org_y(rays, n, i), RTCRayN_org_z(rays, n, i));
+        Vec3 d(RTCRayN_dir_x(rays, n, i), RTCRayN_dir_y(rays, n, i), RTCRayN_dir_z(rays, n, i));
+        double t0 = 0, t1 = 0;
+        if (!sphere_roots(*g, o, d, t0, t1)) continue;
+        const float tnear = RTCRayN_tnear(rays, n, i);
+        float& tfar = RTCRayN_tfar(rays, n, i);
+        bool hit = (t0 >= tnear && t0 <= tfar) || (t1 >= tnear && t1 <= tfar);
+        if (hit) tfar = -std::numeric_limits<float>::infinity();  // Embree's "occluded"
+    }
 }
 
 /// Occlusion filter on transmissive triangle meshes: rejects every hit under Occluders::Opaque.
 void transmissive_occlusion_filter(const RTCFilterFunctionNArguments* args) {
-    const auto* ctx = reinterpret_cast<const OcclusionContext*>(args->context);
-    if (ctx->occluders != Occluders::Opaque) return;
-    for (unsigned i = 0; i < args->N; ++i) args->valid[i] = 0;
+    for (unsigned i = 0; i < args->N; ++i) {
+        if (RTCRayN_mask(args->ray, args->N, i) == mask_opaque) args->valid[i] = 0;
+    }
 }
 
 bool is_transmissive(const scene::Material& m) {
@@ -150,7 +173,84 @@ struct TraceScene::Impl {
     /// keeps the address.
     std::vector<std::unique_ptr<SphereGeometry>> spheres;
     std::vector<uint8_t> transmissive;
+    std::vector<uint8_t> textured;  ///< the object's material has a loaded texture map
+    /// Per object in Embree as triangles: each triangle's unit geometric normal (empty for
+    /// spheres and objects without triangles).
+    std::vector<std::vector<Vec3>> triangle_normals;
     std::vector<uint32_t> materials;
+
+    /// The SurfaceHit of Embree's hit (tfar, geomID, primID, u, v) of `ray`.
+    SurfaceHit surface_hit(const Ray& ray, float tfar, unsigned geom_id, unsigned prim_id,
+                           float hit_u, float hit_v, HitUv uv) const {
+        SurfaceHit h;
+        h.t = tfar;
+        h.object = geom_id;
+        h.material = materials[h.object];
+        if (const SphereGeometry* g = spheres[h.object].get()) {
+            // Reproject the hit onto the sphere in object space: accurate to a few ulps, as
+            // offset_ray_origin needs (origin + t d alone carries the error of t).
+            const WorldSphere& s = g->sphere;
+            Vec3 p_obj = Vec3(s.object_from_world * Vec4(ray.at(h.t), 1.0f));
+            float len = glm::length(p_obj);
+            Vec3 n_obj = len > 0.0f ? p_obj / len : Vec3(0.0f, 1.0f, 0.0f);
+            h.position = Vec3(s.world_from_object * Vec4(s.radius * n_obj, 1.0f));
+            h.geometric_normal = glm::normalize(g->normal_from_object * n_obj);
+            h.shading_normal = h.geometric_normal;
+            h.front_face = glm::dot(ray.direction, h.geometric_normal) < 0.0f;
+            if (uv == HitUv::TexturedOnly && textured[h.object] == 0) return h;
+            // make_sphere: n = (sin(theta) sin(phi), cos(theta), sin(theta) cos(phi)), theta
+            // from +y, phi from +z towards +x; s = phi / 2 pi, t = 1 - theta / pi.
+            float phi = std::atan2(n_obj.x, n_obj.z);
+            if (phi < 0.0f) phi += 2.0f * pi;
+            float theta = std::acos(glm::clamp(n_obj.y, -1.0f, 1.0f));
+            h.uv = Vec2(phi / (2.0f * pi), 1.0f - theta / pi);
+        } else {
+            const WorldMesh& m = meshes[h.object];
+            h.primitive = prim_id;
+            uint32_t i0 = m.indices[3 * h.primitive], i1 = m.indices[3 * h.primitive + 1],
+                     i2 = m.indices[3 * h.primitive + 2];
+            const Vec3 &p0 = m.positions[i0], &p1 = m.positions[i1], &p2 = m.positions[i2];
+            // Embree's float barycentrics carry an error relative to the triangle's size (a
+            // 10^4 floor triangle: ~10^-3 near the camera), too much for texture edges and for
+            // offset_ray_origin. Recompute them for the one hit triangle in double
+            // (Moller-Trumbore) and interpolate: the position is then exact to the rounding of
+            // the vertices.
+            double u = hit_u, v = hit_v;
+            {
+                DVec3 e1 = DVec3(p1) - DVec3(p0), e2 = DVec3(p2) - DVec3(p0);
+                DVec3 d = DVec3(ray.direction);
+                DVec3 pvec = glm::cross(d, e2);
+                double det = glm::dot(e1, pvec);
+                if (det != 0.0 && std::isfinite(det)) {
+                    DVec3 tvec = DVec3(ray.origin) - DVec3(p0);
+                    DVec3 qvec = glm::cross(tvec, e1);
+                    double uu = glm::dot(tvec, pvec) / det, vv = glm::dot(d, qvec) / det;
+                    if (std::isfinite(uu) && std::isfinite(vv)) {
+                        u = glm::clamp(uu, 0.0, 1.0);
+                        v = glm::clamp(vv, 0.0, 1.0 - u);
+                    }
+                }
+                DVec3 pd = DVec3(p0) + u * e1 + v * e2;
+                h.position = Vec3(pd);
+            }
+            h.barycentric = Vec3(static_cast<float>(1.0 - u - v), static_cast<float>(u),
+                                 static_cast<float>(v));
+            h.geometric_normal = triangle_normals[h.object][h.primitive];
+            h.shading_normal = h.geometric_normal;
+            if (!m.normals.empty()) {
+                Vec3 ns = h.barycentric.x * m.normals[i0] + h.barycentric.y * m.normals[i1] +
+                          h.barycentric.z * m.normals[i2];
+                float ns_len = glm::length(ns);
+                if (ns_len > 0.0f && std::isfinite(ns_len)) h.shading_normal = ns / ns_len;
+            }
+            if (!m.uvs.empty()) {
+                h.uv = h.barycentric.x * m.uvs[i0] + h.barycentric.y * m.uvs[i1] +
+                       h.barycentric.z * m.uvs[i2];
+            }
+        }
+        h.front_face = glm::dot(ray.direction, h.geometric_normal) < 0.0f;
+        return h;
+    }
 
     ~Impl() {
         if (rtc_scene != nullptr) rtcReleaseScene(rtc_scene);
@@ -196,6 +296,8 @@ TraceScene::TraceScene(const scene::Scene& scene, const TraceSceneOptions& optio
     im.meshes.resize(n);
     im.spheres.resize(n);
     im.transmissive.assign(n, 0);
+    im.textured.assign(n, 0);
+    im.triangle_normals.resize(n);
     im.materials.assign(n, 0);
     for (size_t i = 0; i < n; ++i) {
         const scene::Object& obj = scene.objects[i];
@@ -219,6 +321,7 @@ TraceScene::TraceScene(const scene::Scene& scene, const TraceSceneOptions& optio
         }
         im.materials[i] = obj.material;
         im.transmissive[i] = is_transmissive(scene.materials[obj.material]) ? 1 : 0;
+        im.textured[i] = scene.materials[obj.material].texture.loaded() ? 1 : 0;
 
         // World-space mesh: positions by M, normals by M^-T and renormalised, as the rasterizer.
         Mat4 world_from_object = obj.world_from_object();
@@ -253,6 +356,10 @@ TraceScene::TraceScene(const scene::Scene& scene, const TraceSceneOptions& optio
             g->normal_from_object = normal_from_object;
             g->object_from_world_linear = glm::inverse(glm::dmat3(Mat3(world_from_object)));
             g->center = DVec3(Vec3(world_from_object[3]));
+            g->translation_only = Mat3(world_from_object) == Mat3(1.0f) &&
+                                  Mat3(g->sphere.object_from_world) == Mat3(1.0f) &&
+                                  g->object_from_world_linear == glm::dmat3(1.0) &&
+                                  Vec3(g->sphere.object_from_world[3]) == -Vec3(world_from_object[3]);
             g->transmissive = im.transmissive[i] != 0;
             g->geom_id = id;
             RTCGeometry geom = rtcNewGeometry(im.device, RTC_GEOMETRY_TYPE_USER);
@@ -262,6 +369,7 @@ TraceScene::TraceScene(const scene::Scene& scene, const TraceSceneOptions& optio
             rtcSetGeometryBoundsFunction(geom, sphere_bounds, nullptr);
             rtcSetGeometryIntersectFunction(geom, sphere_intersect);
             rtcSetGeometryOccludedFunction(geom, sphere_occluded);
+            rtcSetGeometryMask(geom, mask_all);
             rtcCommitGeometry(geom);
             rtcAttachGeometryByID(im.rtc_scene, geom, id);
             rtcReleaseGeometry(geom);
@@ -270,6 +378,16 @@ TraceScene::TraceScene(const scene::Scene& scene, const TraceSceneOptions& optio
             continue;
         }
         if (wm.indices.empty()) continue;
+        std::vector<Vec3>& normals = im.triangle_normals[i];
+        normals.reserve(wm.triangle_count());
+        for (size_t t = 0; t < wm.triangle_count(); ++t) {
+            const Vec3& p0 = wm.positions[wm.indices[3 * t]];
+            const Vec3& p1 = wm.positions[wm.indices[3 * t + 1]];
+            const Vec3& p2 = wm.positions[wm.indices[3 * t + 2]];
+            Vec3 ng = glm::cross(p1 - p0, p2 - p0);
+            float ng_len = glm::length(ng);
+            normals.push_back(ng_len > 0.0f ? ng / ng_len : Vec3(0.0f, 0.0f, 1.0f));
+        }
         RTCGeometry geom = rtcNewGeometry(im.device, RTC_GEOMETRY_TYPE_TRIANGLE);
         im.check("rtcNewGeometry(triangle)");
         auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(
@@ -292,6 +410,7 @@ TraceScene::TraceScene(const scene::Scene& scene, const TraceSceneOptions& optio
         if (im.transmissive[i] != 0) {
             rtcSetGeometryOccludedFilterFunction(geom, transmissive_occlusion_filter);
         }
+        rtcSetGeometryMask(geom, mask_all);
         rtcCommitGeometry(geom);
         rtcAttachGeometryByID(im.rtc_scene, geom, id);
         rtcReleaseGeometry(geom);
@@ -333,6 +452,10 @@ RTCRay to_rtc(const Ray& ray) {
 }  // namespace
 
 std::optional<SurfaceHit> TraceScene::intersect(const Ray& ray) const {
+    return intersect(ray, HitUv::Always);
+}
+
+std::optional<SurfaceHit> TraceScene::intersect(const Ray& ray, HitUv uv) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     RTCRayHit rh;
@@ -342,82 +465,82 @@ std::optional<SurfaceHit> TraceScene::intersect(const Ray& ray) const {
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(m_impl->rtc_scene, &ctx, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+    return m_impl->surface_hit(ray, rh.ray.tfar, rh.hit.geomID, rh.hit.primID, rh.hit.u,
+                               rh.hit.v, uv);
+}
 
-    SurfaceHit h;
-    h.t = rh.ray.tfar;
-    h.object = rh.hit.geomID;
-    h.material = m_impl->materials[h.object];
-    if (const SphereGeometry* g = m_impl->spheres[h.object].get()) {
-        // Reproject the hit onto the sphere in object space: accurate to a few ulps, as
-        // offset_ray_origin needs (origin + t d alone carries the error of t).
-        const WorldSphere& s = g->sphere;
-        Vec3 p_obj = Vec3(s.object_from_world * Vec4(ray.at(h.t), 1.0f));
-        float len = glm::length(p_obj);
-        Vec3 n_obj = len > 0.0f ? p_obj / len : Vec3(0.0f, 1.0f, 0.0f);
-        h.position = Vec3(s.world_from_object * Vec4(s.radius * n_obj, 1.0f));
-        h.geometric_normal = glm::normalize(g->normal_from_object * n_obj);
-        h.shading_normal = h.geometric_normal;
-        // make_sphere: n = (sin(theta) sin(phi), cos(theta), sin(theta) cos(phi)), theta from +y,
-        // phi from +z towards +x; s = phi / 2 pi, t = 1 - theta / pi.
-        float phi = std::atan2(n_obj.x, n_obj.z);
-        if (phi < 0.0f) phi += 2.0f * pi;
-        float theta = std::acos(glm::clamp(n_obj.y, -1.0f, 1.0f));
-        h.uv = Vec2(phi / (2.0f * pi), 1.0f - theta / pi);
-    } else {
-        const WorldMesh& m = m_impl->meshes[h.object];
-        h.primitive = rh.hit.primID;
-        uint32_t i0 = m.indices[3 * h.primitive], i1 = m.indices[3 * h.primitive + 1],
-                 i2 = m.indices[3 * h.primitive + 2];
-        const Vec3 &p0 = m.positions[i0], &p1 = m.positions[i1], &p2 = m.positions[i2];
-        // Embree's float barycentrics carry an error relative to the triangle's size (a 10^4
-        // floor triangle: ~10^-3 near the camera), too much for texture edges and for
-        // offset_ray_origin. Recompute them for the one hit triangle in double (Moller-Trumbore)
-        // and interpolate: the position is then exact to the rounding of the vertices.
-        double u = rh.hit.u, v = rh.hit.v;
-        {
-            DVec3 e1 = DVec3(p1) - DVec3(p0), e2 = DVec3(p2) - DVec3(p0);
-            DVec3 d = DVec3(ray.direction);
-            DVec3 pvec = glm::cross(d, e2);
-            double det = glm::dot(e1, pvec);
-            if (det != 0.0 && std::isfinite(det)) {
-                DVec3 tvec = DVec3(ray.origin) - DVec3(p0);
-                DVec3 qvec = glm::cross(tvec, e1);
-                double uu = glm::dot(tvec, pvec) / det, vv = glm::dot(d, qvec) / det;
-                if (std::isfinite(uu) && std::isfinite(vv)) {
-                    u = glm::clamp(uu, 0.0, 1.0);
-                    v = glm::clamp(vv, 0.0, 1.0 - u);
-                }
-            }
-            DVec3 pd = DVec3(p0) + u * e1 + v * e2;
-            h.position = Vec3(pd);
-        }
-        h.barycentric = Vec3(static_cast<float>(1.0 - u - v), static_cast<float>(u),
-                             static_cast<float>(v));
-        Vec3 ng = glm::cross(p1 - p0, p2 - p0);
-        float ng_len = glm::length(ng);
-        h.geometric_normal = ng_len > 0.0f ? ng / ng_len : Vec3(0.0f, 0.0f, 1.0f);
-        h.shading_normal = h.geometric_normal;
-        if (!m.normals.empty()) {
-            Vec3 ns = h.barycentric.x * m.normals[i0] + h.barycentric.y * m.normals[i1] +
-                      h.barycentric.z * m.normals[i2];
-            float ns_len = glm::length(ns);
-            if (ns_len > 0.0f && std::isfinite(ns_len)) h.shading_normal = ns / ns_len;
-        }
-        if (!m.uvs.empty()) {
-            h.uv = h.barycentric.x * m.uvs[i0] + h.barycentric.y * m.uvs[i1] +
-                   h.barycentric.z * m.uvs[i2];
+void TraceScene::intersect8(const Ray* rays, int count, std::optional<SurfaceHit>* hits,
+                            HitUv uv) const {
+    if (count <= 0) return;
+    if (count > 8) throw std::invalid_argument("TraceScene::intersect8: more than 8 rays");
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    alignas(32) int valid[8];
+    alignas(32) RTCRayHit8 rh;
+    for (int i = 0; i < 8; ++i) {
+        valid[i] = i < count ? -1 : 0;
+        const Ray& r = rays[i < count ? i : 0];
+        rh.ray.org_x[i] = r.origin.x, rh.ray.org_y[i] = r.origin.y, rh.ray.org_z[i] = r.origin.z;
+        rh.ray.dir_x[i] = r.direction.x, rh.ray.dir_y[i] = r.direction.y,
+        rh.ray.dir_z[i] = r.direction.z;
+        rh.ray.tnear[i] = r.tmin;
+        rh.ray.tfar[i] = r.tmax;
+        rh.ray.time[i] = 0.0f;
+        rh.ray.mask[i] = 0xFFFFFFFFu;
+        rh.ray.id[i] = 0;
+        rh.ray.flags[i] = 0;
+        rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect8(valid, m_impl->rtc_scene, &ctx, &rh);
+    for (int i = 0; i < count; ++i) {
+        if (rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
+            hits[i].reset();
+        } else {
+            hits[i] = m_impl->surface_hit(rays[i], rh.ray.tfar[i], rh.hit.geomID[i],
+                                          rh.hit.primID[i], rh.hit.u[i], rh.hit.v[i], uv);
         }
     }
-    h.front_face = glm::dot(ray.direction, h.geometric_normal) < 0.0f;
-    return h;
+}
+
+void TraceScene::occluded8(const Ray* rays, int count, bool* occluded,
+                           Occluders occluders) const {
+    if (count <= 0) return;
+    if (count > 8) throw std::invalid_argument("TraceScene::occluded8: more than 8 rays");
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    const unsigned mask = rtc_ray_mask(occluders);
+    alignas(32) int valid[8];
+    alignas(32) RTCRay8 r8;
+    for (int i = 0; i < 8; ++i) {
+        valid[i] = i < count ? -1 : 0;
+        const Ray& r = rays[i < count ? i : 0];
+        r8.org_x[i] = r.origin.x, r8.org_y[i] = r.origin.y, r8.org_z[i] = r.origin.z;
+        r8.dir_x[i] = r.direction.x, r8.dir_y[i] = r.direction.y, r8.dir_z[i] = r.direction.z;
+        r8.tnear[i] = r.tmin;
+        r8.tfar[i] = r.tmax;
+        r8.time[i] = 0.0f;
+        r8.mask[i] = mask;
+        r8.id[i] = 0;
+        r8.flags[i] = 0;
+    }
+    rtcOccluded8(valid, m_impl->rtc_scene, &ctx, &r8);
+    for (int i = 0; i < count; ++i) occluded[i] = r8.tfar[i] < 0.0f && std::isinf(r8.tfar[i]);
+}
+
+unsigned rtc_ray_mask(Occluders occluders) {
+    return occluders == Occluders::Opaque ? mask_opaque : mask_all;
 }
 
 bool TraceScene::occluded(const Ray& ray, Occluders occluders) const {
-    OcclusionContext ctx;
-    rtcInitIntersectContext(&ctx.rtc);
-    ctx.occluders = occluders;
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
     RTCRay r = to_rtc(ray);
-    rtcOccluded1(m_impl->rtc_scene, &ctx.rtc, &r);
+    r.mask = rtc_ray_mask(occluders);
+    rtcOccluded1(m_impl->rtc_scene, &ctx, &r);
     return r.tfar < 0.0f && std::isinf(r.tfar);
 }
 

@@ -16,8 +16,9 @@
 //   - Embree's geometry ID of an object is its index in scene.objects; objects with no
 //     triangles (and no sphere) have no geometry.
 //
-// Thread safety: intersect() and occluded() may be called concurrently from any number of
-// threads (rtcIntersect1 / rtcOccluded1 on a committed scene); construction is not concurrent.
+// Thread safety: intersect(), occluded() and their packet forms may be called concurrently from
+// any number of threads (rtcIntersect1 / rtcOccluded1 / rtcIntersect8 / rtcOccluded8 on a
+// committed scene); construction is not concurrent.
 #pragma once
 
 #include <cstdint>
@@ -97,6 +98,19 @@ enum class Occluders {
     Opaque,
 };
 
+/// Which texture coordinates intersect() computes (an addition for the ray tracers' hot path).
+enum class HitUv {
+    Always,        ///< SurfaceHit::uv as documented, for every hit
+    /// Only where the object's material has a loaded texture map (Material::texture); (0, 0)
+    /// elsewhere. Saves a sphere hit's atan2 and acos where nothing reads its uv.
+    TexturedOnly,
+};
+
+/// The Embree ray mask (RTCRay::mask) that selects `occluders` in an occlusion query: the
+/// shadow rule travels in the ray, so rtcOccluded1/8 called directly on rtc_scene() (as
+/// benchmarks do) obeys it too. Intersection queries use Occluders::All's mask (0xFFFFFFFF).
+unsigned rtc_ray_mask(Occluders occluders);
+
 struct TraceSceneOptions {
     /// Embree device configuration string (rtcNewDevice), e.g. "threads=2"; empty = defaults.
     std::string device_config;
@@ -124,8 +138,20 @@ public:
 
     /// The closest hit with t in [ray.tmin, ray.tmax], or nothing.
     std::optional<SurfaceHit> intersect(const Ray& ray) const;
+    /// The same, computing uv as `uv` says (intersect(ray) is intersect(ray, HitUv::Always)).
+    std::optional<SurfaceHit> intersect(const Ray& ray, HitUv uv) const;
     /// True when some surface (of the given kind) lies on the ray with t in [tmin, tmax].
     bool occluded(const Ray& ray, Occluders occluders = Occluders::All) const;
+
+    /// Packets (additions, for coherent rays such as camera rays and their shadow rays):
+    /// rays[0..count) (count <= 8, else std::invalid_argument) traced together by Embree's
+    /// rtcIntersect8 / rtcOccluded8 with the coherent-ray hint. hits[i] and occluded[i] are
+    /// what intersect(rays[i], uv) and occluded(rays[i], occluders) give: the same
+    /// intersection tests, vectorised over the rays, and the same SurfaceHit post-processing.
+    void intersect8(const Ray* rays, int count, std::optional<SurfaceHit>* hits,
+                    HitUv uv = HitUv::Always) const;
+    void occluded8(const Ray* rays, int count, bool* occluded,
+                   Occluders occluders = Occluders::All) const;
 
     size_t object_count() const;
     /// Object `object`'s world-space triangles (for sphere objects: the tessellated mesh, which

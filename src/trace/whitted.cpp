@@ -4,7 +4,10 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
+#include <mutex>
 #include <stdexcept>
 
 #include "shading/optics.h"
@@ -23,12 +26,32 @@ struct Context {
     shading::LightingSettings settings;
     std::vector<shading::PreparedLight> lights;
     int max_depth = 10;
+    /// Per material: ambient, diffuse and specular all zero (and finite lights), so that every
+    /// light term of shading::light_term is exactly zero: shading reduces to the emission.
+    std::vector<uint8_t> unlit_material;
 
     explicit Context(const TraceScene& t)
         : ts(t), scene(t.scene()), lights(shading::prepare_lights(t.scene().lights)),
           max_depth(t.scene().render.max_depth) {
         settings.model = scene.render.model;
         settings.global_ambient = scene.render.global_ambient;
+        auto finite = [](const Color& x) {
+            return std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z);
+        };
+        bool finite_lights = true;
+        for (const shading::PreparedLight& l : lights) {
+            // att = 1 / (kc + kl d + kq d^2) must be finite at any distance.
+            bool finite_attenuation = !l.attenuated || (l.attenuation.x > 0.0f &&
+                                                        l.attenuation.y >= 0.0f &&
+                                                        l.attenuation.z >= 0.0f);
+            finite_lights = finite_lights && finite(l.ambient) && finite(l.diffuse) &&
+                            finite(l.specular) && finite_attenuation;
+        }
+        for (const scene::Material& m : scene.materials) {
+            bool unlit = finite_lights && m.ambient == Color(0.0f) && m.diffuse == Color(0.0f) &&
+                         m.specular == Color(0.0f);
+            unlit_material.push_back(unlit ? 1 : 0);
+        }
     }
 
     /// The material's texture for this hit, or nullptr (no texture, or no uvs on the object).
@@ -42,28 +65,45 @@ struct Context {
     }
 };
 
+/// One task's ray counts (rays actually traced), and its ray log when the caller asked for one.
 struct Counters {
     uint64_t secondary = 0;
     uint64_t shadow = 0;
+    WhittedRayLog* log = nullptr;
+
+    void traced_secondary(const Ray& r) {
+        ++secondary;
+        if (log != nullptr) log->rays.push_back(r);
+    }
+    void traced_shadow(const Ray& r) {
+        ++shadow;
+        if (log != nullptr) log->shadow_rays.push_back(r);
+    }
 };
 
-/// The shadow ray from p (geometric normal ng) towards a light, under the Whitted rule.
-bool light_visible(const Context& c, const Vec3& p, const Vec3& ng,
-                   const shading::PreparedLight& light, Counters& counters) {
-    ++counters.shadow;
-    Ray r;
+/// The shadow ray from p (geometric normal ng) towards a light, under the Whitted rule; false
+/// when p is at the light (no ray: the light counts as visible).
+bool shadow_ray(const Vec3& p, const Vec3& ng, const shading::PreparedLight& light, Ray& r) {
     if (light.directional) {
         r.direction = light.position;  // unit, towards the light
         r.origin = offset_ray_origin(p, ng, r.direction);
-    } else {
-        Vec3 to_light = light.position - p;
-        r.origin = offset_ray_origin(p, ng, to_light);
-        Vec3 from_origin = light.position - r.origin;
-        float dist = glm::length(from_origin);
-        if (!(dist > 0.0f)) return true;
-        r.direction = from_origin / dist;
-        r.tmax = dist;
+        return true;
     }
+    Vec3 to_light = light.position - p;
+    r.origin = offset_ray_origin(p, ng, to_light);
+    Vec3 from_origin = light.position - r.origin;
+    float dist = glm::length(from_origin);
+    if (!(dist > 0.0f)) return false;
+    r.direction = from_origin / dist;
+    r.tmax = dist;
+    return true;
+}
+
+bool light_visible(const Context& c, const Vec3& p, const Vec3& ng,
+                   const shading::PreparedLight& light, Counters& counters) {
+    Ray r;
+    if (!shadow_ray(p, ng, light, r)) return true;
+    counters.traced_shadow(r);
     return !c.ts.occluded(r, Occluders::Opaque);
 }
 
@@ -74,13 +114,150 @@ Color radiance(const Context& c, const Ray& ray, int segment, Counters& counters
 Color trace_child(const Context& c, const Vec3& p, const Vec3& ng, const Vec3& dir, int segment,
                   Counters& counters, std::vector<WhittedNode>* record, Color weight,
                   const char* kind, int& child_index) {
-    ++counters.secondary;
     Ray r;
     r.origin = offset_ray_origin(p, ng, dir);
     r.direction = dir;
+    if (segment + 1 <= c.max_depth) counters.traced_secondary(r);  // else black, not traced
     bool keep = record != nullptr && segment + 1 <= max_explained_segments;
     if (keep) child_index = static_cast<int>(record->size());
     return radiance(c, r, segment + 1, counters, keep ? record : nullptr, weight, kind);
+}
+
+/// The side of a hit that the ray sees: both normals turned towards the ray (Whitted lights
+/// the side the ray arrives on), and the view vector.
+struct Frame {
+    const scene::Material* m;
+    Vec3 ng, n, v;
+};
+
+Frame frame_of(const Context& c, const Ray& ray, const SurfaceHit& h) {
+    return {&c.scene.materials[h.material], h.front_face ? h.geometric_normal : -h.geometric_normal,
+            h.front_face ? h.shading_normal : -h.shading_normal, -ray.direction};
+}
+
+/// Emission and global ambient: the whole local model of an unlit material (Context).
+shading::SplitColor unlit_split(const Context& c, const scene::Material& m) {
+    // Every light term is zero, no shadow ray is traced, and the sum is what
+    // shade_split_shadowed's would be.
+    shading::SplitColor split;
+    split.primary = m.emission + c.settings.global_ambient * m.ambient;
+    if (c.settings.model == scene::IlluminationModel::OpenGL) {
+        split.primary = clamp01(split.primary);
+    }
+    return split;
+}
+
+/// What a hit gives after its local model's split colour: the textured local colour, and the
+/// reflected and refracted rays with their weights R + T F and T (1 - F).
+struct Bounce {
+    const scene::Texture* tex = nullptr;
+    Color texel{1.0f};
+    Color local{0.0f};
+    Color reflected_weight{0.0f}, refracted_weight{0.0f};
+    float cos_i = 0.0f, eta = 1.0f, fresnel = 0.0f;
+    bool tir = false;
+    bool reflects = false, refracts = false;  ///< a child ray is traced
+    Vec3 reflected_dir{0.0f}, refracted_dir{0.0f};
+};
+
+Bounce bounce_of(const Context& c, const Ray& ray, const SurfaceHit& h, const Frame& f,
+                 const shading::SplitColor& split) {
+    const scene::Material& m = *f.m;
+    const Vec3 &n = f.n, &v = f.v;
+    Bounce b;
+    b.tex = c.texture(h, m);
+    if (b.tex != nullptr) {
+        // Rays have no screen-space derivatives: level of detail 0 (the finest level).
+        b.texel =
+            b.tex->sample(m.texture.sampler, h.uv * m.texture.scale + m.texture.offset, 0.0f);
+    }
+    b.local = shading::modulate(c.settings.model, split, b.texel);
+
+    // Reflection and refraction weights: R + T F and T (1 - F).
+    b.reflected_weight = m.reflectivity;
+    b.cos_i = glm::clamp(glm::dot(v, n), 0.0f, 1.0f);
+    bool transmissive = m.transmission != Color(0.0f);
+    if (transmissive) {
+        b.eta = h.front_face ? m.ior : 1.0f / m.ior;
+        shading::FresnelTerms fr = shading::fresnel_dielectric_terms(b.cos_i, b.eta);
+        b.fresnel = fr.unpolarised();
+        b.tir = fr.total_internal_reflection;
+        b.reflected_weight += m.transmission * b.fresnel;
+        b.refracted_weight = m.transmission * (1.0f - b.fresnel);
+    }
+    if (b.reflected_weight != Color(0.0f)) {
+        b.reflects = true;
+        b.reflected_dir = shading::reflect(ray.direction, n);
+    }
+    if (b.refracted_weight != Color(0.0f) && !b.tir) {
+        if (std::optional<Vec3> dir = shading::refract(ray.direction, n, b.eta)) {
+            b.refracts = true;
+            b.refracted_dir = *dir;
+        }
+    }
+    return b;
+}
+
+/// Everything after the local model's split colour: texture, reflection and refraction, and
+/// the explain record (record != nullptr: node is this ray's entry, light_records its lights).
+Color finish_hit(const Context& c, const Ray& ray, int segment, const SurfaceHit& h,
+                 const Frame& f, const shading::SplitColor& split, Counters& counters,
+                 std::vector<WhittedNode>* record, Color weight, size_t node,
+                 std::vector<WhittedLight>* light_records) {
+    const scene::Material& m = *f.m;
+    const Vec3 &ng = f.ng, &n = f.n, &v = f.v;
+    const Bounce b = bounce_of(c, ray, h, f, split);
+    const Color& local = b.local;
+    const Color &reflected_weight = b.reflected_weight, &refracted_weight = b.refracted_weight;
+    const scene::Texture* tex = b.tex;
+    const Color& texel = b.texel;
+    const float cos_i = b.cos_i, eta = b.eta, fresnel = b.fresnel;
+    const bool tir = b.tir;
+    Color result = local;
+    int reflected_child = -1, refracted_child = -1;
+    Color reflected(0.0f), refracted(0.0f);
+    if (b.reflects) {
+        reflected = trace_child(c, h.position, ng, b.reflected_dir, segment, counters, record,
+                                weight * reflected_weight, "reflected", reflected_child);
+        result += reflected_weight * reflected;
+    }
+    if (b.refracts) {
+        refracted = trace_child(c, h.position, ng, b.refracted_dir, segment, counters, record,
+                                weight * refracted_weight, "refracted", refracted_child);
+        result += refracted_weight * refracted;
+    }
+
+    if (record != nullptr) {
+        WhittedNode& rec = (*record)[node];
+        rec.hit = h;
+        rec.normal = n;
+        rec.view = v;
+        rec.textured = tex != nullptr;
+        rec.texel = texel;
+        rec.emission = m.emission;
+        rec.global_ambient = c.settings.global_ambient * m.ambient;
+        for (size_t i = 0; i < c.lights.size(); ++i) {
+            (*light_records)[i].index = i;
+            (*light_records)[i].term =
+                shading::light_term(c.settings.model, h.position, n, v, m, c.lights[i]);
+        }
+        rec.lights = std::move(*light_records);
+        rec.local = local;
+        rec.reflectivity = m.reflectivity;
+        rec.transmission = m.transmission;
+        rec.cos_i = cos_i;
+        rec.eta = eta;
+        rec.fresnel = fresnel;
+        rec.total_internal_reflection = tir;
+        rec.reflected_weight = reflected_weight;
+        rec.refracted_weight = tir ? Color(0.0f) : refracted_weight;
+        rec.reflected_child = reflected_child;
+        rec.refracted_child = refracted_child;
+        rec.reflected = reflected;
+        rec.refracted = refracted;
+        rec.radiance = result;
+    }
+    return result;
 }
 
 Color radiance(const Context& c, const Ray& ray, int segment, Counters& counters,
@@ -99,102 +276,182 @@ Color radiance(const Context& c, const Ray& ray, int segment, Counters& counters
         if (record != nullptr) (*record)[node].beyond_max_depth = true;
         return Color(0.0f);
     }
-    std::optional<SurfaceHit> hit = c.ts.intersect(ray);
+    // A render reads uv only where it samples a texture; explain prints every hit's uv.
+    std::optional<SurfaceHit> hit =
+        c.ts.intersect(ray, record != nullptr ? HitUv::Always : HitUv::TexturedOnly);
     if (!hit) {
         if (record != nullptr) (*record)[node].radiance = c.scene.image.background;
         return c.scene.image.background;
     }
     const SurfaceHit& h = *hit;
-    const scene::Material& m = c.scene.materials[h.material];
-    // Whitted lights the side the ray arrives on: both normals turned towards the ray.
-    Vec3 ng = h.front_face ? h.geometric_normal : -h.geometric_normal;
-    Vec3 n = h.front_face ? h.shading_normal : -h.shading_normal;
-    Vec3 v = -ray.direction;
+    const Frame f = frame_of(c, ray, h);
+    const scene::Material& m = *f.m;
 
-    bool record_lights = record != nullptr;
     std::vector<WhittedLight> light_records;
-    if (record_lights) light_records.resize(c.lights.size());
+    if (record != nullptr) light_records.resize(c.lights.size());
     auto visible = [&](size_t i, const shading::LightTerm&) {
-        bool vis = light_visible(c, h.position, ng, c.lights[i], counters);
-        if (record_lights) {
+        bool vis = light_visible(c, h.position, f.ng, c.lights[i], counters);
+        if (record != nullptr) {
             light_records[i].shadow_ray = true;
             light_records[i].visible = vis;
         }
         return vis;
     };
     shading::SplitColor split =
-        shading::shade_split_shadowed(c.settings, h.position, n, v, m, c.lights, visible);
-    Color texel(1.0f);
-    const scene::Texture* tex = c.texture(h, m);
-    if (tex != nullptr) {
-        // Rays have no screen-space derivatives: level of detail 0 (the finest level).
-        texel = tex->sample(m.texture.sampler, h.uv * m.texture.scale + m.texture.offset, 0.0f);
-    }
-    Color local = shading::modulate(c.settings.model, split, texel);
-    Color result = local;
+        c.unlit_material[h.material] != 0
+            ? unlit_split(c, m)
+            : shading::shade_split_shadowed(c.settings, h.position, f.n, f.v, m, c.lights,
+                                            visible);
+    return finish_hit(c, ray, segment, h, f, split, counters, record, weight, node,
+                      &light_records);
+}
 
-    // Reflection and refraction weights: R + T F and T (1 - F).
-    Color reflected_weight = m.reflectivity;
-    Color refracted_weight(0.0f);
-    float cos_i = glm::clamp(glm::dot(v, n), 0.0f, 1.0f);
-    float eta = 1.0f, fresnel = 0.0f;
-    bool tir = false;
-    bool transmissive = m.transmission != Color(0.0f);
-    if (transmissive) {
-        eta = h.front_face ? m.ior : 1.0f / m.ior;
-        shading::FresnelTerms f = shading::fresnel_dielectric_terms(cos_i, eta);
-        fresnel = f.unpolarised();
-        tir = f.total_internal_reflection;
-        reflected_weight += m.transmission * fresnel;
-        refracted_weight = m.transmission * (1.0f - fresnel);
+/// Per-task scratch of the packet path, one level per segment, kept across packets (no
+/// allocation per ray).
+struct PacketScratch {
+    struct Level {
+        std::vector<shading::LightTerm> terms;  ///< [lane * lights + light]
+        std::vector<uint8_t> lit;  ///< the light's diffuse or specular term is not 0
+    };
+    std::vector<Level> levels;  ///< [segment - 1]
+};
+
+/// The radiance of up to 8 rays of segment `segment` traced as a packet (camera rays: 4 x 2
+/// pixels): one rtcIntersect8 for the rays, one rtcOccluded8 per light for their shadow rays,
+/// then the reflected rays of all lanes as one packet and the refracted rays as another, and
+/// so on down the tree. Each lane's arithmetic is radiance()'s: the same light terms summed in
+/// shade_split_shadowed's order with the same shadow tests, the same bounce; lanes are
+/// independent, so only the grouping of the queries differs. A single ray takes the one-ray
+/// queries (a packet of one gains nothing).
+void radiance8(const Context& c, const Ray* rays, int count, int segment, Color* out,
+               Counters& counters, PacketScratch& scratch) {
+    if (count <= 0) return;
+    if (segment > c.max_depth) {
+        for (int i = 0; i < count; ++i) out[i] = Color(0.0f);
+        return;
     }
-    int reflected_child = -1, refracted_child = -1;
-    Color reflected(0.0f), refracted(0.0f);
-    if (reflected_weight != Color(0.0f)) {
-        Vec3 dir = shading::reflect(ray.direction, n);
-        reflected = trace_child(c, h.position, ng, dir, segment, counters, record,
-                                weight * reflected_weight, "reflected", reflected_child);
-        result += reflected_weight * reflected;
+    if (segment == 1 && counters.log != nullptr) {  // later segments log in phase 3
+        counters.log->rays.insert(counters.log->rays.end(), rays, rays + count);
     }
-    if (refracted_weight != Color(0.0f) && !tir) {
-        if (std::optional<Vec3> dir = shading::refract(ray.direction, n, eta)) {
-            refracted = trace_child(c, h.position, ng, *dir, segment, counters, record,
-                                    weight * refracted_weight, "refracted", refracted_child);
-            result += refracted_weight * refracted;
+    std::optional<SurfaceHit> hits[8];
+    if (count == 1) {
+        hits[0] = c.ts.intersect(rays[0], HitUv::TexturedOnly);
+    } else {
+        c.ts.intersect8(rays, count, hits, HitUv::TexturedOnly);
+    }
+    const size_t nl = c.lights.size();
+    if (scratch.levels.size() < static_cast<size_t>(segment)) {
+        scratch.levels.resize(static_cast<size_t>(segment));
+    }
+    PacketScratch::Level& lv = scratch.levels[static_cast<size_t>(segment) - 1];
+    lv.terms.resize(8 * nl);
+    lv.lit.assign(8 * nl, 0);
+    Frame frames[8];
+    // Phase 1: the light terms, and which lights need a shadow ray.
+    for (int i = 0; i < count; ++i) {
+        if (!hits[i]) continue;
+        const SurfaceHit& h = *hits[i];
+        frames[i] = frame_of(c, rays[i], h);
+        if (c.unlit_material[h.material] != 0) continue;
+        for (size_t l = 0; l < nl; ++l) {
+            shading::LightTerm& t = lv.terms[i * nl + l];
+            t = shading::light_term(c.settings.model, h.position, frames[i].n, frames[i].v,
+                                    *frames[i].m, c.lights[l]);
+            lv.lit[i * nl + l] = t.diffuse != Color(0.0f) || t.specular != Color(0.0f);
         }
     }
-
-    if (record != nullptr) {
-        WhittedNode& rec = (*record)[node];
-        rec.hit = h;
-        rec.normal = n;
-        rec.view = v;
-        rec.textured = tex != nullptr;
-        rec.texel = texel;
-        rec.emission = m.emission;
-        rec.global_ambient = c.settings.global_ambient * m.ambient;
-        for (size_t i = 0; i < c.lights.size(); ++i) {
-            light_records[i].index = i;
-            light_records[i].term =
-                shading::light_term(c.settings.model, h.position, n, v, m, c.lights[i]);
+    // Phase 2: per light, the lanes' shadow rays as one packet (the first 8 lights; any others
+    // are tested one ray at a time in phase 3).
+    bool visible[8 * 8];  // [lane * 8 + light]
+    for (size_t l = 0; l < std::min<size_t>(nl, 8); ++l) {
+        Ray shadow[8];
+        int lane_of[8];
+        int k = 0;
+        for (int i = 0; i < count; ++i) {
+            if (!hits[i] || lv.lit[i * nl + l] == 0) continue;
+            if (shadow_ray(hits[i]->position, frames[i].ng, c.lights[l], shadow[k])) {
+                counters.traced_shadow(shadow[k]);
+                lane_of[k++] = i;
+            } else {
+                visible[i * 8 + l] = true;  // at the light
+            }
         }
-        rec.lights = std::move(light_records);
-        rec.local = local;
-        rec.reflectivity = m.reflectivity;
-        rec.transmission = m.transmission;
-        rec.cos_i = cos_i;
-        rec.eta = eta;
-        rec.fresnel = fresnel;
-        rec.total_internal_reflection = tir;
-        rec.reflected_weight = reflected_weight;
-        rec.refracted_weight = tir ? Color(0.0f) : refracted_weight;
-        rec.reflected_child = reflected_child;
-        rec.refracted_child = refracted_child;
-        rec.reflected = reflected;
-        rec.refracted = refracted;
-        rec.radiance = result;
+        if (k == 1) {
+            visible[lane_of[0] * 8 + l] = !c.ts.occluded(shadow[0], Occluders::Opaque);
+        } else if (k > 1) {
+            bool occluded[8];
+            c.ts.occluded8(shadow, k, occluded, Occluders::Opaque);
+            for (int j = 0; j < k; ++j) visible[lane_of[j] * 8 + l] = !occluded[j];
+        }
     }
-    return result;
+    // Phase 3: the local model (shade_split_shadowed's sum), texture, and the child rays.
+    Color reflected_weight[8], refracted_weight[8];  // per lane (uninitialised: no zeroing)
+    Ray reflected_rays[8], refracted_rays[8];
+    int reflected_lane[8], refracted_lane[8];
+    int n_reflected = 0, n_refracted = 0;
+    for (int i = 0; i < count; ++i) {
+        if (!hits[i]) {
+            out[i] = c.scene.image.background;
+            continue;
+        }
+        const SurfaceHit& h = *hits[i];
+        const Frame& f = frames[i];
+        const scene::Material& m = *f.m;
+        shading::SplitColor split;
+        if (c.unlit_material[h.material] != 0) {
+            split = unlit_split(c, m);
+        } else {
+            split.primary = m.emission + c.settings.global_ambient * m.ambient;
+            for (size_t l = 0; l < nl; ++l) {
+                const shading::LightTerm& t = lv.terms[i * nl + l];
+                split.primary += t.ambient;
+                if (lv.lit[i * nl + l] == 0) continue;
+                bool vis = l < 8 ? visible[i * 8 + l]
+                                 : light_visible(c, h.position, f.ng, c.lights[l], counters);
+                if (vis) {
+                    split.primary += t.diffuse;
+                    split.secondary += t.specular;
+                }
+            }
+            if (c.settings.model == scene::IlluminationModel::OpenGL) {
+                split.primary = clamp01(split.primary);
+                split.secondary = clamp01(split.secondary);
+            }
+        }
+        const Bounce b = bounce_of(c, rays[i], h, f, split);
+        out[i] = b.local;
+        reflected_weight[i] = b.reflected_weight;
+        refracted_weight[i] = b.refracted_weight;
+        // Child rays as trace_child makes them.
+        if (b.reflects) {
+            Ray& r = reflected_rays[n_reflected];
+            r = Ray{};
+            r.origin = offset_ray_origin(h.position, f.ng, b.reflected_dir);
+            r.direction = b.reflected_dir;
+            if (segment + 1 <= c.max_depth) counters.traced_secondary(r);
+            reflected_lane[n_reflected++] = i;
+        }
+        if (b.refracts) {
+            Ray& r = refracted_rays[n_refracted];
+            r = Ray{};
+            r.origin = offset_ray_origin(h.position, f.ng, b.refracted_dir);
+            r.direction = b.refracted_dir;
+            if (segment + 1 <= c.max_depth) counters.traced_secondary(r);
+            refracted_lane[n_refracted++] = i;
+        }
+    }
+    // result = local + (R + T F) L(reflected), then + T (1 - F) L(refracted), per lane.
+    Color child[8];
+    radiance8(c, reflected_rays, n_reflected, segment + 1, child, counters, scratch);
+    for (int j = 0; j < n_reflected; ++j) {
+        int i = reflected_lane[j];
+        out[i] += reflected_weight[i] * child[j];
+    }
+    radiance8(c, refracted_rays, n_refracted, segment + 1, child, counters, scratch);
+    for (int j = 0; j < n_refracted; ++j) {
+        int i = refracted_lane[j];
+        out[i] += refracted_weight[i] * child[j];
+    }
 }
 
 }  // namespace
@@ -216,6 +473,8 @@ image::Image render_whitted(const TraceScene& ts, const WhittedOptions& options,
     const float inv_aa = 1.0f / static_cast<float>(aa);
     const float inv_samples = inv_aa * inv_aa;
     std::atomic<uint64_t> secondary{0}, shadow{0};
+    std::mutex log_mutex;
+    if (options.ray_log != nullptr) *options.ray_log = {};
     const CameraRays camera(scene.camera, width, height);
 
     auto render_tiles = [&] {
@@ -223,26 +482,63 @@ image::Image render_whitted(const TraceScene& ts, const WhittedOptions& options,
             tbb::blocked_range2d<int>(0, height, tile_size, 0, width, tile_size),
             [&](const tbb::blocked_range2d<int>& r) {
                 Counters counters;
-                for (int y = r.rows().begin(); y < r.rows().end(); ++y) {
-                    for (int x = r.cols().begin(); x < r.cols().end(); ++x) {
-                        Color sum(0.0f);
-                        for (int sy = 0; sy < aa; ++sy) {
-                            for (int sx = 0; sx < aa; ++sx) {
-                                // Sample (sx, sy) at the centre of its stratum.
-                                Vec2 film(static_cast<float>(x) +
-                                              (static_cast<float>(sx) + 0.5f) * inv_aa,
-                                          static_cast<float>(y) +
-                                              (static_cast<float>(sy) + 0.5f) * inv_aa);
-                                Ray ray = camera.ray(film);
-                                sum += radiance(c, ray, 1, counters, nullptr, Color(1.0f),
-                                                "camera");
+                WhittedRayLog task_log;
+                if (options.ray_log != nullptr) counters.log = &task_log;
+                PacketScratch scratch;
+                // The tile's samples in blocks of 4 x 2 pixels (8 coherent camera rays at
+                // aa = 1), each pixel's aa x aa samples consecutive in (sy, sx) order, so that
+                // every pixel sums its samples in the same order as one ray at a time.
+                Ray rays[8];
+                Color colors[8];
+                int pixel_x[8], pixel_y[8];
+                int k = 0;
+                auto flush = [&] {
+                    radiance8(c, rays, k, 1, colors, counters, scratch);
+                    for (int j = 0; j < k; ++j) {
+                        Color& px = img.at(pixel_x[j], pixel_y[j]);
+                        // The first sample of a pixel starts its sum (the image is zeroed).
+                        px += colors[j];
+                    }
+                    k = 0;
+                };
+                for (int by = r.rows().begin(); by < r.rows().end(); by += 2) {
+                    for (int bx = r.cols().begin(); bx < r.cols().end(); bx += 4) {
+                        for (int y = by; y < std::min(by + 2, r.rows().end()); ++y) {
+                            for (int x = bx; x < std::min(bx + 4, r.cols().end()); ++x) {
+                                for (int sy = 0; sy < aa; ++sy) {
+                                    for (int sx = 0; sx < aa; ++sx) {
+                                        // Sample (sx, sy) at the centre of its stratum.
+                                        Vec2 film(static_cast<float>(x) +
+                                                      (static_cast<float>(sx) + 0.5f) * inv_aa,
+                                                  static_cast<float>(y) +
+                                                      (static_cast<float>(sy) + 0.5f) * inv_aa);
+                                        rays[k] = camera.ray(film);
+                                        pixel_x[k] = x;
+                                        pixel_y[k] = y;
+                                        if (++k == 8) flush();
+                                    }
+                                }
                             }
                         }
-                        img.at(x, y) = aa == 1 ? sum : sum * inv_samples;
+                    }
+                }
+                if (k > 0) flush();
+                if (aa > 1) {
+                    for (int y = r.rows().begin(); y < r.rows().end(); ++y) {
+                        for (int x = r.cols().begin(); x < r.cols().end(); ++x) {
+                            img.at(x, y) *= inv_samples;
+                        }
                     }
                 }
                 secondary += counters.secondary;
                 shadow += counters.shadow;
+                if (options.ray_log != nullptr) {
+                    std::lock_guard lock(log_mutex);
+                    WhittedRayLog& log = *options.ray_log;
+                    log.rays.insert(log.rays.end(), task_log.rays.begin(), task_log.rays.end());
+                    log.shadow_rays.insert(log.shadow_rays.end(), task_log.shadow_rays.begin(),
+                                           task_log.shadow_rays.end());
+                }
             },
             tbb::simple_partitioner());
     };
@@ -253,8 +549,10 @@ image::Image render_whitted(const TraceScene& ts, const WhittedOptions& options,
         render_tiles();
     }
     if (stats != nullptr) {
-        stats->camera_rays = static_cast<uint64_t>(width) * static_cast<uint64_t>(height) *
-                             static_cast<uint64_t>(aa * aa);
+        stats->camera_rays = c.max_depth < 1 ? 0
+                                             : static_cast<uint64_t>(width) *
+                                                   static_cast<uint64_t>(height) *
+                                                   static_cast<uint64_t>(aa * aa);
         stats->secondary_rays = secondary.load();
         stats->shadow_rays = shadow.load();
     }

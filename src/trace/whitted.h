@@ -25,8 +25,16 @@
 //     Reflected and refracted rays start at offset_ray_origin(p, geometric normal, dir) and
 //     are segment k + 1; a term whose weight is zero traces no ray.
 // Anti-aliasing: aa x aa samples per pixel on a regular (stratified, unjittered) grid, box
-// filtered. Tiles of pixels run in parallel on oneTBB; every pixel is computed the same way
-// whatever the thread count, so the image is identical at any thread count.
+// filtered. Tiles of 16 x 16 pixels run in parallel on oneTBB; every pixel is computed the same
+// way whatever the thread count, so the image is identical at any thread count.
+// Rays go to Embree as packets of up to 8 (TraceScene::intersect8 / occluded8): the camera rays
+// of 4 x 2 pixels (at aa = 1), their shadow rays (one packet per light), the reflected rays of
+// those lanes that reflect, the refracted rays, and so on down the tree. Each lane is computed
+// as one ray at a time would be, except that Embree's packet kernel may resolve a ray that
+// meets an edge shared by two triangles exactly (a tie) to the other triangle: the hit point
+// then differs by the rounding of the double-precision barycentrics (in the Whitted scene 78
+// pixels along the floor's diagonal differ by at most 1.1e-5 in linear float from one ray at a
+// time; the 8-bit PNG is identical). `illum explain` traces one ray at a time.
 #pragma once
 
 #include <cstdint>
@@ -43,14 +51,25 @@
 
 namespace illum::trace {
 
+/// Every ray one render traces, for benchmarks that replay them through Embree directly (the
+/// same ray mix). Each task's rays in the order it traced them, tasks in completion order.
+struct WhittedRayLog {
+    std::vector<Ray> rays;         ///< intersection queries: camera, reflected, refracted rays
+    std::vector<Ray> shadow_rays;  ///< occlusion queries, under Occluders::Opaque
+};
+
 struct WhittedOptions {
     int threads = 0;  ///< worker threads; 0 = all cores
     int aa = 1;       ///< aa x aa samples per pixel, box-filtered; >= 1
+    /// When set, replaced by the render's rays (costs memory: 32 bytes a ray).
+    WhittedRayLog* ray_log = nullptr;
 };
 
-/// Ray counts of one render (for rays per second).
+/// Ray counts of one render (for rays per second): the rays traced, so a reflected or refracted
+/// ray beyond max_depth (black, no query) and a light at the hit point (no shadow query) are
+/// not counted.
 struct WhittedStats {
-    uint64_t camera_rays = 0;
+    uint64_t camera_rays = 0;     ///< 0 when max_depth < 1
     uint64_t secondary_rays = 0;  ///< reflected and refracted
     uint64_t shadow_rays = 0;
 

@@ -3,3 +3,4 @@ illum_test(whitted_test SOURCES whitted_test.cpp LIBS illum_trace illum_io LABEL
 illum_test(path_test SOURCES path_test.cpp LIBS illum_path LABEL unit)
 illum_test(path_cornell_test SOURCES path_cornell_test.cpp LIBS illum_path illum_io LABEL unit)
 illum_test(path_output_test SOURCES path_output_test.cpp LIBS illum_path illum_io LABEL unit)
+illum_test(path_sampler_test SOURCES path_sampler_test.cpp LIBS illum_core LABEL unit)

@@ -41,12 +41,12 @@ constexpr double margin = 1.5;
 
 /// Per-pixel-and-channel MSE of the 256 x 256 reference, measured from its two independent
 /// halves (README.md): E[(R1 - R2)^2] / 4 for their mean.
-constexpr double reference_mse_256 = 8.6e-7;
+constexpr double reference_mse_256 = 3.34e-7;
 
 const std::filesystem::path source_dir = ILLUM_SOURCE_DIR;
 
 image::Image reference() {
-    return io::read_exr(source_dir / "tests/data/cornell/cycles_seed1_4096spp.exr");
+    return io::read_exr(source_dir / "tests/data/cornell/cycles_cornell_256.exr");
 }
 
 scene::Scene cornell(int res) {
@@ -69,10 +69,10 @@ image::Image flipped_x(const image::Image& img) {
 }
 
 Check check(const scene::Scene& s, const image::Image& ref256, const char* label,
-            bool flip_x = false) {
+            bool flip_x = false, int samples = spp) {
     TraceScene ts(s);
     PathOptions o;
-    o.spp = spp;
+    o.spp = samples;
     o.max_depth = s.render.max_depth;
     o.seed = 1;
     image::Image a = render_path(ts, o).film.image();
@@ -114,6 +114,9 @@ TEST(CornellBox, MatchesCyclesWithinItsNoise) {
                             << c.predicted << " (images in build/test-output/cornell/)";
 }
 
+// Fewer samples: the wrong conventions miss by factors of hundreds, not by noise.
+constexpr int quick_spp = spp / 4;
+
 TEST(CornellBox, WrongConventionsFail) {
     image::Image ref = reference();
     {
@@ -124,21 +127,21 @@ TEST(CornellBox, WrongConventionsFail) {
             for (size_t i = 0; i + 2 < o.mesh.indices.size(); i += 3)
                 std::swap(o.mesh.indices[i + 1], o.mesh.indices[i + 2]);
         }
-        EXPECT_FALSE(check(s, ref, "light_upwards").passes());
+        EXPECT_FALSE(check(s, ref, "light_upwards", false, quick_spp).passes());
     }
     // Mirrored: red wall on the right (image columns in the wrong order).
-    EXPECT_FALSE(check(cornell(resolution), ref, "mirrored", true).passes());
+    EXPECT_FALSE(check(cornell(resolution), ref, "mirrored", true, quick_spp).passes());
     {
         // Upside down: rows in the wrong order (the camera's up reversed).
         scene::Scene s = cornell(resolution);
         s.camera.up = -s.camera.up;
-        EXPECT_FALSE(check(s, ref, "upside_down").passes());
+        EXPECT_FALSE(check(s, ref, "upside_down", false, quick_spp).passes());
     }
     {
         // A field of view one degree too wide.
         scene::Scene s = cornell(resolution);
         s.camera.fov += 1.0f;
-        EXPECT_FALSE(check(s, ref, "fov_plus_1").passes());
+        EXPECT_FALSE(check(s, ref, "fov_plus_1", false, quick_spp).passes());
     }
 }
 

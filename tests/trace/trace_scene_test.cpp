@@ -275,6 +275,81 @@ TEST(TraceScene, OpaqueOccludersIgnoreTransmissiveSurfaces) {
     EXPECT_EQ(h->material, 1u);
 }
 
+TEST(TraceScene, PacketsGiveTheOneRayResults) {
+    // Spheres (one scaled and rotated), an opaque cube and a glass plane; random rays from
+    // random origins, in packets of every size 1..8: intersect8 and occluded8 agree with the
+    // one-ray calls lane by lane (Embree's packet kernels may break a tie on an edge shared by
+    // two triangles the other way; the rays here avoid exact ties by being random).
+    scene::Scene s = base_scene();
+    scene::Material glass;
+    glass.transmission = Color(1.0f);
+    s.materials.push_back(glass);
+    s.objects.push_back(sphere_object(1.0f, {0, 0, 0}));
+    s.objects.push_back(sphere_object(0.7f, {2.5f, 0.5f, 0}, Vec3(1.0f, 2.0f, 0.5f),
+                                      Vec3(20.0f, 40.0f, 0.0f), 1));
+    s.objects.push_back(cube_object({-2.5f, 0, 0}, Vec3(1.0f)));
+    s.objects.push_back(plane_object({0, -1.5f, 0}, Vec3(10.0f), Vec3(0.0f), 1));
+    TraceScene ts(s);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    int hits = 0, blocked = 0;
+    for (int round = 0; round < 200; ++round) {
+        int count = 1 + round % 8;
+        Ray rays[8];
+        Vec3 eye(6.0f * u(rng), 6.0f * u(rng), 8.0f + u(rng));
+        for (int i = 0; i < count; ++i) {
+            Vec3 aim(3.0f * u(rng), 2.0f * u(rng), u(rng));
+            rays[i] = make_ray(eye, aim - eye);
+            if (i % 3 == 2) rays[i].tmax = glm::length(aim - eye) * (0.5f + 0.5f * u(rng) + 0.5f);
+        }
+        for (HitUv uv : {HitUv::Always, HitUv::TexturedOnly}) {
+            std::optional<SurfaceHit> packet[8];
+            ts.intersect8(rays, count, packet, uv);
+            for (int i = 0; i < count; ++i) {
+                std::optional<SurfaceHit> one = ts.intersect(rays[i], uv);
+                ASSERT_EQ(one.has_value(), packet[i].has_value()) << round << " " << i;
+                if (!one) continue;
+                hits += uv == HitUv::Always;
+                EXPECT_EQ(one->object, packet[i]->object);
+                EXPECT_EQ(one->primitive, packet[i]->primitive);
+                EXPECT_FLOAT_EQ(one->t, packet[i]->t);
+                EXPECT_EQ(one->position, packet[i]->position);
+                EXPECT_EQ(one->shading_normal, packet[i]->shading_normal);
+                EXPECT_EQ(one->uv, packet[i]->uv);
+                EXPECT_EQ(one->front_face, packet[i]->front_face);
+            }
+        }
+        for (Occluders occ : {Occluders::All, Occluders::Opaque}) {
+            bool packet[8];
+            ts.occluded8(rays, count, packet, occ);
+            for (int i = 0; i < count; ++i) {
+                EXPECT_EQ(ts.occluded(rays[i], occ), packet[i]) << round << " " << i;
+                blocked += packet[i];
+            }
+        }
+    }
+    EXPECT_GT(hits, 100);
+    EXPECT_GT(blocked, 100);
+    Ray nine[9];
+    std::optional<SurfaceHit> h9[9];
+    EXPECT_THROW(ts.intersect8(nine, 9, h9), std::invalid_argument);
+}
+
+TEST(TraceScene, TexturedOnlyUvSkipsUntexturedSpheres) {
+    scene::Scene s = base_scene();
+    s.objects.push_back(sphere_object(1.0f, {0, 0, 0}));
+    TraceScene ts(s);
+    Ray r = make_ray({5, 0, 0}, {-1, 0, 0});  // +x: uv (1/4, 1/2)
+    auto all = ts.intersect(r, HitUv::Always);
+    auto some = ts.intersect(r, HitUv::TexturedOnly);
+    ASSERT_TRUE(all && some);
+    EXPECT_NEAR(all->uv.x, 0.25f, 1e-6f);
+    EXPECT_EQ(some->uv, Vec2(0.0f));  // no texture on the material
+    EXPECT_EQ(all->position, some->position);
+    EXPECT_EQ(all->geometric_normal, some->geometric_normal);
+    EXPECT_EQ(all->front_face, some->front_face);
+}
+
 TEST(TraceScene, IsMovable) {
     scene::Scene s = base_scene();
     s.objects.push_back(sphere_object(1.0f, {0, 0, 0}));

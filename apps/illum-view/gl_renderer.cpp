@@ -1,0 +1,594 @@
+#include "gl_renderer.h"
+
+#include <epoxy/gl.h>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include <algorithm>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "shading/illumination.h"
+
+namespace illum::view {
+
+namespace {
+
+GLuint compile(GLenum type, const std::string& source, const std::string& name) {
+    GLuint shader = glCreateShader(type);
+    const char* text = source.c_str();
+    glShaderSource(shader, 1, &text, nullptr);
+    glCompileShader(shader);
+    GLint ok = GL_FALSE;
+    glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+    if (ok != GL_TRUE) {
+        GLint length = 0;
+        glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &length);
+        std::string log(static_cast<size_t>(std::max(length, 1)), '\0');
+        glGetShaderInfoLog(shader, length, nullptr, log.data());
+        glDeleteShader(shader);
+        while (!log.empty() && (log.back() == '\0' || log.back() == '\n')) log.pop_back();
+        throw ShaderError("cannot compile " + name + ":\n" + log);
+    }
+    return shader;
+}
+
+GLuint link(const std::vector<GLuint>& shaders, const std::string& name) {
+    GLuint program = glCreateProgram();
+    for (GLuint s : shaders) glAttachShader(program, s);
+    glLinkProgram(program);
+    for (GLuint s : shaders) glDeleteShader(s);  // flagged; freed with the program
+    GLint ok = GL_FALSE;
+    glGetProgramiv(program, GL_LINK_STATUS, &ok);
+    if (ok != GL_TRUE) {
+        GLint length = 0;
+        glGetProgramiv(program, GL_INFO_LOG_LENGTH, &length);
+        std::string log(static_cast<size_t>(std::max(length, 1)), '\0');
+        glGetProgramInfoLog(program, length, nullptr, log.data());
+        glDeleteProgram(program);
+        throw ShaderError("cannot link " + name + ":\n" + log);
+    }
+    return program;
+}
+
+const std::string& source_of(const ShaderSources& sources, const std::string& name) {
+    auto it = sources.find(name);
+    if (it == sources.end()) throw ShaderError("no shader source '" + name + "'");
+    return it->second;
+}
+
+/// One of the four scene programs (SHADING 0..3) and its uniform locations.
+struct SceneProgram {
+    GLuint id = 0;
+    GLint clip_from_world = -1, world_from_object = -1, normal_from_object = -1;
+    GLint light_count = -1, model = -1, global_ambient = -1, eye = -1, backward = -1;
+    GLint local_viewer = -1, two_sided = -1, textured = -1, terms = -1;
+    GLint ka = -1, kd = -1, ks = -1, ke = -1, shininess = -1;
+    GLint texture = -1, texture_size = -1, texture_scale = -1, texture_offset = -1;
+    struct LightLocations {
+        GLint position, directional, ambient, diffuse, specular, attenuation, attenuated, spot,
+            spot_direction, spot_exponent, cos_cutoff;
+    };
+    std::array<LightLocations, GlRenderer::max_lights> lights{};
+};
+
+SceneProgram make_scene_program(const ShaderSources& src, int shading) {
+    static const char* const names[] = {"flat (face)", "flat (provoking)", "gouraud", "phong"};
+    std::string header = "#version 330 core\n#define SHADING " + std::to_string(shading) +
+                         "\n#line 1\n";
+    const std::string& lighting = source_of(src, "lighting.glsl");
+    std::string label = std::string("the ") + names[shading] + " program's ";
+    std::vector<GLuint> shaders;
+    try {
+        shaders.push_back(compile(GL_VERTEX_SHADER,
+                                  header + lighting + "#line 1\n" + source_of(src, "scene.vert"),
+                                  label + "scene.vert (after lighting.glsl)"));
+        if (shading == 0) {
+            shaders.push_back(compile(GL_GEOMETRY_SHADER,
+                                      header + lighting + "#line 1\n" + source_of(src, "scene.geom"),
+                                      label + "scene.geom (after lighting.glsl)"));
+        }
+        shaders.push_back(compile(GL_FRAGMENT_SHADER,
+                                  header + lighting + "#line 1\n" + source_of(src, "scene.frag"),
+                                  label + "scene.frag (after lighting.glsl)"));
+    } catch (...) {
+        for (GLuint s : shaders) glDeleteShader(s);
+        throw;
+    }
+    SceneProgram p;
+    p.id = link(shaders, std::string("the ") + names[shading] + " program");
+    auto loc = [&](const std::string& n) { return glGetUniformLocation(p.id, n.c_str()); };
+    p.clip_from_world = loc("u_clip_from_world");
+    p.world_from_object = loc("u_world_from_object");
+    p.normal_from_object = loc("u_normal_from_object");
+    p.light_count = loc("u_light_count");
+    p.model = loc("u_model");
+    p.global_ambient = loc("u_global_ambient");
+    p.eye = loc("u_eye");
+    p.backward = loc("u_backward");
+    p.local_viewer = loc("u_local_viewer");
+    p.two_sided = loc("u_two_sided");
+    p.textured = loc("u_textured");
+    p.terms = loc("u_terms");
+    p.ka = loc("u_ka");
+    p.kd = loc("u_kd");
+    p.ks = loc("u_ks");
+    p.ke = loc("u_ke");
+    p.shininess = loc("u_shininess");
+    p.texture = loc("u_texture");
+    p.texture_size = loc("u_texture_size");
+    p.texture_scale = loc("u_texture_scale");
+    p.texture_offset = loc("u_texture_offset");
+    for (int i = 0; i < GlRenderer::max_lights; ++i) {
+        std::string b = "u_lights[" + std::to_string(i) + "].";
+        p.lights[static_cast<size_t>(i)] = {
+            loc(b + "position"),    loc(b + "directional"),    loc(b + "ambient"),
+            loc(b + "diffuse"),     loc(b + "specular"),       loc(b + "attenuation"),
+            loc(b + "attenuated"),  loc(b + "spot"),           loc(b + "spot_direction"),
+            loc(b + "spot_exponent"), loc(b + "cos_cutoff")};
+    }
+    return p;
+}
+
+struct Programs {
+    std::array<SceneProgram, 4> scene{};
+    GLuint solid = 0, present = 0;
+    GLint solid_clip_from_world = -1, solid_world_from_object = -1, solid_color = -1;
+    GLint present_frame = -1, present_srgb = -1;
+
+    void destroy() {
+        for (SceneProgram& p : scene) {
+            if (p.id != 0) glDeleteProgram(p.id);
+            p.id = 0;
+        }
+        if (solid != 0) glDeleteProgram(solid);
+        if (present != 0) glDeleteProgram(present);
+        solid = present = 0;
+    }
+};
+
+Programs make_programs(const ShaderSources& src) {
+    Programs p;
+    try {
+        for (int s = 0; s < 4; ++s) p.scene[static_cast<size_t>(s)] = make_scene_program(src, s);
+        const std::string header = "#version 330 core\n#line 1\n";
+        p.solid = link({compile(GL_VERTEX_SHADER, header + source_of(src, "solid.vert"),
+                                "solid.vert"),
+                        compile(GL_FRAGMENT_SHADER, header + source_of(src, "solid.frag"),
+                                "solid.frag")},
+                       "the line program");
+        p.present = link({compile(GL_VERTEX_SHADER, header + source_of(src, "present.vert"),
+                                  "present.vert"),
+                          compile(GL_FRAGMENT_SHADER, header + source_of(src, "present.frag"),
+                                  "present.frag")},
+                         "the present program");
+    } catch (...) {
+        p.destroy();
+        throw;
+    }
+    p.solid_clip_from_world = glGetUniformLocation(p.solid, "u_clip_from_world");
+    p.solid_world_from_object = glGetUniformLocation(p.solid, "u_world_from_object");
+    p.solid_color = glGetUniformLocation(p.solid, "u_color");
+    p.present_frame = glGetUniformLocation(p.present, "u_frame");
+    p.present_srgb = glGetUniformLocation(p.present, "u_srgb");
+    return p;
+}
+
+struct GpuMesh {
+    GLuint vao = 0, vbo = 0, ibo = 0;
+    GLsizei index_count = 0;
+    GLuint normals_vao = 0, normals_vbo = 0;  ///< vertex normals as lines, made on demand
+    GLsizei normal_vertices = 0;
+    float normals_length = 0.0f;
+};
+
+GLint gl_wrap(scene::TextureWrap w) {
+    switch (w) {
+        case scene::TextureWrap::Repeat: return GL_REPEAT;
+        case scene::TextureWrap::ClampToEdge: return GL_CLAMP_TO_EDGE;
+        case scene::TextureWrap::MirroredRepeat: return GL_MIRRORED_REPEAT;
+    }
+    return GL_REPEAT;
+}
+
+GLint gl_filter(scene::TextureFilter f) {
+    switch (f) {
+        case scene::TextureFilter::Nearest: return GL_NEAREST;
+        case scene::TextureFilter::Linear: return GL_LINEAR;
+        case scene::TextureFilter::NearestMipmapNearest: return GL_NEAREST_MIPMAP_NEAREST;
+        case scene::TextureFilter::LinearMipmapNearest: return GL_LINEAR_MIPMAP_NEAREST;
+        case scene::TextureFilter::NearestMipmapLinear: return GL_NEAREST_MIPMAP_LINEAR;
+        case scene::TextureFilter::LinearMipmapLinear: return GL_LINEAR_MIPMAP_LINEAR;
+    }
+    return GL_LINEAR;
+}
+
+/// GL_TEXTURE_MAG_FILTER takes only NEAREST or LINEAR: the within-level part, as
+/// scene::Texture::sample does.
+GLint gl_mag_filter(scene::TextureFilter f) {
+    switch (f) {
+        case scene::TextureFilter::Nearest:
+        case scene::TextureFilter::NearestMipmapNearest:
+        case scene::TextureFilter::NearestMipmapLinear:
+            return GL_NEAREST;
+        default:
+            return GL_LINEAR;
+    }
+}
+
+int model_index(scene::IlluminationModel m) {
+    switch (m) {
+        case scene::IlluminationModel::Phong: return 0;
+        case scene::IlluminationModel::BlinnPhong: return 1;
+        case scene::IlluminationModel::Lambert: return 2;
+        case scene::IlluminationModel::OpenGL: return 3;
+    }
+    return 0;
+}
+
+void uniform3(GLint loc, const Vec3& v) { glUniform3f(loc, v.x, v.y, v.z); }
+
+}  // namespace
+
+struct GlRenderer::Impl {
+    Programs programs;
+    std::vector<GpuMesh> meshes;
+    std::vector<GLuint> textures;  ///< per Scene::textures
+    GLuint sampler = 0;
+    GLuint fbo = 0, color = 0, depth = 0;
+    GLuint empty_vao = 0;  ///< for the present pass (core profile draws need a VAO)
+    int width = 0, height = 0;
+
+    void free_scene() {
+        for (GpuMesh& m : meshes) {
+            glDeleteVertexArrays(1, &m.vao);
+            glDeleteBuffers(1, &m.vbo);
+            glDeleteBuffers(1, &m.ibo);
+            if (m.normals_vao != 0) glDeleteVertexArrays(1, &m.normals_vao);
+            if (m.normals_vbo != 0) glDeleteBuffers(1, &m.normals_vbo);
+        }
+        meshes.clear();
+        if (!textures.empty()) glDeleteTextures(static_cast<GLsizei>(textures.size()), textures.data());
+        textures.clear();
+    }
+
+    void resize(int w, int h) {
+        if (fbo != 0 && w == width && h == height) return;
+        if (fbo == 0) {
+            glGenFramebuffers(1, &fbo);
+            glGenTextures(1, &color);
+            glGenRenderbuffers(1, &depth);
+        }
+        width = w;
+        height = h;
+        glBindTexture(GL_TEXTURE_2D, color);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, w, h, 0, GL_RGBA, GL_FLOAT, nullptr);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        glBindTexture(GL_TEXTURE_2D, 0);
+        glBindRenderbuffer(GL_RENDERBUFFER, depth);
+        // Float depth, as illum's rasterizer keeps it.
+        glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, w, h);
+        glBindRenderbuffer(GL_RENDERBUFFER, 0);
+        glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+        glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color, 0);
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+        GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+        glBindFramebuffer(GL_FRAMEBUFFER, 0);
+        if (status != GL_FRAMEBUFFER_COMPLETE) {
+            throw std::runtime_error("the RGBA32F framebuffer object is incomplete (status " +
+                                     std::to_string(status) + ")");
+        }
+    }
+
+    void make_normals(GpuMesh& g, const scene::Mesh& mesh, float length) {
+        if (g.normals_vao != 0 && g.normals_length == length) return;
+        std::vector<Vec3> lines;
+        lines.reserve(2 * mesh.positions.size());
+        for (size_t i = 0; i < mesh.positions.size(); ++i) {
+            Vec3 n = mesh.normals[i];
+            float len = glm::length(n);
+            lines.push_back(mesh.positions[i]);
+            lines.push_back(mesh.positions[i] + (len > 0.0f ? n * (length / len) : Vec3(0.0f)));
+        }
+        if (g.normals_vao == 0) {
+            glGenVertexArrays(1, &g.normals_vao);
+            glGenBuffers(1, &g.normals_vbo);
+        }
+        glBindVertexArray(g.normals_vao);
+        glBindBuffer(GL_ARRAY_BUFFER, g.normals_vbo);
+        glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(lines.size() * sizeof(Vec3)),
+                     lines.data(), GL_STATIC_DRAW);
+        glEnableVertexAttribArray(0);
+        glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vec3), nullptr);
+        glBindVertexArray(0);
+        g.normal_vertices = static_cast<GLsizei>(lines.size());
+        g.normals_length = length;
+    }
+};
+
+GlRenderer::GlRenderer(const ShaderSources& sources) : m_impl(std::make_unique<Impl>()) {
+    m_impl->programs = make_programs(sources);
+    glGenSamplers(1, &m_impl->sampler);
+    glGenVertexArrays(1, &m_impl->empty_vao);
+}
+
+GlRenderer::~GlRenderer() {
+    Impl& d = *m_impl;
+    d.free_scene();
+    d.programs.destroy();
+    glDeleteSamplers(1, &d.sampler);
+    glDeleteVertexArrays(1, &d.empty_vao);
+    if (d.fbo != 0) {
+        glDeleteFramebuffers(1, &d.fbo);
+        glDeleteTextures(1, &d.color);
+        glDeleteRenderbuffers(1, &d.depth);
+    }
+}
+
+void GlRenderer::set_shader_sources(const ShaderSources& sources) {
+    Programs fresh = make_programs(sources);  // throws before anything is replaced
+    m_impl->programs.destroy();
+    m_impl->programs = fresh;
+}
+
+void GlRenderer::upload(const scene::Scene& scene) {
+    for (const scene::Object& o : scene.objects) {
+        if (o.mesh.normals.size() != o.mesh.positions.size()) {
+            throw std::invalid_argument("object '" + o.name + "' has " +
+                                        std::to_string(o.mesh.normals.size()) + " normals for " +
+                                        std::to_string(o.mesh.positions.size()) + " positions");
+        }
+    }
+    Impl& d = *m_impl;
+    d.free_scene();
+    for (const scene::Texture& t : scene.textures) {
+        GLuint id = 0;
+        glGenTextures(1, &id);
+        d.textures.push_back(id);
+        glBindTexture(GL_TEXTURE_2D, id);
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+        // illum's own mip chain, level by level, so that both sample the same texels.
+        for (size_t level = 0; level < t.levels.size(); ++level) {
+            const scene::TextureLevel& l = t.levels[level];
+            glTexImage2D(GL_TEXTURE_2D, static_cast<GLint>(level), GL_RGB32F, l.width, l.height, 0,
+                         GL_RGB, GL_FLOAT, l.texels.data());
+        }
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, 0);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL,
+                        std::max(0, static_cast<int>(t.levels.size()) - 1));
+    }
+    glBindTexture(GL_TEXTURE_2D, 0);
+    for (const scene::Object& o : scene.objects) {
+        GpuMesh g;
+        std::vector<float> interleaved;
+        interleaved.reserve(o.mesh.positions.size() * 8);
+        for (size_t i = 0; i < o.mesh.positions.size(); ++i) {
+            const Vec3& p = o.mesh.positions[i];
+            const Vec3& n = o.mesh.normals[i];
+            Vec2 uv = o.mesh.has_uvs() ? o.mesh.uvs[i] : Vec2(0.0f);
+            interleaved.insert(interleaved.end(), {p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y});
+        }
+        glGenVertexArrays(1, &g.vao);
+        glGenBuffers(1, &g.vbo);
+        glGenBuffers(1, &g.ibo);
+        d.meshes.push_back(g);  // owned from here on
+        glBindVertexArray(g.vao);
+        glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+        glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(interleaved.size() * sizeof(float)),
+                     interleaved.data(), GL_STATIC_DRAW);
+        const auto stride = static_cast<GLsizei>(8 * sizeof(float));
+        glEnableVertexAttribArray(0);
+        glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
+        glEnableVertexAttribArray(1);
+        glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride,
+                              reinterpret_cast<const void*>(3 * sizeof(float)));
+        glEnableVertexAttribArray(2);
+        glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride,
+                              reinterpret_cast<const void*>(6 * sizeof(float)));
+        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ibo);
+        glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+                     static_cast<GLsizeiptr>(o.mesh.indices.size() * sizeof(uint32_t)),
+                     o.mesh.indices.data(), GL_STATIC_DRAW);
+        glBindVertexArray(0);
+        d.meshes.back().index_count = static_cast<GLsizei>(o.mesh.indices.size());
+    }
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+}
+
+void GlRenderer::draw(const scene::Scene& scene, int width, int height,
+                      const DrawOptions& options) {
+    if (scene.lights.size() > static_cast<size_t>(max_lights)) {
+        throw std::invalid_argument("the scene has " + std::to_string(scene.lights.size()) +
+                                    " lights; the viewer draws at most " +
+                                    std::to_string(max_lights));
+    }
+    Impl& d = *m_impl;
+    d.resize(width, height);
+    glBindFramebuffer(GL_FRAMEBUFFER, d.fbo);
+    glViewport(0, 0, width, height);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_BLEND);
+    glFrontFace(GL_CCW);
+    glProvokingVertex(GL_LAST_VERTEX_CONVENTION);  // GL_FLAT: the last vertex, as illum
+    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+    const Color& bg = scene.image.background;
+    glClearColor(bg.x, bg.y, bg.z, 1.0f);
+    glClearDepth(1.0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+
+    // The same matrix product as the rasterizer's (raster::Rasterizer::Impl::prepare).
+    float aspect = static_cast<float>(width) / static_cast<float>(height);
+    Mat4 clip_from_world = scene.camera.clip_from_view(aspect) * scene.camera.view_from_world();
+
+    const scene::RenderSettings& r = scene.render;
+    int shading = 3;
+    if (r.shading == scene::ShadingMode::Flat) {
+        shading = r.flat_rule == scene::FlatRule::Face ? 0 : 1;
+    } else if (r.shading == scene::ShadingMode::Gouraud) {
+        shading = 2;
+    }
+    const SceneProgram& p = d.programs.scene[static_cast<size_t>(shading)];
+    glUseProgram(p.id);
+    glUniformMatrix4fv(p.clip_from_world, 1, GL_FALSE, glm::value_ptr(clip_from_world));
+    glUniform1i(p.light_count, static_cast<GLint>(scene.lights.size()));
+    glUniform1i(p.model, model_index(r.model));
+    uniform3(p.global_ambient, r.global_ambient);
+    uniform3(p.eye, scene.camera.eye);
+    uniform3(p.backward, scene.camera.backward());
+    glUniform1i(p.local_viewer, r.local_viewer ? 1 : 0);
+    glUniform1i(p.two_sided, r.two_sided ? 1 : 0);
+    glUniform4f(p.terms, options.emission ? 1.0f : 0.0f, options.ambient ? 1.0f : 0.0f,
+                options.diffuse ? 1.0f : 0.0f, options.specular ? 1.0f : 0.0f);
+    glUniform1i(p.texture, 0);
+    // The derived constants from shading::prepare_light, so that both renderers start from the
+    // same numbers.
+    std::vector<shading::PreparedLight> lights = shading::prepare_lights(scene.lights);
+    for (size_t i = 0; i < lights.size(); ++i) {
+        const shading::PreparedLight& l = lights[i];
+        const SceneProgram::LightLocations& u = p.lights[i];
+        uniform3(u.position, l.position);
+        glUniform1i(u.directional, l.directional ? 1 : 0);
+        uniform3(u.ambient, l.ambient);
+        uniform3(u.diffuse, l.diffuse);
+        uniform3(u.specular, l.specular);
+        uniform3(u.attenuation, l.attenuation);
+        glUniform1i(u.attenuated, l.attenuated ? 1 : 0);
+        glUniform1i(u.spot, l.spot ? 1 : 0);
+        uniform3(u.spot_direction, l.spot_direction);
+        glUniform1f(u.spot_exponent, l.spot_exponent);
+        glUniform1f(u.cos_cutoff, l.cos_cutoff);
+    }
+
+    size_t n = std::min(scene.objects.size(), d.meshes.size());
+    glActiveTexture(GL_TEXTURE0);
+    glBindSampler(0, d.sampler);
+    for (size_t i = 0; i < n; ++i) {
+        const scene::Object& o = scene.objects[i];
+        const GpuMesh& g = d.meshes[i];
+        if (g.index_count == 0 || o.material >= scene.materials.size()) continue;
+        const scene::Material& m = scene.materials[o.material];
+        Mat4 world_from_object = o.world_from_object();
+        Mat3 normal_from_object = glm::transpose(glm::inverse(Mat3(world_from_object)));
+        glUniformMatrix4fv(p.world_from_object, 1, GL_FALSE, glm::value_ptr(world_from_object));
+        glUniformMatrix3fv(p.normal_from_object, 1, GL_FALSE, glm::value_ptr(normal_from_object));
+        uniform3(p.ka, m.ambient);
+        uniform3(p.kd, m.diffuse);
+        uniform3(p.ks, m.specular);
+        uniform3(p.ke, m.emission);
+        glUniform1f(p.shininess, m.shininess);
+        // Textured as raster::detail::ObjectTexture::of decides.
+        const scene::TextureMap& map = m.texture;
+        bool textured = map.loaded() && o.mesh.has_uvs() &&
+                        static_cast<size_t>(map.index) < d.textures.size();
+        glUniform1i(p.textured, textured ? 1 : 0);
+        if (textured) {
+            const scene::Texture& t = scene.textures[static_cast<size_t>(map.index)];
+            glBindTexture(GL_TEXTURE_2D, d.textures[static_cast<size_t>(map.index)]);
+            glSamplerParameteri(d.sampler, GL_TEXTURE_WRAP_S, gl_wrap(map.sampler.wrap_s));
+            glSamplerParameteri(d.sampler, GL_TEXTURE_WRAP_T, gl_wrap(map.sampler.wrap_t));
+            glSamplerParameteri(d.sampler, GL_TEXTURE_MIN_FILTER, gl_filter(map.sampler.min_filter));
+            glSamplerParameteri(d.sampler, GL_TEXTURE_MAG_FILTER,
+                                gl_mag_filter(map.sampler.mag_filter));
+            glUniform2f(p.texture_size, static_cast<float>(t.width()),
+                        static_cast<float>(t.height()));
+            glUniform2f(p.texture_scale, map.scale.x, map.scale.y);
+            glUniform2f(p.texture_offset, map.offset.x, map.offset.y);
+        } else {
+            glBindTexture(GL_TEXTURE_2D, 0);
+        }
+        glBindVertexArray(g.vao);
+        glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
+    }
+    glBindTexture(GL_TEXTURE_2D, 0);
+    glBindSampler(0, 0);
+
+    if (options.wireframe || options.normals) {
+        const Programs& pr = d.programs;
+        glUseProgram(pr.solid);
+        glUniformMatrix4fv(pr.solid_clip_from_world, 1, GL_FALSE, glm::value_ptr(clip_from_world));
+        glDepthFunc(GL_LEQUAL);
+        for (size_t i = 0; i < n; ++i) {
+            const scene::Object& o = scene.objects[i];
+            GpuMesh& g = d.meshes[i];
+            Mat4 world_from_object = o.world_from_object();
+            glUniformMatrix4fv(pr.solid_world_from_object, 1, GL_FALSE,
+                               glm::value_ptr(world_from_object));
+            if (options.wireframe && g.index_count > 0) {
+                glUniform3f(pr.solid_color, 0.05f, 0.05f, 0.05f);
+                glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+                glEnable(GL_POLYGON_OFFSET_LINE);
+                glPolygonOffset(-1.0f, -1.0f);  // lines in front of their own faces
+                glBindVertexArray(g.vao);
+                glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
+                glDisable(GL_POLYGON_OFFSET_LINE);
+                glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+            }
+            if (options.normals) {
+                d.make_normals(g, o.mesh, options.normal_length);
+                glUniform3f(pr.solid_color, 0.1f, 0.6f, 1.0f);
+                glBindVertexArray(g.normals_vao);
+                glDrawArrays(GL_LINES, 0, g.normal_vertices);
+            }
+        }
+        glDepthFunc(GL_LESS);
+    }
+    glBindVertexArray(0);
+    glUseProgram(0);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+image::Image GlRenderer::read_back() {
+    Impl& d = *m_impl;
+    image::Image img(d.width, d.height);
+    if (d.fbo == 0) return img;
+    std::vector<float> rgba(4 * static_cast<size_t>(d.width) * static_cast<size_t>(d.height));
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, d.fbo);
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glReadPixels(0, 0, d.width, d.height, GL_RGBA, GL_FLOAT, rgba.data());
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+    for (int y = 0; y < d.height; ++y) {
+        // GL's row 0 is the bottom one; the image's row 0 is the top.
+        const float* row = rgba.data() + 4 * static_cast<size_t>(d.height - 1 - y) *
+                                             static_cast<size_t>(d.width);
+        for (int x = 0; x < d.width; ++x) {
+            const float* q = row + 4 * static_cast<size_t>(x);
+            img.at(x, y) = Color(q[0], q[1], q[2]);
+        }
+    }
+    return img;
+}
+
+image::Image GlRenderer::render(const scene::Scene& scene, const DrawOptions& options) {
+    upload(scene);
+    draw(scene, scene.image.width, scene.image.height, options);
+    return read_back();
+}
+
+uint32_t GlRenderer::color_texture() const { return m_impl->color; }
+int GlRenderer::width() const { return m_impl->width; }
+int GlRenderer::height() const { return m_impl->height; }
+
+void GlRenderer::present(scene::Encoding encoding, int x, int y, int w, int h) {
+    Impl& d = *m_impl;
+    glViewport(x, y, w, h);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_BLEND);
+    glUseProgram(d.programs.present);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, d.color);
+    glUniform1i(d.programs.present_frame, 0);
+    glUniform1i(d.programs.present_srgb, encoding == scene::Encoding::Srgb ? 1 : 0);
+    glBindVertexArray(d.empty_vao);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindVertexArray(0);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    glUseProgram(0);
+}
+
+}  // namespace illum::view

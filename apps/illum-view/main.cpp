@@ -1,0 +1,133 @@
+// illum-view: the interactive viewer (docs/viewer.md), and its headless screenshot mode.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <epoxy/gl.h>
+
+#include "core/error.h"
+#include "gl_context.h"
+#include "gl_renderer.h"
+#include "io/image_io.h"
+#include "scene_load.h"
+#include "viewer_app.h"
+
+#if defined(__SANITIZE_ADDRESS__)
+// Mesa, GLFW and X keep a few allocations (glapi, LLVM's JIT, Xlib) until the process ends;
+// they are not ours, and a leak report would fail the sanitizer run of tests/viewer.
+extern "C" const char* __lsan_default_suppressions() {
+    return "leak:libEGL_mesa\nleak:libLLVM\nleak:libgallium\nleak:libglapi.so\nleak:swrast_dri\n"
+           "leak:libGLX_mesa\nleak:libX11\nleak:libglfw\nleak:libepoxy\nleak:libdbus\n";
+}
+#endif
+
+namespace {
+
+constexpr int exit_ok = 0;
+constexpr int exit_input = 1;  // a scene that does not load, no OpenGL 3.3, a shader error
+constexpr int exit_usage = 2;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    using namespace illum;
+    CLI::App app{"illum-view: the interactive OpenGL viewer for illum scenes", "illum-view"};
+    std::string scene_path;
+    std::string screenshot;
+    std::optional<int> width, height;
+    int bench_frames = 0;
+    std::string shader_dir;
+    app.add_option("scene", scene_path, "Scene file (.toml) or model file (.obj, .gltf, ...)");
+    app.add_option("--screenshot", screenshot,
+                   "Render one frame offscreen, write it (PNG or PFM, the scene's encoding) and "
+                   "exit");
+    app.add_option("--width", width, "Image width (default: the scene's)")->check(CLI::Range(1, 16384));
+    app.add_option("--height", height, "Image height (default: the scene's)")
+        ->check(CLI::Range(1, 16384));
+    app.add_option("--bench-frames", bench_frames,
+                   "With --screenshot: draw N more frames first and print the mean frame time")
+        ->check(CLI::NonNegativeNumber);
+    int frames = 0;
+    std::string ui_screenshot;
+    app.add_option("--frames", frames, "Interactive: close the window after N frames")
+        ->check(CLI::NonNegativeNumber);
+    app.add_option("--ui-screenshot", ui_screenshot,
+                   "Interactive: with --frames, write the window (panels included) to this PNG "
+                   "before closing");
+    std::string offline;
+    bool open_panels = false;
+    app.add_option("--render-view", offline,
+                   "Interactive: start 'render this view' at once with this renderer")
+        ->check(CLI::IsMember({"rasterizer", "whitted", "path"}));
+    app.add_flag("--open-panels", open_panels, "Interactive: open the lights panel");
+    app.add_option("--shaders", shader_dir,
+                   "Read the GLSL sources from this folder instead of the built-in ones");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        int code = app.exit(e);
+        return code == 0 ? exit_ok : exit_usage;
+    }
+    if (!screenshot.empty() && scene_path.empty()) {
+        fmt::print(stderr, "illum-view: usage error: --screenshot needs a scene file\n");
+        return exit_usage;
+    }
+
+    try {
+        if (!screenshot.empty()) {
+            view::LoadedScene loaded = view::load_any(scene_path);
+            for (const std::string& w : loaded.warnings) fmt::print(stderr, "{}\n", w);
+            scene::Scene scene = std::move(loaded.scene);
+            if (width) scene.image.width = *width;
+            if (height) scene.image.height = *height;
+            auto context = view::GlContext::headless();
+            view::GlRenderer renderer(shader_dir.empty() ? view::builtin_shader_sources()
+                                                         : view::read_shader_sources(shader_dir));
+            renderer.upload(scene);
+            renderer.draw(scene, scene.image.width, scene.image.height);
+            if (bench_frames > 0) {
+                glFinish();
+                auto t0 = std::chrono::steady_clock::now();
+                for (int i = 0; i < bench_frames; ++i) {
+                    renderer.draw(scene, scene.image.width, scene.image.height);
+                    glFinish();
+                }
+                double ms = std::chrono::duration<double, std::milli>(
+                                std::chrono::steady_clock::now() - t0)
+                                .count() /
+                            bench_frames;
+                fmt::print("{}x{}, {}: {:.2f} ms per frame ({:.1f} fps) over {} frames\n",
+                           scene.image.width, scene.image.height, context->describe(), ms,
+                           1000.0 / ms, bench_frames);
+            }
+            image::Image img = renderer.read_back();
+            io::write_image(img, screenshot, scene.image.encoding);
+            return exit_ok;
+        }
+        view::AppOptions o;
+        o.scene_path = scene_path;
+        o.shader_dir = shader_dir;
+        if (width) o.width = *width;
+        if (height) o.height = *height;
+        o.frames = frames;
+        o.ui_screenshot = ui_screenshot;
+        o.offline = offline;
+        o.open_panels = open_panels;
+        return view::run_viewer(o);
+    } catch (const InputError& e) {
+        fmt::print(stderr, "{}\n", e.what());
+        return exit_input;
+    } catch (const view::NoContextError& e) {
+        fmt::print(stderr, "illum-view: error: {}\n", e.what());
+        return exit_input;
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "illum-view: error: {}\n", e.what());
+        return exit_input;
+    }
+}

@@ -1,0 +1,173 @@
+#include "scene_write.h"
+
+#include <fmt/format.h>
+
+#include <initializer_list>
+#include <vector>
+
+#include "io/image_io.h"
+#include "io/scene_import.h"
+
+namespace illum::view {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string number(float v) { return fmt::format("{}", v); }
+
+std::string array(std::initializer_list<float> v) {
+    std::string out = "[";
+    for (float x : v) out += (out.size() > 1 ? ", " : "") + number(x);
+    return out + "]";
+}
+std::string array(const Vec3& v) { return array({v.x, v.y, v.z}); }
+std::string array(const Vec2& v) { return array({v.x, v.y}); }
+
+std::string quoted(const std::string& s) {
+    std::string out = "\"";
+    for (char c : s) {
+        if (c == '"' || c == '\\') {
+            out += '\\';
+            out += c;
+        } else if (static_cast<unsigned char>(c) < 0x20) {
+            out += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
+        } else {
+            out += c;
+        }
+    }
+    return out + "\"";
+}
+
+/// A TOML bare key when it is one, else a quoted key.
+std::string key(const std::string& s) {
+    bool bare = !s.empty();
+    for (char c : s) {
+        bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                  c == '_' || c == '-';
+        bare = bare && ok;
+    }
+    return bare ? s : quoted(s);
+}
+
+std::string absolute(const std::string& file, const scene::Scene& scene) {
+    fs::path p(file);
+    if (p.is_relative() && !scene.source_file.empty()) {
+        p = fs::path(scene.source_file).parent_path() / p;
+    }
+    return fs::absolute(p).lexically_normal().string();
+}
+
+/// Materials defined in the scene file itself (not brought by a mesh file).
+bool from_scene_file(const scene::Material& m, const scene::Scene& scene) {
+    return m.loc.file.empty() || m.loc.file == scene.source_file ||
+           fs::path(m.loc.file).extension() == ".toml";
+}
+
+const char* model_name(scene::IlluminationModel m) {
+    switch (m) {
+        case scene::IlluminationModel::Phong: return "phong";
+        case scene::IlluminationModel::BlinnPhong: return "blinn-phong";
+        case scene::IlluminationModel::Lambert: return "lambert";
+        case scene::IlluminationModel::OpenGL: return "opengl";
+    }
+    return "phong";
+}
+
+const char* shading_name(scene::ShadingMode s) {
+    switch (s) {
+        case scene::ShadingMode::Flat: return "flat";
+        case scene::ShadingMode::Gouraud: return "gouraud";
+        case scene::ShadingMode::Phong: return "phong";
+    }
+    return "phong";
+}
+
+const char* shape_name(scene::ShapeKind s) {
+    switch (s) {
+        case scene::ShapeKind::Sphere: return "sphere";
+        case scene::ShapeKind::Plane: return "plane";
+        case scene::ShapeKind::Cube: return "cube";
+        case scene::ShapeKind::Mesh: return "mesh";
+    }
+    return "mesh";
+}
+
+}  // namespace
+
+std::string to_toml(const scene::Scene& s) {
+    std::string out = "# Written by illum-view.\n\n";
+    out += io::to_toml(s.camera) + "\n";
+    out += fmt::format("[image]\nwidth = {}\nheight = {}\nbackground = {}\nencoding = \"{}\"\n\n",
+                       s.image.width, s.image.height, array(s.image.background),
+                       s.image.encoding == scene::Encoding::Raw ? "raw" : "srgb");
+    const scene::RenderSettings& r = s.render;
+    out += fmt::format(
+        "[render]\nshading = \"{}\"\nmodel = \"{}\"\nglobal_ambient = {}\nlocal_viewer = {}\n"
+        "two_sided = {}\nflat_rule = \"{}\"\nmax_depth = {}\n\n",
+        shading_name(r.shading), model_name(r.model), array(r.global_ambient), r.local_viewer,
+        r.two_sided, r.flat_rule == scene::FlatRule::Face ? "face" : "provoking", r.max_depth);
+    for (const scene::Light& l : s.lights) {
+        std::string t = io::to_toml(l);
+        // io::to_toml leaves out what does not apply; a spot's keys matter for spots only.
+        out += t + "\n";
+    }
+    for (const scene::Material& m : s.materials) {
+        if (!from_scene_file(m, s)) continue;
+        out += "[material." + key(m.name) + "]\n";
+        out += "ambient = " + array(m.ambient) + "\n";
+        out += "diffuse = " + array(m.diffuse) + "\n";
+        out += "specular = " + array(m.specular) + "\n";
+        out += "emission = " + array(m.emission) + "\n";
+        out += "shininess = " + number(m.shininess) + "\n";
+        if (m.reflectivity != Color(0.0f)) out += "reflectivity = " + array(m.reflectivity) + "\n";
+        if (m.transmission != Color(0.0f)) out += "transmission = " + array(m.transmission) + "\n";
+        if (m.ior != 1.0f) out += "ior = " + number(m.ior) + "\n";
+        if (m.texture.has_file()) {
+            const scene::TextureMap& t = m.texture;
+            out += "[material." + key(m.name) + ".texture]\n";
+            out += "file = " + quoted(absolute(t.file, s)) + "\n";
+            out += "wrap_s = \"" + scene::to_string(t.sampler.wrap_s) + "\"\n";
+            out += "wrap_t = \"" + scene::to_string(t.sampler.wrap_t) + "\"\n";
+            out += "min_filter = \"" + scene::to_string(t.sampler.min_filter) + "\"\n";
+            out += "mag_filter = \"" + scene::to_string(t.sampler.mag_filter) + "\"\n";
+            out += "color_space = \"" + scene::to_string(t.color_space) + "\"\n";
+            out += "scale = " + array(t.scale) + "\n";
+            out += "offset = " + array(t.offset) + "\n";
+        }
+        out += "\n";
+    }
+    for (const scene::Object& o : s.objects) {
+        out += "[[object]]\n";
+        if (!o.name.empty()) out += "name = " + quoted(o.name) + "\n";
+        out += fmt::format("shape = \"{}\"\n", shape_name(o.shape));
+        if (o.shape == scene::ShapeKind::Sphere) {
+            out += fmt::format("radius = {}\nstacks = {}\nslices = {}\n", number(o.radius),
+                               o.stacks, o.slices);
+        }
+        if (o.shape == scene::ShapeKind::Mesh) out += "file = " + quoted(absolute(o.file, s)) + "\n";
+        out += "translate = " + array(o.translate) + "\n";
+        out += "rotate = " + array(o.rotate) + "\n";
+        out += "scale = " + array(o.scale) + "\n";
+        if (o.material < s.materials.size() && from_scene_file(s.materials[o.material], s)) {
+            out += "material = " + quoted(s.materials[o.material].name) + "\n";
+        }
+        if (o.normals) {
+            out += "normals = \"" + scene::to_string(*o.normals) + "\"\n";
+            out += "crease_angle = " + number(o.crease_angle) + "\n";
+        }
+        if (o.subdivide > 0) {
+            out += fmt::format("subdivide = {}\nscheme = \"{}\"\n", o.subdivide,
+                               scene::to_string(o.scheme));
+        }
+        out += "\n";
+    }
+    return out;
+}
+
+void save_scene(const scene::Scene& scene, const std::filesystem::path& path) {
+    std::string text = to_toml(scene);
+    io::write_file_atomically(path, std::vector<unsigned char>(text.begin(), text.end()));
+}
+
+}  // namespace illum::view

@@ -1,0 +1,50 @@
+// The scene's fragment stage: Phong shading lights here; every mode then applies the texture
+// as OpenGL's GL_MODULATE with the separate specular colour (shading::modulate):
+// primary * texel + secondary, clamped for opengl.
+#if SHADING == 3
+in vec3 v_position;
+in vec3 v_normal;
+#else
+#if SHADING == 2
+#define LIT smooth
+#else
+#define LIT flat
+#endif
+LIT in vec3 v_front_primary;
+LIT in vec3 v_front_secondary;
+LIT in vec3 v_back_primary;
+LIT in vec3 v_back_secondary;
+#endif
+in vec2 v_uv;
+
+uniform sampler2D u_texture;
+uniform vec2 u_texture_size;  // level 0, texels
+uniform vec2 u_texture_scale;
+uniform vec2 u_texture_offset;
+
+out vec4 o_color;
+
+void main() {
+    // GL_LIGHT_MODEL_TWO_SIDE: back faces lit with -n (and the back colours).
+    bool flip = u_two_sided && !gl_FrontFacing;
+    vec3 primary, secondary;
+#if SHADING == 3
+    // Phong shading: the interpolated normal renormalised.
+    vec3 n = normalize(v_normal);
+    lit(v_position, flip ? -n : n, primary, secondary);
+#else
+    primary = flip ? v_back_primary : v_front_primary;
+    secondary = flip ? v_back_secondary : v_front_secondary;
+#endif
+    vec3 color = primary;
+    if (u_textured) {
+        vec2 st = v_uv * u_texture_scale + u_texture_offset;
+        // OpenGL 2.1's lambda = log2(rho), rho the larger screen axis's texel footprint, as
+        // scene::Texture::lod (here from the 2x2 quad's differences).
+        vec2 dx = dFdx(st) * u_texture_size, dy = dFdy(st) * u_texture_size;
+        float lambda = log2(max(length(dx), length(dy)));
+        color = primary * textureLod(u_texture, st, lambda).rgb + secondary;
+        if (u_model == MODEL_OPENGL) color = clamp(color, 0.0, 1.0);
+    }
+    o_color = vec4(color, 1.0);
+}

@@ -1,0 +1,41 @@
+// Flat shading with illum's `face` rule (src/raster/pipeline.h, face_point): one evaluation
+// per triangle, at the centroid of its world-space corners, with the face normal
+// cross(p1 - p0, p2 - p0) normalised (counter-clockwise front; zero when degenerate).
+layout(triangles) in;
+layout(triangle_strip, max_vertices = 3) out;
+
+in vec3 vg_position[];
+in vec2 vg_uv[];
+
+flat out vec3 v_front_primary;
+flat out vec3 v_front_secondary;
+flat out vec3 v_back_primary;
+flat out vec3 v_back_secondary;
+out vec2 v_uv;
+
+void main() {
+    vec3 p0 = vg_position[0], p1 = vg_position[1], p2 = vg_position[2];
+    vec3 c = cross(p1 - p0, p2 - p0);
+    float len = length(c);
+    vec3 n = len > 0.0 ? c / len : vec3(0.0);
+    vec3 mid = (p0 + p1 + p2) / 3.0;
+    vec3 fp, fs, bp, bs;
+    lit(mid, n, fp, fs);
+    if (u_two_sided) {
+        lit(mid, -n, bp, bs);
+    } else {
+        bp = fp;
+        bs = fs;
+    }
+    // The corners in their order, so the facing (and gl_FrontFacing) is the triangle's.
+    for (int i = 0; i < 3; ++i) {
+        gl_Position = gl_in[i].gl_Position;
+        v_front_primary = fp;
+        v_front_secondary = fs;
+        v_back_primary = bp;
+        v_back_secondary = bs;
+        v_uv = vg_uv[i];
+        EmitVertex();
+    }
+    EndPrimitive();
+}

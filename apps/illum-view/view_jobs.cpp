@@ -1,0 +1,92 @@
+#include "view_jobs.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <exception>
+
+#include "raster/rasterizer.h"
+#include "trace/path.h"
+#include "trace/trace_scene.h"
+#include "trace/whitted.h"
+
+namespace illum::view {
+
+RenderJobs::~RenderJobs() {
+    cancel();
+    if (m_thread.joinable()) m_thread.join();
+}
+
+void RenderJobs::cancel() {
+    ++m_job;
+    m_stop = 1;
+}
+
+void RenderJobs::start(const scene::Scene& scene, OfflineRenderer renderer, int path_spp) {
+    cancel();
+    if (m_thread.joinable()) m_thread.join();  // a path pass or a raster frame: short
+    m_stop = 0;
+    uint64_t job = m_job.load();
+    m_running = true;
+    set_status(job, "rendering...");
+    m_thread = std::thread([this, job, renderer, path_spp, s = scene]() {
+        auto t0 = std::chrono::steady_clock::now();
+        auto ms = [&] {
+            return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count();
+        };
+        try {
+            if (renderer == OfflineRenderer::Rasterizer) {
+                image::Image img = raster::render(s);
+                publish(job, std::move(img), fmt::format("rasterizer: {:.0f} ms", ms()));
+            } else if (renderer == OfflineRenderer::Whitted) {
+                image::Image img = trace::render_whitted(s);
+                publish(job, std::move(img), fmt::format("Whitted: {:.0f} ms", ms()));
+            } else {
+                trace::TraceScene ts(s);
+                trace::PathOptions o;
+                o.spp = path_spp;
+                o.stop = &m_stop;
+                o.on_pass = [&](const trace::PathProgress& p, const trace::Film& film) {
+                    publish(job, film.image(),
+                            fmt::format("path: {}/{} spp, {:.1f} s", p.spp_done, p.spp_target,
+                                        p.elapsed));
+                };
+                trace::PathResult r = trace::render_path(ts, o);
+                publish(job, r.film.image(),
+                        fmt::format("path: {} spp, {:.1f} s{}", r.stats.spp, r.stats.seconds,
+                                    r.stats.stopped ? " (stopped)" : ""));
+            }
+        } catch (const std::exception& e) {
+            set_status(job, std::string("error: ") + e.what());
+        }
+        if (m_job.load() == job) m_running = false;
+    });
+}
+
+void RenderJobs::publish(uint64_t job, image::Image img, const std::string& status) {
+    std::lock_guard<std::mutex> lock(m_mutex);
+    if (m_job.load() != job) return;  // cancelled: a newer view is on its way
+    m_latest.image = std::move(img);
+    m_latest.status = status;
+    ++m_latest.version;
+    m_status = status;
+}
+
+void RenderJobs::set_status(uint64_t job, const std::string& status) {
+    std::lock_guard<std::mutex> lock(m_mutex);
+    if (m_job.load() == job) m_status = status;
+}
+
+std::optional<RenderJobs::Snapshot> RenderJobs::poll(uint64_t version) {
+    std::lock_guard<std::mutex> lock(m_mutex);
+    if (m_latest.version <= version) return std::nullopt;
+    return m_latest;
+}
+
+std::string RenderJobs::status() {
+    std::lock_guard<std::mutex> lock(m_mutex);
+    return m_status;
+}
+
+}  // namespace illum::view

@@ -1,0 +1,120 @@
+// view::to_toml: a scene written by the viewer's "Save scene" reads back (io::parse_scene) into
+// the same scene, and `illum render` of it draws the same image.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "io/scene_toml.h"
+#include "raster/rasterizer.h"
+#include "scene_write.h"
+
+namespace illum::view {
+namespace {
+
+namespace fs = std::filesystem;
+
+scene::Scene reload(const scene::Scene& s) {
+    return io::parse_scene(to_toml(s), "written.toml", fs::path(ILLUM_TEST_OUTPUT_DIR));
+}
+
+/// `meshes`: compare the built meshes too (not when `a`'s geometry options were edited without
+/// rebuilding, as the viewer rebuilds through this very round trip).
+void expect_same(const scene::Scene& a, const scene::Scene& b, bool meshes = true) {
+    EXPECT_EQ(a.camera.to_string(), b.camera.to_string());
+    EXPECT_EQ(a.image.width, b.image.width);
+    EXPECT_EQ(a.image.height, b.image.height);
+    EXPECT_EQ(a.image.background, b.image.background);
+    EXPECT_EQ(a.image.encoding, b.image.encoding);
+    EXPECT_EQ(a.render.shading, b.render.shading);
+    EXPECT_EQ(a.render.model, b.render.model);
+    EXPECT_EQ(a.render.global_ambient, b.render.global_ambient);
+    EXPECT_EQ(a.render.local_viewer, b.render.local_viewer);
+    EXPECT_EQ(a.render.two_sided, b.render.two_sided);
+    EXPECT_EQ(a.render.flat_rule, b.render.flat_rule);
+    ASSERT_EQ(a.lights.size(), b.lights.size());
+    for (size_t i = 0; i < a.lights.size(); ++i) {
+        scene::Light la = a.lights[i], lb = b.lights[i];
+        la.loc = lb.loc = {};
+        if (la.is_directional()) la.attenuation = lb.attenuation;  // not written: unused
+        if (!la.is_spot()) {
+            la.spot_direction = lb.spot_direction;
+            la.spot_exponent = lb.spot_exponent;
+        }
+        EXPECT_EQ(la.to_string(), lb.to_string()) << "light " << i;
+    }
+    ASSERT_EQ(a.objects.size(), b.objects.size());
+    for (size_t i = 0; i < a.objects.size(); ++i) {
+        const scene::Object &oa = a.objects[i], &ob = b.objects[i];
+        EXPECT_EQ(oa.shape, ob.shape);
+        EXPECT_EQ(oa.translate, ob.translate);
+        EXPECT_EQ(oa.rotate, ob.rotate);
+        EXPECT_EQ(oa.scale, ob.scale);
+        EXPECT_EQ(oa.subdivide, ob.subdivide);
+        EXPECT_EQ(oa.normals, ob.normals);
+        if (meshes) {
+            EXPECT_EQ(oa.mesh.positions, ob.mesh.positions);
+            EXPECT_EQ(oa.mesh.normals, ob.mesh.normals);
+            EXPECT_EQ(oa.mesh.indices, ob.mesh.indices);
+        }
+        const scene::Material &ma = a.materials[oa.material], &mb = b.materials[ob.material];
+        EXPECT_EQ(ma.name, mb.name);
+        EXPECT_EQ(ma.ambient, mb.ambient);
+        EXPECT_EQ(ma.diffuse, mb.diffuse);
+        EXPECT_EQ(ma.specular, mb.specular);
+        EXPECT_EQ(ma.emission, mb.emission);
+        EXPECT_EQ(ma.shininess, mb.shininess);
+        EXPECT_EQ(ma.texture.loaded(), mb.texture.loaded());
+        EXPECT_EQ(ma.texture.scale, mb.texture.scale);
+        EXPECT_EQ(ma.texture.offset, mb.texture.offset);
+        EXPECT_EQ(ma.texture.sampler.min_filter, mb.texture.sampler.min_filter);
+    }
+}
+
+class SceneWrite : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SceneWrite, RoundTripsThroughTheLoader) {
+    fs::path file = fs::path(ILLUM_SOURCE_DIR) / "examples" / GetParam();
+    scene::Scene original = io::load_scene(file);
+    scene::Scene again = reload(original);
+    expect_same(original, again);
+    // And draws the same picture.
+    image::Image a = raster::render(original), b = raster::render(again);
+    EXPECT_EQ(a.pixels, b.pixels);
+}
+
+INSTANTIATE_TEST_SUITE_P(Examples, SceneWrite,
+                         ::testing::Values("lecture/all-three.toml", "lecture/spot-light.toml",
+                                           "lecture/textured.toml", "lecture/attenuation.toml",
+                                           "lecture/gouraud-subdivided-2.toml", "lecture/mesh.toml",
+                                           "lecture/emission-ambient.toml", "lecture/flat.toml"),
+                         [](const auto& info) {
+                             std::string n = info.param;
+                             for (char& c : n) {
+                                 if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                             }
+                             return n;
+                         });
+
+// The viewer's edits (a changed light, material and setting) survive the round trip.
+TEST(SceneWrite, EditedState) {
+    scene::Scene s = io::load_scene(fs::path(ILLUM_SOURCE_DIR) / "examples/lecture/all-three.toml");
+    s.render.shading = scene::ShadingMode::Gouraud;
+    s.render.model = scene::IlluminationModel::BlinnPhong;
+    s.render.two_sided = true;
+    s.lights[0].position = Vec4(0.3f, 1.7f, 2.1f, 1.0f);
+    s.lights[0].attenuation = Vec3(1.0f, 0.1f, 0.01f);
+    s.lights[0].spot_cutoff = 25.5f;
+    s.lights[0].spot_exponent = 7.0f;
+    s.lights[0].spot_direction = Vec3(-0.1f, -0.5f, -1.0f);
+    s.materials[s.objects[0].material].shininess = 3.3f;
+    s.camera.eye = Vec3(1.1f, 0.2f, 4.9f);
+    s.objects[0].normals = scene::NormalWeighting::Angle;
+    scene::Scene r = reload(s);
+    expect_same(s, r, false);
+    // The loader recomputed the normals that the edit asked for.
+    EXPECT_NE(r.objects[0].mesh.normals, s.objects[0].mesh.normals);
+}
+
+}  // namespace
+}  // namespace illum::view

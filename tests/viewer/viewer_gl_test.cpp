@@ -1,0 +1,162 @@
+// The viewer's GLSL against illum's rasterizer: every conformance scene (and variants with the
+// lecture's models, the `face` flat rule, textures) drawn by view::GlRenderer on Mesa and by
+// raster::render, compared in 8-bit: every channel within 1/255 on at least 99.9 % of the
+// pixels. This is the test that keeps the viewer's shaders/lighting.glsl and
+// src/shading/illumination.h one definition (issue 5, item 2).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "conformance/compare.h"
+#include "conformance/scenes.h"
+#include "gl_context.h"
+#include "gl_renderer.h"
+#include "raster/rasterizer.h"
+
+#if defined(__SANITIZE_ADDRESS__)
+// Mesa keeps a few allocations (glapi, LLVM's JIT) until the process ends; not ours.
+extern "C" const char* __lsan_default_suppressions() {
+    return "leak:libEGL_mesa\nleak:libLLVM\nleak:libgallium\nleak:libglapi.so\nleak:swrast_dri\n"
+           "leak:libGLX_mesa\nleak:libX11\nleak:libglfw\nleak:libepoxy\n";
+}
+#endif
+
+namespace illum::test {
+namespace {
+
+/// The required fraction of pixels within one 8-bit level (issue 5, item 5).
+constexpr double viewer_required_fraction = 0.999;
+
+struct Gl {
+    std::unique_ptr<view::GlContext> context;
+    std::unique_ptr<view::GlRenderer> renderer;
+    std::string why_not;  ///< set when no context could be made
+};
+
+Gl& gl() {
+    static Gl g = [] {
+        Gl g;
+        try {
+            g.context = view::GlContext::headless();
+            g.renderer = std::make_unique<view::GlRenderer>();
+            std::printf("viewer context: %s\n", g.context->describe().c_str());
+        } catch (const view::NoContextError& e) {
+            g.why_not = e.what();
+        }
+        return g;
+    }();
+    return g;
+}
+
+struct Case {
+    std::string name;
+    ConformanceScene scene;
+};
+
+ConformanceScene with_model(ConformanceScene c, scene::IlluminationModel m, const char* suffix) {
+    c.name += suffix;
+    c.scene.render.model = m;
+    return c;
+}
+
+std::vector<ConformanceScene> cases() {
+    std::vector<ConformanceScene> out = conformance_scenes();
+    for (ConformanceScene& c : textured_conformance_scenes()) out.push_back(std::move(c));
+    // The lecture's models (unclamped), on scenes that exercise each rule.
+    for (const char* name : {"sphere_s10", "lowpoly_flat", "lowpoly_gouraud", "lecture_both",
+                             "spot_plane", "local_viewer", "two_sided_gouraud", "attenuation",
+                             "emission_ambient", "textured_linear_gouraud",
+                             "textured_linear_phong"}) {
+        out.push_back(with_model(conformance_scene(name), scene::IlluminationModel::Phong,
+                                 "_phong"));
+        out.push_back(with_model(conformance_scene(name), scene::IlluminationModel::BlinnPhong,
+                                 "_blinn_phong"));
+        out.push_back(with_model(conformance_scene(name), scene::IlluminationModel::Lambert,
+                                 "_lambert"));
+    }
+    // illum's own flat rule (OpenGL has none): the face normal at the centroid.
+    for (const char* name : {"lowpoly_flat", "depth_flat", "two_sided_gouraud",
+                             "textured_linear_flat", "ellipsoid"}) {
+        ConformanceScene c = conformance_scene(name);
+        c.name += "_face";
+        c.scene.render.shading = scene::ShadingMode::Flat;
+        c.scene.render.flat_rule = scene::FlatRule::Face;
+        out.push_back(std::move(c));
+        ConformanceScene p = conformance_scene(name);
+        if (p.scene.render.shading != scene::ShadingMode::Flat) {
+            p.name += "_provoking";
+            p.scene.render.shading = scene::ShadingMode::Flat;
+            out.push_back(std::move(p));
+        }
+    }
+    return out;
+}
+
+std::vector<std::string> case_names() {
+    std::vector<std::string> names;
+    for (const ConformanceScene& c : cases()) names.push_back(c.name);
+    return names;
+}
+
+ConformanceScene find_case(const std::string& name) {
+    for (ConformanceScene& c : cases()) {
+        if (c.name == name) return std::move(c);
+    }
+    throw std::out_of_range(name);
+}
+
+class ViewerMatchesRasterizer : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ViewerMatchesRasterizer, Scene) {
+    Gl& g = gl();
+    if (!g.renderer) GTEST_SKIP() << "no OpenGL 3.3 context: " << g.why_not;
+    ConformanceScene c = find_case(GetParam());
+    image::Image viewer = quantize_unorm8(g.renderer->render(c.scene));
+    image::Image illum = quantize_unorm8(raster::render(c.scene));
+    ASSERT_EQ(viewer.width, illum.width);
+    ASSERT_EQ(viewer.height, illum.height);
+    Comparison cmp = compare_unorm8(viewer, illum);
+    std::printf("%-34s %s\n", c.name.c_str(), cmp.to_string().c_str());
+    RecordProperty("fraction_within", std::to_string(cmp.fraction_within));
+    RecordProperty("max_error_levels", cmp.max_levels);
+    // Minified textures: the mipmap level comes from the 2x2 quad's differences on the GPU
+    // and from exact derivatives in illum, so the level (and the colour, by a few levels) can
+    // differ; the same criterion as the OpenGL conformance test for these scenes.
+    bool passes = c.minified ? cmp.fraction_within_4 >= 0.99 && cmp.mean_levels <= 0.5
+                             : cmp.fraction_within >= viewer_required_fraction;
+    const char* keep = std::getenv("ILLUM_CONFORMANCE_IMAGES");
+    if (!passes || (keep != nullptr && std::string(keep) == "1")) {
+        write_comparison_images(test_output_dir(), viewer, illum);
+    }
+    EXPECT_TRUE(passes) << c.name << ": " << cmp.to_string() << "; images (illum.png = viewer, "
+                        << "gl.png = rasterizer) in " << test_output_dir().string();
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, ViewerMatchesRasterizer, ::testing::ValuesIn(case_names()),
+                         [](const auto& info) { return info.param; });
+
+// A shader that does not compile is reported with the driver's log, and the renderer keeps
+// drawing with the programs it had (issue 5, item 7).
+TEST(ViewerShaders, CompileErrorKeepsTheOldPrograms) {
+    Gl& g = gl();
+    if (!g.renderer) GTEST_SKIP() << "no OpenGL 3.3 context: " << g.why_not;
+    view::ShaderSources broken = view::builtin_shader_sources();
+    broken["scene.frag"] += "\nthis is not GLSL;\n";
+    try {
+        g.renderer->set_shader_sources(broken);
+        FAIL() << "a broken shader compiled";
+    } catch (const view::ShaderError& e) {
+        EXPECT_NE(std::string(e.what()).find("scene.frag"), std::string::npos) << e.what();
+    }
+    ConformanceScene c = conformance_scene("sphere_s10");
+    Comparison cmp = compare_unorm8(quantize_unorm8(g.renderer->render(c.scene)),
+                                    quantize_unorm8(raster::render(c.scene)));
+    EXPECT_GE(cmp.fraction_within, viewer_required_fraction) << cmp.to_string();
+}
+
+}  // namespace
+}  // namespace illum::test
