@@ -35,7 +35,6 @@ add_subdirectory(src/image)
 add_subdirectory(src/io)
 add_subdirectory(src/raster)
 add_subdirectory(src/trace)
-include(src/trace/path.cmake)  # illum_path: the path tracer
 add_subdirectory(apps/illum)
 if(ILLUM_BUILD_VIEWER)
   add_subdirectory(apps/illum-view)  # finds glfw3, epoxy and imgui itself

@@ -32,7 +32,7 @@ target_link_libraries(whitted_compare PRIVATE illum_io illum_trace illum_image f
 # Path tracer against Blender Cycles on the Cornell box (issue 4, item 7; README.md). Reads
 # examples/cornell/ and tests/data/cornell/ from the source tree; runs ../shared/peers/cycles.
 add_executable(path_bench path_bench.cpp)
-target_link_libraries(path_bench PRIVATE illum_path illum_io embree TBB::tbb illum_options)
+target_link_libraries(path_bench PRIVATE illum_trace illum_io embree TBB::tbb illum_options)
 target_compile_definitions(path_bench PRIVATE ILLUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Averages two Cycles renders into the Cornell reference and prints its noise.
 add_executable(path_reference path_reference.cpp)
