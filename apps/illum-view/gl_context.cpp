@@ -19,7 +19,10 @@ void glfw_error(int code, const char* message) {
     g_glfw_error = "GLFW error " + std::to_string(code) + ": " + (message ? message : "");
 }
 
-int g_glfw_windows = 0;  // glfwTerminate when the last window goes
+// glfwInit once per process. glfwTerminate is never called: it unloads libGL and Mesa's driver,
+// after which LeakSanitizer can no longer name (and suppress) Mesa's own allocations; the
+// process ending closes the display connection anyway.
+bool g_glfw_initialised = false;
 
 std::string egl_error_name(EGLint e) {
     switch (e) {
@@ -52,8 +55,9 @@ void check_version(const char* how) {
 
 std::unique_ptr<GlContext> GlContext::window(const ContextOptions& o) {
     glfwSetErrorCallback(glfw_error);
-    if (g_glfw_windows == 0 && !glfwInit()) {
-        throw NoContextError("cannot start GLFW (no display?): " + g_glfw_error);
+    if (!g_glfw_initialised) {
+        if (!glfwInit()) throw NoContextError("cannot start GLFW (no display?): " + g_glfw_error);
+        g_glfw_initialised = true;
     }
     glfwDefaultWindowHints();
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
@@ -64,10 +68,8 @@ std::unique_ptr<GlContext> GlContext::window(const ContextOptions& o) {
     GLFWwindow* w = glfwCreateWindow(o.width, o.height, o.title.c_str(), nullptr, nullptr);
     if (w == nullptr) {
         std::string why = g_glfw_error;
-        if (g_glfw_windows == 0) glfwTerminate();
         throw NoContextError("cannot create an OpenGL 3.3 core window: " + why);
     }
-    ++g_glfw_windows;
     std::unique_ptr<GlContext> c(new GlContext);
     c->m_kind = ContextKind::GlfwWindow;
     c->m_window = w;
@@ -145,12 +147,13 @@ std::unique_ptr<GlContext> GlContext::headless() {
 GlContext::~GlContext() {
     if (m_window != nullptr) {
         glfwDestroyWindow(m_window);
-        if (--g_glfw_windows == 0) glfwTerminate();
     }
     if (m_egl_display != nullptr) {
         eglMakeCurrent(m_egl_display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
         if (m_egl_context != nullptr) eglDestroyContext(m_egl_display, m_egl_context);
-        eglTerminate(m_egl_display);
+        // No eglTerminate: the surfaceless display is one per process and is initialised again
+        // by the next context anyway, and terminating it unloads Mesa's driver, after which
+        // LeakSanitizer can no longer name (and so no longer suppress) Mesa's own allocations.
     }
 }
 
