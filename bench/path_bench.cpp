@@ -3,6 +3,8 @@
 //
 //   build/bench/path_bench              # 3 interleaved repetitions, medians
 //   build/bench/path_bench --reps 5
+//   build/bench/path_bench --quick 32 --seeds 2 [--max-depth D] [--rr-depth R] [--res N]
+//                                       # illum only: RMSE, own noise and paths/s at 32 spp
 //
 // 1. Cycles renders 256 spp (../shared/peers/cycles/run.sh 256 256 SEED) REPS times, its RMSE
 //    against the reference (tests/data/cornell/cycles_cornell_256.exr, Cycles at 8192 spp)
@@ -107,14 +109,18 @@ struct IllumRun {
     uint64_t paths = 0, rays = 0;
 };
 
-IllumRun run_illum(int spp, uint32_t seed, int threads, const image::Image& reference) {
+IllumRun run_illum(int spp, uint32_t seed, int threads, const image::Image& reference,
+                   int max_depth = 0, image::Image* image_out = nullptr, int rr_depth = -1,
+                   int resolution = 0) {
     auto start = std::chrono::steady_clock::now();
     scene::Scene s = io::load_scene(source_dir / "examples/cornell/cornell.toml");
+    if (resolution > 0) s.image.width = s.image.height = resolution;
     trace::TraceScene ts(s);
     trace::PathOptions o;
     o.spp = spp;
     o.seed = seed;
-    o.max_depth = s.render.max_depth;
+    o.max_depth = max_depth > 0 ? max_depth : s.render.max_depth;
+    if (rr_depth >= 0) o.rr_depth = rr_depth;
     o.threads = threads;
     auto render_start = std::chrono::steady_clock::now();
     trace::PathResult r = trace::render_path(ts, o);
@@ -123,9 +129,10 @@ IllumRun run_illum(int spp, uint32_t seed, int threads, const image::Image& refe
     image::Image img = r.film.image();
     io::write_exr(img, fs::temp_directory_path() / "illum_path_bench_illum.exr");
     out.wall = seconds_since(start);
-    out.rmse = image::rmse(img, reference);
+    out.rmse = img.width == reference.width ? image::rmse(img, reference) : NAN;
     out.paths = r.stats.paths;
     out.rays = r.stats.rays;
+    if (image_out != nullptr) *image_out = std::move(img);
     return out;
 }
 
@@ -211,6 +218,45 @@ int main(int argc, char** argv) {
         threads = std::atoi(env);
     fs::path ref_path = source_dir / "tests/data/cornell/cycles_cornell_256.exr";
     image::Image reference = io::read_exr(ref_path);
+    // --quick SPP [--seeds K]: illum only, RMSE and speed at SPP for seeds 1..K (for comparing
+    // estimators at equal spp; no Cycles runs).
+    int quick = 0, seeds = 1, max_depth = 0, rr_depth = -1, resolution = 0;
+    for (int i = 1; i + 1 < argc; ++i) {
+        if (std::string(argv[i]) == "--quick") quick = std::max(1, std::atoi(argv[i + 1]));
+        if (std::string(argv[i]) == "--max-depth") max_depth = std::max(1, std::atoi(argv[i + 1]));
+        if (std::string(argv[i]) == "--rr-depth") rr_depth = std::max(0, std::atoi(argv[i + 1]));
+        if (std::string(argv[i]) == "--res") resolution = std::max(1, std::atoi(argv[i + 1]));
+        if (std::string(argv[i]) == "--seeds") seeds = std::max(1, std::atoi(argv[i + 1]));
+    }
+    if (quick > 0) {
+        std::vector<double> e, ps;
+        image::Image first;
+        for (int k = 1; k <= seeds; ++k) {
+            image::Image img;
+            IllumRun i = run_illum(quick, static_cast<uint32_t>(k), threads, reference, max_depth,
+                                   &img, rr_depth, resolution);
+            if (k == 1) first = img;
+            if (k == 2) {
+                double d = image::rmse(first, img);
+                std::printf("  own noise (RMSE between seeds 1 and 2 / sqrt 2): %.5f\n",
+                            d / std::sqrt(2.0));
+            }
+            std::printf("  illum %d spp seed %d: render %.2f s, RMSE %.5f, %.2fM paths/s, "
+                        "%.2fM rays/s\n",
+                        quick, k, i.render, i.rmse, static_cast<double>(i.paths) / i.render * 1e-6,
+                        static_cast<double>(i.rays) / i.render * 1e-6);
+            e.push_back(i.rmse * i.rmse);
+            ps.push_back(static_cast<double>(i.paths) / i.render);
+        }
+        double mse = 0.0;
+        for (double x : e) mse += x;
+        mse /= static_cast<double>(e.size());
+        std::printf("illum %d spp: RMSE %.5f (root of the mean MSE over %d seeds), %.2fM paths/s "
+                    "(median); spp for RMSE %.4f at this rate: %.0f\n",
+                    quick, std::sqrt(mse), seeds, median(ps) * 1e-6, recorded_cycles_rmse,
+                    quick * mse / (recorded_cycles_rmse * recorded_cycles_rmse));
+        return 0;
+    }
     std::printf("Cornell box 256x256, reference %s, %d threads, %d repetitions\n",
                 ref_path.c_str(), threads, reps);
 

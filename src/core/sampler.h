@@ -129,27 +129,43 @@ enum class SampleSequence {
 /// The per-(seed, pixel) hash that sample_2d_hashed starts from.
 inline constexpr uint32_t pixel_hash(uint32_t seed, uint32_t pixel) { return hash_u32(seed, pixel); }
 
-/// Dimension pair `pair` of sample `index`, from the pixel's hash (pixel_hash) and the
-/// bit-reversed index (reverse_bits(index), computed once per sample by SampleStream).
+/// The three scrambling seeds of one dimension pair of one pixel: h shuffles the sample index,
+/// hx and hy scramble the two coordinates. A function of (pixel hash, pair) only, so a pixel's
+/// samples can share them (PixelSeeds).
+struct PairSeeds {
+    uint32_t h, hx, hy;  // no initialisers: PixelSeeds' array is filled on demand
+};
+inline constexpr PairSeeds pair_seeds(uint32_t pixel_hash, uint32_t pair) {
+    uint32_t h = hash_u32(pixel_hash, pair);
+    return {h, hash_u32(h ^ 0xa511e9b3u), hash_u32(h ^ 0x63d83595u)};
+}
+
+/// Dimension pair of a sample from its pair's seeds and the bit-reversed sample index.
 ///
 /// Sobol: with LK = laine_karras_permutation and rev = reverse_bits, the shuffled index is
 /// j = rev(LK(rev(i), h)); x = rev(LK(rev(sobol_0(j)), h_x)) = rev(LK(j, h_x)) since
 /// sobol_0 = rev; y = rev(LK(rev(sobol_1(j)), h_y)) with rev(sobol_1(.)) tabulated. The same
 /// values as the textbook composition (nested_uniform_scramble), with reversals cancelled.
-inline Vec2 sample_2d_reversed(SampleSequence sequence, uint32_t pixel_hash,
-                               uint32_t reversed_index, uint32_t pair) {
-    uint32_t h = hash_u32(pixel_hash, pair);
+inline Vec2 sample_2d_seeded(SampleSequence sequence, const PairSeeds& seeds,
+                             uint32_t reversed_index) {
     if (sequence == SampleSequence::Independent) {
-        uint32_t a = hash_u32(h, reversed_index);
+        uint32_t a = hash_u32(seeds.h, reversed_index);
         return {unit_float(a), unit_float(hash_u32(a ^ 0x68e31da4u))};
     }
-    uint32_t j = reverse_bits(laine_karras_permutation(reversed_index, h));
-    uint32_t x = reverse_bits(laine_karras_permutation(j, hash_u32(h ^ 0xa511e9b3u)));
+    uint32_t j = reverse_bits(laine_karras_permutation(reversed_index, seeds.h));
+    uint32_t x = reverse_bits(laine_karras_permutation(j, seeds.hx));
     const auto& t = detail::sobol_1_reversed_tables.t;
     uint32_t y_rev = t[0][j & 0xffu] ^ t[1][(j >> 8) & 0xffu] ^ t[2][(j >> 16) & 0xffu] ^
                      t[3][j >> 24];
-    uint32_t y = reverse_bits(laine_karras_permutation(y_rev, hash_u32(h ^ 0x63d83595u)));
+    uint32_t y = reverse_bits(laine_karras_permutation(y_rev, seeds.hy));
     return {unit_float(x), unit_float(y)};
+}
+
+/// Dimension pair `pair` of sample `index`, from the pixel's hash (pixel_hash) and the
+/// bit-reversed index (reverse_bits(index), computed once per sample by SampleStream).
+inline Vec2 sample_2d_reversed(SampleSequence sequence, uint32_t pixel_hash,
+                               uint32_t reversed_index, uint32_t pair) {
+    return sample_2d_seeded(sequence, pair_seeds(pixel_hash, pair), reversed_index);
 }
 
 /// Dimension pair `pair` of sample `index`, from the pixel's hash (pixel_hash).
@@ -164,6 +180,32 @@ inline Vec2 sample_2d(SampleSequence sequence, uint32_t seed, uint32_t pixel, ui
     return sample_2d_hashed(sequence, pixel_hash(seed, pixel), index, pair);
 }
 
+/// One pixel's PairSeeds for its first `cached_pairs` pairs, computed on first use and shared
+/// by all the pixel's samples (the seeds do not depend on the sample index): a sample then
+/// costs the scrambles only, not the four hashes per pair. Not thread-safe (one per thread).
+class PixelSeeds {
+public:
+    static constexpr uint32_t cached_pairs = 64;
+
+    PixelSeeds(uint32_t seed, uint32_t pixel) : m_pixel_hash(pixel_hash(seed, pixel)) {}
+
+    uint32_t hash() const { return m_pixel_hash; }
+    PairSeeds get(uint32_t pair) {
+        if (pair >= cached_pairs) return pair_seeds(m_pixel_hash, pair);
+        const uint64_t bit = uint64_t{1} << pair;
+        if ((m_valid & bit) == 0) {
+            m_seeds[pair] = pair_seeds(m_pixel_hash, pair);
+            m_valid |= bit;
+        }
+        return m_seeds[pair];
+    }
+
+private:
+    uint32_t m_pixel_hash;
+    uint64_t m_valid = 0;
+    PairSeeds m_seeds[cached_pairs];
+};
+
 /// The sample values of one (pixel, sample index), drawn in order: each call takes the next
 /// dimension pair (a 1D value takes a whole pair, so that every value is stratified). The
 /// integrator asks for the same dimensions in the same order for every sample, so pair k
@@ -174,9 +216,20 @@ public:
         : m_sequence(sequence),
           m_pixel_hash(pixel_hash(seed, pixel)),
           m_reversed_index(reverse_bits(index)) {}
+    /// The same values, with the pair seeds taken from (and cached in) `seeds`, which must be
+    /// the PixelSeeds of the same seed and pixel and outlive the stream.
+    SampleStream(SampleSequence sequence, PixelSeeds& seeds, uint32_t index)
+        : m_sequence(sequence),
+          m_pixel_hash(seeds.hash()),
+          m_reversed_index(reverse_bits(index)),
+          m_seeds(&seeds) {}
 
     Vec2 next_2d() {
-        return sample_2d_reversed(m_sequence, m_pixel_hash, m_reversed_index, m_pair++);
+        uint32_t pair = m_pair++;
+        if (m_seeds != nullptr) {
+            return sample_2d_seeded(m_sequence, m_seeds->get(pair), m_reversed_index);
+        }
+        return sample_2d_reversed(m_sequence, m_pixel_hash, m_reversed_index, pair);
     }
     float next_1d() { return next_2d().x; }
     /// Skips to pair `pair` (to give each bounce a fixed block of dimensions).
@@ -187,6 +240,7 @@ private:
     SampleSequence m_sequence;
     uint32_t m_pixel_hash, m_reversed_index;
     uint32_t m_pair = 0;
+    PixelSeeds* m_seeds = nullptr;
 };
 
 }  // namespace illum

@@ -109,6 +109,7 @@ public:
         bool prev_delta = true;  // the camera ray counts as a delta "bounce"
         float prev_pdf = 0.0f;
         Vec3 prev_p(0.0f);
+        shading::Bsdf textured;  // a textured hit's BSDF (built once per path, not per vertex)
         for (int segment = 1;; ++segment) {
             ++counters.rays;
             std::optional<SurfaceHit> hit = intersect(ray);
@@ -137,7 +138,6 @@ public:
 
             uint32_t base = camera_pairs + static_cast<uint32_t>(segment - 1) * pairs_per_vertex;
             const shading::Bsdf* bsdf = &m_bsdfs[hit->material];
-            shading::Bsdf textured;
             if (const ObjectTexture& tex = m_textures[hit->object]; tex.texture != nullptr) {
                 Color texel = tex.texture->sample(tex.map->sampler,
                                                   hit->uv * tex.map->scale + tex.map->offset, 0.0f);
@@ -180,7 +180,14 @@ public:
             // BSDF sampling.
             rng.seek(base + 1);
             Vec2 u_dir = rng.next_2d();
-            Vec2 u_lobe_rr = rng.next_2d();
+            // The (lobe choice, Russian roulette) pair, drawn only where one of them is read: a
+            // BSDF with a single lobe ignores u_lobe, and roulette starts after rr_depth. (Pair
+            // values are a function of their index, so skipping one changes no other.)
+            const bool roulette = segment > m_options.rr_depth;
+            const bool one_lobe = bsdf->p_diffuse == 1.0f || bsdf->p_glossy == 1.0f ||
+                                  bsdf->p_mirror == 1.0f;
+            Vec2 u_lobe_rr(0.0f);
+            if (roulette || !one_lobe) u_lobe_rr = rng.next_2d();
             float u_lobe = u_lobe_rr.x;
             std::optional<shading::BsdfSample> bs = bsdf->sample(wo, u_lobe, u_dir);
             if (!bs) break;
@@ -197,7 +204,7 @@ public:
                       std::numeric_limits<float>::infinity()};
 
             // Russian roulette, on the throughput without refraction's radiance scaling.
-            if (segment > m_options.rr_depth) {
+            if (roulette) {
                 float q = std::min(1.0f, max_channel(beta) * eta_scale);
                 if (!(u_lobe_rr.y < q)) break;
                 beta /= q;
@@ -324,9 +331,10 @@ PathResult render_path(const TraceScene& ts, const PathOptions& options) {
                     for (int x = x0; x < x1; ++x) {
                         size_t pixel = static_cast<size_t>(y) * static_cast<size_t>(width) +
                                        static_cast<size_t>(x);
+                        // The pixel's pair seeds, shared by its samples in this pass.
+                        PixelSeeds seeds(options.seed, static_cast<uint32_t>(pixel));
                         for (uint32_t s = first; s < first + count; ++s) {
-                            SampleStream rng(options.sequence, options.seed,
-                                             static_cast<uint32_t>(pixel), s);
+                            SampleStream rng(options.sequence, seeds, s);
                             Vec2 offset = sample_pixel_filter(options.filter, rng.next_2d());
                             Vec2 film_point(static_cast<float>(x) + 0.5f + offset.x,
                                             static_cast<float>(y) + 0.5f + offset.y);

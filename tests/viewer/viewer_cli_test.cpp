@@ -3,6 +3,7 @@
 // surfaceless) and once under `xvfb-run -a` (a hidden GLFW window on Xvfb), where xvfb-run is
 // installed. Same criterion as viewer_gl_test: every channel within 1/255 on 99.9 % of pixels.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -26,13 +27,19 @@ struct RunResult {
 
 RunResult run(const std::string& command) {
     RunResult r;
-    fs::path log = fs::path(ILLUM_TEST_OUTPUT_DIR) / "viewer_cli_last.log";
+    // One log per process and call: ctest runs the tests of this file in parallel processes.
+    static int calls = 0;
+    fs::path log = fs::path(ILLUM_TEST_OUTPUT_DIR) /
+                   ("viewer_cli_" + std::to_string(::getpid()) + "_" + std::to_string(++calls) +
+                    ".log");
     int status = std::system((command + " > '" + log.string() + "' 2>&1").c_str());
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     std::ifstream in(log);
     std::ostringstream s;
     s << in.rdbuf();
     r.output = s.str();
+    in.close();
+    fs::remove(log);
     return r;
 }
 
