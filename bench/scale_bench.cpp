@@ -27,6 +27,8 @@
 //   (which holds the loaded mesh) would be charged for it.
 #include <benchmark/benchmark.h>
 
+#include "interleaved_main.h"
+
 #include <fmt/format.h>
 #include <spawn.h>
 #include <sys/resource.h>
@@ -472,22 +474,5 @@ int main(int argc, char** argv) {
             ->Iterations(1)
             ->Repetitions(1);
     }
-    // Shared machines are noisy: by default each benchmark runs 3 times, the repetitions of all
-    // benchmarks randomly interleaved. Flags given override.
-    std::vector<char*> args(argv, argv + argc);
-    bool has_repetitions = false;
-    for (char* a : args) has_repetitions |= std::string(a).rfind("--benchmark_repetitions", 0) == 0;
-    std::string repetitions = "--benchmark_repetitions=3";
-    std::string interleave = "--benchmark_enable_random_interleaving=true";
-    if (!has_repetitions) {
-        args.push_back(repetitions.data());
-        args.push_back(interleave.data());
-    }
-    argc = static_cast<int>(args.size());
-    argv = args.data();
-    benchmark::Initialize(&argc, argv);
-    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-    benchmark::RunSpecifiedBenchmarks();
-    benchmark::Shutdown();
-    return 0;
+    return illum::bench::run_interleaved(argc, argv, 3);
 }

@@ -20,6 +20,8 @@
 //   build-trace/bench/whitted_bench
 //   ILLUM_BENCH_THREADS=1 build-trace/bench/whitted_bench   (default 2 threads, as POV-Ray's)
 #include <benchmark/benchmark.h>
+
+#include "interleaved_main.h"
 #include <embree3/rtcore.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -315,21 +317,6 @@ int main(int argc, char** argv) {
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime()
         ->Iterations(5);
-    std::vector<char*> args(argv, argv + argc);
-    bool has_repetitions = false;
-    for (char* a : args) has_repetitions |= std::string(a).rfind("--benchmark_repetitions", 0) == 0;
-    std::string repetitions = "--benchmark_repetitions=5";
-    std::string interleave = "--benchmark_enable_random_interleaving=true";
-    if (!has_repetitions) {
-        args.push_back(repetitions.data());
-        args.push_back(interleave.data());
-    }
-    argc = static_cast<int>(args.size());
-    argv = args.data();
-    benchmark::Initialize(&argc, argv);
-    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
     RatioReporter reporter;
-    benchmark::RunSpecifiedBenchmarks(&reporter);
-    benchmark::Shutdown();
-    return 0;
+    return illum::bench::run_interleaved(argc, argv, 5, &reporter);
 }
