@@ -11,6 +11,26 @@
 
 namespace illum::bench {
 
+/// The run that stands for a benchmark in a ratio: the median of its repetitions, or its only
+/// run when it has no repetitions.
+inline bool is_representative(const benchmark::BenchmarkReporter::Run& run) {
+    using Run = benchmark::BenchmarkReporter::Run;
+    if (run.error_occurred) return false;
+    return run.run_type == Run::RT_Aggregate ? run.aggregate_name == "median"
+                                             : run.repetitions <= 1;
+}
+
+/// The name a benchmark was registered with, without what Google Benchmark appends to it
+/// ("illum/sphere16k_512/phong/min_time:2.000/real_time" -> "illum/sphere16k_512/phong").
+inline std::string registered_name(const benchmark::BenchmarkReporter::Run& run) {
+    std::string name = run.benchmark_name();
+    for (const char* suffix : {"/min_time", "/iterations", "/repeats", "/manual_time",
+                               "/real_time", "_median"}) {
+        name = name.substr(0, name.find(suffix));
+    }
+    return name;
+}
+
 inline int run_interleaved(int argc, char** argv, int repetitions,
                            benchmark::BenchmarkReporter* reporter = nullptr) {
     std::vector<char*> args(argv, argv + argc);

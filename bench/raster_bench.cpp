@@ -181,14 +181,8 @@ class RatioReporter : public benchmark::ConsoleReporter {
 public:
     void ReportRuns(const std::vector<Run>& runs) override {
         for (const Run& run : runs) {
-            // With repetitions, the median of each benchmark's repetitions; else its one run.
-            bool use = run.run_type == Run::RT_Aggregate ? run.aggregate_name == "median"
-                                                         : run.repetitions <= 1;
-            if (run.error_occurred || !use) continue;
-            // "illum/sphere16k_512/phong/min_time:2.000/real_time" -> "illum/sphere16k_512/phong"
-            std::string name = run.benchmark_name();
-            name = name.substr(0, name.find("/min_time"));
-            m_seconds[name] = run.GetAdjustedRealTime();
+            if (!illum::bench::is_representative(run)) continue;
+            m_seconds[illum::bench::registered_name(run)] = run.GetAdjustedRealTime();
         }
         ConsoleReporter::ReportRuns(runs);
     }

@@ -242,16 +242,8 @@ class RatioReporter : public benchmark::ConsoleReporter {
 public:
     void ReportRuns(const std::vector<Run>& runs) override {
         for (const Run& run : runs) {
-            bool use = run.run_type == Run::RT_Aggregate ? run.aggregate_name == "median"
-                                                         : run.repetitions <= 1;
-            if (run.error_occurred || !use) continue;
-            std::string name = run.benchmark_name();
-            name = name.substr(0, name.find("/min_time"));
-            name = name.substr(0, name.find("/iterations"));
-            name = name.substr(0, name.find("/repeats"));
-            name = name.substr(0, name.find("/manual_time"));
-            name = name.substr(0, name.find("/real_time"));
-            name = name.substr(0, name.find("_median"));
+            if (!illum::bench::is_representative(run)) continue;
+            std::string name = illum::bench::registered_name(run);
             m_seconds[name] = run.GetAdjustedRealTime() / 1e3;  // milliseconds
             auto it = run.counters.find("rays/s");
             if (it != run.counters.end()) m_rate[name] = it->second.value;

@@ -9,6 +9,7 @@ packages=(
   libosmesa6-dev  # Mesa's OpenGL (llvmpipe): the independent reference in the tests
   fonts-dejavu-core  # DejaVu Sans: the labels of `illum compare` sheets
   assimp-testmodels  # valid and broken model files: tests/io/assimp_testmodels_test.cpp
+  zlib1g-dev  # zlib: the PNG writer in src/io/image_io.cpp
   libembree-dev  # Embree 3: ray intersection for src/trace (Whitted, path tracer)
   libopenexr-dev  # OpenEXR 3.1: linear HDR output of the path tracer, the Cycles reference
   glmark2-data  # the Stanford bunny (bunny.obj): examples/bunny/, bench/raster_bench.cpp
