@@ -6,7 +6,10 @@
 
 #include <algorithm>
 #include <array>
+#include <compare>
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "shading/illumination.h"
@@ -58,25 +61,53 @@ const std::string& source_of(const ShaderSources& sources, const std::string& na
     return it->second;
 }
 
-/// One of the four scene programs (SHADING 0..3) and its uniform locations.
+// The light kinds of lighting.glsl's LIGHT_KINDS.
+constexpr int LIGHT_DIRECTIONAL = 1, LIGHT_ATTENUATED = 2, LIGHT_SPOT = 4;
+
+/// What a scene program is specialised on: the constants defined before lighting.glsl.
+struct ProgramKey {
+    int shading = 3;  ///< SHADING: 0 flat (face), 1 flat (provoking), 2 Gouraud, 3 Phong
+    int model = 0;    ///< MODEL: model_index
+    std::vector<int> light_kinds;  ///< per light: LIGHT_DIRECTIONAL | LIGHT_ATTENUATED | LIGHT_SPOT
+    bool textured = false;
+    bool two_sided = false;
+    bool local_viewer = false;
+
+    auto operator<=>(const ProgramKey&) const = default;
+
+    std::string defines() const {
+        auto flag = [](bool b) { return b ? "true" : "false"; };
+        // GLSL has no empty arrays: a scene without lights gets one unused entry.
+        std::string kinds;
+        for (int k : light_kinds) kinds += (kinds.empty() ? "" : ", ") + std::to_string(k);
+        if (kinds.empty()) kinds = "0";
+        return "#define SHADING " + std::to_string(shading) + "\n#define MODEL " +
+               std::to_string(model) + "\n#define LIGHT_COUNT " +
+               std::to_string(light_kinds.size()) + "\nconst int LIGHT_KINDS[" +
+               std::to_string(std::max<size_t>(light_kinds.size(), 1)) + "] = int[](" + kinds +
+               ");\nconst bool TEXTURED = " + flag(textured) + ";\nconst bool TWO_SIDED = " +
+               flag(two_sided) + ";\nconst bool LOCAL_VIEWER = " + flag(local_viewer) + ";\n";
+    }
+};
+
+/// One specialised scene program and its uniform locations.
 struct SceneProgram {
     GLuint id = 0;
     GLint clip_from_world = -1, world_from_object = -1, normal_from_object = -1;
-    GLint light_count = -1, model = -1, global_ambient = -1, eye = -1, backward = -1;
-    GLint local_viewer = -1, two_sided = -1, textured = -1, terms = -1;
+    GLint global_ambient = -1, eye = -1, backward = -1, terms = -1;
     GLint ka = -1, kd = -1, ks = -1, ke = -1, shininess = -1;
     GLint texture = -1, texture_size = -1, texture_scale = -1, texture_offset = -1;
     struct LightLocations {
-        GLint position, directional, ambient, diffuse, specular, attenuation, attenuated, spot,
-            spot_direction, spot_exponent, cos_cutoff;
+        GLint position, ambient, diffuse, specular, attenuation, spot_direction, spot_exponent,
+            cos_cutoff;
     };
     std::array<LightLocations, GlRenderer::max_lights> lights{};
 };
 
-SceneProgram make_scene_program(const ShaderSources& src, int shading) {
+SceneProgram make_scene_program(const ShaderSources& src, const ProgramKey& key) {
     static const char* const names[] = {"flat (face)", "flat (provoking)", "gouraud", "phong"};
-    std::string header = "#version 330 core\n#define SHADING " + std::to_string(shading) +
-                         "\n#line 1\n";
+    const int shading = key.shading;
+    std::string header = "#version 330 core\n" + key.defines() + "#line 1\n";
     const std::string& lighting = source_of(src, "lighting.glsl");
     std::string label = std::string("the ") + names[shading] + " program's ";
     std::vector<GLuint> shaders;
@@ -102,14 +133,9 @@ SceneProgram make_scene_program(const ShaderSources& src, int shading) {
     p.clip_from_world = loc("u_clip_from_world");
     p.world_from_object = loc("u_world_from_object");
     p.normal_from_object = loc("u_normal_from_object");
-    p.light_count = loc("u_light_count");
-    p.model = loc("u_model");
     p.global_ambient = loc("u_global_ambient");
     p.eye = loc("u_eye");
     p.backward = loc("u_backward");
-    p.local_viewer = loc("u_local_viewer");
-    p.two_sided = loc("u_two_sided");
-    p.textured = loc("u_textured");
     p.terms = loc("u_terms");
     p.ka = loc("u_ka");
     p.kd = loc("u_kd");
@@ -123,25 +149,30 @@ SceneProgram make_scene_program(const ShaderSources& src, int shading) {
     for (int i = 0; i < GlRenderer::max_lights; ++i) {
         std::string b = "u_lights[" + std::to_string(i) + "].";
         p.lights[static_cast<size_t>(i)] = {
-            loc(b + "position"),    loc(b + "directional"),    loc(b + "ambient"),
-            loc(b + "diffuse"),     loc(b + "specular"),       loc(b + "attenuation"),
-            loc(b + "attenuated"),  loc(b + "spot"),           loc(b + "spot_direction"),
+            loc(b + "position"),    loc(b + "ambient"),        loc(b + "diffuse"),
+            loc(b + "specular"),    loc(b + "attenuation"),    loc(b + "spot_direction"),
             loc(b + "spot_exponent"), loc(b + "cos_cutoff")};
     }
     return p;
 }
 
 struct Programs {
-    std::array<SceneProgram, 4> scene{};
+    ShaderSources sources;
+    /// The specialised scene programs made so far; more are compiled as draw meets them.
+    std::map<ProgramKey, SceneProgram> scene;
     GLuint solid = 0, present = 0;
     GLint solid_clip_from_world = -1, solid_world_from_object = -1, solid_color = -1;
     GLint present_frame = -1, present_srgb = -1;
 
+    const SceneProgram& scene_program(const ProgramKey& key) {
+        auto it = scene.find(key);
+        if (it == scene.end()) it = scene.emplace(key, make_scene_program(sources, key)).first;
+        return it->second;
+    }
+
     void destroy() {
-        for (SceneProgram& p : scene) {
-            if (p.id != 0) glDeleteProgram(p.id);
-            p.id = 0;
-        }
+        for (auto& [key, p] : scene) glDeleteProgram(p.id);
+        scene.clear();
         if (solid != 0) glDeleteProgram(solid);
         if (present != 0) glDeleteProgram(present);
         solid = present = 0;
@@ -150,8 +181,16 @@ struct Programs {
 
 Programs make_programs(const ShaderSources& src) {
     Programs p;
+    p.sources = src;
     try {
-        for (int s = 0; s < 4; ++s) p.scene[static_cast<size_t>(s)] = make_scene_program(src, s);
+        // One program per shading mode now, so that a source that does not compile is reported
+        // here (the specialisations differ only in constants, which every variant type-checks).
+        for (int s = 0; s < 4; ++s) {
+            ProgramKey key;
+            key.shading = s;
+            key.light_kinds = {LIGHT_DIRECTIONAL};
+            p.scene_program(key);
+        }
         const std::string header = "#version 330 core\n#line 1\n";
         p.solid = link({compile(GL_VERTEX_SHADER, header + source_of(src, "solid.vert"),
                                 "solid.vert"),
@@ -330,7 +369,7 @@ GlRenderer::~GlRenderer() {
 void GlRenderer::set_shader_sources(const ShaderSources& sources) {
     Programs fresh = make_programs(sources);  // throws before anything is replaced
     m_impl->programs.destroy();
-    m_impl->programs = fresh;
+    m_impl->programs = std::move(fresh);
 }
 
 void GlRenderer::upload(const scene::Scene& scene) {
@@ -426,43 +465,51 @@ void GlRenderer::draw(const scene::Scene& scene, int width, int height,
     Mat4 clip_from_world = scene.camera.clip_from_view(aspect) * scene.camera.view_from_world();
 
     const scene::RenderSettings& r = scene.render;
-    int shading = 3;
+    ProgramKey key;
     if (r.shading == scene::ShadingMode::Flat) {
-        shading = r.flat_rule == scene::FlatRule::Face ? 0 : 1;
+        key.shading = r.flat_rule == scene::FlatRule::Face ? 0 : 1;
     } else if (r.shading == scene::ShadingMode::Gouraud) {
-        shading = 2;
+        key.shading = 2;
     }
-    const SceneProgram& p = d.programs.scene[static_cast<size_t>(shading)];
-    glUseProgram(p.id);
-    glUniformMatrix4fv(p.clip_from_world, 1, GL_FALSE, glm::value_ptr(clip_from_world));
-    glUniform1i(p.light_count, static_cast<GLint>(scene.lights.size()));
-    glUniform1i(p.model, model_index(r.model));
-    uniform3(p.global_ambient, r.global_ambient);
-    uniform3(p.eye, scene.camera.eye);
-    uniform3(p.backward, scene.camera.backward());
-    glUniform1i(p.local_viewer, r.local_viewer ? 1 : 0);
-    glUniform1i(p.two_sided, r.two_sided ? 1 : 0);
-    glUniform4f(p.terms, options.emission ? 1.0f : 0.0f, options.ambient ? 1.0f : 0.0f,
-                options.diffuse ? 1.0f : 0.0f, options.specular ? 1.0f : 0.0f);
-    glUniform1i(p.texture, 0);
+    key.model = model_index(r.model);
     // The derived constants from shading::prepare_light, so that both renderers start from the
     // same numbers.
-    std::vector<shading::PreparedLight> lights = shading::prepare_lights(scene.lights);
-    for (size_t i = 0; i < lights.size(); ++i) {
-        const shading::PreparedLight& l = lights[i];
-        const SceneProgram::LightLocations& u = p.lights[i];
-        uniform3(u.position, l.position);
-        glUniform1i(u.directional, l.directional ? 1 : 0);
-        uniform3(u.ambient, l.ambient);
-        uniform3(u.diffuse, l.diffuse);
-        uniform3(u.specular, l.specular);
-        uniform3(u.attenuation, l.attenuation);
-        glUniform1i(u.attenuated, l.attenuated ? 1 : 0);
-        glUniform1i(u.spot, l.spot ? 1 : 0);
-        uniform3(u.spot_direction, l.spot_direction);
-        glUniform1f(u.spot_exponent, l.spot_exponent);
-        glUniform1f(u.cos_cutoff, l.cos_cutoff);
+    const std::vector<shading::PreparedLight> lights = shading::prepare_lights(scene.lights);
+    for (const shading::PreparedLight& l : lights) {
+        key.light_kinds.push_back((l.directional ? LIGHT_DIRECTIONAL : 0) |
+                                  (l.attenuated ? LIGHT_ATTENUATED : 0) |
+                                  (l.spot ? LIGHT_SPOT : 0));
     }
+    key.two_sided = r.two_sided;
+    key.local_viewer = r.local_viewer;
+    const SceneProgram* current = nullptr;
+    // Binds the program for `key` and, when it changes, sets what is the same for every object.
+    auto use = [&](const ProgramKey& k) -> const SceneProgram& {
+        const SceneProgram& p = d.programs.scene_program(k);
+        if (&p == current) return p;
+        current = &p;
+        glUseProgram(p.id);
+        glUniformMatrix4fv(p.clip_from_world, 1, GL_FALSE, glm::value_ptr(clip_from_world));
+        uniform3(p.global_ambient, r.global_ambient);
+        uniform3(p.eye, scene.camera.eye);
+        uniform3(p.backward, scene.camera.backward());
+        glUniform4f(p.terms, options.emission ? 1.0f : 0.0f, options.ambient ? 1.0f : 0.0f,
+                    options.diffuse ? 1.0f : 0.0f, options.specular ? 1.0f : 0.0f);
+        glUniform1i(p.texture, 0);
+        for (size_t i = 0; i < lights.size(); ++i) {
+            const shading::PreparedLight& l = lights[i];
+            const SceneProgram::LightLocations& u = p.lights[i];
+            uniform3(u.position, l.position);
+            uniform3(u.ambient, l.ambient);
+            uniform3(u.diffuse, l.diffuse);
+            uniform3(u.specular, l.specular);
+            uniform3(u.attenuation, l.attenuation);
+            uniform3(u.spot_direction, l.spot_direction);
+            glUniform1f(u.spot_exponent, l.spot_exponent);
+            glUniform1f(u.cos_cutoff, l.cos_cutoff);
+        }
+        return p;
+    };
 
     size_t n = std::min(scene.objects.size(), d.meshes.size());
     glActiveTexture(GL_TEXTURE0);
@@ -472,6 +519,11 @@ void GlRenderer::draw(const scene::Scene& scene, int width, int height,
         const GpuMesh& g = d.meshes[i];
         if (g.index_count == 0 || o.material >= scene.materials.size()) continue;
         const scene::Material& m = scene.materials[o.material];
+        // Textured as raster::detail::ObjectTexture::of decides.
+        const scene::TextureMap& map = m.texture;
+        key.textured = map.loaded() && o.mesh.has_uvs() &&
+                       static_cast<size_t>(map.index) < d.textures.size();
+        const SceneProgram& p = use(key);
         Mat4 world_from_object = o.world_from_object();
         Mat3 normal_from_object = glm::transpose(glm::inverse(Mat3(world_from_object)));
         glUniformMatrix4fv(p.world_from_object, 1, GL_FALSE, glm::value_ptr(world_from_object));
@@ -481,12 +533,7 @@ void GlRenderer::draw(const scene::Scene& scene, int width, int height,
         uniform3(p.ks, m.specular);
         uniform3(p.ke, m.emission);
         glUniform1f(p.shininess, m.shininess);
-        // Textured as raster::detail::ObjectTexture::of decides.
-        const scene::TextureMap& map = m.texture;
-        bool textured = map.loaded() && o.mesh.has_uvs() &&
-                        static_cast<size_t>(map.index) < d.textures.size();
-        glUniform1i(p.textured, textured ? 1 : 0);
-        if (textured) {
+        if (key.textured) {
             const scene::Texture& t = scene.textures[static_cast<size_t>(map.index)];
             glBindTexture(GL_TEXTURE_2D, d.textures[static_cast<size_t>(map.index)]);
             glSamplerParameteri(d.sampler, GL_TEXTURE_WRAP_S, gl_wrap(map.sampler.wrap_s));

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <initializer_list>
+#include <set>
 #include <vector>
 
 #include "io/image_io.h"
@@ -58,10 +59,27 @@ std::string absolute(const std::string& file, const scene::Scene& scene) {
     return fs::absolute(p).lexically_normal().string();
 }
 
-/// Materials defined in the scene file itself (not brought by a mesh file).
-bool from_scene_file(const scene::Material& m, const scene::Scene& scene) {
-    return m.loc.file.empty() || m.loc.file == scene.source_file ||
-           fs::path(m.loc.file).extension() == ".toml";
+/// A texture embedded in a model file (GLB, a data URI) has no file a scene file could name:
+/// an object with such a material is written without `material`, so that its mesh file brings
+/// the material (and the texture) again.
+bool embedded_texture(const scene::Material& m) {
+    return m.texture.embedded;
+}
+
+/// Each material's name in the written file: unique (a model may repeat names, and an MTL
+/// material called "default" must not replace illum's default), never empty.
+std::vector<std::string> unique_names(const std::vector<scene::Material>& materials) {
+    std::vector<std::string> names;
+    std::set<std::string> taken;
+    for (size_t i = 0; i < materials.size(); ++i) {
+        std::string base = i == 0 ? "default" : materials[i].name;
+        if (base.empty()) base = "material";
+        std::string name = base;
+        for (int n = 2; i > 0 && taken.count(name); ++n) name = fmt::format("{}#{}", base, n);
+        taken.insert(name);
+        names.push_back(name);
+    }
+    return names;
 }
 
 const char* model_name(scene::IlluminationModel m) {
@@ -112,9 +130,11 @@ std::string to_toml(const scene::Scene& s) {
         // io::to_toml leaves out what does not apply; a spot's keys matter for spots only.
         out += t + "\n";
     }
-    for (const scene::Material& m : s.materials) {
-        if (!from_scene_file(m, s)) continue;
-        out += "[material." + key(m.name) + "]\n";
+    const std::vector<std::string> names = unique_names(s.materials);
+    for (size_t i = 0; i < s.materials.size(); ++i) {
+        const scene::Material& m = s.materials[i];
+        if (embedded_texture(m)) continue;
+        out += "[material." + key(names[i]) + "]\n";
         out += "ambient = " + array(m.ambient) + "\n";
         out += "diffuse = " + array(m.diffuse) + "\n";
         out += "specular = " + array(m.specular) + "\n";
@@ -123,9 +143,13 @@ std::string to_toml(const scene::Scene& s) {
         if (m.reflectivity != Color(0.0f)) out += "reflectivity = " + array(m.reflectivity) + "\n";
         if (m.transmission != Color(0.0f)) out += "transmission = " + array(m.transmission) + "\n";
         if (m.ior != 1.0f) out += "ior = " + number(m.ior) + "\n";
-        if (m.texture.has_file()) {
+        if (m.texture.has_file() && !m.texture.loaded()) {
+            // A model's texture that did not load was drawn untextured: a scene file naming it
+            // would not load at all.
+            out += "# texture " + quoted(absolute(m.texture.file, s)) + " did not load\n";
+        } else if (m.texture.has_file()) {
             const scene::TextureMap& t = m.texture;
-            out += "[material." + key(m.name) + ".texture]\n";
+            out += "[material." + key(names[i]) + ".texture]\n";
             out += "file = " + quoted(absolute(t.file, s)) + "\n";
             out += "wrap_s = \"" + scene::to_string(t.sampler.wrap_s) + "\"\n";
             out += "wrap_t = \"" + scene::to_string(t.sampler.wrap_t) + "\"\n";
@@ -145,12 +169,15 @@ std::string to_toml(const scene::Scene& s) {
             out += fmt::format("radius = {}\nstacks = {}\nslices = {}\n", number(o.radius),
                                o.stacks, o.slices);
         }
-        if (o.shape == scene::ShapeKind::Mesh) out += "file = " + quoted(absolute(o.file, s)) + "\n";
+        if (o.shape == scene::ShapeKind::Mesh) {
+            out += "file = " + quoted(absolute(o.file, s)) + "\n";
+            if (o.part >= 0) out += fmt::format("part = {}\n", o.part);
+        }
         out += "translate = " + array(o.translate) + "\n";
         out += "rotate = " + array(o.rotate) + "\n";
         out += "scale = " + array(o.scale) + "\n";
-        if (o.material < s.materials.size() && from_scene_file(s.materials[o.material], s)) {
-            out += "material = " + quoted(s.materials[o.material].name) + "\n";
+        if (o.material < s.materials.size() && !embedded_texture(s.materials[o.material])) {
+            out += "material = " + quoted(names[o.material]) + "\n";
         }
         if (o.normals) {
             out += "normals = \"" + scene::to_string(*o.normals) + "\"\n";

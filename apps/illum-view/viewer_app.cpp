@@ -81,6 +81,9 @@ public:
     int run() {
         int frame = 0;
         auto last = std::chrono::steady_clock::now();
+        constexpr int warm_up_frames = 5;
+        double timed_ms = 0.0;  // scripted runs (--frames) print the mean frame time at the end
+        int timed_frames = 0;
         while (!glfwWindowShouldClose(m_window)) {
             glfwPollEvents();
             for (const std::string& p : g_dropped) {
@@ -109,6 +112,12 @@ public:
             bool waiting = m_jobs.running() && frame < m_options.frames + 6000;
             if (m_options.frames > 0 && frame >= m_options.frames && !waiting) {
                 if (!m_options.ui_screenshot.empty()) save_window(m_options.ui_screenshot);
+                if (timed_frames > 0) {
+                    double mean = timed_ms / timed_frames;
+                    fmt::print("illum-view: {}x{} view: {:.2f} ms per frame ({:.1f} fps) over {} "
+                               "frames, panels and swap included; scene pass {:.2f} ms\n",
+                               m_view_w, m_view_h, mean, 1000.0 / mean, timed_frames, m_draw_ms);
+                }
                 break;
             }
             glfwSwapBuffers(m_window);
@@ -116,6 +125,10 @@ public:
             double ms = std::chrono::duration<double, std::milli>(now - last).count();
             last = now;
             m_frame_ms = m_frame_ms == 0.0 ? ms : 0.9 * m_frame_ms + 0.1 * ms;
+            if (frame > warm_up_frames) {  // the first frames compile shaders and fill caches
+                timed_ms += ms;
+                ++timed_frames;
+            }
         }
         return 0;
     }
@@ -568,6 +581,8 @@ private:
             w = std::max(1, static_cast<int>(std::lround(static_cast<float>(fh) * aspect)));
         }
         h = std::max(1, h);
+        m_view_w = w;
+        m_view_h = h;
         try {
             GLuint64 ns = 0;
             if (m_timer_pending) {
@@ -598,6 +613,7 @@ private:
     std::string m_open_path, m_save_path = "scene-view.toml", m_shot_path = "view.png";
     std::string m_error, m_message, m_gl_info;
     double m_frame_ms = 0.0, m_draw_ms = 0.0;
+    int m_view_w = 0, m_view_h = 0;  ///< the scene view's size in the last frame
     GLuint m_timer = 0;
     bool m_timer_pending = false;
     RenderJobs m_jobs;

@@ -544,6 +544,7 @@ void decode_embedded_textures(const aiScene& scene, const std::string& shown, Im
         if (!m.texture.has_file()) continue;
         const aiTexture* t = scene.GetEmbeddedTexture(m.texture.file.c_str());
         if (!t || !t->pcData) continue;
+        m.texture.embedded = true;
         auto [it, inserted] = decoded.try_emplace(t, -1);
         if (inserted) {
             std::string name = fmt::format("{} (embedded texture {})", shown, m.texture.file);

@@ -109,6 +109,7 @@ ImportedScene import_scene(const std::filesystem::path& path) {
         object.name = std::move(part.name);
         object.shape = scene::ShapeKind::Mesh;
         object.file = path.string();
+        object.part = static_cast<int>(scene.objects.size());
         object.mesh = std::move(part.mesh);
         object.material = material;
         object.loc.file = path.string();

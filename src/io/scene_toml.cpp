@@ -61,7 +61,7 @@ constexpr std::string_view texture_keys[] = {"file",       "wrap",        "wrap_
                                              "color_space", "scale",      "offset"};
 constexpr std::string_view object_keys[] = {
     "name",  "shape",  "radius",      "stacks",    "slices", "file",  "translate", "rotate",
-    "scale", "material", "normals", "crease_angle", "subdivide", "scheme"};
+    "scale", "material", "normals", "crease_angle", "subdivide", "scheme", "part"};
 
 template <class E>
 struct EnumName {
@@ -346,11 +346,18 @@ private:
     std::vector<Diagnostic> m_warnings;
     /// Imports by resolved path, so that a mesh used by several objects is read once.
     std::map<fs::path, ImportedMesh> m_imports;
-    /// Index of the material added for a mesh file's MTL material, by resolved path.
-    std::map<fs::path, uint32_t> m_import_materials;
-    /// Objects still to come that use each mesh file: the last one takes the imported mesh
-    /// instead of a copy (a 10-million-triangle scan is not held twice).
-    std::map<fs::path, int> m_mesh_uses_left;
+    /// Index of the material added for a mesh file's own material, by resolved path and the
+    /// material's index in the file (-1: the merged mesh's material).
+    std::map<std::pair<fs::path, int>, uint32_t> m_import_materials;
+    /// How the objects still to come use each mesh file. The last one takes the imported mesh
+    /// instead of a copy (a 10-million-triangle scan is not held twice); the file is imported
+    /// merged, in parts, or both, as its objects ask.
+    struct MeshUses {
+        int left = 0;
+        bool merged = false;  ///< an object without `part`
+        bool parts = false;   ///< an object with `part`
+    };
+    std::map<fs::path, MeshUses> m_mesh_uses;
     /// Where each material's texture was named, for messages: the scene file's `texture` key,
     /// or (textures a model file names) the object's `file` key.
     struct TextureOrigin {
@@ -643,7 +650,9 @@ private:
             const toml::node* file = t->get("file");
             const toml::node* shape = t->get("shape");
             if (file && file->is_string() && shape && shape->value<std::string>() == "mesh") {
-                ++m_mesh_uses_left[resolve_path(file->value<std::string>().value_or(""))];
+                MeshUses& uses = m_mesh_uses[resolve_path(file->value<std::string>().value_or(""))];
+                ++uses.left;
+                (t->get("part") ? uses.parts : uses.merged) = true;
             }
         }
         for (const toml::table* t : objects) {
@@ -1103,6 +1112,7 @@ private:
         sphere_ok &= read_int(t, p, "stacks", obj.stacks, 2, max_sphere_divisions);
         sphere_ok &= read_int(t, p, "slices", obj.slices, 3, max_sphere_divisions);
         bool file_ok = read_string(t, p, "file", obj.file);
+        file_ok &= read_int(t, p, "part", obj.part, 0, std::numeric_limits<int>::max());
         read_vec3(t, p, "translate", obj.translate);
         read_vec3(t, p, "rotate", obj.rotate);
         read_vec3(t, p, "scale", obj.scale, VecRule::NoZeroComponent, /*allow_scalar=*/true);
@@ -1133,7 +1143,11 @@ private:
                 warn_unused(t, p, key, shape_name);
             }
         }
-        if (obj.shape != scene::ShapeKind::Mesh) warn_unused(t, p, "file", shape_name);
+        if (obj.shape != scene::ShapeKind::Mesh) {
+            warn_unused(t, p, "file", shape_name);
+            warn_unused(t, p, "part", shape_name);
+            obj.part = -1;
+        }
 
         switch (obj.shape) {
             case scene::ShapeKind::Sphere:
@@ -1146,7 +1160,7 @@ private:
                     error(t.get("shape")->source(),
                           fmt::format("{}: shape \"mesh\" needs a \"file\" key", p));
                 } else if (file_ok) {
-                    load_mesh(*t.get("file"), p, obj, material_given, materials);
+                    load_mesh(t, p, obj, material_given, materials);
                 }
                 break;
         }
@@ -1196,13 +1210,18 @@ private:
         }
     }
 
-    void load_mesh(const toml::node& file_node, const std::string& prefix, scene::Object& obj,
+    void load_mesh(const toml::table& t, const std::string& prefix, scene::Object& obj,
                    bool material_given, std::vector<scene::Material>& materials) {
+        const toml::node& file_node = *t.get("file");
         const fs::path resolved = resolve_path(obj.file);
+        MeshUses& uses = m_mesh_uses[resolved];
         auto cached = m_imports.find(resolved);
         if (cached == m_imports.end()) {
+            MeshImportOptions options;
+            options.merged = uses.merged;
+            options.parts = uses.parts;
             try {
-                cached = m_imports.emplace(resolved, import_mesh(resolved)).first;
+                cached = m_imports.emplace(resolved, import_mesh(resolved, options)).first;
             } catch (const IoError& e) {
                 error(file_node.source(), fmt::format("{}: {}", path_of(prefix, "file"), e.what()));
                 return;
@@ -1213,26 +1232,41 @@ private:
         }
         ImportedMesh& imported = cached->second;
         // The last object to use the file takes its mesh; the import is then forgotten.
-        bool last_use = --m_mesh_uses_left[resolved] <= 0;
-        if (last_use) {
-            obj.mesh = std::move(imported.mesh);
+        bool last_use = --uses.left <= 0;
+        if (obj.part >= 0) {
+            if (static_cast<size_t>(obj.part) >= imported.parts.size()) {
+                error(t.get("part")->source(),
+                      fmt::format("{}: {} is out of range; \"{}\" has {} part{}, allowed [0, {}]",
+                                  path_of(prefix, "part"), obj.part, resolved.string(),
+                                  imported.parts.size(), imported.parts.size() == 1 ? "" : "s",
+                                  imported.parts.size() - 1));
+            } else {
+                MeshPart& part = imported.parts[static_cast<size_t>(obj.part)];
+                obj.mesh = last_use ? std::move(part.mesh) : part.mesh;
+                if (!material_given && imported.is_file_material[part.material]) {
+                    use_file_material(file_node, prefix, resolved, static_cast<int>(part.material),
+                                      imported.materials[part.material], imported, obj, materials);
+                }
+            }
         } else {
-            obj.mesh = imported.mesh;
-        }
-        if (!material_given && imported.material) {
-            use_file_material(file_node, prefix, resolved, imported, obj, materials);
+            obj.mesh = last_use ? std::move(imported.mesh) : imported.mesh;
+            if (!material_given && imported.material) {
+                use_file_material(file_node, prefix, resolved, -1, *imported.material, imported,
+                                  obj, materials);
+            }
         }
         if (last_use) m_imports.erase(cached);
     }
 
-    /// Gives `obj` its mesh file's own material: added once per file, named after the object or
-    /// the file.
+    /// Gives `obj` a material of its mesh file (`file_index`: its index there, -1 for the merged
+    /// mesh's): added once per file and index, named after the object or the file.
     void use_file_material(const toml::node& file_node, const std::string& prefix,
-                           const fs::path& resolved, const ImportedMesh& imported,
+                           const fs::path& resolved, int file_index,
+                           const scene::Material& file_material, const ImportedMesh& imported,
                            scene::Object& obj, std::vector<scene::Material>& materials) {
-        auto added = m_import_materials.find(resolved);
+        auto added = m_import_materials.find({resolved, file_index});
         if (added == m_import_materials.end()) {
-            scene::Material m = *imported.material;
+            scene::Material m = file_material;
             std::string base = obj.name.empty() ? obj.file : obj.name;
             m.name = base;
             for (int n = 2; find_material(materials, m.name); ++n) {
@@ -1249,9 +1283,10 @@ private:
                                                        path_of(prefix, "file"), true};
             }
             materials.push_back(std::move(m));
-            added =
-                m_import_materials.emplace(resolved, static_cast<uint32_t>(materials.size() - 1))
-                    .first;
+            added = m_import_materials
+                        .emplace(std::pair{resolved, file_index},
+                                 static_cast<uint32_t>(materials.size() - 1))
+                        .first;
         }
         obj.material = added->second;
     }

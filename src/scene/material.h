@@ -21,6 +21,7 @@ struct TextureMap {
     Vec2 scale{1.0f};   ///< texture coordinates are scaled, then offset (a texture matrix)
     Vec2 offset{0.0f};
     int32_t index = -1;  ///< into Scene::textures; -1 = none (no file, or it failed to load)
+    bool embedded = false;  ///< `file` names an image inside the model file, not a file
 
     bool has_file() const { return !file.empty(); }
     bool loaded() const { return index >= 0; }

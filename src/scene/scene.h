@@ -55,6 +55,9 @@ struct Object {
     int stacks = 16;      ///< sphere only
     int slices = 32;      ///< sphere only
     std::string file;     ///< mesh only: the path as written in the scene file
+    /// Mesh only: which part of `file` this object is (io::MeshPart order: one per (node, mesh),
+    /// depth first), or -1 for every part merged into one mesh.
+    int part = -1;
     /// Where the vertex normals come from: the shape or file itself, or recomputed from the
     /// faces with a weighting (`normals`), split across edges sharper than `crease_angle`.
     std::optional<NormalWeighting> normals;

@@ -286,6 +286,56 @@ TEST(SceneToml, MtlMaterialNamedAfterTheFileWhenUnnamedOrTaken) {
     EXPECT_EQ(s.objects[0].material, 2u);
 }
 
+// `part` picks one (node, mesh) part of a model with its own material; the parts together
+// are the merged mesh, and the merged mesh's material is the file's first.
+TEST(SceneToml, MeshPartsAndTheWholeFile) {
+    Scene s = parse(R"(
+[[object]]
+shape = "mesh"
+file = "../import/multi.obj"
+part = 1
+[[object]]
+shape = "mesh"
+file = "../import/multi.obj"
+part = 4
+[[object]]
+shape = "mesh"
+file = "../import/multi.obj"
+[[object]]
+shape = "mesh"
+file = "../import/multi.obj"
+part = 1
+material = "default"
+)");
+    ASSERT_EQ(s.objects.size(), 4u);
+    EXPECT_EQ(s.objects[0].part, 1);
+    EXPECT_EQ(s.objects[0].mesh.triangle_count(), 1u);
+    EXPECT_EQ(s.objects[1].mesh.triangle_count(), 1u);
+    EXPECT_EQ(s.objects[2].part, -1);
+    EXPECT_EQ(s.objects[2].mesh.triangle_count(), 7u);
+    // multi.obj's parts use "matte", "shiny", "glass", "mirror", "lamp" in that order.
+    ASSERT_EQ(s.materials.size(), 4u);  // default, part 1's, part 4's, the merged mesh's
+    EXPECT_EQ(s.materials[s.objects[0].material].diffuse, Color(0.75f, 0.5f, 0.25f));  // shiny
+    EXPECT_EQ(s.materials[s.objects[1].material].emission, Color(1.0f, 0.5f, 0.25f));  // lamp, illum 0
+    EXPECT_EQ(s.materials[s.objects[2].material].diffuse, Color(0.5f, 0.25f, 0.125f));  // matte
+    EXPECT_NE(s.objects[1].material, s.objects[0].material);
+    EXPECT_NE(s.objects[1].material, s.objects[2].material);
+    EXPECT_EQ(s.objects[3].material, 0u);
+}
+
+TEST(SceneTomlErrors, MeshPartOutOfRange) {
+    std::vector<std::string> errors =
+        errors_of("[[object]]\nshape = \"mesh\"\nfile = \"../import/multi.obj\"\npart = 5\n");
+    ASSERT_EQ(errors.size(), 1u);
+    EXPECT_NE(errors[0].find("test.toml:4:8: error: object[0].part: 5 is out of range; "), std::string::npos)
+        << errors[0];
+    EXPECT_NE(errors[0].find("multi.obj\" has 5 parts, allowed [0, 4]"), std::string::npos)
+        << errors[0];
+    EXPECT_NE(error_of("[[object]]\nshape = \"mesh\"\nfile = \"red.obj\"\npart = -1\n")
+                  .find("object[0].part: -1 is out of range"),
+              std::string::npos);
+}
+
 TEST(SceneToml, WarnsAboutKeysTheShapeDoesNotUse) {
     std::vector<Diagnostic> warnings;
     parse("[[object]]\nshape = \"cube\"\nradius = 2\n", &warnings);

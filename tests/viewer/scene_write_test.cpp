@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 
+#include "io/scene_import.h"
 #include "io/scene_toml.h"
 #include "raster/rasterizer.h"
 #include "scene_write.h"
@@ -47,6 +49,7 @@ void expect_same(const scene::Scene& a, const scene::Scene& b, bool meshes = tru
     for (size_t i = 0; i < a.objects.size(); ++i) {
         const scene::Object &oa = a.objects[i], &ob = b.objects[i];
         EXPECT_EQ(oa.shape, ob.shape);
+        EXPECT_EQ(oa.part, ob.part);
         EXPECT_EQ(oa.translate, ob.translate);
         EXPECT_EQ(oa.rotate, ob.rotate);
         EXPECT_EQ(oa.scale, ob.scale);
@@ -114,6 +117,69 @@ TEST(SceneWrite, EditedState) {
     expect_same(s, r, false);
     // The loader recomputed the normals that the edit asked for.
     EXPECT_NE(r.objects[0].mesh.normals, s.objects[0].mesh.normals);
+}
+
+// A model opened in the viewer is one object per part of the file, each with its own material:
+// saved and read back, each object is its own part again (not the whole file once per part)
+// and the file's materials, edited, keep their edits.
+TEST(SceneWrite, ModelPartsAndTheirMaterials) {
+    io::ImportedScene imported =
+        io::import_scene(fs::path(ILLUM_SOURCE_DIR) / "tests/data/import/multi.obj");
+    scene::Scene s = std::move(imported.scene);
+    ASSERT_EQ(s.objects.size(), 5u);
+    s.materials[s.objects[1].material].diffuse = Color(0.1f, 0.7f, 0.3f);
+    s.materials[s.objects[1].material].shininess = 17.0f;
+    std::string text = to_toml(s);
+    EXPECT_NE(text.find("part = 4"), std::string::npos) << text;
+    scene::Scene r = reload(s);
+    expect_same(s, r);
+    size_t triangles = 0;
+    for (const scene::Object& o : r.objects) triangles += o.mesh.triangle_count();
+    EXPECT_EQ(triangles, 7u);  // the file's seven, once
+    EXPECT_EQ(r.materials[r.objects[1].material].diffuse, Color(0.1f, 0.7f, 0.3f));
+    image::Image a = raster::render(s), b = raster::render(r);
+    EXPECT_EQ(a.pixels, b.pixels);
+}
+
+// Names a model may bring that a scene file cannot take as they are: one repeated, one empty,
+// one called "default" (which would replace illum's default material).
+TEST(SceneWrite, MaterialNamesAreMadeUnique) {
+    fs::path dir = fs::path(ILLUM_TEST_OUTPUT_DIR) / "scene_write_names";
+    fs::create_directories(dir);
+    std::ofstream(dir / "m.mtl") << "newmtl default\nKd 1 0 0\nnewmtl other\nKd 0 1 0\n";
+    std::ofstream(dir / "m.obj") << "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\n"
+                                    "o a\nusemtl default\nf 1 2 3\no b\nusemtl other\nf 2 4 3\n";
+    scene::Scene s = io::import_scene(dir / "m.obj").scene;
+    ASSERT_EQ(s.objects.size(), 2u);
+    s.materials.push_back(s.materials[s.objects[1].material]);  // a second "other"
+    s.objects[1].material = static_cast<uint32_t>(s.materials.size() - 1);
+    s.materials[s.objects[1].material].diffuse = Color(0, 0, 1);
+    scene::Scene r = reload(s);
+    ASSERT_EQ(r.objects.size(), 2u);
+    EXPECT_EQ(r.materials[0].name, "default");
+    EXPECT_EQ(r.materials[0].diffuse, Color(0.8f));  // OpenGL's, not the model's red
+    EXPECT_EQ(r.materials[r.objects[0].material].diffuse, Color(1, 0, 0));
+    EXPECT_EQ(r.materials[r.objects[1].material].diffuse, Color(0, 0, 1));
+    EXPECT_EQ(r.materials[r.objects[1].material].name, "other#2");
+}
+
+// A texture embedded in a GLB has no file to name: the object's material is left to the model
+// file, which brings it (and the texture) back.
+TEST(SceneWrite, EmbeddedTextureComesBackFromTheModel) {
+    fs::path glb;
+    for (const char* dir : {"/usr/share/assimp/models", "/usr/share/assimp-testmodels"}) {
+        fs::path p = fs::path(dir) / "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb";
+        if (fs::exists(p)) glb = p;
+    }
+    if (glb.empty()) GTEST_SKIP() << "assimp-testmodels is not installed";
+    scene::Scene s = io::import_scene(glb).scene;
+    ASSERT_EQ(s.objects.size(), 1u);
+    ASSERT_TRUE(s.materials[s.objects[0].material].texture.embedded);
+    scene::Scene r = reload(s);
+    ASSERT_EQ(r.objects.size(), 1u);
+    EXPECT_TRUE(r.materials[r.objects[0].material].texture.loaded());
+    image::Image a = raster::render(s), b = raster::render(r);
+    EXPECT_EQ(a.pixels, b.pixels);
 }
 
 }  // namespace

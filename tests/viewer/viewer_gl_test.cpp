@@ -3,8 +3,10 @@
 // raster::render, compared in 8-bit: every channel within 1/255 on at least 99.9 % of the
 // pixels. This is the test that keeps the viewer's shaders/lighting.glsl and
 // src/shading/illumination.h one definition (issue 5, item 2).
+#include <epoxy/gl.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -15,6 +17,7 @@
 #include "conformance/scenes.h"
 #include "gl_context.h"
 #include "gl_renderer.h"
+#include "image/encode.h"
 #include "raster/rasterizer.h"
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -156,6 +159,64 @@ TEST(ViewerShaders, CompileErrorKeepsTheOldPrograms) {
     Comparison cmp = compare_unorm8(quantize_unorm8(g.renderer->render(c.scene)),
                                     quantize_unorm8(raster::render(c.scene)));
     EXPECT_GE(cmp.fraction_within, viewer_required_fraction) << cmp.to_string();
+}
+
+// The window shows the linear frame through present.frag's sRGB encoding (a fit, cheaper than
+// pow on llvmpipe): on a ramp of every linear value from -0.1 to 1.1, its 8-bit output is
+// io::write_image's (image::srgb_from_linear) within one level, and equal on nearly all.
+TEST(ViewerPresent, SrgbEncodingMatchesTheImageWriter) {
+    Gl& g = gl();
+    if (!g.renderer) GTEST_SKIP() << "no OpenGL 3.3 context: " << g.why_not;
+    constexpr int w = 4096, h = 2;
+    ConformanceScene c = conformance_scene("sphere_s10");
+    g.renderer->upload(c.scene);
+    g.renderer->draw(c.scene, w, h);  // makes the w x h frame texture
+    std::vector<float> ramp(4 * w * h);
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            float v = -0.1f + 1.2f * static_cast<float>(x) / (w - 1);
+            for (int ch = 0; ch < 3; ++ch) {  // the channels offset, so each sees other values
+                ramp[4 * (y * w + x) + ch] = v + 0.0001f * static_cast<float>(ch + 3 * y);
+            }
+            ramp[4 * (y * w + x) + 3] = 1.0f;
+        }
+    }
+    glBindTexture(GL_TEXTURE_2D, g.renderer->color_texture());
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RGBA, GL_FLOAT, ramp.data());
+    glBindTexture(GL_TEXTURE_2D, 0);
+
+    GLuint fbo = 0, target = 0;
+    glGenTextures(1, &target);
+    glBindTexture(GL_TEXTURE_2D, target);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    glGenFramebuffers(1, &fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, target, 0);
+    ASSERT_EQ(glCheckFramebufferStatus(GL_FRAMEBUFFER), static_cast<GLenum>(GL_FRAMEBUFFER_COMPLETE));
+    g.renderer->present(scene::Encoding::Srgb, 0, 0, w, h);
+    std::vector<unsigned char> shown(4 * w * h);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, shown.data());
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glDeleteFramebuffers(1, &fbo);
+    glDeleteTextures(1, &target);
+
+    int max_levels = 0;
+    size_t equal = 0, total = 0;
+    for (int i = 0; i < w * h; ++i) {
+        for (int ch = 0; ch < 3; ++ch) {
+            float v = std::clamp(ramp[4 * i + ch], 0.0f, 1.0f);
+            int expected = image::unorm8_from_float(image::srgb_from_linear(v));
+            int got = shown[4 * i + ch];
+            max_levels = std::max(max_levels, std::abs(got - expected));
+            equal += got == expected;
+            ++total;
+        }
+    }
+    EXPECT_LE(max_levels, 1);
+    EXPECT_GE(static_cast<double>(equal) / static_cast<double>(total), 0.99)
+        << equal << " of " << total << " equal";
 }
 
 }  // namespace

@@ -8,36 +8,37 @@
 //   lambert: no specular; opengl clamps each channel to [0, 1].
 // Everything is in world space, as in illum. The lights come prepared by
 // shading::prepare_light (unit spot direction, cos of the cut-off, w = 0 directions unit).
+//
+// Each program is specialised (gl_renderer.cpp, ProgramKey): the C++ side defines MODEL,
+// LIGHT_COUNT, LIGHT_KINDS (per light, the LIGHT_* bits below), TEXTURED, TWO_SIDED and
+// LOCAL_VIEWER as constants before this file, so the compiler unrolls the light loop and drops
+// the branches not taken (llvmpipe runs uniform branches and dynamically indexed uniforms per
+// fragment: they took 2.5 times the time of Phong shading).
 
 #define MAX_LIGHTS 16
 #define MODEL_PHONG 0
 #define MODEL_BLINN_PHONG 1
 #define MODEL_LAMBERT 2
 #define MODEL_OPENGL 3
+#define LIGHT_DIRECTIONAL 1  // w = 0
+#define LIGHT_ATTENUATED 2   // attenuation != (1, 0, 0)
+#define LIGHT_SPOT 4         // spot_cutoff != 180
 
 struct Light {
     vec3 position;  // point, or unit direction towards the light (directional)
-    bool directional;
     vec3 ambient;
     vec3 diffuse;
     vec3 specular;
     vec3 attenuation;  // kc, kl, kq
-    bool attenuated;   // attenuation != (1, 0, 0)
-    bool spot;         // spot_cutoff != 180
     vec3 spot_direction;  // unit
     float spot_exponent;
     float cos_cutoff;
 };
 
 uniform Light u_lights[MAX_LIGHTS];
-uniform int u_light_count;
-uniform int u_model;
 uniform vec3 u_global_ambient;
 uniform vec3 u_eye;
 uniform vec3 u_backward;  // unit, target -> eye: the infinite viewer's v
-uniform bool u_local_viewer;
-uniform bool u_two_sided;
-uniform bool u_textured;
 // Per-term switches (1 = on): emission, ambient (global and per light), diffuse, specular.
 uniform vec4 u_terms;
 // The material: ka, kd, ks, emission, s.
@@ -54,27 +55,27 @@ float power(float x, float y) { return y == 0.0 ? 1.0 : pow(x, y); }
 // primary (emission, ambient, diffuse: what a GL_MODULATE texture multiplies) and secondary
 // (specular, added after the texture). Unclamped.
 void light_sum(vec3 p, vec3 n, out vec3 primary, out vec3 secondary) {
-    vec3 v = u_local_viewer ? normalize(u_eye - p) : u_backward;
+    vec3 v = LOCAL_VIEWER ? normalize(u_eye - p) : u_backward;
     primary = u_terms.x * u_ke + u_terms.y * (u_global_ambient * u_ka);
     secondary = vec3(0.0);
-    for (int i = 0; i < MAX_LIGHTS; ++i) {
-        if (i >= u_light_count) break;
+    for (int i = 0; i < LIGHT_COUNT; ++i) {
         vec3 l;
         float attenuation = 1.0;
-        if (u_lights[i].directional) {
+        int kind = LIGHT_KINDS[i];
+        if ((kind & LIGHT_DIRECTIONAL) != 0) {
             l = u_lights[i].position;
         } else {
             vec3 to_light = u_lights[i].position - p;
             float d = length(to_light);
             l = d > 0.0 ? to_light * (1.0 / d) : n;
             // f_att = 1 / (kc + kl d + kq d^2)
-            if (u_lights[i].attenuated) {
+            if ((kind & LIGHT_ATTENUATED) != 0) {
                 vec3 k = u_lights[i].attenuation;
                 attenuation = 1.0 / (k.x + k.y * d + k.z * d * d);
             }
         }
         float spot = 1.0;
-        if (u_lights[i].spot) {
+        if ((kind & LIGHT_SPOT) != 0) {
             float c = max(0.0, -dot(l, u_lights[i].spot_direction));
             spot = c >= u_lights[i].cos_cutoff ? power(c, u_lights[i].spot_exponent) : 0.0;
         }
@@ -82,9 +83,9 @@ void light_sum(vec3 p, vec3 n, out vec3 primary, out vec3 secondary) {
         float scale = attenuation * spot;
         primary += u_terms.y * (scale * u_lights[i].ambient * u_ka);
         primary += u_terms.z * (scale * max(0.0, n_dot_l) * u_lights[i].diffuse * u_kd);
-        if (u_model == MODEL_LAMBERT || !(n_dot_l > 0.0)) continue;  // f_i = 0
+        if (MODEL == MODEL_LAMBERT || !(n_dot_l > 0.0)) continue;  // f_i = 0
         float spec_cos;
-        if (u_model == MODEL_PHONG) {
+        if (MODEL == MODEL_PHONG) {
             vec3 r = 2.0 * n_dot_l * n - l;  // r = 2 (n.l) n - l
             spec_cos = max(0.0, dot(r, v));
         } else {
@@ -103,11 +104,11 @@ void light_sum(vec3 p, vec3 n, out vec3 primary, out vec3 secondary) {
 // shade_split (each clamped for opengl).
 void lit(vec3 p, vec3 n, out vec3 primary, out vec3 secondary) {
     light_sum(p, n, primary, secondary);
-    if (!u_textured) {
+    if (!TEXTURED) {
         primary += secondary;
         secondary = vec3(0.0);
     }
-    if (u_model == MODEL_OPENGL) {
+    if (MODEL == MODEL_OPENGL) {
         primary = clamp(primary, 0.0, 1.0);
         secondary = clamp(secondary, 0.0, 1.0);
     }

@@ -26,7 +26,7 @@ out vec4 o_color;
 
 void main() {
     // GL_LIGHT_MODEL_TWO_SIDE: back faces lit with -n (and the back colours).
-    bool flip = u_two_sided && !gl_FrontFacing;
+    bool flip = TWO_SIDED && !gl_FrontFacing;
     vec3 primary, secondary;
 #if SHADING == 3
     // Phong shading: the interpolated normal renormalised.
@@ -37,14 +37,14 @@ void main() {
     secondary = flip ? v_back_secondary : v_front_secondary;
 #endif
     vec3 color = primary;
-    if (u_textured) {
+    if (TEXTURED) {
         vec2 st = v_uv * u_texture_scale + u_texture_offset;
         // OpenGL 2.1's lambda = log2(rho), rho the larger screen axis's texel footprint, as
         // scene::Texture::lod (here from the 2x2 quad's differences).
         vec2 dx = dFdx(st) * u_texture_size, dy = dFdy(st) * u_texture_size;
         float lambda = log2(max(length(dx), length(dy)));
         color = primary * textureLod(u_texture, st, lambda).rgb + secondary;
-        if (u_model == MODEL_OPENGL) color = clamp(color, 0.0, 1.0);
+        if (MODEL == MODEL_OPENGL) color = clamp(color, 0.0, 1.0);
     }
     o_color = vec4(color, 1.0);
 }

@@ -21,7 +21,7 @@ void main() {
     vec3 mid = (p0 + p1 + p2) / 3.0;
     vec3 fp, fs, bp, bs;
     lit(mid, n, fp, fs);
-    if (u_two_sided) {
+    if (TWO_SIDED) {
         lit(mid, -n, bp, bs);
     } else {
         bp = fp;

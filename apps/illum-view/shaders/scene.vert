@@ -45,7 +45,7 @@ void main() {
     v_normal = n;
 #else
     lit(p, n, v_front_primary, v_front_secondary);
-    if (u_two_sided) {
+    if (TWO_SIDED) {
         lit(p, -n, v_back_primary, v_back_secondary);  // back faces: lit with -n
     } else {
         v_back_primary = v_front_primary;
