@@ -238,12 +238,14 @@ private:
         bool ctrl = io.KeyCtrl;
         if (ImGui::IsMouseDragging(ImGuiMouseButton_Left) && (d.x != 0.0f || d.y != 0.0f)) {
             if (ctrl && !m_scene.lights.empty()) {
-                // Ctrl + drag: the first light orbits the target (or turns, if directional).
+                // Ctrl + drag: the first light orbits the target (or turns, if directional),
+                // following the mouse: dragged right it moves right, dragged up it moves up
+                // (the camera's orbit turns the other way, as if the world were dragged).
                 scene::Light& l = m_scene.lights[0];
                 Vec3 p = l.position.w != 0.0f ? Vec3(l.position) / l.position.w - c.target
                                               : Vec3(l.position);
-                p = Vec3(glm::rotate(Mat4(1.0f), -0.01f * d.x, up) * Vec4(p, 0.0f));
-                p = Vec3(glm::rotate(Mat4(1.0f), -0.01f * d.y, right) * Vec4(p, 0.0f));
+                p = Vec3(glm::rotate(Mat4(1.0f), 0.01f * d.x, up) * Vec4(p, 0.0f));
+                p = Vec3(glm::rotate(Mat4(1.0f), 0.01f * d.y, right) * Vec4(p, 0.0f));
                 l.position = l.position.w != 0.0f ? Vec4(p + c.target, 1.0f) : Vec4(p, 0.0f);
             } else {
                 Vec3 o = Vec3(glm::rotate(Mat4(1.0f), -0.01f * d.x, up) * Vec4(offset, 0.0f));
