@@ -250,6 +250,35 @@ TEST(TraceScene, NoLightLeaksThroughTouchingSurfaces) {
     }
 }
 
+// Watertightness (Embree's RTC_SCENE_FLAG_ROBUST): rays from inside a closed box aimed exactly
+// at its edges, where two faces meet at a right angle, always hit it. Without the flag Embree's
+// faster traversal let 0.5 % of these rays through (measured: 30,004 of 6 million), each a
+// light leak in a closed room; random directions missed none either way.
+TEST(TraceScene, RaysAimedAtEdgesOfAClosedBoxNeverSlipThrough) {
+    scene::Scene s;
+    scene::Object box;
+    box.shape = scene::ShapeKind::Cube;
+    box.mesh = scene::make_cube();
+    box.scale = Vec3(3.7f, 2.3f, 5.1f);
+    box.translate = Vec3(0.3f, -0.2f, 0.7f);
+    s.objects = {box};
+    s.materials = {scene::Material{}};
+    TraceScene ts(s);
+    const Mat4 m = box.world_from_object();
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    int misses = 0;
+    constexpr int rays = 200000;
+    for (int i = 0; i < rays; ++i) {
+        Vec3 origin = Vec3(m * Vec4(0.9f * u(rng), 0.9f * u(rng), 0.9f * u(rng), 1.0f));
+        // A point on one of the four edges parallel to x, in object space, then world space.
+        Vec3 edge(u(rng), (i & 1) ? 1.0f : -1.0f, (i & 2) ? 1.0f : -1.0f);
+        Vec3 target = Vec3(m * Vec4(edge, 1.0f));
+        if (!ts.intersect(Ray{origin, glm::normalize(target - origin), 0.0f, 1e30f})) ++misses;
+    }
+    EXPECT_EQ(misses, 0) << "of " << rays;
+}
+
 TEST(TraceScene, OpaqueOccludersIgnoreTransmissiveSurfaces) {
     scene::Scene s = base_scene();
     scene::Material glass;
