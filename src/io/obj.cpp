@@ -1095,12 +1095,14 @@ void ObjReader::carve_parts(ImportedMesh& out, const std::vector<Run>& runs,
         part.material = part_material[p];
         scene::Mesh& m = part.mesh;
         bool any_uv = false;
+        std::vector<uint32_t> taken;  // the merged mesh's vertices this part copied
         for (uint32_t r : runs_of[p]) {
             size_t end = r + 1 < runs.size() ? runs[r + 1].first_triangle : mesh.triangle_count();
             for (size_t c = 3 * runs[r].first_triangle; c < 3 * end; ++c) {
                 uint32_t v = mesh.indices[c];
                 if (local_of[v] == none) {
                     local_of[v] = static_cast<uint32_t>(m.positions.size());
+                    taken.push_back(v);
                     m.positions.push_back(mesh.positions[v]);
                     m.normals.push_back(mesh.normals[v]);
                     if (!has_uv.empty()) {
@@ -1112,7 +1114,7 @@ void ObjReader::carve_parts(ImportedMesh& out, const std::vector<Run>& runs,
             }
         }
         if (!any_uv) m.uvs = {};
-        for (uint32_t v : m.indices) local_of[v] = none;  // the next part starts afresh
+        for (uint32_t v : taken) local_of[v] = none;  // the next part starts afresh
         out.parts.push_back(std::move(part));
     }
 }

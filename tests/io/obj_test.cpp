@@ -400,6 +400,30 @@ TEST(ObjParts, OnePartPerNameAndMaterialInOrder) {
     EXPECT_EQ(per_triangle, (std::vector<std::string>{"default", "red", "blue", "blue", "red"}));
     ASSERT_TRUE(m.material.has_value());
     EXPECT_EQ(m.material->name, "red");  // the first file material a triangle uses
+    // Each part's triangles are the file's: corners in range (parts share vertices of the
+    // merged mesh, and each copies its own), the same corner positions as the merged mesh.
+    std::vector<std::vector<Vec3>> part_corners, merged_corners;
+    for (const MeshPart& p : m.parts) {
+        for (size_t t = 0; t < p.mesh.triangle_count(); ++t) {
+            std::vector<Vec3> c;
+            for (int k = 0; k < 3; ++k) {
+                uint32_t i = p.mesh.indices[3 * t + static_cast<size_t>(k)];
+                ASSERT_LT(i, p.mesh.vertex_count()) << p.name;
+                c.push_back(p.mesh.positions[i]);
+            }
+            part_corners.push_back(c);
+        }
+    }
+    for (size_t t = 0; t < m.mesh.triangle_count(); ++t) {
+        merged_corners.push_back({m.mesh.positions[m.mesh.indices[3 * t]],
+                                  m.mesh.positions[m.mesh.indices[3 * t + 1]],
+                                  m.mesh.positions[m.mesh.indices[3 * t + 2]]});
+    }
+    // Parts in the order of their first face: triangles 0, 1 and 4 (left, red), 2, 3.
+    std::vector<std::vector<Vec3>> expected = {merged_corners[0], merged_corners[1],
+                                               merged_corners[4], merged_corners[2],
+                                               merged_corners[3]};
+    EXPECT_EQ(part_corners, expected);
     // Parts have the merged mesh's normals (computed once, over the whole object).
     for (const MeshPart& p : m.parts) {
         for (size_t v = 0; v < p.mesh.vertex_count(); ++v) EXPECT_TRUE(near(p.mesh.normals[v], {0, 0, 1}));
