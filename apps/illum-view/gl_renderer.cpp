@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "scene/normals.h"
 #include "shading/illumination.h"
 
 namespace illum::view {
@@ -217,6 +218,10 @@ Programs make_programs(const ShaderSources& src) {
 struct GpuMesh {
     GLuint vao = 0, vbo = 0, ibo = 0;
     GLsizei index_count = 0;
+    /// A closed surface (scene::is_closed_surface): its back faces may be culled when the
+    /// camera is outside its bounding box (lo, hi; object space).
+    bool closed = false;
+    Vec3 lo{0.0f}, hi{0.0f};
     GLuint normals_vao = 0, normals_vbo = 0;  ///< vertex normals as lines, made on demand
     GLsizei normal_vertices = 0;
     float normals_length = 0.0f;
@@ -267,6 +272,21 @@ int model_index(scene::IlluminationModel m) {
 }
 
 void uniform3(GLint loc, const Vec3& v) { glUniform3f(loc, v.x, v.y, v.z); }
+
+/// Meshes up to this many triangles are checked for being closed (back-face culling).
+constexpr size_t max_culled_triangles = size_t{1} << 22;
+
+/// Whether every corner of the box (lo, hi) lies beyond the near plane (view space: z < -near,
+/// for perspective and orthographic cameras alike).
+bool in_front_of_near_plane(const Mat4& view_from_object, const Vec3& lo, const Vec3& hi,
+                            float near) {
+    for (int c = 0; c < 8; ++c) {
+        Vec3 corner((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
+        Vec4 v = view_from_object * Vec4(corner, 1.0f);
+        if (!(v.z < -near)) return false;
+    }
+    return true;
+}
 
 }  // namespace
 
@@ -401,6 +421,15 @@ void GlRenderer::upload(const scene::Scene& scene) {
     glBindTexture(GL_TEXTURE_2D, 0);
     for (const scene::Object& o : scene.objects) {
         GpuMesh g;
+        // The check sorts 3 edges per triangle: skipped for the largest meshes.
+        g.closed = o.mesh.triangle_count() <= max_culled_triangles && scene::is_closed_surface(o.mesh);
+        if (!o.mesh.positions.empty()) {
+            g.lo = g.hi = o.mesh.positions[0];
+            for (const Vec3& p : o.mesh.positions) {
+                g.lo = glm::min(g.lo, p);
+                g.hi = glm::max(g.hi, p);
+            }
+        }
         std::vector<float> interleaved;
         interleaved.reserve(o.mesh.positions.size() * 8);
         for (size_t i = 0; i < o.mesh.positions.size(); ++i) {
@@ -514,17 +543,32 @@ void GlRenderer::draw(const scene::Scene& scene, int width, int height,
     size_t n = std::min(scene.objects.size(), d.meshes.size());
     glActiveTexture(GL_TEXTURE0);
     glBindSampler(0, d.sampler);
+    glCullFace(GL_BACK);
+    const Mat4 view_from_world = scene.camera.view_from_world();
     for (size_t i = 0; i < n; ++i) {
         const scene::Object& o = scene.objects[i];
         const GpuMesh& g = d.meshes[i];
         if (g.index_count == 0 || o.material >= scene.materials.size()) continue;
         const scene::Material& m = scene.materials[o.material];
+        Mat4 world_from_object = o.world_from_object();
+        // Back faces of a closed surface seen from outside are hidden by its front faces, and
+        // llvmpipe shades the ones drawn first: culling them changes no pixel and halves the
+        // Phong pass on a sphere. "Outside": the whole bounding box beyond the near plane (so
+        // neither the eye nor the near plane is inside the surface); not for mirroring
+        // transforms, which swap the faces' winding.
+        bool cull = g.closed && glm::determinant(Mat3(world_from_object)) > 0.0f &&
+                    in_front_of_near_plane(view_from_world * world_from_object, g.lo, g.hi,
+                                           scene.camera.near);
+        if (cull) {
+            glEnable(GL_CULL_FACE);
+        } else {
+            glDisable(GL_CULL_FACE);
+        }
         // Textured as raster::detail::ObjectTexture::of decides.
         const scene::TextureMap& map = m.texture;
         key.textured = map.loaded() && o.mesh.has_uvs() &&
                        static_cast<size_t>(map.index) < d.textures.size();
         const SceneProgram& p = use(key);
-        Mat4 world_from_object = o.world_from_object();
         Mat3 normal_from_object = glm::transpose(glm::inverse(Mat3(world_from_object)));
         glUniformMatrix4fv(p.world_from_object, 1, GL_FALSE, glm::value_ptr(world_from_object));
         glUniformMatrix3fv(p.normal_from_object, 1, GL_FALSE, glm::value_ptr(normal_from_object));
@@ -553,6 +597,7 @@ void GlRenderer::draw(const scene::Scene& scene, int width, int height,
     }
     glBindTexture(GL_TEXTURE_2D, 0);
     glBindSampler(0, 0);
+    glDisable(GL_CULL_FACE);
 
     if (options.wireframe || options.normals) {
         const Programs& pr = d.programs;

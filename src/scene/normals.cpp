@@ -446,4 +446,31 @@ std::vector<uint32_t> compute_normals(Mesh& mesh, NormalWeighting weighting,
     return duplicated_from;
 }
 
+bool is_closed_surface(const Mesh& mesh) {
+    const std::vector<uint32_t> weld = weld_positions(mesh.positions);
+    // Directed edges (from << 32 | to), sorted: each must appear once, and so must its reverse.
+    std::vector<uint64_t> edges;
+    edges.reserve(mesh.indices.size());
+    for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+        uint32_t v[3];
+        for (int k = 0; k < 3; ++k) {
+            uint32_t i = mesh.indices[t + static_cast<size_t>(k)];
+            if (i >= weld.size()) return false;
+            v[k] = weld[i];
+        }
+        if (v[0] == v[1] || v[1] == v[2] || v[2] == v[0]) continue;  // degenerate
+        for (int k = 0; k < 3; ++k) {
+            edges.push_back(uint64_t{v[k]} << 32 | v[(k + 1) % 3]);
+        }
+    }
+    if (edges.empty()) return false;
+    std::sort(edges.begin(), edges.end());
+    if (std::adjacent_find(edges.begin(), edges.end()) != edges.end()) return false;
+    for (uint64_t e : edges) {
+        uint64_t reverse = (e << 32) | (e >> 32);
+        if (!std::binary_search(edges.begin(), edges.end(), reverse)) return false;
+    }
+    return true;
+}
+
 }  // namespace illum::scene

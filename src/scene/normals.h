@@ -42,6 +42,13 @@ inline constexpr float weld_relative_tolerance = 1e-6f;
 /// weld[weld[i]] == weld[i]. Non-finite positions are never welded (weld[i] == i).
 std::vector<uint32_t> weld_positions(std::span<const Vec3> positions);
 
+/// Whether the mesh is a closed, consistently oriented surface (or several): with positions
+/// welded, every edge of a non-degenerate triangle is used once in each direction by the
+/// triangles around it. From outside such a surface, the first surface a ray meets always faces
+/// it, so its back faces are hidden by its own front faces (what the viewer's back-face culling
+/// relies on). Degenerate triangles (welded corners, as at a UV sphere's poles) are skipped.
+bool is_closed_surface(const Mesh& mesh);
+
 /// Recomputes `mesh.normals` (one unit normal per position) from the faces.
 ///
 /// - Welding: positions that are equal (weld_positions) are one vertex while normals are

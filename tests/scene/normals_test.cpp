@@ -307,3 +307,26 @@ TEST(Weld, JoinsPositionsWithinTheToleranceOnly) {
         EXPECT_EQ(weld[i + 1], i);
     }
 }
+
+// ---- closed surfaces (the viewer's back-face culling) ----------------------------------------
+
+TEST(ClosedSurface, SpheresAndCubesAreClosedPlanesAreNot) {
+    EXPECT_TRUE(is_closed_surface(make_sphere(1.0f, 16, 32)));  // seam and poles welded
+    EXPECT_TRUE(is_closed_surface(make_sphere(2.0f, 2, 3)));
+    EXPECT_TRUE(is_closed_surface(make_cube()));  // a vertex per face, welded by position
+    EXPECT_FALSE(is_closed_surface(make_plane()));
+    EXPECT_FALSE(is_closed_surface(Mesh{}));
+}
+
+TEST(ClosedSurface, AHoleOrAFlippedTriangleOpensIt) {
+    Mesh holed = make_cube();
+    holed.indices.resize(holed.indices.size() - 3);  // one triangle less
+    EXPECT_FALSE(is_closed_surface(holed));
+    Mesh flipped = make_cube();
+    std::swap(flipped.indices[0], flipped.indices[1]);  // inconsistent orientation
+    EXPECT_FALSE(is_closed_surface(flipped));
+    Mesh doubled = make_cube();  // every face twice: edges used twice in one direction
+    std::vector<uint32_t> copy = doubled.indices;
+    doubled.indices.insert(doubled.indices.end(), copy.begin(), copy.end());
+    EXPECT_FALSE(is_closed_surface(doubled));
+}

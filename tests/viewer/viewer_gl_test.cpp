@@ -81,6 +81,25 @@ std::vector<ConformanceScene> cases() {
         out.push_back(with_model(conformance_scene(name), scene::IlluminationModel::Lambert,
                                  "_lambert"));
     }
+    // The viewer culls the back faces of closed surfaces seen from outside; from inside a
+    // sphere, and with the near plane cutting into one, they are what is seen.
+    {
+        ConformanceScene inside = conformance_scene("sphere_s10");
+        inside.name = "inside_sphere";
+        inside.scene.camera.eye = Vec3(0.0f, 0.2f, 0.3f);
+        inside.scene.camera.target = Vec3(0.3f, -0.2f, -1.0f);
+        inside.scene.camera.near = 0.05f;
+        inside.scene.camera.fov = 70.0f;
+        inside.scene.render.two_sided = true;
+        out.push_back(std::move(inside));
+        ConformanceScene cut = conformance_scene("sphere_s10");
+        cut.name = "near_plane_cuts_sphere";
+        cut.scene.camera.eye = Vec3(0.0f, 0.0f, 1.6f);
+        cut.scene.camera.target = Vec3(0.0f, 0.0f, 0.0f);
+        cut.scene.camera.near = 0.9f;  // the plane z = 0.7 cuts the unit sphere open
+        cut.scene.render.two_sided = true;
+        out.push_back(std::move(cut));
+    }
     // illum's own flat rule (OpenGL has none): the face normal at the centroid.
     for (const char* name : {"lowpoly_flat", "depth_flat", "two_sided_gouraud",
                              "textured_linear_flat", "ellipsoid"}) {
