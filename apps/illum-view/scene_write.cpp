@@ -59,13 +59,6 @@ std::string absolute(const std::string& file, const scene::Scene& scene) {
     return fs::absolute(p).lexically_normal().string();
 }
 
-/// A texture embedded in a model file (GLB, a data URI) has no file a scene file could name:
-/// an object with such a material is written without `material`, so that its mesh file brings
-/// the material (and the texture) again.
-bool embedded_texture(const scene::Material& m) {
-    return m.texture.embedded;
-}
-
 /// Each material's name in the written file: unique (a model may repeat names, and an MTL
 /// material called "default" must not replace illum's default), never empty.
 std::vector<std::string> unique_names(const std::vector<scene::Material>& materials) {
@@ -133,7 +126,10 @@ std::string to_toml(const scene::Scene& s) {
     const std::vector<std::string> names = unique_names(s.materials);
     for (size_t i = 0; i < s.materials.size(); ++i) {
         const scene::Material& m = s.materials[i];
-        if (embedded_texture(m)) continue;
+        // A texture embedded in a model file (GLB, a data URI) has no file a scene file could
+        // name: such a material is left to its mesh file, which brings it (and the texture)
+        // again for objects written without `material`.
+        if (m.texture.embedded) continue;
         out += "[material." + key(names[i]) + "]\n";
         out += "ambient = " + array(m.ambient) + "\n";
         out += "diffuse = " + array(m.diffuse) + "\n";
@@ -176,7 +172,7 @@ std::string to_toml(const scene::Scene& s) {
         out += "translate = " + array(o.translate) + "\n";
         out += "rotate = " + array(o.rotate) + "\n";
         out += "scale = " + array(o.scale) + "\n";
-        if (o.material < s.materials.size() && !embedded_texture(s.materials[o.material])) {
+        if (o.material < s.materials.size() && !s.materials[o.material].texture.embedded) {
             out += "material = " + quoted(names[o.material]) + "\n";
         }
         if (o.normals) {

@@ -94,9 +94,9 @@ std::vector<ConformanceScene> cases() {
         out.push_back(std::move(inside));
         ConformanceScene cut = conformance_scene("sphere_s10");
         cut.name = "near_plane_cuts_sphere";
-        cut.scene.camera.eye = Vec3(0.0f, 0.0f, 1.6f);
+        cut.scene.camera.eye = Vec3(0.0f, 0.0f, 3.0f);
         cut.scene.camera.target = Vec3(0.0f, 0.0f, 0.0f);
-        cut.scene.camera.near = 0.9f;  // the plane z = 0.7 cuts the unit sphere open
+        cut.scene.camera.near = 2.2f;  // the plane z = 0.8 cuts a hole in the unit sphere
         cut.scene.render.two_sided = true;
         out.push_back(std::move(cut));
     }
