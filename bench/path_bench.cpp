@@ -236,6 +236,28 @@ int main(int argc, char** argv) {
             IllumRun i = run_illum(quick, static_cast<uint32_t>(k), threads, reference, max_depth,
                                    &img, rr_depth, resolution);
             if (k == 1) first = img;
+            if (img.width == reference.width) {
+                // Where the error is: pixels the light covers (wholly or partly, reference
+                // above 1 in some channel) against the rest.
+                double bright = 0.0, rest = 0.0;
+                size_t n_bright = 0;
+                for (size_t p = 0; p < img.pixels.size(); ++p) {
+                    const Color& r = reference.pixels[p];
+                    double d2 = 0.0;
+                    for (int c = 0; c < 3; ++c) {
+                        double d = double(img.pixels[p][c]) - double(r[c]);
+                        d2 += d * d;
+                    }
+                    if (std::max({r.x, r.y, r.z}) > 1.0f) {
+                        bright += d2;
+                        ++n_bright;
+                    } else {
+                        rest += d2;
+                    }
+                }
+                std::printf("  seed %d: %.0f %% of the squared error in the %zu pixels the light "
+                            "covers\n", k, 100.0 * bright / (bright + rest), n_bright);
+            }
             if (k == 2) {
                 double d = image::rmse(first, img);
                 std::printf("  own noise (RMSE between seeds 1 and 2 / sqrt 2): %.5f\n",

@@ -10,7 +10,7 @@
 //     heuristic against BSDF sampling (delta lights: weight 1);
 //   - one BSDF sample for the next ray;
 //   - Russian roulette from `rr_depth` bounces on: continue with probability
-//     min(1, max channel of the throughput), the throughput divided by it.
+//     min(1, sqrt(max channel of the throughput)), the throughput divided by it.
 // Paths have at most `max_depth` segments (scene [render] max_depth; the camera ray counts).
 //
 // Samples: SampleSequence (core/sampler.h), a pure function of (seed, pixel, sample index,
