@@ -4,6 +4,7 @@
 //   build/bench/path_bench              # 3 interleaved repetitions, medians
 //   build/bench/path_bench --reps 5
 //   build/bench/path_bench --quick 32 --seeds 2 [--max-depth D] [--rr-depth R] [--res N]
+//                                       [--pass N]
 //                                       # illum only: RMSE, own noise and paths/s at 32 spp
 //
 // 1. Cycles renders 256 spp (../shared/peers/cycles/run.sh 256 256 SEED) REPS times, its RMSE
@@ -54,6 +55,9 @@ namespace {
 const fs::path source_dir = ILLUM_SOURCE_DIR;
 /// Cycles' 256-spp RMSE against the reference when blender is missing (README of the data).
 constexpr double recorded_cycles_rmse = 0.0037;
+/// --pass N: passes of N spp in --quick runs (0: render_path's timed passes). Fixed passes make
+/// runs under valgrind (where timed passes shrink to 1 spp) do the work of a normal run.
+int quick_pass_spp = 0;
 
 double median(std::vector<double> v) {
     if (v.empty()) return NAN;
@@ -122,6 +126,7 @@ IllumRun run_illum(int spp, uint32_t seed, int threads, const image::Image& refe
     o.max_depth = max_depth > 0 ? max_depth : s.render.max_depth;
     if (rr_depth >= 0) o.rr_depth = rr_depth;
     o.threads = threads;
+    o.pass_spp = quick_pass_spp;
     auto render_start = std::chrono::steady_clock::now();
     trace::PathResult r = trace::render_path(ts, o);
     IllumRun out;
@@ -227,6 +232,7 @@ int main(int argc, char** argv) {
         if (std::string(argv[i]) == "--rr-depth") rr_depth = std::max(0, std::atoi(argv[i + 1]));
         if (std::string(argv[i]) == "--res") resolution = std::max(1, std::atoi(argv[i + 1]));
         if (std::string(argv[i]) == "--seeds") seeds = std::max(1, std::atoi(argv[i + 1]));
+        if (std::string(argv[i]) == "--pass") quick_pass_spp = std::max(1, std::atoi(argv[i + 1]));
     }
     if (quick > 0) {
         std::vector<double> e, ps;

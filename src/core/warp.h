@@ -13,20 +13,30 @@ inline constexpr float two_pi = 2.0f * pi;
 inline constexpr float inv_two_pi = 1.0f / two_pi;
 inline constexpr float inv_four_pi = 1.0f / (4.0f * pi);
 
+/// sin and cos of an angle in [-pi/4, pi/4], by their Taylor series to the x^9 and x^8 terms
+/// (truncation below 2.5e-8, under float rounding; tested against std::sin and std::cos): a
+/// few multiply-adds instead of a libm call in the hot sampling warps.
+inline Vec2 sin_cos_quarter(float x) {
+    float x2 = x * x;
+    float s = x * (1.0f + x2 * (-1.0f / 6.0f + x2 * (1.0f / 120.0f +
+                                                     x2 * (-1.0f / 5040.0f + x2 * (1.0f / 362880.0f)))));
+    float c = 1.0f + x2 * (-0.5f + x2 * (1.0f / 24.0f + x2 * (-1.0f / 720.0f + x2 * (1.0f / 40320.0f))));
+    return {s, c};
+}
+
 /// Shirley and Chiu's concentric map, square [0, 1)^2 -> unit disk, area-preserving.
 inline Vec2 square_to_concentric_disk(Vec2 u) {
     float x = 2.0f * u.x - 1.0f;
     float y = 2.0f * u.y - 1.0f;
     if (x == 0.0f && y == 0.0f) return {0.0f, 0.0f};
-    float r, phi;
+    // phi = pi/4 * y/x in the wedges around the x axis, pi/2 - pi/4 * x/y around the y axis;
+    // either way the angle handed to sin_cos_quarter lies in [-pi/4, pi/4].
     if (std::abs(x) > std::abs(y)) {
-        r = x;
-        phi = (pi / 4.0f) * (y / x);
-    } else {
-        r = y;
-        phi = (pi / 2.0f) - (pi / 4.0f) * (x / y);
+        Vec2 sc = sin_cos_quarter((pi / 4.0f) * (y / x));
+        return {x * sc.y, x * sc.x};
     }
-    return {r * std::cos(phi), r * std::sin(phi)};
+    Vec2 sc = sin_cos_quarter((pi / 4.0f) * (x / y));
+    return {y * sc.x, y * sc.y};
 }
 
 /// Cosine-weighted hemisphere around +z (Malley's method): pdf = cos(theta) / pi.

@@ -45,6 +45,7 @@ LightSampler::LightSampler(const TraceScene& ts) {
             Vec3 p1 = mesh.positions[mesh.indices[3 * t + 1]];
             Vec3 p2 = mesh.positions[mesh.indices[3 * t + 2]];
             Triangle tri;
+            tri.pdf_area = 0.0f;  // set with the choice probabilities below
             tri.p0 = p0;
             tri.e1 = p1 - p0;
             tri.e2 = p2 - p0;
@@ -98,9 +99,15 @@ LightSampler::LightSampler(const TraceScene& ts) {
     }
     m_cdf.resize(power.size());
     m_probability.resize(power.size());
+    m_inv_probability.resize(power.size());
     double running = 0.0;
     for (size_t i = 0; i < power.size(); ++i) {
         m_probability[i] = static_cast<float>(power[i] / total);
+        m_inv_probability[i] = m_probability[i] > 0.0f ? 1.0f / m_probability[i] : 0.0f;
+        if (i < m_triangles.size()) {
+            Triangle& tri = m_triangles[i];
+            tri.pdf_area = tri.area > 0.0f ? m_probability[i] / tri.area : 0.0f;
+        }
         running += power[i];
         m_cdf[i] = static_cast<float>(running / total);
     }
@@ -117,7 +124,7 @@ float LightSampler::pdf(uint32_t object, uint32_t primitive, const Vec3& p,
     float dist2 = glm::dot(d, d);
     float cos_light = std::abs(glm::dot(d, light_normal)) / std::sqrt(dist2);
     if (!(cos_light > 0.0f) || !(tri.area > 0.0f)) return 0.0f;
-    return m_probability[i] * dist2 / (tri.area * cos_light);
+    return tri.pdf_area * dist2 / cos_light;
 }
 
 }  // namespace illum::trace

@@ -78,6 +78,7 @@ private:
         Vec3 p0, e1, e2;  ///< p0 and the edges p1 - p0, p2 - p0
         Vec3 normal;      ///< unit, front side
         float area;
+        float pdf_area;  ///< choice probability / area: the density per unit area
         Color le;
     };
     struct DeltaLight {
@@ -94,7 +95,8 @@ private:
     std::vector<int64_t> m_first_triangle;  ///< per object: index of its first triangle, or -1
     /// Cumulative selection probabilities: triangles first, then delta lights; back() = 1.
     std::vector<float> m_cdf;
-    std::vector<float> m_probability;  ///< per entry of m_cdf
+    std::vector<float> m_probability;      ///< per entry of m_cdf
+    std::vector<float> m_inv_probability;  ///< 1 / m_probability (0 where that is 0)
 };
 
 // Inline: called once per path vertex, in the path tracer's hot loop.
@@ -102,14 +104,19 @@ inline std::optional<LightSample> LightSampler::sample(const Vec3& p, Vec2 u) co
     if (m_cdf.empty()) return std::nullopt;
     // The light is chosen with u.x, which is then stretched back to [0, 1) inside the chosen
     // entry's interval: one stratified 2D sample stays stratified over all emitters together
-    // (a quad's two triangles are not sampled independently).
-    size_t i = static_cast<size_t>(std::upper_bound(m_cdf.begin(), m_cdf.end(), u.x) -
-                                   m_cdf.begin());
+    // (a quad's two triangles are not sampled independently). The entry is the number of
+    // cumulative probabilities <= u.x: counted without branches for a few lights.
+    size_t i = 0;
+    if (m_cdf.size() <= 8) {
+        for (float c : m_cdf) i += c <= u.x ? 1 : 0;
+    } else {
+        i = static_cast<size_t>(std::upper_bound(m_cdf.begin(), m_cdf.end(), u.x) - m_cdf.begin());
+    }
     i = std::min(i, m_cdf.size() - 1);
     float p_select = m_probability[i];
     if (!(p_select > 0.0f)) return std::nullopt;
     float lo = i > 0 ? m_cdf[i - 1] : 0.0f;
-    u.x = std::clamp((u.x - lo) / p_select, 0.0f, 0x1.fffffep-1f);
+    u.x = std::clamp((u.x - lo) * m_inv_probability[i], 0.0f, 0x1.fffffep-1f);
     LightSample s;
     if (i < m_triangles.size()) {
         const Triangle& tri = m_triangles[i];
@@ -119,12 +126,13 @@ inline std::optional<LightSample> LightSampler::sample(const Vec3& p, Vec2 u) co
         Vec3 d = s.point - p;
         float dist2 = glm::dot(d, d);
         if (!(dist2 > 0.0f)) return std::nullopt;
-        s.distance = std::sqrt(dist2);
-        s.wi = d / s.distance;
+        float inv_distance = 1.0f / std::sqrt(dist2);
+        s.distance = dist2 * inv_distance;
+        s.wi = d * inv_distance;
         float cos_light = -glm::dot(s.wi, tri.normal);
         if (cos_light <= 0.0f) return std::nullopt;  // the back side emits nothing
-        // Area density 1 / A to solid angle: d^2 / cos.
-        s.pdf = p_select * dist2 / (tri.area * cos_light);
+        // Area density to solid angle: d^2 / cos.
+        s.pdf = tri.pdf_area * dist2 / cos_light;
         s.li = tri.le;
         return s;
     }

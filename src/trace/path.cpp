@@ -97,9 +97,10 @@ public:
         }
     }
 
-    /// The radiance arriving along `ray` (one path), with the sample stream positioned after
-    /// the camera's dimensions.
-    Color radiance(Ray ray, SampleStream& rng, Counters& counters) const {
+    /// The radiance arriving along `ray` (one path), whose closest hit `first_hit` is already
+    /// known (intersect8); the sample stream's pairs after the camera's are the path's.
+    Color radiance(Ray ray, std::optional<SurfaceHit> first_hit, SampleStream& rng,
+                   Counters& counters) const {
         const bool use_light = m_options.strategy != PathStrategy::BsdfOnly;
         const bool use_bsdf_emission = m_options.strategy != PathStrategy::LightOnly;
         const bool mis = m_options.strategy == PathStrategy::Mis;
@@ -112,7 +113,7 @@ public:
         shading::Bsdf textured;  // a textured hit's BSDF (built once per path, not per vertex)
         for (int segment = 1;; ++segment) {
             ++counters.rays;
-            std::optional<SurfaceHit> hit = intersect(ray);
+            std::optional<SurfaceHit> hit = segment == 1 ? std::move(first_hit) : intersect(ray);
             if (!hit) {
                 l += beta * m_background;
                 break;
@@ -153,6 +154,8 @@ public:
             const Vec3 wo_world = -ray.direction;
             const Vec3 wo = frame.to_local(wo_world);
             const float wo_ng = glm::dot(wo_world, ng);
+            // Rays leaving on wo's side (light samples, reflections) start here.
+            const Vec3 origin_wo_side = offset_ray_origin(hit->position, ng, wo_world);
 
             // Next-event estimation.
             if (use_light && bsdf->has_continuous()) {
@@ -169,7 +172,7 @@ public:
                             if (!ls->delta && mis) w = power_heuristic(ls->pdf, bsdf->pdf(wo, wi));
                             Color contribution = beta * f * (std::abs(wi.z) * w / ls->pdf) * ls->li;
                             if (max_channel(contribution) > 0.0f &&
-                                !shadowed(hit->position, ng, *ls, counters)) {
+                                !shadowed(origin_wo_side, *ls, counters)) {
                                 l += contribution;
                             }
                         }
@@ -200,8 +203,9 @@ public:
             prev_delta = bs->delta;
             prev_pdf = bs->pdf;
             prev_p = hit->position;
-            ray = Ray{offset_ray_origin(hit->position, ng, wi_world), wi_world, 0.0f,
-                      std::numeric_limits<float>::infinity()};
+            ray = Ray{geometric_reflect ? origin_wo_side
+                                        : offset_ray_origin(hit->position, ng, wi_world),
+                      wi_world, 0.0f, std::numeric_limits<float>::infinity()};
 
             // Russian roulette, on the throughput without refraction's radiance scaling. The
             // survival probability is the square root of the throughput (as Cycles'), which ends
@@ -217,11 +221,47 @@ public:
         return l;
     }
 
+    /// The closest hits of eight rays, traced together by rtcIntersect8 as a coherent packet
+    /// (camera rays through one pixel: about twice Embree's single-ray rate). All eight lanes
+    /// are always traced, so a ray's hit never depends on which other rays share its packet.
+    void intersect8(const Ray* rays, std::optional<SurfaceHit>* hits) const {
+        RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
+        ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+        alignas(32) int valid[8];
+        alignas(32) RTCRayHit8 rh;
+        for (int i = 0; i < 8; ++i) {
+            const Ray& r = rays[i];
+            valid[i] = -1;
+            rh.ray.org_x[i] = r.origin.x;
+            rh.ray.org_y[i] = r.origin.y;
+            rh.ray.org_z[i] = r.origin.z;
+            rh.ray.dir_x[i] = r.direction.x;
+            rh.ray.dir_y[i] = r.direction.y;
+            rh.ray.dir_z[i] = r.direction.z;
+            rh.ray.tnear[i] = r.tmin;
+            rh.ray.tfar[i] = r.tmax;
+            rh.ray.time[i] = 0.0f;
+            rh.ray.mask[i] = 0xFFFFFFFFu;
+            rh.ray.id[i] = 0;
+            rh.ray.flags[i] = 0;
+            rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+            rh.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
+            rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+        }
+        rtcIntersect8(valid, m_rtc, &ctx, &rh);
+        for (int i = 0; i < 8; ++i) {
+            if (rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
+                hits[i].reset();
+            } else {
+                hits[i] = surface_hit(rays[i], rh.ray.tfar[i], rh.hit.geomID[i], rh.hit.primID[i],
+                                      rh.hit.u[i], rh.hit.v[i]);
+            }
+        }
+    }
+
 private:
-    /// The closest hit, as TraceScene::intersect reports it, from one rtcIntersect1: for
-    /// ordinary triangles the hit point comes from Embree's barycentrics (a few ulps off, which
-    /// offset_ray_origin covers) and the normal from a table; spheres and very large triangles
-    /// go through TraceScene::intersect (exact reprojection, double-precision barycentrics).
+    /// The closest hit, as TraceScene::intersect reports it, from one rtcIntersect1.
     std::optional<SurfaceHit> intersect(const Ray& ray) const {
         RTCIntersectContext ctx;
         rtcInitIntersectContext(&ctx);
@@ -243,17 +283,25 @@ private:
         rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
         rtcIntersect1(m_rtc, &ctx, &rh);
         if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-        const uint32_t object = rh.hit.geomID;
+        return surface_hit(ray, rh.ray.tfar, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v);
+    }
+
+    /// The SurfaceHit of Embree's hit record: for ordinary triangles the hit point comes from
+    /// Embree's barycentrics (a few ulps off, which offset_ray_origin covers) and the normal
+    /// from a table; spheres and very large triangles go through TraceScene::intersect (exact
+    /// reprojection, double-precision barycentrics).
+    std::optional<SurfaceHit> surface_hit(const Ray& ray, float t, uint32_t object,
+                                          uint32_t primitive, float u, float v) const {
         const std::vector<TriangleInfo>& info = m_triangles[object];
-        if (info.empty() || info[rh.hit.primID].large) return m_ts.intersect(ray);
-        const TriangleInfo& tri = info[rh.hit.primID];
+        if (info.empty() || info[primitive].large) return m_ts.intersect(ray);
+        const TriangleInfo& tri = info[primitive];
         const WorldMesh& m = m_ts.mesh(object);
-        const uint32_t* idx = &m.indices[3 * static_cast<size_t>(rh.hit.primID)];
-        const float u = rh.hit.u, v = rh.hit.v, w = 1.0f - u - v;
+        const uint32_t* idx = &m.indices[3 * static_cast<size_t>(primitive)];
+        const float w = 1.0f - u - v;
         SurfaceHit h;
-        h.t = rh.ray.tfar;
+        h.t = t;
         h.object = object;
-        h.primitive = rh.hit.primID;
+        h.primitive = primitive;
         h.material = m_scene.objects[object].material;
         h.barycentric = Vec3(w, u, v);
         const Vec3& p0 = m.positions[idx[0]];
@@ -270,10 +318,10 @@ private:
         return h;
     }
 
-    bool shadowed(const Vec3& p, const Vec3& ng, const LightSample& ls, Counters& counters) const {
+    /// Whether the light sample is blocked, seen from `origin` (the offset shading point).
+    bool shadowed(const Vec3& origin, const LightSample& ls, Counters& counters) const {
         ++counters.rays;
         ++counters.shadow_rays;
-        Vec3 origin = offset_ray_origin(p, ng, ls.wi);
         Ray shadow;
         if (!std::isfinite(ls.distance)) {
             shadow = Ray{origin, ls.wi, 0.0f, std::numeric_limits<float>::infinity()};
@@ -336,14 +384,31 @@ PathResult render_path(const TraceScene& ts, const PathOptions& options) {
                                        static_cast<size_t>(x);
                         // The pixel's pair seeds, shared by its samples in this pass.
                         PixelSeeds seeds(options.seed, static_cast<uint32_t>(pixel));
-                        for (uint32_t s = first; s < first + count; ++s) {
-                            SampleStream rng(options.sequence, seeds, s);
-                            Vec2 offset = sample_pixel_filter(options.filter, rng.next_2d());
-                            Vec2 film_point(static_cast<float>(x) + 0.5f + offset.x,
-                                            static_cast<float>(y) + 0.5f + offset.y);
-                            Ray ray = camera.ray(film_point);
-                            Color c = integrator.radiance(ray, rng, counters);
-                            if (!film.add(pixel, c)) ++counters.nonfinite;
+                        // Camera rays in the aligned groups of eight samples [g, g + 8), each
+                        // group one packet, traced whole even where the pass starts or ends
+                        // inside it (the lanes outside are dropped): a sample's first hit is
+                        // the same however the samples are split into passes.
+                        const uint32_t end = first + count;
+                        for (uint32_t g = first & ~7u; g < end; g += 8) {
+                            Ray rays[8];
+                            for (uint32_t k = 0; k < 8; ++k) {
+                                SampleStream rng(options.sequence, seeds, g + k);
+                                Vec2 offset = sample_pixel_filter(options.filter, rng.next_2d());
+                                Vec2 film_point(static_cast<float>(x) + 0.5f + offset.x,
+                                                static_cast<float>(y) + 0.5f + offset.y);
+                                rays[k] = camera.ray(film_point);
+                            }
+                            std::optional<SurfaceHit> hits[8];
+                            integrator.intersect8(rays, hits);
+                            for (uint32_t k = 0; k < 8; ++k) {
+                                const uint32_t s = g + k;
+                                if (s < first || s >= end) continue;
+                                SampleStream rng(options.sequence, seeds, s);
+                                rng.seek(camera_pairs);
+                                Color c = integrator.radiance(rays[k], std::move(hits[k]), rng,
+                                                              counters);
+                                if (!film.add(pixel, c)) ++counters.nonfinite;
+                            }
                         }
                     }
                 }
@@ -401,6 +466,9 @@ PathResult render_path(const TraceScene& ts, const PathOptions& options) {
         // that the per-pass overhead does not matter.
         pass = options.pass_spp > 0 ? options.pass_spp
                                     : std::clamp(static_cast<int>(0.25 / per_spp), 1, 256);
+        // Passes that end on a multiple of 8 do not split a camera-ray packet (no lanes traced
+        // twice).
+        if (options.pass_spp <= 0 && pass >= 8) pass = (done + pass) / 8 * 8 - done;
         if (options.time_limit > 0.0) {
             int left = static_cast<int>((options.time_limit - elapsed) / per_spp);
             pass = std::clamp(left, 1, pass);

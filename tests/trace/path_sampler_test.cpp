@@ -1,11 +1,15 @@
 // The path tracer's sample sequences (core/sampler.h): Owen-scrambled Sobol keeps the (0, m, 2)
 // net property of every power-of-two prefix in every dimension pair, equals the textbook
-// composition of Burley's scrambles, and every value is in [0, 1).
+// composition of Burley's scrambles, and every value is in [0, 1). The warps' polynomial sin
+// and cos (core/warp.h) match libm's.
 #include "core/sampler.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <vector>
+
+#include "core/warp.h"
 
 namespace illum {
 namespace {
@@ -82,6 +86,32 @@ TEST(Sampler, PureFunctionAndStreamsMatch) {
         EXPECT_NE(sample_2d(seq, 5, 77, 13, 0), sample_2d(seq, 5, 78, 13, 0));
     }
     EXPECT_EQ(unit_float(0xffffffffu), 1.0f - 0x1p-24f);
+}
+
+TEST(Warp, SinCosQuarterMatchesLibm) {
+    double worst = 0.0;
+    for (int k = -100000; k <= 100000; ++k) {
+        float x = static_cast<float>(k) * (pi / 4.0f) / 100000.0f;
+        Vec2 sc = sin_cos_quarter(x);
+        worst = std::max({worst, std::abs(double(sc.x) - std::sin(double(x))),
+                          std::abs(double(sc.y) - std::cos(double(x)))});
+    }
+    EXPECT_LT(worst, 2e-7);  // a few float ulps of values <= 1
+}
+
+TEST(Warp, ConcentricDiskIsShirleyAndChiusMap) {
+    // The map as published: r = x, phi = pi/4 y/x where |x| > |y|, else r = y,
+    // phi = pi/2 - pi/4 x/y; (r cos phi, r sin phi).
+    for (uint32_t i = 0; i < 100000; ++i) {
+        Vec2 u = sample_2d(SampleSequence::Independent, 1, i, 0, 0);
+        double x = 2.0 * u.x - 1.0, y = 2.0 * u.y - 1.0;
+        double r = std::abs(x) > std::abs(y) ? x : y;
+        double phi = std::abs(x) > std::abs(y) ? 0.25 * M_PI * y / x : 0.5 * M_PI - 0.25 * M_PI * x / y;
+        Vec2 d = square_to_concentric_disk(u);
+        ASSERT_NEAR(d.x, r * std::cos(phi), 3e-7) << u.x << " " << u.y;
+        ASSERT_NEAR(d.y, r * std::sin(phi), 3e-7) << u.x << " " << u.y;
+    }
+    EXPECT_EQ(square_to_concentric_disk(Vec2(0.5f, 0.5f)), Vec2(0.0f));
 }
 
 }  // namespace

@@ -274,6 +274,27 @@ TEST(PathTracer, SameSeedSameImageAtAnyThreadCount) {
                              one.film.sum.size() * sizeof(DVec3)));
 }
 
+TEST(PathTracer, SameImageForAnySplitIntoPasses) {
+    // Camera rays are traced in packets of eight samples; passes that start or end inside a
+    // packet must not change any sample (the packet is traced whole either way).
+    scene::Scene s = test::floor_and_area_light(12, 10);
+    TraceScene ts(s);
+    PathOptions o;
+    o.spp = 13;
+    o.seed = 7;
+    o.pass_spp = 13;
+    PathResult whole = render_path(ts, o);
+    for (int pass : {1, 3, 5, 8}) {
+        o.pass_spp = pass;
+        PathResult split = render_path(ts, o);
+        ASSERT_EQ(whole.film.sum.size(), split.film.sum.size());
+        EXPECT_EQ(0, std::memcmp(whole.film.sum.data(), split.film.sum.data(),
+                                 whole.film.sum.size() * sizeof(DVec3)))
+            << "passes of " << pass << " spp";
+        EXPECT_EQ(whole.stats.rays, split.stats.rays);
+    }
+}
+
 TEST(PathTracer, NonFiniteSamplesAreCountedNotWritten) {
     scene::Scene s = test::floor_and_area_light(16, 16);
     // A small patch on the floor that emits NaN upwards (towards the camera), and one infinity.
