@@ -22,6 +22,9 @@ namespace illum::trace {
 namespace {
 
 constexpr int tile_size = 16;
+constexpr int block_width = 4, block_height = 2;  ///< pixels whose camera rays form a packet
+constexpr int block_size = block_width * block_height;
+static_assert(block_size == 8 && tile_size % block_width == 0 && tile_size % block_height == 0);
 /// Dimension pairs per path vertex: light choice and point, BSDF direction, (lobe choice,
 /// Russian roulette).
 constexpr uint32_t pairs_per_vertex = 3;
@@ -221,18 +224,18 @@ public:
         return l;
     }
 
-    /// The closest hits of eight rays, traced together by rtcIntersect8 as a coherent packet
-    /// (camera rays through one pixel: about twice Embree's single-ray rate). All eight lanes
-    /// are always traced, so a ray's hit never depends on which other rays share its packet.
-    void intersect8(const Ray* rays, std::optional<SurfaceHit>* hits) const {
+    /// The closest hits of rays[0..count) (count <= 8), traced together by rtcIntersect8 as a
+    /// coherent packet (camera rays of neighbouring pixels: about twice Embree's single-ray
+    /// rate).
+    void intersect8(const Ray* rays, int count, std::optional<SurfaceHit>* hits) const {
         RTCIntersectContext ctx;
         rtcInitIntersectContext(&ctx);
         ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
         alignas(32) int valid[8];
         alignas(32) RTCRayHit8 rh;
         for (int i = 0; i < 8; ++i) {
-            const Ray& r = rays[i];
-            valid[i] = -1;
+            const Ray& r = rays[i < count ? i : 0];
+            valid[i] = i < count ? -1 : 0;
             rh.ray.org_x[i] = r.origin.x;
             rh.ray.org_y[i] = r.origin.y;
             rh.ray.org_z[i] = r.origin.z;
@@ -250,7 +253,7 @@ public:
             rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
         }
         rtcIntersect8(valid, m_rtc, &ctx, &rh);
-        for (int i = 0; i < 8; ++i) {
+        for (int i = 0; i < count; ++i) {
             if (rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
                 hits[i].reset();
             } else {
@@ -378,36 +381,41 @@ PathResult render_path(const TraceScene& ts, const PathOptions& options) {
                 int y0 = (tile / tiles_x) * tile_size;
                 int x1 = std::min(x0 + tile_size, width);
                 int y1 = std::min(y0 + tile_size, height);
-                for (int y = y0; y < y1; ++y) {
-                    for (int x = x0; x < x1; ++x) {
-                        size_t pixel = static_cast<size_t>(y) * static_cast<size_t>(width) +
-                                       static_cast<size_t>(x);
-                        // The pixel's pair seeds, shared by its samples in this pass.
-                        PixelSeeds seeds(options.seed, static_cast<uint32_t>(pixel));
-                        // Camera rays in the aligned groups of eight samples [g, g + 8), each
-                        // group one packet, traced whole even where the pass starts or ends
-                        // inside it (the lanes outside are dropped): a sample's first hit is
-                        // the same however the samples are split into passes.
-                        const uint32_t end = first + count;
-                        for (uint32_t g = first & ~7u; g < end; g += 8) {
-                            Ray rays[8];
-                            for (uint32_t k = 0; k < 8; ++k) {
-                                SampleStream rng(options.sequence, seeds, g + k);
-                                Vec2 offset = sample_pixel_filter(options.filter, rng.next_2d());
-                                Vec2 film_point(static_cast<float>(x) + 0.5f + offset.x,
-                                                static_cast<float>(y) + 0.5f + offset.y);
-                                rays[k] = camera.ray(film_point);
+                // Blocks of 4 x 2 pixels (tiles are multiples of the block): the camera rays of
+                // one sample index in a block are one packet. A block's pixels, and so each
+                // packet's rays, are fixed by the image, whatever the thread count or passes.
+                for (int by = y0; by < y1; by += block_height) {
+                    for (int bx = x0; bx < x1; bx += block_width) {
+                        size_t pixels[block_size];
+                        Vec2 corners[block_size];
+                        int lanes = 0;
+                        for (int y = by; y < std::min(by + block_height, y1); ++y) {
+                            for (int x = bx; x < std::min(bx + block_width, x1); ++x) {
+                                pixels[lanes] = static_cast<size_t>(y) * static_cast<size_t>(width) +
+                                                static_cast<size_t>(x);
+                                corners[lanes] = Vec2(static_cast<float>(x), static_cast<float>(y));
+                                ++lanes;
                             }
-                            std::optional<SurfaceHit> hits[8];
-                            integrator.intersect8(rays, hits);
-                            for (uint32_t k = 0; k < 8; ++k) {
-                                const uint32_t s = g + k;
-                                if (s < first || s >= end) continue;
-                                SampleStream rng(options.sequence, seeds, s);
+                        }
+                        // Each pixel's pair seeds, shared by its samples in this pass.
+                        std::optional<PixelSeeds> seeds[block_size];
+                        for (int k = 0; k < lanes; ++k)
+                            seeds[k].emplace(options.seed, static_cast<uint32_t>(pixels[k]));
+                        for (uint32_t s = first; s < first + count; ++s) {
+                            Ray camera_rays[block_size];
+                            for (int k = 0; k < lanes; ++k) {
+                                SampleStream rng(options.sequence, *seeds[k], s);
+                                Vec2 offset = sample_pixel_filter(options.filter, rng.next_2d());
+                                camera_rays[k] = camera.ray(corners[k] + Vec2(0.5f) + offset);
+                            }
+                            std::optional<SurfaceHit> hits[block_size];
+                            integrator.intersect8(camera_rays, lanes, hits);
+                            for (int k = 0; k < lanes; ++k) {
+                                SampleStream rng(options.sequence, *seeds[k], s);
                                 rng.seek(camera_pairs);
-                                Color c = integrator.radiance(rays[k], std::move(hits[k]), rng,
-                                                              counters);
-                                if (!film.add(pixel, c)) ++counters.nonfinite;
+                                Color c = integrator.radiance(camera_rays[k], std::move(hits[k]),
+                                                              rng, counters);
+                                if (!film.add(pixels[k], c)) ++counters.nonfinite;
                             }
                         }
                     }
@@ -466,9 +474,6 @@ PathResult render_path(const TraceScene& ts, const PathOptions& options) {
         // that the per-pass overhead does not matter.
         pass = options.pass_spp > 0 ? options.pass_spp
                                     : std::clamp(static_cast<int>(0.25 / per_spp), 1, 256);
-        // Passes that end on a multiple of 8 do not split a camera-ray packet (no lanes traced
-        // twice).
-        if (options.pass_spp <= 0 && pass >= 8) pass = (done + pass) / 8 * 8 - done;
         if (options.time_limit > 0.0) {
             int left = static_cast<int>((options.time_limit - elapsed) / per_spp);
             pass = std::clamp(left, 1, pass);

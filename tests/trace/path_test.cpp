@@ -275,9 +275,9 @@ TEST(PathTracer, SameSeedSameImageAtAnyThreadCount) {
 }
 
 TEST(PathTracer, SameImageForAnySplitIntoPasses) {
-    // Camera rays are traced in packets of eight samples; passes that start or end inside a
-    // packet must not change any sample (the packet is traced whole either way).
-    scene::Scene s = test::floor_and_area_light(12, 10);
+    // Samples are a function of their index only (camera rays are traced in packets of 4 x 2
+    // pixels at one sample index, whatever the passes): any split gives the same image.
+    scene::Scene s = test::floor_and_area_light(13, 10);  // partial blocks at the edges
     TraceScene ts(s);
     PathOptions o;
     o.spp = 13;
