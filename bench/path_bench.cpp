@@ -10,9 +10,11 @@
 // 1. Cycles renders 256 spp (../shared/peers/cycles/run.sh 256 256 SEED) REPS times, its RMSE
 //    against the reference (tests/data/cornell/cycles_cornell_256.exr, Cycles at 8192 spp)
 //    measured each time: the target error is the median of those.
-// 2. illum renders progressively in passes of 4 spp until its RMSE against the same reference
-//    is at or below the target: N spp. (Sample values are a pure function of the sample index,
-//    so N spp rendered in one go give exactly that image.)
+// 2. illum renders progressively in passes of 4 spp, seeds 1, 2 and 3, up to 400 spp: N is the
+//    first spp at which the mean of the three squared errors against the same reference is at
+//    or below the target's square (one seed's first crossing would be a lucky dip: its error
+//    wanders by several per cent between neighbouring multiples of 4). Sample values are a pure
+//    function of the sample index, so N spp rendered in one go give exactly those images.
 // 3. illum renders N spp REPS times, interleaved with Cycles' runs: time to Cycles' error.
 // Ratio: illum's median time over Cycles' median time for its 256 spp, render only (Cycles'
 // own CORNELL_TIME render=, illum's render_path) and whole process (Cycles' blender process
@@ -141,30 +143,46 @@ IllumRun run_illum(int spp, uint32_t seed, int threads, const image::Image& refe
     return out;
 }
 
-/// spp at which illum's progressive render first reaches `target` RMSE (passes of 4 spp).
-int spp_to_reach(double target, uint32_t seed, int threads, const image::Image& reference,
-                 double* reached) {
+/// The squared error against `reference` after every 4 spp of a progressive render with
+/// `seed`, up to `max_spp` (element k: 4 (k + 1) spp).
+std::vector<double> mse_curve(uint32_t seed, int max_spp, int threads,
+                              const image::Image& reference) {
     scene::Scene s = io::load_scene(source_dir / "examples/cornell/cornell.toml");
     trace::TraceScene ts(s);
     trace::PathOptions o;
-    o.spp = 8192;
+    o.spp = max_spp;
     o.seed = seed;
     o.max_depth = s.render.max_depth;
     o.threads = threads;
     o.pass_spp = 4;
-    volatile std::sig_atomic_t stop = 0;
-    o.stop = &stop;
-    int found = 0;
-    o.on_pass = [&](const trace::PathProgress& p, const trace::Film& film) {
+    std::vector<double> curve;
+    o.on_pass = [&](const trace::PathProgress&, const trace::Film& film) {
         double e = image::rmse(film.image(), reference);
-        if (e <= target && found == 0) {
-            found = p.spp_done;
-            *reached = e;
-            stop = 1;
-        }
+        curve.push_back(e * e);
     };
     trace::render_path(ts, o);
-    return found;
+    return curve;
+}
+
+/// The spp (a multiple of 4) at which illum's mean squared error over `seeds` seeds first
+/// reaches target^2, and that mean's root in *reached; 0 if not within max_spp. One seed's
+/// curve alone would stop at a lucky dip: at a few hundred spp its error wanders by several
+/// per cent from one multiple of 4 to the next (the nets of Sobol's powers of two).
+int spp_to_reach(double target, int seeds, int max_spp, int threads,
+                 const image::Image& reference, double* reached) {
+    std::vector<std::vector<double>> curves;
+    for (int k = 1; k <= seeds; ++k)
+        curves.push_back(mse_curve(static_cast<uint32_t>(k), max_spp, threads, reference));
+    for (size_t i = 0; i < curves[0].size(); ++i) {
+        double mean = 0.0;
+        for (const auto& c : curves) mean += c[i];
+        mean /= static_cast<double>(curves.size());
+        if (mean <= target * target) {
+            *reached = std::sqrt(mean);
+            return 4 * static_cast<int>(i + 1);
+        }
+    }
+    return 0;
 }
 
 /// Embree's raw rtcIntersect1 rate: random rays from random points inside the box in uniformly
@@ -303,12 +321,15 @@ int main(int argc, char** argv) {
     }
 
     double reached = 0.0;
-    int n = spp_to_reach(target, 1, threads, reference, &reached);
+    // The spp at which illum's error, the mean over three seeds, reaches the target.
+    constexpr int reach_seeds = 3, reach_max_spp = 400;
+    int n = spp_to_reach(target, reach_seeds, reach_max_spp, threads, reference, &reached);
     if (n == 0) {
-        std::printf("illum did not reach RMSE %.5f within 8192 spp\n", target);
+        std::printf("illum did not reach RMSE %.5f within %d spp\n", target, reach_max_spp);
         return 1;
     }
-    std::printf("  illum reaches RMSE %.5f (target %.5f) at %d spp\n", reached, target, n);
+    std::printf("  illum reaches RMSE %.5f (target %.5f; root of the mean MSE of seeds 1-%d) at "
+                "%d spp\n", reached, target, reach_seeds, n);
 
     std::vector<IllumRun> illum;
     for (int r = 0; r < reps; ++r) {

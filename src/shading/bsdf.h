@@ -223,6 +223,18 @@ struct Bsdf {
         x -= p_mirror;
         if (x < p_dielectric) return sample_dielectric(wo, x / p_dielectric);
         x -= p_dielectric;
+        if (p_diffuse == 1.0f) {
+            // Lambert alone (the commonest material): f = kd / pi and pdf = cos / pi, so the
+            // weight f cos / pdf is kd itself.
+            Vec3 wi = diffuse.sample_direction(wo, u);
+            BsdfSample s;
+            s.wi = wi;
+            s.pdf = std::abs(wi.z) * inv_pi;
+            if (!(s.pdf > 0.0f)) return std::nullopt;
+            s.f = diffuse.albedo * inv_pi;
+            s.weight = diffuse.albedo;
+            return s;
+        }
         float p_continuous = p_diffuse + p_glossy;
         if (p_continuous <= 0.0f) return std::nullopt;
         // x in [0, p_continuous): diffuse below p_diffuse, else glossy.

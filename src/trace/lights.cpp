@@ -112,6 +112,7 @@ LightSampler::LightSampler(const TraceScene& ts) {
         m_cdf[i] = static_cast<float>(running / total);
     }
     m_cdf.back() = 1.0f;
+    m_triangle_count = m_triangles.size();
 }
 
 float LightSampler::pdf(uint32_t object, uint32_t primitive, const Vec3& p,

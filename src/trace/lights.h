@@ -62,7 +62,14 @@ public:
     /// back to [0, 1) within the light's share, u is the point on it (so that one stratified 2D
     /// sample stays stratified over all emitters). Nothing when there are no lights, when p sees
     /// the back of the chosen area light, or when the light gives nothing at p.
-    std::optional<LightSample> sample(const Vec3& p, Vec2 u) const;
+    std::optional<LightSample> sample(const Vec3& p, Vec2 u) const {
+        LightSample s;
+        if (!sample(p, u, s)) return std::nullopt;
+        return s;
+    }
+    /// The same, into `out` (true when there is a sample; out is then fully set): what the
+    /// path tracer's inner loop calls, without the optional's copy.
+    bool sample(const Vec3& p, Vec2 u, LightSample& out) const;
 
     /// Whether hits on `object` are area lights that sample() can choose (for MIS).
     bool is_sampled_emitter(uint32_t object) const {
@@ -91,6 +98,7 @@ private:
     };
 
     std::vector<Triangle> m_triangles;
+    size_t m_triangle_count = 0;  ///< m_triangles.size(), kept for the hot loop
     std::vector<DeltaLight> m_deltas;
     std::vector<int64_t> m_first_triangle;  ///< per object: index of its first triangle, or -1
     /// Cumulative selection probabilities: triangles first, then delta lights; back() = 1.
@@ -100,65 +108,73 @@ private:
 };
 
 // Inline: called once per path vertex, in the path tracer's hot loop.
-inline std::optional<LightSample> LightSampler::sample(const Vec3& p, Vec2 u) const {
-    if (m_cdf.empty()) return std::nullopt;
+inline bool LightSampler::sample(const Vec3& p, Vec2 u, LightSample& s) const {
+    if (m_cdf.empty()) return false;
     // The light is chosen with u.x, which is then stretched back to [0, 1) inside the chosen
     // entry's interval: one stratified 2D sample stays stratified over all emitters together
     // (a quad's two triangles are not sampled independently). The entry is the number of
     // cumulative probabilities <= u.x: counted without branches for a few lights.
+    // (The last entry is 1 > u.x, so it is never counted.)
+    const size_t n = m_cdf.size();
     size_t i = 0;
-    if (m_cdf.size() <= 8) {
-        for (float c : m_cdf) i += c <= u.x ? 1 : 0;
+    if (n <= 4) {
+        if (n > 1) i += m_cdf[0] <= u.x ? 1 : 0;
+        if (n > 2) i += m_cdf[1] <= u.x ? 1 : 0;
+        if (n > 3) i += m_cdf[2] <= u.x ? 1 : 0;
     } else {
         i = static_cast<size_t>(std::upper_bound(m_cdf.begin(), m_cdf.end(), u.x) - m_cdf.begin());
+        i = std::min(i, n - 1);
     }
-    i = std::min(i, m_cdf.size() - 1);
     float p_select = m_probability[i];
-    if (!(p_select > 0.0f)) return std::nullopt;
+    if (!(p_select > 0.0f)) return false;
     float lo = i > 0 ? m_cdf[i - 1] : 0.0f;
     u.x = std::clamp((u.x - lo) * m_inv_probability[i], 0.0f, 0x1.fffffep-1f);
-    LightSample s;
-    if (i < m_triangles.size()) {
+    if (i < m_triangle_count) {
         const Triangle& tri = m_triangles[i];
         Vec2 b = square_to_uniform_triangle(u);
-        s.point = tri.p0 + b.x * tri.e1 + b.y * tri.e2;
-        s.normal = tri.normal;
-        Vec3 d = s.point - p;
+        Vec3 point = tri.p0 + b.x * tri.e1 + b.y * tri.e2;
+        Vec3 d = point - p;
         float dist2 = glm::dot(d, d);
-        if (!(dist2 > 0.0f)) return std::nullopt;
+        if (!(dist2 > 0.0f)) return false;
         float inv_distance = 1.0f / std::sqrt(dist2);
+        Vec3 wi = d * inv_distance;
+        float cos_light = -glm::dot(wi, tri.normal);
+        if (cos_light <= 0.0f) return false;  // the back side emits nothing
+        s.wi = wi;
         s.distance = dist2 * inv_distance;
-        s.wi = d * inv_distance;
-        float cos_light = -glm::dot(s.wi, tri.normal);
-        if (cos_light <= 0.0f) return std::nullopt;  // the back side emits nothing
+        s.li = tri.le;
         // Area density to solid angle: d^2 / cos.
         s.pdf = tri.pdf_area * dist2 / cos_light;
-        s.li = tri.le;
-        return s;
+        s.delta = false;
+        s.point = point;
+        s.normal = tri.normal;
+        return true;
     }
-    const DeltaLight& d = m_deltas[i - m_triangles.size()];
+    const DeltaLight& d = m_deltas[i - m_triangle_count];
     s.delta = true;
     s.pdf = p_select;
+    s.normal = Vec3(0.0f);
     if (d.directional) {
         s.wi = d.position;
         s.distance = std::numeric_limits<float>::infinity();
         s.li = d.intensity;
-        return s;
+        s.point = Vec3(0.0f);
+        return true;
     }
     Vec3 to_light = d.position - p;
     float dist2 = glm::dot(to_light, to_light);
-    if (!(dist2 > 0.0f)) return std::nullopt;
+    if (!(dist2 > 0.0f)) return false;
     s.distance = std::sqrt(dist2);
     s.wi = to_light / s.distance;
     s.point = d.position;
     float spot = 1.0f;
     if (d.spot) {
         float c = std::max(0.0f, -glm::dot(s.wi, d.spot_direction));
-        if (c < d.cos_cutoff) return std::nullopt;
+        if (c < d.cos_cutoff) return false;
         spot = std::pow(c, d.spot_exponent);
     }
     s.li = d.intensity * (spot / dist2);
-    return s;
+    return true;
 }
 
 }  // namespace illum::trace

@@ -164,7 +164,9 @@ public:
             if (use_light && bsdf->has_continuous()) {
                 rng.seek(base);
                 Vec2 u_light = rng.next_2d();
-                if (std::optional<LightSample> ls = m_lights.sample(hit->position, u_light)) {
+                LightSample light_sample;
+                if (m_lights.sample(hit->position, u_light, light_sample)) {
+                    const LightSample* ls = &light_sample;
                     const Vec3 wi = frame.to_local(ls->wi);
                     // Reflection only, on the geometric side wo is on (no light leaks through
                     // shading normals).
