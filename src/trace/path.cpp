@@ -65,6 +65,7 @@ public:
     Integrator(const TraceScene& ts, const PathOptions& options)
         : m_ts(ts), m_scene(ts.scene()), m_options(options), m_lights(ts) {
         m_rtc = ts.rtc_scene();
+        m_mask_all = rtc_ray_mask(Occluders::All);
         m_triangles.resize(ts.object_count());
         for (size_t o = 0; o < ts.object_count(); ++o) {
             const WorldMesh& m = ts.mesh(o);
@@ -82,10 +83,18 @@ public:
                 info[t].large = !(edge <= large_triangle);
             }
         }
+        m_meshes.resize(ts.object_count());
+        m_object_material.resize(ts.object_count());
+        for (size_t o = 0; o < ts.object_count(); ++o) {
+            m_meshes[o] = &ts.mesh(o);
+            m_object_material[o] = m_scene.objects[o].material;
+        }
         m_background = m_scene.image.background;
         m_bsdfs.reserve(m_scene.materials.size());
         for (const scene::Material& m : m_scene.materials) {
             m_bsdfs.push_back(shading::bsdf_from_material(m, m_scene.render.model));
+            m_emissive.push_back(m.emission.x > 0.0f || m.emission.y > 0.0f ||
+                                 m.emission.z > 0.0f || !is_finite(m.emission));
         }
         m_textures.resize(m_scene.objects.size());
         for (size_t o = 0; o < m_scene.objects.size(); ++o) {
@@ -123,8 +132,7 @@ public:
             }
             const scene::Material& material = m_scene.materials[hit->material];
             // Emission: front faces only.
-            if (hit->front_face && (material.emission.x > 0.0f || material.emission.y > 0.0f ||
-                                    material.emission.z > 0.0f || !is_finite(material.emission))) {
+            if (hit->front_face && m_emissive[hit->material]) {
                 bool sampled = use_light && m_lights.is_sampled_emitter(hit->object);
                 if (prev_delta || !sampled) {
                     l += beta * material.emission;
@@ -300,14 +308,14 @@ private:
         const std::vector<TriangleInfo>& info = m_triangles[object];
         if (info.empty() || info[primitive].large) return m_ts.intersect(ray);
         const TriangleInfo& tri = info[primitive];
-        const WorldMesh& m = m_ts.mesh(object);
+        const WorldMesh& m = *m_meshes[object];
         const uint32_t* idx = &m.indices[3 * static_cast<size_t>(primitive)];
         const float w = 1.0f - u - v;
         SurfaceHit h;
         h.t = t;
         h.object = object;
         h.primitive = primitive;
-        h.material = m_scene.objects[object].material;
+        h.material = m_object_material[object];
         h.barycentric = Vec3(w, u, v);
         const Vec3& p0 = m.positions[idx[0]];
         h.position = p0 + u * (m.positions[idx[1]] - p0) + v * (m.positions[idx[2]] - p0);
@@ -337,17 +345,37 @@ private:
             if (!(dist > 0.0f)) return false;
             shadow = Ray{origin, d / dist, 0.0f, dist};
         }
-        return m_ts.occluded(shadow, Occluders::All);
+        RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
+        RTCRay r;
+        r.org_x = shadow.origin.x;
+        r.org_y = shadow.origin.y;
+        r.org_z = shadow.origin.z;
+        r.dir_x = shadow.direction.x;
+        r.dir_y = shadow.direction.y;
+        r.dir_z = shadow.direction.z;
+        r.tnear = shadow.tmin;
+        r.tfar = shadow.tmax;
+        r.time = 0.0f;
+        r.mask = m_mask_all;  // what TraceScene::occluded(ray, Occluders::All) uses
+        r.id = 0;
+        r.flags = 0;
+        rtcOccluded1(m_rtc, &ctx, &r);
+        return r.tfar < 0.0f && std::isinf(r.tfar);
     }
 
     const TraceScene& m_ts;
     RTCScene m_rtc = nullptr;
+    unsigned m_mask_all = 0;
     std::vector<std::vector<TriangleInfo>> m_triangles;  ///< per object; empty for spheres
     const scene::Scene& m_scene;
     const PathOptions& m_options;
     LightSampler m_lights;
     Color m_background{0.0f};
     std::vector<shading::Bsdf> m_bsdfs;
+    std::vector<uint8_t> m_emissive;  ///< per material: emission > 0 (or not finite)
+    std::vector<const WorldMesh*> m_meshes;  ///< per object
+    std::vector<uint32_t> m_object_material;  ///< per object
     std::vector<ObjectTexture> m_textures;
 };
 
