@@ -373,6 +373,15 @@ int main(int argc, char** argv) {
         std::printf("ratio illum / cycles, time to Cycles' 256-spp error: render %.2f, whole "
                     "process %.2f (target <= 0.5)\n",
                     median(ir) / median(cr), median(iw) / median(cw));
+        // Each illum run against the Cycles run just before it: steadier than the ratio of
+        // medians when the machine's load drifts during the benchmark.
+        std::vector<double> pr, pw;
+        for (size_t k = 0; k < illum.size() && k < cycles.size(); ++k) {
+            pr.push_back(illum[k].render / cycles[k].render);
+            pw.push_back(illum[k].wall / cycles[k].wall);
+        }
+        std::printf("median of the paired ratios (each illum run / the Cycles run before it): "
+                    "render %.2f, whole process %.2f\n", median(pr), median(pw));
     }
     return 0;
 }
