@@ -304,13 +304,15 @@ private:
     /// from a table; spheres and very large triangles go through TraceScene::intersect (exact
     /// reprojection, double-precision barycentrics).
     std::optional<SurfaceHit> surface_hit(const Ray& ray, float t, uint32_t object,
-                                          uint32_t primitive, float u, float v) const {
+                                          uint32_t primitive, float hit_u,
+                                          float hit_v) const {
         const std::vector<TriangleInfo>& info = m_triangles[object];
         if (info.empty() || info[primitive].large) return m_ts.intersect(ray);
         const TriangleInfo& tri = info[primitive];
         const WorldMesh& m = *m_meshes[object];
         const uint32_t* idx = &m.indices[3 * static_cast<size_t>(primitive)];
-        const float w = 1.0f - u - v;
+        const Vec2 b = original_barycentrics(hit_u, hit_v);
+        const float u = b.x, v = b.y, w = 1.0f - u - v;
         SurfaceHit h;
         h.t = t;
         h.object = object;

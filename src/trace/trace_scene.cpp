@@ -215,7 +215,8 @@ struct TraceScene::Impl {
             // offset_ray_origin. Recompute them for the one hit triangle in double
             // (Moller-Trumbore) and interpolate: the position is then exact to the rounding of
             // the vertices.
-            double u = hit_u, v = hit_v;
+            const Vec2 b = original_barycentrics(hit_u, hit_v);
+            double u = b.x, v = b.y;
             {
                 DVec3 e1 = DVec3(p1) - DVec3(p0), e2 = DVec3(p2) - DVec3(p0);
                 DVec3 d = DVec3(ray.direction);
@@ -290,7 +291,7 @@ TraceScene::TraceScene(const scene::Scene& scene, const TraceSceneOptions& optio
     im.rtc_scene = rtcNewScene(im.device);
     im.check("rtcNewScene");
     rtcSetSceneBuildQuality(im.rtc_scene, RTC_BUILD_QUALITY_HIGH);
-    rtcSetSceneFlags(im.rtc_scene, RTC_SCENE_FLAG_ROBUST);
+    // No RTC_SCENE_FLAG_ROBUST: the triangles are enlarged instead (header, watertightness).
 
     const size_t n = scene.objects.size();
     im.meshes.resize(n);
@@ -390,9 +391,10 @@ TraceScene::TraceScene(const scene::Scene& scene, const TraceSceneOptions& optio
         }
         RTCGeometry geom = rtcNewGeometry(im.device, RTC_GEOMETRY_TYPE_TRIANGLE);
         im.check("rtcNewGeometry(triangle)");
+        // Three vertices per triangle: each triangle enlarged about its own centroid.
         auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(
             geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-            wm.positions.size()));
+            3 * wm.triangle_count()));
         auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
             geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
             wm.triangle_count()));
@@ -401,12 +403,19 @@ TraceScene::TraceScene(const scene::Scene& scene, const TraceSceneOptions& optio
             im.check("rtcSetNewGeometryBuffer");
             throw EmbreeError("rtcSetNewGeometryBuffer: no buffer");
         }
-        for (size_t v = 0; v < wm.positions.size(); ++v) {
-            vb[3 * v] = wm.positions[v].x;
-            vb[3 * v + 1] = wm.positions[v].y;
-            vb[3 * v + 2] = wm.positions[v].z;
+        for (size_t t = 0; t < wm.triangle_count(); ++t) {
+            const Vec3 p[3] = {wm.positions[wm.indices[3 * t]],
+                               wm.positions[wm.indices[3 * t + 1]],
+                               wm.positions[wm.indices[3 * t + 2]]};
+            const Vec3 centroid = (p[0] + p[1] + p[2]) * (1.0f / 3.0f);
+            for (size_t k = 0; k < 3; ++k) {
+                Vec3 q = centroid + (1.0f + triangle_expansion) * (p[k] - centroid);
+                vb[9 * t + 3 * k] = q.x;
+                vb[9 * t + 3 * k + 1] = q.y;
+                vb[9 * t + 3 * k + 2] = q.z;
+                ib[3 * t + k] = static_cast<unsigned>(3 * t + k);
+            }
         }
-        std::copy(wm.indices.begin(), wm.indices.end(), ib);
         if (im.transmissive[i] != 0) {
             rtcSetGeometryOccludedFilterFunction(geom, transmissive_occlusion_filter);
         }

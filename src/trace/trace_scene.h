@@ -15,6 +15,15 @@
 //     whoever wants triangles, e.g. sampling), but intersect() never reports it.
 //   - Embree's geometry ID of an object is its index in scene.objects; objects with no
 //     triangles (and no sphere) have no geometry.
+//   - Watertightness: Embree's fast triangle test (Moller-Trumbore) alone lets rays aimed at
+//     a shared edge slip between the two triangles now and then; Embree's robust mode
+//     (Pluecker tests) closes the gaps at 14-16 % of the path tracer's speed. Instead each
+//     triangle is handed to Embree enlarged about its centroid by triangle_expansion of its
+//     size, so that neighbours overlap by a sliver: no ray slips through an edge
+//     (TraceScene.RaysAimedAtEdgesOfAClosedBoxNeverSlipThrough), and silhouettes grow by that
+//     fraction (a few millionths: far below a pixel). Embree's barycentrics refer to the
+//     enlarged triangle; original_barycentrics maps them back (SurfaceHit's are the original
+//     triangle's). Embree's vertex buffer then holds three vertices per triangle.
 //
 // Thread safety: intersect(), occluded() and their packet forms may be called concurrently from
 // any number of threads (rtcIntersect1 / rtcOccluded1 / rtcIntersect8 / rtcOccluded8 on a
@@ -88,6 +97,17 @@ struct WorldSphere {
     Mat4 object_from_world{1.0f};
     float radius = 1.0f;
 };
+
+/// How much each triangle is enlarged about its centroid in Embree's copy (see the header).
+inline constexpr float triangle_expansion = 0x1p-18f;
+
+/// Embree's barycentric (u, v) of a hit on an enlarged triangle as the original triangle's:
+/// with the corners c + (1 + s)(p_k - c), a point's weights are b_k = (1 + s) b'_k - s / 3.
+inline Vec2 original_barycentrics(float u, float v) {
+    constexpr float scale = 1.0f + triangle_expansion;
+    constexpr float shift = triangle_expansion / 3.0f;
+    return {scale * u - shift, scale * v - shift};
+}
 
 /// Which surfaces block an occlusion (shadow) ray.
 enum class Occluders {

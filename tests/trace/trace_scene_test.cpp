@@ -250,10 +250,10 @@ TEST(TraceScene, NoLightLeaksThroughTouchingSurfaces) {
     }
 }
 
-// Watertightness (Embree's RTC_SCENE_FLAG_ROBUST): rays from inside a closed box aimed exactly
-// at its edges, where two faces meet at a right angle, always hit it. Without the flag Embree's
-// faster traversal let 0.5 % of these rays through (measured: 30,004 of 6 million), each a
-// light leak in a closed room; random directions missed none either way.
+// Watertightness (the enlarged triangles of trace_scene.h): rays from inside a closed box
+// aimed exactly at its edges, where two faces meet at a right angle or two triangles of a face
+// meet, always hit it. With the triangles as they are, Embree's fast triangle test lets about
+// 2 % of these rays through (4,085 of 200,000), each a light leak in a closed room.
 TEST(TraceScene, RaysAimedAtEdgesOfAClosedBoxNeverSlipThrough) {
     scene::Scene s;
     scene::Object box;
@@ -277,6 +277,42 @@ TEST(TraceScene, RaysAimedAtEdgesOfAClosedBoxNeverSlipThrough) {
         if (!ts.intersect(Ray{origin, glm::normalize(target - origin), 0.0f, 1e30f})) ++misses;
     }
     EXPECT_EQ(misses, 0) << "of " << rays;
+}
+
+// The same for a closed tessellated sphere (a mesh, not the analytic sphere): rays from inside
+// aimed at its vertices, where up to 64 triangles meet (the poles), and at its edges' midpoints,
+// hit it, and so do shadow rays from inside to points outside.
+TEST(TraceScene, RaysAimedAtVerticesAndEdgesOfAClosedMeshNeverSlipThrough) {
+    scene::Scene s;
+    scene::Object ball;
+    ball.shape = scene::ShapeKind::Mesh;
+    ball.mesh = scene::make_sphere(1.0f, 24, 64);
+    ball.scale = Vec3(2.1f, 1.3f, 1.7f);
+    ball.translate = Vec3(-0.4f, 0.9f, 0.2f);
+    s.objects = {ball};
+    s.materials = {scene::Material{}};
+    TraceScene ts(s);
+    const WorldMesh& m = ts.mesh(0);
+    const Vec3 centre = Vec3(ball.world_from_object() * Vec4(0.0f, 0.0f, 0.0f, 1.0f));
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+    int misses = 0, unblocked = 0, rays = 0;
+    for (size_t t = 0; t < m.triangle_count(); ++t) {
+        const Vec3 p0 = m.positions[m.indices[3 * t]], p1 = m.positions[m.indices[3 * t + 1]];
+        for (const Vec3& target : {p0, 0.5f * (p0 + p1)}) {
+            for (int k = 0; k < 4; ++k) {
+                Vec3 origin = centre + Vec3(u(rng), u(rng), u(rng));
+                Vec3 d = glm::normalize(target - origin);
+                ++rays;
+                if (!ts.intersect(Ray{origin, d, 0.0f, 1e30f})) ++misses;
+                if (!ts.occluded(Ray{origin, d, 0.0f, 2.0f * glm::length(target - origin)}))
+                    ++unblocked;
+            }
+        }
+    }
+    EXPECT_GT(rays, 10000);
+    EXPECT_EQ(misses, 0) << "of " << rays;
+    EXPECT_EQ(unblocked, 0) << "of " << rays;
 }
 
 TEST(TraceScene, OpaqueOccludersIgnoreTransmissiveSurfaces) {
