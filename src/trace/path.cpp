@@ -15,6 +15,7 @@
 #include "core/frame.h"
 #include "core/ray.h"
 #include "shading/bsdf.h"
+#include "trace/embree_rays.h"
 #include "trace/lights.h"
 
 namespace illum::trace {
@@ -243,25 +244,7 @@ public:
         ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
         alignas(32) int valid[8];
         alignas(32) RTCRayHit8 rh;
-        for (int i = 0; i < 8; ++i) {
-            const Ray& r = rays[i < count ? i : 0];
-            valid[i] = i < count ? -1 : 0;
-            rh.ray.org_x[i] = r.origin.x;
-            rh.ray.org_y[i] = r.origin.y;
-            rh.ray.org_z[i] = r.origin.z;
-            rh.ray.dir_x[i] = r.direction.x;
-            rh.ray.dir_y[i] = r.direction.y;
-            rh.ray.dir_z[i] = r.direction.z;
-            rh.ray.tnear[i] = r.tmin;
-            rh.ray.tfar[i] = r.tmax;
-            rh.ray.time[i] = 0.0f;
-            rh.ray.mask[i] = 0xFFFFFFFFu;
-            rh.ray.id[i] = 0;
-            rh.ray.flags[i] = 0;
-            rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-            rh.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
-            rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
-        }
+        to_rtc_hit8(rays, count, valid, rh);
         rtcIntersect8(valid, m_rtc, &ctx, &rh);
         for (int i = 0; i < count; ++i) {
             if (rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
@@ -278,22 +261,7 @@ private:
     std::optional<SurfaceHit> intersect(const Ray& ray) const {
         RTCIntersectContext ctx;
         rtcInitIntersectContext(&ctx);
-        RTCRayHit rh;
-        rh.ray.org_x = ray.origin.x;
-        rh.ray.org_y = ray.origin.y;
-        rh.ray.org_z = ray.origin.z;
-        rh.ray.dir_x = ray.direction.x;
-        rh.ray.dir_y = ray.direction.y;
-        rh.ray.dir_z = ray.direction.z;
-        rh.ray.tnear = ray.tmin;
-        rh.ray.tfar = ray.tmax;
-        rh.ray.time = 0.0f;
-        rh.ray.mask = 0xFFFFFFFFu;
-        rh.ray.id = 0;
-        rh.ray.flags = 0;
-        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        RTCRayHit rh = to_rtc_hit(ray);
         rtcIntersect1(m_rtc, &ctx, &rh);
         if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
         return surface_hit(ray, rh.ray.tfar, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v);
@@ -349,21 +317,9 @@ private:
         }
         RTCIntersectContext ctx;
         rtcInitIntersectContext(&ctx);
-        RTCRay r;
-        r.org_x = shadow.origin.x;
-        r.org_y = shadow.origin.y;
-        r.org_z = shadow.origin.z;
-        r.dir_x = shadow.direction.x;
-        r.dir_y = shadow.direction.y;
-        r.dir_z = shadow.direction.z;
-        r.tnear = shadow.tmin;
-        r.tfar = shadow.tmax;
-        r.time = 0.0f;
-        r.mask = m_mask_all;  // what TraceScene::occluded(ray, Occluders::All) uses
-        r.id = 0;
-        r.flags = 0;
+        RTCRay r = to_rtc(shadow, m_mask_all);  // as TraceScene::occluded(ray, Occluders::All)
         rtcOccluded1(m_rtc, &ctx, &r);
-        return r.tfar < 0.0f && std::isinf(r.tfar);
+        return rtc_occluded(r.tfar);
     }
 
     const TraceScene& m_ts;

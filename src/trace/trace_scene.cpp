@@ -8,6 +8,8 @@
 #include <limits>
 #include <mutex>
 
+#include "trace/embree_rays.h"
+
 namespace illum::trace {
 
 namespace {
@@ -445,19 +447,6 @@ RTCScene TraceScene::rtc_scene() const { return m_impl->rtc_scene; }
 
 namespace {
 
-RTCRay to_rtc(const Ray& ray) {
-    RTCRay r;
-    r.org_x = ray.origin.x, r.org_y = ray.origin.y, r.org_z = ray.origin.z;
-    r.dir_x = ray.direction.x, r.dir_y = ray.direction.y, r.dir_z = ray.direction.z;
-    r.tnear = ray.tmin;
-    r.tfar = ray.tmax;
-    r.time = 0.0f;
-    r.mask = 0xFFFFFFFFu;
-    r.id = 0;
-    r.flags = 0;
-    return r;
-}
-
 }  // namespace
 
 std::optional<SurfaceHit> TraceScene::intersect(const Ray& ray) const {
@@ -467,11 +456,7 @@ std::optional<SurfaceHit> TraceScene::intersect(const Ray& ray) const {
 std::optional<SurfaceHit> TraceScene::intersect(const Ray& ray, HitUv uv) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
-    RTCRayHit rh;
-    rh.ray = to_rtc(ray);
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    RTCRayHit rh = to_rtc_hit(ray);
     rtcIntersect1(m_impl->rtc_scene, &ctx, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
     return m_impl->surface_hit(ray, rh.ray.tfar, rh.hit.geomID, rh.hit.primID, rh.hit.u,
@@ -487,22 +472,7 @@ void TraceScene::intersect8(const Ray* rays, int count, std::optional<SurfaceHit
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     alignas(32) int valid[8];
     alignas(32) RTCRayHit8 rh;
-    for (int i = 0; i < 8; ++i) {
-        valid[i] = i < count ? -1 : 0;
-        const Ray& r = rays[i < count ? i : 0];
-        rh.ray.org_x[i] = r.origin.x, rh.ray.org_y[i] = r.origin.y, rh.ray.org_z[i] = r.origin.z;
-        rh.ray.dir_x[i] = r.direction.x, rh.ray.dir_y[i] = r.direction.y,
-        rh.ray.dir_z[i] = r.direction.z;
-        rh.ray.tnear[i] = r.tmin;
-        rh.ray.tfar[i] = r.tmax;
-        rh.ray.time[i] = 0.0f;
-        rh.ray.mask[i] = 0xFFFFFFFFu;
-        rh.ray.id[i] = 0;
-        rh.ray.flags[i] = 0;
-        rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
-    }
+    to_rtc_hit8(rays, count, valid, rh);
     rtcIntersect8(valid, m_impl->rtc_scene, &ctx, &rh);
     for (int i = 0; i < count; ++i) {
         if (rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
@@ -524,20 +494,9 @@ void TraceScene::occluded8(const Ray* rays, int count, bool* occluded,
     const unsigned mask = rtc_ray_mask(occluders);
     alignas(32) int valid[8];
     alignas(32) RTCRay8 r8;
-    for (int i = 0; i < 8; ++i) {
-        valid[i] = i < count ? -1 : 0;
-        const Ray& r = rays[i < count ? i : 0];
-        r8.org_x[i] = r.origin.x, r8.org_y[i] = r.origin.y, r8.org_z[i] = r.origin.z;
-        r8.dir_x[i] = r.direction.x, r8.dir_y[i] = r.direction.y, r8.dir_z[i] = r.direction.z;
-        r8.tnear[i] = r.tmin;
-        r8.tfar[i] = r.tmax;
-        r8.time[i] = 0.0f;
-        r8.mask[i] = mask;
-        r8.id[i] = 0;
-        r8.flags[i] = 0;
-    }
+    to_rtc8(rays, count, mask, valid, r8);
     rtcOccluded8(valid, m_impl->rtc_scene, &ctx, &r8);
-    for (int i = 0; i < count; ++i) occluded[i] = r8.tfar[i] < 0.0f && std::isinf(r8.tfar[i]);
+    for (int i = 0; i < count; ++i) occluded[i] = rtc_occluded(r8.tfar[i]);
 }
 
 unsigned rtc_ray_mask(Occluders occluders) {
@@ -547,10 +506,9 @@ unsigned rtc_ray_mask(Occluders occluders) {
 bool TraceScene::occluded(const Ray& ray, Occluders occluders) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
-    RTCRay r = to_rtc(ray);
-    r.mask = rtc_ray_mask(occluders);
+    RTCRay r = to_rtc(ray, rtc_ray_mask(occluders));
     rtcOccluded1(m_impl->rtc_scene, &ctx, &r);
-    return r.tfar < 0.0f && std::isinf(r.tfar);
+    return rtc_occluded(r.tfar);
 }
 
 CameraRays::CameraRays(const scene::Camera& camera, int width, int height) {
