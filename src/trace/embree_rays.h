@@ -61,6 +61,17 @@ inline void to_rtc_hit8(const Ray* rays, int count, int* valid, RTCRayHit8& rh) 
     }
 }
 
+/// rtcIntersect8 on rays[0..count) (count <= 8) as one coherent packet; the hits are in `rh`
+/// (which must be 32-byte aligned), lanes past count untouched.
+inline void rtc_intersect8(RTCScene scene, const Ray* rays, int count, RTCRayHit8& rh) {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    alignas(32) int valid[8];
+    to_rtc_hit8(rays, count, valid, rh);
+    rtcIntersect8(valid, scene, &ctx, &rh);
+}
+
 /// Whether rtcOccluded found a hit: it sets tfar to -infinity.
 inline bool rtc_occluded(float tfar) { return tfar < 0.0f && std::isinf(tfar); }
 

@@ -62,13 +62,8 @@ public:
     /// back to [0, 1) within the light's share, u is the point on it (so that one stratified 2D
     /// sample stays stratified over all emitters). Nothing when there are no lights, when p sees
     /// the back of the chosen area light, or when the light gives nothing at p.
-    std::optional<LightSample> sample(const Vec3& p, Vec2 u) const {
-        LightSample s;
-        if (!sample(p, u, s)) return std::nullopt;
-        return s;
-    }
-    /// The same, into `out` (true when there is a sample; out is then fully set): what the
-    /// path tracer's inner loop calls, without the optional's copy.
+    /// The sample goes into `out` (fully set when the result is true; no optional to copy in
+    /// the path tracer's inner loop).
     bool sample(const Vec3& p, Vec2 u, LightSample& out) const;
 
     /// Whether hits on `object` are area lights that sample() can choose (for MIS).

@@ -68,8 +68,12 @@ public:
         m_rtc = ts.rtc_scene();
         m_mask_all = rtc_ray_mask(Occluders::All);
         m_triangles.resize(ts.object_count());
+        m_meshes.resize(ts.object_count());
+        m_object_material.resize(ts.object_count());
         for (size_t o = 0; o < ts.object_count(); ++o) {
             const WorldMesh& m = ts.mesh(o);
+            m_meshes[o] = &m;
+            m_object_material[o] = m_scene.objects[o].material;
             if (ts.sphere(o) != nullptr) continue;
             std::vector<TriangleInfo>& info = m_triangles[o];
             info.resize(m.triangle_count());
@@ -83,12 +87,6 @@ public:
                 info[t].normal = len > 0.0f && std::isfinite(len) ? c / len : Vec3(0, 0, 1);
                 info[t].large = !(edge <= large_triangle);
             }
-        }
-        m_meshes.resize(ts.object_count());
-        m_object_material.resize(ts.object_count());
-        for (size_t o = 0; o < ts.object_count(); ++o) {
-            m_meshes[o] = &ts.mesh(o);
-            m_object_material[o] = m_scene.objects[o].material;
         }
         m_background = m_scene.image.background;
         m_bsdfs.reserve(m_scene.materials.size());
@@ -239,13 +237,8 @@ public:
     /// coherent packet (camera rays of neighbouring pixels: about twice Embree's single-ray
     /// rate).
     void intersect8(const Ray* rays, int count, std::optional<SurfaceHit>* hits) const {
-        RTCIntersectContext ctx;
-        rtcInitIntersectContext(&ctx);
-        ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-        alignas(32) int valid[8];
         alignas(32) RTCRayHit8 rh;
-        to_rtc_hit8(rays, count, valid, rh);
-        rtcIntersect8(valid, m_rtc, &ctx, &rh);
+        rtc_intersect8(m_rtc, rays, count, rh);
         for (int i = 0; i < count; ++i) {
             if (rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
                 hits[i].reset();

@@ -467,13 +467,8 @@ void TraceScene::intersect8(const Ray* rays, int count, std::optional<SurfaceHit
                             HitUv uv) const {
     if (count <= 0) return;
     if (count > 8) throw std::invalid_argument("TraceScene::intersect8: more than 8 rays");
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
-    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    alignas(32) int valid[8];
     alignas(32) RTCRayHit8 rh;
-    to_rtc_hit8(rays, count, valid, rh);
-    rtcIntersect8(valid, m_impl->rtc_scene, &ctx, &rh);
+    rtc_intersect8(m_impl->rtc_scene, rays, count, rh);
     for (int i = 0; i < count; ++i) {
         if (rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
             hits[i].reset();
