@@ -136,6 +136,17 @@ scene::Scene load_scene_with_overrides(const std::filesystem::path& path,
     return scene;
 }
 
+void prepare_output_folder(const std::filesystem::path& out) {
+    std::filesystem::path parent = out.parent_path();
+    if (parent.empty()) return;
+    std::error_code ec;
+    std::filesystem::create_directories(parent, ec);
+    if (ec) {
+        throw IoError(fmt::format("cannot create the folder '{}' for '{}': {}", parent.string(),
+                                  out.string(), ec.message()));
+    }
+}
+
 raster::RasterOptions raster_options(const SceneOverrides& o) {
     raster::RasterOptions options;
     options.aa = o.aa;

@@ -55,4 +55,8 @@ scene::Scene load_scene_with_overrides(const std::filesystem::path& path,
 
 raster::RasterOptions raster_options(const SceneOverrides& overrides);
 
+/// Makes `out`'s missing parent folders (as `mkdir -p`), before any render time is spent, so
+/// that `-o renders/new/x.png` works. Throws IoError naming the folder and the reason.
+void prepare_output_folder(const std::filesystem::path& out);
+
 }  // namespace illum::cli

@@ -158,6 +158,7 @@ void run_compare(const CompareArgs& args) {
                                     ? std::filesystem::path(scene_path.stem().string() +
                                                             "-compare.png")
                                     : std::filesystem::path(args.output);
+    prepare_output_folder(out);
     // Before rendering, so that a missing or broken font fails fast.
     image::Font font(io::load_font(args.font));
 

@@ -11,6 +11,7 @@
 #include "commands.h"
 #include "common.h"
 #include "core/error.h"
+#include "interrupt.h"
 
 int main(int argc, char** argv) {
     using namespace illum::cli;
@@ -52,6 +53,9 @@ int main(int argc, char** argv) {
             if (c.app->parsed()) c.run();
         }
         return exit_ok;
+    } catch (const Interrupted& e) {
+        fmt::print(stderr, "illum: {}\n", e.what());
+        return exit_interrupted;
     } catch (const UsageError& e) {
         fmt::print(stderr, "illum: usage error: {}\nRun with --help for more information.\n",
                    e.what());

@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "common.h"
+#include "interrupt.h"
 #include "image/tonemap.h"
 #include "io/image_io.h"
 #include "trace/path.h"
@@ -17,14 +18,6 @@
 namespace illum::cli {
 
 namespace {
-
-volatile std::sig_atomic_t g_stop = 0;
-
-extern "C" void on_sigint(int) {
-    g_stop = 1;
-    // A second Ctrl-C kills the process as usual.
-    std::signal(SIGINT, SIG_DFL);
-}
 
 std::string lower_ext(const std::filesystem::path& p) {
     std::string e = p.extension().string();
@@ -104,7 +97,8 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
     options.sequence = o.sampler == "independent" ? SampleSequence::Independent
                                                   : SampleSequence::Sobol;
     options.threads = threads;
-    options.stop = &g_stop;
+    InterruptGuard interrupt;
+    options.stop = InterruptGuard::flag();
 
     const bool tty = ::isatty(::fileno(stderr)) != 0;
     auto last_write = clock::now();
@@ -138,16 +132,7 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
         }
     };
 
-    g_stop = 0;
-    auto previous = std::signal(SIGINT, on_sigint);
-    trace::PathResult result;
-    try {
-        result = trace::render_path(ts, options);
-    } catch (...) {
-        std::signal(SIGINT, previous);
-        throw;
-    }
-    std::signal(SIGINT, previous);
+    trace::PathResult result = trace::render_path(ts, options);
     if (printed_bar) fmt::print(stderr, "\n");
 
     write_output(result.film.image(), out, scene, o);
@@ -159,10 +144,20 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
     fmt::print(stderr,
                "illum: path tracer: {} spp{}, {} paths/s, {} rays/s, {:.3f} s, seed {}, filter "
                "{}, max_depth {}\n",
-               s.spp, s.stopped ? " (stopped by Ctrl-C)" : s.timed_out ? " (time limit)" : "",
+               s.spp,
+               s.stopped     ? fmt::format(" (stopped by {})",
+                                           signal_name(InterruptGuard::signal_number()))
+               : s.timed_out ? std::string(" (time limit)")
+                             : std::string(),
                format_count(static_cast<double>(s.paths) / std::max(s.seconds, 1e-9)),
                format_count(static_cast<double>(s.rays) / std::max(s.seconds, 1e-9)), s.seconds,
                o.seed, o.filter, options.max_depth);
+    if (s.stopped) {
+        throw Interrupted(fmt::format("interrupted by {}: wrote {} with the {} whole samples per "
+                                      "pixel done",
+                                      signal_name(InterruptGuard::signal_number()), out.string(),
+                                      s.spp));
+    }
 }
 
 }  // namespace illum::cli

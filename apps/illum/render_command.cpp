@@ -43,6 +43,7 @@ void run_render(const RenderArgs& args) {
         args.output.empty()
             ? std::filesystem::path(args.scene_file).stem().concat(".png")
             : std::filesystem::path(args.output);
+    prepare_output_folder(out);
 
     if (args.renderer == "path") {
         // Progressive: writes checkpoints and the final image itself (path_render.cpp).
@@ -93,8 +94,10 @@ Command add_render_command(CLI::App& parent) {
     add_path_options(*cmd, args->path);
     cmd->footer(
         "Flags override the scene file. The image is written to a temporary file and renamed, "
-        "so a failed render never leaves a broken or clobbered output.\n"
-        "Exit codes: 0 success, 1 bad scene file or I/O error, 2 bad usage.");
+        "so a failed render never leaves a broken or clobbered output. Missing parent folders "
+        "of -o are created.\n"
+        "Exit codes: 0 success, 1 bad scene file or I/O error, 2 bad usage, 3 interrupted "
+        "(SIGINT or SIGTERM; the whole samples done so far were written).");
     return {cmd, [args] { run_render(*args); }};
 }
 
