@@ -233,11 +233,20 @@ TEST_F(IllumCli, FailedRenderDoesNotClobberAnExistingOutput) {
     EXPECT_EQ(read_file(dir() / "out.xyz"), "precious");
 }
 
-TEST_F(IllumCli, UnwritableOutputExitsOne) {
+TEST_F(IllumCli, MissingOutputFoldersAreCreated) {
     scene("wall.toml", plane_scene);
-    RunResult r = run("render wall.toml -o no/such/folder/out.png");
+    RunResult r = run("render wall.toml -o new/sub/folder/out.png");
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(fs::is_regular_file(dir() / "new/sub/folder/out.png"));
+}
+
+TEST_F(IllumCli, UnwritableOutputExitsOne) {
+    // A folder that cannot be made (a regular file is in its way; permissions do not stop root).
+    scene("wall.toml", plane_scene);
+    scene("blocker", "not a folder");
+    RunResult r = run("render wall.toml -o blocker/out.png");
     EXPECT_EQ(r.code, 1);
-    EXPECT_NE(r.err.find("out.png"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("blocker/out.png"), std::string::npos) << r.err;
 }
 
 TEST_F(IllumCli, UsageErrorsExitTwo) {
