@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "interrupt.h"
 #include "core/error.h"
 #include "image/metrics.h"
 #include "image/sheet.h"
@@ -232,9 +233,18 @@ void run_compare(const CompareArgs& args) {
     const image::Transfer transfer = transfer_of(encoding);
     raster::Rasterizer rasterizer;
     auto render_start = clock::now();
+    // Ctrl-C or SIGTERM stops the renders; the sheet is not written.
+    InterruptGuard interrupt;
+    raster::RasterOptions options = raster_options(o);
+    options.stop = InterruptGuard::flag();
     for (Cell& cell : cells) {
-        cell.image = reencode(rasterizer.render(cell.scene, raster_options(o)),
+        cell.image = reencode(rasterizer.render(cell.scene, options),
                               transfer_of(cell.scene.image.encoding), transfer);
+        if (InterruptGuard::signal_number() != 0) {
+            throw Interrupted(fmt::format("interrupted by {} before the sheet was complete; "
+                                          "nothing written",
+                                          signal_name(InterruptGuard::signal_number())));
+        }
     }
     auto render_end = clock::now();
 
@@ -337,7 +347,8 @@ Command add_compare_command(CLI::App& parent) {
         "Example: illum compare examples/lecture/phong.toml --vary shading=flat,gouraud,phong "
         "-o sheet.png\n"
         "Flags override the scene file; --vary overrides them. Exit codes: 0 success, 1 bad "
-        "scene file, bad value or I/O error, 2 bad usage.");
+        "scene file, bad value or I/O error, 2 bad usage, 3 interrupted (SIGINT or SIGTERM; "
+        "nothing written).");
     return {cmd, [args] { run_compare(*args); }};
 }
 

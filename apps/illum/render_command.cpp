@@ -12,6 +12,7 @@
 #include <string>
 
 #include "commands.h"
+#include "interrupt.h"
 #include "io/image_io.h"
 #include "path_render.h"
 #include "raster/rasterizer.h"
@@ -52,10 +53,24 @@ void run_render(const RenderArgs& args) {
     }
     auto render_start = clock::now();
     image::Image img;
+    // Not progressive: an interrupted render has no whole image, so it writes nothing and any
+    // existing file at `out` stays as it was. A signal during the write lets it finish.
+    InterruptGuard interrupt;
     if (args.renderer == "whitted") {
-        img = trace::render_whitted(scene, {args.overrides.threads, args.overrides.aa});
+        trace::WhittedOptions options;
+        options.threads = args.overrides.threads;
+        options.aa = args.overrides.aa;
+        options.stop = InterruptGuard::flag();
+        img = trace::render_whitted(scene, options);
     } else {
-        img = raster::render(scene, raster_options(args.overrides));
+        raster::RasterOptions options = raster_options(args.overrides);
+        options.stop = InterruptGuard::flag();
+        img = raster::render(scene, options);
+    }
+    if (InterruptGuard::signal_number() != 0) {
+        throw Interrupted(fmt::format("interrupted by {} before the image was complete; nothing "
+                                      "written",
+                                      signal_name(InterruptGuard::signal_number())));
     }
     auto render_end = clock::now();
     // Atomic: a failure here leaves any existing file at `out` untouched.
@@ -97,7 +112,8 @@ Command add_render_command(CLI::App& parent) {
         "so a failed render never leaves a broken or clobbered output. Missing parent folders "
         "of -o are created.\n"
         "Exit codes: 0 success, 1 bad scene file or I/O error, 2 bad usage, 3 interrupted "
-        "(SIGINT or SIGTERM; the whole samples done so far were written).");
+        "(SIGINT or SIGTERM; the path tracer writes the whole samples done so far, the "
+        "rasterizer and the Whitted tracer write nothing).");
     return {cmd, [args] { run_render(*args); }};
 }
 

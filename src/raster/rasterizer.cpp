@@ -785,13 +785,15 @@ void Rasterizer::render_into(const scene::Scene& scene, const RasterOptions& opt
     LightingContext ctx = LightingContext::from_scene(scene);
     image::Image& target = aa == 1 ? out : m_impl->supersampled;
     if (target.width != width || target.height != height) target = image::Image(width, height);
+    auto stopped = [&] { return options.stop != nullptr && *options.stop != 0; };
     m_impl->in_arena(options.threads, [&] {
         m_impl->prepare(scene, width, height, ctx);
+        if (stopped()) return;
         tbb::parallel_for(0, m_impl->frame.tiles_x * m_impl->frame.tiles_y, [&](int tile) {
-            m_impl->tile_stage(scene, ctx, tile, &target, false);
+            if (!stopped()) m_impl->tile_stage(scene, ctx, tile, &target, false);
         });
     });
-    if (aa != 1) out = image::downsample_box(target, aa);
+    if (aa != 1 && !stopped()) out = image::downsample_box(target, aa);
 }
 
 image::Image Rasterizer::render(const scene::Scene& scene, const RasterOptions& options) {

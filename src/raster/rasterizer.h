@@ -10,6 +10,7 @@
 // count, the image is the same at any thread count.
 #pragma once
 
+#include <csignal>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -23,6 +24,9 @@ namespace illum::raster {
 struct RasterOptions {
     int threads = 0;  ///< worker threads; 0 = all cores
     int aa = 1;       ///< N x N samples per pixel, box-filtered; >= 1
+    /// Polled after the triangle set-up and before each screen tile: once non-zero (a signal
+    /// handler's flag), the render returns early and its image is incomplete, to be dropped.
+    const volatile std::sig_atomic_t* stop = nullptr;
 };
 
 /// What covers one pixel (its centre), as the rasterizer saw it.

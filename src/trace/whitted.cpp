@@ -26,13 +26,18 @@ struct Context {
     shading::LightingSettings settings;
     std::vector<shading::PreparedLight> lights;
     int max_depth = 10;
+    WhittedLimits limits;
     /// Per material: ambient, diffuse and specular all zero (and finite lights), so that every
     /// light term of shading::light_term is exactly zero: shading reduces to the emission.
     std::vector<uint8_t> unlit_material;
 
-    explicit Context(const TraceScene& t)
+    Context(const TraceScene& t, const WhittedLimits& l)
         : ts(t), scene(t.scene()), lights(shading::prepare_lights(t.scene().lights)),
-          max_depth(t.scene().render.max_depth) {
+          max_depth(t.scene().render.max_depth), limits(l) {
+        if (!(l.min_weight >= 0.0f && std::isfinite(l.min_weight)) || l.ray_budget < 0) {
+            throw std::invalid_argument(
+                "Whitted limits: min_weight must be finite and >= 0, ray_budget >= 0");
+        }
         settings.model = scene.render.model;
         settings.global_ambient = scene.render.global_ambient;
         auto finite = [](const Color& x) {
@@ -65,10 +70,13 @@ struct Context {
     }
 };
 
-/// One task's ray counts (rays actually traced), and its ray log when the caller asked for one.
+/// One task's ray counts (rays actually traced) and pruned child rays, and its ray log when the
+/// caller asked for one.
 struct Counters {
     uint64_t secondary = 0;
     uint64_t shadow = 0;
+    uint64_t pruned_weight = 0, pruned_budget = 0;
+    int rays_left = 0;  ///< the current sample's budget (radiance(); radiance8 keeps one a lane)
     WhittedRayLog* log = nullptr;
 
     void traced_secondary(const Ray& r) {
@@ -110,16 +118,44 @@ bool light_visible(const Context& c, const Vec3& p, const Vec3& ng,
 Color radiance(const Context& c, const Ray& ray, int segment, Counters& counters,
                std::vector<WhittedNode>* record, Color weight, const char* kind);
 
-/// The radiance of a reflected or refracted ray leaving p in direction dir.
+/// Whether a child ray within max_depth whose weight (its factor in the pixel) is `weight` is
+/// traced, by the header's pruning rule; when it is, it spends one of its sample's rays_left.
+/// Both children of a hit are decided, reflected first, before either is traced.
+WhittedPrune prune(const Context& c, const Color& weight, int& rays_left, Counters& counters) {
+    if (!(std::max({weight.x, weight.y, weight.z}) >= c.limits.min_weight)) {
+        ++counters.pruned_weight;
+        return WhittedPrune::Weight;
+    }
+    if (rays_left <= 0) {
+        ++counters.pruned_budget;
+        return WhittedPrune::Budget;
+    }
+    --rays_left;
+    return WhittedPrune::None;
+}
+
+/// The radiance of a reflected or refracted ray leaving p in direction dir (black when pruned).
 Color trace_child(const Context& c, const Vec3& p, const Vec3& ng, const Vec3& dir, int segment,
                   Counters& counters, std::vector<WhittedNode>* record, Color weight,
-                  const char* kind, int& child_index) {
+                  const char* kind, WhittedPrune pruned, int& child_index) {
     Ray r;
     r.origin = offset_ray_origin(p, ng, dir);
     r.direction = dir;
-    if (segment + 1 <= c.max_depth) counters.traced_secondary(r);  // else black, not traced
     bool keep = record != nullptr && segment + 1 <= max_explained_segments;
     if (keep) child_index = static_cast<int>(record->size());
+    if (pruned != WhittedPrune::None) {
+        if (keep) {
+            WhittedNode n;
+            n.segment = segment + 1;
+            n.kind = kind;
+            n.weight = weight;
+            n.ray = r;
+            n.pruned = pruned;
+            record->push_back(std::move(n));
+        }
+        return Color(0.0f);
+    }
+    if (segment + 1 <= c.max_depth) counters.traced_secondary(r);  // else black, not traced
     return radiance(c, r, segment + 1, counters, keep ? record : nullptr, weight, kind);
 }
 
@@ -216,15 +252,24 @@ Color finish_hit(const Context& c, const Ray& ray, int segment, const SurfaceHit
     Color result = local;
     int reflected_child = -1, refracted_child = -1;
     Color reflected(0.0f), refracted(0.0f);
+    // Both children decided before either is traced, as radiance8 does.
+    const bool within = segment + 1 <= c.max_depth;
+    const Color reflected_w = weight * reflected_weight, refracted_w = weight * refracted_weight;
+    const WhittedPrune reflected_pruned = b.reflects && within
+                                              ? prune(c, reflected_w, counters.rays_left, counters)
+                                              : WhittedPrune::None;
+    const WhittedPrune refracted_pruned = b.refracts && within
+                                              ? prune(c, refracted_w, counters.rays_left, counters)
+                                              : WhittedPrune::None;
     if (b.reflects) {
         reflected = trace_child(c, h.position, ng, b.reflected_dir, segment, counters, record,
-                                weight * reflected_weight, "reflected", reflected_child);
-        result += reflected_weight * reflected;
+                                reflected_w, "reflected", reflected_pruned, reflected_child);
+        if (reflected_pruned == WhittedPrune::None) result += reflected_weight * reflected;
     }
     if (b.refracts) {
         refracted = trace_child(c, h.position, ng, b.refracted_dir, segment, counters, record,
-                                weight * refracted_weight, "refracted", refracted_child);
-        result += refracted_weight * refracted;
+                                refracted_w, "refracted", refracted_pruned, refracted_child);
+        if (refracted_pruned == WhittedPrune::None) result += refracted_weight * refracted;
     }
 
     if (record != nullptr) {
@@ -253,6 +298,8 @@ Color finish_hit(const Context& c, const Ray& ray, int segment, const SurfaceHit
         rec.refracted_weight = tir ? Color(0.0f) : refracted_weight;
         rec.reflected_child = reflected_child;
         rec.refracted_child = refracted_child;
+        rec.reflected_pruned = reflected_pruned;
+        rec.refracted_pruned = refracted_pruned;
         rec.reflected = reflected;
         rec.refracted = refracted;
         rec.radiance = result;
@@ -320,11 +367,14 @@ struct PacketScratch {
 /// pixels): one rtcIntersect8 for the rays, one rtcOccluded8 per light for their shadow rays,
 /// then the reflected rays of all lanes as one packet and the refracted rays as another, and
 /// so on down the tree. Each lane's arithmetic is radiance()'s: the same light terms summed in
-/// shade_split_shadowed's order with the same shadow tests, the same bounce; lanes are
-/// independent, so only the grouping of the queries differs. A single ray takes the one-ray
-/// queries (a packet of one gains nothing).
-void radiance8(const Context& c, const Ray* rays, int count, int segment, Color* out,
-               Counters& counters, PacketScratch& scratch) {
+/// shade_split_shadowed's order with the same shadow tests, the same bounce, the same pruning;
+/// lanes are independent, so only the grouping of the queries differs. A single ray takes the
+/// one-ray queries (a packet of one gains nothing). Ray i has weight weights[i] and belongs to
+/// camera sample samples[i], whose budget is rays_left[samples[i]] (a packet holds at most one
+/// ray of each sample: each ray has at most one reflected and one refracted child).
+void radiance8(const Context& c, const Ray* rays, const Color* weights, const int* samples,
+               int count, int segment, Color* out, Counters& counters, PacketScratch& scratch,
+               int* rays_left) {
     if (count <= 0) return;
     if (segment > c.max_depth) {
         for (int i = 0; i < count; ++i) out[i] = Color(0.0f);
@@ -388,7 +438,10 @@ void radiance8(const Context& c, const Ray* rays, int count, int segment, Color*
     Color reflected_weight[8], refracted_weight[8];  // per lane (uninitialised: no zeroing)
     Ray reflected_rays[8], refracted_rays[8];
     int reflected_lane[8], refracted_lane[8];
+    Color reflected_w[8], refracted_w[8];  // per child: its weight in the pixel
+    int reflected_sample[8], refracted_sample[8];
     int n_reflected = 0, n_refracted = 0;
+    const bool within = segment + 1 <= c.max_depth;
     for (int i = 0; i < count; ++i) {
         if (!hits[i]) {
             out[i] = c.scene.image.background;
@@ -422,32 +475,45 @@ void radiance8(const Context& c, const Ray* rays, int count, int segment, Color*
         out[i] = b.local;
         reflected_weight[i] = b.reflected_weight;
         refracted_weight[i] = b.refracted_weight;
-        // Child rays as trace_child makes them.
-        if (b.reflects) {
+        // Child rays as finish_hit decides and trace_child makes them: a pruned one adds
+        // nothing.
+        const Color wr = weights[i] * b.reflected_weight, wt = weights[i] * b.refracted_weight;
+        int& left = rays_left[samples[i]];
+        const bool reflect = b.reflects && (!within || prune(c, wr, left, counters) ==
+                                                           WhittedPrune::None);
+        const bool refract = b.refracts && (!within || prune(c, wt, left, counters) ==
+                                                           WhittedPrune::None);
+        if (reflect) {
             Ray& r = reflected_rays[n_reflected];
             r = Ray{};
             r.origin = offset_ray_origin(h.position, f.ng, b.reflected_dir);
             r.direction = b.reflected_dir;
-            if (segment + 1 <= c.max_depth) counters.traced_secondary(r);
+            if (within) counters.traced_secondary(r);
+            reflected_w[n_reflected] = wr;
+            reflected_sample[n_reflected] = samples[i];
             reflected_lane[n_reflected++] = i;
         }
-        if (b.refracts) {
+        if (refract) {
             Ray& r = refracted_rays[n_refracted];
             r = Ray{};
             r.origin = offset_ray_origin(h.position, f.ng, b.refracted_dir);
             r.direction = b.refracted_dir;
-            if (segment + 1 <= c.max_depth) counters.traced_secondary(r);
+            if (within) counters.traced_secondary(r);
+            refracted_w[n_refracted] = wt;
+            refracted_sample[n_refracted] = samples[i];
             refracted_lane[n_refracted++] = i;
         }
     }
     // result = local + (R + T F) L(reflected), then + T (1 - F) L(refracted), per lane.
     Color child[8];
-    radiance8(c, reflected_rays, n_reflected, segment + 1, child, counters, scratch);
+    radiance8(c, reflected_rays, reflected_w, reflected_sample, n_reflected, segment + 1, child,
+              counters, scratch, rays_left);
     for (int j = 0; j < n_reflected; ++j) {
         int i = reflected_lane[j];
         out[i] += reflected_weight[i] * child[j];
     }
-    radiance8(c, refracted_rays, n_refracted, segment + 1, child, counters, scratch);
+    radiance8(c, refracted_rays, refracted_w, refracted_sample, n_refracted, segment + 1, child,
+              counters, scratch, rays_left);
     for (int j = 0; j < n_refracted; ++j) {
         int i = refracted_lane[j];
         out[i] += refracted_weight[i] * child[j];
@@ -467,13 +533,20 @@ image::Image render_whitted(const TraceScene& ts, const WhittedOptions& options,
     if (options.aa < 1) throw std::invalid_argument("render_whitted: aa must be >= 1");
     const scene::Scene& scene = ts.scene();
     const int width = scene.image.width, height = scene.image.height;
+    Context c(ts, options.limits);
     image::Image img(width, height);
-    Context c(ts);
     const int aa = options.aa;
     const float inv_aa = 1.0f / static_cast<float>(aa);
     const float inv_samples = inv_aa * inv_aa;
-    std::atomic<uint64_t> secondary{0}, shadow{0};
-    std::mutex log_mutex;
+    std::atomic<uint64_t> secondary{0}, shadow{0}, pruned_weight{0}, pruned_budget{0};
+    uint64_t max_sample_rays = 0;
+    std::atomic<bool> stopped{false};
+    auto stop_requested = [&] {
+        if (options.stop == nullptr || *options.stop == 0) return false;
+        stopped = true;
+        return true;
+    };
+    std::mutex log_mutex;  // also guards max_sample_rays
     if (options.ray_log != nullptr) *options.ray_log = {};
     const CameraRays camera(scene.camera, width, height);
 
@@ -481,6 +554,7 @@ image::Image render_whitted(const TraceScene& ts, const WhittedOptions& options,
         tbb::parallel_for(
             tbb::blocked_range2d<int>(0, height, tile_size, 0, width, tile_size),
             [&](const tbb::blocked_range2d<int>& r) {
+                if (stop_requested()) return;
                 Counters counters;
                 WhittedRayLog task_log;
                 if (options.ray_log != nullptr) counters.log = &task_log;
@@ -491,10 +565,22 @@ image::Image render_whitted(const TraceScene& ts, const WhittedOptions& options,
                 Ray rays[8];
                 Color colors[8];
                 int pixel_x[8], pixel_y[8];
+                const Color ones[8] = {Color(1.0f), Color(1.0f), Color(1.0f), Color(1.0f),
+                                       Color(1.0f), Color(1.0f), Color(1.0f), Color(1.0f)};
+                const int samples[8] = {0, 1, 2, 3, 4, 5, 6, 7};
+                int rays_left[8];
+                uint64_t most_rays = 0;
                 int k = 0;
                 auto flush = [&] {
-                    radiance8(c, rays, k, 1, colors, counters, scratch);
+                    if (stop_requested()) {
+                        k = 0;
+                        return;
+                    }
+                    std::fill_n(rays_left, k, c.limits.ray_budget);
+                    radiance8(c, rays, ones, samples, k, 1, colors, counters, scratch, rays_left);
                     for (int j = 0; j < k; ++j) {
+                        most_rays = std::max(
+                            most_rays, static_cast<uint64_t>(c.limits.ray_budget - rays_left[j]));
                         Color& px = img.at(pixel_x[j], pixel_y[j]);
                         // The first sample of a pixel starts its sum (the image is zeroed).
                         px += colors[j];
@@ -532,8 +618,11 @@ image::Image render_whitted(const TraceScene& ts, const WhittedOptions& options,
                 }
                 secondary += counters.secondary;
                 shadow += counters.shadow;
+                pruned_weight += counters.pruned_weight;
+                pruned_budget += counters.pruned_budget;
+                std::lock_guard lock(log_mutex);
+                max_sample_rays = std::max(max_sample_rays, most_rays);
                 if (options.ray_log != nullptr) {
-                    std::lock_guard lock(log_mutex);
                     WhittedRayLog& log = *options.ray_log;
                     log.rays.insert(log.rays.end(), task_log.rays.begin(), task_log.rays.end());
                     log.shadow_rays.insert(log.shadow_rays.end(), task_log.shadow_rays.begin(),
@@ -555,20 +644,30 @@ image::Image render_whitted(const TraceScene& ts, const WhittedOptions& options,
                                                    static_cast<uint64_t>(aa * aa);
         stats->secondary_rays = secondary.load();
         stats->shadow_rays = shadow.load();
+        stats->pruned_by_weight = pruned_weight.load();
+        stats->pruned_by_budget = pruned_budget.load();
+        stats->max_sample_rays = max_sample_rays;
+        stats->stopped = stopped.load();
     }
     return img;
 }
 
-WhittedExplanation explain_whitted(const scene::Scene& scene, int x, int y) {
+WhittedExplanation explain_whitted(const scene::Scene& scene, int x, int y,
+                                   const WhittedLimits& limits) {
     TraceScene ts(scene);
-    Context c(ts);
+    Context c(ts, limits);
     WhittedExplanation e;
     e.x = x;
     e.y = y;
     Ray ray = primary_ray(scene.camera, scene.image.width, scene.image.height,
                           Vec2(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f));
     Counters counters;
+    counters.rays_left = limits.ray_budget;
     e.color = radiance(c, ray, 1, counters, &e.nodes, Color(1.0f), "camera");
+    e.limits = limits;
+    e.rays = counters.secondary;
+    e.pruned_by_weight = counters.pruned_weight;
+    e.pruned_by_budget = counters.pruned_budget;
     return e;
 }
 

@@ -24,6 +24,25 @@
 //           internal reflection F = 1 and no refracted ray is traced.
 //     Reflected and refracted rays start at offset_ray_origin(p, geometric normal, dir) and
 //     are segment k + 1; a term whose weight is zero traces no ray.
+// Pruning (the cost of a pixel is bounded for every valid scene): each child ray has a weight,
+// its factor in the pixel, the product of the R + T F and T (1 - F) factors from the camera
+// down to it (WhittedNode::weight). A child within max_depth is not traced, and adds nothing
+// (black), when
+//   - its weight's largest channel is below WhittedLimits::min_weight (default 1/8192, as
+//     POV-Ray's adc_bailout, whose default is 1/255): what it would add is under 1/8192 of its
+//     radiance, for radiance up to 1 under half a step of an 8-bit sRGB PNG even next to black
+//     (the sRGB curve's slope there is 12.92: 12.92 x 255 / 8192 = 0.40 of a step); or
+//   - its camera sample has already traced WhittedLimits::ray_budget (default 1024) reflected
+//     and refracted rays. Weights alone bound nothing: reflectivity and transmission may both
+//     be 1, so a hit's two weights can sum to 2 (R + T F + T (1 - F) = R + T), and mirrors
+//     facing each other or total internal reflection keep a weight of 1 for max_depth rays.
+//     With the budget a camera sample costs at most 1 + ray_budget intersection queries and
+//     (1 + ray_budget) x lights shadow queries, whatever max_depth is (64 allowed: the tree
+//     could have 2^63 rays).
+//   A hit decides both of its children (reflected first, then refracted) before either is
+//   traced, and the tree is walked depth first, reflected subtree first: the budget goes to
+//   the same rays in a render (packets) and in `illum explain` (one ray at a time), at any
+//   thread count.
 // Anti-aliasing: aa x aa samples per pixel on a regular (stratified, unjittered) grid, box
 // filtered. Tiles of 16 x 16 pixels run in parallel on oneTBB; every pixel is computed the same
 // way whatever the thread count, so the image is identical at any thread count.
@@ -37,6 +56,7 @@
 // time; the 8-bit PNG is identical). `illum explain` traces one ray at a time.
 #pragma once
 
+#include <csignal>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -58,11 +78,24 @@ struct WhittedRayLog {
     std::vector<Ray> shadow_rays;  ///< occlusion queries, under Occluders::Opaque
 };
 
+/// The pruning rule of the header comment.
+struct WhittedLimits {
+    /// A child ray whose weight's largest channel is below this is not traced; >= 0 (0: only
+    /// the budget prunes).
+    float min_weight = 1.0f / 8192.0f;
+    /// Reflected and refracted rays per camera sample; >= 0.
+    int ray_budget = 1024;
+};
+
 struct WhittedOptions {
     int threads = 0;  ///< worker threads; 0 = all cores
     int aa = 1;       ///< aa x aa samples per pixel, box-filtered; >= 1
     /// When set, replaced by the render's rays (costs memory: 32 bytes a ray).
     WhittedRayLog* ray_log = nullptr;
+    WhittedLimits limits = {};
+    /// Polled before every 8 camera samples: once non-zero (a signal handler's flag), the
+    /// render returns at once with an incomplete image (WhittedStats::stopped), to be dropped.
+    const volatile std::sig_atomic_t* stop = nullptr;
 };
 
 /// Ray counts of one render (for rays per second): the rays traced, so a reflected or refracted
@@ -72,12 +105,16 @@ struct WhittedStats {
     uint64_t camera_rays = 0;     ///< 0 when max_depth < 1
     uint64_t secondary_rays = 0;  ///< reflected and refracted
     uint64_t shadow_rays = 0;
+    uint64_t pruned_by_weight = 0;  ///< child rays not traced: weight below min_weight
+    uint64_t pruned_by_budget = 0;  ///< child rays not traced: the sample's ray budget spent
+    uint64_t max_sample_rays = 0;   ///< the most reflected and refracted rays of one sample
+    bool stopped = false;           ///< by WhittedOptions::stop: the image is incomplete
 
     uint64_t total() const { return camera_rays + secondary_rays + shadow_rays; }
 };
 
 /// Renders scene.image.width x height. Builds a TraceScene; throws what its constructor throws
-/// and std::invalid_argument for aa < 1.
+/// and std::invalid_argument for aa < 1 or limits out of range.
 image::Image render_whitted(const scene::Scene& scene, const WhittedOptions& options = {},
                             WhittedStats* stats = nullptr);
 /// The same on an already built TraceScene (for repeated renders and benchmarks).
@@ -92,6 +129,13 @@ struct WhittedLight {
     bool visible = false;     ///< it was unblocked (false when no ray was needed)
 };
 
+/// Why a child ray within max_depth was not traced (the header comment's pruning rule).
+enum class WhittedPrune : uint8_t {
+    None,
+    Weight,  ///< its weight's largest channel is below WhittedLimits::min_weight
+    Budget,  ///< its camera sample already traced WhittedLimits::ray_budget child rays
+};
+
 /// One ray of the tree that makes a pixel, with everything its colour is made of.
 struct WhittedNode {
     int segment = 1;           ///< 1 = camera ray
@@ -99,6 +143,7 @@ struct WhittedNode {
     Color weight{1.0f};        ///< its factor in the pixel colour (product along the tree)
     Ray ray;
     bool beyond_max_depth = false;  ///< black: the path is longer than render.max_depth
+    WhittedPrune pruned = WhittedPrune::None;  ///< not traced (black), and why
     std::optional<SurfaceHit> hit;  ///< nothing: the background
     Vec3 normal{0.0f};  ///< n, facing the ray
     Vec3 view{0.0f};    ///< v = -d
@@ -116,6 +161,8 @@ struct WhittedNode {
     Color refracted_weight{0.0f};  ///< T (1 - F)
     int reflected_child = -1;      ///< index into WhittedExplanation::nodes, or -1
     int refracted_child = -1;
+    WhittedPrune reflected_pruned = WhittedPrune::None;  ///< the child was not traced: why
+    WhittedPrune refracted_pruned = WhittedPrune::None;
     Color reflected{0.0f}, refracted{0.0f};  ///< the children's radiance
     Color radiance{0.0f};                    ///< local + weighted children
 };
@@ -126,22 +173,29 @@ struct WhittedExplanation {
     /// nodes deeper than `max_explained_segments` are computed but not recorded.
     std::vector<WhittedNode> nodes;
     Color color{0.0f};  ///< nodes[0].radiance: the pixel at aa = 1
+    WhittedLimits limits = {};
+    /// The whole tree's counts, listed nodes or not: reflected and refracted rays traced, and
+    /// child rays pruned by weight and by the budget.
+    uint64_t rays = 0, pruned_by_weight = 0, pruned_by_budget = 0;
 };
 
 inline constexpr int max_explained_segments = 4;
 
 /// The ray tree of the camera ray through the centre of pixel (x, y) (with aa > 1 a render
 /// averages several; this explains the centre one).
-WhittedExplanation explain_whitted(const scene::Scene& scene, int x, int y);
+WhittedExplanation explain_whitted(const scene::Scene& scene, int x, int y,
+                                   const WhittedLimits& limits = {});
 
 /// The report of `illum explain --renderer whitted`: text, and one JSON object (both end in a
 /// newline). JSON: {"renderer": "whitted", "pixel": [x, y], "color": [...], "max_depth": N,
-/// "nodes": [{segment, kind, weight, origin, direction, hit, (when hit:) object {index, name,
+/// "model", "min_weight", "ray_budget", "rays", "pruned_by_weight", "pruned_by_budget",
+/// "nodes": [{segment, kind, weight, origin, direction, beyond_max_depth, pruned (null,
+/// "weight" or "ray_budget"), hit, (when hit:) object {index, name,
 /// shape}, material, t, position, normal, front_face, textured, texel, emission,
 /// global_ambient, lights [{index, name, n_dot_l, ambient, diffuse, specular, shadow_ray,
 /// visible}], local, reflectivity, transmission, cos_i, eta, fresnel,
 /// total_internal_reflection, reflected_weight, refracted_weight, reflected_child,
-/// refracted_child, reflected, refracted, radiance}]}.
+/// refracted_child, reflected_pruned, refracted_pruned, reflected, refracted, radiance}]}.
 std::string whitted_explain_text(const WhittedExplanation& e, const scene::Scene& scene);
 std::string whitted_explain_json(const WhittedExplanation& e, const scene::Scene& scene);
 

@@ -1,6 +1,7 @@
 // The text and JSON reports of `illum explain --renderer whitted`.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -45,6 +46,34 @@ std::string light_name(const scene::Scene& scene, size_t i) {
     return name.empty() ? fmt::format("light[{}]", i) : name;
 }
 
+float max_channel(const Color& c) { return std::max({c.x, c.y, c.z}); }
+
+/// Why a ray was not traced, in words.
+std::string prune_reason(WhittedPrune p, const Color& weight, const WhittedLimits& limits) {
+    if (p == WhittedPrune::Weight) {
+        return fmt::format("pruned: weight {:.6g} (largest channel) below min_weight {:.6g}",
+                           max_channel(weight), limits.min_weight);
+    }
+    return fmt::format("pruned: its camera sample's ray budget ({} reflected and refracted "
+                       "rays) is spent",
+                       limits.ray_budget);
+}
+
+/// " (ray [k])", " (ray [k], pruned: ...)", " (pruned: ...)" or "" after a child's weight.
+std::string child_note(int child, WhittedPrune pruned, const Color& parent_weight,
+                       const Color& weight, const WhittedLimits& limits) {
+    std::string why =
+        pruned == WhittedPrune::None ? "" : prune_reason(pruned, parent_weight * weight, limits);
+    if (child >= 0) return fmt::format(" (ray [{}]{}{})", child, why.empty() ? "" : ", ", why);
+    return why.empty() ? "" : fmt::format(" ({})", why);
+}
+
+const char* prune_json(WhittedPrune p) {
+    return p == WhittedPrune::Weight   ? "\"weight\""
+           : p == WhittedPrune::Budget ? "\"ray_budget\""
+                                       : "null";
+}
+
 }  // namespace
 
 std::string whitted_explain_text(const WhittedExplanation& e, const scene::Scene& scene) {
@@ -52,6 +81,10 @@ std::string whitted_explain_text(const WhittedExplanation& e, const scene::Scene
                                 e.x, e.y, scene::to_string(scene.render.model),
                                 scene.render.max_depth);
     s += "  I = local + R L(reflected) + T (F L(reflected) + (1 - F) L(refracted))\n";
+    s += fmt::format(
+        "  pruning: a child ray is not traced (black) when its weight's largest channel is below "
+        "{:.6g} or its camera sample has traced {} reflected and refracted rays\n",
+        e.limits.min_weight, e.limits.ray_budget);
     for (size_t k = 0; k < e.nodes.size(); ++k) {
         const WhittedNode& n = e.nodes[k];
         std::string indent(static_cast<size_t>(2 * n.segment), ' ');
@@ -61,6 +94,11 @@ std::string whitted_explain_text(const WhittedExplanation& e, const scene::Scene
                          vec(n.ray.direction));
         if (n.beyond_max_depth) {
             s += fmt::format("{}  beyond max_depth {}: black\n", indent, scene.render.max_depth);
+            continue;
+        }
+        if (n.pruned != WhittedPrune::None) {
+            s += fmt::format("{}  {}: not traced, black\n", indent,
+                             prune_reason(n.pruned, n.weight, e.limits));
             continue;
         }
         if (!n.hit) {
@@ -104,18 +142,22 @@ std::string whitted_explain_text(const WhittedExplanation& e, const scene::Scene
         if (n.reflected_weight != Color(0.0f)) {
             s += fmt::format("{}  reflected: weight R + T F = {} x L = {}{}\n", indent,
                              vec(n.reflected_weight), vec(n.reflected),
-                             n.reflected_child >= 0 ? fmt::format(" (ray [{}])", n.reflected_child)
-                                                    : "");
+                             child_note(n.reflected_child, n.reflected_pruned, n.weight,
+                                        n.reflected_weight, e.limits));
         }
         if (n.refracted_weight != Color(0.0f)) {
             s += fmt::format("{}  refracted: weight T (1 - F) = {} x L = {}{}\n", indent,
                              vec(n.refracted_weight), vec(n.refracted),
-                             n.refracted_child >= 0 ? fmt::format(" (ray [{}])", n.refracted_child)
-                                                    : "");
+                             child_note(n.refracted_child, n.refracted_pruned, n.weight,
+                                        n.refracted_weight, e.limits));
         }
         s += fmt::format("{}  I = {}\n", indent, vec(n.radiance));
     }
-    s += fmt::format("\ncolour {} (linear; rays deeper than segment {} are not listed)\n",
+    s += fmt::format(
+        "\nthe whole tree: {} reflected and refracted rays traced; pruned: {} by weight, {} by "
+        "the ray budget\n",
+        e.rays, e.pruned_by_weight, e.pruned_by_budget);
+    s += fmt::format("colour {} (linear; rays deeper than segment {} are not listed)\n",
                      vec(e.color), max_explained_segments);
     return s;
 }
@@ -123,17 +165,19 @@ std::string whitted_explain_text(const WhittedExplanation& e, const scene::Scene
 std::string whitted_explain_json(const WhittedExplanation& e, const scene::Scene& scene) {
     std::string s = fmt::format(
         "{{\"renderer\": \"whitted\", \"pixel\": [{}, {}], \"color\": {}, \"max_depth\": {}, "
-        "\"model\": {}, \"nodes\": [",
+        "\"model\": {}, \"min_weight\": {}, \"ray_budget\": {}, \"rays\": {}, "
+        "\"pruned_by_weight\": {}, \"pruned_by_budget\": {}, \"nodes\": [",
         e.x, e.y, jvec(e.color), scene.render.max_depth,
-        jstr(scene::to_string(scene.render.model)));
+        jstr(scene::to_string(scene.render.model)), jnum(e.limits.min_weight),
+        e.limits.ray_budget, e.rays, e.pruned_by_weight, e.pruned_by_budget);
     for (size_t k = 0; k < e.nodes.size(); ++k) {
         const WhittedNode& n = e.nodes[k];
         if (k > 0) s += ", ";
         s += fmt::format(
             "{{\"segment\": {}, \"kind\": {}, \"weight\": {}, \"origin\": {}, \"direction\": {}, "
-            "\"beyond_max_depth\": {}, \"hit\": {}",
+            "\"beyond_max_depth\": {}, \"pruned\": {}, \"hit\": {}",
             n.segment, jstr(n.kind), jvec(n.weight), jvec(n.ray.origin), jvec(n.ray.direction),
-            n.beyond_max_depth, n.hit.has_value());
+            n.beyond_max_depth, prune_json(n.pruned), n.hit.has_value());
         if (n.hit) {
             const SurfaceHit& h = *n.hit;
             const scene::Object& obj = scene.objects[h.object];
@@ -161,11 +205,13 @@ std::string whitted_explain_json(const WhittedExplanation& e, const scene::Scene
                 "], \"local\": {}, \"reflectivity\": {}, \"transmission\": {}, \"cos_i\": {}, "
                 "\"eta\": {}, \"fresnel\": {}, \"total_internal_reflection\": {}, "
                 "\"reflected_weight\": {}, \"refracted_weight\": {}, \"reflected_child\": {}, "
-                "\"refracted_child\": {}, \"reflected\": {}, \"refracted\": {}",
+                "\"refracted_child\": {}, \"reflected_pruned\": {}, \"refracted_pruned\": {}, "
+                "\"reflected\": {}, \"refracted\": {}",
                 jvec(n.local), jvec(n.reflectivity), jvec(n.transmission), jnum(n.cos_i),
                 jnum(n.eta), jnum(n.fresnel), n.total_internal_reflection,
                 jvec(n.reflected_weight), jvec(n.refracted_weight), n.reflected_child,
-                n.refracted_child, jvec(n.reflected), jvec(n.refracted));
+                n.refracted_child, prune_json(n.reflected_pruned), prune_json(n.refracted_pruned),
+                jvec(n.reflected), jvec(n.refracted));
         }
         s += fmt::format(", \"radiance\": {}}}", jvec(n.radiance));
     }

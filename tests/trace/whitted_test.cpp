@@ -4,8 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <climits>
 #include <cmath>
+#include <csignal>
 
+#include "image/metrics.h"
 #include "io/scene_toml.h"
 #include "scene/primitives.h"
 #include "shading/optics.h"
@@ -348,6 +351,163 @@ TEST(Whitted, ExplainJsonAndTextNameTheTerms) {
     std::string json = whitted_explain_json(e, s);
     EXPECT_NE(json.find("\"visible\": false"), std::string::npos);
     EXPECT_NE(json.find("\"renderer\": \"whitted\""), std::string::npos);
+}
+
+// ---- pruning: the cost of a pixel is bounded ----------------------------------------------
+
+/// tests/data/scenes/whitted_worst_case.toml: nested cubes with reflectivity 1, transmission 1,
+/// ior 2.5, max_depth 64. No branch's weight ever falls below min_weight (a hit's two weights
+/// sum to 2), so only the ray budget bounds the tree.
+scene::Scene worst_case(int width, int height) {
+    scene::Scene s =
+        io::load_scene(ILLUM_SOURCE_DIR "/tests/data/scenes/whitted_worst_case.toml");
+    s.image.width = width;
+    s.image.height = height;
+    return s;
+}
+
+constexpr WhittedLimits unlimited{0.0f, INT_MAX};
+
+TEST(WhittedPruning, WorstCaseStaysWithinTheRayBudgetOfEverySample) {
+    scene::Scene s = worst_case(8, 6);
+    ASSERT_EQ(s.render.max_depth, 64);
+    const WhittedLimits limits;
+    const int aa = 2;
+    const uint64_t samples = 8 * 6 * aa * aa;
+    WhittedOptions options;
+    options.aa = aa;
+    WhittedStats stats;
+    render_whitted(s, options, &stats);  // finishes: without the budget it would not
+    EXPECT_EQ(stats.camera_rays, samples);
+    // The budget binds (every sample here would trace more) and is never exceeded.
+    EXPECT_EQ(stats.max_sample_rays, static_cast<uint64_t>(limits.ray_budget));
+    EXPECT_LE(stats.secondary_rays, samples * static_cast<uint64_t>(limits.ray_budget));
+    EXPECT_GT(stats.pruned_by_budget, 0u);
+    // At most one shadow ray per light and intersection query.
+    EXPECT_LE(stats.shadow_rays,
+              (stats.camera_rays + stats.secondary_rays) * static_cast<uint64_t>(s.lights.size()));
+}
+
+TEST(WhittedPruning, WithoutTheBudgetTheWorstCaseGrowsExponentiallyWithDepth) {
+    // What the budget prevents: from max_depth 12 to 14 the unpruned tree of the costliest
+    // sample grows about 3x (a full binary tree would grow 4x; some rays leave the cubes); at
+    // 64 it would be astronomical.
+    uint64_t most[2] = {0, 0};
+    for (int i = 0; i < 2; ++i) {
+        scene::Scene s = worst_case(4, 3);
+        s.render.max_depth = 12 + 2 * i;
+        WhittedOptions options;
+        options.limits = unlimited;
+        WhittedStats stats;
+        render_whitted(s, options, &stats);
+        most[i] = stats.max_sample_rays;
+        EXPECT_EQ(stats.pruned_by_weight + stats.pruned_by_budget, 0u);
+    }
+    EXPECT_GT(most[0], 512u);
+    EXPECT_GT(most[1], 2 * most[0] + most[0] / 2);  // exponential
+    EXPECT_GT(most[1], static_cast<uint64_t>(WhittedLimits{}.ray_budget));
+}
+
+TEST(WhittedPruning, RenderAndExplainSpendTheBudgetOnTheSameRays) {
+    // The packets of a render and explain's one ray at a time decide every child in the same
+    // order: the same pixels, ray counts and pruning, at any thread count.
+    scene::Scene s = worst_case(8, 6);
+    image::Image a = render_whitted(s, {1, 1});
+    image::Image b = render_whitted(s, {2, 1});
+    EXPECT_TRUE(a.pixels == b.pixels);
+    for (int y = 0; y < s.image.height; ++y) {
+        for (int x = 0; x < s.image.width; ++x) {
+            WhittedExplanation e = explain_whitted(s, x, y);
+            EXPECT_LE(e.rays, static_cast<uint64_t>(e.limits.ray_budget));
+            Color d = glm::abs(e.color - a.at(x, y));
+            float scale = std::max({1.0f, e.color.x, e.color.y, e.color.z});
+            EXPECT_LE(std::max({d.x, d.y, d.z}), 1e-4f * scale) << x << ", " << y;
+        }
+    }
+}
+
+TEST(WhittedPruning, ExplainStatesTheBudgetPruning) {
+    scene::Scene s = worst_case(8, 6);
+    WhittedExplanation e = explain_whitted(s, 4, 3);
+    EXPECT_EQ(e.rays, static_cast<uint64_t>(e.limits.ray_budget));
+    EXPECT_GT(e.pruned_by_budget, 0u);
+    // Depth first, reflected subtree first: the budget runs out before the refracted branches
+    // near the camera ray, which are listed as pruned.
+    bool listed = false;
+    for (const WhittedNode& n : e.nodes) listed |= n.pruned == WhittedPrune::Budget;
+    EXPECT_TRUE(listed);
+    std::string text = whitted_explain_text(e, s);
+    EXPECT_NE(text.find("ray budget (1024 reflected and refracted rays) is spent"),
+              std::string::npos);
+    EXPECT_NE(text.find("the whole tree: 1024 reflected and refracted rays traced"),
+              std::string::npos);
+    std::string json = whitted_explain_json(e, s);
+    EXPECT_NE(json.find("\"pruned\": \"ray_budget\""), std::string::npos);
+    EXPECT_NE(json.find("\"ray_budget\": 1024, \"rays\": 1024"), std::string::npos);
+}
+
+TEST(WhittedPruning, NegligibleInternalReflectionsArePrunedByWeight) {
+    // Inside a glass slab each internal reflection has F ~ 0.04: the chain's weight falls
+    // below min_weight = 1/8192 within a few segments. What is dropped is under min_weight
+    // times the background.
+    scene::Scene s = slab_scene(radians(30.0f), 0.5f);
+    s.image.background = Color(1.0f);
+    WhittedExplanation e = explain_whitted(s, 0, 0);
+    EXPECT_GT(e.pruned_by_weight, 0u);
+    EXPECT_EQ(e.pruned_by_budget, 0u);
+    std::string text = whitted_explain_text(e, s);
+    EXPECT_NE(text.find("below min_weight 0.00012207"), std::string::npos) << text;
+    EXPECT_NE(whitted_explain_json(e, s).find("_pruned\": \"weight\""), std::string::npos);
+    WhittedExplanation full = explain_whitted(s, 0, 0, unlimited);
+    EXPECT_EQ(full.pruned_by_weight, 0u);
+    EXPECT_GT(full.rays, e.rays);
+    expect_color_near(e.color, full.color, 1.0f / 8192.0f);
+    // The render prunes the same.
+    expect_color_near(render_whitted(s, {1, 1}).at(0, 0), e.color, 0.0f);
+}
+
+TEST(WhittedPruning, ExampleSceneIsWithinBothLimits) {
+    // examples/whitted: the budget never binds (the costliest sample traces a few dozen rays).
+    scene::Scene s = io::load_scene(ILLUM_SOURCE_DIR "/examples/whitted/whitted.toml");
+    s.image.width = 192;
+    s.image.height = 108;
+    WhittedStats stats;
+    image::Image pruned = render_whitted(s, {0, 1}, &stats);
+    EXPECT_EQ(stats.pruned_by_budget, 0u);
+    EXPECT_LT(stats.max_sample_rays, 100u);
+    WhittedOptions options;
+    options.limits = unlimited;
+    image::Image full = render_whitted(s, options);
+    EXPECT_LT(image::max_error(pruned, full), 1e-3);
+}
+
+TEST(WhittedPruning, LimitsOutOfRangeAreRefused) {
+    scene::Scene s = mirror_scene();
+    WhittedOptions options;
+    options.limits.min_weight = -1.0f;
+    EXPECT_THROW(render_whitted(s, options), std::invalid_argument);
+    options.limits = {};
+    options.limits.ray_budget = -1;
+    EXPECT_THROW(render_whitted(s, options), std::invalid_argument);
+}
+
+TEST(WhittedStop, ARaisedStopFlagEndsTheRenderAtOnce) {
+    scene::Scene s = worst_case(64, 48);
+    volatile std::sig_atomic_t flag = SIGINT;
+    WhittedOptions options;
+    options.aa = 4;
+    options.stop = &flag;
+    WhittedStats stats;
+    render_whitted(s, options, &stats);
+    EXPECT_TRUE(stats.stopped);
+    EXPECT_EQ(stats.secondary_rays, 0u);  // not one block of camera samples was traced
+    flag = 0;
+    options.aa = 1;
+    s.image.width = 4;
+    s.image.height = 3;
+    render_whitted(s, options, &stats);
+    EXPECT_FALSE(stats.stopped);
+    EXPECT_GT(stats.secondary_rays, 0u);
 }
 
 }  // namespace
