@@ -2,7 +2,8 @@
 //               [--threads N] [--encoding raw|srgb]`
 //
 // Renders the scene with the rasterizer and writes the image (PNG or PFM by extension)
-// atomically; prints one summary line to stderr.
+// atomically; prints one summary line to stderr. SIGINT or SIGTERM stops a raster or Whitted
+// render within a tile and writes nothing (exit 3; the path tracer keeps its whole samples).
 #include <fmt/format.h>
 
 #include <chrono>

@@ -83,8 +83,10 @@ std::string whitted_explain_text(const WhittedExplanation& e, const scene::Scene
     s += "  I = local + R L(reflected) + T (F L(reflected) + (1 - F) L(refracted))\n";
     s += fmt::format(
         "  pruning: a child ray is not traced (black) when its weight's largest channel is below "
-        "{:.6g} or its camera sample has traced {} reflected and refracted rays\n",
-        e.limits.min_weight, e.limits.ray_budget);
+        "{:.6g}{} or its camera sample has traced {} reflected and refracted rays\n",
+        e.limits.min_weight,
+        e.limits.min_weight > 0.0f ? fmt::format(" (1/{:.6g})", 1.0f / e.limits.min_weight) : "",
+        e.limits.ray_budget);
     for (size_t k = 0; k < e.nodes.size(); ++k) {
         const WhittedNode& n = e.nodes[k];
         std::string indent(static_cast<size_t>(2 * n.segment), ' ');

@@ -3,3 +3,7 @@ illum_test(apps_illum_test SOURCES illum_cli_test.cpp compare_test.cpp
   LIBS illum_core illum_io illum_raster illum_image LABEL unit)
 target_compile_definitions(apps_illum_test PRIVATE ILLUM_EXE="$<TARGET_FILE:illum>")
 add_dependencies(apps_illum_test illum)
+# Real SIGINT / SIGTERM sent to a running `illum` (render_stop_test.cpp).
+illum_test(apps_render_stop_test SOURCES render_stop_test.cpp LIBS illum_core LABEL unit)
+target_compile_definitions(apps_render_stop_test PRIVATE ILLUM_EXE="$<TARGET_FILE:illum>")
+add_dependencies(apps_render_stop_test illum)

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <optional>
 #include <random>
@@ -551,6 +552,25 @@ TEST(Threads, RepeatedRendersWithOneRasterizerAreIdentical) {
     Rasterizer r;
     image::Image first = r.render(s, {2, 1});
     for (int i = 0; i < 3; ++i) EXPECT_TRUE(r.render(s, {2, 1}).pixels == first.pixels) << i;
+}
+
+TEST(Stop, ARaisedStopFlagDrawsNoTileAndTheNextFrameIsWhole) {
+    // A signal handler's flag (illum render's Ctrl-C): set before the render, no tile is drawn
+    // (the image stays zero where a frame shows the background everywhere).
+    scene::Scene s = lit_spheres(scene::ShadingMode::Phong);
+    volatile std::sig_atomic_t flag = SIGINT;
+    RasterOptions options;
+    options.stop = &flag;
+    Rasterizer r;
+    for (int aa : {1, 2}) {
+        options.aa = aa;
+        image::Image stopped = r.render(s, options);
+        EXPECT_TRUE(std::all_of(stopped.pixels.begin(), stopped.pixels.end(),
+                                [](const Color& c) { return c == Color(0.0f); }))
+            << "aa " << aa;
+    }
+    flag = 0;
+    EXPECT_TRUE(r.render(s, options).pixels == render(s, {0, 2}).pixels);
 }
 
 TEST(AntiAliasing, EqualsTheBoxFilterOfATwiceAsLargeRender) {
