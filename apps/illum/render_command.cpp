@@ -57,12 +57,13 @@ void run_render(const RenderArgs& args) {
     // Not progressive: an interrupted render has no whole image, so it writes nothing and any
     // existing file at `out` stays as it was. A signal during the write lets it finish.
     InterruptGuard interrupt;
+    trace::WhittedStats whitted;
     if (args.renderer == "whitted") {
         trace::WhittedOptions options;
         options.threads = args.overrides.threads;
         options.aa = args.overrides.aa;
         options.stop = InterruptGuard::flag();
-        img = trace::render_whitted(scene, options);
+        img = trace::render_whitted(scene, options, &whitted);
     } else {
         raster::RasterOptions options = raster_options(args.overrides);
         options.stop = InterruptGuard::flag();
@@ -81,7 +82,7 @@ void run_render(const RenderArgs& args) {
     auto seconds = [](auto d) { return std::chrono::duration<double>(d).count(); };
     fmt::print(stderr,
                "illum: wrote {} ({}x{}, {} triangles, {}, {} model, aa {}, {}) in "
-               "{:.3f} s (render {:.3f} s)\n",
+               "{:.3f} s (render {:.3f} s){}\n",
                out.string(), img.width, img.height, triangle_count(scene),
                args.renderer == "raster"
                    ? scene::to_string(scene.render.shading) + " shading"
@@ -89,7 +90,13 @@ void run_render(const RenderArgs& args) {
                                  scene.render.max_depth),
                scene::to_string(scene.render.model),
                args.overrides.aa, scene::to_string(scene.image.encoding), seconds(end - start),
-               seconds(render_end - render_start));
+               seconds(render_end - render_start),
+               // The pixels where the budget cut branches of non-negligible weight may show it.
+               whitted.pruned_by_budget == 0
+                   ? ""
+                   : fmt::format("; {} branches pruned by the ray budget ({} reflected and "
+                                 "refracted rays per camera sample)",
+                                 whitted.pruned_by_budget, trace::WhittedLimits{}.ray_budget));
 }
 
 }  // namespace

@@ -227,6 +227,11 @@ TEST_F(RenderStop, WhittedWorstCaseFinishesAndExplainStatesThePruning) {
                       "' --renderer whitted --pixel 4,3 --json > explain.json 2> explain.txt";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << read_file(dir() / "explain.txt");
     EXPECT_TRUE(fs::exists(dir() / "worst.png"));
+    EXPECT_NE(read_file(dir() / "render.txt")
+                  .find("branches pruned by the ray budget (1024 reflected and refracted rays "
+                        "per camera sample)"),
+              std::string::npos)
+        << read_file(dir() / "render.txt");
     test::Json j = test::JsonParser::parse(read_file(dir() / "explain.json"));
     EXPECT_EQ(j["max_depth"].number(), 64);
     EXPECT_EQ(j["ray_budget"].number(), 1024);
