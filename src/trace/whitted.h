@@ -28,8 +28,9 @@
 // its factor in the pixel, the product of the R + T F and T (1 - F) factors from the camera
 // down to it (WhittedNode::weight). A child within max_depth is not traced, and adds nothing
 // (black), when
-//   - its weight's largest channel is below WhittedLimits::min_weight (default 1/8192, as
-//     POV-Ray's adc_bailout, whose default is 1/255): what it would add is under 1/8192 of its
+//   - its weight's largest channel is below WhittedLimits::min_weight (default 1/8192; the
+//     rule of POV-Ray's adc_bailout, whose default 1/255 changes the sRGB PNG of
+//     examples/whitted by up to 12 steps): what it would add is under 1/8192 of its
 //     radiance, for radiance up to 1 under half a step of an 8-bit sRGB PNG even next to black
 //     (the sRGB curve's slope there is 12.92: 12.92 x 255 / 8192 = 0.40 of a step); or
 //   - its camera sample has already traced WhittedLimits::ray_budget (default 1024) reflected
@@ -38,7 +39,9 @@
 //     facing each other or total internal reflection keep a weight of 1 for max_depth rays.
 //     With the budget a camera sample costs at most 1 + ray_budget intersection queries and
 //     (1 + ray_budget) x lights shadow queries, whatever max_depth is (64 allowed: the tree
-//     could have 2^63 rays).
+//     could have 2^63 rays). 1024 is 30 times what the costliest sample of examples/whitted
+//     traces (33) and 3 times that of three nested glass cubes (reflectivity 0.05,
+//     transmission 0.95) at max_depth 64 (343).
 //   A hit decides both of its children (reflected first, then refracted) before either is
 //   traced, and the tree is walked depth first, reflected subtree first: the budget goes to
 //   the same rays in a render (packets) and in `illum explain` (one ray at a time), at any
