@@ -2,7 +2,8 @@
 //               [--threads N] [--encoding raw|srgb]`
 //
 // Renders the scene with the rasterizer and writes the image (PNG or PFM by extension)
-// atomically; prints one summary line to stderr.
+// atomically; prints one summary line to stderr. SIGINT or SIGTERM stops a raster or Whitted
+// render within a tile and writes nothing (exit 3; the path tracer keeps its whole samples).
 #include <fmt/format.h>
 
 #include <chrono>
@@ -12,6 +13,7 @@
 #include <string>
 
 #include "commands.h"
+#include "interrupt.h"
 #include "io/image_io.h"
 #include "path_render.h"
 #include "raster/rasterizer.h"
@@ -52,10 +54,25 @@ void run_render(const RenderArgs& args) {
     }
     auto render_start = clock::now();
     image::Image img;
+    // Not progressive: an interrupted render has no whole image, so it writes nothing and any
+    // existing file at `out` stays as it was. A signal during the write lets it finish.
+    InterruptGuard interrupt;
+    trace::WhittedStats whitted;
     if (args.renderer == "whitted") {
-        img = trace::render_whitted(scene, {args.overrides.threads, args.overrides.aa});
+        trace::WhittedOptions options;
+        options.threads = args.overrides.threads;
+        options.aa = args.overrides.aa;
+        options.stop = InterruptGuard::flag();
+        img = trace::render_whitted(scene, options, &whitted);
     } else {
-        img = raster::render(scene, raster_options(args.overrides));
+        raster::RasterOptions options = raster_options(args.overrides);
+        options.stop = InterruptGuard::flag();
+        img = raster::render(scene, options);
+    }
+    if (InterruptGuard::signal_number() != 0) {
+        throw Interrupted(fmt::format("interrupted by {} before the image was complete; nothing "
+                                      "written",
+                                      signal_name(InterruptGuard::signal_number())));
     }
     auto render_end = clock::now();
     // Atomic: a failure here leaves any existing file at `out` untouched.
@@ -65,7 +82,7 @@ void run_render(const RenderArgs& args) {
     auto seconds = [](auto d) { return std::chrono::duration<double>(d).count(); };
     fmt::print(stderr,
                "illum: wrote {} ({}x{}, {} triangles, {}, {} model, aa {}, {}) in "
-               "{:.3f} s (render {:.3f} s)\n",
+               "{:.3f} s (render {:.3f} s){}\n",
                out.string(), img.width, img.height, triangle_count(scene),
                args.renderer == "raster"
                    ? scene::to_string(scene.render.shading) + " shading"
@@ -73,7 +90,13 @@ void run_render(const RenderArgs& args) {
                                  scene.render.max_depth),
                scene::to_string(scene.render.model),
                args.overrides.aa, scene::to_string(scene.image.encoding), seconds(end - start),
-               seconds(render_end - render_start));
+               seconds(render_end - render_start),
+               // The pixels where the budget cut branches of non-negligible weight may show it.
+               whitted.pruned_by_budget == 0
+                   ? ""
+                   : fmt::format("; {} branches pruned by the ray budget ({} reflected and "
+                                 "refracted rays per camera sample)",
+                                 whitted.pruned_by_budget, trace::WhittedLimits{}.ray_budget));
 }
 
 }  // namespace
@@ -97,7 +120,8 @@ Command add_render_command(CLI::App& parent) {
         "so a failed render never leaves a broken or clobbered output. Missing parent folders "
         "of -o are created.\n"
         "Exit codes: 0 success, 1 bad scene file or I/O error, 2 bad usage, 3 interrupted "
-        "(SIGINT or SIGTERM; the whole samples done so far were written).");
+        "(SIGINT or SIGTERM; the path tracer writes the whole samples done so far, the "
+        "rasterizer and the Whitted tracer write nothing).");
     return {cmd, [args] { run_render(*args); }};
 }
 
