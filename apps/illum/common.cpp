@@ -2,12 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cstdint>
 #include <cstdio>
 #include <vector>
 
 #include "core/error.h"
+#include "core/text.h"
 #include "io/scene_import.h"
 #include "io/scene_toml.h"
 
@@ -95,13 +97,19 @@ scene::Scene load_scene_with_overrides(const std::filesystem::path& path,
     if (lower(path.extension().string()) == ".toml") {
         std::vector<Diagnostic> warnings;
         scene = io::load_scene(path, &warnings);
-        for (const Diagnostic& w : warnings) fmt::print(stderr, "{}\n", w.to_string());
+        // At most max_listed_diagnostics of them, then "… and N more warnings".
+        if (!warnings.empty()) fmt::print(stderr, "{}\n", format_diagnostics(warnings));
     } else {
         // A model file (OBJ, glTF, PLY, ...) as a whole scene: say what was made up for it, in
         // TOML that can be pasted into a scene file.
         io::ImportedScene imported = io::import_scene(path);
-        for (const std::string& w : imported.warnings) {
-            fmt::print(stderr, "{}: warning: {}\n", path.string(), w);
+        size_t listed = std::min(imported.warnings.size(), max_listed_diagnostics);
+        for (size_t i = 0; i < listed; ++i) {
+            fmt::print(stderr, "{}: warning: {}\n", path.string(), imported.warnings[i]);
+        }
+        if (imported.warnings.size() > listed) {
+            fmt::print(stderr, "{}: \u2026 and {} more warnings\n", path.string(),
+                       with_commas(imported.warnings.size() - listed));
         }
         if (imported.degenerate_triangles > 0) {
             fmt::print(stderr, "{}: warning: {} degenerate triangles dropped\n", path.string(),

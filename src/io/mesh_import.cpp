@@ -33,6 +33,7 @@
 
 #include "core/error.h"
 #include "io/import_rules.h"
+#include "io/nesting_guard.h"
 #include "io/obj.h"
 #include "io/ply.h"
 #include "io/texture_io.h"
@@ -43,9 +44,6 @@ namespace illum::io {
 namespace {
 
 namespace fs = std::filesystem;
-
-/// Deeper node hierarchies than this are taken as a cycle (a broken file), not recursed into.
-constexpr int max_node_depth = 1024;
 
 /// One vertex of a built mesh, compared by the bits of its values.
 struct VertexKey {
@@ -620,6 +618,8 @@ ImportedMesh import_mesh(const std::filesystem::path& path, const MeshImportOpti
     if (extension == ".ply") return import_ply(path, options);
     if (extension == ".obj") return read_obj(path, options);
     if (extension == ".off") check_off_counts(path, shown);
+    // assimp's readers recurse once per level of nesting: refuse what would overflow the stack.
+    check_model_nesting(path);
 
     Assimp::Importer importer;
     const aiScene* scene = importer.ReadFile(shown, aiProcess_Triangulate);

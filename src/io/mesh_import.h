@@ -73,7 +73,9 @@ struct ImportedMesh {
 /// Degenerate triangles are dropped and counted. Throws IoError naming the path and assimp's
 /// reason when the file is missing, unreadable or empty, and naming the path and the problem
 /// (with the line, for OBJ and ASCII PLY) for malformed data, non-finite positions,
-/// out-of-range indices or a file without triangles.
+/// out-of-range indices or a file without triangles. Throws InputError (file:line:column) for
+/// a file nested too deeply for assimp's parsers (io/nesting_guard.h), checked before assimp
+/// reads it.
 ImportedMesh import_mesh(const std::filesystem::path& path, const MeshImportOptions& options = {});
 
 }  // namespace illum::io

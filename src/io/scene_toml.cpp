@@ -24,8 +24,10 @@
 #include <utility>
 #include <variant>
 
+#include "core/text.h"
 #include "io/mesh_import.h"
 #include "io/material_textures.h"
+#include "io/nesting_guard.h"
 #include "scene/primitives.h"
 
 namespace illum::io {
@@ -134,11 +136,17 @@ size_t edit_distance(std::string_view a, std::string_view b) {
     return d[a.size()][b.size()];
 }
 
+/// Longest word for which a typo is looked for: names are short, and the distance takes time
+/// and memory in the product of the two lengths (a 10 MB key would need gigabytes).
+constexpr size_t max_typo_length = 64;
+
 /// The candidate closest to `word`, if it is close enough to be a plausible typo.
 std::optional<std::string_view> closest_name(std::string_view word, Names candidates) {
     std::optional<std::string_view> best;
     size_t best_distance = 0;
+    if (word.size() > max_typo_length) return best;
     for (std::string_view c : candidates) {
+        if (c.size() > max_typo_length) continue;
         size_t dist = edit_distance(word, c);
         if (!best || dist < best_distance) {
             best = c;
@@ -153,7 +161,7 @@ std::optional<std::string_view> closest_name(std::string_view word, Names candid
 
 std::string did_you_mean(std::string_view word, Names candidates) {
     auto best = closest_name(word, candidates);
-    return best ? fmt::format(" (did you mean \"{}\"?)", *best) : std::string();
+    return best ? fmt::format(" (did you mean \"{}\"?)", cut(*best)) : std::string();
 }
 
 std::string join_names(Names names) {
@@ -200,7 +208,7 @@ std::string key_text(std::string_view key) {
     bool bare = !key.empty() && std::all_of(key.begin(), key.end(), [](char c) {
         return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
     });
-    return bare ? std::string(key) : fmt::format("\"{}\"", key);
+    return bare ? cut(key) : fmt::format("\"{}\"", cut(key));
 }
 
 /// An allowed interval for a number; either end may be open or absent (infinite).
@@ -391,12 +399,12 @@ private:
             if (auto it = m_override_sources.find(*where.path); it != m_override_sources.end()) {
                 d.loc.file = it->second.origin;
                 d.loc.line = 0;
-                d.source_line = it->second.line;
+                d.set_source_line(it->second.line);
             }
             return d;
         }
         if (d.loc.line >= 1 && static_cast<size_t>(d.loc.line) <= m_lines.size()) {
-            d.source_line = m_lines[static_cast<size_t>(d.loc.line - 1)];
+            d.set_source_line(m_lines[static_cast<size_t>(d.loc.line - 1)]);
         }
         return d;
     }
@@ -421,7 +429,7 @@ private:
             if (std::find(known.begin(), known.end(), k) != known.end()) continue;
             std::string hint = did_you_mean(k, known);
             if (hint.empty()) hint = fmt::format("; expected one of: {}", join_names(known));
-            error(key.source(), fmt::format("unknown key \"{}\" in {}{}", k, prefix, hint));
+            error(key.source(), fmt::format("unknown key \"{}\" in {}{}", cut(k), prefix, hint));
         }
     }
 
@@ -534,7 +542,7 @@ private:
             }
         }
         error(n->source(), fmt::format("{}: unknown value \"{}\"{}; expected one of: {}", path,
-                                       s->get(), did_you_mean(s->get(), valid), join_names(valid)));
+                                       cut(s->get()), did_you_mean(s->get(), valid), join_names(valid)));
         return false;
     }
 
@@ -618,10 +626,14 @@ private:
 
     void parse_into(Scene& scene) {
         toml::table root;
+        // toml++ builds and frees its tree recursively: a header nested 50,000 deep would
+        // overflow the stack. Refused first (an InputError at the too-deep key).
+        check_toml_nesting(m_text, m_file);
         try {
             root = toml::parse(m_text, m_file);
         } catch (const toml::parse_error& e) {
-            error(e.source(), fmt::format("syntax error: {}", e.description()));
+            // toml++ quotes whole keys in some messages: cut them to a line.
+            error(e.source(), fmt::format("syntax error: {}", cut(e.description(), 2 * max_quoted_chars)));
             return;
         }
         for (size_t i = 0; i < m_overrides.size(); ++i) apply_override(root, m_overrides[i], i);
@@ -634,7 +646,8 @@ private:
             if (hint.empty()) hint = fmt::format("; expected one of: {}", join_names(top_keys));
             error(key.source(),
                   fmt::format("unknown {} \"{}\"{}",
-                              value.is_table() || value.is_array_of_tables() ? "table" : "key", k,
+                              value.is_table() || value.is_array_of_tables() ? "table" : "key",
+                              cut(k),
                               hint));
         }
         if (const toml::table* t = section(root, "camera")) parse_camera(*t, scene.camera);
@@ -739,7 +752,7 @@ private:
             } else if (origin->second.from_model) {
                 warning(origin->second.where,
                         fmt::format("{}: material \"{}\": {}; drawn without its texture",
-                                    origin->second.path, name, e.what()));
+                                    origin->second.path, cut(name), e.what()));
             } else {
                 error(origin->second.where, fmt::format("{}: {}", origin->second.path, e.what()));
             }
@@ -1132,8 +1145,9 @@ private:
                 for (const auto& m : materials) defined.push_back(m.name);
                 error(t.get("material")->source(),
                       fmt::format("{}: unknown material \"{}\"{}; defined materials: {}",
-                                  path_of(p, "material"), material_name,
-                                  did_you_mean(material_name, defined), join_names(defined)));
+                                  path_of(p, "material"), cut(material_name),
+                                  did_you_mean(material_name, defined),
+                                  cut(join_names(defined), 2 * max_quoted_chars)));
             }
         }
         if (!shape_ok) return obj;
@@ -1169,7 +1183,7 @@ private:
             materials[obj.material].texture.has_file()) {
             warning(t.source(), fmt::format("{}: material \"{}\" has a texture, but this {} has no "
                                             "texture coordinates; it is drawn untextured",
-                                            p, materials[obj.material].name, shape_name));
+                                            p, cut(materials[obj.material].name), shape_name));
         }
         return obj;
     }
@@ -1224,6 +1238,12 @@ private:
                 cached = m_imports.emplace(resolved, import_mesh(resolved, options)).first;
             } catch (const IoError& e) {
                 error(file_node.source(), fmt::format("{}: {}", path_of(prefix, "file"), e.what()));
+                return;
+            } catch (const InputError& e) {  // the model file nests too deeply
+                for (const Diagnostic& d : e.diagnostics()) {
+                    error(file_node.source(), fmt::format("{}: {}: {}", path_of(prefix, "file"),
+                                                          d.loc.to_string(), d.message));
+                }
                 return;
             }
             for (const std::string& w : cached->second.warnings) {

@@ -1,0 +1,533 @@
+#include "io/nesting_guard.h"
+
+#include <fmt/format.h>
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "core/error.h"
+#include "core/text.h"
+
+namespace illum::io {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// The InputError for the place at byte `offset` of `text`: its line, its column (in
+/// characters) and the line for the excerpt (already cut: the line may be megabytes long).
+[[noreturn]] void fail_at(std::string_view text, size_t offset, const std::string& file,
+                          std::string message) {
+    offset = std::min(offset, text.size());
+    size_t line_begin = 0;
+    int line = 1;
+    for (size_t i = 0; i < offset; ++i) {
+        if (text[i] == '\n') {
+            ++line;
+            line_begin = i + 1;
+        }
+    }
+    int column = 1;
+    for (size_t i = line_begin; i < offset; ++i) {
+        if ((static_cast<unsigned char>(text[i]) & 0xC0) != 0x80) ++column;
+    }
+    size_t line_end = text.find('\n', line_begin);
+    if (line_end == std::string_view::npos) line_end = text.size();
+    std::string_view whole = text.substr(line_begin, line_end - line_begin);
+    if (!whole.empty() && whole.back() == '\r') whole.remove_suffix(1);
+    Diagnostic d;
+    d.loc = {file, line, column};
+    d.message = std::move(message);
+    d.set_source_line(whole);
+    throw InputError(std::move(d));
+}
+
+std::string too_deep(std::string_view what, int limit) {
+    return fmt::format("{} nested deeper than {} levels; the most illum reads is {} (a limit "
+                       "that keeps the parser's stack bounded)",
+                       what, limit, limit);
+}
+
+// ---- TOML ---------------------------------------------------------------------------------
+
+bool is_bare_key_char(char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+           c == '_' || c == '-';
+}
+
+/// Index just past the TOML string that starts at `i` (basic, literal, or either multi-line);
+/// an unterminated one-line string ends at the line's end, as the TOML parser will say.
+size_t skip_toml_string(std::string_view t, size_t i) {
+    const char q = t[i];
+    const std::string_view triple = q == '"' ? std::string_view("\"\"\"") : "'''";
+    if (t.substr(i, 3) == triple) {
+        for (size_t j = i + 3; j < t.size();) {
+            if (q == '"' && t[j] == '\\') {
+                j += 2;
+            } else if (t.substr(j, 3) == triple) {
+                j += 3;
+                // Up to two quotes may end the content just before the closing delimiter.
+                for (int extra = 0; extra < 2 && j < t.size() && t[j] == q; ++extra) ++j;
+                return j;
+            } else {
+                ++j;
+            }
+        }
+        return t.size();
+    }
+    for (size_t j = i + 1; j < t.size();) {
+        char c = t[j];
+        if (c == '\n') return j;
+        if (q == '"' && c == '\\') {
+            j += 2;
+            continue;
+        }
+        if (c == q) return j + 1;
+        ++j;
+    }
+    return t.size();
+}
+
+}  // namespace
+
+void check_toml_nesting(std::string_view t, const std::string& file) {
+    // The level of a node: the root table is 0, [a] is 1, [a.b] and a.b = 1 under the root are
+    // 2 (b), an array or inline table is one level below its key, and its elements one more.
+    struct Open {
+        char kind;  // '[' array, '{' inline table
+        int level;
+    };
+    std::vector<Open> open;
+    int header_level = 0;    // level of the table the last [header] opened
+    bool expect_key = true;  // at the start of a top-level line, or after { or , in an inline table
+    int key_base = 0;        // level of the table that the key being read belongs to
+    int key_parts = 0;       // parts of that key read so far
+    int value_level = 0;     // level of a value that starts here
+    const int limit = max_nesting_depth;
+
+    auto start_key = [&](int base) {
+        expect_key = true;
+        key_base = base;
+        key_parts = 0;
+    };
+    auto after_close = [&] {
+        if (open.empty()) return;  // the rest of the line ends the top-level value
+        if (open.back().kind == '[') value_level = open.back().level + 1;
+    };
+
+    const size_t n = t.size();
+    for (size_t i = 0; i < n;) {
+        const char c = t[i];
+        if (c == '#') {  // a comment, to the end of the line
+            while (i < n && t[i] != '\n') ++i;
+            continue;
+        }
+        if (c == '\n') {
+            if (open.empty()) start_key(header_level);
+            ++i;
+            continue;
+        }
+        if (c == ' ' || c == '\t' || c == '\r') {
+            ++i;
+            continue;
+        }
+        if (expect_key) {
+            if (c == '[' && open.empty() && key_parts == 0) {
+                // A table header [a.b.c] or an array-of-tables header [[a.b.c]].
+                bool array = i + 1 < n && t[i + 1] == '[';
+                size_t j = i + (array ? 2 : 1);
+                int parts = 0;
+                while (j < n && t[j] != ']' && t[j] != '\n') {
+                    char h = t[j];
+                    if (h == '"' || h == '\'' || is_bare_key_char(h)) {
+                        ++parts;
+                        // [[a.b]]: b is an array, its element table one level further.
+                        if (parts + (array ? 1 : 0) > limit) {
+                            fail_at(t, j, file,
+                                    too_deep(array ? "array-of-tables header" : "table header",
+                                             limit));
+                        }
+                        if (h == '"' || h == '\'') {
+                            j = skip_toml_string(t, j);
+                        } else {
+                            while (j < n && is_bare_key_char(t[j])) ++j;
+                        }
+                    } else {
+                        ++j;
+                    }
+                }
+                header_level = parts + (array ? 1 : 0);
+                while (j < n && t[j] == ']') ++j;
+                i = j;
+                start_key(header_level);
+                continue;
+            }
+            if (c == '"' || c == '\'' || is_bare_key_char(c)) {
+                ++key_parts;
+                if (key_base + key_parts > limit) {
+                    fail_at(t, i, file, too_deep(key_parts > 1 ? "dotted key" : "key", limit));
+                }
+                if (c == '"' || c == '\'') {
+                    i = skip_toml_string(t, i);
+                } else {
+                    while (i < n && is_bare_key_char(t[i])) ++i;
+                }
+                continue;
+            }
+            if (c == '=') {
+                value_level = key_base + key_parts;
+                expect_key = false;
+                ++i;
+                continue;
+            }
+            if (c == '}' && !open.empty()) {  // {} or a trailing comma
+                open.pop_back();
+                expect_key = false;
+                after_close();
+            }
+            ++i;  // '.', or text that the TOML parser will reject
+            continue;
+        }
+        // A value.
+        if (c == '"' || c == '\'') {
+            i = skip_toml_string(t, i);
+            continue;
+        }
+        if (c == '[' || c == '{') {
+            if (value_level > limit) {
+                fail_at(t, i, file, too_deep(c == '[' ? "array" : "inline table", limit));
+            }
+            open.push_back({c, value_level});
+            if (c == '[') {
+                value_level = open.back().level + 1;
+            } else {
+                start_key(open.back().level);
+            }
+            ++i;
+            continue;
+        }
+        if ((c == ']' || c == '}') && !open.empty()) {
+            open.pop_back();
+            after_close();
+            ++i;
+            continue;
+        }
+        if (c == ',' && !open.empty() && open.back().kind == '{') {
+            start_key(open.back().level);
+        }
+        ++i;
+    }
+}
+
+// ---- Model files --------------------------------------------------------------------------
+
+namespace {
+
+/// A read-only view of a whole file (mmap: a 1 GB Collada file is scanned without a copy).
+class MappedFile {
+public:
+    explicit MappedFile(const fs::path& path) {
+        int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+        if (fd < 0) return;
+        struct stat st {};
+        if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+            void* p = ::mmap(nullptr, static_cast<size_t>(st.st_size), PROT_READ, MAP_PRIVATE,
+                             fd, 0);
+            if (p != MAP_FAILED) {
+                m_data = p;
+                m_size = static_cast<size_t>(st.st_size);
+            }
+        }
+        ::close(fd);
+    }
+    ~MappedFile() {
+        if (m_data) ::munmap(m_data, m_size);
+    }
+    MappedFile(const MappedFile&) = delete;
+    MappedFile& operator=(const MappedFile&) = delete;
+
+    /// Empty when the file could not be mapped (not a regular file, empty): left to assimp.
+    std::string_view text() const {
+        return m_data ? std::string_view(static_cast<const char*>(m_data), m_size)
+                      : std::string_view();
+    }
+
+private:
+    void* m_data = nullptr;
+    size_t m_size = 0;
+};
+
+uint32_t le32(std::string_view s, size_t at) {
+    auto b = [&](size_t k) { return uint32_t{static_cast<unsigned char>(s[at + k])}; };
+    return b(0) | b(1) << 8 | b(2) << 16 | b(3) << 24;
+}
+
+/// Index just past the JSON string that starts at `i`.
+size_t skip_json_string(std::string_view t, size_t i) {
+    for (size_t j = i + 1; j < t.size(); ++j) {
+        if (t[j] == '\\') {
+            ++j;
+        } else if (t[j] == '"') {
+            return j + 1;
+        }
+    }
+    return t.size();
+}
+
+/// One node of a glTF file's node hierarchy: its children as written (glTF 2: indices, glTF 1:
+/// ids) and where each is written.
+struct GltfNode {
+    std::vector<std::pair<std::string, size_t>> children;  // (id, offset)
+};
+
+/// Checks the node hierarchy that the JSON names: one parent at most per node, no cycle, at
+/// most max_node_depth levels.
+void check_gltf_nodes(std::string_view t, const std::string& file,
+                      const std::map<std::string, GltfNode>& nodes) {
+    std::map<std::string_view, std::pair<std::string_view, size_t>> parent_of;  // child -> parent
+    for (const auto& [id, node] : nodes) {
+        for (const auto& [child, offset] : node.children) {
+            auto [it, inserted] = parent_of.try_emplace(child, std::pair{std::string_view(id), offset});
+            if (!inserted) {
+                fail_at(t, offset, file,
+                        fmt::format("glTF node {} is a child of more than one node ({} and {}); "
+                                    "glTF allows one parent, and importing it would copy it "
+                                    "once per path",
+                                    cut(child), cut(it->second.first), cut(id)));
+            }
+        }
+    }
+    // Each node's depth, found by walking up its parents; a walk that comes back is a cycle.
+    std::map<std::string_view, int> depth;
+    for (const auto& [id, node] : nodes) {
+        std::vector<std::string_view> path;
+        std::string_view at = id;
+        int base = 0;
+        for (;;) {
+            if (auto d = depth.find(at); d != depth.end()) {
+                base = d->second;
+                break;
+            }
+            if (std::find(path.begin(), path.end(), at) != path.end()) {
+                fail_at(t, parent_of.at(at).second, file,
+                        fmt::format("the glTF node hierarchy has a cycle through node {}",
+                                    cut(at)));
+            }
+            path.push_back(at);
+            auto p = parent_of.find(at);
+            if (p == parent_of.end()) {
+                base = -1;  // `at` is a root: depth 0
+                break;
+            }
+            at = p->second.first;
+        }
+        for (size_t k = path.size(); k-- > 0;) {
+            depth[path[k]] = ++base;
+            if (base > max_node_depth) {
+                fail_at(t, parent_of.at(path[k]).second, file,
+                        fmt::format("the glTF node hierarchy is deeper than {} levels; the most "
+                                    "illum reads is {}",
+                                    max_node_depth, max_node_depth));
+            }
+        }
+    }
+}
+
+/// JSON nesting, and for glTF (a root object with "nodes") the node hierarchy.
+void check_json(std::string_view t, const std::string& file) {
+    struct Open {
+        bool object;
+        std::string key;   // object: the last key read
+        size_t index = 0;  // array: the element being read
+        bool expect_key = false;
+    };
+    std::vector<Open> open;
+    std::map<std::string, GltfNode> nodes;
+    // The glTF node that a value at this place belongs to: nodes[i] (glTF 2) or nodes.id (1).
+    auto node_id = [&]() -> std::optional<std::string> {
+        if (open.size() < 2 || !open[0].object || open[0].key != "nodes") return std::nullopt;
+        return open[1].object ? open[1].key : std::to_string(open[1].index);
+    };
+    auto in_children = [&] {
+        return open.size() == 4 && node_id() && open[2].object && open[2].key == "children" &&
+               !open[3].object;
+    };
+
+    const size_t n = t.size();
+    for (size_t i = 0; i < n;) {
+        const char c = t[i];
+        if (c == '"') {
+            size_t end = skip_json_string(t, i);
+            if (!open.empty() && open.back().object && open.back().expect_key) {
+                // Keys that matter here ("nodes", "children") have no escapes.
+                open.back().key = std::string(t.substr(i + 1, std::min<size_t>(end - i - 2, 64)));
+                open.back().expect_key = false;
+            } else if (in_children()) {
+                nodes[*node_id()].children.emplace_back(
+                    std::string(t.substr(i + 1, std::min<size_t>(end - i - 2, 256))), i);
+            }
+            i = end;
+            continue;
+        }
+        if (c == '[' || c == '{') {
+            if (open.size() >= static_cast<size_t>(max_nesting_depth)) {
+                fail_at(t, i, file,
+                        too_deep(c == '[' ? "JSON array" : "JSON object", max_nesting_depth));
+            }
+            if (open.size() == 2 && c == '{') {
+                if (auto id = node_id()) nodes[*id];  // a node without children is a node
+            }
+            open.push_back({c == '{', {}, 0, c == '{'});
+            ++i;
+            continue;
+        }
+        if (c == ']' || c == '}') {
+            if (!open.empty()) open.pop_back();
+            ++i;
+            continue;
+        }
+        if (c == ',') {
+            if (!open.empty()) {
+                if (open.back().object) {
+                    open.back().expect_key = true;
+                } else {
+                    ++open.back().index;
+                }
+            }
+            ++i;
+            continue;
+        }
+        if ((c >= '0' && c <= '9') || c == '-') {
+            size_t end = i;
+            while (end < n && std::strchr("0123456789+-.eE", t[end]) && t[end] != '\0') ++end;
+            if (in_children()) {
+                nodes[*node_id()].children.emplace_back(std::string(t.substr(i, end - i)), i);
+            }
+            i = end;
+            continue;
+        }
+        ++i;
+    }
+    if (!nodes.empty()) check_gltf_nodes(t, file, nodes);
+}
+
+/// XML element nesting (Collada, and assimp's other XML formats).
+void check_xml(std::string_view t, const std::string& file) {
+    int depth = 0;
+    const size_t n = t.size();
+    auto skip_past = [&](size_t from, std::string_view end) {
+        size_t at = t.find(end, from);
+        return at == std::string_view::npos ? n : at + end.size();
+    };
+    for (size_t i = t.find('<'); i < n; i = t.find('<', i)) {
+        std::string_view rest = t.substr(i);
+        if (rest.starts_with("<!--")) {
+            i = skip_past(i + 4, "-->");
+        } else if (rest.starts_with("<![CDATA[")) {
+            i = skip_past(i + 9, "]]>");
+        } else if (rest.starts_with("<?")) {
+            i = skip_past(i + 2, "?>");
+        } else if (rest.starts_with("<!")) {  // <!DOCTYPE ... [ internal subset ]>
+            size_t j = i + 2;
+            int brackets = 0;
+            while (j < n && !(t[j] == '>' && brackets == 0)) {
+                if (t[j] == '[') ++brackets;
+                if (t[j] == ']') --brackets;
+                ++j;
+            }
+            i = j + 1;
+        } else {
+            bool end_tag = rest.starts_with("</");
+            size_t j = i + 1;
+            char quote = 0;
+            for (; j < n; ++j) {  // to the tag's '>', skipping quoted attribute values
+                if (quote) {
+                    if (t[j] == quote) quote = 0;
+                } else if (t[j] == '"' || t[j] == '\'') {
+                    quote = t[j];
+                } else if (t[j] == '>') {
+                    break;
+                }
+            }
+            bool self_closing = j < n && t[j - 1] == '/';
+            if (end_tag) {
+                depth = std::max(0, depth - 1);
+            } else if (!self_closing) {
+                if (++depth > max_nesting_depth) {
+                    fail_at(t, i, file, too_deep("XML element", max_nesting_depth));
+                }
+            }
+            i = j + 1;
+        }
+    }
+}
+
+/// { } block nesting of text FBX (';' comments) and text DirectX .x ('//' and '#' comments).
+void check_braces(std::string_view t, const std::string& file, bool fbx) {
+    int depth = 0;
+    const size_t n = t.size();
+    for (size_t i = 0; i < n; ++i) {
+        const char c = t[i];
+        bool comment = fbx ? c == ';' : c == '#' || (c == '/' && i + 1 < n && t[i + 1] == '/');
+        if (comment) {
+            while (i < n && t[i] != '\n') ++i;
+        } else if (c == '"') {
+            ++i;
+            while (i < n && t[i] != '"' && t[i] != '\n') ++i;
+        } else if (c == '{') {
+            if (++depth > max_nesting_depth) {
+                fail_at(t, i, file, too_deep(fbx ? "FBX block" : "DirectX block",
+                                             max_nesting_depth));
+            }
+        } else if (c == '}') {
+            depth = std::max(0, depth - 1);
+        }
+    }
+}
+
+std::string lower(std::string s) {
+    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+}
+
+}  // namespace
+
+void check_model_nesting(const fs::path& path) {
+    MappedFile mapped(path);
+    std::string_view t = mapped.text();
+    const std::string file = path.string();
+    if (t.size() >= 20 && t.starts_with("glTF")) {
+        // Binary glTF: version 2 holds its JSON in the first chunk (length, "JSON", bytes),
+        // version 1 right after the 20-byte header (content length, format 0).
+        uint32_t length = le32(t, 12);
+        bool json = le32(t, 4) == 1 || t.substr(16, 4) == "JSON";
+        if (json) {
+            check_json(t.substr(20, std::min<size_t>(length, t.size() - 20)),
+                       file + " (JSON chunk)");
+        }
+        return;
+    }
+    size_t first = 0;
+    if (t.starts_with("\xEF\xBB\xBF")) first = 3;  // UTF-8 byte order mark
+    while (first < t.size() && std::strchr(" \t\r\n", t[first]) && t[first] != '\0') ++first;
+    if (first == t.size()) return;
+    char c = t[first];
+    if (c == '{' || c == '[') return check_json(t, file);
+    if (c == '<') return check_xml(t, file);
+    std::string extension = lower(path.extension().string());
+    if (extension == ".fbx" && !t.starts_with("Kaydara FBX Binary")) {
+        return check_braces(t, file, /*fbx=*/true);
+    }
+    if (t.starts_with("xof ") && t.substr(8, 4) == "txt ") check_braces(t, file, false);
+}
+
+}  // namespace illum::io
