@@ -89,6 +89,12 @@ void add_override_options(CLI::App& cmd, SceneOverrides& o) {
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str()
         ->group("Rendering");
+    cmd.add_option("--confine", o.confine,
+                   "Refuse any file the scene or model names (meshes, textures, mtllib, glTF "
+                   "buffers) that resolves, symlinks followed, outside DIR")
+        ->type_name("DIR")
+        ->check(CLI::ExistingDirectory)
+        ->group("Input");
 }
 
 scene::Scene load_scene_with_overrides(const std::filesystem::path& path,
@@ -96,13 +102,15 @@ scene::Scene load_scene_with_overrides(const std::filesystem::path& path,
     scene::Scene scene;
     if (lower(path.extension().string()) == ".toml") {
         std::vector<Diagnostic> warnings;
-        scene = io::load_scene(path, &warnings);
+        io::SceneLoadOptions options;
+        options.confine = o.confine;
+        scene = io::load_scene(path, &warnings, options);
         // At most max_listed_diagnostics of them, then "… and N more warnings".
         if (!warnings.empty()) fmt::print(stderr, "{}\n", format_diagnostics(warnings));
     } else {
         // A model file (OBJ, glTF, PLY, ...) as a whole scene: say what was made up for it, in
         // TOML that can be pasted into a scene file.
-        io::ImportedScene imported = io::import_scene(path);
+        io::ImportedScene imported = io::import_scene(path, o.confine);
         size_t listed = std::min(imported.warnings.size(), max_listed_diagnostics);
         for (size_t i = 0; i < listed; ++i) {
             fmt::print(stderr, "{}: warning: {}\n", path.string(), imported.warnings[i]);

@@ -42,10 +42,13 @@ struct SceneOverrides {
     std::optional<std::string> encoding;  ///< raw | srgb
     int aa = 1;
     int threads = 0;
+    /// --confine DIR: files the scene names (and the files those name) must lie inside DIR.
+    std::string confine;
 };
 
-/// Adds --width --height --shading --model --aa --threads --encoding to `cmd`, with their
-/// ranges checked by CLI11 (width, height >= 1; aa in [1, 16]; threads >= 0).
+/// Adds --width --height --shading --model --aa --threads --encoding --confine to `cmd`, with
+/// their ranges checked by CLI11 (width, height >= 1; aa in [1, 16]; threads >= 0; --confine
+/// an existing folder).
 void add_override_options(CLI::App& cmd, SceneOverrides& overrides);
 
 /// Loads the scene (warnings to stderr) and applies the overrides. Throws InputError or

@@ -198,8 +198,11 @@ void run_compare(const CompareArgs& args) {
                 Cell cell;
                 cell.label = label;
                 cell.one_line = one_line;
+                io::SceneLoadOptions options;
+                options.confine = args.overrides.confine;
                 cell.scene = io::parse_scene_with(text, scene_path.string(),
-                                                  scene_path.parent_path(), overrides, &warnings);
+                                                  scene_path.parent_path(), overrides, &warnings,
+                                                  options);
                 cells.push_back(std::move(cell));
             } catch (const InputError& e) {
                 for (const Diagnostic& d : e.diagnostics()) {

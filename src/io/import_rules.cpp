@@ -9,6 +9,7 @@
 #include <system_error>
 
 #include "core/error.h"
+#include "core/text.h"
 
 namespace illum::io::rules {
 
@@ -57,6 +58,45 @@ std::string resolve_model_file(std::string name, const fs::path& model) {
         resolved = resolve(name);
     }
     return resolved;
+}
+
+namespace {
+
+/// `p` made absolute with every symlink resolved (the part that does not exist yet kept as
+/// written, normalised); empty when that fails.
+fs::path resolved_path(const fs::path& p) {
+    std::error_code ec;
+    fs::path absolute = fs::absolute(p, ec);
+    if (ec) return {};
+    fs::path canonical = fs::weakly_canonical(absolute, ec);
+    if (ec) return {};
+    // "/srv/job/" has an empty last element, which no file path shares.
+    if (canonical.has_relative_path() && canonical.filename().empty()) {
+        canonical = canonical.parent_path();
+    }
+    return canonical;
+}
+
+}  // namespace
+
+bool is_confined(const fs::path& file, const fs::path& root) {
+    if (root.empty()) return true;
+    fs::path r = resolved_path(root);
+    fs::path f = resolved_path(file);
+    if (r.empty() || f.empty()) return false;
+    auto [at_root, at_file] = std::mismatch(r.begin(), r.end(), f.begin(), f.end());
+    return at_root == r.end();
+}
+
+void check_confined(const fs::path& file, std::string_view what, const std::string& referrer,
+                    const fs::path& root) {
+    if (is_confined(file, root)) return;
+    fs::path resolved = resolved_path(file);
+    throw IoError(fmt::format("{} \"{}\" named by \"{}\" resolves to \"{}\", outside the "
+                              "folder that references are confined to (\"{}\")",
+                              what, cut(file.string()), referrer,
+                              cut(resolved.empty() ? file.string() : resolved.string()),
+                              root.string()));
 }
 
 namespace {

@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "core/color.h"
 #include "core/math.h"
@@ -45,6 +46,18 @@ File open_mesh_file(const std::filesystem::path& path);
 /// them with backslashes (".\wood.jpg"): where the name as written is not there, the
 /// backslashes are read as the folder separators they are.
 std::string resolve_model_file(std::string name, const std::filesystem::path& model);
+
+/// Confinement (--confine DIR): throws IoError unless `file`, a reference to another file
+/// (`what`: "mesh file", "texture", "material library", "buffer or image"; `file` relative to
+/// the working directory or absolute) that `referrer` makes, resolves inside `root` once
+/// symlinks are followed (std::filesystem::weakly_canonical), so that a scene or model file
+/// cannot make illum read /etc/passwd or a sibling job's files. An empty `root` allows
+/// anything (the default: a desktop user expects sibling folders to work).
+void check_confined(const std::filesystem::path& file, std::string_view what,
+                    const std::string& referrer, const std::filesystem::path& root);
+
+/// Whether `file` resolves inside `root` (as check_confined; an empty root contains all).
+bool is_confined(const std::filesystem::path& file, const std::filesystem::path& root);
 
 // ---- Classic (Phong) materials ------------------------------------------------------------
 

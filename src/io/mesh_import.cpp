@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include <assimp/DefaultIOSystem.h>
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -32,6 +33,7 @@
 #include <unordered_map>
 
 #include "core/error.h"
+#include "core/text.h"
 #include "io/import_rules.h"
 #include "io/nesting_guard.h"
 #include "io/obj.h"
@@ -384,7 +386,7 @@ void convert_camera(const aiScene& scene, bool gltf2, ImportedMesh& out) {
         forward.SquareLength() == 0.0f || up.SquareLength() == 0.0f) {
         out.warnings.push_back(fmt::format("camera \"{}\" has no usable position or direction; "
                                            "the default camera is used",
-                                           c.mName.C_Str()));
+                                           cut(c.mName.C_Str())));
         return;
     }
     scene::Camera camera;
@@ -408,7 +410,7 @@ void convert_camera(const aiScene& scene, bool gltf2, ImportedMesh& out) {
     if (c.mOrthographicWidth > 0.0f) {
         out.warnings.push_back(fmt::format(
             "camera \"{}\" is orthographic; it is imported as a perspective camera",
-            c.mName.C_Str()));
+            cut(c.mName.C_Str())));
     }
     out.camera = camera;
     out.camera_aspect = aspect;
@@ -471,7 +473,7 @@ void convert_lights(const aiScene& scene, bool gltf2, ImportedMesh& out) {
                 out.warnings.push_back(fmt::format(
                     "light \"{}\" is an area light (or of unknown type), which illum does "
                     "not have; it is left out",
-                    light.name));
+                    cut(light.name)));
                 continue;
         }
         bool finite = std::isfinite(light.position.x) && std::isfinite(light.position.y) &&
@@ -480,7 +482,7 @@ void convert_lights(const aiScene& scene, bool gltf2, ImportedMesh& out) {
         if (!finite || (light.is_directional() && direction.SquareLength() == 0.0f)) {
             out.warnings.push_back(
                 fmt::format("light \"{}\" has no usable position or direction; it is left out",
-                            light.name));
+                            cut(light.name)));
             continue;
         }
         out.lights.push_back(std::move(light));
@@ -568,7 +570,7 @@ void decode_embedded_textures(const aiScene& scene, const std::string& shown, Im
                 it->second = static_cast<int32_t>(out.textures.size() - 1);
             } catch (const std::exception& e) {
                 out.warnings.push_back(
-                    fmt::format("material \"{}\": {}; drawn without it", m.name, e.what()));
+                    fmt::format("material \"{}\": {}; drawn without it", cut(m.name), e.what()));
             }
         }
         m.texture.index = it->second;
@@ -605,9 +607,38 @@ ImportedMesh import_ply(const fs::path& path, const MeshImportOptions& options) 
     return out;
 }
 
-}  // namespace
+/// assimp's file system, confined: the model itself and files inside the folder open; any
+/// other is refused (and remembered, for the message), so that a glTF buffer URI
+/// "../../../../etc/passwd" is never read.
+class ConfinedIOSystem : public Assimp::DefaultIOSystem {
+public:
+    ConfinedIOSystem(const fs::path& model, fs::path root)
+        : m_model(fs::weakly_canonical(fs::absolute(model))), m_root(std::move(root)) {}
 
-ImportedMesh import_mesh(const std::filesystem::path& path, const MeshImportOptions& options) {
+    bool Exists(const char* file) const override {
+        return allowed(file) && DefaultIOSystem::Exists(file);
+    }
+    Assimp::IOStream* Open(const char* file, const char* mode) override {
+        return allowed(file) ? DefaultIOSystem::Open(file, mode) : nullptr;
+    }
+    /// The first file refused, as assimp asked for it.
+    const std::optional<std::string>& refused() const { return m_refused; }
+
+private:
+    bool allowed(const char* file) const {
+        std::error_code ec;
+        if (fs::weakly_canonical(fs::absolute(file, ec), ec) == m_model && !ec) return true;
+        if (rules::is_confined(file, m_root)) return true;
+        if (!m_refused) m_refused = file;
+        return false;
+    }
+
+    fs::path m_model;
+    fs::path m_root;
+    mutable std::optional<std::string> m_refused;
+};
+
+ImportedMesh import_mesh_file(const fs::path& path, const MeshImportOptions& options) {
     const std::string shown = path.string();
     // The same checks and messages as the own readers (assimp would only say "Unable to open
     // file"; the system says why).
@@ -622,10 +653,18 @@ ImportedMesh import_mesh(const std::filesystem::path& path, const MeshImportOpti
     check_model_nesting(path);
 
     Assimp::Importer importer;
+    ConfinedIOSystem* io = nullptr;
+    if (!options.confine.empty()) {
+        io = new ConfinedIOSystem(path, options.confine);
+        importer.SetIOHandler(io);  // the importer owns and deletes it
+    }
     const aiScene* scene = importer.ReadFile(shown, aiProcess_Triangulate);
+    if (io && io->refused()) {
+        rules::check_confined(*io->refused(), "a file (buffer or image)", shown, options.confine);
+    }
     if (!scene || !scene->mRootNode) {
         throw IoError(fmt::format("cannot import mesh file \"{}\": {}", shown,
-                                  importer.GetErrorString()));
+                                  cut(importer.GetErrorString(), 2 * max_quoted_chars)));
     }
 
     ImportedMesh out;
@@ -727,6 +766,21 @@ ImportedMesh import_mesh(const std::filesystem::path& path, const MeshImportOpti
 
     if (scene->mNumCameras > 0 && scene->mCameras[0]) convert_camera(*scene, gltf2, out);
     convert_lights(*scene, gltf2, out);
+    return out;
+}
+
+}  // namespace
+
+ImportedMesh import_mesh(const std::filesystem::path& path, const MeshImportOptions& options) {
+    ImportedMesh out = import_mesh_file(path, options);
+    // Texture files are only named here and read later: refused now, before anything is read.
+    if (!options.confine.empty()) {
+        for (const scene::Material& m : out.materials) {
+            if (m.texture.has_file() && !m.texture.embedded && m.texture.file[0] != '*') {
+                rules::check_confined(m.texture.file, "texture", path.string(), options.confine);
+            }
+        }
+    }
     return out;
 }
 

@@ -29,6 +29,11 @@ struct MeshPart {
 struct MeshImportOptions {
     bool merged = true;  ///< fill ImportedMesh::mesh and triangle_material
     bool parts = false;  ///< fill ImportedMesh::parts
+    /// When set, every file that the model names (glTF buffers and images, OBJ mtllib, MTL
+    /// and other texture maps, anything assimp opens besides the model itself) must resolve
+    /// inside this folder, symlinks followed; one outside is refused with an IoError naming
+    /// it, the model and the folder (rules::check_confined). Empty: no confinement.
+    std::filesystem::path confine;
 };
 
 struct ImportedMesh {
@@ -75,7 +80,7 @@ struct ImportedMesh {
 /// (with the line, for OBJ and ASCII PLY) for malformed data, non-finite positions,
 /// out-of-range indices or a file without triangles. Throws InputError (file:line:column) for
 /// a file nested too deeply for assimp's parsers (io/nesting_guard.h), checked before assimp
-/// reads it.
+/// reads it. With options.confine, throws IoError for a reference outside it.
 ImportedMesh import_mesh(const std::filesystem::path& path, const MeshImportOptions& options = {});
 
 }  // namespace illum::io

@@ -8,6 +8,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
 #include <cstdint>
 #include <cstring>
 #include <map>
@@ -59,9 +62,11 @@ std::string too_deep(std::string_view what, int limit) {
 
 // ---- TOML ---------------------------------------------------------------------------------
 
+/// TOML's bare-key characters, and any non-ASCII byte (counting too many parts is harmless;
+/// missing one that a parser with Unicode bare keys reads would not be).
 bool is_bare_key_char(char c) {
     return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
-           c == '_' || c == '-';
+           c == '_' || c == '-' || static_cast<unsigned char>(c) >= 0x80;
 }
 
 /// Index just past the TOML string that starts at `i` (basic, literal, or either multi-line);
@@ -283,6 +288,55 @@ size_t skip_json_string(std::string_view t, size_t i) {
     return t.size();
 }
 
+/// The value of the JSON string from `i` (its opening quote) to `end` (just past its closing
+/// one), escapes decoded ("node\u0073" is "nodes" to assimp too), at most `max` bytes kept;
+/// a non-ASCII \u escape becomes '?', which no name compared here holds.
+std::string json_string(std::string_view t, size_t i, size_t end, size_t max) {
+    std::string out;
+    size_t last = end > i + 1 ? end - 1 : i + 1;  // the closing quote
+    for (size_t j = i + 1; j < last && out.size() < max; ++j) {
+        if (t[j] != '\\' || j + 1 >= last) {
+            out += t[j];
+            continue;
+        }
+        char e = t[++j];
+        switch (e) {
+            case 'b': out += '\b'; break;
+            case 'f': out += '\f'; break;
+            case 'n': out += '\n'; break;
+            case 'r': out += '\r'; break;
+            case 't': out += '\t'; break;
+            case 'u': {
+                unsigned code = 0;
+                size_t k = 0;
+                for (; k < 4 && j + 1 < last && std::isxdigit(static_cast<unsigned char>(t[j + 1]));
+                     ++k) {
+                    char h = t[++j];
+                    code = code * 16 + static_cast<unsigned>(
+                                           h <= '9' ? h - '0' : (h | 0x20) - 'a' + 10);
+                }
+                out += code < 0x80 ? static_cast<char>(code) : '?';
+                break;
+            }
+            default: out += e; break;  // \" \\ \/
+        }
+    }
+    return out;
+}
+
+/// A node index as written ("3", "3.0", "3e0" are all node 3 to a JSON reader that reads
+/// numbers as numbers), as the decimal integer; other text as it is.
+std::string node_index(std::string_view number) {
+    std::string text(number);
+    char* end = nullptr;
+    double d = std::strtod(text.c_str(), &end);
+    if (end == text.c_str() + text.size() && d >= 0 && d < 9007199254740992.0 &&
+        d == std::floor(d)) {
+        return std::to_string(static_cast<uint64_t>(d));
+    }
+    return text;
+}
+
 /// One node of a glTF file's node hierarchy: its children as written (glTF 2: indices, glTF 1:
 /// ids) and where each is written.
 struct GltfNode {
@@ -368,12 +422,10 @@ void check_json(std::string_view t, const std::string& file) {
         if (c == '"') {
             size_t end = skip_json_string(t, i);
             if (!open.empty() && open.back().object && open.back().expect_key) {
-                // Keys that matter here ("nodes", "children") have no escapes.
-                open.back().key = std::string(t.substr(i + 1, std::min<size_t>(end - i - 2, 64)));
+                open.back().key = json_string(t, i, end, 256);
                 open.back().expect_key = false;
-            } else if (in_children()) {
-                nodes[*node_id()].children.emplace_back(
-                    std::string(t.substr(i + 1, std::min<size_t>(end - i - 2, 256))), i);
+            } else if (in_children()) {  // glTF 1: children by id
+                nodes[*node_id()].children.emplace_back(json_string(t, i, end, 256), i);
             }
             i = end;
             continue;
@@ -410,7 +462,7 @@ void check_json(std::string_view t, const std::string& file) {
             size_t end = i;
             while (end < n && std::strchr("0123456789+-.eE", t[end]) && t[end] != '\0') ++end;
             if (in_children()) {
-                nodes[*node_id()].children.emplace_back(std::string(t.substr(i, end - i)), i);
+                nodes[*node_id()].children.emplace_back(node_index(t.substr(i, end - i)), i);
             }
             i = end;
             continue;

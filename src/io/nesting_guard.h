@@ -16,14 +16,14 @@ namespace illum::io {
 /// and inline tables together; a glTF file's JSON arrays and objects; a Collada (XML) file's
 /// elements; a text FBX or DirectX file's { } blocks. 256 is toml++'s own limit for nested
 /// arrays and inline tables (TOML_MAX_NESTED_VALUES), far above real files (scene files nest
-/// 4 levels, glTF JSON about 8, a Collada skeleton a few dozen), and far below the depths that
-/// overflow the 8 MB main stack in those parsers (thousands of levels).
+/// 4 levels, glTF JSON about 8, a Collada skeleton a few dozen), and small enough for any
+/// thread's stack (the files, 50,000 and 200,000 levels deep, overflow 8 MB).
 inline constexpr int max_nesting_depth = 256;
 
 /// Deepest glTF node hierarchy (a node's children's children ...), which glTF writes as
 /// indices rather than nesting, and deepest aiNode tree illum walks. assimp imports the
-/// hierarchy recursively (a chain of 20,000 nodes overflows the stack); real rigs and CAD
-/// assemblies are well under 100 deep.
+/// hierarchy recursively (measured: a chain of 5,000 nodes imports, one of 20,000 overflows
+/// the 8 MB stack); real rigs and CAD assemblies are well under 100 deep.
 inline constexpr int max_node_depth = 1024;
 
 /// Throws InputError at the first table header part, key part, array or inline table of the

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/text.h"
 #include "io/import_rules.h"
 #include "scene/normals.h"
 
@@ -292,7 +293,7 @@ public:
             rules::ClassicMaterialKeys& keys = current->keys;
             auto number = [&](std::string_view word) {
                 auto v = parse<float>(word);
-                if (!v) fail(fmt::format("{}: \"{}\" is not a number", key, word));
+                if (!v) fail(fmt::format("{}: \"{}\" is not a number", cut(key), cut(word)));
                 return *v;
             };
             // One number, alone on the line.
@@ -344,7 +345,7 @@ public:
                 auto v = parse<int>(word);
                 if (!v || !next_word(args).empty()) {
                     fail(fmt::format("illum: expected a whole number 0..10, got \"{}\"",
-                                     trim(rest)));
+                                     cut(trim(rest))));
                 }
                 keys.illum = *v;
             } else if (iequals(key, "map_Kd")) {
@@ -565,7 +566,7 @@ private:
         if (m_unknown_keywords.size() < 5 &&
             std::find(m_unknown_keywords.begin(), m_unknown_keywords.end(), keyword) ==
                 m_unknown_keywords.end()) {
-            m_unknown_keywords.emplace_back(keyword);
+            m_unknown_keywords.emplace_back(cut(keyword));  // a 10 MB "keyword" is quoted cut
         }
     }
 
@@ -574,7 +575,7 @@ private:
         size_t n = 0;
         for (std::string_view w = next_word(rest); !w.empty(); w = next_word(rest)) {
             auto v = parse<float>(w);
-            if (!v) fail("{}: \"{}\" is not a number", keyword, w);
+            if (!v) fail("{}: \"{}\" is not a number", cut(keyword), cut(w));
             if (n == out.size()) fail("{}: more than {} numbers", keyword, out.size());
             out[n++] = *v;
         }
@@ -628,7 +629,7 @@ private:
         auto raw = parse<int64_t>(word);
         if (!raw) {
             fail("f: \"{}\" is not a valid corner (v, v/vt, v//vn or v/vt/vn, whole numbers)",
-                 corner);
+                 cut(corner));
         }
         const size_t n = count(kind);
         if (*raw < 0) {
@@ -746,7 +747,7 @@ private:
         std::string_view args = rest;
         std::string_view word = next_word(args);
         if (word.empty() || !next_word(args).empty()) {
-            fail("s: expected a smoothing group number or off, got \"{}\"", trim(rest));
+            fail("s: expected a smoothing group number or off, got \"{}\"", cut(trim(rest)));
         }
         if (word == "off") {
             m_smoothing = Smoothing::Off;
@@ -754,7 +755,7 @@ private:
             m_smoothing = *n == 0 ? Smoothing::Off : Smoothing::Numbered;
             m_group_number = *n;
         } else {
-            fail("s: expected a smoothing group number or off, got \"{}\"", word);
+            fail("s: expected a smoothing group number or off, got \"{}\"", cut(word));
         }
         update_group();
     }
@@ -858,6 +859,8 @@ void ObjReader::read_materials(ImportedMesh& out, std::vector<uint32_t>& part_ma
     for (const Library& library : m_libraries) {
         fs::path file = rules::resolve_model_file(library.name, m_path);
         if (!read.insert(file.string()).second) continue;
+        rules::check_confined(file, fmt::format("material library (mtllib, line {})", library.line),
+                              m_path.string(), m_options.confine);
         std::error_code ec;
         std::string why;
         rules::File f;
@@ -896,7 +899,7 @@ void ObjReader::read_materials(ImportedMesh& out, std::vector<uint32_t>& part_ma
                 out.warnings.push_back(fmt::format(
                     "material \"{}\" (usemtl, line {}) is in none of the file's material "
                     "libraries; its faces get the default material",
-                    p.material, p.material_line));
+                    cut(p.material), p.material_line));
             }
         }
         part_material.push_back(material);

@@ -23,6 +23,7 @@
 #include <string_view>
 
 #include "core/error.h"
+#include "core/text.h"
 #include "io/import_rules.h"
 
 namespace illum::io {
@@ -315,7 +316,7 @@ std::optional<T> parse(std::string_view word) {
 std::string count_of(uint64_t count, const std::string& element) {
     if (element == "vertex") return fmt::format("{} {}", count, count == 1 ? "vertex" : "vertices");
     if (element == "face") return fmt::format("{} face{}", count, count == 1 ? "" : "s");
-    return fmt::format("{} \"{}\" element{}", count, element, count == 1 ? "" : "s");
+    return fmt::format("{} \"{}\" element{}", count, cut(element), count == 1 ? "" : "s");
 }
 
 // The vertex attributes that are read, as slots.
@@ -434,10 +435,10 @@ private:
                 } else {
                     fail_at_line("unknown format \"{}\"; expected ascii, binary_little_endian "
                                  "or binary_big_endian",
-                                 encoding);
+                                 cut(encoding));
                 }
                 if (version != "1.0" && version != "1") {
-                    fail_at_line("unsupported PLY version \"{}\"; this reader knows 1.0", version);
+                    fail_at_line("unsupported PLY version \"{}\"; this reader knows 1.0", cut(version));
                 }
                 m_out.format = fmt::format("PLY {} 1.0", encoding);
                 have_format = true;
@@ -447,9 +448,9 @@ private:
                     fail_at_line("expected \"element <name> <count>\"");
                 }
                 auto n = parse<uint64_t>(count);
-                if (!n) fail_at_line("element \"{}\": \"{}\" is not a count", name, count);
+                if (!n) fail_at_line("element \"{}\": \"{}\" is not a count", cut(name), cut(count));
                 Element e;
-                e.name = std::string(name);
+                e.name = cut(name);  // only ever quoted in messages, compared with short names
                 e.count = *n;
                 e.line = m_line;
                 m_elements.push_back(std::move(e));
@@ -467,7 +468,7 @@ private:
                 }
                 m_out.warnings.push_back(fmt::format(
                     "header line {} (\"{}\") is not a PLY keyword; it is ignored", m_line,
-                    line.substr(0, std::min<size_t>(line.size(), 60))));
+                    cut(line, 60)));
             }
         }
         if (!have_format) fail("the header has no format line");
@@ -484,7 +485,7 @@ private:
                 fail_at_line("unknown property type \"{}\"; expected one of char uchar short "
                              "ushort int uint float double int8 uint8 int16 uint16 int32 uint32 "
                              "float32 float64",
-                             t);
+                             cut(t));
             }
             return *s;
         };
@@ -499,7 +500,7 @@ private:
             p.type = scalar(item_type);
             if (!is_integer(p.count_type)) {
                 fail_at_line("list \"{}\" has count type {}; a count must be an integer type",
-                             name, count_type);
+                             cut(name), count_type);
             }
         } else {
             if (!words.next(name) || !words.empty()) {
@@ -507,7 +508,7 @@ private:
             }
             p.type = scalar(type);
         }
-        p.name = std::string(name);
+        p.name = cut(name);  // as element names
         return p;
     }
 
@@ -527,7 +528,7 @@ private:
             int& chosen = name == "vertex" ? m_vertex_element : m_face_element;
             if (chosen >= 0) {
                 m_out.warnings.push_back(fmt::format(
-                    "a second \"{}\" element (line {}) is skipped", name, m_elements[e].line));
+                    "a second \"{}\" element (line {}) is skipped", cut(name), m_elements[e].line));
                 continue;
             }
             chosen = static_cast<int>(e);
@@ -569,7 +570,7 @@ private:
             int p = m_slot_property[s];
             if (p >= 0 && vertex.properties[static_cast<size_t>(p)].is_list) {
                 fail("vertex property \"{}\" is a list, not a number",
-                     vertex.properties[static_cast<size_t>(p)].name);
+                     cut(vertex.properties[static_cast<size_t>(p)].name));
             }
         }
 
@@ -584,11 +585,11 @@ private:
         }
         const Property& indices = face.properties[static_cast<size_t>(m_index_property)];
         if (!indices.is_list) {
-            fail("face property \"{}\" is a single number, not a list", indices.name);
+            fail("face property \"{}\" is a single number, not a list", cut(indices.name));
         }
         if (!is_integer(indices.type)) {
             fail("face property \"{}\" holds {} values; vertex indices must be integers",
-                 indices.name, indices.type == Scalar::Float32 ? "float" : "double");
+                 cut(indices.name), indices.type == Scalar::Float32 ? "float" : "double");
         }
         m_faces_before_vertices = m_face_element < m_vertex_element;
     }
@@ -819,7 +820,7 @@ private:
 
     uint64_t checked_count(int64_t count, const Element& e, uint64_t index,
                            const Property& p) const {
-        if (count < 0) fail_in_data("{} {}: list \"{}\" has {} items", e.name, index, p.name, count);
+        if (count < 0) fail_in_data("{} {}: list \"{}\" has {} items", cut(e.name), index, cut(p.name), count);
         return static_cast<uint64_t>(count);
     }
 
@@ -978,7 +979,7 @@ private:
                 for (uint64_t k = 0; k < n; ++k) {
                     if (!words.next(word)) missing_value(e, f, p);
                     auto index = parse<int64_t>(word);
-                    if (!index) fail_at_line("face {}: \"{}\" is not a vertex index", f, word);
+                    if (!index) fail_at_line("face {}: \"{}\" is not a vertex index", f, cut(word));
                     add_corner(fan, checked_index(*index, f));
                 }
                 end_polygon(fan);
@@ -1033,7 +1034,7 @@ private:
     }
 
     [[noreturn]] void missing_value(const Element& e, uint64_t index, const Property& p) const {
-        fail_at_line("{} {} ends before its property \"{}\"", e.name, index, p.name);
+        fail_at_line("{} {} ends before its property \"{}\"", cut(e.name), index, cut(p.name));
     }
 
     float ascii_number(std::string_view word, const Property& p, const Element& e,
@@ -1047,8 +1048,8 @@ private:
             value = static_cast<double>(*i);
         }
         if (!value) {
-            fail_at_line("{} {}: \"{}\" is not a{} number (property \"{}\")", e.name, index, word,
-                         is_integer(p.type) ? "n integer" : "", p.name);
+            fail_at_line("{} {}: \"{}\" is not a{} number (property \"{}\")", cut(e.name), index,
+                         cut(word), is_integer(p.type) ? "n integer" : "", cut(p.name));
         }
         return static_cast<float>(*value);
     }
@@ -1057,7 +1058,7 @@ private:
         std::string_view word;
         if (!words.next(word)) missing_value(e, index, p);
         auto n = parse<int64_t>(word);
-        if (!n) fail_at_line("{} {}: \"{}\" is not a count (list \"{}\")", e.name, index, word, p.name);
+        if (!n) fail_at_line("{} {}: \"{}\" is not a count (list \"{}\")", cut(e.name), index, cut(word), cut(p.name));
         return checked_count(*n, e, index, p);
     }
 

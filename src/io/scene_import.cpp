@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 
+#include "core/text.h"
 #include "io/material_textures.h"
 #include "io/mesh_import.h"
 
@@ -69,8 +70,10 @@ scene::Light headlight(const scene::Camera& camera) {
     return light;
 }
 
-ImportedScene import_scene(const std::filesystem::path& path) {
+ImportedScene import_scene(const std::filesystem::path& path,
+                           const std::filesystem::path& confine) {
     MeshImportOptions options;
+    options.confine = confine;
     options.merged = false;
     options.parts = true;
     ImportedMesh imported = import_mesh(path, options);
@@ -119,13 +122,13 @@ ImportedScene import_scene(const std::filesystem::path& path) {
     // Models often come without the textures they name: a warning, and no texture.
     load_material_textures(scene, [&](size_t material, const IoError& e) {
         out.warnings.push_back(fmt::format("material \"{}\": {}; drawn without its texture",
-                                           scene.materials[material].name, e.what()));
+                                           cut(scene.materials[material].name), e.what()));
     });
     for (const scene::Object& object : scene.objects) {
         if (!object.mesh.has_uvs() && scene.materials[object.material].texture.loaded()) {
             out.warnings.push_back(fmt::format(
                 "mesh \"{}\" has no texture coordinates; material \"{}\" is drawn untextured",
-                object.name, scene.materials[object.material].name));
+                cut(object.name), cut(scene.materials[object.material].name)));
         }
     }
 

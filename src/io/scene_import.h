@@ -25,8 +25,10 @@ struct ImportedScene {
 /// object per (node, mesh) with the node transforms applied to its vertices, the file's
 /// materials, its first camera and its lights. Without a camera, one frames the bounding
 /// sphere (framing_camera); without lights, a headlight shines from the camera. Throws
-/// IoError as import_mesh does.
-ImportedScene import_scene(const std::filesystem::path& path);
+/// IoError as import_mesh does; `confine`, when set, is MeshImportOptions::confine (the model
+/// itself may be anywhere: it is what the user named, not a reference).
+ImportedScene import_scene(const std::filesystem::path& path,
+                           const std::filesystem::path& confine = {});
 
 /// A camera looking at the sphere from the +y +z diagonal, 45° field of view, the sphere just
 /// filling the image's height: eye = centre + d (0, 1, 1) / √2 with d = radius / sin(22.5°),

@@ -26,6 +26,7 @@
 
 #include "core/text.h"
 #include "io/mesh_import.h"
+#include "io/import_rules.h"
 #include "io/material_textures.h"
 #include "io/nesting_guard.h"
 #include "scene/primitives.h"
@@ -317,11 +318,12 @@ std::string toml_quoted(std::string_view text) {
 class SceneParser {
 public:
     SceneParser(std::string_view text, std::string source_name, fs::path base_dir,
-                std::vector<KeyOverride> overrides = {})
+                std::vector<KeyOverride> overrides = {}, SceneLoadOptions options = {})
         : m_text(text),
           m_file(std::move(source_name)),
           m_base_dir(std::move(base_dir)),
-          m_overrides(std::move(overrides)) {
+          m_overrides(std::move(overrides)),
+          m_options(std::move(options)) {
         std::string line;
         std::istringstream in{std::string(text)};
         while (std::getline(in, line)) {
@@ -376,6 +378,7 @@ private:
     std::map<size_t, TextureOrigin> m_texture_origins;  ///< by material index
     Scene* m_scene = nullptr;
     std::vector<KeyOverride> m_overrides;
+    SceneLoadOptions m_options;
     /// Each override target parsed as its own TOML "file", by that file's internal name: what
     /// messages show instead (the override's origin, and "path = value" as the source line).
     struct OverrideSource {
@@ -735,6 +738,13 @@ private:
             return nullptr;
         }
         tex.file = resolve_path(file).string();
+        try {
+            rules::check_confined(tex.file, "texture", m_file, m_options.confine);
+        } catch (const IoError& e) {
+            error(file_node->source(), fmt::format("{}: {}", path, e.what()));
+            tex.file.clear();  // never read
+            return nullptr;
+        }
         return file_node;
     }
 
@@ -1234,7 +1244,9 @@ private:
             MeshImportOptions options;
             options.merged = uses.merged;
             options.parts = uses.parts;
+            options.confine = m_options.confine;
             try {
+                rules::check_confined(resolved, "mesh file", m_file, m_options.confine);
                 cached = m_imports.emplace(resolved, import_mesh(resolved, options)).first;
             } catch (const IoError& e) {
                 error(file_node.source(), fmt::format("{}: {}", path_of(prefix, "file"), e.what()));
@@ -1357,26 +1369,29 @@ std::string check_override_key(std::string_view key) {
 }
 
 scene::Scene parse_scene(std::string_view text, const std::string& source_name,
-                         const std::filesystem::path& base_dir, std::vector<Diagnostic>* warnings) {
-    return SceneParser(text, source_name, base_dir).parse(warnings);
+                         const std::filesystem::path& base_dir, std::vector<Diagnostic>* warnings,
+                         const SceneLoadOptions& options) {
+    return SceneParser(text, source_name, base_dir, {}, options).parse(warnings);
 }
 
 scene::Scene parse_scene_with(std::string_view text, const std::string& source_name,
                               const std::filesystem::path& base_dir,
                               const std::vector<KeyOverride>& overrides,
-                              std::vector<Diagnostic>* warnings) {
-    return SceneParser(text, source_name, base_dir, overrides).parse(warnings);
+                              std::vector<Diagnostic>* warnings, const SceneLoadOptions& options) {
+    return SceneParser(text, source_name, base_dir, overrides, options).parse(warnings);
 }
 
-scene::Scene load_scene(const std::filesystem::path& path, std::vector<Diagnostic>* warnings) {
-    return parse_scene(read_scene_text(path), path.string(), path.parent_path(), warnings);
+scene::Scene load_scene(const std::filesystem::path& path, std::vector<Diagnostic>* warnings,
+                        const SceneLoadOptions& options) {
+    return parse_scene(read_scene_text(path), path.string(), path.parent_path(), warnings,
+                       options);
 }
 
 scene::Scene load_scene_with(const std::filesystem::path& path,
                              const std::vector<KeyOverride>& overrides,
-                             std::vector<Diagnostic>* warnings) {
+                             std::vector<Diagnostic>* warnings, const SceneLoadOptions& options) {
     return parse_scene_with(read_scene_text(path), path.string(), path.parent_path(), overrides,
-                            warnings);
+                            warnings, options);
 }
 
 }  // namespace illum::io

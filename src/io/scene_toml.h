@@ -11,18 +11,29 @@
 
 namespace illum::io {
 
+/// How a scene file is read.
+struct SceneLoadOptions {
+    /// When set, every file that the scene names (`file` of a mesh object, `texture`) and
+    /// every file that those name in turn (MeshImportOptions::confine) must resolve inside
+    /// this folder, symlinks followed; one outside is an error naming the reference, the file
+    /// that made it and the folder. The scene file itself may be anywhere. Empty: anything.
+    std::filesystem::path confine;
+};
+
 /// Reads and validates a scene file. Mesh paths are relative to the file's folder.
 /// Throws InputError listing every error found (file:line:column, the key, the source line),
 /// or IoError when the file itself cannot be read. Warnings, if any, are appended to
 /// `warnings` when it is given.
 scene::Scene load_scene(const std::filesystem::path& path,
-                        std::vector<Diagnostic>* warnings = nullptr);
+                        std::vector<Diagnostic>* warnings = nullptr,
+                        const SceneLoadOptions& options = {});
 
 /// The same from text in memory; `source_name` is used in messages, `base_dir` to resolve
 /// mesh paths.
 scene::Scene parse_scene(std::string_view text, const std::string& source_name,
                          const std::filesystem::path& base_dir,
-                         std::vector<Diagnostic>* warnings = nullptr);
+                         std::vector<Diagnostic>* warnings = nullptr,
+                         const SceneLoadOptions& options = {});
 
 /// One `key = value` set on a scene file's TOML before the file is read (`illum compare
 /// --vary`), so that the value goes through the same checks as one written in the file.
@@ -53,11 +64,13 @@ std::string check_override_key(std::string_view key);
 scene::Scene parse_scene_with(std::string_view text, const std::string& source_name,
                               const std::filesystem::path& base_dir,
                               const std::vector<KeyOverride>& overrides,
-                              std::vector<Diagnostic>* warnings = nullptr);
+                              std::vector<Diagnostic>* warnings = nullptr,
+                              const SceneLoadOptions& options = {});
 
 /// load_scene with overrides, as parse_scene_with.
 scene::Scene load_scene_with(const std::filesystem::path& path,
                              const std::vector<KeyOverride>& overrides,
-                             std::vector<Diagnostic>* warnings = nullptr);
+                             std::vector<Diagnostic>* warnings = nullptr,
+                             const SceneLoadOptions& options = {});
 
 }  // namespace illum::io

@@ -12,3 +12,7 @@ illum_test(io_examples_test SOURCES examples_test.cpp LIBS illum_io illum_raster
 # io::read_obj (illum's own OBJ/MTL reader); also compares triangle counts with assimp's reading
 # of the assimp-testmodels OBJ files.
 illum_test(io_obj_test SOURCES obj_test.cpp LIBS illum_io assimp::assimp LABEL unit)
+# io/nesting_guard.h: deep TOML, JSON/GLB, glTF node hierarchies, XML, FBX and .x refused.
+illum_test(io_nesting_guard_test SOURCES nesting_guard_test.cpp LIBS illum_io LABEL unit)
+# --confine (MeshImportOptions::confine, SceneLoadOptions::confine).
+illum_test(io_confine_test SOURCES confine_test.cpp LIBS illum_io LABEL unit)
