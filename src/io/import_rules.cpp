@@ -79,6 +79,9 @@ fs::path resolved_path(const fs::path& p) {
 
 }  // namespace
 
+/// Paths are quoted whole, up to PATH_MAX: a longer "path" from a file is no path at all.
+constexpr size_t path_chars = 4096;
+
 bool is_confined(const fs::path& file, const fs::path& root) {
     if (root.empty()) return true;
     fs::path r = resolved_path(root);
@@ -94,8 +97,8 @@ void check_confined(const fs::path& file, std::string_view what, const std::stri
     fs::path resolved = resolved_path(file);
     throw IoError(fmt::format("{} \"{}\" named by \"{}\" resolves to \"{}\", outside the "
                               "folder that references are confined to (\"{}\")",
-                              what, cut(file.string()), referrer,
-                              cut(resolved.empty() ? file.string() : resolved.string()),
+                              what, cut(file.string(), path_chars), referrer,
+                              cut(resolved.empty() ? file.string() : resolved.string(), path_chars),
                               root.string()));
 }
 

@@ -16,7 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Run {
+struct CliRun {
     int code = -1;  ///< -1: killed by a signal
     std::string err;
 };
@@ -36,12 +36,12 @@ protected:
         return p;
     }
     /// `illum args` in the scratch folder; stderr kept.
-    Run run(const std::string& args) const {
+    CliRun run(const std::string& args) const {
         fs::path err = m_dir / "stderr.txt";
         std::string cmd = "cd '" + m_dir.string() + "' && '" + std::string(ILLUM_EXE) + "' " +
                           args + " > /dev/null 2> '" + err.string() + "'";
         int status = std::system(cmd.c_str());
-        Run r;
+        CliRun r;
         r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
         std::ifstream in(err, std::ios::binary);
         std::stringstream s;
@@ -73,14 +73,14 @@ TEST_F(ParseLimitsCli, DeepFilesEndInExitOneWithAMessage) {
     write("d.dae", "<COLLADA>" + repeat("<node>", 100000) + repeat("</node>", 100000) +
                        "</COLLADA>\n");
     for (const char* file : {"d.toml", "k.toml", "at.toml", "d.gltf", "d.dae"}) {
-        Run r = run(std::string("render ") + file + " -o out.png");
+        CliRun r = run(std::string("render ") + file + " -o out.png");
         EXPECT_EQ(r.code, 1) << file << ": " << r.err;
         EXPECT_NE(r.err.find("nested deeper than 256 levels"), std::string::npos) << r.err;
         EXPECT_LT(r.err.size(), 1000u) << file;
         EXPECT_FALSE(fs::exists(m_dir / "out.png"));
     }
     // explain reads the scene the same way.
-    Run r = run("explain d.toml --pixel 0,0");
+    CliRun r = run("explain d.toml --pixel 0,0");
     EXPECT_EQ(r.code, 1) << r.err;
 }
 
@@ -88,7 +88,7 @@ TEST_F(ParseLimitsCli, TwoHundredThousandUnknownKeysPrintAScreenful) {
     std::string text = "[camera]\n";
     for (int i = 0; i < 200000; ++i) text += "k" + std::to_string(i) + " = 1\n";
     write("many.toml", text);
-    Run r = run("render many.toml -o out.png");
+    CliRun r = run("render many.toml -o out.png");
     EXPECT_EQ(r.code, 1);
     // 20 errors of three lines (message, excerpt, caret) and the count.
     EXPECT_LE(lines(r.err), 3u * 20u + 2u) << r.err.substr(0, 2000);
@@ -99,7 +99,7 @@ TEST_F(ParseLimitsCli, TwoHundredThousandUnknownKeysPrintAScreenful) {
 TEST_F(ParseLimitsCli, TenMegabyteKeyIsQuotedCut) {
     std::string key(10'000'000, 'k');
     write("key.toml", "[camera]\n" + key + " = 1\n");
-    Run r = run("render key.toml -o out.png");
+    CliRun r = run("render key.toml -o out.png");
     EXPECT_EQ(r.code, 1);
     EXPECT_LT(r.err.size(), 2000u);
     EXPECT_NE(r.err.find("unknown key \"" + std::string(80, 'k') + "\u2026\" in camera"),
@@ -110,7 +110,7 @@ TEST_F(ParseLimitsCli, TenMegabyteKeyIsQuotedCut) {
 TEST_F(ParseLimitsCli, TenMegabyteObjTokenIsQuotedCut) {
     std::string token(10'000'000, 'x');
     write("kw.obj", token + " 1\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-    Run r = run("render kw.obj --width 8 --height 8 -o out.png");
+    CliRun r = run("render kw.obj --width 8 --height 8 -o out.png");
     EXPECT_EQ(r.code, 0) << r.err.substr(0, 600);
     EXPECT_LT(r.err.size(), 2000u);
     EXPECT_NE(r.err.find(std::string(80, 'x') + "\u2026"), std::string::npos);
@@ -135,7 +135,7 @@ TEST_F(ParseLimitsCli, ConfineRefusesAGltfBufferOutsideTheFolder) {
 "buffers": [{"uri": "../outside/tri.bin", "byteLength": 36}]})");
     write("job/scene.toml", "[[object]]\nshape = \"mesh\"\nfile = \"model.gltf\"\n");
     // Without --confine, sibling folders work.
-    Run r = run("render job/model.gltf --width 8 --height 8 -o a.png");
+    CliRun r = run("render job/model.gltf --width 8 --height 8 -o a.png");
     EXPECT_EQ(r.code, 0) << r.err;
     r = run("render job/model.gltf --width 8 --height 8 -o b.png --confine job");
     EXPECT_EQ(r.code, 1) << r.err;

@@ -72,10 +72,11 @@ TEST(TomlNesting, DottedKeysArraysOfTablesArraysAndInlineTables) {
     EXPECT_NE(toml_error("[[" + dotted(limit) + "]]\n").message.find("array-of-tables header"),
               std::string::npos);
     EXPECT_TRUE(toml_error("[[" + dotted(limit - 1) + "]]\n").message.empty());
-    EXPECT_NE(toml_error("a = " + repeat("[", limit) + repeat("]", limit) + "\n")
+    // a = [[...]]: a and its array are level 1, the k-th nested array level k.
+    EXPECT_NE(toml_error("a = " + repeat("[", limit + 1) + repeat("]", limit + 1) + "\n")
                   .message.find("array nested"),
               std::string::npos);
-    EXPECT_TRUE(toml_error("a = " + repeat("[", limit - 1) + repeat("]", limit - 1) + "\n")
+    EXPECT_TRUE(toml_error("a = " + repeat("[", limit) + repeat("]", limit) + "\n")
                     .message.empty());
     EXPECT_NE(toml_error("a = " + repeat("{b = ", limit) + "1" + repeat("}", limit) + "\n")
                   .message.find("nested deeper"),
