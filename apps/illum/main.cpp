@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -15,6 +16,10 @@
 
 int main(int argc, char** argv) {
     using namespace illum::cli;
+    // A write past `ulimit -f` or into a closed pipe then fails with EFBIG or EPIPE, which the
+    // writer reports (removing its temporary file), instead of killing the process mid-write.
+    std::signal(SIGXFSZ, SIG_IGN);
+    std::signal(SIGPIPE, SIG_IGN);
 
     CLI::App app{"illum: a renderer for the classic illumination and shading models", "illum"};
     app.set_version_flag("--version", ILLUM_VERSION);

@@ -11,7 +11,9 @@
 #include "common.h"
 #include "interrupt.h"
 #include "image/tonemap.h"
+#include "core/error.h"
 #include "io/image_io.h"
+#include "io/render_state.h"
 #include "trace/path.h"
 #include "trace/trace_scene.h"
 
@@ -19,15 +21,9 @@ namespace illum::cli {
 
 namespace {
 
-std::string lower_ext(const std::filesystem::path& p) {
-    std::string e = p.extension().string();
-    for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return e;
-}
-
 void write_output(const image::Image& linear, const std::filesystem::path& out,
                   const scene::Scene& scene, const PathCliOptions& o) {
-    std::string ext = lower_ext(out);
+    std::string ext = io::image_extension(out);
     if (ext == ".png") {
         image::ToneMap tm = image::tone_map_from_string(o.tonemap).value_or(image::ToneMap::None);
         io::write_image(image::tone_mapped(linear, tm, o.exposure), out, scene.image.encoding);
@@ -57,7 +53,8 @@ void add_path_options(CLI::App& cmd, PathCliOptions& o) {
         ->check(CLI::NonNegativeNumber)
         ->group(group);
     cmd.add_option("--checkpoint", o.checkpoint,
-                   "Write the image so far every K seconds (atomically); 0 = only at the end")
+                   "Write the image so far and its render state OUT.illum-state every K seconds "
+                   "(atomically); 0 = only at the end")
         ->check(CLI::NonNegativeNumber)
         ->group(group);
     cmd.add_option("--filter", o.filter, "Pixel filter: box (1 pixel), tent (radius 1), gaussian")
@@ -76,6 +73,13 @@ void add_path_options(CLI::App& cmd, PathCliOptions& o) {
         ->check(CLI::IsMember({"sobol", "independent"}))
         ->capture_default_str()
         ->group(group);
+    cmd.add_option("--resume", o.resume,
+                   "Continue the render state STATE (OUT.illum-state, written at checkpoints, "
+                   "on Ctrl-C/SIGTERM and at the end of a checkpointed render) to --spp in "
+                   "all: the image is bit-identical to an uninterrupted render. The scene and "
+                   "settings must be the state's")
+        ->type_name("STATE")
+        ->group(group);
 }
 
 void run_path_render(const scene::Scene& scene, const std::filesystem::path& out,
@@ -83,7 +87,7 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
     using clock = std::chrono::steady_clock;
     if (o.spp == 0 && !(o.time_limit > 0.0))
         throw UsageError("--spp 0 needs a --time-limit");
-    std::string ext = lower_ext(out);
+    std::string ext = io::image_extension(out);
     if (ext != ".png" && ext != ".pfm" && ext != ".exr")
         throw UsageError(fmt::format("-o {}: the path tracer writes .png, .pfm or .exr", out.string()));
 
@@ -97,6 +101,56 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
     options.sequence = o.sampler == "independent" ? SampleSequence::Independent
                                                   : SampleSequence::Sobol;
     options.threads = threads;
+
+    // The render state: what the film depends on, checked against a state to resume.
+    io::RenderStateInfo info;
+    info.version = ILLUM_VERSION;
+    info.width = scene.image.width;
+    info.height = scene.image.height;
+    info.seed = o.seed;
+    info.max_depth = options.max_depth;
+    info.filter = o.filter;
+    info.sampler = o.sampler;
+    info.scene = io::scene_digest(scene);
+    trace::Film film(scene.image.width, scene.image.height);
+    uint64_t resumed_nonfinite = 0;
+    if (!o.resume.empty()) {
+        io::RenderState state = io::read_render_state(o.resume);
+        std::vector<std::string> differences = io::render_state_differences(state.info, info);
+        if (!differences.empty()) {
+            std::string list;
+            for (const std::string& d : differences) list += (list.empty() ? "" : "; ") + d;
+            throw IoError(fmt::format("cannot resume from '{}': it is the state of another "
+                                      "render ({})",
+                                      o.resume, list));
+        }
+        if (o.spp > 0 && state.info.spp > static_cast<uint32_t>(o.spp)) {
+            throw UsageError(fmt::format("--resume {}: the state has {} spp, more than --spp {}",
+                                         o.resume, state.info.spp, o.spp));
+        }
+        film.sum = std::move(state.sum);
+        film.sum_sq = std::move(state.sum_sq);
+        std::fill(film.count.begin(), film.count.end(), state.info.spp);
+        resumed_nonfinite = state.info.nonfinite_samples;
+        fmt::print(stderr, "illum: resuming {} at {} spp\n", o.resume, state.info.spp);
+    }
+    // No state beside /dev/stdout or a FIFO: there is no folder to put it in.
+    const bool stream = io::writes_straight(out);
+    const std::filesystem::path state_path = io::render_state_path(out);
+    int image_spp = -1, state_spp = -1;  // what is on disk, to write each only once
+    auto write_image_at = [&](const trace::Film& f, int spp) {
+        if (image_spp == spp) return;
+        write_output(f.image(), out, scene, o);
+        image_spp = spp;
+    };
+    auto write_state_at = [&](const trace::Film& f, int spp, uint64_t nonfinite) {
+        if (stream || state_spp == spp) return;
+        info.spp = static_cast<uint32_t>(spp);
+        info.nonfinite_samples = resumed_nonfinite + nonfinite;
+        io::write_render_state(state_path, info, f.sum, f.sum_sq);
+        state_spp = spp;
+    };
+
     InterruptGuard interrupt;
     options.stop = InterruptGuard::flag();
 
@@ -108,7 +162,8 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
         auto now = clock::now();
         if (o.checkpoint > 0.0 &&
             std::chrono::duration<double>(now - last_write).count() >= o.checkpoint) {
-            write_output(film.image(), out, scene, o);
+            write_image_at(film, p.spp_done);
+            write_state_at(film, p.spp_done, p.nonfinite_samples);
             last_write = now;
         }
         double fraction = p.spp_target > 0 ? static_cast<double>(p.spp_done) / p.spp_target
@@ -132,11 +187,13 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
         }
     };
 
-    trace::PathResult result = trace::render_path(ts, options);
+    trace::PathResult result = trace::render_path(ts, options, std::move(film));
     if (printed_bar) fmt::print(stderr, "\n");
 
-    write_output(result.film.image(), out, scene, o);
     const trace::PathStats& s = result.stats;
+    write_image_at(result.film, s.spp);
+    if (s.stopped || o.checkpoint > 0.0 || !o.resume.empty())
+        write_state_at(result.film, s.spp, s.nonfinite_samples);
     if (s.nonfinite_samples > 0) {
         fmt::print(stderr, "illum: warning: {} samples were NaN or infinite; counted as 0\n",
                    s.nonfinite_samples);
@@ -153,10 +210,11 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
                format_count(static_cast<double>(s.rays) / std::max(s.seconds, 1e-9)), s.seconds,
                o.seed, o.filter, options.max_depth);
     if (s.stopped) {
-        throw Interrupted(fmt::format("interrupted by {}: wrote {} with the {} whole samples per "
-                                      "pixel done",
-                                      signal_name(InterruptGuard::signal_number()), out.string(),
-                                      s.spp));
+        throw Interrupted(fmt::format(
+            "interrupted by {}: wrote {} with the {} whole samples per pixel done{}",
+            signal_name(InterruptGuard::signal_number()), out.string(), s.spp,
+            stream ? std::string()
+                   : fmt::format("; continue with --resume {}", state_path.string())));
     }
 }
 

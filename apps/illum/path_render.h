@@ -20,13 +20,16 @@ struct PathCliOptions {
     float exposure = 0.0f;  ///< stops, PNG only
     std::string tonemap = "none";
     std::string sampler = "sobol";
+    std::string resume;  ///< a render state to continue (--resume); empty = none
 };
 
-/// Adds --spp --seed --time-limit --checkpoint --filter --exposure --tonemap --sampler.
+/// Adds --spp --seed --time-limit --checkpoint --filter --exposure --tonemap --sampler --resume.
 void add_path_options(CLI::App& cmd, PathCliOptions& options);
 
 /// Renders `scene` with the path tracer and writes `out` (.exr/.pfm linear, .png tone-mapped
-/// and sRGB-encoded as the scene's encoding says). Prints progress and a summary to stderr.
+/// and sRGB-encoded as the scene's encoding says) and, at checkpoints, on an interrupt and at
+/// the end of a checkpointed or resumed render, its render state `out`.illum-state
+/// (io/render_state.h). Prints progress and a summary to stderr.
 void run_path_render(const scene::Scene& scene, const std::filesystem::path& out,
                      const PathCliOptions& options, int threads);
 

@@ -93,11 +93,13 @@ Command add_render_command(CLI::App& parent) {
         ->check(CLI::IsMember({"raster", "whitted", "path"}));
     add_path_options(*cmd, args->path);
     cmd->footer(
-        "Flags override the scene file. The image is written to a temporary file and renamed, "
-        "so a failed render never leaves a broken or clobbered output. Missing parent folders "
-        "of -o are created.\n"
+        "Flags override the scene file. The image is written to a temporary file, fsynced and "
+        "renamed, so a failed render never leaves a broken or clobbered output. Missing parent "
+        "folders of -o are created; a symbolic link is written through (its target is "
+        "replaced); a FIFO or device (/dev/stdout, /dev/null) is written into.\n"
         "Exit codes: 0 success, 1 bad scene file or I/O error, 2 bad usage, 3 interrupted "
-        "(SIGINT or SIGTERM; the whole samples done so far were written).");
+        "(SIGINT or SIGTERM; the whole samples done so far were written, with the path tracer's "
+        "render state OUT.illum-state for --resume).");
     return {cmd, [args] { run_render(*args); }};
 }
 

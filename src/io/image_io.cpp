@@ -254,49 +254,6 @@ std::vector<unsigned char> encode_pfm(const image::Image& img) {
     return bytes;
 }
 
-/// Writes `bytes` to a fresh temporary file beside `path` and renames it over `path`.
-void write_atomically(const fs::path& path, const std::vector<unsigned char>& bytes) {
-    fs::path dir = path.parent_path();
-    // Built with += : GCC 12 warns falsely (-Wrestrict) on "literal" + std::string&&.
-    std::string name = ".";
-    name += path.filename().string();
-    name += ".tmp-XXXXXX";
-    std::string tmp = (dir / name).string();
-    int fd = ::mkstemp(tmp.data());
-    if (fd < 0)
-        fail_write(path, std::strerror(errno));
-
-    auto abandon = [&](const std::string& reason) {
-        ::close(fd);
-        ::unlink(tmp.c_str());
-        fail_write(path, reason);
-    };
-    // mkstemp creates the file 0600; an image is not a secret.
-    if (::fchmod(fd, 0644) != 0)
-        abandon(std::strerror(errno));
-    size_t done = 0;
-    while (done < bytes.size()) {
-        ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-        if (n < 0) {
-            if (errno == EINTR)
-                continue;
-            abandon(std::strerror(errno));
-        }
-        done += static_cast<size_t>(n);
-    }
-    // close() can report a delayed write error (NFS, quota): check it too.
-    if (::close(fd) != 0) {
-        int err = errno;
-        ::unlink(tmp.c_str());
-        fail_write(path, std::strerror(err));
-    }
-    if (::rename(tmp.c_str(), path.c_str()) != 0) {
-        int err = errno;
-        ::unlink(tmp.c_str());
-        fail_write(path, std::strerror(err));
-    }
-}
-
 std::vector<unsigned char> read_all(const fs::path& path) {
     int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0)
@@ -401,8 +358,14 @@ image::Image decode_pfm(const std::vector<unsigned char>& bytes, const fs::path&
 
 }  // namespace
 
-void write_image(const image::Image& img, const fs::path& path, scene::Encoding encoding) {
+std::string image_extension(const fs::path& path) {
     std::string ext = lower_extension(path);
+    if (ext.empty() && writes_straight(path)) return ".png";
+    return ext;
+}
+
+void write_image(const image::Image& img, const fs::path& path, scene::Encoding encoding) {
+    std::string ext = image_extension(path);
     Format format;
     if (ext == ".png") {
         format = Format::Png;
@@ -431,7 +394,7 @@ void write_image(const image::Image& img, const fs::path& path, scene::Encoding 
     } else {
         bytes = format == Format::Png ? encode_png(img, encoding, path) : encode_pfm(img);
     }
-    write_atomically(path, bytes);
+    write_file_atomically(path, bytes);
 }
 
 image::Image read_image(const fs::path& path) {
@@ -448,10 +411,6 @@ image::Image read_image(const fs::path& path) {
         return decode_exr(bytes, path.string());
     }
     fail_read(path, std::string("not a PNG, PFM or EXR file; supported: ") + supported_extensions);
-}
-
-void write_file_atomically(const fs::path& path, const std::vector<unsigned char>& bytes) {
-    write_atomically(path, bytes);
 }
 
 }  // namespace illum::io

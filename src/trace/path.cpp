@@ -9,6 +9,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -34,7 +35,6 @@ constexpr uint32_t camera_pairs = 1;  // the film point inside the pixel
 struct Counters {
     uint64_t rays = 0;
     uint64_t shadow_rays = 0;
-    uint64_t nonfinite = 0;
 };
 
 struct ObjectTexture {
@@ -333,6 +333,11 @@ private:
 }  // namespace
 
 PathResult render_path(const TraceScene& ts, const PathOptions& options) {
+    const scene::Scene& scene = ts.scene();
+    return render_path(ts, options, Film(scene.image.width, scene.image.height));
+}
+
+PathResult render_path(const TraceScene& ts, const PathOptions& options, Film start_film) {
     using clock = std::chrono::steady_clock;
     if (options.spp < 0) throw std::invalid_argument("spp must be >= 0");
     if (options.spp == 0 && !(options.time_limit > 0.0))
@@ -343,10 +348,25 @@ PathResult render_path(const TraceScene& ts, const PathOptions& options) {
     const int height = scene.image.height;
     const auto start = clock::now();
 
+    if (start_film.width != width || start_film.height != height ||
+        start_film.pixel_count() != static_cast<size_t>(width) * static_cast<size_t>(height) ||
+        start_film.sum_sq.size() != start_film.pixel_count() ||
+        start_film.count.size() != start_film.pixel_count())
+        throw std::invalid_argument("the film to continue is not the scene's image size");
+    const uint32_t start_count = start_film.count.empty() ? 0 : start_film.count[0];
+    for (uint32_t c : start_film.count) {
+        if (c != start_count)
+            throw std::invalid_argument("the film to continue has unequal sample counts");
+    }
+    if (start_count > static_cast<uint32_t>(std::numeric_limits<int>::max()) ||
+        (options.spp > 0 && static_cast<int>(start_count) > options.spp))
+        throw std::invalid_argument("the film to continue has more samples than spp");
+    const int start_spp = static_cast<int>(start_count);
+
     Integrator integrator(ts, options);
     const CameraRays camera(scene.camera, width, height);
     PathResult result;
-    result.film = Film(width, height);
+    result.film = std::move(start_film);
     Film& film = result.film;
 
     const int tiles_x = (width + tile_size - 1) / tile_size;
@@ -354,10 +374,23 @@ PathResult render_path(const TraceScene& ts, const PathOptions& options) {
     const int tile_count = tiles_x * tiles_y;
     std::atomic<uint64_t> rays{0}, shadow_rays{0}, nonfinite{0};
 
+    // A pass renders `count` samples of every pixel into `pending` (pixel-major, then sample),
+    // tile by tile, each tile checking `stop` before it starts; only a whole pass is added to
+    // the film, in sample order (commit). A stopped pass is dropped: the film keeps whole passes,
+    // each pixel's sum is still taken in sample order, so the image is the same as an
+    // uninterrupted render of that many samples.
+    std::vector<Color> pending;
+    // An atomic load (a plain one in effect) so that the thread sanitizer accepts a flag raised
+    // by another thread, as the tests do; a signal handler raises it in the command-line tool.
+    auto stopped = [&] {
+        return options.stop != nullptr && __atomic_load_n(options.stop, __ATOMIC_RELAXED) != 0;
+    };
     auto run_pass = [&](uint32_t first, uint32_t count) {
+        pending.resize(film.pixel_count() * count);
         tbb::parallel_for(tbb::blocked_range<int>(0, tile_count, 1), [&](const auto& range) {
             Counters counters;
             for (int tile = range.begin(); tile != range.end(); ++tile) {
+                if (stopped()) break;
                 int x0 = (tile % tiles_x) * tile_size;
                 int y0 = (tile / tiles_x) * tile_size;
                 int x1 = std::min(x0 + tile_size, width);
@@ -394,9 +427,8 @@ PathResult render_path(const TraceScene& ts, const PathOptions& options) {
                             for (int k = 0; k < lanes; ++k) {
                                 SampleStream rng(options.sequence, *seeds[k], s);
                                 rng.seek(camera_pairs);
-                                Color c = integrator.radiance(camera_rays[k], std::move(hits[k]),
-                                                              rng, counters);
-                                if (!film.add(pixels[k], c)) ++counters.nonfinite;
+                                pending[pixels[k] * count + (s - first)] = integrator.radiance(
+                                    camera_rays[k], std::move(hits[k]), rng, counters);
                             }
                         }
                     }
@@ -404,24 +436,45 @@ PathResult render_path(const TraceScene& ts, const PathOptions& options) {
             }
             rays.fetch_add(counters.rays, std::memory_order_relaxed);
             shadow_rays.fetch_add(counters.shadow_rays, std::memory_order_relaxed);
-            nonfinite.fetch_add(counters.nonfinite, std::memory_order_relaxed);
+        });
+    };
+    auto commit_pass = [&](uint32_t count) {
+        const size_t n = film.pixel_count();
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const auto& range) {
+            uint64_t bad = 0;
+            for (size_t i = range.begin(); i != range.end(); ++i) {
+                for (uint32_t k = 0; k < count; ++k) {
+                    if (!film.add(i, pending[i * count + k])) ++bad;
+                }
+            }
+            nonfinite.fetch_add(bad, std::memory_order_relaxed);
         });
     };
 
     const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
     tbb::task_arena arena(threads);
     const double pixels = static_cast<double>(width) * height;
+    // Automatic passes hold at most max(1 spp, 4 M samples) in `pending` (12 bytes each).
+    const int max_auto_pass =
+        std::clamp(static_cast<int>((1 << 22) / std::max(1.0, pixels)), 1, 256);
     const int target = options.spp;
-    int done = 0;
+    const int first_spp = start_spp;
+    int done = start_spp;
     int pass = options.pass_spp > 0 ? options.pass_spp : 1;
     PathStats& stats = result.stats;
     auto seconds_since_start = [&] {
         return std::chrono::duration<double>(clock::now() - start).count();
     };
-    for (;;) {
+    while (target == 0 || done < target) {
         int n = target > 0 ? std::min(pass, target - done) : pass;
         auto pass_start = clock::now();
         arena.execute([&] { run_pass(static_cast<uint32_t>(done), static_cast<uint32_t>(n)); });
+        // Checked after the pass: a pass that saw the flag may have skipped tiles.
+        if (stopped()) {
+            stats.stopped = true;
+            break;
+        }
+        arena.execute([&] { commit_pass(static_cast<uint32_t>(n)); });
         double pass_seconds = std::chrono::duration<double>(clock::now() - pass_start).count();
         done += n;
         double elapsed = seconds_since_start();
@@ -431,7 +484,8 @@ PathResult render_path(const TraceScene& ts, const PathOptions& options) {
         progress.spp_done = done;
         progress.spp_target = target;
         progress.elapsed = elapsed;
-        progress.samples_per_second = static_cast<double>(done) * pixels / std::max(elapsed, 1e-9);
+        progress.samples_per_second =
+            static_cast<double>(done - first_spp) * pixels / std::max(elapsed, 1e-9);
         if (target > 0) {
             progress.remaining = per_spp * (target - done);
             if (options.time_limit > 0.0)
@@ -439,11 +493,11 @@ PathResult render_path(const TraceScene& ts, const PathOptions& options) {
         } else {
             progress.remaining = std::max(0.0, options.time_limit - elapsed);
         }
-        stats.nonfinite_samples = nonfinite.load();
+        progress.nonfinite_samples = nonfinite.load();
         if (options.on_pass) options.on_pass(progress, film);
 
         if (target > 0 && done >= target) break;
-        if (options.stop != nullptr && *options.stop != 0) {
+        if (stopped()) {
             stats.stopped = true;
             break;
         }
@@ -451,17 +505,17 @@ PathResult render_path(const TraceScene& ts, const PathOptions& options) {
             stats.timed_out = true;
             break;
         }
-        // Passes of about a quarter second: often enough for progress and Ctrl-C, long enough
-        // that the per-pass overhead does not matter.
+        // Passes of about a quarter second: often enough for progress, long enough that the
+        // per-pass overhead does not matter. (A stop is seen per tile, within a pass.)
         pass = options.pass_spp > 0 ? options.pass_spp
-                                    : std::clamp(static_cast<int>(0.25 / per_spp), 1, 256);
+                                    : std::clamp(static_cast<int>(0.25 / per_spp), 1, max_auto_pass);
         if (options.time_limit > 0.0) {
             int left = static_cast<int>((options.time_limit - elapsed) / per_spp);
             pass = std::clamp(left, 1, pass);
         }
     }
     stats.spp = done;
-    stats.paths = static_cast<uint64_t>(done) * static_cast<uint64_t>(width) *
+    stats.paths = static_cast<uint64_t>(done - first_spp) * static_cast<uint64_t>(width) *
                   static_cast<uint64_t>(height);
     stats.rays = rays.load();
     stats.shadow_rays = shadow_rays.load();

@@ -15,7 +15,10 @@
 //
 // Samples: SampleSequence (core/sampler.h), a pure function of (seed, pixel, sample index,
 // dimension); pixels are accumulated in sample order, so the image is bit-identical for any
-// thread count and any split of the samples into passes. Samples with a NaN or infinite value
+// thread count and any split of the samples into passes, and a render continued from a film
+// (render state) equals an uninterrupted one. A pass is added to the film only when whole: a
+// stop drops the pass in progress (tiles check the flag), so a stop takes at most one tile's
+// work, however large the image. Samples with a NaN or infinite value
 // are counted (PathStats::nonfinite_samples) and added as 0.
 #pragma once
 
@@ -45,6 +48,7 @@ struct PathProgress {
     double elapsed = 0.0;   ///< seconds since rendering started
     double remaining = -1.0;  ///< estimated seconds left; negative = unknown
     double samples_per_second = 0.0;  ///< camera samples (paths) per second so far
+    uint64_t nonfinite_samples = 0;   ///< NaN or infinite samples in the film (this call's)
 };
 
 struct PathOptions {
@@ -57,18 +61,21 @@ struct PathOptions {
     PathStrategy strategy = PathStrategy::Mis;
     int threads = 0;           ///< 0 = all cores
     double time_limit = 0.0;   ///< seconds; 0 = none. Checked between passes.
-    /// Samples per pixel in each pass: 0 = automatic (1, then passes of about 1/4 s).
+    /// Samples per pixel in each pass: 0 = automatic (1, then passes of about 1/4 s, of at
+    /// most max(1 spp, 4 M samples)). A pass holds its samples (12 bytes each) until it is
+    /// whole and added to the film.
     int pass_spp = 0;
-    /// Checked between passes: when it becomes non-zero, rendering stops after the current pass
-    /// (set by a SIGINT handler in the command-line tool). May be null.
+    /// Checked before each tile of a pass: when it becomes non-zero, rendering stops and the
+    /// pass in progress is dropped, so that the film holds whole passes only (set by the SIGINT
+    /// and SIGTERM handlers of the command-line tool). May be null.
     const volatile std::sig_atomic_t* stop = nullptr;
     /// Called after every pass (from the calling thread), with the film so far.
     std::function<void(const PathProgress&, const Film&)> on_pass;
 };
 
 struct PathStats {
-    int spp = 0;                  ///< samples per pixel done
-    uint64_t paths = 0;           ///< camera samples
+    int spp = 0;                  ///< samples per pixel in the film (a continued film's included)
+    uint64_t paths = 0;           ///< camera samples traced by this call
     uint64_t rays = 0;            ///< intersect + occluded calls
     uint64_t shadow_rays = 0;     ///< occluded calls
     uint64_t nonfinite_samples = 0;
@@ -85,5 +92,12 @@ struct PathResult {
 /// Renders the TraceScene's scene (its camera and image size). Throws std::invalid_argument
 /// for bad options (spp < 0, spp = 0 without a time limit, max_depth < 1).
 PathResult render_path(const TraceScene& scene, const PathOptions& options);
+
+/// Continues `film` (the scene's image size, every pixel with the same count n, as a finished
+/// or stopped render_path leaves it, or as read back from a render state) with samples n, n+1,
+/// ... up to options.spp: the result is bit-identical to an uninterrupted render of that many
+/// samples with the same options. Throws std::invalid_argument for a film of another size,
+/// unequal counts or more samples than options.spp.
+PathResult render_path(const TraceScene& scene, const PathOptions& options, Film film);
 
 }  // namespace illum::trace

@@ -3,3 +3,8 @@ illum_test(apps_illum_test SOURCES illum_cli_test.cpp compare_test.cpp
   LIBS illum_core illum_io illum_raster illum_image LABEL unit)
 target_compile_definitions(apps_illum_test PRIVATE ILLUM_EXE="$<TARGET_FILE:illum>")
 add_dependencies(apps_illum_test illum)
+
+# Interrupt, resume and output files with real signals (fork/exec of ILLUM_EXE).
+illum_test(apps_resume_test SOURCES resume_test.cpp LIBS illum_core illum_io LABEL unit)
+target_compile_definitions(apps_resume_test PRIVATE ILLUM_EXE="$<TARGET_FILE:illum>")
+add_dependencies(apps_resume_test illum)

@@ -1,7 +1,9 @@
 #include "io/image_io.h"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <stdlib.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <bit>
@@ -12,6 +14,7 @@
 #include <iterator>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/error.h"
@@ -211,6 +214,111 @@ TEST_F(ImageIo, UnwritableFolderThrows) {
     EXPECT_THROW(write_image(Image(2, 2), sub / "a.png", scene::Encoding::Raw), IoError);
     fs::permissions(sub, fs::perms::owner_all);
     EXPECT_TRUE(fs::is_empty(sub));
+}
+
+// -o onto a symbolic link writes the file it leads to (through a chain, relative targets
+// taken from each link's folder) and keeps the links.
+TEST_F(ImageIo, WritesThroughSymbolicLinks) {
+    fs::create_directory(m_dir / "real");
+    write_bytes(m_dir / "real" / "target.png", "old contents");
+    fs::create_symlink("real/target.png", m_dir / "hop.png");
+    fs::create_symlink(m_dir / "hop.png", m_dir / "link.png");
+    write_image(Image(3, 2, Color(1.0f)), m_dir / "link.png", scene::Encoding::Raw);
+    EXPECT_TRUE(fs::is_symlink(m_dir / "link.png"));
+    EXPECT_TRUE(fs::is_symlink(m_dir / "hop.png"));
+    EXPECT_EQ(read_image(m_dir / "real" / "target.png").width, 3);
+    EXPECT_EQ((std::vector<std::string>{"target.png"}),
+              [&] {
+                  std::vector<std::string> names;
+                  for (const auto& e : fs::directory_iterator(m_dir / "real"))
+                      names.push_back(e.path().filename());
+                  return names;
+              }());
+    // A dangling link: its target is created, as a shell redirection does.
+    fs::create_symlink("new.pfm", m_dir / "dangling.pfm");
+    write_image(Image(2, 2), m_dir / "dangling.pfm", scene::Encoding::Raw);
+    EXPECT_TRUE(fs::is_symlink(m_dir / "dangling.pfm"));
+    EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(m_dir / "new.pfm")));
+    // A loop of links is an error, not a hang.
+    fs::create_symlink("loop2.png", m_dir / "loop1.png");
+    fs::create_symlink("loop1.png", m_dir / "loop2.png");
+    EXPECT_THROW(write_image(Image(2, 2), m_dir / "loop1.png", scene::Encoding::Raw), IoError);
+}
+
+TEST_F(ImageIo, ReplacedFileKeepsItsPermissions) {
+    fs::path p = m_dir / "private.pfm";
+    write_bytes(p, "old");
+    ::chmod(p.c_str(), 0600);
+    write_image(Image(2, 2), p, scene::Encoding::Raw);
+    struct stat st {};
+    ASSERT_EQ(::stat(p.c_str(), &st), 0);
+    EXPECT_EQ(st.st_mode & 0777, 0600u);
+    EXPECT_EQ(read_image(p).width, 2);
+}
+
+// A FIFO is written into (a reader gets the bytes), not replaced by a regular file.
+TEST_F(ImageIo, WritesStraightIntoAFifo) {
+    fs::path fifo = m_dir / "pipe.pfm";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+    std::string received;
+    std::thread reader([&] { received = read_bytes(fifo); });
+    Image img = random_image(5, 4, -1.0f, 2.0f);
+    write_image(img, fifo, scene::Encoding::Raw);
+    reader.join();
+    struct stat st {};
+    ASSERT_EQ(::lstat(fifo.c_str(), &st), 0);
+    EXPECT_TRUE(S_ISFIFO(st.st_mode));
+    write_bytes(m_dir / "copy.pfm", received);
+    EXPECT_EQ(read_image(m_dir / "copy.pfm").pixels, img.pixels);
+    // A FIFO without an extension gets a PNG.
+    ASSERT_EQ(::mkfifo((m_dir / "pipe").c_str(), 0644), 0);
+    std::thread png_reader([&] { received = read_bytes(m_dir / "pipe"); });
+    write_image(Image(2, 2), m_dir / "pipe", scene::Encoding::Raw);
+    png_reader.join();
+    EXPECT_EQ(received.substr(1, 3), "PNG");
+}
+
+TEST_F(ImageIo, WritesToDevNullWithoutReplacingIt) {
+    write_image(Image(4, 4), "/dev/null", scene::Encoding::Raw);
+    struct stat st {};
+    ASSERT_EQ(::lstat("/dev/null", &st), 0);
+    EXPECT_TRUE(S_ISCHR(st.st_mode));
+    EXPECT_TRUE(entries().empty());
+}
+
+// /proc/self/fd/N (where /dev/stdout leads) is written through the open file, appending, as
+// a shell's >> would; without an extension the image is a PNG.
+TEST_F(ImageIo, WritesThroughProcFdLinks) {
+    fs::path p = m_dir / "stdout.txt";
+    int fd = ::open(p.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ASSERT_GE(fd, 0);
+    std::string self = "/proc/self/fd/" + std::to_string(fd);
+    EXPECT_TRUE(writes_straight(self));
+    write_file_atomically(self, std::vector<unsigned char>{'a', 'b'});
+    write_file_atomically(self, std::vector<unsigned char>{'c'});
+    EXPECT_EQ(read_bytes(p), "abc");
+    ASSERT_EQ(::ftruncate(fd, 0), 0);
+    write_image(Image(2, 2), self, scene::Encoding::Raw);
+    ::close(fd);
+    EXPECT_EQ(read_bytes(p).substr(1, 3), "PNG");
+    EXPECT_EQ(entries(), std::vector<std::string>{"stdout.txt"});
+    EXPECT_FALSE(writes_straight(p));
+}
+
+TEST_F(ImageIo, LongFileNamesWork) {
+    std::string name(246, 'n');
+    name += ".pfm";  // 250 characters: the temporary's name must not exceed NAME_MAX (255)
+    write_image(Image(2, 2, Color(0.5f)), m_dir / name, scene::Encoding::Raw);
+    EXPECT_EQ(read_image(m_dir / name).pixels[0], Color(0.5f));
+    EXPECT_EQ(entries(), std::vector<std::string>{name});
+}
+
+TEST_F(ImageIo, WritesInParts) {
+    std::vector<unsigned char> a = {'a', 'b'}, b, c = {'c'};
+    std::span<const unsigned char> parts[] = {a, b, c};
+    write_file_atomically(m_dir / "parts.txt", parts);
+    EXPECT_EQ(read_bytes(m_dir / "parts.txt"), "abc");
+    EXPECT_EQ(entries(), std::vector<std::string>{"parts.txt"});
 }
 
 TEST_F(ImageIo, EmptyImageThrows) {

@@ -2,11 +2,13 @@
 // light-only agreement, 1/sqrt(spp) convergence, determinism, non-finite samples.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstring>
 #include <limits>
 #include <numeric>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -349,6 +351,82 @@ TEST(PathTracer, TimeLimitAndStopFlag) {
             render_path(ts, bad);
         }(),
         std::invalid_argument);
+}
+
+/// Raises `flag` from another thread after `delay` (atomically, as render_path reads it).
+std::thread raise_after(volatile std::sig_atomic_t& flag, std::chrono::milliseconds delay) {
+    return std::thread([&flag, delay] {
+        std::this_thread::sleep_for(delay);
+        __atomic_store_n(&flag, 1, __ATOMIC_RELAXED);
+    });
+}
+
+bool same_film(const Film& a, const Film& b) {
+    return a.sum.size() == b.sum.size() && a.count == b.count &&
+           std::memcmp(a.sum.data(), b.sum.data(), a.sum.size() * sizeof(DVec3)) == 0 &&
+           std::memcmp(a.sum_sq.data(), b.sum_sq.data(), a.sum_sq.size() * sizeof(DVec3)) == 0;
+}
+
+TEST(PathTracer, StopInsideAPassDropsThatPass) {
+    // One pass of many samples: a stop raised during it is seen at the next tile, and the
+    // film is left as before the pass (0 samples), not finished or half-filled.
+    scene::Scene s = test::floor_and_area_light(32, 24);
+    TraceScene ts(s);
+    PathOptions o;
+    o.spp = sanitized ? 1000 : 4000;  // 37 MB of pending samples
+    o.pass_spp = o.spp;
+    volatile std::sig_atomic_t stop = 0;
+    o.stop = &stop;
+    std::thread raiser = raise_after(stop, std::chrono::milliseconds(30));
+    PathResult r = render_path(ts, o);
+    raiser.join();
+    EXPECT_TRUE(r.stats.stopped);
+    EXPECT_EQ(r.stats.spp, 0);
+    for (uint32_t n : r.film.count) ASSERT_EQ(n, 0u);
+    for (const DVec3& v : r.film.sum) ASSERT_EQ(v, DVec3(0.0));
+}
+
+TEST(PathTracer, StoppedAndContinuedRendersEqualUninterruptedOnes) {
+    scene::Scene s = test::floor_and_area_light(24, 20);
+    TraceScene ts(s);
+    PathOptions o;
+    o.seed = 5;
+    o.spp = 100000;
+    o.pass_spp = 3;
+    for (int delay_ms : {5, 40, 90}) {
+        volatile std::sig_atomic_t stop = 0;
+        o.stop = &stop;
+        std::thread raiser = raise_after(stop, std::chrono::milliseconds(delay_ms));
+        PathResult stopped = render_path(ts, o);
+        raiser.join();
+        ASSERT_TRUE(stopped.stats.stopped);
+        const int k = stopped.stats.spp;
+        EXPECT_EQ(k % 3, 0) << "whole passes only";
+        for (uint32_t n : stopped.film.count) ASSERT_EQ(n, static_cast<uint32_t>(k));
+
+        PathOptions plain = o;
+        plain.stop = nullptr;
+        plain.pass_spp = 0;
+        plain.spp = std::max(k, 1);
+        if (k > 0) {
+            EXPECT_TRUE(same_film(stopped.film, render_path(ts, plain).film)) << k << " spp";
+        }
+        // Continued to k + 7 samples (passes of another size): the same as rendering those.
+        plain.spp = k + 7;
+        PathResult continued = render_path(ts, plain, stopped.film);
+        EXPECT_EQ(continued.stats.spp, k + 7);
+        EXPECT_TRUE(same_film(continued.film, render_path(ts, plain).film)) << k << " + 7 spp";
+    }
+    // A film of another size, or with more samples than asked, is refused.
+    PathOptions plain;
+    plain.spp = 2;
+    PathResult two = render_path(ts, plain);
+    plain.spp = 1;
+    EXPECT_THROW(render_path(ts, plain, two.film), std::invalid_argument);
+    EXPECT_THROW(render_path(ts, plain, Film(3, 3)), std::invalid_argument);
+    // The same number: nothing to do, the film is returned as it was.
+    plain.spp = 2;
+    EXPECT_TRUE(same_film(render_path(ts, plain, two.film).film, two.film));
 }
 
 }  // namespace
