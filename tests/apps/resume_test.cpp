@@ -286,9 +286,10 @@ TEST_F(Resume, RefusesAnotherRendersStateOrABrokenOne) {
         return run(args);
     };
     auto expect_refused = [&](const Exit& r, int code, const std::string& words) {
-        EXPECT_EQ(r.code, code) << r.err;
-        EXPECT_NE(r.err.find(words), std::string::npos) << r.err;
-        EXPECT_FALSE(fs::exists(dir() / "b.pfm"));
+        EXPECT_EQ(r.code, code) << words << "\n" << r.err;
+        EXPECT_NE(r.err.find(words), std::string::npos) << words << "\n" << r.err;
+        EXPECT_FALSE(fs::exists(dir() / "b.pfm")) << words;
+        fs::remove(dir() / "b.pfm");
     };
     expect_refused(resume({"--seed", "3"}), 1, "seed: 0 in the state, 3 now");
     expect_refused(resume({"--filter", "tent"}), 1, "filter: box in the state, tent now");
@@ -307,11 +308,11 @@ TEST_F(Resume, RefusesAnotherRendersStateOrABrokenOne) {
                std::string(toml).replace(toml.find("0.725"), 5, "0.726"));
     expect_refused(resume({}), 1, "the scene's materials changed");
     write_file(dir() / "cornell.toml",
-               std::string(toml).replace(toml.find("max_depth = 64"), 14, "max_depth = 63"));
+               std::string(toml).replace(toml.rfind("max_depth = 64"), 14, "max_depth = 63"));
     expect_refused(resume({}), 1, "max_depth: 64 in the state, 63 now");
     write_file(dir() / "cornell.toml", toml);
     const std::string obj = read_file(dir() / "white.obj");
-    write_file(dir() / "white.obj", obj + "v 9 9 9\nv 9 9 8\nv 9 8 9\nf -1 -2 -3\n");
+    write_file(dir() / "white.obj", obj + "\nv 9 9 9\nv 9 9 8\nv 9 8 9\nf -1 -2 -3\n");
     expect_refused(resume({}), 1, "the scene's objects changed");
     write_file(dir() / "white.obj", obj);
     // Broken files.
