@@ -91,6 +91,7 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
     if (ext != ".png" && ext != ".pfm" && ext != ".exr")
         throw UsageError(fmt::format("-o {}: the path tracer writes .png, .pfm or .exr", out.string()));
 
+    InterruptGuard interrupt;  // from here on, SIGINT and SIGTERM stop the render cleanly
     trace::TraceScene ts(scene);
     trace::PathOptions options;
     options.spp = o.spp;
@@ -151,7 +152,6 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
         state_spp = spp;
     };
 
-    InterruptGuard interrupt;
     options.stop = InterruptGuard::flag();
 
     const bool tty = ::isatty(::fileno(stderr)) != 0;
@@ -191,6 +191,12 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
     if (printed_bar) fmt::print(stderr, "\n");
 
     const trace::PathStats& s = result.stats;
+    if (s.stopped && s.spp == 0) {
+        // A black image would clobber what `out` held, and a state of nothing saves nothing.
+        throw Interrupted(fmt::format("interrupted by {} before the first samples were whole: "
+                                      "nothing written",
+                                      signal_name(InterruptGuard::signal_number())));
+    }
     write_image_at(result.film, s.spp);
     if (s.stopped || o.checkpoint > 0.0 || !o.resume.empty())
         write_state_at(result.film, s.spp, s.nonfinite_samples);

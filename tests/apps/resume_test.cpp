@@ -187,6 +187,10 @@ TEST_F(Resume, StoppedBySigintOrSigtermThenResumedIsBitIdentical) {
             EXPECT_NE(e.err.find(sig == SIGINT ? "interrupted by SIGINT" : "interrupted by SIGTERM"),
                       std::string::npos)
                 << e.err;
+            if (e.err.find("nothing written") != std::string::npos) {
+                expect_only({});  // stopped before one whole sample per pixel
+                continue;
+            }
             EXPECT_NE(e.err.find("--resume out.pfm.illum-state"), std::string::npos) << e.err;
             expect_only({"out.pfm", "out.pfm.illum-state"});
             // The image and the state agree: whole samples, the same film.
@@ -254,20 +258,41 @@ TEST_F(Resume, KilledWhileCheckpointingLeavesWholeFilesThatResume) {
 
 TEST_F(Resume, StopsSoonAtALargeResolution) {
     // 1024 x 1024: a pass of one sample per pixel takes seconds here; the stop must not wait
-    // for it. A generous guard only (no timing assertion): the latency is printed.
+    // for it. SIGINT once the first pass is checkpointed, i.e. during the second. A generous
+    // guard only (no timing assertion): the latency is printed.
     std::vector<std::string> args = {"render", "cornell.toml", "--renderer", "path",
                                      "--width", "1024", "--height", "1024", "--spp", "1000",
-                                     "-o", "big.exr"};
+                                     "--checkpoint", "0.001", "-o", "big.exr"};
     pid_t pid = spawn(args);
-    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    for (int i = 0; i < 1200 && !fs::exists(dir() / "big.exr.illum-state"); ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
     auto start = clock_type::now();
     ::kill(pid, SIGINT);
     Exit e = wait_for(pid);
     double latency = std::chrono::duration<double>(clock_type::now() - start).count();
-    std::printf("stop latency at 1024x1024 (writes included): %.2f s\n", latency);
+    std::printf("stop latency at 1024x1024 during the second pass: %.2f s\n", latency);
     EXPECT_EQ(e.code, 3) << e.err;
     EXPECT_LT(latency, 60.0);
+    EXPECT_NE(e.err.find("with the 1 whole samples per pixel done"), std::string::npos) << e.err;
     expect_only({"big.exr", "big.exr.illum-state"});
+}
+
+// Stopped before one whole sample per pixel (4 M paths on one thread take seconds): nothing is
+// written, an older image stays.
+TEST_F(Resume, StoppedBeforeTheFirstPassWritesNothing) {
+    write_file(dir() / "big.pfm", "an earlier render");
+    pid_t pid = spawn({"render", "cornell.toml", "--renderer", "path", "--width", "2048",
+                       "--height", "2048", "--spp", "8", "--threads", "1", "-o", "big.pfm"});
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    ::kill(pid, SIGTERM);
+    Exit e = wait_for(pid);
+    EXPECT_EQ(e.code, 3) << e.err;
+    EXPECT_NE(e.err.find("interrupted by SIGTERM before the first samples were whole: nothing "
+                         "written"),
+              std::string::npos)
+        << e.err;
+    EXPECT_EQ(read_file(dir() / "big.pfm"), "an earlier render");
+    expect_only({"big.pfm"});
 }
 
 TEST_F(Resume, RefusesAnotherRendersStateOrABrokenOne) {
