@@ -384,6 +384,10 @@ TEST(PathTracer, StopInsideAPassDropsThatPass) {
     EXPECT_EQ(r.stats.spp, 0);
     for (uint32_t n : r.film.count) ASSERT_EQ(n, 0u);
     for (const DVec3& v : r.film.sum) ASSERT_EQ(v, DVec3(0.0));
+    // Each tile checks the flag before it starts: raised before the render, no ray is traced.
+    PathResult none = render_path(ts, o);
+    EXPECT_TRUE(none.stats.stopped);
+    EXPECT_EQ(none.stats.rays, 0u);
 }
 
 TEST(PathTracer, StoppedAndContinuedRendersEqualUninterruptedOnes) {
