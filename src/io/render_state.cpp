@@ -37,13 +37,13 @@ public:
     void bytes(const void* data, size_t size) {
         const auto* p = static_cast<const unsigned char*>(data);
         word(size);
-        for (; size >= 8; p += 8, size -= 8) {
+        for (; size >= 8; p += 8, size -= 8) {  // size >= 8: p is not null
             uint64_t w;
             std::memcpy(&w, p, 8);
             word(w);
         }
         uint64_t tail = 0;
-        std::memcpy(&tail, p, size);
+        if (size > 0) std::memcpy(&tail, p, size);  // p may be null for an empty array
         word(tail);
     }
     template <class T>
@@ -88,11 +88,19 @@ std::string hex(uint64_t v) {
     return buf;
 }
 
-const std::pair<const char*, uint64_t SceneDigest::*> digest_parts[] = {
-    {"camera", &SceneDigest::camera},       {"background", &SceneDigest::background},
-    {"render", &SceneDigest::render},       {"lights", &SceneDigest::lights},
-    {"materials", &SceneDigest::materials}, {"objects", &SceneDigest::objects},
-    {"textures", &SceneDigest::textures},
+struct DigestPart {
+    const char* key;    ///< in the header: scene.<key>
+    const char* label;  ///< in messages: "the scene's <label> changed"
+    uint64_t SceneDigest::*member;
+};
+const DigestPart digest_parts[] = {
+    {"camera", "camera", &SceneDigest::camera},
+    {"background", "background", &SceneDigest::background},
+    {"render", "[render] settings", &SceneDigest::render},
+    {"lights", "lights", &SceneDigest::lights},
+    {"materials", "materials", &SceneDigest::materials},
+    {"objects", "objects", &SceneDigest::objects},
+    {"textures", "textures", &SceneDigest::textures},
 };
 
 std::string header_text(const RenderStateInfo& info) {
@@ -109,7 +117,8 @@ std::string header_text(const RenderStateInfo& info) {
     line("filter", info.filter);
     line("sampler", info.sampler);
     line("nonfinite", std::to_string(info.nonfinite_samples));
-    for (const auto& [name, member] : digest_parts) line(std::string("scene.") + name, hex(info.scene.*member));
+    for (const DigestPart& d : digest_parts)
+        line(std::string("scene.") + d.key, hex(info.scene.*d.member));
     return h;
 }
 
@@ -343,8 +352,8 @@ RenderState read_render_state(const fs::path& path) {
               parse_number(get("spp"), info.spp) && parse_number(get("seed"), info.seed) &&
               parse_number(get("max_depth"), info.max_depth) &&
               parse_number(get("nonfinite"), info.nonfinite_samples);
-    for (const auto& [name, member] : digest_parts)
-        ok = ok && parse_number(get(std::string("scene.") + name), info.scene.*member, 16);
+    for (const DigestPart& d : digest_parts)
+        ok = ok && parse_number(get(std::string("scene.") + d.key), info.scene.*d.member, 16);
     if (!ok || info.width < 1 || info.height < 1 || info.width > 32768 || info.height > 32768)
         fail_read(path, "corrupt header");
 
@@ -382,9 +391,9 @@ std::vector<std::string> render_state_differences(const RenderStateInfo& state,
     compare("filter", state.filter, now.filter);
     compare("sampler", state.sampler, now.sampler);
     compare("max_depth", std::to_string(state.max_depth), std::to_string(now.max_depth));
-    for (const auto& [name, member] : digest_parts) {
-        if (state.scene.*member != now.scene.*member)
-            out.push_back(std::string("the scene's ") + name + " changed");
+    for (const DigestPart& d : digest_parts) {
+        if (state.scene.*d.member != now.scene.*d.member)
+            out.push_back(std::string("the scene's ") + d.label + " changed");
     }
     return out;
 }

@@ -12,3 +12,4 @@ illum_test(io_examples_test SOURCES examples_test.cpp LIBS illum_io illum_raster
 # io::read_obj (illum's own OBJ/MTL reader); also compares triangle counts with assimp's reading
 # of the assimp-testmodels OBJ files.
 illum_test(io_obj_test SOURCES obj_test.cpp LIBS illum_io assimp::assimp LABEL unit)
+illum_test(io_render_state_test SOURCES render_state_test.cpp LIBS illum_io LABEL unit)
