@@ -195,6 +195,8 @@ TEST_F(Resume, StoppedBySigintOrSigtermThenResumedIsBitIdentical) {
             expect_only({"out.pfm", "out.pfm.illum-state"});
             // The image and the state agree: whole samples, the same film.
             io::RenderState st = io::read_render_state(dir() / "out.pfm.illum-state");
+            std::printf("%s after %.2f s: stopped at %u of %d spp\n",
+                        sig == SIGINT ? "SIGINT" : "SIGTERM", delay, st.info.spp, spp);
             EXPECT_LT(st.info.spp, static_cast<uint32_t>(spp));
             EXPECT_TRUE(image_matches_state(io::read_image(dir() / "out.pfm"), st));
             if (stopped_runs == 1 && st.info.spp > 0) {
@@ -240,6 +242,8 @@ TEST_F(Resume, KilledWhileCheckpointingLeavesWholeFilesThatResume) {
         std::vector<std::string> resume = render_args("out.pfm", spp);
         if (fs::exists(dir() / "out.pfm.illum-state")) {
             io::RenderState st = io::read_render_state(dir() / "out.pfm.illum-state");
+            std::printf("SIGKILL after %.2f s: the state on disk has %u spp\n", delay,
+                        st.info.spp);
             EXPECT_LE(st.info.spp, static_cast<uint32_t>(spp));
             resume.insert(resume.end(), {"--resume", "out.pfm.illum-state"});
         }
