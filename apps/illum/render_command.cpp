@@ -38,6 +38,8 @@ size_t triangle_count(const scene::Scene& scene) {
 void run_render(const RenderArgs& args) {
     using clock = std::chrono::steady_clock;
     auto start = clock::now();
+    if (!args.path.resume.empty() && args.renderer != "path")
+        throw UsageError("--resume continues a path tracer's render state: add --renderer path");
     scene::Scene scene = load_scene_with_overrides(args.scene_file, args.overrides);
     std::filesystem::path out =
         args.output.empty()

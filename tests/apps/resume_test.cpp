@@ -331,6 +331,8 @@ TEST_F(Resume, RefusesAnotherRendersStateOrABrokenOne) {
                                          std::to_string(size) + " in the state, 40x");
     }
     expect_refused(resume({}, 1), 2, "the state has 2 spp, more than --spp 1");
+    expect_refused(run({"render", "cornell.toml", "-o", "b.pfm", "--resume", "a.pfm.illum-state"}),
+                   2, "--resume continues a path tracer's render state: add --renderer path");
     // Another scene: a material, the geometry, max_depth.
     const std::string toml = read_file(dir() / "cornell.toml");
     write_file(dir() / "cornell.toml",
