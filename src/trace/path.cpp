@@ -458,7 +458,6 @@ PathResult render_path(const TraceScene& ts, const PathOptions& options, Film st
     const int max_auto_pass =
         std::clamp(static_cast<int>((1 << 22) / std::max(1.0, pixels)), 1, 256);
     const int target = options.spp;
-    const int first_spp = start_spp;
     int done = start_spp;
     int pass = options.pass_spp > 0 ? options.pass_spp : 1;
     PathStats& stats = result.stats;
@@ -485,7 +484,7 @@ PathResult render_path(const TraceScene& ts, const PathOptions& options, Film st
         progress.spp_target = target;
         progress.elapsed = elapsed;
         progress.samples_per_second =
-            static_cast<double>(done - first_spp) * pixels / std::max(elapsed, 1e-9);
+            static_cast<double>(done - start_spp) * pixels / std::max(elapsed, 1e-9);
         if (target > 0) {
             progress.remaining = per_spp * (target - done);
             if (options.time_limit > 0.0)
@@ -515,7 +514,7 @@ PathResult render_path(const TraceScene& ts, const PathOptions& options, Film st
         }
     }
     stats.spp = done;
-    stats.paths = static_cast<uint64_t>(done - first_spp) * static_cast<uint64_t>(width) *
+    stats.paths = static_cast<uint64_t>(done - start_spp) * static_cast<uint64_t>(width) *
                   static_cast<uint64_t>(height);
     stats.rays = rays.load();
     stats.shadow_rays = shadow_rays.load();
