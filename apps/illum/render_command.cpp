@@ -40,6 +40,8 @@ size_t triangle_count(const scene::Scene& scene) {
 void run_render(const RenderArgs& args) {
     using clock = std::chrono::steady_clock;
     auto start = clock::now();
+    if (!args.path.resume.empty() && args.renderer != "path")
+        throw UsageError("--resume continues a path tracer's render state: add --renderer path");
     scene::Scene scene = load_scene_with_overrides(args.scene_file, args.overrides);
     std::filesystem::path out =
         args.output.empty()
@@ -116,12 +118,14 @@ Command add_render_command(CLI::App& parent) {
         ->check(CLI::IsMember({"raster", "whitted", "path"}));
     add_path_options(*cmd, args->path);
     cmd->footer(
-        "Flags override the scene file. The image is written to a temporary file and renamed, "
-        "so a failed render never leaves a broken or clobbered output. Missing parent folders "
-        "of -o are created.\n"
+        "Flags override the scene file. The image is written to a temporary file, fsynced and "
+        "renamed, so a failed render never leaves a broken or clobbered output. Missing parent "
+        "folders of -o are created; a symbolic link is written through (its target is "
+        "replaced); a FIFO or device (/dev/stdout, /dev/null) is written into.\n"
         "Exit codes: 0 success, 1 bad scene file or I/O error, 2 bad usage, 3 interrupted "
-        "(SIGINT or SIGTERM; the path tracer writes the whole samples done so far, the "
-        "rasterizer and the Whitted tracer write nothing).");
+        "(SIGINT or SIGTERM; the path tracer writes the whole samples done so far, with its "
+        "render state OUT.illum-state for --resume; the rasterizer and the Whitted tracer "
+        "write nothing).");
     return {cmd, [args] { run_render(*args); }};
 }
 

@@ -7,3 +7,8 @@ add_dependencies(apps_illum_test illum)
 illum_test(apps_render_stop_test SOURCES render_stop_test.cpp LIBS illum_core LABEL unit)
 target_compile_definitions(apps_render_stop_test PRIVATE ILLUM_EXE="$<TARGET_FILE:illum>")
 add_dependencies(apps_render_stop_test illum)
+
+# Interrupt, resume and output files with real signals (fork/exec of ILLUM_EXE).
+illum_test(apps_resume_test SOURCES resume_test.cpp LIBS illum_core illum_io LABEL unit)
+target_compile_definitions(apps_resume_test PRIVATE ILLUM_EXE="$<TARGET_FILE:illum>")
+add_dependencies(apps_resume_test illum)

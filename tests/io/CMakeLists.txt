@@ -16,3 +16,4 @@ illum_test(io_obj_test SOURCES obj_test.cpp LIBS illum_io assimp::assimp LABEL u
 illum_test(io_nesting_guard_test SOURCES nesting_guard_test.cpp LIBS illum_io LABEL unit)
 # --confine (MeshImportOptions::confine, SceneLoadOptions::confine).
 illum_test(io_confine_test SOURCES confine_test.cpp LIBS illum_io LABEL unit)
+illum_test(io_render_state_test SOURCES render_state_test.cpp LIBS illum_io LABEL unit)
