@@ -3,8 +3,12 @@
 #include <fmt/format.h>
 
 #include <cctype>
+#include <cerrno>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
+#include <optional>
 #include <vector>
 
 #include "core/error.h"
@@ -58,7 +62,38 @@ scene::IlluminationModel parse_model(const std::string& value) {
     throw UsageError(fmt::format("--model: unknown model \"{}\"", s));
 }
 
+/// The value as a finite number, if the whole of it is one.
+std::optional<double> finite_value(const std::string& value) {
+    const char* begin = value.c_str();
+    char* end = nullptr;
+    errno = 0;
+    double x = std::strtod(begin, &end);
+    if (value.empty() || end != begin + value.size() || errno == ERANGE || !std::isfinite(x)) {
+        return std::nullopt;
+    }
+    return x;
+}
+
 }  // namespace
+
+CLI::Validator non_negative_number() {
+    return CLI::Validator(
+        [](std::string& value) -> std::string {
+            auto x = finite_value(value);
+            if (x && *x >= 0.0) return {};
+            return fmt::format("\"{}\" is not a number >= 0", value);
+        },
+        "NUMBER >= 0");
+}
+
+CLI::Validator finite_number() {
+    return CLI::Validator(
+        [](std::string& value) -> std::string {
+            if (finite_value(value)) return {};
+            return fmt::format("\"{}\" is not a finite number", value);
+        },
+        "NUMBER");
+}
 
 void add_override_options(CLI::App& cmd, SceneOverrides& o) {
     // CLI11 checks each value and names the flag in its message.
@@ -84,7 +119,7 @@ void add_override_options(CLI::App& cmd, SceneOverrides& o) {
         ->capture_default_str()
         ->group("Rendering");
     cmd.add_option("--threads", o.threads, "Worker threads; 0 = all cores")
-        ->check(CLI::NonNegativeNumber)
+        ->check(non_negative_number())
         ->capture_default_str()
         ->group("Rendering");
 }

@@ -44,6 +44,11 @@ struct SceneOverrides {
     int threads = 0;
 };
 
+/// CLI11 checks of a number (before it is converted) whose messages quote the value: ">= 0"
+/// refuses nan too; CLI::NonNegativeNumber took "nan" and printed its bound, DBL_MAX, in full.
+CLI::Validator non_negative_number();
+CLI::Validator finite_number();
+
 /// Adds --width --height --shading --model --aa --threads --encoding to `cmd`, with their
 /// ranges checked by CLI11 (width, height >= 1; aa in [1, 16]; threads >= 0).
 void add_override_options(CLI::App& cmd, SceneOverrides& overrides);

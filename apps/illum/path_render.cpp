@@ -48,23 +48,24 @@ std::string format_count(double n) {
 void add_path_options(CLI::App& cmd, PathCliOptions& o) {
     const char* group = "Path tracer (--renderer path)";
     cmd.add_option("--spp", o.spp, "Samples per pixel; 0 = as many as --time-limit allows")
-        ->check(CLI::NonNegativeNumber)
+        ->check(non_negative_number())
         ->capture_default_str()
         ->group(group);
     cmd.add_option("--seed", o.seed, "Seed of the sample sequence")->capture_default_str()->group(group);
     cmd.add_option("--time-limit", o.time_limit,
                    "Stop after this many seconds (between passes); 0 = no limit")
-        ->check(CLI::NonNegativeNumber)
+        ->check(non_negative_number())
         ->group(group);
     cmd.add_option("--checkpoint", o.checkpoint,
                    "Write the image so far every K seconds (atomically); 0 = only at the end")
-        ->check(CLI::NonNegativeNumber)
+        ->check(non_negative_number())
         ->group(group);
     cmd.add_option("--filter", o.filter, "Pixel filter: box (1 pixel), tent (radius 1), gaussian")
         ->check(CLI::IsMember({"box", "tent", "gaussian"}))
         ->capture_default_str()
         ->group(group);
     cmd.add_option("--exposure", o.exposure, "PNG only: scale by 2^EXPOSURE before tone mapping")
+        ->check(finite_number())
         ->capture_default_str()
         ->group(group);
     cmd.add_option("--tonemap", o.tonemap, "PNG only: none (clip), reinhard or aces")

@@ -5,13 +5,16 @@
 #include <fmt/format.h>
 #include <stb_image.h>
 
+#include <algorithm>
 #include <array>
 #include <cctype>
 #include <cerrno>
 #include <climits>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -40,7 +43,7 @@ std::string stb_reason() {
     return reason != nullptr ? reason : "unknown reason";
 }
 
-void check_size(int width, int height) {
+void check_size(int64_t width, int64_t height) {
     if (width < 1 || height < 1 || width > max_texture_size || height > max_texture_size) {
         fail(fmt::format("image size {}x{} is out of range; allowed 1x1 to {}x{}", width, height,
                          max_texture_size, max_texture_size));
@@ -115,6 +118,24 @@ void check_pnm_size(std::span<const uint8_t> encoded) {
     }
 }
 
+/// A PNG's size from its IHDR chunk. stb_image refuses a PNG larger than it decodes (or of
+/// zero size) in stbi_info, and then tries the other formats, whose "unknown image type" hides
+/// why; read from the header here, the size gets check_size's message.
+std::optional<std::pair<uint32_t, uint32_t>> png_header_size(std::span<const uint8_t> encoded) {
+    static constexpr uint8_t signature[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    static constexpr uint8_t ihdr[] = {'I', 'H', 'D', 'R'};
+    if (encoded.size() < 24 || !std::equal(std::begin(signature), std::end(signature),
+                                           encoded.begin()) ||
+        !std::equal(std::begin(ihdr), std::end(ihdr), encoded.begin() + 12)) {
+        return std::nullopt;
+    }
+    auto be32 = [&](size_t at) {
+        return uint32_t{encoded[at]} << 24 | uint32_t{encoded[at + 1]} << 16 |
+               uint32_t{encoded[at + 2]} << 8 | uint32_t{encoded[at + 3]};
+    };
+    return std::pair{be32(16), be32(20)};
+}
+
 scene::Texture decode(std::span<const uint8_t> encoded, std::string name, scene::ColorSpace cs) {
     if (encoded.empty())
         fail("no data (0 bytes)");
@@ -125,6 +146,7 @@ scene::Texture decode(std::span<const uint8_t> encoded, std::string name, scene:
 
     // The size from the header first, so that a huge image is refused before it is decoded.
     int width = 0, height = 0, channels = 0;
+    if (auto png = png_header_size(encoded)) check_size(png->first, png->second);
     if (stbi_info_from_memory(bytes, length, &width, &height, &channels) == 0) {
         fail("not a PNG, JPEG, TGA, BMP, GIF, PSD, PNM or Radiance HDR image (stb_image: " +
              stb_reason() + ")");

@@ -3,3 +3,9 @@ illum_test(apps_illum_test SOURCES illum_cli_test.cpp compare_test.cpp
   LIBS illum_core illum_io illum_raster illum_image LABEL unit)
 target_compile_definitions(apps_illum_test PRIVATE ILLUM_EXE="$<TARGET_FILE:illum>")
 add_dependencies(apps_illum_test illum)
+
+# The bad-input table (tests/bad_inputs/cases.toml), run against the built `illum`; it also
+# checks that docs/reliability.md lists exactly its cases.
+illum_test(bad_input_test SOURCES bad_input_test.cpp LIBS tomlplusplus::tomlplusplus LABEL unit)
+target_compile_definitions(bad_input_test PRIVATE ILLUM_EXE="$<TARGET_FILE:illum>")
+add_dependencies(bad_input_test illum)
