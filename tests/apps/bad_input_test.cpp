@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -44,6 +45,8 @@ constexpr const char* table_end = "<!-- bad-input-table:end -->";
 struct FileSpec {
     std::string name;
     bool dir = false;
+    bool fifo = false;
+    std::string symlink;             // a symbolic link to this path
     std::string text;                // text, or the bytes of hex
     std::string copy;                // a file of the source tree
     std::optional<size_t> bytes;     // copy: only the first bytes
@@ -80,7 +83,8 @@ std::string read_file(const fs::path& p) {
     return s.str();
 }
 
-std::string hex_bytes(const std::string& hex) {
+std::string hex_bytes(std::string hex) {
+    std::erase_if(hex, [](char c) { return c == ' ' || c == '\n'; });
     if (hex.size() % 2 != 0) throw std::runtime_error("hex: odd number of digits");
     std::string out;
     for (size_t i = 0; i < hex.size(); i += 2) {
@@ -113,6 +117,14 @@ FileSpec read_file_spec(const toml::table& t) {
         f.dir = true;
         ++kinds;
     }
+    if (t["fifo"].value_or(false)) {
+        f.fifo = true;
+        ++kinds;
+    }
+    if (auto target = t["symlink"].value<std::string>()) {
+        f.symlink = *target;
+        ++kinds;
+    }
     if (auto text = t["text"].value<std::string>()) {
         f.text = *text;
         ++kinds;
@@ -136,7 +148,8 @@ FileSpec read_file_spec(const toml::table& t) {
         ++kinds;
     }
     if (kinds != 1) {
-        throw std::runtime_error(f.name + ": give exactly one of text, hex, copy, repeat, dir");
+        throw std::runtime_error(f.name + ": give exactly one of text, hex, copy, repeat, dir, fifo, "
+                                 "symlink");
     }
     return f;
 }
@@ -405,6 +418,10 @@ TEST_P(BadInput, EndsAsTheTableSays) {
         fs::create_directories((dir / f.name).parent_path());
         if (f.dir) {
             fs::create_directories(dir / f.name);
+        } else if (f.fifo) {
+            ASSERT_EQ(mkfifo((dir / f.name).c_str(), 0644), 0) << f.name;
+        } else if (!f.symlink.empty()) {
+            fs::create_symlink(f.symlink, dir / f.name);
         } else {
             std::ofstream(dir / f.name, std::ios::binary) << f.contents();
         }
