@@ -83,7 +83,7 @@ CLI::Validator non_negative_number() {
             if (x && *x >= 0.0) return {};
             return fmt::format("\"{}\" is not a number >= 0", value);
         },
-        "NUMBER >= 0");
+        "NONNEGATIVE");
 }
 
 CLI::Validator finite_number() {
@@ -92,7 +92,13 @@ CLI::Validator finite_number() {
             if (finite_value(value)) return {};
             return fmt::format("\"{}\" is not a finite number", value);
         },
-        "NUMBER");
+        "FINITE");
+}
+
+CLI::Validator file_name() {
+    return CLI::Validator(
+        [](std::string& value) -> std::string { return value.empty() ? "empty file name" : ""; },
+        "");
 }
 
 void add_override_options(CLI::App& cmd, SceneOverrides& o) {

@@ -48,6 +48,8 @@ struct SceneOverrides {
 /// refuses nan too; CLI::NonNegativeNumber took "nan" and printed its bound, DBL_MAX, in full.
 CLI::Validator non_negative_number();
 CLI::Validator finite_number();
+/// Refuses an empty file name (-o "" would otherwise mean the default output).
+CLI::Validator file_name();
 
 /// Adds --width --height --shading --model --aa --threads --encoding to `cmd`, with their
 /// ranges checked by CLI11 (width, height >= 1; aa in [1, 16]; threads >= 0).

@@ -329,7 +329,8 @@ Command add_compare_command(CLI::App& parent) {
                   "Add a heat map of each render's difference from the first, with a colour bar");
     cmd->add_option("-o,--output", args->output,
                     "Output image: .png (encoded as the scene says) or .pfm (linear float); "
-                    "default <scene name>-compare.png in the current directory");
+                    "default <scene name>-compare.png in the current directory")
+        ->check(file_name());
     cmd->add_option("--font", args->font, "TrueType font for the labels")->capture_default_str();
     cmd->add_option("--title", args->title, "Title of the sheet (default: the file and keys)");
     add_override_options(*cmd, args->overrides);

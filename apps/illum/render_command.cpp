@@ -84,7 +84,8 @@ Command add_render_command(CLI::App& parent) {
     cmd->add_option("scene", args->scene_file, "Scene file (TOML)")->required();
     cmd->add_option("-o,--output", args->output,
                     "Output image: .png (8-bit, encoded as --encoding says) or .pfm (float); "
-                    "default <scene name>.png in the current directory");
+                    "default <scene name>.png in the current directory")
+        ->check(file_name());
     add_override_options(*cmd, args->overrides);
     cmd->add_option("--renderer", args->renderer,
                     "raster (the rasterizer, default) or whitted (the Whitted ray tracer: "

@@ -193,6 +193,12 @@ scene::Texture decode(std::span<const uint8_t> encoded, std::string name, scene:
 }
 
 std::vector<uint8_t> read_file(const fs::path& path) {
+    // A FIFO would block the open, a device such as /dev/zero never end.
+    std::error_code ec;
+    fs::file_status status = fs::status(path, ec);
+    if (fs::exists(status) && !fs::is_regular_file(status) && !fs::is_directory(status)) {
+        fail("not a regular file (a FIFO, socket or device)");
+    }
     std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
                                                          &std::fclose);
     if (!file)
