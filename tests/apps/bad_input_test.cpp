@@ -1,6 +1,6 @@
 // The bad-input table (tests/bad_inputs/cases.toml) run against the built `illum` (ILLUM_EXE):
 // each case in a fresh folder, with a time guard that turns a hang into a failure. Each must end
-// by exit (never a signal) with its exit code and message, a bounded stderr, and the folder as
+// by exit (never a signal) with its exit code and message, bounded output, and the folder as
 // it was: an existing output untouched, no temporary or half-written file left.
 // A second test keeps docs/reliability.md's table equal to the case file.
 #include <gtest/gtest.h>
@@ -34,7 +34,7 @@ const fs::path source_dir = ILLUM_SOURCE_DIR;
 const fs::path cases_file = source_dir / "tests" / "bad_inputs" / "cases.toml";
 const fs::path doc_file = source_dir / "docs" / "reliability.md";
 constexpr int time_guard_seconds = 60;      // only to turn a hang into a failure
-constexpr uintmax_t max_stderr_bytes = 64 * 1024;
+constexpr uintmax_t max_output_bytes = 64 * 1024;  // each of stdout and stderr
 constexpr const char* precious = "an existing file that a failed command must not touch\n";
 constexpr const char* table_begin = "<!-- bad-input-table:begin -->";
 constexpr const char* table_end = "<!-- bad-input-table:end -->";
@@ -444,7 +444,9 @@ TEST_P(BadInput, EndsAsTheTableSays) {
     ASSERT_EQ(r.signal, 0) << shown << ": killed by signal " << r.signal << " ("
                            << strsignal(r.signal) << ")";
     const uintmax_t err_size = fs::file_size(root / "stderr.txt");
-    ASSERT_LT(err_size, max_stderr_bytes) << shown << ": " << err_size << " bytes on stderr";
+    ASSERT_LT(err_size, max_output_bytes) << shown << ": " << err_size << " bytes on stderr";
+    const uintmax_t out_size = fs::file_size(root / "stdout.txt");
+    ASSERT_LT(out_size, max_output_bytes) << shown << ": " << out_size << " bytes on stdout";
     const std::string err = read_file(root / "stderr.txt");
     EXPECT_EQ(r.code, c.exit) << shown << "\nstderr:\n" << err;
     EXPECT_NE(err.find(c.message), std::string::npos)
