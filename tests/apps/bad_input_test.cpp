@@ -50,7 +50,7 @@ struct FileSpec {
     std::string text;                // text, or the bytes of hex
     std::string copy;                // a file of the source tree
     std::optional<size_t> bytes;     // copy: only the first bytes
-    std::string head, repeat, tail;  // head + count x repeat + tail
+    std::string head, repeat, close, tail;  // head + count x repeat + count x close + tail
     size_t count = 0;
 
     std::string contents() const;
@@ -60,6 +60,7 @@ struct Case {
     std::string id, group, what, args, message;
     int exit = -1;
     std::vector<FileSpec> files;
+    std::vector<std::string> creates;  // what a success may add besides its -o file
     std::string ok_scene;
 };
 
@@ -101,8 +102,9 @@ std::string FileSpec::contents() const {
     }
     if (!repeat.empty()) {
         std::string out = head;
-        out.reserve(head.size() + repeat.size() * count + tail.size());
+        out.reserve(head.size() + (repeat.size() + close.size()) * count + tail.size());
         for (size_t i = 0; i < count; ++i) out += repeat;
+        for (size_t i = 0; i < count; ++i) out += close;
         return out + tail;
     }
     return text;
@@ -143,6 +145,7 @@ FileSpec read_file_spec(const toml::table& t) {
         f.repeat = *repeat;
         f.count = static_cast<size_t>(t["count"].value_or(int64_t{0}));
         f.head = t["head"].value_or(std::string());
+        f.close = t["close"].value_or(std::string());
         f.tail = t["tail"].value_or(std::string());
         if (f.repeat.empty()) throw std::runtime_error(f.name + ": empty repeat");
         ++kinds;
@@ -204,6 +207,9 @@ CaseFile load_case_file() {
         }
         for (const std::string* s : {&c.what, &c.args, &c.message}) {
             if (s->find('`') != std::string::npos) fail("no backticks, please (the doc's table)");
+        }
+        if (const toml::array* creates = t["creates"].as_array()) {
+            for (const toml::node& n : *creates) c.creates.push_back(n.value_or(std::string()));
         }
         if (const toml::array* files = t["file"].as_array()) {
             for (const toml::node& f : *files) {
@@ -454,11 +460,15 @@ TEST_P(BadInput, EndsAsTheTableSays) {
 
     auto after = snapshot(dir);
     if (c.exit == 0) {
-        // A success adds its output, and nothing else (no temporary file).
+        // A success writes its output (and what the case says it creates), nothing else: no
+        // temporary file.
         ASSERT_FALSE(output.empty()) << "a case with exit 0 needs -o";
-        EXPECT_TRUE(after.count(output) && after[output].rfind("file of", 0) == 0)
-            << shown << ": no output " << output;
+        EXPECT_TRUE(after.count(output)) << shown << ": no output " << output;
         after.erase(output);
+        for (const std::string& name : c.creates) {
+            EXPECT_TRUE(after.count(name)) << shown << ": did not create " << name;
+            after.erase(name);
+        }
     }
     for (const auto& [name, what] : after) {
         auto was = before.find(name);
@@ -470,7 +480,9 @@ TEST_P(BadInput, EndsAsTheTableSays) {
         }
     }
     for (const auto& [name, what] : before) {
-        EXPECT_TRUE(after.count(name) || name == output) << shown << ": removed " << name;
+        bool written = c.exit == 0 && (name == output || std::count(c.creates.begin(),
+                                                                     c.creates.end(), name));
+        EXPECT_TRUE(after.count(name) || written) << shown << ": removed " << name;
     }
     if (!HasFailure()) fs::remove_all(root);  // some cases' files are large
 }
