@@ -61,6 +61,7 @@ struct Case {
     int exit = -1;
     std::vector<FileSpec> files;
     std::vector<std::string> creates;  // what a success may add besides its -o file
+    std::vector<std::string> also;     // more excerpts stderr must contain (not in the doc)
     std::string ok_scene;
 };
 
@@ -210,6 +211,9 @@ CaseFile load_case_file() {
         }
         if (const toml::array* creates = t["creates"].as_array()) {
             for (const toml::node& n : *creates) c.creates.push_back(n.value_or(std::string()));
+        }
+        if (const toml::array* also = t["also"].as_array()) {
+            for (const toml::node& n : *also) c.also.push_back(n.value_or(std::string()));
         }
         if (const toml::array* files = t["file"].as_array()) {
             for (const toml::node& f : *files) {
@@ -455,6 +459,10 @@ TEST_P(BadInput, EndsAsTheTableSays) {
     ASSERT_LT(out_size, max_output_bytes) << shown << ": " << out_size << " bytes on stdout";
     const std::string err = read_file(root / "stderr.txt");
     EXPECT_EQ(r.code, c.exit) << shown << "\nstderr:\n" << err;
+    for (const std::string& excerpt : c.also) {
+        EXPECT_NE(err.find(excerpt), std::string::npos)
+            << shown << "\nstderr lacks: " << excerpt << "\nstderr:\n" << err;
+    }
     EXPECT_NE(err.find(c.message), std::string::npos)
         << shown << "\nstderr lacks: " << c.message << "\nstderr:\n" << err;
 
