@@ -33,7 +33,7 @@ namespace fs = std::filesystem;
 const fs::path source_dir = ILLUM_SOURCE_DIR;
 const fs::path cases_file = source_dir / "tests" / "bad_inputs" / "cases.toml";
 const fs::path doc_file = source_dir / "docs" / "reliability.md";
-constexpr int time_guard_seconds = 60;      // only to turn a hang into a failure
+constexpr int time_guard_seconds = 60;  // only to turn a hang into a failure
 constexpr uintmax_t max_output_bytes = 64 * 1024;  // each of stdout and stderr
 constexpr const char* precious = "an existing file that a failed command must not touch\n";
 constexpr const char* table_begin = "<!-- bad-input-table:begin -->";
@@ -390,7 +390,7 @@ Outcome run_illum(const fs::path& dir, const std::vector<std::string>& args, con
 std::map<std::string, std::string> snapshot(const fs::path& dir) {
     std::map<std::string, std::string> entries;
     for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir)) {
-        std::string key = fs::relative(e.path(), dir).string();
+        std::string key = e.path().lexically_relative(dir).string();  // links not followed
         if (e.is_symlink()) {
             entries[key] = "symlink";
         } else if (e.is_directory()) {
@@ -488,8 +488,9 @@ TEST_P(BadInput, EndsAsTheTableSays) {
         }
     }
     for (const auto& [name, what] : before) {
-        bool written = c.exit == 0 && (name == output || std::count(c.creates.begin(),
-                                                                     c.creates.end(), name));
+        bool written = c.exit == 0 && (name == output || std::find(c.creates.begin(),
+                                                                    c.creates.end(),
+                                                                    name) != c.creates.end());
         EXPECT_TRUE(after.count(name) || written) << shown << ": removed " << name;
     }
     if (!HasFailure()) fs::remove_all(root);  // some cases' files are large
