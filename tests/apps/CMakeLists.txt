@@ -12,3 +12,9 @@ add_dependencies(apps_render_stop_test illum)
 illum_test(apps_resume_test SOURCES resume_test.cpp LIBS illum_core illum_io LABEL unit)
 target_compile_definitions(apps_resume_test PRIVATE ILLUM_EXE="$<TARGET_FILE:illum>")
 add_dependencies(apps_resume_test illum)
+
+# The bad-input table (tests/bad_inputs/cases.toml), run against the built `illum`; it also
+# checks that docs/reliability.md lists exactly its cases.
+illum_test(bad_input_test SOURCES bad_input_test.cpp LIBS tomlplusplus::tomlplusplus LABEL unit)
+target_compile_definitions(bad_input_test PRIVATE ILLUM_EXE="$<TARGET_FILE:illum>")
+add_dependencies(bad_input_test illum)
