@@ -65,7 +65,7 @@ struct Outcome {
 std::string describe(const Outcome& o) {
     switch (o.kind) {
         case Outcome::Loaded: return "loaded";
-        case Outcome::IoErrorThrown: return "IoError: " + o.message;
+        case Outcome::IoErrorThrown: return "IoError or InputError: " + o.message;
         case Outcome::OtherException: return "an exception other than IoError: " + o.message;
         case Outcome::Crashed: return "crashed: " + o.message;
         case Outcome::TimedOut: return "still running after the time budget (a hang?)";
@@ -90,6 +90,9 @@ Outcome load_in_child(const fs::path& path) {
             import_scene(path);
             result = "L";
         } catch (const IoError& e) {
+            result = std::string("E") + e.what();
+        } catch (const InputError& e) {
+            // The nesting guard's file:line:column errors (a glTF node cycle) count as clear.
             result = std::string("E") + e.what();
         } catch (const std::exception& e) {
             result = std::string("X") + e.what();
