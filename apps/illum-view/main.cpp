@@ -15,6 +15,8 @@
 #include "gl_context.h"
 #include "gl_renderer.h"
 #include "io/image_io.h"
+#include "scene/limits.h"
+#include "scene/memory.h"
 #include "scene_load.h"
 #include "viewer_app.h"
 
@@ -47,9 +49,22 @@ int main(int argc, char** argv) {
     app.add_option("--screenshot", screenshot,
                    "Render one frame offscreen, write it (PNG or PFM, the scene's encoding) and "
                    "exit");
-    app.add_option("--width", width, "Image width (default: the scene's)")->check(CLI::Range(1, 16384));
+    app.add_option("--width", width, "Image width (default: the scene's)")
+        ->check(CLI::Range(1, scene::max_image_side));
     app.add_option("--height", height, "Image height (default: the scene's)")
-        ->check(CLI::Range(1, 16384));
+        ->check(CLI::Range(1, scene::max_image_side));
+    std::optional<uint64_t> memory_limit;
+    app.add_option_function<std::string>(
+           "--memory-limit",
+           [&](const std::string& value) { memory_limit = scene::parse_memory_size(value); },
+           "Refuse a scene or a render estimated to need more memory than this: 4G, 512M, "
+           "none (default: 75% of physical memory)")
+        ->check(CLI::Validator(
+            [](std::string& value) -> std::string {
+                if (scene::parse_memory_size(value)) return {};
+                return "\"" + value + "\" is not a memory size such as 4G, 512M, 100k or none";
+            },
+            "SIZE"));
     app.add_option("--bench-frames", bench_frames,
                    "With --screenshot: draw N more frames first and print the mean frame time")
         ->check(CLI::NonNegativeNumber);
@@ -81,11 +96,22 @@ int main(int argc, char** argv) {
 
     try {
         if (!screenshot.empty()) {
-            view::LoadedScene loaded = view::load_any(scene_path);
+            if (width || height) {
+                std::string problem =
+                    scene::check_image_size(width.value_or(1), height.value_or(1));
+                if (!problem.empty()) {
+                    fmt::print(stderr, "illum-view: usage error: --width/--height: {}\n", problem);
+                    return exit_usage;
+                }
+            }
+            const scene::MemoryBudget budget = scene::memory_budget(memory_limit);
+            view::LoadedScene loaded = view::load_any(scene_path, budget);
             for (const std::string& w : loaded.warnings) fmt::print(stderr, "{}\n", w);
             scene::Scene scene = std::move(loaded.scene);
             if (width) scene.image.width = *width;
             if (height) scene.image.height = *height;
+            scene::check_memory(scene::estimate_render(scene, scene::RenderKind::Viewer), budget,
+                                "drawing " + scene_path);
             auto context = view::GlContext::headless();
             view::GlRenderer renderer(shader_dir.empty() ? view::builtin_shader_sources()
                                                          : view::read_shader_sources(shader_dir));
@@ -119,6 +145,7 @@ int main(int argc, char** argv) {
         o.ui_screenshot = ui_screenshot;
         o.offline = offline;
         o.open_panels = open_panels;
+        o.memory = scene::memory_budget(memory_limit);
         return view::run_viewer(o);
     } catch (const InputError& e) {
         fmt::print(stderr, "{}\n", e.what());

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "scene/memory.h"
 #include "scene/scene.h"
 
 namespace illum::view {
@@ -14,7 +15,10 @@ struct LoadedScene {
     std::vector<std::string> warnings;
 };
 
-/// Throws InputError or IoError (as illum render reports them).
-LoadedScene load_any(const std::string& path);
+/// Throws InputError or IoError (as illum render reports them), and scene::MemoryLimitError,
+/// before the meshes are built, when drawing the scene would exceed `budget` (the same estimate
+/// and limits as `illum render`).
+LoadedScene load_any(const std::string& path,
+                     const scene::MemoryBudget& budget = scene::memory_budget(std::nullopt));
 
 }  // namespace illum::view

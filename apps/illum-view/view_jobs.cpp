@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <exception>
+#include <new>
 
 #include "raster/rasterizer.h"
 #include "trace/path.h"
@@ -22,11 +23,25 @@ void RenderJobs::cancel() {
     m_stop = 1;
 }
 
-void RenderJobs::start(const scene::Scene& scene, OfflineRenderer renderer, int path_spp) {
+void RenderJobs::start(const scene::Scene& scene, OfflineRenderer renderer, int path_spp,
+                       const scene::MemoryBudget& budget) {
     cancel();
     if (m_thread.joinable()) m_thread.join();  // a path pass or a raster frame: short
     m_stop = 0;
     uint64_t job = m_job.load();
+    const scene::RenderKind kind = renderer == OfflineRenderer::Rasterizer ? scene::RenderKind::Raster
+                                   : renderer == OfflineRenderer::Whitted  ? scene::RenderKind::Whitted
+                                                                           : scene::RenderKind::Path;
+    // The job renders a copy of the scene: the estimate counts the meshes twice.
+    scene::MemoryEstimate estimate = scene::estimate_render(scene, kind);
+    estimate.add("the viewer's own copy of the scene",
+                 scene::estimate_render(scene, scene::RenderKind::None).total);
+    try {
+        scene::check_memory(estimate, budget, "this render");
+    } catch (const scene::MemoryLimitError& e) {
+        set_status(job, std::string("error: ") + e.what());
+        return;
+    }
     m_running = true;
     set_status(job, "rendering...");
     m_thread = std::thread([this, job, renderer, path_spp, s = scene]() {
@@ -57,6 +72,9 @@ void RenderJobs::start(const scene::Scene& scene, OfflineRenderer renderer, int 
                         fmt::format("path: {} spp, {:.1f} s{}", r.stats.spp, r.stats.seconds,
                                     r.stats.stopped ? " (stopped)" : ""));
             }
+        } catch (const std::bad_alloc&) {
+            set_status(job, "error: out of memory while rendering (the copy of the scene, the "
+                            "renderer's structures, the image)");
         } catch (const std::exception& e) {
             set_status(job, std::string("error: ") + e.what());
         }

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "image/image.h"
+#include "scene/memory.h"
 #include "scene/scene.h"
 
 namespace illum::view {
@@ -26,8 +27,11 @@ public:
     RenderJobs(const RenderJobs&) = delete;
     RenderJobs& operator=(const RenderJobs&) = delete;
 
-    /// Starts rendering `scene` (copied) with `renderer`, cancelling the job before.
-    void start(const scene::Scene& scene, OfflineRenderer renderer, int path_spp = 64);
+    /// Starts rendering `scene` (copied) with `renderer`, cancelling the job before. A render
+    /// whose estimate (scene/memory.h: the copy, the renderer's structures, the image) exceeds
+    /// `budget` is not started; the status says why.
+    void start(const scene::Scene& scene, OfflineRenderer renderer, int path_spp = 64,
+               const scene::MemoryBudget& budget = scene::memory_budget(std::nullopt));
     /// Cancels the running job, if any (the image shown so far stays).
     void cancel();
 

@@ -105,7 +105,8 @@ public:
                 for (int i = 0; i < 3; ++i) {
                     if (m_options.offline == names[i]) m_offline = i;
                 }
-                m_jobs.start(m_scene, static_cast<OfflineRenderer>(m_offline), m_path_spp);
+                m_jobs.start(m_scene, static_cast<OfflineRenderer>(m_offline), m_path_spp,
+                             m_options.memory);
                 m_side_open = true;
             }
             // Scripted runs wait for the offline render (up to a minute) before the last frame.
@@ -137,7 +138,7 @@ private:
     // ---- files -----------------------------------------------------------------------------
     void open(const std::string& path) {
         try {
-            LoadedScene loaded = load_any(path);
+            LoadedScene loaded = load_any(path, m_options.memory);
             m_renderer->upload(loaded.scene);  // checks first: a refusal keeps the old scene
             m_scene = std::move(loaded.scene);
             m_from_scene_file = loaded.from_scene_file;
@@ -170,7 +171,11 @@ private:
             scene::Scene next;
             if (m_from_scene_file) {
                 std::filesystem::path source(m_scene.source_file);
-                next = io::parse_scene(to_toml(m_scene), m_scene.source_file, source.parent_path());
+                io::LoadOptions options;
+                options.memory = m_options.memory;
+                options.render = scene::RenderKind::Viewer;
+                next = io::parse_scene(to_toml(m_scene), m_scene.source_file, source.parent_path(),
+                                       nullptr, options);
                 next.source_file = m_scene.source_file;
             } else {
                 next = m_scene;
@@ -499,7 +504,8 @@ private:
         combo("renderer", m_offline, renderers);
         ImGui::SliderInt("path spp", &m_path_spp, 1, 1024, "%d", ImGuiSliderFlags_Logarithmic);
         if (ImGui::Button("Render")) {
-            m_jobs.start(m_scene, static_cast<OfflineRenderer>(m_offline), m_path_spp);
+            m_jobs.start(m_scene, static_cast<OfflineRenderer>(m_offline), m_path_spp,
+                             m_options.memory);
             m_side_open = true;
         }
         ImGui::SameLine();
@@ -560,7 +566,8 @@ private:
             // The view or the scene changed: an offline render of the old one is stale.
             if (m_jobs.running()) m_jobs.cancel();
             if (m_follow && m_side_open && m_side_w > 0) {
-                m_jobs.start(m_scene, static_cast<OfflineRenderer>(m_offline), m_path_spp);
+                m_jobs.start(m_scene, static_cast<OfflineRenderer>(m_offline), m_path_spp,
+                             m_options.memory);
             }
             m_changed = false;
         }

@@ -6,6 +6,8 @@
 #include <optional>
 #include <string>
 
+#include "scene/memory.h"
+
 namespace illum::view {
 
 struct AppOptions {
@@ -21,6 +23,8 @@ struct AppOptions {
     /// path (empty: none).
     std::string offline;
     bool open_panels = false;  ///< open the Lights panel and light 0 (for screenshots)
+    /// Scenes opened and views rendered are refused beyond this (as `illum --memory-limit`).
+    scene::MemoryBudget memory = scene::memory_budget(std::nullopt);
 };
 
 /// Runs until the window is closed; returns the process exit code. Throws NoContextError when

@@ -10,14 +10,11 @@
 #include "core/error.h"
 #include "io/scene_import.h"
 #include "io/scene_toml.h"
+#include "scene/limits.h"
 
 namespace illum::cli {
 
 namespace {
-
-// Any larger and the frame buffers (colour, depth, visibility: ~24 bytes a sample) outgrow
-// most machines; say so up front rather than fail inside an allocation.
-constexpr int64_t max_samples = int64_t{1} << 30;
 
 std::string lower(std::string s) {
     for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -63,10 +60,10 @@ scene::IlluminationModel parse_model(const std::string& value) {
 void add_override_options(CLI::App& cmd, SceneOverrides& o) {
     // CLI11 checks each value and names the flag in its message.
     cmd.add_option("--width", o.width, "Image width in pixels (overrides [image] width)")
-        ->check(CLI::Range(1, 32768))
+        ->check(CLI::Range(1, scene::max_image_side))
         ->group("Scene overrides");
     cmd.add_option("--height", o.height, "Image height in pixels (overrides [image] height)")
-        ->check(CLI::Range(1, 32768))
+        ->check(CLI::Range(1, scene::max_image_side))
         ->group("Scene overrides");
     cmd.add_option("--shading", o.shading, "Shading: flat, gouraud or phong (overrides [render])")
         ->check(one_of({"flat", "gouraud", "phong"}))
@@ -80,26 +77,66 @@ void add_override_options(CLI::App& cmd, SceneOverrides& o) {
         ->check(one_of({"raw", "srgb"}))
         ->group("Scene overrides");
     cmd.add_option("--aa", o.aa, "Anti-aliasing: N x N samples per pixel, box-filtered")
-        ->check(CLI::Range(1, 16))
+        ->check(CLI::Range(1, scene::max_aa))
         ->capture_default_str()
         ->group("Rendering");
     cmd.add_option("--threads", o.threads, "Worker threads; 0 = all cores")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str()
         ->group("Rendering");
+    cmd.add_option_function<std::string>(
+           "--memory-limit",
+           [&o](const std::string& value) { o.memory_limit = scene::parse_memory_size(value); },
+           "Refuse, before it starts, a render estimated to need more memory than this: 4G, "
+           "512M, 100k, bytes; 0 or none = no limit (default: 75% of physical memory)")
+        ->check(CLI::Validator(
+            [](std::string& value) -> std::string {
+                if (scene::parse_memory_size(value)) return {};
+                return fmt::format("\"{}\" is not a memory size such as 4G, 512M, 100k or none",
+                                   value);
+            },
+            "SIZE"))
+        ->group("Rendering");
 }
 
 scene::Scene load_scene_with_overrides(const std::filesystem::path& path,
-                                       const SceneOverrides& o) {
+                                       const SceneOverrides& o, scene::RenderKind kind) {
     scene::Scene scene;
+    const scene::MemoryBudget budget = o.budget();
+    // The flags' image size first (exit code 2), before any memory goes into the scene.
+    if (o.width || o.height) {
+        std::string problem = scene::check_image_size(o.width.value_or(1), o.height.value_or(1),
+                                                      o.aa);
+        if (!problem.empty()) throw UsageError(fmt::format("--width/--height: {}", problem));
+    }
     if (lower(path.extension().string()) == ".toml") {
         std::vector<Diagnostic> warnings;
-        scene = io::load_scene(path, &warnings);
+        io::LoadOptions options;
+        options.memory = budget;
+        options.render = kind;
+        options.aa = o.aa;
+        options.width = o.width;
+        options.height = o.height;
+        scene = while_building("loading " + path.string(),
+                               [&] { return io::load_scene(path, &warnings, options); });
         for (const Diagnostic& w : warnings) fmt::print(stderr, "{}\n", w.to_string());
     } else {
         // A model file (OBJ, glTF, PLY, ...) as a whole scene: say what was made up for it, in
         // TOML that can be pasted into a scene file.
-        io::ImportedScene imported = io::import_scene(path);
+        // Its size is only known once read; estimate it from the file's (scene/memory.h).
+        std::error_code ec;
+        uint64_t file_bytes = std::filesystem::file_size(path, ec);
+        if (!ec) {
+            scene::MemoryEstimate estimate;
+            estimate.add(fmt::format("model file \"{}\" ({})", path.filename().string(),
+                                     scene::format_bytes(file_bytes)),
+                         file_bytes * scene::mesh_file_bytes_per_byte);
+            scene::add_render_items(estimate, kind, file_bytes / 16, o.width.value_or(640),
+                                    o.height.value_or(480), o.aa);
+            scene::check_memory(estimate, budget, "rendering " + path.string());
+        }
+        io::ImportedScene imported =
+            while_building("importing " + path.string(), [&] { return io::import_scene(path); });
         for (const std::string& w : imported.warnings) {
             fmt::print(stderr, "{}: warning: {}\n", path.string(), w);
         }
@@ -127,12 +164,11 @@ scene::Scene load_scene_with_overrides(const std::filesystem::path& path,
                                                            : scene::Encoding::Srgb;
     }
 
-    int64_t samples = int64_t{scene.image.width} * scene.image.height * o.aa * o.aa;
-    if (samples > max_samples) {
-        throw UsageError(fmt::format(
-            "{}x{} pixels with --aa {} is {} samples; the most illum renders is {} (2^30)",
-            scene.image.width, scene.image.height, o.aa, samples, max_samples));
-    }
+    std::string problem = scene::check_image_size(scene.image.width, scene.image.height, o.aa);
+    if (!problem.empty()) throw UsageError(fmt::format("--aa {}: {}", o.aa, problem));
+    // Now with the meshes and textures as loaded: mesh files may hold more than estimated.
+    scene::check_memory(scene::estimate_render(scene, kind, o.aa), budget,
+                        "rendering " + path.string());
     return scene;
 }
 

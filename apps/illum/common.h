@@ -11,6 +11,7 @@
 #include <string>
 
 #include "raster/rasterizer.h"
+#include "scene/memory.h"
 #include "scene/scene.h"
 
 namespace illum::cli {
@@ -42,16 +43,43 @@ struct SceneOverrides {
     std::optional<std::string> encoding;  ///< raw | srgb
     int aa = 1;
     int threads = 0;
+    /// --memory-limit, in bytes (0: none); unset: the default budget (scene::memory_budget).
+    std::optional<uint64_t> memory_limit;
+
+    scene::MemoryBudget budget() const { return scene::memory_budget(memory_limit); }
 };
 
-/// Adds --width --height --shading --model --aa --threads --encoding to `cmd`, with their
-/// ranges checked by CLI11 (width, height >= 1; aa in [1, 16]; threads >= 0).
+/// Adds --width --height --shading --model --aa --threads --encoding --memory-limit to `cmd`,
+/// with their ranges checked by CLI11 (width, height in [1, scene::max_image_side]; aa in [1,
+/// 16]; threads >= 0; a memory size).
 void add_override_options(CLI::App& cmd, SceneOverrides& overrides);
 
 /// Loads the scene (warnings to stderr) and applies the overrides. Throws InputError or
-/// IoError from the loader, UsageError when the image would be too large to render.
+/// IoError from the loader, UsageError when the image would be too large to render, and
+/// scene::MemoryLimitError, before the scene's meshes and textures are built, when rendering it
+/// with `kind` would exceed the memory budget.
 scene::Scene load_scene_with_overrides(const std::filesystem::path& path,
-                                       const SceneOverrides& overrides);
+                                       const SceneOverrides& overrides,
+                                       scene::RenderKind kind = scene::RenderKind::Raster);
+
+/// Memory ran out although the estimate fit: what was being built, for the message.
+class OutOfMemory : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+/// Runs `f`, turning a std::bad_alloc into OutOfMemory("out of memory while WHAT"), so that the
+/// user learns which stage ran out (main() prints it, exit code 1).
+template <class F>
+auto while_building(const std::string& what, F&& f) -> decltype(f()) {
+    try {
+        return f();
+    } catch (const std::bad_alloc&) {
+        throw OutOfMemory("out of memory while " + what +
+                          "; lower the resolution or the scene's detail, or set --memory-limit "
+                          "so that such a render is refused before it starts");
+    }
+}
 
 raster::RasterOptions raster_options(const SceneOverrides& overrides);
 

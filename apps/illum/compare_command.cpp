@@ -105,20 +105,6 @@ std::string lower(std::string s) {
     return s;
 }
 
-std::string read_text(const std::filesystem::path& path) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) {
-        throw IoError(fmt::format("cannot open scene file \"{}\": {}", path.string(),
-                                  std::filesystem::exists(path, ec) ? "not a regular file"
-                                                                    : "no such file"));
-    }
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (!in && !in.eof()) throw IoError(fmt::format("cannot read \"{}\"", path.string()));
-    return text.str();
-}
-
 image::Transfer transfer_of(scene::Encoding e) {
     return e == scene::Encoding::Srgb ? image::Transfer::Srgb : image::Transfer::Linear;
 }
@@ -174,10 +160,22 @@ void run_compare(const CompareArgs& args) {
     if (o.model) flag("render.model", lower(*o.model));
     if (o.encoding) flag("image.encoding", lower(*o.encoding));
 
-    const std::string text = read_text(scene_path);
+    const std::string text = io::read_scene_text(scene_path);
     // One key: one row. Two keys: rows = the first, columns = the second.
     const size_t rows = vary.size() == 2 ? vary[0].values.size() : 1;
     const size_t cols = vary.back().values.size();
+    if (rows * cols > static_cast<size_t>(scene::max_compare_renders)) {
+        throw UsageError(fmt::format("--vary: {} x {} = {} renders; a sheet holds at most {}",
+                                     rows, cols, rows * cols, scene::max_compare_renders));
+    }
+    // Every cell keeps its scene and image until the sheet is composed: each variant is loaded
+    // with the whole estimate checked (the cells so far, the rest as the largest of them).
+    const scene::MemoryBudget budget = o.budget();
+    scene::MemoryEstimate held;
+    io::LoadOptions load;
+    load.memory = budget;
+    load.render = scene::RenderKind::Raster;
+    load.aa = o.aa;
     std::vector<Cell> cells;
     std::set<std::string> warned;
     std::vector<Diagnostic> errors;
@@ -199,7 +197,27 @@ void run_compare(const CompareArgs& args) {
                 cell.label = label;
                 cell.one_line = one_line;
                 cell.scene = io::parse_scene_with(text, scene_path.string(),
-                                                  scene_path.parent_path(), overrides, &warnings);
+                                                  scene_path.parent_path(), overrides, &warnings,
+                                                  load);
+                // What this cell keeps (its meshes, textures and image, the image's copy in the
+                // sheet, with --diff its heat map) until the sheet is written.
+                uint64_t image = scene::frame_bytes(scene::RenderKind::Whitted,
+                                                    cell.scene.image.width,
+                                                    cell.scene.image.height, 1);
+                held.add(fmt::format("render {} ({}; {} x {})", cells.size() + 1, one_line,
+                                     cell.scene.image.width, cell.scene.image.height),
+                         scene::estimate_render(cell.scene, scene::RenderKind::None).total +
+                             image * (args.diff ? 3 : 2));
+                const uint64_t later = rows * cols - cells.size() - 1;
+                const scene::Scene& first = cells.empty() ? cell.scene : cells.front().scene;
+                scene::MemoryEstimate all = held;
+                if (later > 0) {
+                    all.add(fmt::format("the {} renders not loaded yet", later),
+                            held.largest.front().bytes * later);
+                }
+                scene::add_render_items(all, scene::RenderKind::Raster, 0, first.image.width,
+                                        first.image.height, o.aa);
+                scene::check_memory(all, budget, "the comparison sheet");
                 cells.push_back(std::move(cell));
             } catch (const InputError& e) {
                 for (const Diagnostic& d : e.diagnostics()) {
@@ -214,15 +232,33 @@ void run_compare(const CompareArgs& args) {
     }
     if (!errors.empty()) throw InputError(std::move(errors));
 
-    int64_t max_samples = int64_t{1} << 30;
     for (const Cell& cell : cells) {
-        int64_t samples =
-            int64_t{cell.scene.image.width} * cell.scene.image.height * o.aa * o.aa;
-        if (samples > max_samples) {
-            throw UsageError(fmt::format("{}: {}x{} pixels with --aa {} is {} samples; the most "
-                                         "illum renders is {} (2^30)",
-                                         cell.one_line, cell.scene.image.width,
-                                         cell.scene.image.height, o.aa, samples, max_samples));
+        std::string problem =
+            scene::check_image_size(cell.scene.image.width, cell.scene.image.height, o.aa);
+        if (!problem.empty()) throw UsageError(fmt::format("{}: {}", cell.one_line, problem));
+    }
+    {
+        // The sheet is an image too: its size, from the layout of cells of these sizes (no
+        // pixels needed), must be within the same limits, before anything is rendered.
+        image::SheetSpec shape;
+        shape.columns = static_cast<int>(cols);
+        shape.rows = static_cast<int>(rows * (args.diff ? 2 : 1));
+        for (size_t r = 0; r < rows; ++r) {
+            for (int pass = 0; pass < (args.diff ? 2 : 1); ++pass) {
+                for (size_t c = 0; c < cols; ++c) {
+                    image::SheetCell cell;
+                    cell.image.width = cells[r * cols + c].scene.image.width;
+                    cell.image.height = cells[r * cols + c].scene.image.height;
+                    cell.label = pass == 0 ? cells[r * cols + c].label : "x";
+                    shape.cells.push_back(std::move(cell));
+                }
+            }
+        }
+        image::SheetLayout layout = image::layout_sheet(shape);
+        std::string problem = scene::check_image_size(layout.width, layout.height);
+        if (!problem.empty()) {
+            throw UsageError(fmt::format("--vary: the sheet of {} renders would be {}",
+                                         cells.size(), problem));
         }
     }
 

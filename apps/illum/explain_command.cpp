@@ -58,7 +58,9 @@ const CLI::Validator pixel_validator(
     "X,Y", "PIXEL");
 
 void run_explain(const ExplainArgs& args) {
-    scene::Scene scene = load_scene_with_overrides(args.scene_file, args.overrides);
+    scene::Scene scene = load_scene_with_overrides(
+        args.scene_file, args.overrides,
+        args.renderer == "whitted" ? scene::RenderKind::Whitted : scene::RenderKind::Raster);
     PixelXY p = *parse_pixel(args.pixel);
     if (p.x >= scene.image.width || p.y >= scene.image.height) {
         throw UsageError(fmt::format(

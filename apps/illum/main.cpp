@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,11 @@ int main(int argc, char** argv) {
     } catch (const illum::InputError& e) {
         // Already in compiler format: "file:line:col: error: ...", with excerpt and caret.
         fmt::print(stderr, "{}\n", e.what());
+        return exit_input;
+    } catch (const std::bad_alloc&) {
+        // Every stage that allocates much says what it was building (while_building); this is
+        // what remains.
+        fmt::print(stderr, "illum: error: out of memory\n");
         return exit_input;
     } catch (const illum::IoError& e) {
         fmt::print(stderr, "illum: error: {}\n", e.what());

@@ -38,7 +38,10 @@ size_t triangle_count(const scene::Scene& scene) {
 void run_render(const RenderArgs& args) {
     using clock = std::chrono::steady_clock;
     auto start = clock::now();
-    scene::Scene scene = load_scene_with_overrides(args.scene_file, args.overrides);
+    const scene::RenderKind kind = args.renderer == "path"      ? scene::RenderKind::Path
+                                   : args.renderer == "whitted" ? scene::RenderKind::Whitted
+                                                                : scene::RenderKind::Raster;
+    scene::Scene scene = load_scene_with_overrides(args.scene_file, args.overrides, kind);
     std::filesystem::path out =
         args.output.empty()
             ? std::filesystem::path(args.scene_file).stem().concat(".png")
@@ -47,15 +50,20 @@ void run_render(const RenderArgs& args) {
 
     if (args.renderer == "path") {
         // Progressive: writes checkpoints and the final image itself (path_render.cpp).
-        run_path_render(scene, out, args.path, args.overrides.threads);
+        while_building("path tracing (the Embree scene, the film)", [&] {
+            run_path_render(scene, out, args.path, args.overrides.threads);
+        });
         return;
     }
     auto render_start = clock::now();
     image::Image img;
     if (args.renderer == "whitted") {
-        img = trace::render_whitted(scene, {args.overrides.threads, args.overrides.aa});
+        img = while_building("Whitted ray tracing (the Embree scene, the image)", [&] {
+            return trace::render_whitted(scene, {args.overrides.threads, args.overrides.aa});
+        });
     } else {
-        img = raster::render(scene, raster_options(args.overrides));
+        img = while_building("rasterizing (vertex arrays, frame buffers)",
+                             [&] { return raster::render(scene, raster_options(args.overrides)); });
     }
     auto render_end = clock::now();
     // Atomic: a failure here leaves any existing file at `out` untouched.

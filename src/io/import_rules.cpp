@@ -24,6 +24,12 @@ File open_mesh_file(const fs::path& path) {
     if (fs::is_directory(status)) {
         throw IoError(fmt::format("cannot open mesh file \"{}\": is a directory", shown));
     }
+    // A FIFO would block the open, a device such as /dev/zero never end.
+    if (!fs::is_regular_file(status)) {
+        throw IoError(fmt::format("cannot open mesh file \"{}\": not a regular file (a FIFO, "
+                                  "socket or device)",
+                                  shown));
+    }
     File file(std::fopen(shown.c_str(), "rb"));
     if (!file) {
         throw IoError(fmt::format("cannot open mesh file \"{}\": {}", shown, std::strerror(errno)));

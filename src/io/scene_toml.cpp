@@ -26,6 +26,8 @@
 
 #include "io/mesh_import.h"
 #include "io/material_textures.h"
+#include "io/texture_io.h"
+#include "scene/limits.h"
 #include "scene/primitives.h"
 
 namespace illum::io {
@@ -35,10 +37,12 @@ namespace {
 namespace fs = std::filesystem;
 using scene::Scene;
 
-/// Largest image accepted: 2^28 pixels (16384 x 16384) is 3 GiB of float RGB already.
-constexpr int64_t max_pixels = int64_t{1} << 28;
-/// Most stacks or slices of a sphere: 4096 x 4096 is 33 million triangles.
-constexpr int64_t max_sphere_divisions = 4096;
+// Every limit is in scene/limits.h, shared with the command line and the viewer.
+using scene::max_image_pixels;
+using scene::max_image_side;
+using scene::max_sphere_divisions;
+using scene::max_subdivide;
+using scene::max_subdivided_triangles;
 
 using Names = std::span<const std::string_view>;
 
@@ -92,10 +96,6 @@ constexpr EnumName<std::optional<scene::NormalWeighting>> normals_names[] = {
     {"angle", scene::NormalWeighting::Angle}};
 constexpr EnumName<scene::SubdivisionScheme> scheme_names[] = {
     {"midpoint", scene::SubdivisionScheme::Midpoint}, {"loop", scene::SubdivisionScheme::Loop}};
-/// Most subdivision levels: each multiplies the triangle count by 4.
-constexpr int max_subdivide = 8;
-/// Most triangles an object may have after subdivision.
-constexpr size_t max_subdivided_triangles = size_t{1} << 27;
 constexpr EnumName<scene::TextureWrap> wrap_names[] = {
     {"repeat", scene::TextureWrap::Repeat},
     {"clamp", scene::TextureWrap::ClampToEdge},
@@ -309,11 +309,12 @@ std::string toml_quoted(std::string_view text) {
 class SceneParser {
 public:
     SceneParser(std::string_view text, std::string source_name, fs::path base_dir,
-                std::vector<KeyOverride> overrides = {})
+                std::vector<KeyOverride> overrides = {}, LoadOptions options = {})
         : m_text(text),
           m_file(std::move(source_name)),
           m_base_dir(std::move(base_dir)),
-          m_overrides(std::move(overrides)) {
+          m_overrides(std::move(overrides)),
+          m_options(std::move(options)) {
         std::string line;
         std::istringstream in{std::string(text)};
         while (std::getline(in, line)) {
@@ -341,6 +342,7 @@ private:
     std::string_view m_text;
     std::string m_file;
     fs::path m_base_dir;
+    LoadOptions m_options;
     std::vector<std::string> m_lines;
     std::vector<Diagnostic> m_errors;
     std::vector<Diagnostic> m_warnings;
@@ -640,12 +642,19 @@ private:
         if (const toml::table* t = section(root, "camera")) parse_camera(*t, scene.camera);
         if (const toml::table* t = section(root, "image")) parse_image(*t, scene.image);
         if (const toml::table* t = section(root, "render")) parse_render(*t, scene.render);
-        for (const toml::table* t : array_of_tables(root, "light")) {
+        std::vector<const toml::table*> lights = array_of_tables(root, "light");
+        if (!within_count(root, "light", lights.size(), scene::max_lights)) return;
+        for (const toml::table* t : lights) {
             scene.lights.push_back(parse_light(*t, scene.lights.size()));
+        }
+        if (const toml::table* all = root["material"].as_table()) {
+            if (!within_count(root, "material", all->size(), scene::max_materials)) return;
         }
         parse_materials(root, scene.materials);
         m_scene = &scene;
         std::vector<const toml::table*> objects = array_of_tables(root, "object");
+        if (!within_count(root, "object", objects.size(), scene::max_objects)) return;
+        check_memory_before_loading(objects, scene);
         for (const toml::table* t : objects) {
             const toml::node* file = t->get("file");
             const toml::node* shape = t->get("shape");
@@ -660,6 +669,95 @@ private:
         }
         load_textures(scene);
         m_scene = nullptr;
+    }
+
+    /// False, with an error, when the file has more than `most` of `key` (objects, lights, ...).
+    bool within_count(const toml::table& root, std::string_view key, size_t count, int64_t most) {
+        if (count <= static_cast<size_t>(most)) return true;
+        error(root.get(key)->source(), fmt::format("{}: {} entries; at most {} are allowed", key,
+                                                   count, most));
+        return false;
+    }
+
+    // ---- the memory estimate --------------------------------------------------------------
+
+    /// Throws scene::MemoryLimitError, before any mesh is built or texture decoded, when what the
+    /// objects and textures will take (from their parameters and the files' sizes and headers)
+    /// and what the render needs exceed the budget. Values that are out of range are clamped
+    /// here; parse_object reports them.
+    void check_memory_before_loading(const std::vector<const toml::table*>& objects,
+                                     const Scene& scene) {
+        if (m_options.memory.limit == 0) return;
+        scene::MemoryEstimate estimate;
+        uint64_t triangles = 0;
+        uint64_t largest_build = 0;  // the temporaries of building the largest mesh
+        std::map<fs::path, bool> files;
+        for (size_t i = 0; i < objects.size(); ++i) {
+            const toml::table& t = *objects[i];
+            std::string shape = t["shape"].value_or(std::string());
+            int levels = std::clamp(t["subdivide"].value_or(0), 0, max_subdivide);
+            std::string name = t["name"].value_or(std::string());
+            std::string what = fmt::format("object[{}]{}", i,
+                                           name.empty() ? "" : fmt::format(" \"{}\"", name));
+            scene::MeshSize size;
+            uint64_t bytes = 0;
+            if (shape == "sphere") {
+                int stacks = std::clamp(t["stacks"].value_or(16), 2, int{max_sphere_divisions});
+                int slices = std::clamp(t["slices"].value_or(32), 3, int{max_sphere_divisions});
+                size = scene::subdivided_size(scene::sphere_size(stacks, slices), levels);
+                what += fmt::format(" (sphere, {} x {} stacks x slices", stacks, slices);
+            } else if (shape == "cube" || shape == "plane") {
+                size = scene::subdivided_size(shape == "cube" ? scene::MeshSize{24, 12}
+                                                              : scene::MeshSize{4, 2},
+                                              levels);
+                what += fmt::format(" ({}", shape);
+            } else if (shape == "mesh" && t["file"].is_string()) {
+                // The import's size is only known once it is read: estimate it from the file's
+                // size, charged once per file (later objects share the import).
+                fs::path file = resolve_path(t["file"].value_or(std::string()));
+                std::error_code ec;
+                uint64_t file_bytes = fs::is_regular_file(file, ec) ? fs::file_size(file, ec) : 0;
+                if (ec || !files.emplace(file, true).second) file_bytes = 0;
+                bytes = file_bytes * scene::mesh_file_bytes_per_byte << (2 * levels);
+                size.triangles = file_bytes / 16 << (2 * levels);  // ~16 bytes a triangle
+                what += fmt::format(" (mesh file \"{}\", {}", file.filename().string(),
+                                    scene::format_bytes(file_bytes));
+            } else {
+                continue;  // an error parse_object reports
+            }
+            if (levels > 0) what += fmt::format(", {} subdivision levels", levels);
+            what += fmt::format(", {} triangles)", size.triangles);
+            if (bytes == 0) bytes = scene::mesh_bytes(size);
+            triangles += size.triangles;
+            largest_build = std::max(largest_build, bytes * (scene::mesh_build_factor - 1));
+            estimate.add(std::move(what), bytes);
+        }
+        if (largest_build > 0) estimate.add("building the largest mesh (temporaries)",
+                                            largest_build);
+        std::map<std::string, bool> textures;
+        for (const scene::Material& m : scene.materials) {
+            const std::string& file = m.texture.file;
+            if (file.empty() || m.texture.embedded || !textures.emplace(file, true).second) {
+                continue;
+            }
+            if (auto size = texture_file_size(file)) {
+                // Sizes over the texture limit are refused when it is read.
+                int w = std::min(size->first, max_texture_size);
+                int h = std::min(size->second, max_texture_size);
+                estimate.add(fmt::format("texture \"{}\" ({} x {})",
+                                         fs::path(file).filename().string(), w, h),
+                             uint64_t(w) * uint64_t(h) * scene::texture_bytes_per_texel);
+            }
+        }
+        int width = m_options.width.value_or(scene.image.width);
+        int height = m_options.height.value_or(scene.image.height);
+        scene::add_render_items(estimate, m_options.render, triangles, width, height,
+                                m_options.aa);
+        scene::check_memory(estimate, m_options.memory,
+                            fmt::format("{} {}",
+                                        m_options.render == scene::RenderKind::None ? "loading"
+                                                                                    : "rendering",
+                                        m_file));
     }
 
     /// A path from the scene file, absolute (so that messages name the file whatever the
@@ -954,14 +1052,15 @@ private:
         constexpr std::string_view p = "image";
         check_keys(t, p, image_keys);
         image.loc = loc_of(t);
-        bool ok = read_int(t, p, "width", image.width, 1, max_pixels);
-        ok &= read_int(t, p, "height", image.height, 1, max_pixels);
+        bool ok = read_int(t, p, "width", image.width, 1, max_image_side);
+        ok &= read_int(t, p, "height", image.height, 1, max_image_side);
         int64_t pixels = int64_t{image.width} * int64_t{image.height};
-        if (ok && pixels > max_pixels) {
+        if (ok && pixels > max_image_pixels) {
             const toml::node* n = t.get("height") ? t.get("height") : t.get("width");
             error(n->source(), fmt::format("image: {} x {} = {} pixels is too large; at most {} "
                                            "(2^28) pixels are allowed",
-                                           image.width, image.height, pixels, max_pixels));
+                                           image.width, image.height, pixels,
+                                           max_image_pixels));
         }
         read_color(t, p, "background", image.background);
         read_enum<scene::Encoding>(t, p, "encoding", image.encoding, encoding_names);
@@ -1191,7 +1290,7 @@ private:
             }
             if (obj.subdivide > 0) {
                 size_t triangles = obj.mesh.triangle_count() << (2 * obj.subdivide);
-                if (triangles > max_subdivided_triangles) {
+                if (triangles > static_cast<size_t>(max_subdivided_triangles)) {
                     error(t.get("subdivide")->source(),
                           fmt::format("{}: {} levels would make {} triangles; the most is {}",
                                       path_of(prefix, "subdivide"), obj.subdivide, triangles,
@@ -1292,6 +1391,8 @@ private:
     }
 };
 
+}  // namespace
+
 std::string read_scene_text(const fs::path& path) {
     std::error_code ec;
     fs::file_status status = fs::status(path, ec);
@@ -1301,21 +1402,40 @@ std::string read_scene_text(const fs::path& path) {
     if (fs::is_directory(status)) {
         throw IoError(fmt::format("cannot open scene file \"{}\": is a directory", path.string()));
     }
+    // A FIFO or a device (/dev/zero, a terminal) could block or never end.
+    if (!fs::is_regular_file(status)) {
+        throw IoError(fmt::format("cannot open scene file \"{}\": not a regular file (a FIFO, "
+                                  "socket or device)",
+                                  path.string()));
+    }
+    auto too_large = [&](uint64_t bytes) {
+        return IoError(fmt::format("scene file \"{}\" is {}; at most {} are allowed (meshes "
+                                   "belong in mesh files)",
+                                   path.string(), scene::format_bytes(bytes),
+                                   scene::format_bytes(scene::max_scene_file_bytes)));
+    };
+    uintmax_t size = fs::file_size(path, ec);
+    if (!ec && size > static_cast<uintmax_t>(scene::max_scene_file_bytes)) throw too_large(size);
     std::ifstream in(path, std::ios::binary);
     if (!in) {
         throw IoError(
             fmt::format("cannot open scene file \"{}\": {}", path.string(), std::strerror(errno)));
     }
-    std::ostringstream text;
-    text << in.rdbuf();
+    // Read with the cap too: the file may grow while it is read.
+    std::string text;
+    char buffer[1 << 16];
+    while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+        text.append(buffer, static_cast<size_t>(in.gcount()));
+        if (text.size() > static_cast<size_t>(scene::max_scene_file_bytes)) {
+            throw too_large(text.size());
+        }
+    }
     if (in.bad()) {
         throw IoError(
             fmt::format("cannot read scene file \"{}\": {}", path.string(), std::strerror(errno)));
     }
-    return text.str();
+    return text;
 }
-
-}  // namespace
 
 std::string check_override_key(std::string_view key) {
     if (key.empty()) return "empty key";
@@ -1337,26 +1457,29 @@ std::string check_override_key(std::string_view key) {
 }
 
 scene::Scene parse_scene(std::string_view text, const std::string& source_name,
-                         const std::filesystem::path& base_dir, std::vector<Diagnostic>* warnings) {
-    return SceneParser(text, source_name, base_dir).parse(warnings);
+                         const std::filesystem::path& base_dir, std::vector<Diagnostic>* warnings,
+                         const LoadOptions& options) {
+    return SceneParser(text, source_name, base_dir, {}, options).parse(warnings);
 }
 
 scene::Scene parse_scene_with(std::string_view text, const std::string& source_name,
                               const std::filesystem::path& base_dir,
                               const std::vector<KeyOverride>& overrides,
-                              std::vector<Diagnostic>* warnings) {
-    return SceneParser(text, source_name, base_dir, overrides).parse(warnings);
+                              std::vector<Diagnostic>* warnings, const LoadOptions& options) {
+    return SceneParser(text, source_name, base_dir, overrides, options).parse(warnings);
 }
 
-scene::Scene load_scene(const std::filesystem::path& path, std::vector<Diagnostic>* warnings) {
-    return parse_scene(read_scene_text(path), path.string(), path.parent_path(), warnings);
+scene::Scene load_scene(const std::filesystem::path& path, std::vector<Diagnostic>* warnings,
+                        const LoadOptions& options) {
+    return parse_scene(read_scene_text(path), path.string(), path.parent_path(), warnings,
+                       options);
 }
 
 scene::Scene load_scene_with(const std::filesystem::path& path,
                              const std::vector<KeyOverride>& overrides,
-                             std::vector<Diagnostic>* warnings) {
+                             std::vector<Diagnostic>* warnings, const LoadOptions& options) {
     return parse_scene_with(read_scene_text(path), path.string(), path.parent_path(), overrides,
-                            warnings);
+                            warnings, options);
 }
 
 }  // namespace illum::io

@@ -2,27 +2,47 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "core/error.h"
+#include "scene/memory.h"
 #include "scene/scene.h"
 
 namespace illum::io {
+
+/// What a scene is loaded for, so that loading can refuse, before it builds any mesh or decodes
+/// any texture, a scene whose render would not fit the memory budget (scene/memory.h).
+struct LoadOptions {
+    /// The budget; the default is 75 % of physical memory. Limit 0: no check.
+    scene::MemoryBudget memory = scene::memory_budget(std::nullopt);
+    /// The renderer that will draw the scene: its structures and frame buffers count too.
+    /// None: only what loading itself allocates.
+    scene::RenderKind render = scene::RenderKind::None;
+    int aa = 1;
+    /// The image size the render will use, when a flag overrides the file's.
+    std::optional<int> width, height;
+};
 
 /// Reads and validates a scene file. Mesh paths are relative to the file's folder.
 /// Throws InputError listing every error found (file:line:column, the key, the source line),
 /// or IoError when the file itself cannot be read. Warnings, if any, are appended to
 /// `warnings` when it is given.
+/// The file must be a regular file of at most scene::max_scene_file_bytes (IoError otherwise:
+/// a FIFO, a device such as /dev/zero or a folder is refused before anything is read). Throws
+/// scene::MemoryLimitError when the estimate of the render exceeds options.memory.
 scene::Scene load_scene(const std::filesystem::path& path,
-                        std::vector<Diagnostic>* warnings = nullptr);
+                        std::vector<Diagnostic>* warnings = nullptr,
+                        const LoadOptions& options = {});
 
 /// The same from text in memory; `source_name` is used in messages, `base_dir` to resolve
 /// mesh paths.
 scene::Scene parse_scene(std::string_view text, const std::string& source_name,
                          const std::filesystem::path& base_dir,
-                         std::vector<Diagnostic>* warnings = nullptr);
+                         std::vector<Diagnostic>* warnings = nullptr,
+                         const LoadOptions& options = {});
 
 /// One `key = value` set on a scene file's TOML before the file is read (`illum compare
 /// --vary`), so that the value goes through the same checks as one written in the file.
@@ -53,11 +73,17 @@ std::string check_override_key(std::string_view key);
 scene::Scene parse_scene_with(std::string_view text, const std::string& source_name,
                               const std::filesystem::path& base_dir,
                               const std::vector<KeyOverride>& overrides,
-                              std::vector<Diagnostic>* warnings = nullptr);
+                              std::vector<Diagnostic>* warnings = nullptr,
+                              const LoadOptions& options = {});
 
 /// load_scene with overrides, as parse_scene_with.
 scene::Scene load_scene_with(const std::filesystem::path& path,
                              const std::vector<KeyOverride>& overrides,
-                             std::vector<Diagnostic>* warnings = nullptr);
+                             std::vector<Diagnostic>* warnings = nullptr,
+                             const LoadOptions& options = {});
+
+/// The text of a scene file, with the checks load_scene makes (regular file, size cap). Throws
+/// IoError naming the path and the reason.
+std::string read_scene_text(const std::filesystem::path& path);
 
 }  // namespace illum::io

@@ -202,6 +202,15 @@ scene::Texture load_texture(const fs::path& path, scene::ColorSpace cs) {
     }
 }
 
+std::optional<std::pair<int, int>> texture_file_size(const fs::path& path) {
+    std::unique_ptr<FILE, int (*)(FILE*)> file(std::fopen(path.c_str(), "rb"), std::fclose);
+    int width = 0, height = 0, channels = 0;
+    if (!file || stbi_info_from_file(file.get(), &width, &height, &channels) == 0) {
+        return std::nullopt;
+    }
+    return std::pair{width, height};
+}
+
 scene::Texture decode_texture(std::span<const uint8_t> encoded, const std::string& name,
                               scene::ColorSpace cs) {
     try {

@@ -13,8 +13,10 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
+#include <utility>
 
 #include "scene/texture.h"
 
@@ -28,6 +30,11 @@ inline constexpr int max_texture_size = 16384;
 /// Throws IoError "cannot read 'PATH': REASON" (missing file, unreadable, not an image of a
 /// supported format, corrupt, or a size outside [1, 16384] in either dimension).
 scene::Texture load_texture(const std::filesystem::path& path, scene::ColorSpace cs);
+
+/// The image's width and height from its file's header, without decoding it (for the memory
+/// estimate made before a scene is loaded); nullopt when the file cannot be read or is not an
+/// image stb_image knows (load_texture then says why).
+std::optional<std::pair<int, int>> texture_file_size(const std::filesystem::path& path);
 
 /// The same from an encoded image held in memory (a texture embedded in a glTF / GLB file);
 /// the texture is called `name`. Throws IoError "cannot decode texture 'NAME': REASON".

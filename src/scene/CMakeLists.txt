@@ -1,2 +1,3 @@
-add_library(illum_scene camera.cpp normals.cpp primitives.cpp scene.cpp subdivision.cpp texture.cpp)
+add_library(illum_scene camera.cpp limits.cpp memory.cpp normals.cpp primitives.cpp scene.cpp
+  subdivision.cpp texture.cpp)
 target_link_libraries(illum_scene PUBLIC illum_core)

@@ -1,4 +1,6 @@
 illum_test(io_scene_toml_test SOURCES scene_toml_test.cpp LIBS illum_io LABEL unit)
+# The memory budget checked before loading, the caps on scene files and entry counts.
+illum_test(io_scene_limits_test SOURCES scene_limits_test.cpp LIBS illum_io LABEL unit)
 illum_test(io_mesh_import_test SOURCES mesh_import_test.cpp LIBS illum_io LABEL unit)
 illum_test(io_scene_import_test SOURCES scene_import_test.cpp LIBS illum_io LABEL unit)
 # Loads every file of Debian's assimp-testmodels invalid/ folder and a sample of valid ones,
