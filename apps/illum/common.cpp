@@ -131,8 +131,9 @@ scene::Scene load_scene_with_overrides(const std::filesystem::path& path,
             estimate.add(fmt::format("model file \"{}\" ({})", path.filename().string(),
                                      scene::format_bytes(file_bytes)),
                          file_bytes * scene::mesh_file_bytes_per_byte);
-            scene::add_render_items(estimate, kind, file_bytes / 16, o.width.value_or(640),
-                                    o.height.value_or(480), o.aa);
+            uint64_t triangles = file_bytes / scene::mesh_file_bytes_per_triangle;
+            scene::add_render_items(estimate, kind, {triangles / 2, triangles}, 1,
+                                    o.width.value_or(640), o.height.value_or(480), o.aa);
             scene::check_memory(estimate, budget, "rendering " + path.string());
         }
         io::ImportedScene imported =

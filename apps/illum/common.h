@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/error.h"
 #include "raster/rasterizer.h"
 #include "scene/memory.h"
 #include "scene/scene.h"
@@ -62,13 +63,7 @@ scene::Scene load_scene_with_overrides(const std::filesystem::path& path,
                                        const SceneOverrides& overrides,
                                        scene::RenderKind kind = scene::RenderKind::Raster);
 
-/// Memory ran out although the estimate fit: what was being built, for the message.
-class OutOfMemory : public std::runtime_error {
-public:
-    using std::runtime_error::runtime_error;
-};
-
-/// Runs `f`, turning a std::bad_alloc into OutOfMemory("out of memory while WHAT"), so that the
+/// Runs `f`, turning a std::bad_alloc into illum::OutOfMemory("out of memory while WHAT"), so that the
 /// user learns which stage ran out (main() prints it, exit code 1).
 template <class F>
 auto while_building(const std::string& what, F&& f) -> decltype(f()) {

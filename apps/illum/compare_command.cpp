@@ -26,6 +26,8 @@
 #include "io/image_io.h"
 #include "io/scene_toml.h"
 #include "raster/rasterizer.h"
+#include "scene/limits.h"
+#include "scene/memory.h"
 
 namespace illum::cli {
 
@@ -215,7 +217,7 @@ void run_compare(const CompareArgs& args) {
                     all.add(fmt::format("the {} renders not loaded yet", later),
                             held.largest.front().bytes * later);
                 }
-                scene::add_render_items(all, scene::RenderKind::Raster, 0, first.image.width,
+                scene::add_render_items(all, scene::RenderKind::Raster, {}, 0, first.image.width,
                                         first.image.height, o.aa);
                 scene::check_memory(all, budget, "the comparison sheet");
                 cells.push_back(std::move(cell));

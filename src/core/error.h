@@ -34,6 +34,13 @@ private:
     std::vector<Diagnostic> m_diagnostics;
 };
 
+/// An allocation failed although the memory estimate fit (scene/memory.h); what() says what was
+/// being built, e.g. "out of memory while building the Embree scene (3 objects, ...)".
+class OutOfMemory : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
 /// Failure writing or reading a file the user named (path and the system's reason in what()).
 class IoError : public std::runtime_error {
 public:

@@ -342,7 +342,6 @@ private:
     std::string_view m_text;
     std::string m_file;
     fs::path m_base_dir;
-    LoadOptions m_options;
     std::vector<std::string> m_lines;
     std::vector<Diagnostic> m_errors;
     std::vector<Diagnostic> m_warnings;
@@ -370,6 +369,7 @@ private:
     std::map<size_t, TextureOrigin> m_texture_origins;  ///< by material index
     Scene* m_scene = nullptr;
     std::vector<KeyOverride> m_overrides;
+    LoadOptions m_options;
     /// Each override target parsed as its own TOML "file", by that file's internal name: what
     /// messages show instead (the override's origin, and "path = value" as the source line).
     struct OverrideSource {
@@ -654,7 +654,7 @@ private:
         m_scene = &scene;
         std::vector<const toml::table*> objects = array_of_tables(root, "object");
         if (!within_count(root, "object", objects.size(), scene::max_objects)) return;
-        check_memory_before_loading(objects, scene);
+        if (!check_memory_before_loading(objects, scene)) return;
         for (const toml::table* t : objects) {
             const toml::node* file = t->get("file");
             const toml::node* shape = t->get("shape");
@@ -684,12 +684,14 @@ private:
     /// Throws scene::MemoryLimitError, before any mesh is built or texture decoded, when what the
     /// objects and textures will take (from their parameters and the files' sizes and headers)
     /// and what the render needs exceed the budget. Values that are out of range are clamped
-    /// here; parse_object reports them.
-    void check_memory_before_loading(const std::vector<const toml::table*>& objects,
+    /// here; parse_object reports them. When errors were found already (an image too large,
+    /// say), returns false instead: those are reported, and nothing is built.
+    bool check_memory_before_loading(const std::vector<const toml::table*>& objects,
                                      const Scene& scene) {
-        if (m_options.memory.limit == 0) return;
+        if (m_options.memory.limit == 0) return true;
         scene::MemoryEstimate estimate;
-        uint64_t triangles = 0;
+        estimate.add("the parsed scene file (toml++)", m_text.size() * scene::toml_bytes_per_byte);
+        scene::MeshSize all;
         uint64_t largest_build = 0;  // the temporaries of building the largest mesh
         std::map<fs::path, bool> files;
         for (size_t i = 0; i < objects.size(); ++i) {
@@ -719,7 +721,8 @@ private:
                 uint64_t file_bytes = fs::is_regular_file(file, ec) ? fs::file_size(file, ec) : 0;
                 if (ec || !files.emplace(file, true).second) file_bytes = 0;
                 bytes = file_bytes * scene::mesh_file_bytes_per_byte << (2 * levels);
-                size.triangles = file_bytes / 16 << (2 * levels);  // ~16 bytes a triangle
+                size.triangles = file_bytes / scene::mesh_file_bytes_per_triangle << (2 * levels);
+                size.vertices = size.triangles / 2;
                 what += fmt::format(" (mesh file \"{}\", {}", file.filename().string(),
                                     scene::format_bytes(file_bytes));
             } else {
@@ -728,7 +731,8 @@ private:
             if (levels > 0) what += fmt::format(", {} subdivision levels", levels);
             what += fmt::format(", {} triangles)", size.triangles);
             if (bytes == 0) bytes = scene::mesh_bytes(size);
-            triangles += size.triangles;
+            all.vertices += size.vertices;
+            all.triangles += size.triangles;
             largest_build = std::max(largest_build, bytes * (scene::mesh_build_factor - 1));
             estimate.add(std::move(what), bytes);
         }
@@ -751,13 +755,15 @@ private:
         }
         int width = m_options.width.value_or(scene.image.width);
         int height = m_options.height.value_or(scene.image.height);
-        scene::add_render_items(estimate, m_options.render, triangles, width, height,
+        scene::add_render_items(estimate, m_options.render, all, objects.size(), width, height,
                                 m_options.aa);
+        if (estimate.total > m_options.memory.limit && !m_errors.empty()) return false;
         scene::check_memory(estimate, m_options.memory,
                             fmt::format("{} {}",
                                         m_options.render == scene::RenderKind::None ? "loading"
                                                                                     : "rendering",
                                         m_file));
+        return true;
     }
 
     /// A path from the scene file, absolute (so that messages name the file whatever the

@@ -32,7 +32,7 @@ MeshSize sphere_size(int stacks, int slices) {
 
 MeshSize subdivided_size(MeshSize size, int levels) {
     for (int i = 0; i < levels; ++i) {
-        size.vertices = add(size.vertices, mul(size.triangles, 3) / 2);
+        size.vertices = add(size.vertices, add(size.vertices, size.triangles));
         size.triangles = mul(size.triangles, 4);
     }
     return size;
@@ -70,27 +70,34 @@ uint64_t frame_bytes(RenderKind kind, int64_t width, int64_t height, int aa) {
     return 0;
 }
 
-uint64_t renderer_bytes(RenderKind kind, uint64_t triangles) {
+uint64_t renderer_bytes(RenderKind kind, MeshSize size) {
     switch (kind) {
         case RenderKind::Raster:
-        case RenderKind::Viewer: return mul(triangles, raster_bytes_per_triangle);
+        case RenderKind::Viewer:
+            return add(mul(size.vertices, raster_bytes_per_vertex),
+                       mul(size.triangles, raster_bytes_per_triangle));
         case RenderKind::Whitted:
-        case RenderKind::Path: return mul(triangles, trace_bytes_per_triangle);
+        case RenderKind::Path: return mul(size.triangles, trace_bytes_per_triangle);
         case RenderKind::None: return 0;
     }
     return 0;
 }
 
-void add_render_items(MemoryEstimate& estimate, RenderKind kind, uint64_t triangles,
-                      int64_t width, int64_t height, int aa) {
+void add_render_items(MemoryEstimate& estimate, RenderKind kind, MeshSize size,
+                      uint64_t objects, int64_t width, int64_t height, int aa) {
+    if (objects > 0) {
+        estimate.add(fmt::format("{} objects' records and tables", objects),
+                     mul(objects, object_bytes));
+    }
     if (kind == RenderKind::None) return;
+    const uint64_t triangles = size.triangles;
     const char* name = kind == RenderKind::Raster    ? "the rasterizer's"
                        : kind == RenderKind::Viewer  ? "the viewer's"
                        : kind == RenderKind::Whitted ? "the Whitted tracer's (Embree BVH)"
                                                      : "the path tracer's (Embree BVH)";
     if (triangles > 0) {
         estimate.add(fmt::format("{} structures for {} triangles", name, triangles),
-                     renderer_bytes(kind, triangles));
+                     renderer_bytes(kind, size));
     }
     estimate.add(aa > 1 ? fmt::format("frame buffers ({} x {}, aa {})", width, height, aa)
                         : fmt::format("frame buffers ({} x {})", width, height),
@@ -100,11 +107,12 @@ void add_render_items(MemoryEstimate& estimate, RenderKind kind, uint64_t triang
 
 MemoryEstimate estimate_render(const Scene& scene, RenderKind kind, int aa) {
     MemoryEstimate estimate;
-    uint64_t triangles = 0;
+    MeshSize all;
     for (size_t i = 0; i < scene.objects.size(); ++i) {
         const Object& o = scene.objects[i];
         MeshSize size{o.mesh.vertex_count(), o.mesh.triangle_count()};
-        triangles = add(triangles, size.triangles);
+        all.vertices = add(all.vertices, size.vertices);
+        all.triangles = add(all.triangles, size.triangles);
         estimate.add(fmt::format("object[{}]{} ({} triangles)", i,
                                  o.name.empty() ? "" : fmt::format(" \"{}\"", o.name),
                                  size.triangles),
@@ -116,7 +124,8 @@ MemoryEstimate estimate_render(const Scene& scene, RenderKind kind, int aa) {
         estimate.add(fmt::format("texture \"{}\" ({} x {})", t.name, t.width(), t.height()),
                      mul(texels, sizeof(Color)));
     }
-    add_render_items(estimate, kind, triangles, scene.image.width, scene.image.height, aa);
+    add_render_items(estimate, kind, all, scene.objects.size(), scene.image.width,
+                     scene.image.height, aa);
     return estimate;
 }
 

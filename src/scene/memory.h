@@ -28,30 +28,45 @@ inline constexpr uint64_t mesh_bytes_per_triangle = 12;
 /// holds its input, its output and an edge table at once.
 inline constexpr uint64_t mesh_build_factor = 2;
 /// Loading a mesh file (OBJ, PLY, glTF through assimp), per byte of the file: the text or
-/// buffers, the parsed arrays and the welded scene::Mesh. Measured: a 1.3 MB binary PLY of
-/// 500k triangles peaks at ~45 bytes of RSS per file byte above the empty process, a text OBJ
-/// at ~10; 48 covers both.
-inline constexpr uint64_t mesh_file_bytes_per_byte = 48;
+/// buffers, the parsed arrays and the scene::Mesh. Measured (with the rasterizer's arrays):
+/// a 18.6 MB binary PLY of 980k triangles, 2.9 bytes of peak RSS per file byte above the empty
+/// process; the same grid as a 32.7 MB OBJ, 1.8. A .gltf's buffers are other files: its import
+/// is only counted once loaded (estimate_render).
+inline constexpr uint64_t mesh_file_bytes_per_byte = 4;
+/// Triangles per byte of a mesh file, upper end: binary PLY ~19 bytes a triangle, OBJ ~33.
+inline constexpr uint64_t mesh_file_bytes_per_triangle = 16;
+/// Each object besides its mesh: the Object itself, its vectors' headers, the renderers'
+/// per-object tables, an Embree geometry. Measured: 200k cubes, ~1 KB each.
+inline constexpr uint64_t object_bytes = 1024;
+/// toml++'s parsed tree per byte of scene file text (a node per value, each with its source
+/// region). Measured: 3.5 MB of 60k material tables, ~24 bytes of RSS per byte.
+inline constexpr uint64_t toml_bytes_per_byte = 24;
 /// A decoded texel: linear RGB floats (12 bytes), with the mip chain 4/3 of that, plus the 8- or
 /// 16-bit decode buffer (up to 6 bytes for 16-bit RGB) while it is converted.
 inline constexpr uint64_t texture_bytes_per_texel = 16 + 6;
-/// The rasterizer per triangle and per vertex (clip and window positions, world positions and
-/// normals, lit colours, the per-tile triangle setups), measured on a 2M-triangle sphere.
-inline constexpr uint64_t raster_bytes_per_triangle = 160;
+/// The rasterizer per vertex (clip and window positions, world positions and normals, lit
+/// colours: ~64 bytes) and per triangle (facing, the per-tile setups of the visible ones).
+/// Measured: a 980k-triangle grid adds ~26 MB at 64 x 48; 200k cubes (4.8 M vertices) ~3 KB
+/// a cube with their meshes and objects.
+inline constexpr uint64_t raster_bytes_per_vertex = 64;
+inline constexpr uint64_t raster_bytes_per_triangle = 16;
 /// The ray tracers per triangle: Embree's BVH (RTC_BUILD_QUALITY_HIGH, its build temporaries
-/// included), the world-space vertices TraceScene keeps for shading (3 per triangle for
-/// faceted meshes) and the face normals, measured on a 2M-triangle sphere.
-inline constexpr uint64_t trace_bytes_per_triangle = 260;
-/// Frame buffers per sample or pixel: the rasterizer's colour (12) per sample plus depth and
-/// visible triangle (8) per pixel and the output image (12); Whitted's image (12) per pixel; the
-/// path tracer's film (sum, sum of squares: 24 each; count: 4) plus its output image (12).
+/// included) and the 3 world-space vertices and normals TraceScene keeps per triangle for
+/// shading. Measured: the 980k-triangle grid, ~177 bytes a triangle beyond the rasterizer's
+/// peak. (Spheres are traced analytically, but are counted as their triangles.)
+inline constexpr uint64_t trace_bytes_per_triangle = 200;
+/// Frame buffers per sample or pixel, measured at 2000 x 2000 (the written file's encoding
+/// buffer included): the rasterizer's colour per sample with --aa > 1 (12: 11.1 measured) and
+/// per pixel its depth, visible triangle and output image (24: 23.5 measured); Whitted's image
+/// (24: 23 measured); the path tracer's film (sum, sum of squares, count: 52) and its output
+/// (80: 77 measured).
 inline constexpr uint64_t raster_bytes_per_sample = 12;
-inline constexpr uint64_t raster_bytes_per_pixel = 20;
-inline constexpr uint64_t whitted_bytes_per_pixel = 12;
-inline constexpr uint64_t path_bytes_per_pixel = 64;
-/// The process itself: code, libraries, thread stacks, TBB and Embree's arenas, measured as the
-/// peak RSS of rendering a one-triangle scene.
-inline constexpr uint64_t process_base_bytes = uint64_t{48} << 20;
+inline constexpr uint64_t raster_bytes_per_pixel = 24;
+inline constexpr uint64_t whitted_bytes_per_pixel = 24;
+inline constexpr uint64_t path_bytes_per_pixel = 80;
+/// The process itself: code, libraries, thread stacks, TBB and Embree's arenas. Measured: 13 to
+/// 16 MB peak RSS rendering one cube at 64 x 48 with each renderer.
+inline constexpr uint64_t process_base_bytes = uint64_t{16} << 20;
 
 // ---- estimates -----------------------------------------------------------------------------
 
@@ -66,9 +81,9 @@ struct MeshSize {
 
 /// make_sphere(stacks, slices): (stacks + 1)(slices + 1) vertices, 2 slices (stacks - 1) triangles.
 MeshSize sphere_size(int stacks, int slices);
-/// After `levels` of subdivision: triangles x 4 per level, one new vertex per edge (at most
-/// 3/2 of the triangles for a closed mesh, 3 for triangle soup: 3/2 is used, as the subdivided
-/// shapes are almost always closed or nearly).
+/// After `levels` of subdivision: triangles x 4 per level, one new vertex per edge. Edges are
+/// counted as vertices + triangles (Euler: exact for a disc, as a sphere cut at its seam is,
+/// 3/2 of the triangles for a closed mesh; only triangle soup has more).
 MeshSize subdivided_size(MeshSize size, int levels);
 /// Bytes of a scene::Mesh of that size (as stored, not while it is built).
 uint64_t mesh_bytes(MeshSize size);
@@ -93,18 +108,19 @@ struct MemoryEstimate {
 
 /// Frame buffers of a width x height render with aa x aa samples a pixel (raster) by `kind`.
 uint64_t frame_bytes(RenderKind kind, int64_t width, int64_t height, int aa);
-/// The renderer's per-triangle structures (the rasterizer's vertex and setup arrays, or the
-/// tracers' Embree scene), for `triangles` in all.
-uint64_t renderer_bytes(RenderKind kind, uint64_t triangles);
+/// The renderer's structures (the rasterizer's vertex and setup arrays, or the tracers' Embree
+/// scene and shading copies) for meshes of `size` in all.
+uint64_t renderer_bytes(RenderKind kind, MeshSize size);
 
 /// What rendering `scene`, as loaded (its meshes and textures are there), with `kind` at the
 /// scene's image size will need: each object's mesh, each texture, the renderer's structures,
 /// the frame buffers and the process itself.
 MemoryEstimate estimate_render(const Scene& scene, RenderKind kind, int aa = 1);
-/// Adds to `estimate` what rendering needs beyond the loaded scene: the renderer's structures
-/// for `triangles`, the frame buffers, the process.
-void add_render_items(MemoryEstimate& estimate, RenderKind kind, uint64_t triangles,
-                      int64_t width, int64_t height, int aa);
+/// Adds to `estimate` what rendering needs beyond the meshes and textures: the objects' records
+/// (object_bytes each), and unless `kind` is None, the renderer's structures for meshes of
+/// `size` in all, the frame buffers and the process.
+void add_render_items(MemoryEstimate& estimate, RenderKind kind, MeshSize size,
+                      uint64_t objects, int64_t width, int64_t height, int aa);
 
 // ---- the budget ----------------------------------------------------------------------------
 

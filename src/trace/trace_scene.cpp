@@ -7,6 +7,9 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <new>
+
+#include "core/error.h"
 
 #include "trace/embree_rays.h"
 
@@ -277,7 +280,7 @@ struct TraceScene::Impl {
     }
 };
 
-TraceScene::TraceScene(const scene::Scene& scene, const TraceSceneOptions& options)
+TraceScene::TraceScene(const scene::Scene& scene, const TraceSceneOptions& options) try
     : m_impl(std::make_unique<Impl>()) {
     Impl& im = *m_impl;
     im.scene = &scene;
@@ -429,6 +432,13 @@ TraceScene::TraceScene(const scene::Scene& scene, const TraceSceneOptions& optio
     }
     rtcCommitScene(im.rtc_scene);
     im.check("rtcCommitScene");
+} catch (const std::bad_alloc&) {
+    // Say what was being built; Impl's destructor has released the Embree scene already.
+    size_t triangles = 0;
+    for (const scene::Object& o : scene.objects) triangles += o.mesh.triangle_count();
+    throw OutOfMemory(fmt::format("out of memory while building the Embree scene ({} objects, {} "
+                                  "triangles)",
+                                  scene.objects.size(), triangles));
 }
 
 TraceScene::~TraceScene() = default;

@@ -300,7 +300,7 @@ TEST(SceneOverrides, ErrorsNameTheOverride) {
         FAIL() << "expected an InputError";
     } catch (const InputError& e) {
         EXPECT_EQ(std::string(e.what()),
-                  "--vary: error: image.width: 0 is out of range; allowed [1, 268435456]\n"
+                  "--vary: error: image.width: 0 is out of range; allowed [1, 32768]\n"
                   "    image.width = 0\n"
                   "                  ^");
     }

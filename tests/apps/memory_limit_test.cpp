@@ -9,6 +9,8 @@
 #include <sstream>
 #include <string>
 
+#include "scene/memory.h"
+
 namespace illum {
 namespace {
 
@@ -84,15 +86,15 @@ TEST_F(MemoryLimitCli, RefusesARenderOverTheLimitNamingTheBiggestConsumers) {
 
 TEST_F(MemoryLimitCli, TheTracersNeedMoreThanTheRasterizer) {
     scene("ball.toml", ball);
-    // ~130k triangles: the rasterizer's structures (160 bytes each) fit 120 MB; the tracers'
-    // Embree scene (260 bytes each) with the rest does not fit 80 MB.
-    EXPECT_EQ(run("render ball.toml -o a.png --memory-limit 120M").code, 0);
-    RunResult r = run("render ball.toml -o b.png --renderer whitted --memory-limit 80M");
+    // 130560 triangles: the rasterizer's arrays (~6 MB) with the mesh and the process fit 40 MB;
+    // the tracers' Embree scene (200 bytes a triangle, 26 MB) with the rest does not.
+    EXPECT_EQ(run("render ball.toml -o a.png --memory-limit 40M").code, 0);
+    RunResult r = run("render ball.toml -o b.png --renderer whitted --memory-limit 40M");
     EXPECT_EQ(r.code, 1) << r.err;
     EXPECT_NE(r.err.find("the Whitted tracer's (Embree BVH) structures for 130560 triangles"),
               std::string::npos)
         << r.err;
-    r = run("explain ball.toml --pixel 1,1 --renderer whitted --memory-limit 80M");
+    r = run("explain ball.toml --pixel 1,1 --renderer whitted --memory-limit 40M");
     EXPECT_EQ(r.code, 1) << r.err;
 }
 
@@ -101,7 +103,7 @@ TEST_F(MemoryLimitCli, AFlagsImageSizeCountsToo) {
     RunResult r = run("render ball.toml -o out.png --renderer path --width 8000 --height 8000 "
                       "--memory-limit 2G");
     EXPECT_EQ(r.code, 1) << r.err;
-    EXPECT_NE(r.err.find("frame buffers (8000 x 8000): 3.8 GB"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("frame buffers (8000 x 8000): 4.8 GB"), std::string::npos) << r.err;
 }
 
 TEST_F(MemoryLimitCli, BadLimitIsAUsageError) {
@@ -116,6 +118,9 @@ TEST_F(MemoryLimitCli, BadLimitIsAUsageError) {
 // The 2.3 KB file of issue 11 with the real default: refused at once, not after building 70 GB
 // of spheres (which on this machine would end in the OOM killer).
 TEST_F(MemoryLimitCli, SeventyGigabytesOfSpheresAreRefusedByDefault) {
+    if (scene::default_memory_limit() > (uint64_t{60} << 30)) {
+        GTEST_SKIP() << "this machine's default budget would accept it";
+    }
     std::string text;
     for (int i = 0; i < 40; ++i) {
         text += "[[object]]\nname = \"sphere" + std::to_string(i) +
@@ -124,8 +129,11 @@ TEST_F(MemoryLimitCli, SeventyGigabytesOfSpheresAreRefusedByDefault) {
     scene("spheres.toml", text);
     RunResult r = run("render spheres.toml -o out.png");
     EXPECT_EQ(r.code, 1) << r.err;
-    EXPECT_NE(r.err.find("memory limit (the default, 75 % of physical memory; --memory-limit): "
-                         "object[0] \"sphere0\" (sphere, 4096 x 4096 stacks x slices"),
+    EXPECT_NE(r.err.find("memory limit (the default, 75 % of physical memory; --memory-limit): "),
+              std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find("object[0] \"sphere0\" (sphere, 4096 x 4096 stacks x slices, 33546240 "
+                         "triangles): 896.2 MB"),
               std::string::npos)
         << r.err;
     EXPECT_NE(r.err.find("; and "), std::string::npos) << r.err;
@@ -182,26 +190,26 @@ TEST_F(MemoryLimitCli, SceneFileThatIsNotARegularFile) {
 TEST_F(MemoryLimitCli, CompareIsBounded) {
     scene("ball.toml", ball);
     std::string values;
-    for (int i = 0; i < 10000; ++i) values += (i ? "," : "") + std::to_string(i);
+    for (int i = 0; i < 10000; ++i) values += std::string(i ? "," : "") + std::to_string(i);
     RunResult r = run("compare ball.toml --vary shininess=" + values + " -o s.png");
     EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_NE(r.err.find("--vary: 1 x 10000 = 10000 renders; a sheet holds at most 1024"),
               std::string::npos)
         << r.err;
     std::string two;
-    for (int i = 0; i < 200; ++i) two += (i ? "," : "") + std::to_string(i);
+    for (int i = 0; i < 200; ++i) two += std::string(i ? "," : "") + std::to_string(i);
     r = run("compare ball.toml --vary shininess=" + two + " --vary specular=" + two + " -o s.png");
     EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_NE(r.err.find("200 x 200 = 40000 renders"), std::string::npos) << r.err;
     // Within the count, but the sheet itself over the image limit: 32 columns of 2048 px.
     std::string cols;
-    for (int i = 0; i < 32; ++i) cols += (i ? "," : "") + std::to_string(i);
+    for (int i = 0; i < 32; ++i) cols += std::string(i ? "," : "") + std::to_string(i);
     r = run("compare ball.toml --vary shininess=" + cols + " --width 2048 --height 8 -o s.png");
     EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_NE(r.err.find("--vary: the sheet of 32 renders would be width "), std::string::npos)
         << r.err;
     // Under the memory limit as a whole: every render kept until the sheet is written.
-    r = run("compare ball.toml --vary shininess=1,2,3,4,5,6,7,8 --memory-limit 60M -o s.png");
+    r = run("compare ball.toml --vary shininess=1,2,3,4,5,6,7,8 --memory-limit 36M -o s.png");
     EXPECT_EQ(r.code, 1) << r.err;
     EXPECT_NE(r.err.find("the comparison sheet needs ~"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(m_dir / "s.png"));

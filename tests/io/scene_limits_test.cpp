@@ -56,10 +56,11 @@ TEST(SceneLimits, RefusesSpheresOverTheBudgetNamingTheLargest) {
                             limited(uint64_t{64} << 20));
     EXPECT_EQ(m.find("loading test.toml needs ~"), 0u) << m;
     EXPECT_NE(m.find("over the 64.0 MB memory limit (--memory-limit)"), std::string::npos) << m;
-    EXPECT_NE(m.find("object[0] \"s0\" (sphere, 1024 x 1024 stacks x slices, 2093056 triangles): "),
+    EXPECT_NE(m.find("object[0] \"s0\" (sphere, 1024 x 1024 stacks x slices, 2095104 triangles): "),
               std::string::npos)
         << m;
-    EXPECT_NE(m.find("and "), std::string::npos) << m;
+    EXPECT_NE(m.find("building the largest mesh (temporaries): "), std::string::npos) << m;
+    EXPECT_NE(m.find("; and 2 more"), std::string::npos) << m;  // the cube, the records
     // Within the budget: loads.
     EXPECT_EQ(parse_scene(spheres(3, 64), "test.toml", ".", nullptr, limited(uint64_t{1} << 30))
                   .objects.size(),
@@ -75,10 +76,10 @@ TEST(SceneLimits, SubdivisionCountsFourfoldPerLevel) {
 TEST(SceneLimits, RenderBuffersCountWhenTheRendererIsKnown) {
     LoadOptions o = limited(uint64_t{256} << 20);
     EXPECT_NO_THROW(parse_scene("[image]\nwidth = 4000\nheight = 4000\n", "t.toml", ".", nullptr, o));
-    o.render = scene::RenderKind::Path;  // 16 M pixels x 64 bytes = 1 GB of film
+    o.render = scene::RenderKind::Path;  // 16 M pixels x 80 bytes = 1.2 GB of film
     std::string m = refusal("[image]\nwidth = 4000\nheight = 4000\n", o);
     EXPECT_EQ(m.find("rendering test.toml needs ~"), 0u) << m;
-    EXPECT_NE(m.find("frame buffers (4000 x 4000): 976.6 MB"), std::string::npos) << m;
+    EXPECT_NE(m.find("frame buffers (4000 x 4000): 1.2 GB"), std::string::npos) << m;
     o.width = 100;  // a flag's size replaces the file's
     o.height = 100;
     EXPECT_NO_THROW(parse_scene("[image]\nwidth = 4000\nheight = 4000\n", "t.toml", ".", nullptr, o));
@@ -96,7 +97,7 @@ TEST(SceneLimits, SeventyGigabyteFileIsRefusedWithoutAllocating) {
     EXPECT_NE(m.find("needs ~"), std::string::npos) << m;
     EXPECT_NE(m.find("(the default, 75 % of physical memory; --memory-limit)"), std::string::npos)
         << m;
-    EXPECT_NE(m.find("and 36 more"), std::string::npos) << m;
+    EXPECT_NE(m.find("and 38 more"), std::string::npos) << m;
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
     EXPECT_LT(usage.ru_maxrss, 512 * 1024) << "peak RSS " << usage.ru_maxrss << " KB";

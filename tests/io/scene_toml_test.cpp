@@ -559,7 +559,7 @@ TEST(SceneTomlErrors, CameraFarNotBeyondNear) {
 
 TEST(SceneTomlErrors, ImageSizeNotPositive) {
     EXPECT_EQ(error_of("[image]\nheight = 0\n"),
-              "test.toml:2:10: error: image.height: 0 is out of range; allowed [1, 268435456]\n"
+              "test.toml:2:10: error: image.height: 0 is out of range; allowed [1, 32768]\n"
               "    height = 0\n"
               "             ^");
 }
@@ -658,7 +658,7 @@ material = "nope"
     EXPECT_EQ(first_line(errors[1]),
               "test.toml:4:7: error: camera.fov: 200 is out of range; allowed (0, 180)");
     EXPECT_EQ(first_line(errors[2]),
-              "test.toml:6:9: error: image.width: 0 is out of range; allowed [1, 268435456]");
+              "test.toml:6:9: error: image.width: 0 is out of range; allowed [1, 32768]");
     EXPECT_EQ(first_line(errors[3]),
               "test.toml:8:9: error: object[0].shape: unknown value \"cone\" (did you mean "
               "\"cube\"?); expected one of: sphere, plane, cube, mesh");

@@ -26,7 +26,7 @@ TEST(MemoryEstimate, SubdivisionQuadruplesTrianglesAndBoundsVertices) {
     MeshSize s = subdivided_size({m.vertex_count(), m.triangle_count()}, 2);
     Mesh d = subdivide(m, SubdivisionScheme::Midpoint, 2);
     EXPECT_EQ(s.triangles, d.triangle_count());
-    // One vertex per edge: at most 3/2 of the triangles, as estimated, on a closed-ish mesh.
+    // One vertex per edge, edges = vertices + triangles (Euler, for the sphere cut at its seam).
     EXPECT_GE(s.vertices, d.vertex_count());
     EXPECT_LE(s.vertices, 2 * d.vertex_count());
 }
@@ -65,9 +65,14 @@ TEST(MemoryEstimate, RenderOfALoadedSceneCountsMeshesAndFrame) {
     s.objects.push_back(o);
     MemoryEstimate e = estimate_render(s, RenderKind::Whitted);
     uint64_t mesh = mesh_bytes({o.mesh.vertex_count(), o.mesh.triangle_count()});
-    EXPECT_EQ(e.total, mesh + renderer_bytes(RenderKind::Whitted, o.mesh.triangle_count()) +
+    EXPECT_EQ(e.total, mesh + object_bytes +
+                           renderer_bytes(RenderKind::Whitted,
+                                          {o.mesh.vertex_count(), o.mesh.triangle_count()}) +
                            frame_bytes(RenderKind::Whitted, 64, 32, 1) + process_base_bytes);
-    EXPECT_EQ(e.count, 4u);
+    EXPECT_EQ(e.count, 5u);
+    EXPECT_EQ(renderer_bytes(RenderKind::Whitted, {10, 20}), 20 * trace_bytes_per_triangle);
+    EXPECT_EQ(renderer_bytes(RenderKind::Raster, {10, 20}),
+              10 * raster_bytes_per_vertex + 20 * raster_bytes_per_triangle);
 }
 
 TEST(MemoryBudget, ParsesSizes) {

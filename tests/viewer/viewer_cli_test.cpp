@@ -128,5 +128,31 @@ TEST(ViewerCli, UsageErrors) {
     EXPECT_EQ(r.code, 2) << r.output;
 }
 
+// The viewer applies the limits of `illum render` (issue 11, section 4): the same image-size
+// rule and memory budget, checked before anything is drawn.
+TEST(ViewerCli, SameLimitsAsIllumRender) {
+    fs::path dir = out_dir("limits");
+    std::string shot = " --screenshot '" + (dir / "x.png").string() + "'";
+    RunResult r = run(no_display() + ILLUM_VIEW_EXE + " '" + example("phong") + "'" + shot +
+                      " --width 32768 --height 32768");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("at most 268435456 (2^28) pixels are allowed"), std::string::npos)
+        << r.output;
+    r = run(no_display() + ILLUM_VIEW_EXE + " '" + example("phong") + "'" + shot +
+            " --memory-limit 1M");
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("over the 1.0 MB memory limit (--memory-limit)"), std::string::npos)
+        << r.output;
+    // A size flag that makes the frame too large for the budget: refused before drawing.
+    r = run(no_display() + ILLUM_VIEW_EXE + " '" + example("phong") + "'" + shot +
+            " --width 16384 --height 16384 --memory-limit 1G");
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("frame buffers (16384 x 16384)"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "x.png"));
+    r = run(no_display() + ILLUM_VIEW_EXE + " '" + example("phong") + "'" + shot +
+            " --memory-limit lots");
+    EXPECT_EQ(r.code, 2) << r.output;
+}
+
 }  // namespace
 }  // namespace illum::test
