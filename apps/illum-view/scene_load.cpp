@@ -31,8 +31,8 @@ LoadedScene load_any(const std::string& path, const scene::MemoryBudget& budget)
         estimate.add("model file \"" + p.filename().string() + "\"",
                      file_bytes * scene::mesh_file_bytes_per_byte);
         uint64_t triangles = file_bytes / scene::mesh_file_bytes_per_triangle;
-        scene::add_render_items(estimate, scene::RenderKind::Viewer, {triangles / 2, triangles}, 1,
-                                640, 480, 1);
+        scene::add_render_items(estimate, scene::RenderKind::Viewer, {triangles / 2, triangles}, {},
+                                1, 640, 480, 1);
         scene::check_memory(estimate, budget, "opening " + path);
     }
     io::ImportedScene imported = io::import_scene(p);

@@ -132,7 +132,7 @@ scene::Scene load_scene_with_overrides(const std::filesystem::path& path,
                                      scene::format_bytes(file_bytes)),
                          file_bytes * scene::mesh_file_bytes_per_byte);
             uint64_t triangles = file_bytes / scene::mesh_file_bytes_per_triangle;
-            scene::add_render_items(estimate, kind, {triangles / 2, triangles}, 1,
+            scene::add_render_items(estimate, kind, {triangles / 2, triangles}, {}, 1,
                                     o.width.value_or(640), o.height.value_or(480), o.aa);
             scene::check_memory(estimate, budget, "rendering " + path.string());
         }

@@ -217,8 +217,8 @@ void run_compare(const CompareArgs& args) {
                     all.add(fmt::format("the {} renders not loaded yet", later),
                             held.largest.front().bytes * later);
                 }
-                scene::add_render_items(all, scene::RenderKind::Raster, {}, 0, first.image.width,
-                                        first.image.height, o.aa);
+                scene::add_render_items(all, scene::RenderKind::Raster, {}, {}, 0,
+                                        first.image.width, first.image.height, o.aa);
                 scene::check_memory(all, budget, "the comparison sheet");
                 cells.push_back(std::move(cell));
             } catch (const InputError& e) {

@@ -691,7 +691,7 @@ private:
         if (m_options.memory.limit == 0) return true;
         scene::MemoryEstimate estimate;
         estimate.add("the parsed scene file (toml++)", m_text.size() * scene::toml_bytes_per_byte);
-        scene::MeshSize all;
+        scene::MeshSize all, spheres;
         uint64_t largest_build = 0;  // the temporaries of building the largest mesh
         std::map<fs::path, bool> files;
         for (size_t i = 0; i < objects.size(); ++i) {
@@ -730,10 +730,19 @@ private:
             }
             if (levels > 0) what += fmt::format(", {} subdivision levels", levels);
             what += fmt::format(", {} triangles)", size.triangles);
+            // The per-byte constant of mesh files includes their import's peak; built shapes and
+            // subdivision need their temporaries besides.
+            if (bytes == 0 || levels > 0) {
+                largest_build = std::max(largest_build,
+                                         scene::mesh_bytes(size) * (scene::mesh_build_factor - 1));
+            }
             if (bytes == 0) bytes = scene::mesh_bytes(size);
             all.vertices += size.vertices;
             all.triangles += size.triangles;
-            largest_build = std::max(largest_build, bytes * (scene::mesh_build_factor - 1));
+            if (shape == "sphere") {
+                spheres.vertices += size.vertices;
+                spheres.triangles += size.triangles;
+            }
             estimate.add(std::move(what), bytes);
         }
         if (largest_build > 0) estimate.add("building the largest mesh (temporaries)",
@@ -755,8 +764,8 @@ private:
         }
         int width = m_options.width.value_or(scene.image.width);
         int height = m_options.height.value_or(scene.image.height);
-        scene::add_render_items(estimate, m_options.render, all, objects.size(), width, height,
-                                m_options.aa);
+        scene::add_render_items(estimate, m_options.render, all, spheres, objects.size(), width,
+                                height, m_options.aa);
         if (estimate.total > m_options.memory.limit && !m_errors.empty()) return false;
         scene::check_memory(estimate, m_options.memory,
                             fmt::format("{} {}",

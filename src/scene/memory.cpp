@@ -84,19 +84,25 @@ uint64_t renderer_bytes(RenderKind kind, MeshSize size) {
 }
 
 void add_render_items(MemoryEstimate& estimate, RenderKind kind, MeshSize size,
-                      uint64_t objects, int64_t width, int64_t height, int aa) {
+                      MeshSize spheres, uint64_t objects, int64_t width, int64_t height, int aa) {
     if (objects > 0) {
         estimate.add(fmt::format("{} objects' records and tables", objects),
                      mul(objects, object_bytes));
     }
     if (kind == RenderKind::None) return;
-    const uint64_t triangles = size.triangles;
     const char* name = kind == RenderKind::Raster    ? "the rasterizer's"
                        : kind == RenderKind::Viewer  ? "the viewer's"
                        : kind == RenderKind::Whitted ? "the Whitted tracer's (Embree BVH)"
                                                      : "the path tracer's (Embree BVH)";
-    if (triangles > 0) {
-        estimate.add(fmt::format("{} structures for {} triangles", name, triangles),
+    const bool tracer = kind == RenderKind::Whitted || kind == RenderKind::Path;
+    if (tracer && spheres.triangles > 0) {
+        estimate.add(fmt::format("{} world-space copies of the spheres", name),
+                     mesh_bytes(spheres));
+        size.vertices -= std::min(size.vertices, spheres.vertices);
+        size.triangles -= std::min(size.triangles, spheres.triangles);
+    }
+    if (size.triangles > 0) {
+        estimate.add(fmt::format("{} structures for {} triangles", name, size.triangles),
                      renderer_bytes(kind, size));
     }
     estimate.add(aa > 1 ? fmt::format("frame buffers ({} x {}, aa {})", width, height, aa)
@@ -107,12 +113,16 @@ void add_render_items(MemoryEstimate& estimate, RenderKind kind, MeshSize size,
 
 MemoryEstimate estimate_render(const Scene& scene, RenderKind kind, int aa) {
     MemoryEstimate estimate;
-    MeshSize all;
+    MeshSize all, spheres;
     for (size_t i = 0; i < scene.objects.size(); ++i) {
         const Object& o = scene.objects[i];
         MeshSize size{o.mesh.vertex_count(), o.mesh.triangle_count()};
         all.vertices = add(all.vertices, size.vertices);
         all.triangles = add(all.triangles, size.triangles);
+        if (o.shape == ShapeKind::Sphere) {
+            spheres.vertices = add(spheres.vertices, size.vertices);
+            spheres.triangles = add(spheres.triangles, size.triangles);
+        }
         estimate.add(fmt::format("object[{}]{} ({} triangles)", i,
                                  o.name.empty() ? "" : fmt::format(" \"{}\"", o.name),
                                  size.triangles),
@@ -124,7 +134,7 @@ MemoryEstimate estimate_render(const Scene& scene, RenderKind kind, int aa) {
         estimate.add(fmt::format("texture \"{}\" ({} x {})", t.name, t.width(), t.height()),
                      mul(texels, sizeof(Color)));
     }
-    add_render_items(estimate, kind, all, scene.objects.size(), scene.image.width,
+    add_render_items(estimate, kind, all, spheres, scene.objects.size(), scene.image.width,
                      scene.image.height, aa);
     return estimate;
 }

@@ -36,8 +36,8 @@ inline constexpr uint64_t mesh_file_bytes_per_byte = 4;
 /// Triangles per byte of a mesh file, upper end: binary PLY ~19 bytes a triangle, OBJ ~33.
 inline constexpr uint64_t mesh_file_bytes_per_triangle = 16;
 /// Each object besides its mesh: the Object itself, its vectors' headers, the renderers'
-/// per-object tables, an Embree geometry. Measured: 200k cubes, ~1 KB each.
-inline constexpr uint64_t object_bytes = 1024;
+/// per-object tables, an Embree geometry. Measured: 200k cubes, ~1.3 KB each.
+inline constexpr uint64_t object_bytes = 1536;
 /// toml++'s parsed tree per byte of scene file text (a node per value, each with its source
 /// region). Measured: 3.5 MB of 60k material tables, ~24 bytes of RSS per byte.
 inline constexpr uint64_t toml_bytes_per_byte = 24;
@@ -59,11 +59,11 @@ inline constexpr uint64_t trace_bytes_per_triangle = 200;
 /// buffer included): the rasterizer's colour per sample with --aa > 1 (12: 11.1 measured) and
 /// per pixel its depth, visible triangle and output image (24: 23.5 measured); Whitted's image
 /// (24: 23 measured); the path tracer's film (sum, sum of squares, count: 52) and its output
-/// (80: 77 measured).
+/// (84: 78 measured).
 inline constexpr uint64_t raster_bytes_per_sample = 12;
 inline constexpr uint64_t raster_bytes_per_pixel = 24;
 inline constexpr uint64_t whitted_bytes_per_pixel = 24;
-inline constexpr uint64_t path_bytes_per_pixel = 80;
+inline constexpr uint64_t path_bytes_per_pixel = 84;
 /// The process itself: code, libraries, thread stacks, TBB and Embree's arenas. Measured: 13 to
 /// 16 MB peak RSS rendering one cube at 64 x 48 with each renderer.
 inline constexpr uint64_t process_base_bytes = uint64_t{16} << 20;
@@ -118,9 +118,11 @@ uint64_t renderer_bytes(RenderKind kind, MeshSize size);
 MemoryEstimate estimate_render(const Scene& scene, RenderKind kind, int aa = 1);
 /// Adds to `estimate` what rendering needs beyond the meshes and textures: the objects' records
 /// (object_bytes each), and unless `kind` is None, the renderer's structures for meshes of
-/// `size` in all, the frame buffers and the process.
+/// `size` in all, the frame buffers and the process. `spheres` is the part of `size` that is
+/// sphere objects: the tracers intersect those exactly, keeping only a world-space copy of the
+/// mesh (mesh_bytes) instead of Embree triangles.
 void add_render_items(MemoryEstimate& estimate, RenderKind kind, MeshSize size,
-                      uint64_t objects, int64_t width, int64_t height, int aa);
+                      MeshSize spheres, uint64_t objects, int64_t width, int64_t height, int aa);
 
 // ---- the budget ----------------------------------------------------------------------------
 

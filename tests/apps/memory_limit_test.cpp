@@ -85,16 +85,26 @@ TEST_F(MemoryLimitCli, RefusesARenderOverTheLimitNamingTheBiggestConsumers) {
 }
 
 TEST_F(MemoryLimitCli, TheTracersNeedMoreThanTheRasterizer) {
-    scene("ball.toml", ball);
-    // 130560 triangles: the rasterizer's arrays (~6 MB) with the mesh and the process fit 40 MB;
-    // the tracers' Embree scene (200 bytes a triangle, 26 MB) with the rest does not.
-    EXPECT_EQ(run("render ball.toml -o a.png --memory-limit 40M").code, 0);
-    RunResult r = run("render ball.toml -o b.png --renderer whitted --memory-limit 40M");
+    scene("block.toml", R"([image]
+width = 32
+height = 24
+[[light]]
+position = [0, 0, 5, 1]
+[[object]]
+shape = "cube"
+subdivide = 7
+)");
+    // 196608 triangles: the rasterizer's arrays (~10 MB) with the mesh and the process fit 48 MB;
+    // the tracers' Embree scene (200 bytes a triangle, 39 MB) with the rest does not.
+    EXPECT_EQ(run("render block.toml -o a.png --memory-limit 48M").code, 0);
+    RunResult r = run("render block.toml -o b.png --renderer whitted --memory-limit 48M");
     EXPECT_EQ(r.code, 1) << r.err;
-    EXPECT_NE(r.err.find("the Whitted tracer's (Embree BVH) structures for 130560 triangles"),
+    EXPECT_NE(r.err.find("the Whitted tracer's (Embree BVH) structures for 196608 triangles"),
               std::string::npos)
         << r.err;
-    r = run("explain ball.toml --pixel 1,1 --renderer whitted --memory-limit 40M");
+    r = run("render block.toml -o b.png --renderer path --memory-limit 48M");
+    EXPECT_EQ(r.code, 1) << r.err;
+    r = run("explain block.toml --pixel 1,1 --renderer whitted --memory-limit 48M");
     EXPECT_EQ(r.code, 1) << r.err;
 }
 
@@ -103,7 +113,7 @@ TEST_F(MemoryLimitCli, AFlagsImageSizeCountsToo) {
     RunResult r = run("render ball.toml -o out.png --renderer path --width 8000 --height 8000 "
                       "--memory-limit 2G");
     EXPECT_EQ(r.code, 1) << r.err;
-    EXPECT_NE(r.err.find("frame buffers (8000 x 8000): 4.8 GB"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("frame buffers (8000 x 8000): 5.0 GB"), std::string::npos) << r.err;
 }
 
 TEST_F(MemoryLimitCli, BadLimitIsAUsageError) {

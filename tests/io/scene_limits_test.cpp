@@ -76,10 +76,10 @@ TEST(SceneLimits, SubdivisionCountsFourfoldPerLevel) {
 TEST(SceneLimits, RenderBuffersCountWhenTheRendererIsKnown) {
     LoadOptions o = limited(uint64_t{256} << 20);
     EXPECT_NO_THROW(parse_scene("[image]\nwidth = 4000\nheight = 4000\n", "t.toml", ".", nullptr, o));
-    o.render = scene::RenderKind::Path;  // 16 M pixels x 80 bytes = 1.2 GB of film
+    o.render = scene::RenderKind::Path;  // 16 M pixels x 84 bytes = 1.3 GB of film
     std::string m = refusal("[image]\nwidth = 4000\nheight = 4000\n", o);
     EXPECT_EQ(m.find("rendering test.toml needs ~"), 0u) << m;
-    EXPECT_NE(m.find("frame buffers (4000 x 4000): 1.2 GB"), std::string::npos) << m;
+    EXPECT_NE(m.find("frame buffers (4000 x 4000): 1.3 GB"), std::string::npos) << m;
     o.width = 100;  // a flag's size replaces the file's
     o.height = 100;
     EXPECT_NO_THROW(parse_scene("[image]\nwidth = 4000\nheight = 4000\n", "t.toml", ".", nullptr, o));
