@@ -619,6 +619,10 @@ private:
     // ---- sections -------------------------------------------------------------------------
 
     void parse_into(Scene& scene) {
+        // toml++'s tree is the first big allocation: refuse a file whose tree alone is over.
+        scene::MemoryEstimate text;
+        text.add("the parsed scene file (toml++)", m_text.size() * scene::toml_bytes_per_byte);
+        scene::check_memory(text, m_options.memory, "parsing " + m_file);
         toml::table root;
         try {
             root = toml::parse(m_text, m_file);

@@ -67,6 +67,12 @@ TEST(SceneLimits, RefusesSpheresOverTheBudgetNamingTheLargest) {
               3u);
 }
 
+TEST(SceneLimits, TheParsedTextCountsBeforeParsing) {
+    std::string text(1 << 20, '#');  // a comment of 1 MiB: ~24 MB as toml++'s tree
+    std::string m = refusal(text, limited(uint64_t{8} << 20));
+    EXPECT_EQ(m.find("parsing test.toml needs ~24.0 MB, over the 8.0 MB memory limit"), 0u) << m;
+}
+
 TEST(SceneLimits, SubdivisionCountsFourfoldPerLevel) {
     std::string text = "[[object]]\nshape = \"cube\"\nsubdivide = 8\n";
     std::string m = refusal(text, limited(uint64_t{32} << 20));
