@@ -1,6 +1,7 @@
 #include "gl_renderer.h"
 
 #include <epoxy/gl.h>
+#include <fmt/format.h>
 
 #include <glm/gtc/type_ptr.hpp>
 
@@ -314,6 +315,16 @@ struct GlRenderer::Impl {
 
     void resize(int w, int h) {
         if (fbo != 0 && w == width && h == height) return;
+        // illum's limits (scene/limits.h) are checked before; this OpenGL may allow less.
+        GLint max_texture = 0, max_renderbuffer = 0;
+        glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture);
+        glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_renderbuffer);
+        const int most = std::min(max_texture, max_renderbuffer);
+        if (w > most || h > most) {
+            throw std::runtime_error(fmt::format("{} x {} is larger than this OpenGL's framebuffers "
+                                                 "({} x {} at most)",
+                                                 w, h, most, most));
+        }
         if (fbo == 0) {
             glGenFramebuffers(1, &fbo);
             glGenTextures(1, &color);

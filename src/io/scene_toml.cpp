@@ -732,6 +732,10 @@ private:
             } else {
                 continue;  // an error parse_object reports
             }
+            // Over the per-object limit: an error (apply_geometry_options), nothing is built.
+            if (levels > 0 && size.triangles > static_cast<uint64_t>(max_subdivided_triangles)) {
+                continue;
+            }
             if (levels > 0) what += fmt::format(", {} subdivision levels", levels);
             what += fmt::format(", {} triangles)", size.triangles);
             // The per-byte constant of mesh files includes their import's peak; built shapes and

@@ -7,8 +7,9 @@
 
 namespace illum::scene {
 
-/// Each image dimension, in pixels: [1, max_image_side]. 32768 is what OpenGL implementations
-/// commonly allow for a framebuffer, so the viewer can draw whatever the CLI renders.
+/// Each image dimension, in pixels: [1, max_image_side]. 32768 is the largest framebuffer that
+/// current OpenGL implementations allow (GL_MAX_RENDERBUFFER_SIZE); a viewer whose OpenGL allows
+/// less says so when it draws.
 inline constexpr int max_image_side = 32768;
 /// width * height: 2^28 pixels (16384 x 16384), so that the float image (12 bytes a pixel,
 /// 3 GiB) can be allocated on an ordinary machine.

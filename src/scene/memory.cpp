@@ -86,7 +86,7 @@ uint64_t renderer_bytes(RenderKind kind, MeshSize size) {
 void add_render_items(MemoryEstimate& estimate, RenderKind kind, MeshSize size,
                       MeshSize spheres, uint64_t objects, int64_t width, int64_t height, int aa) {
     if (objects > 0) {
-        estimate.add(fmt::format("{} objects' records and tables", objects),
+        estimate.add(fmt::format("records and tables of {} objects", objects),
                      mul(objects, object_bytes));
     }
     if (kind == RenderKind::None) return;
