@@ -16,7 +16,7 @@ LoadedScene load_any(const std::string& path, const scene::MemoryBudget& budget)
     LoadedScene out;
     if (ext == ".toml") {
         std::vector<Diagnostic> warnings;
-        io::LoadOptions options;
+        io::SceneLoadOptions options;
         options.memory = budget;
         options.render = scene::RenderKind::Viewer;
         out.scene = io::load_scene(p, &warnings, options);

@@ -171,7 +171,7 @@ private:
             scene::Scene next;
             if (m_from_scene_file) {
                 std::filesystem::path source(m_scene.source_file);
-                io::LoadOptions options;
+                io::SceneLoadOptions options;
                 options.memory = m_options.memory;
                 options.render = scene::RenderKind::Viewer;
                 next = io::parse_scene(to_toml(m_scene), m_scene.source_file, source.parent_path(),

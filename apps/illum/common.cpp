@@ -2,12 +2,18 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
+#include <optional>
 #include <vector>
 
 #include "core/error.h"
+#include "core/text.h"
 #include "io/scene_import.h"
 #include "io/scene_toml.h"
 #include "scene/limits.h"
@@ -55,7 +61,44 @@ scene::IlluminationModel parse_model(const std::string& value) {
     throw UsageError(fmt::format("--model: unknown model \"{}\"", s));
 }
 
+/// The value as a finite number, if the whole of it is one.
+std::optional<double> finite_value(const std::string& value) {
+    const char* begin = value.c_str();
+    char* end = nullptr;
+    errno = 0;
+    double x = std::strtod(begin, &end);
+    if (value.empty() || end != begin + value.size() || errno == ERANGE || !std::isfinite(x)) {
+        return std::nullopt;
+    }
+    return x;
+}
+
 }  // namespace
+
+CLI::Validator non_negative_number() {
+    return CLI::Validator(
+        [](std::string& value) -> std::string {
+            auto x = finite_value(value);
+            if (x && *x >= 0.0) return {};
+            return fmt::format("\"{}\" is not a number >= 0", value);
+        },
+        "NONNEGATIVE");
+}
+
+CLI::Validator finite_number() {
+    return CLI::Validator(
+        [](std::string& value) -> std::string {
+            if (finite_value(value)) return {};
+            return fmt::format("\"{}\" is not a finite number", value);
+        },
+        "FINITE");
+}
+
+CLI::Validator file_name() {
+    return CLI::Validator(
+        [](std::string& value) -> std::string { return value.empty() ? "empty file name" : ""; },
+        "");
+}
 
 void add_override_options(CLI::App& cmd, SceneOverrides& o) {
     // CLI11 checks each value and names the flag in its message.
@@ -81,9 +124,15 @@ void add_override_options(CLI::App& cmd, SceneOverrides& o) {
         ->capture_default_str()
         ->group("Rendering");
     cmd.add_option("--threads", o.threads, "Worker threads; 0 = all cores")
-        ->check(CLI::NonNegativeNumber)
+        ->check(non_negative_number())
         ->capture_default_str()
         ->group("Rendering");
+    cmd.add_option("--confine", o.confine,
+                   "Refuse any file the scene or model names (meshes, textures, mtllib, glTF "
+                   "buffers) that resolves, symlinks followed, outside DIR")
+        ->type_name("DIR")
+        ->check(CLI::ExistingDirectory)
+        ->group("Input");
     cmd.add_option_function<std::string>(
            "--memory-limit",
            [&o](const std::string& value) { o.memory_limit = scene::parse_memory_size(value); },
@@ -111,7 +160,8 @@ scene::Scene load_scene_with_overrides(const std::filesystem::path& path,
     }
     if (lower(path.extension().string()) == ".toml") {
         std::vector<Diagnostic> warnings;
-        io::LoadOptions options;
+        io::SceneLoadOptions options;
+        options.confine = o.confine;
         options.memory = budget;
         options.render = kind;
         options.aa = o.aa;
@@ -119,7 +169,8 @@ scene::Scene load_scene_with_overrides(const std::filesystem::path& path,
         options.height = o.height;
         scene = while_building("loading " + path.string(),
                                [&] { return io::load_scene(path, &warnings, options); });
-        for (const Diagnostic& w : warnings) fmt::print(stderr, "{}\n", w.to_string());
+        // At most max_listed_diagnostics of them, then "… and N more warnings".
+        if (!warnings.empty()) fmt::print(stderr, "{}\n", format_diagnostics(warnings));
     } else {
         // A model file (OBJ, glTF, PLY, ...) as a whole scene: say what was made up for it, in
         // TOML that can be pasted into a scene file.
@@ -136,10 +187,15 @@ scene::Scene load_scene_with_overrides(const std::filesystem::path& path,
                                     o.width.value_or(640), o.height.value_or(480), o.aa);
             scene::check_memory(estimate, budget, "rendering " + path.string());
         }
-        io::ImportedScene imported =
-            while_building("importing " + path.string(), [&] { return io::import_scene(path); });
-        for (const std::string& w : imported.warnings) {
-            fmt::print(stderr, "{}: warning: {}\n", path.string(), w);
+        io::ImportedScene imported = while_building(
+            "importing " + path.string(), [&] { return io::import_scene(path, o.confine); });
+        size_t listed = std::min(imported.warnings.size(), max_listed_diagnostics);
+        for (size_t i = 0; i < listed; ++i) {
+            fmt::print(stderr, "{}: warning: {}\n", path.string(), imported.warnings[i]);
+        }
+        if (imported.warnings.size() > listed) {
+            fmt::print(stderr, "{}: \u2026 and {} more warnings\n", path.string(),
+                       with_commas(imported.warnings.size() - listed));
         }
         if (imported.degenerate_triangles > 0) {
             fmt::print(stderr, "{}: warning: {} degenerate triangles dropped\n", path.string(),

@@ -46,13 +46,22 @@ struct SceneOverrides {
     int threads = 0;
     /// --memory-limit, in bytes (0: none); unset: the default budget (scene::memory_budget).
     std::optional<uint64_t> memory_limit;
+    /// --confine DIR: files the scene names (and the files those name) must lie inside DIR.
+    std::string confine;
 
     scene::MemoryBudget budget() const { return scene::memory_budget(memory_limit); }
 };
 
-/// Adds --width --height --shading --model --aa --threads --encoding --memory-limit to `cmd`,
-/// with their ranges checked by CLI11 (width, height in [1, scene::max_image_side]; aa in [1,
-/// 16]; threads >= 0; a memory size).
+/// CLI11 checks of a number (before it is converted) whose messages quote the value: ">= 0"
+/// refuses nan too; CLI::NonNegativeNumber took "nan" and printed its bound, DBL_MAX, in full.
+CLI::Validator non_negative_number();
+CLI::Validator finite_number();
+/// Refuses an empty file name (-o "" would otherwise mean the default output).
+CLI::Validator file_name();
+
+/// Adds --width --height --shading --model --aa --threads --encoding --confine --memory-limit
+/// to `cmd`, with their ranges checked by CLI11 (width, height in [1, scene::max_image_side]; aa
+/// in [1, 16]; threads >= 0; --confine an existing folder; a memory size).
 void add_override_options(CLI::App& cmd, SceneOverrides& overrides);
 
 /// Loads the scene (warnings to stderr) and applies the overrides. Throws InputError or

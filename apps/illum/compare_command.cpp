@@ -19,7 +19,9 @@
 #include <vector>
 
 #include "commands.h"
+#include "interrupt.h"
 #include "core/error.h"
+#include "core/text.h"
 #include "image/metrics.h"
 #include "image/sheet.h"
 #include "io/font.h"
@@ -174,7 +176,8 @@ void run_compare(const CompareArgs& args) {
     // with the whole estimate checked (the cells so far, the rest as the largest of them).
     const scene::MemoryBudget budget = o.budget();
     scene::MemoryEstimate held;
-    io::LoadOptions load;
+    io::SceneLoadOptions load;
+    load.confine = args.overrides.confine;
     load.memory = budget;
     load.render = scene::RenderKind::Raster;
     load.aa = o.aa;
@@ -206,7 +209,7 @@ void run_compare(const CompareArgs& args) {
                 uint64_t image = scene::frame_bytes(scene::RenderKind::Whitted,
                                                     cell.scene.image.width,
                                                     cell.scene.image.height, 1);
-                held.add(fmt::format("render {} ({}; {} x {})", cells.size() + 1, one_line,
+                held.add(fmt::format("render {} ({}; {} x {})", cells.size() + 1, cut(one_line),
                                      cell.scene.image.width, cell.scene.image.height),
                          scene::estimate_render(cell.scene, scene::RenderKind::None).total +
                              image * (args.diff ? 3 : 2));
@@ -270,9 +273,18 @@ void run_compare(const CompareArgs& args) {
     const image::Transfer transfer = transfer_of(encoding);
     raster::Rasterizer rasterizer;
     auto render_start = clock::now();
+    // Ctrl-C or SIGTERM stops the renders; the sheet is not written.
+    InterruptGuard interrupt;
+    raster::RasterOptions options = raster_options(o);
+    options.stop = InterruptGuard::flag();
     for (Cell& cell : cells) {
-        cell.image = reencode(rasterizer.render(cell.scene, raster_options(o)),
+        cell.image = reencode(rasterizer.render(cell.scene, options),
                               transfer_of(cell.scene.image.encoding), transfer);
+        if (InterruptGuard::signal_number() != 0) {
+            throw Interrupted(fmt::format("interrupted by {} before the sheet was complete; "
+                                          "nothing written",
+                                          signal_name(InterruptGuard::signal_number())));
+        }
     }
     auto render_end = clock::now();
 
@@ -367,7 +379,8 @@ Command add_compare_command(CLI::App& parent) {
                   "Add a heat map of each render's difference from the first, with a colour bar");
     cmd->add_option("-o,--output", args->output,
                     "Output image: .png (encoded as the scene says) or .pfm (linear float); "
-                    "default <scene name>-compare.png in the current directory");
+                    "default <scene name>-compare.png in the current directory")
+        ->check(file_name());
     cmd->add_option("--font", args->font, "TrueType font for the labels")->capture_default_str();
     cmd->add_option("--title", args->title, "Title of the sheet (default: the file and keys)");
     add_override_options(*cmd, args->overrides);
@@ -375,7 +388,8 @@ Command add_compare_command(CLI::App& parent) {
         "Example: illum compare examples/lecture/phong.toml --vary shading=flat,gouraud,phong "
         "-o sheet.png\n"
         "Flags override the scene file; --vary overrides them. Exit codes: 0 success, 1 bad "
-        "scene file, bad value or I/O error, 2 bad usage.");
+        "scene file, bad value or I/O error, 2 bad usage, 3 interrupted (SIGINT or SIGTERM; "
+        "nothing written).");
     return {cmd, [args] { run_compare(*args); }};
 }
 

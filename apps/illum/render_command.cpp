@@ -2,7 +2,8 @@
 //               [--threads N] [--encoding raw|srgb]`
 //
 // Renders the scene with the rasterizer and writes the image (PNG or PFM by extension)
-// atomically; prints one summary line to stderr.
+// atomically; prints one summary line to stderr. SIGINT or SIGTERM stops a raster or Whitted
+// render within a tile and writes nothing (exit 3; the path tracer keeps its whole samples).
 #include <fmt/format.h>
 
 #include <chrono>
@@ -12,6 +13,7 @@
 #include <string>
 
 #include "commands.h"
+#include "interrupt.h"
 #include "io/image_io.h"
 #include "path_render.h"
 #include "raster/rasterizer.h"
@@ -38,6 +40,8 @@ size_t triangle_count(const scene::Scene& scene) {
 void run_render(const RenderArgs& args) {
     using clock = std::chrono::steady_clock;
     auto start = clock::now();
+    if (!args.path.resume.empty() && args.renderer != "path")
+        throw UsageError("--resume continues a path tracer's render state: add --renderer path");
     const scene::RenderKind kind = args.renderer == "path"      ? scene::RenderKind::Path
                                    : args.renderer == "whitted" ? scene::RenderKind::Whitted
                                                                 : scene::RenderKind::Raster;
@@ -57,13 +61,27 @@ void run_render(const RenderArgs& args) {
     }
     auto render_start = clock::now();
     image::Image img;
+    // Not progressive: an interrupted render has no whole image, so it writes nothing and any
+    // existing file at `out` stays as it was. A signal during the write lets it finish.
+    InterruptGuard interrupt;
+    trace::WhittedStats whitted;
     if (args.renderer == "whitted") {
-        img = while_building("Whitted ray tracing (the Embree scene, the image)", [&] {
-            return trace::render_whitted(scene, {args.overrides.threads, args.overrides.aa});
-        });
+        trace::WhittedOptions options;
+        options.threads = args.overrides.threads;
+        options.aa = args.overrides.aa;
+        options.stop = InterruptGuard::flag();
+        img = while_building("Whitted ray tracing (the Embree scene, the image)",
+                             [&] { return trace::render_whitted(scene, options, &whitted); });
     } else {
+        raster::RasterOptions options = raster_options(args.overrides);
+        options.stop = InterruptGuard::flag();
         img = while_building("rasterizing (vertex arrays, frame buffers)",
-                             [&] { return raster::render(scene, raster_options(args.overrides)); });
+                             [&] { return raster::render(scene, options); });
+    }
+    if (InterruptGuard::signal_number() != 0) {
+        throw Interrupted(fmt::format("interrupted by {} before the image was complete; nothing "
+                                      "written",
+                                      signal_name(InterruptGuard::signal_number())));
     }
     auto render_end = clock::now();
     // Atomic: a failure here leaves any existing file at `out` untouched.
@@ -73,7 +91,7 @@ void run_render(const RenderArgs& args) {
     auto seconds = [](auto d) { return std::chrono::duration<double>(d).count(); };
     fmt::print(stderr,
                "illum: wrote {} ({}x{}, {} triangles, {}, {} model, aa {}, {}) in "
-               "{:.3f} s (render {:.3f} s)\n",
+               "{:.3f} s (render {:.3f} s){}\n",
                out.string(), img.width, img.height, triangle_count(scene),
                args.renderer == "raster"
                    ? scene::to_string(scene.render.shading) + " shading"
@@ -81,7 +99,13 @@ void run_render(const RenderArgs& args) {
                                  scene.render.max_depth),
                scene::to_string(scene.render.model),
                args.overrides.aa, scene::to_string(scene.image.encoding), seconds(end - start),
-               seconds(render_end - render_start));
+               seconds(render_end - render_start),
+               // The pixels where the budget cut branches of non-negligible weight may show it.
+               whitted.pruned_by_budget == 0
+                   ? ""
+                   : fmt::format("; {} branches pruned by the ray budget ({} reflected and "
+                                 "refracted rays per camera sample)",
+                                 whitted.pruned_by_budget, trace::WhittedLimits{}.ray_budget));
 }
 
 }  // namespace
@@ -92,7 +116,8 @@ Command add_render_command(CLI::App& parent) {
     cmd->add_option("scene", args->scene_file, "Scene file (TOML)")->required();
     cmd->add_option("-o,--output", args->output,
                     "Output image: .png (8-bit, encoded as --encoding says) or .pfm (float); "
-                    "default <scene name>.png in the current directory");
+                    "default <scene name>.png in the current directory")
+        ->check(file_name());
     add_override_options(*cmd, args->overrides);
     cmd->add_option("--renderer", args->renderer,
                     "raster (the rasterizer, default) or whitted (the Whitted ray tracer: "
@@ -101,11 +126,14 @@ Command add_render_command(CLI::App& parent) {
         ->check(CLI::IsMember({"raster", "whitted", "path"}));
     add_path_options(*cmd, args->path);
     cmd->footer(
-        "Flags override the scene file. The image is written to a temporary file and renamed, "
-        "so a failed render never leaves a broken or clobbered output. Missing parent folders "
-        "of -o are created.\n"
+        "Flags override the scene file. The image is written to a temporary file, fsynced and "
+        "renamed, so a failed render never leaves a broken or clobbered output. Missing parent "
+        "folders of -o are created; a symbolic link is written through (its target is "
+        "replaced); a FIFO or device (/dev/stdout, /dev/null) is written into.\n"
         "Exit codes: 0 success, 1 bad scene file or I/O error, 2 bad usage, 3 interrupted "
-        "(SIGINT or SIGTERM; the whole samples done so far were written).");
+        "(SIGINT or SIGTERM; the path tracer writes the whole samples done so far, with its "
+        "render state OUT.illum-state for --resume; the rasterizer and the Whitted tracer "
+        "write nothing).");
     return {cmd, [args] { run_render(*args); }};
 }
 

@@ -24,8 +24,11 @@
 #include <utility>
 #include <variant>
 
-#include "io/mesh_import.h"
+#include "core/text.h"
+#include "io/import_rules.h"
 #include "io/material_textures.h"
+#include "io/mesh_import.h"
+#include "io/nesting_guard.h"
 #include "io/texture_io.h"
 #include "scene/limits.h"
 #include "scene/primitives.h"
@@ -134,11 +137,17 @@ size_t edit_distance(std::string_view a, std::string_view b) {
     return d[a.size()][b.size()];
 }
 
+/// Longest word for which a typo is looked for: names are short, and the distance takes time
+/// and memory in the product of the two lengths (a 10 MB key would need gigabytes).
+constexpr size_t max_typo_length = 64;
+
 /// The candidate closest to `word`, if it is close enough to be a plausible typo.
 std::optional<std::string_view> closest_name(std::string_view word, Names candidates) {
     std::optional<std::string_view> best;
     size_t best_distance = 0;
+    if (word.size() > max_typo_length) return best;
     for (std::string_view c : candidates) {
+        if (c.size() > max_typo_length) continue;
         size_t dist = edit_distance(word, c);
         if (!best || dist < best_distance) {
             best = c;
@@ -153,7 +162,7 @@ std::optional<std::string_view> closest_name(std::string_view word, Names candid
 
 std::string did_you_mean(std::string_view word, Names candidates) {
     auto best = closest_name(word, candidates);
-    return best ? fmt::format(" (did you mean \"{}\"?)", *best) : std::string();
+    return best ? fmt::format(" (did you mean \"{}\"?)", cut(*best)) : std::string();
 }
 
 std::string join_names(Names names) {
@@ -200,7 +209,7 @@ std::string key_text(std::string_view key) {
     bool bare = !key.empty() && std::all_of(key.begin(), key.end(), [](char c) {
         return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
     });
-    return bare ? std::string(key) : fmt::format("\"{}\"", key);
+    return bare ? cut(key) : fmt::format("\"{}\"", cut(key));
 }
 
 /// An allowed interval for a number; either end may be open or absent (infinite).
@@ -309,7 +318,7 @@ std::string toml_quoted(std::string_view text) {
 class SceneParser {
 public:
     SceneParser(std::string_view text, std::string source_name, fs::path base_dir,
-                std::vector<KeyOverride> overrides = {}, LoadOptions options = {})
+                std::vector<KeyOverride> overrides = {}, SceneLoadOptions options = {})
         : m_text(text),
           m_file(std::move(source_name)),
           m_base_dir(std::move(base_dir)),
@@ -369,7 +378,7 @@ private:
     std::map<size_t, TextureOrigin> m_texture_origins;  ///< by material index
     Scene* m_scene = nullptr;
     std::vector<KeyOverride> m_overrides;
-    LoadOptions m_options;
+    SceneLoadOptions m_options;
     /// Each override target parsed as its own TOML "file", by that file's internal name: what
     /// messages show instead (the override's origin, and "path = value" as the source line).
     struct OverrideSource {
@@ -393,12 +402,12 @@ private:
             if (auto it = m_override_sources.find(*where.path); it != m_override_sources.end()) {
                 d.loc.file = it->second.origin;
                 d.loc.line = 0;
-                d.source_line = it->second.line;
+                d.set_source_line(it->second.line);
             }
             return d;
         }
         if (d.loc.line >= 1 && static_cast<size_t>(d.loc.line) <= m_lines.size()) {
-            d.source_line = m_lines[static_cast<size_t>(d.loc.line - 1)];
+            d.set_source_line(m_lines[static_cast<size_t>(d.loc.line - 1)]);
         }
         return d;
     }
@@ -423,7 +432,7 @@ private:
             if (std::find(known.begin(), known.end(), k) != known.end()) continue;
             std::string hint = did_you_mean(k, known);
             if (hint.empty()) hint = fmt::format("; expected one of: {}", join_names(known));
-            error(key.source(), fmt::format("unknown key \"{}\" in {}{}", k, prefix, hint));
+            error(key.source(), fmt::format("unknown key \"{}\" in {}{}", cut(k), prefix, hint));
         }
     }
 
@@ -536,7 +545,7 @@ private:
             }
         }
         error(n->source(), fmt::format("{}: unknown value \"{}\"{}; expected one of: {}", path,
-                                       s->get(), did_you_mean(s->get(), valid), join_names(valid)));
+                                       cut(s->get()), did_you_mean(s->get(), valid), join_names(valid)));
         return false;
     }
 
@@ -624,10 +633,14 @@ private:
         text.add("the parsed scene file (toml++)", m_text.size() * scene::toml_bytes_per_byte);
         scene::check_memory(text, m_options.memory, "parsing " + m_file);
         toml::table root;
+        // toml++ builds and frees its tree recursively: a header nested 50,000 deep would
+        // overflow the stack. Refused first (an InputError at the too-deep key).
+        check_toml_nesting(m_text, m_file);
         try {
             root = toml::parse(m_text, m_file);
         } catch (const toml::parse_error& e) {
-            error(e.source(), fmt::format("syntax error: {}", e.description()));
+            // toml++ quotes whole keys in some messages: cut them to a line.
+            error(e.source(), fmt::format("syntax error: {}", cut(e.description(), 2 * max_quoted_chars)));
             return;
         }
         for (size_t i = 0; i < m_overrides.size(); ++i) apply_override(root, m_overrides[i], i);
@@ -640,7 +653,8 @@ private:
             if (hint.empty()) hint = fmt::format("; expected one of: {}", join_names(top_keys));
             error(key.source(),
                   fmt::format("unknown {} \"{}\"{}",
-                              value.is_table() || value.is_array_of_tables() ? "table" : "key", k,
+                              value.is_table() || value.is_array_of_tables() ? "table" : "key",
+                              cut(k),
                               hint));
         }
         if (const toml::table* t = section(root, "camera")) parse_camera(*t, scene.camera);
@@ -704,7 +718,7 @@ private:
             int levels = std::clamp(t["subdivide"].value_or(0), 0, max_subdivide);
             std::string name = t["name"].value_or(std::string());
             std::string what = fmt::format("object[{}]{}", i,
-                                           name.empty() ? "" : fmt::format(" \"{}\"", name));
+                                           name.empty() ? "" : fmt::format(" \"{}\"", cut(name)));
             scene::MeshSize size;
             uint64_t bytes = 0;
             if (shape == "sphere") {
@@ -727,7 +741,7 @@ private:
                 bytes = file_bytes * scene::mesh_file_bytes_per_byte << (2 * levels);
                 size.triangles = file_bytes / scene::mesh_file_bytes_per_triangle << (2 * levels);
                 size.vertices = size.triangles / 2;
-                what += fmt::format(" (mesh file \"{}\", {}", file.filename().string(),
+                what += fmt::format(" (mesh file \"{}\", {}", cut(file.filename().string()),
                                     scene::format_bytes(file_bytes));
             } else {
                 continue;  // an error parse_object reports
@@ -766,7 +780,7 @@ private:
                 int w = std::min(size->first, max_texture_size);
                 int h = std::min(size->second, max_texture_size);
                 estimate.add(fmt::format("texture \"{}\" ({} x {})",
-                                         fs::path(file).filename().string(), w, h),
+                                         cut(fs::path(file).filename().string()), w, h),
                              uint64_t(w) * uint64_t(h) * scene::texture_bytes_per_texel);
             }
         }
@@ -843,6 +857,13 @@ private:
             return nullptr;
         }
         tex.file = resolve_path(file).string();
+        try {
+            rules::check_confined(tex.file, "texture", m_file, m_options.confine);
+        } catch (const IoError& e) {
+            error(file_node->source(), fmt::format("{}: {}", path, e.what()));
+            tex.file.clear();  // never read
+            return nullptr;
+        }
         return file_node;
     }
 
@@ -860,7 +881,7 @@ private:
             } else if (origin->second.from_model) {
                 warning(origin->second.where,
                         fmt::format("{}: material \"{}\": {}; drawn without its texture",
-                                    origin->second.path, name, e.what()));
+                                    origin->second.path, cut(name), e.what()));
             } else {
                 error(origin->second.where, fmt::format("{}: {}", origin->second.path, e.what()));
             }
@@ -1254,8 +1275,9 @@ private:
                 for (const auto& m : materials) defined.push_back(m.name);
                 error(t.get("material")->source(),
                       fmt::format("{}: unknown material \"{}\"{}; defined materials: {}",
-                                  path_of(p, "material"), material_name,
-                                  did_you_mean(material_name, defined), join_names(defined)));
+                                  path_of(p, "material"), cut(material_name),
+                                  did_you_mean(material_name, defined),
+                                  cut(join_names(defined), 2 * max_quoted_chars)));
             }
         }
         if (!shape_ok) return obj;
@@ -1291,7 +1313,7 @@ private:
             materials[obj.material].texture.has_file()) {
             warning(t.source(), fmt::format("{}: material \"{}\" has a texture, but this {} has no "
                                             "texture coordinates; it is drawn untextured",
-                                            p, materials[obj.material].name, shape_name));
+                                            p, cut(materials[obj.material].name), shape_name));
         }
         return obj;
     }
@@ -1342,10 +1364,18 @@ private:
             MeshImportOptions options;
             options.merged = uses.merged;
             options.parts = uses.parts;
+            options.confine = m_options.confine;
             try {
+                rules::check_confined(resolved, "mesh file", m_file, m_options.confine);
                 cached = m_imports.emplace(resolved, import_mesh(resolved, options)).first;
             } catch (const IoError& e) {
                 error(file_node.source(), fmt::format("{}: {}", path_of(prefix, "file"), e.what()));
+                return;
+            } catch (const InputError& e) {  // the model file nests too deeply
+                for (const Diagnostic& d : e.diagnostics()) {
+                    error(file_node.source(), fmt::format("{}: {}: {}", path_of(prefix, "file"),
+                                                          d.loc.to_string(), d.message));
+                }
                 return;
             }
             for (const std::string& w : cached->second.warnings) {
@@ -1481,26 +1511,26 @@ std::string check_override_key(std::string_view key) {
 
 scene::Scene parse_scene(std::string_view text, const std::string& source_name,
                          const std::filesystem::path& base_dir, std::vector<Diagnostic>* warnings,
-                         const LoadOptions& options) {
+                         const SceneLoadOptions& options) {
     return SceneParser(text, source_name, base_dir, {}, options).parse(warnings);
 }
 
 scene::Scene parse_scene_with(std::string_view text, const std::string& source_name,
                               const std::filesystem::path& base_dir,
                               const std::vector<KeyOverride>& overrides,
-                              std::vector<Diagnostic>* warnings, const LoadOptions& options) {
+                              std::vector<Diagnostic>* warnings, const SceneLoadOptions& options) {
     return SceneParser(text, source_name, base_dir, overrides, options).parse(warnings);
 }
 
 scene::Scene load_scene(const std::filesystem::path& path, std::vector<Diagnostic>* warnings,
-                        const LoadOptions& options) {
+                        const SceneLoadOptions& options) {
     return parse_scene(read_scene_text(path), path.string(), path.parent_path(), warnings,
                        options);
 }
 
 scene::Scene load_scene_with(const std::filesystem::path& path,
                              const std::vector<KeyOverride>& overrides,
-                             std::vector<Diagnostic>* warnings, const LoadOptions& options) {
+                             std::vector<Diagnostic>* warnings, const SceneLoadOptions& options) {
     return parse_scene_with(read_scene_text(path), path.string(), path.parent_path(), overrides,
                             warnings, options);
 }

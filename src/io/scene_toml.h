@@ -13,10 +13,16 @@
 
 namespace illum::io {
 
-/// What a scene is loaded for, so that loading can refuse, before it builds any mesh or decodes
-/// any texture, a scene whose render would not fit the memory budget (scene/memory.h).
-struct LoadOptions {
-    /// The budget; the default is 75 % of physical memory. Limit 0: no check.
+/// How a scene file is read.
+struct SceneLoadOptions {
+    /// When set, every file that the scene names (`file` of a mesh object, `texture`) and
+    /// every file that those name in turn (MeshImportOptions::confine) must resolve inside
+    /// this folder, symlinks followed; one outside is an error naming the reference, the file
+    /// that made it and the folder. The scene file itself may be anywhere. Empty: anything.
+    std::filesystem::path confine;
+    /// The memory budget (scene/memory.h): loading refuses, before it builds any mesh or decodes
+    /// any texture, a scene whose render would exceed it. The default is 75 % of physical
+    /// memory; limit 0: no check.
     scene::MemoryBudget memory = scene::memory_budget(std::nullopt);
     /// The renderer that will draw the scene: its structures and frame buffers count too.
     /// None: only what loading itself allocates.
@@ -35,14 +41,14 @@ struct LoadOptions {
 /// scene::MemoryLimitError when the estimate of the render exceeds options.memory.
 scene::Scene load_scene(const std::filesystem::path& path,
                         std::vector<Diagnostic>* warnings = nullptr,
-                        const LoadOptions& options = {});
+                        const SceneLoadOptions& options = {});
 
 /// The same from text in memory; `source_name` is used in messages, `base_dir` to resolve
 /// mesh paths.
 scene::Scene parse_scene(std::string_view text, const std::string& source_name,
                          const std::filesystem::path& base_dir,
                          std::vector<Diagnostic>* warnings = nullptr,
-                         const LoadOptions& options = {});
+                         const SceneLoadOptions& options = {});
 
 /// One `key = value` set on a scene file's TOML before the file is read (`illum compare
 /// --vary`), so that the value goes through the same checks as one written in the file.
@@ -74,13 +80,13 @@ scene::Scene parse_scene_with(std::string_view text, const std::string& source_n
                               const std::filesystem::path& base_dir,
                               const std::vector<KeyOverride>& overrides,
                               std::vector<Diagnostic>* warnings = nullptr,
-                              const LoadOptions& options = {});
+                              const SceneLoadOptions& options = {});
 
 /// load_scene with overrides, as parse_scene_with.
 scene::Scene load_scene_with(const std::filesystem::path& path,
                              const std::vector<KeyOverride>& overrides,
                              std::vector<Diagnostic>* warnings = nullptr,
-                             const LoadOptions& options = {});
+                             const SceneLoadOptions& options = {});
 
 /// The text of a scene file, with the checks load_scene makes (regular file, size cap). Throws
 /// IoError naming the path and the reason.

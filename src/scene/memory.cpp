@@ -8,6 +8,7 @@
 #include <charconv>
 #include <cmath>
 
+#include "core/text.h"
 #include "scene/scene.h"
 
 namespace illum::scene {
@@ -124,14 +125,14 @@ MemoryEstimate estimate_render(const Scene& scene, RenderKind kind, int aa) {
             spheres.triangles = add(spheres.triangles, size.triangles);
         }
         estimate.add(fmt::format("object[{}]{} ({} triangles)", i,
-                                 o.name.empty() ? "" : fmt::format(" \"{}\"", o.name),
+                                 o.name.empty() ? "" : fmt::format(" \"{}\"", cut(o.name)),
                                  size.triangles),
                      mesh_bytes(size));
     }
     for (const Texture& t : scene.textures) {
         uint64_t texels = 0;
         for (const TextureLevel& level : t.levels) texels = add(texels, level.texels.size());
-        estimate.add(fmt::format("texture \"{}\" ({} x {})", t.name, t.width(), t.height()),
+        estimate.add(fmt::format("texture \"{}\" ({} x {})", cut(t.name), t.width(), t.height()),
                      mul(texels, sizeof(Color)));
     }
     add_render_items(estimate, kind, all, spheres, scene.objects.size(), scene.image.width,

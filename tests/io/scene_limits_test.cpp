@@ -27,8 +27,8 @@ fs::path scratch(const std::string& name) {
     return p;
 }
 
-LoadOptions limited(uint64_t bytes) {
-    LoadOptions o;
+SceneLoadOptions limited(uint64_t bytes) {
+    SceneLoadOptions o;
     o.memory = scene::MemoryBudget{bytes, "--memory-limit"};
     return o;
 }
@@ -42,7 +42,7 @@ std::string spheres(int count, int divisions) {
     return text;
 }
 
-std::string refusal(const std::string& text, const LoadOptions& options) {
+std::string refusal(const std::string& text, const SceneLoadOptions& options) {
     try {
         parse_scene(text, "test.toml", ".", nullptr, options);
     } catch (const scene::MemoryLimitError& e) {
@@ -80,7 +80,7 @@ TEST(SceneLimits, SubdivisionCountsFourfoldPerLevel) {
 }
 
 TEST(SceneLimits, RenderBuffersCountWhenTheRendererIsKnown) {
-    LoadOptions o = limited(uint64_t{256} << 20);
+    SceneLoadOptions o = limited(uint64_t{256} << 20);
     EXPECT_NO_THROW(parse_scene("[image]\nwidth = 4000\nheight = 4000\n", "t.toml", ".", nullptr, o));
     o.render = scene::RenderKind::Path;  // 16 M pixels x 84 bytes = 1.3 GB of film
     std::string m = refusal("[image]\nwidth = 4000\nheight = 4000\n", o);
@@ -99,7 +99,7 @@ TEST(SceneLimits, SeventyGigabyteFileIsRefusedWithoutAllocating) {
         GTEST_SKIP() << "this machine's default budget would accept 70 GB";
     }
     std::string text = spheres(40, 4096);
-    std::string m = refusal(text, LoadOptions{});
+    std::string m = refusal(text, SceneLoadOptions{});
     EXPECT_NE(m.find("needs ~"), std::string::npos) << m;
     EXPECT_NE(m.find("(the default, 75 % of physical memory; --memory-limit)"), std::string::npos)
         << m;
