@@ -10,7 +10,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/error.h"
 #include "raster/rasterizer.h"
+#include "scene/memory.h"
 #include "scene/scene.h"
 
 namespace illum::cli {
@@ -42,8 +44,12 @@ struct SceneOverrides {
     std::optional<std::string> encoding;  ///< raw | srgb
     int aa = 1;
     int threads = 0;
+    /// --memory-limit, in bytes (0: none); unset: the default budget (scene::memory_budget).
+    std::optional<uint64_t> memory_limit;
     /// --confine DIR: files the scene names (and the files those name) must lie inside DIR.
     std::string confine;
+
+    scene::MemoryBudget budget() const { return scene::memory_budget(memory_limit); }
 };
 
 /// CLI11 checks of a number (before it is converted) whose messages quote the value: ">= 0"
@@ -53,15 +59,31 @@ CLI::Validator finite_number();
 /// Refuses an empty file name (-o "" would otherwise mean the default output).
 CLI::Validator file_name();
 
-/// Adds --width --height --shading --model --aa --threads --encoding --confine to `cmd`, with
-/// their ranges checked by CLI11 (width, height >= 1; aa in [1, 16]; threads >= 0; --confine
-/// an existing folder).
+/// Adds --width --height --shading --model --aa --threads --encoding --confine --memory-limit
+/// to `cmd`, with their ranges checked by CLI11 (width, height in [1, scene::max_image_side]; aa
+/// in [1, 16]; threads >= 0; --confine an existing folder; a memory size).
 void add_override_options(CLI::App& cmd, SceneOverrides& overrides);
 
 /// Loads the scene (warnings to stderr) and applies the overrides. Throws InputError or
-/// IoError from the loader, UsageError when the image would be too large to render.
+/// IoError from the loader, UsageError when the image would be too large to render, and
+/// scene::MemoryLimitError, before the scene's meshes and textures are built, when rendering it
+/// with `kind` would exceed the memory budget.
 scene::Scene load_scene_with_overrides(const std::filesystem::path& path,
-                                       const SceneOverrides& overrides);
+                                       const SceneOverrides& overrides,
+                                       scene::RenderKind kind = scene::RenderKind::Raster);
+
+/// Runs `f`, turning a std::bad_alloc into illum::OutOfMemory("out of memory while WHAT"), so that the
+/// user learns which stage ran out (main() prints it, exit code 1).
+template <class F>
+auto while_building(const std::string& what, F&& f) -> decltype(f()) {
+    try {
+        return f();
+    } catch (const std::bad_alloc&) {
+        throw OutOfMemory("out of memory while " + what +
+                          "; lower the resolution or the scene's detail, or set --memory-limit "
+                          "so that such a render is refused before it starts");
+    }
+}
 
 raster::RasterOptions raster_options(const SceneOverrides& overrides);
 

@@ -42,7 +42,10 @@ void run_render(const RenderArgs& args) {
     auto start = clock::now();
     if (!args.path.resume.empty() && args.renderer != "path")
         throw UsageError("--resume continues a path tracer's render state: add --renderer path");
-    scene::Scene scene = load_scene_with_overrides(args.scene_file, args.overrides);
+    const scene::RenderKind kind = args.renderer == "path"      ? scene::RenderKind::Path
+                                   : args.renderer == "whitted" ? scene::RenderKind::Whitted
+                                                                : scene::RenderKind::Raster;
+    scene::Scene scene = load_scene_with_overrides(args.scene_file, args.overrides, kind);
     std::filesystem::path out =
         args.output.empty()
             ? std::filesystem::path(args.scene_file).stem().concat(".png")
@@ -51,7 +54,9 @@ void run_render(const RenderArgs& args) {
 
     if (args.renderer == "path") {
         // Progressive: writes checkpoints and the final image itself (path_render.cpp).
-        run_path_render(scene, out, args.path, args.overrides.threads);
+        while_building("path tracing (the Embree scene, the film)", [&] {
+            run_path_render(scene, out, args.path, args.overrides.threads);
+        });
         return;
     }
     auto render_start = clock::now();
@@ -65,11 +70,13 @@ void run_render(const RenderArgs& args) {
         options.threads = args.overrides.threads;
         options.aa = args.overrides.aa;
         options.stop = InterruptGuard::flag();
-        img = trace::render_whitted(scene, options, &whitted);
+        img = while_building("Whitted ray tracing (the Embree scene, the image)",
+                             [&] { return trace::render_whitted(scene, options, &whitted); });
     } else {
         raster::RasterOptions options = raster_options(args.overrides);
         options.stop = InterruptGuard::flag();
-        img = raster::render(scene, options);
+        img = while_building("rasterizing (vertex arrays, frame buffers)",
+                             [&] { return raster::render(scene, options); });
     }
     if (InterruptGuard::signal_number() != 0) {
         throw Interrupted(fmt::format("interrupted by {} before the image was complete; nothing "

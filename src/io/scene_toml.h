@@ -2,11 +2,13 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "core/error.h"
+#include "scene/memory.h"
 #include "scene/scene.h"
 
 namespace illum::io {
@@ -18,12 +20,25 @@ struct SceneLoadOptions {
     /// this folder, symlinks followed; one outside is an error naming the reference, the file
     /// that made it and the folder. The scene file itself may be anywhere. Empty: anything.
     std::filesystem::path confine;
+    /// The memory budget (scene/memory.h): loading refuses, before it builds any mesh or decodes
+    /// any texture, a scene whose render would exceed it. The default is 75 % of physical
+    /// memory; limit 0: no check.
+    scene::MemoryBudget memory = scene::memory_budget(std::nullopt);
+    /// The renderer that will draw the scene: its structures and frame buffers count too.
+    /// None: only what loading itself allocates.
+    scene::RenderKind render = scene::RenderKind::None;
+    int aa = 1;
+    /// The image size the render will use, when a flag overrides the file's.
+    std::optional<int> width, height;
 };
 
 /// Reads and validates a scene file. Mesh paths are relative to the file's folder.
 /// Throws InputError listing every error found (file:line:column, the key, the source line),
 /// or IoError when the file itself cannot be read. Warnings, if any, are appended to
 /// `warnings` when it is given.
+/// The file must be a regular file of at most scene::max_scene_file_bytes (IoError otherwise:
+/// a FIFO, a device such as /dev/zero or a folder is refused before anything is read). Throws
+/// scene::MemoryLimitError when the estimate of the render exceeds options.memory.
 scene::Scene load_scene(const std::filesystem::path& path,
                         std::vector<Diagnostic>* warnings = nullptr,
                         const SceneLoadOptions& options = {});
@@ -72,5 +87,9 @@ scene::Scene load_scene_with(const std::filesystem::path& path,
                              const std::vector<KeyOverride>& overrides,
                              std::vector<Diagnostic>* warnings = nullptr,
                              const SceneLoadOptions& options = {});
+
+/// The text of a scene file, with the checks load_scene makes (regular file, size cap). Throws
+/// IoError naming the path and the reason.
+std::string read_scene_text(const std::filesystem::path& path);
 
 }  // namespace illum::io
