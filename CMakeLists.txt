@@ -13,6 +13,10 @@ option(ILLUM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(ILLUM_BUILD_TESTS "Build the tests" ON)
 option(ILLUM_BUILD_BENCH "Build the benchmarks" ON)
 option(ILLUM_BUILD_VIEWER "Build illum-view, the OpenGL viewer (GLFW, libepoxy, Dear ImGui)" ON)
+# Only the io libraries and the libFuzzer fuzzers in fuzz/ (clang; ASan + UBSan): docs/fuzzing.md.
+option(ILLUM_FUZZ "Build the libFuzzer fuzzers of the file readers instead of the project" OFF)
+# ThreadSanitizer; only the libraries and tests that run threads are built (docs/fuzzing.md).
+option(ILLUM_TSAN "Build the multi-threaded tests with ThreadSanitizer instead of the project" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(IllumWarnings)
@@ -33,8 +37,17 @@ add_subdirectory(src/scene)
 add_subdirectory(src/shading)
 add_subdirectory(src/image)
 add_subdirectory(src/io)
+if(ILLUM_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
 add_subdirectory(src/raster)
 add_subdirectory(src/trace)
+if(ILLUM_TSAN)
+  enable_testing()
+  add_subdirectory(tests)
+  return()
+endif()
 add_subdirectory(apps/illum)
 if(ILLUM_BUILD_VIEWER)
   add_subdirectory(apps/illum-view)  # finds glfw3, epoxy and imgui itself

@@ -18,7 +18,13 @@ endfunction()
 
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/test-output)
 
-foreach(dir support core scene shading image io raster trace conformance apps viewer)
+set(test_dirs support core scene shading image io raster trace conformance apps viewer)
+if(ILLUM_TSAN)
+  # Only the tests that run threads: oneTBB's parallel loops (rasterizer, Whitted, path tracer)
+  # and the viewer's render jobs (std::thread).
+  set(test_dirs raster trace viewer)
+endif()
+foreach(dir ${test_dirs})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

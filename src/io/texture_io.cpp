@@ -65,16 +65,20 @@ const std::array<float, 256>& linear8_table() {
     return table;
 }
 
-// Copies `rgb` (3 values per texel, top row first) into texels bottom row first, each value
-// mapped by `decode`.
+// Copies `pixels` (`channels` values per texel: grey, grey + alpha, RGB or RGBA; top row first)
+// into RGB texels bottom row first, each value mapped by `decode`.
 template <typename T, typename Decode>
-std::vector<Color> flip_rows(const T* rgb, int width, int height, Decode decode) {
+std::vector<Color> flip_rows(const T* pixels, int width, int height, Decode decode,
+                             int channels = 3) {
     std::vector<Color> texels(static_cast<size_t>(width) * static_cast<size_t>(height));
+    const size_t c = static_cast<size_t>(channels);
+    const size_t g = channels >= 3 ? 1 : 0;  // the offset of green and blue: 0 for grey
     for (int j = 0; j < height; ++j) {
-        const T* row = rgb + static_cast<size_t>(height - 1 - j) * static_cast<size_t>(width) * 3;
+        const T* row = pixels + static_cast<size_t>(height - 1 - j) * static_cast<size_t>(width) * c;
         Color* out = texels.data() + static_cast<size_t>(j) * static_cast<size_t>(width);
-        for (int i = 0; i < width; ++i) {
-            out[i] = Color(decode(row[3 * i]), decode(row[3 * i + 1]), decode(row[3 * i + 2]));
+        for (size_t i = 0; i < static_cast<size_t>(width); ++i) {
+            const T* p = row + c * i;
+            out[i] = Color(decode(p[0]), decode(p[g]), decode(p[2 * g]));
         }
     }
     return texels;
@@ -141,21 +145,27 @@ scene::Texture decode(std::span<const uint8_t> encoded, std::string name, scene:
         check_size(width, height);
         texels = flip_rows(data.get(), width, height, [](float v) { return v; });
     } else if (stbi_is_16_bit_from_memory(bytes, length) != 0) {
+        // The file's own channels, expanded to RGB here: stb_image 2.27 converts a 16-bit PNM's
+        // channels with its 8-bit routine, returning half the buffer (found by fuzz_texture).
         std::unique_ptr<stbi_us, StbiFree> data(
-            stbi_load_16_from_memory(bytes, length, &width, &height, &channels, 3));
+            stbi_load_16_from_memory(bytes, length, &width, &height, &channels, 0));
         if (!data)
             fail("corrupt or unsupported image (stb_image: " + stb_reason() + ")");
         check_size(width, height);
+        if (channels < 1 || channels > 4)
+            fail(fmt::format("unsupported number of channels: {}", channels));
         if (cs == scene::ColorSpace::Srgb) {
             // A table is cheaper than a pow per value once an image has more than ~20k texels.
             std::vector<float> table(65536);
             for (size_t i = 0; i < table.size(); ++i) {
                 table[i] = srgb_to_linear(static_cast<float>(i) / 65535.0f);
             }
-            texels = flip_rows(data.get(), width, height, [&](stbi_us v) { return table[v]; });
+            texels = flip_rows(data.get(), width, height, [&](stbi_us v) { return table[v]; },
+                               channels);
         } else {
-            texels = flip_rows(data.get(), width, height,
-                               [](stbi_us v) { return static_cast<float>(v) / 65535.0f; });
+            texels = flip_rows(
+                data.get(), width, height,
+                [](stbi_us v) { return static_cast<float>(v) / 65535.0f; }, channels);
         }
     } else {
         std::unique_ptr<stbi_uc, StbiFree> data(

@@ -141,6 +141,32 @@ TEST_F(TextureIo, SixteenBitPngKeepsItsPrecision) {
     expect_color_near(rgb.levels[0].at(0, 0), Color(1, 0, 0.5000076f), 1e-7f, "rgb16");
 }
 
+TEST_F(TextureIo, SixteenBitGreyPgmAndGreyAlphaPng) {
+    // stb_image 2.27 converts a 16-bit PNM to 3 channels with its 8-bit routine (half the
+    // buffer: a heap overflow, found by fuzz_texture); illum expands the channels itself.
+    // 16-bit binary PGM, big-endian, 3x1: 65535, 32768, 0.
+    Texture pgm = load_texture(write("deep.pgm", concat("P5\n3 1\n65535\n",
+                                                        {0xff, 0xff, 0x80, 0x00, 0x00, 0x00})),
+                               ColorSpace::Linear);
+    EXPECT_EQ(pgm.levels[0].at(0, 0), Color(1));
+    expect_color_near(pgm.levels[0].at(1, 0), Color(0.5000076f), 1e-7f, "pgm16 32768");
+    EXPECT_EQ(pgm.levels[0].at(2, 0), Color(0));
+    // 16-bit grey + alpha and RGBA PNGs: alpha dropped.
+    Texture ga = load_texture(write("ga16.png", make_png(1, 1, 16, 4, {0x80, 0x00, 0x12, 0x34})),
+                              ColorSpace::Linear);
+    expect_color_near(ga.levels[0].at(0, 0), Color(0.5000076f), 1e-7f, "ga16");
+    Texture rgba = load_texture(
+        write("rgba16.png",
+              make_png(1, 1, 16, 6, {0x00, 0x00, 0xff, 0xff, 0x80, 0x00, 0x12, 0x34})),
+        ColorSpace::Linear);
+    expect_color_near(rgba.levels[0].at(0, 0), Color(0, 1, 0.5000076f), 1e-7f, "rgba16");
+    // The fuzzer's input (3x2, 12 of the 12 bytes): decodes without reading past the buffer.
+    Texture found = load_texture(fs::path(ILLUM_SOURCE_DIR) /
+                                     "tests/data/fuzz-regressions/texture-pgm16-grey.pgm",
+                                 ColorSpace::Srgb);
+    EXPECT_EQ(found.levels[0].width, 3);
+}
+
 TEST_F(TextureIo, PpmPgmAndTga) {
     // Binary PPM, top row first: red; green.
     Texture ppm = load_texture(write("a.ppm", concat("P6\n1 2\n255\n", {255, 0, 0, 0, 255, 0})),

@@ -1,6 +1,12 @@
+# The viewer's render jobs (a worker thread per offline render); no OpenGL, so built without
+# the viewer too, and in the ThreadSanitizer build (ILLUM_TSAN).
+illum_test(view_jobs_test SOURCES view_jobs_test.cpp ${PROJECT_SOURCE_DIR}/apps/illum-view/view_jobs.cpp
+  LIBS illum_raster illum_trace LABEL unit)
+target_include_directories(view_jobs_test PRIVATE ${PROJECT_SOURCE_DIR}/apps/illum-view)
+
 # illum-view against illum's software rasterizer (issue 5, items 2 and 5). Built only with the
 # viewer (ILLUM_BUILD_VIEWER).
-if(NOT TARGET illum_viewer_gl)
+if(NOT TARGET illum_viewer_gl OR ILLUM_TSAN)
   return()
 endif()
 

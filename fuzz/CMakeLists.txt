@@ -1,0 +1,8 @@
+# libFuzzer fuzzers of illum's file readers (docs/fuzzing.md). Built with ILLUM_FUZZ=ON (clang):
+# every illum library is then compiled with -fsanitize=fuzzer-no-link,address,undefined
+# (cmake/IllumWarnings.cmake) and only the io libraries are built.
+foreach(target fuzz_scene_toml fuzz_obj fuzz_ply fuzz_texture fuzz_assimp)
+  add_executable(${target} ${target}.cpp)
+  target_link_libraries(${target} PRIVATE illum_io illum_options)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+endforeach()

@@ -1,0 +1,49 @@
+// illum-view's RenderJobs: a render on a worker thread while the UI thread polls, cancels and
+// restarts it. Run by the ThreadSanitizer build too (ILLUM_TSAN: tests/CMakeLists.txt), which
+// is what finds a data race between the two threads.
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "trace/path_test_util.h"
+#include "view_jobs.h"
+
+namespace illum::view {
+namespace {
+
+/// Polls until the job ends (no timed assertion: the test only waits).
+RenderJobs::Snapshot wait_for_result(RenderJobs& jobs) {
+    while (jobs.running()) std::this_thread::yield();
+    std::optional<RenderJobs::Snapshot> s = jobs.poll(0);
+    EXPECT_TRUE(s.has_value()) << jobs.status();
+    return s ? *s : RenderJobs::Snapshot{};
+}
+
+TEST(RenderJobs, EachRendererPublishesAnImage) {
+    scene::Scene s = test::floor_and_area_light(8, 6);
+    for (OfflineRenderer r :
+         {OfflineRenderer::Rasterizer, OfflineRenderer::Whitted, OfflineRenderer::Path}) {
+        RenderJobs jobs;
+        jobs.start(s, r, 2);
+        RenderJobs::Snapshot snap = wait_for_result(jobs);
+        EXPECT_EQ(snap.image.width, 8);
+        EXPECT_EQ(snap.image.height, 6);
+        EXPECT_EQ(snap.status.rfind("error", 0), std::string::npos) << snap.status;
+    }
+}
+
+TEST(RenderJobs, ANewRequestCancelsTheRunningPathRender) {
+    scene::Scene s = test::floor_and_area_light(16, 16);
+    RenderJobs jobs;
+    jobs.start(s, OfflineRenderer::Path, 1 << 20);  // would run for hours
+    // Poll from this thread while the worker renders, as the UI does every frame.
+    while (!jobs.poll(0)) std::this_thread::yield();
+    jobs.start(s, OfflineRenderer::Rasterizer);  // stops the path tracer after its pass
+    RenderJobs::Snapshot snap = wait_for_result(jobs);
+    EXPECT_EQ(snap.status.rfind("rasterizer", 0), 0u) << snap.status;
+    jobs.start(s, OfflineRenderer::Path, 1 << 20);
+    jobs.cancel();  // and the destructor joins the stopped worker
+}
+
+}  // namespace
+}  // namespace illum::view
