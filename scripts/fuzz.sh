@@ -33,6 +33,7 @@ cmake --build "$build" --target $(printf 'fuzz_%s ' "${targets[@]}")
 # The same bounds as the long runs: illum's readers must refuse what would need more.
 export ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+export LSAN_OPTIONS="suppressions=$root/fuzz/lsan.supp"
 common=(-rss_limit_mb=2048 -timeout=10 -max_len=65536)
 
 dict() {

@@ -13,6 +13,8 @@ packages=(
   libembree-dev  # Embree 3: ray intersection for src/trace (Whitted, path tracer)
   libopenexr-dev  # OpenEXR 3.1: linear HDR output of the path tracer, the Cycles reference
   glmark2-data  # the Stanford bunny (bunny.obj): examples/bunny/, bench/raster_bench.cpp
+  # the fuzzers (fuzz/, scripts/fuzz.sh): clang 14 with libFuzzer and the sanitizer runtimes
+  clang libclang-rt-14-dev
   # illum-view: window and context (GLFW), GL loading (libepoxy), UI (Dear ImGui: the library,
   # and its GLFW / OpenGL 3 backends as sources), Mesa's EGL (surfaceless, no display) and
   # llvmpipe, and Xvfb for the headless screenshot tests (tests/viewer/)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs, builds and runs every test: the Release build (unit tests, and the OpenGL
 # conformance tests against Mesa), then the same suite built with AddressSanitizer and
-# UndefinedBehaviorSanitizer.
+# UndefinedBehaviorSanitizer, then the fuzzers (a short run of each) and the multi-threaded
+# tests built with ThreadSanitizer (docs/fuzzing.md).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 jobs="$(nproc)"
@@ -16,3 +17,12 @@ bash "$root/scripts/build.sh" "$root/build-sanitize" -DCMAKE_BUILD_TYPE=RelWithD
   -DILLUM_SANITIZE=ON -DILLUM_BUILD_BENCH=OFF
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 ctest --test-dir "$root/build-sanitize" --output-on-failure -j "$jobs"
+
+echo "== Fuzzers (libFuzzer, clang, ASan + UBSan): the checked-in corpus and a short run of each"
+bash "$root/scripts/fuzz.sh"
+
+echo "== ThreadSanitizer build of the multi-threaded tests"
+bash "$root/scripts/build.sh" "$root/build-tsan" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DILLUM_TSAN=ON -DILLUM_BUILD_BENCH=OFF -DILLUM_BUILD_VIEWER=OFF
+export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$root/tests/tsan.supp"
+ctest --test-dir "$root/build-tsan" --output-on-failure -j "$jobs"

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <csignal>
 #include <exception>
 
 #include "raster/rasterizer.h"
@@ -17,15 +18,11 @@ RenderJobs::~RenderJobs() {
     if (m_thread.joinable()) m_thread.join();
 }
 
-void RenderJobs::cancel() {
-    ++m_job;
-    m_stop = 1;
-}
+void RenderJobs::cancel() { ++m_job; }
 
 void RenderJobs::start(const scene::Scene& scene, OfflineRenderer renderer, int path_spp) {
     cancel();
     if (m_thread.joinable()) m_thread.join();  // a path pass or a raster frame: short
-    m_stop = 0;
     uint64_t job = m_job.load();
     m_running = true;
     set_status(job, "rendering...");
@@ -46,8 +43,13 @@ void RenderJobs::start(const scene::Scene& scene, OfflineRenderer renderer, int 
                 trace::TraceScene ts(s);
                 trace::PathOptions o;
                 o.spp = path_spp;
-                o.stop = &m_stop;
+                // The path tracer's stop flag is set here, by this thread, from the atomic job
+                // number: a volatile flag written by the UI thread would be a data race
+                // (found by the ThreadSanitizer build). render_path checks it after on_pass.
+                volatile std::sig_atomic_t stop = 0;
+                o.stop = &stop;
                 o.on_pass = [&](const trace::PathProgress& p, const trace::Film& film) {
+                    if (m_job.load() != job) stop = 1;
                     publish(job, film.image(),
                             fmt::format("path: {}/{} spp, {:.1f} s", p.spp_done, p.spp_target,
                                         p.elapsed));

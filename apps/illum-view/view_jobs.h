@@ -5,7 +5,6 @@
 #pragma once
 
 #include <atomic>
-#include <csignal>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -48,7 +47,6 @@ private:
     std::thread m_thread;
     std::atomic<uint64_t> m_job{0};  ///< the current job's number; older jobs are cancelled
     std::atomic<bool> m_running{false};
-    volatile std::sig_atomic_t m_stop = 0;  ///< the path tracer's stop flag
     std::mutex m_mutex;
     Snapshot m_latest{};
     std::string m_status;

@@ -10,7 +10,10 @@
 #include <Iex.h>
 #include <half.h>
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <string>
@@ -21,6 +24,9 @@
 namespace illum::io {
 
 namespace {
+
+/// The largest EXR image read: 2^28 pixels, as a scene's [image] (3 GiB of float RGB already).
+constexpr int64_t max_exr_pixels = int64_t{1} << 28;
 
 class MemoryOStream final : public Imf::OStream {
 public:
@@ -108,8 +114,17 @@ image::Image decode_exr(const std::vector<unsigned char>& bytes, const std::stri
         MemoryIStream stream(bytes, name);
         Imf::InputFile file(stream);
         const Imath::Box2i dw = file.header().dataWindow();
-        const int w = dw.max.x - dw.min.x + 1;
-        const int h = dw.max.y - dw.min.y + 1;
+        // In 64 bits (the corners are any ints), and refused before anything is allocated: a
+        // 400-byte header could otherwise ask for gigabytes (found by fuzz_texture).
+        const int64_t w64 = int64_t{dw.max.x} - dw.min.x + 1;
+        const int64_t h64 = int64_t{dw.max.y} - dw.min.y + 1;
+        if (w64 < 1 || h64 < 1 || w64 * h64 > max_exr_pixels) {
+            throw IoError(fmt::format("cannot read '{}': the data window is {}x{}; at most {} "
+                                      "(2^28) pixels are allowed",
+                                      name, w64, h64, max_exr_pixels));
+        }
+        const int w = static_cast<int>(w64);
+        const int h = static_cast<int>(h64);
         const size_t n = static_cast<size_t>(w) * static_cast<size_t>(h);
         const Imf::ChannelList& channels = file.header().channels();
         bool grey = channels.findChannel("R") == nullptr && channels.findChannel("Y") != nullptr;

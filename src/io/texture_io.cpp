@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <stb_image.h>
 
+#include <algorithm>
 #include <array>
 #include <cctype>
 #include <cerrno>
@@ -12,6 +13,7 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -119,6 +121,37 @@ void check_pnm_size(std::span<const uint8_t> encoded) {
     }
 }
 
+/// stb_image also reads a short TGA without complaint (the missing pixels are zeros), so an
+/// 18-byte file could claim 16384x16384 and be decoded into gigabytes (found by fuzz_texture).
+/// TGA has no magic number: stb_image takes a file for one when no other format claims it,
+/// which `other_format` approximates by the other formats' signatures.
+void check_tga_size(std::span<const uint8_t> encoded) {
+    auto starts = [&](std::string_view magic) {
+        return encoded.size() >= magic.size() &&
+               std::equal(magic.begin(), magic.end(), encoded.begin(),
+                          [](char m, uint8_t b) { return static_cast<uint8_t>(m) == b; });
+    };
+    bool other_format = starts("\xff\xd8") || starts("\x89PNG") || starts("GIF8") ||
+                        starts("BM") || starts("8BPS") || starts("\x53\x80\xf6\x34") ||
+                        starts("P5") || starts("P6") || starts("#?");
+    if (other_format || encoded.size() < 18) return;
+    auto u16 = [&](size_t at) { return uint64_t{encoded[at]} | uint64_t{encoded[at + 1]} << 8; };
+    const uint64_t type = encoded[2];
+    const uint64_t pixels = u16(12) * u16(14);
+    const uint64_t bytes_per_pixel = (uint64_t{encoded[16]} + 7) / 8;
+    const uint64_t colormap = encoded[1] == 1 ? u16(5) * ((uint64_t{encoded[7]} + 7) / 8) : 0;
+    const uint64_t at = 18 + uint64_t{encoded[0]} + colormap;
+    // Run-length coded (types 9-11): at least one packet (a byte and a pixel) per 128 pixels.
+    uint64_t needed = type >= 9 ? (pixels + 127) / 128 * (1 + bytes_per_pixel)
+                                : pixels * bytes_per_pixel;
+    uint64_t have = at <= encoded.size() ? encoded.size() - at : 0;
+    if (have < needed) {
+        fail(fmt::format("truncated: the {}x{} TGA image needs at least {} bytes of pixel data, "
+                         "the file has {}",
+                         u16(12), u16(14), needed, have));
+    }
+}
+
 scene::Texture decode(std::span<const uint8_t> encoded, std::string name, scene::ColorSpace cs) {
     if (encoded.empty())
         fail("no data (0 bytes)");
@@ -135,6 +168,7 @@ scene::Texture decode(std::span<const uint8_t> encoded, std::string name, scene:
     }
     check_size(width, height);
     check_pnm_size(encoded);
+    check_tga_size(encoded);
 
     std::vector<Color> texels;
     if (stbi_is_hdr_from_memory(bytes, length) != 0) {
@@ -154,6 +188,14 @@ scene::Texture decode(std::span<const uint8_t> encoded, std::string name, scene:
         check_size(width, height);
         if (channels < 1 || channels > 4)
             fail(fmt::format("unsupported number of channels: {}", channels));
+        if (encoded[0] == 'P') {
+            // PNM's 16-bit values are big-endian; stb_image 2.27 returns them as they lie.
+            const size_t count = static_cast<size_t>(width) * static_cast<size_t>(height) *
+                                 static_cast<size_t>(channels);
+            for (stbi_us* v = data.get(); v != data.get() + count; ++v) {
+                *v = static_cast<stbi_us>((*v >> 8) | (*v << 8));
+            }
+        }
         if (cs == scene::ColorSpace::Srgb) {
             // A table is cheaper than a pow per value once an image has more than ~20k texels.
             std::vector<float> table(65536);

@@ -12,3 +12,5 @@ illum_test(io_examples_test SOURCES examples_test.cpp LIBS illum_io illum_raster
 # io::read_obj (illum's own OBJ/MTL reader); also compares triangle counts with assimp's reading
 # of the assimp-testmodels OBJ files.
 illum_test(io_obj_test SOURCES obj_test.cpp LIBS illum_io assimp::assimp LABEL unit)
+# The inputs the fuzzers found (tests/data/fuzz-regressions/, docs/fuzzing.md).
+illum_test(io_fuzz_regressions_test SOURCES fuzz_regressions_test.cpp LIBS illum_io LABEL unit)

@@ -219,5 +219,18 @@ TEST(AssimpTestModels, SampleOfEachFormatLoadsOrGivesAnError) {
     }
 }
 
+// glTF files that fuzz/fuzz_assimp found crashing Debian's assimp 5.2.5 inside its glTF 1.0 and
+// 2.0 importers (ai_assert aborts, NULL dereferences, heap overflows; docs/fuzzing.md). illum
+// cannot fix assimp's code; the fix is to keep assimp's crash out of illum's process (or to
+// check such files before assimp reads them). Disabled until then: it fails today. Run it with
+// --gtest_also_run_disabled_tests.
+TEST(AssimpTestModels, DISABLED_FuzzerFoundGltfFilesLoadOrGiveAnError) {
+    std::vector<fs::path> files =
+        files_in(fs::path(ILLUM_SOURCE_DIR) / "tests/data/fuzz-regressions/assimp-open",
+                 {".gltf", ".glb"}, false);
+    ASSERT_GE(files.size(), 6u);
+    check_all(files);
+}
+
 }  // namespace
 }  // namespace illum::io

@@ -167,6 +167,16 @@ TEST_F(TextureIo, SixteenBitGreyPgmAndGreyAlphaPng) {
     EXPECT_EQ(found.levels[0].width, 3);
 }
 
+TEST_F(TextureIo, TruncatedTgaIsRefusedBeforeDecoding) {
+    // A run-length coded TGA header claiming 4112x4112 followed by one packet: stb_image would
+    // decode it (the missing pixels as zeros) into 200 MB of texels; found by fuzz_texture.
+    Bytes tga = {0, 0, 10, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0x10, 0x10, 0x10, 0x10, 24, 0,
+                 0x83, 1, 2, 3};
+    std::string msg = error_of([&] { load_texture(write("big.tga", tga), ColorSpace::Srgb); });
+    EXPECT_NE(msg.find("truncated: the 4112x4112 TGA image needs at least"), std::string::npos)
+        << msg;
+}
+
 TEST_F(TextureIo, PpmPgmAndTga) {
     // Binary PPM, top row first: red; green.
     Texture ppm = load_texture(write("a.ppm", concat("P6\n1 2\n255\n", {255, 0, 0, 0, 255, 0})),

@@ -2,7 +2,10 @@
 // mapping (image/tonemap.h) and the pixel filters' offset distributions (trace/film.h).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 
@@ -63,6 +66,36 @@ TEST(Exr, ErrorsNameTheFile) {
     }
     EXPECT_THROW(io::read_exr("/nonexistent/x.exr"), IoError);
     EXPECT_THROW(io::write_exr(hdr_image(), "/nonexistent/dir/x.exr"), IoError);
+}
+
+TEST(Exr, AHugeDataWindowIsRefusedBeforeAllocating) {
+    // A valid 2x1 file whose header then claims 32768 x 16385 pixels (more than 2^28), with a
+    // line offset table of that many (zero) entries so that OpenEXR opens it: refused with the
+    // size, instead of allocating 6 GB of float planes for it.
+    std::vector<unsigned char> bytes = io::encode_exr(image::Image(2, 1), io::ExrPixelType::Half);
+    const std::string key("dataWindow\0box2i\0", 17);
+    auto at = std::search(bytes.begin(), bytes.end(), key.begin(), key.end());
+    ASSERT_NE(at, bytes.end());
+    const int32_t window[4] = {0, 0, 32767, 16384};  // xmin, ymin, xmax, ymax (x86: LE)
+    std::memcpy(&*(at + 17 + 4), window, sizeof window);
+    // The one-entry offset table follows the header: the entry points just past itself.
+    size_t table = 0;
+    for (size_t i = 0; i + 8 <= bytes.size(); ++i) {
+        uint64_t v = 0;
+        std::memcpy(&v, bytes.data() + i, 8);
+        if (v == i + 8) {
+            table = i;
+            break;
+        }
+    }
+    ASSERT_GT(table, 0u);
+    bytes.insert(bytes.begin() + static_cast<std::ptrdiff_t>(table + 8), 16384 * 8, 0);
+    try {
+        io::decode_exr(bytes, "huge.exr");
+        FAIL() << "no error";
+    } catch (const IoError& e) {
+        EXPECT_NE(std::string(e.what()).find("32768x16385"), std::string::npos) << e.what();
+    }
 }
 
 TEST(ToneMap, Operators) {

@@ -5,11 +5,19 @@
 
 #include <thread>
 
+#include "scene/normals.h"
 #include "trace/path_test_util.h"
 #include "view_jobs.h"
 
 namespace illum::view {
 namespace {
+
+/// The path tracer's small test scene, with the vertex normals the rasterizer needs.
+scene::Scene small_scene(int width, int height) {
+    scene::Scene s = test::floor_and_area_light(width, height);
+    for (scene::Object& o : s.objects) scene::compute_normals(o.mesh, scene::NormalWeighting::Area);
+    return s;
+}
 
 /// Polls until the job ends (no timed assertion: the test only waits).
 RenderJobs::Snapshot wait_for_result(RenderJobs& jobs) {
@@ -20,7 +28,7 @@ RenderJobs::Snapshot wait_for_result(RenderJobs& jobs) {
 }
 
 TEST(RenderJobs, EachRendererPublishesAnImage) {
-    scene::Scene s = test::floor_and_area_light(8, 6);
+    scene::Scene s = small_scene(8, 6);
     for (OfflineRenderer r :
          {OfflineRenderer::Rasterizer, OfflineRenderer::Whitted, OfflineRenderer::Path}) {
         RenderJobs jobs;
@@ -33,7 +41,7 @@ TEST(RenderJobs, EachRendererPublishesAnImage) {
 }
 
 TEST(RenderJobs, ANewRequestCancelsTheRunningPathRender) {
-    scene::Scene s = test::floor_and_area_light(16, 16);
+    scene::Scene s = small_scene(16, 16);
     RenderJobs jobs;
     jobs.start(s, OfflineRenderer::Path, 1 << 20);  // would run for hours
     // Poll from this thread while the worker renders, as the UI does every frame.
