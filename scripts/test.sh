@@ -24,5 +24,7 @@ bash "$root/scripts/fuzz.sh"
 echo "== ThreadSanitizer build of the multi-threaded tests"
 bash "$root/scripts/build.sh" "$root/build-tsan" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DILLUM_TSAN=ON -DILLUM_BUILD_BENCH=OFF -DILLUM_BUILD_VIEWER=OFF
-export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$root/tests/tsan.supp"
+# history_size=7: the longest history, so that the worker stacks (and their TBB frames) of
+# the suppressed reports can be restored.
+export TSAN_OPTIONS="halt_on_error=1:history_size=7:suppressions=$root/tests/tsan.supp"
 ctest --test-dir "$root/build-tsan" --output-on-failure -j "$jobs"
