@@ -17,7 +17,8 @@ def put(target, data, name):
         return
     d = out / target
     d.mkdir(parents=True, exist_ok=True)
-    (d / (hashlib.sha1(data).hexdigest()[:16] + "-" + re.sub(r"[^A-Za-z0-9._-]", "_", name))).write_bytes(data)
+    safe = re.sub(r"[^A-Za-z0-9._-]", "_", name)
+    (d / (hashlib.sha1(data).hexdigest()[:16] + "-" + safe)).write_bytes(data)
 
 
 def files(*patterns, base=(root / "tests", root / "examples", assimp)):
@@ -36,7 +37,8 @@ def own_file(m):
 
 
 for p in files("*.toml"):
-    put("scene_toml", re.sub(rb'(\b(?:file|texture)\s*=\s*)"([^"]*)"', own_file, p.read_bytes()), p.name)
+    text = re.sub(rb'(\b(?:file|texture)\s*=\s*)"([^"]*)"', own_file, p.read_bytes())
+    put("scene_toml", text, p.name)
 
 # OBJ with its first MTL library appended (fuzz/fuzz_obj.cpp's layout).
 for p in files("*.obj", "*.OBJ"):
@@ -57,7 +59,8 @@ for p in files("*.ply", "*.PLY"):
 for p in files("*.gltf"):
     try:
         doc = json.loads(p.read_bytes())
-        for b in doc.get("buffers", []) if isinstance(doc.get("buffers"), list) else doc.get("buffers", {}).values():
+        buffers = doc.get("buffers", [])
+        for b in buffers if isinstance(buffers, list) else buffers.values():  # glTF 2.0 / 1.0
             uri = b.get("uri", "")
             if uri and not uri.startswith("data:") and (p.parent / uri).is_file():
                 data = (p.parent / uri).read_bytes()
@@ -77,7 +80,8 @@ def png(w, h, color_type, depth, rows):
     def chunk(t, d):
         return struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d))
     raw = b"".join(b"\0" + r for r in rows)
-    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, depth, color_type, 0, 0, 0))
+    ihdr = struct.pack(">IIBBBBB", w, h, depth, color_type, 0, 0, 0)
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr)
             + chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
 
 
@@ -85,16 +89,19 @@ put("texture", png(3, 2, 2, 16, [bytes(range(18)), bytes(range(18, 36))]), "rgb1
 put("texture", png(4, 2, 0, 8, [b"\0\x40\x80\xff", b"\xff\x80\x40\0"]), "grey.png")
 put("texture", b"P6\n3 2\n255\n" + bytes(range(18)), "rgb.ppm")
 put("texture", b"P5\n3 2\n65535\n" + bytes(range(12)), "grey16.pgm")
-put("texture", b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 3\n" + bytes(range(100, 124)), "flat.hdr")
+put("texture", b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 3\n" + bytes(range(100, 124)),
+    "flat.hdr")
 # An RLE HDR scan line (width 8 in [8, 32767] is run-length coded): 4 channels, each one run.
 put("texture", b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 1 +X 8\n\x02\x02\x00\x08"
     + b"\x88\x80\x88\x40\x88\x20\x88\x81", "rle.hdr")
-put("texture", struct.pack("<BBBHHBHHHHBB", 0, 0, 2, 0, 0, 0, 0, 0, 2, 2, 24, 0) + bytes(range(12)), "rgb.tga")
+put("texture", struct.pack("<BBBHHBHHHHBB", 0, 0, 2, 0, 0, 0, 0, 0, 2, 2, 24, 0) + bytes(range(12)),
+    "rgb.tga")
 put("texture", struct.pack("<BBBHHBHHHHBB", 0, 0, 10, 0, 0, 0, 0, 0, 2, 2, 24, 0)
     + b"\x83\x10\x20\x30", "rle.tga")
 bmp_pixels = bytes(range(6)) + b"\0\0" + bytes(range(6, 12)) + b"\0\0"
 put("texture", b"BM" + struct.pack("<IHHI", 54 + len(bmp_pixels), 0, 0, 54)
-    + struct.pack("<IiiHHIIiiII", 40, 2, 2, 1, 24, 0, len(bmp_pixels), 0, 0, 0, 0) + bmp_pixels, "rgb.bmp")
+    + struct.pack("<IiiHHIIiiII", 40, 2, 2, 1, 24, 0, len(bmp_pixels), 0, 0, 0, 0) + bmp_pixels,
+    "rgb.bmp")
 
 
 def exr(w, h, pixel_type, channels=b"BGR"):

@@ -13,8 +13,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     constexpr std::string_view separator = "\n#--mtl--\n";
     size_t split = text.find(separator);
     std::string_view obj = text.substr(0, split);
-    std::string_view mtl =
-        split == std::string_view::npos ? std::string_view{} : text.substr(split + separator.size());
+    std::string_view mtl;
+    if (split != std::string_view::npos) mtl = text.substr(split + separator.size());
     auto path = fuzz::write_file("fuzz.obj", obj);
     fuzz::write_file("fuzz.mtl", mtl);
     io::MeshImportOptions options;

@@ -8,7 +8,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     using namespace illum;
-    bool exr = size >= 4 && data[0] == 0x76 && data[1] == 0x2f && data[2] == 0x31 && data[3] == 0x01;
+    bool exr =
+        size >= 4 && data[0] == 0x76 && data[1] == 0x2f && data[2] == 0x31 && data[3] == 0x01;
     bool pfm = size >= 2 && data[0] == 'P' && (data[1] == 'F' || data[1] == 'f');
     try {
         if (exr || pfm) {

@@ -76,7 +76,8 @@ std::vector<Color> flip_rows(const T* pixels, int width, int height, Decode deco
     const size_t c = static_cast<size_t>(channels);
     const size_t g = channels >= 3 ? 1 : 0;  // the offset of green and blue: 0 for grey
     for (int j = 0; j < height; ++j) {
-        const T* row = pixels + static_cast<size_t>(height - 1 - j) * static_cast<size_t>(width) * c;
+        const T* row =
+            pixels + static_cast<size_t>(height - 1 - j) * static_cast<size_t>(width) * c;
         Color* out = texels.data() + static_cast<size_t>(j) * static_cast<size_t>(width);
         for (size_t i = 0; i < static_cast<size_t>(width); ++i) {
             const T* p = row + c * i;

@@ -1,6 +1,7 @@
 # The viewer's render jobs (a worker thread per offline render); no OpenGL, so built without
 # the viewer too, and in the ThreadSanitizer build (ILLUM_TSAN).
-illum_test(view_jobs_test SOURCES view_jobs_test.cpp ${PROJECT_SOURCE_DIR}/apps/illum-view/view_jobs.cpp
+illum_test(view_jobs_test
+  SOURCES view_jobs_test.cpp ${PROJECT_SOURCE_DIR}/apps/illum-view/view_jobs.cpp
   LIBS illum_raster illum_trace LABEL unit)
 target_include_directories(view_jobs_test PRIVATE ${PROJECT_SOURCE_DIR}/apps/illum-view)
 
