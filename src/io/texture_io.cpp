@@ -153,6 +153,59 @@ void check_tga_size(std::span<const uint8_t> encoded) {
     }
 }
 
+/// stb_image's Radiance HDR reader loops without end on a zero-length run-length packet and
+/// fills a short file's missing pixels with zeros (a 57-byte file took minutes: found by
+/// fuzz_texture), so the scan lines are walked here first: each must be complete, and every
+/// packet non-empty.
+void check_hdr_data(std::span<const uint8_t> encoded) {
+    const std::string_view text(reinterpret_cast<const char*>(encoded.data()), encoded.size());
+    if (text.rfind("#?", 0) != 0) return;
+    size_t at = text.find("\n\n");  // the header ends with an empty line
+    if (at == std::string_view::npos) return;  // stb_image reports it
+    at += 2;
+    size_t eol = text.find('\n', at);
+    unsigned long long height = 0, width = 0;
+    if (eol == std::string_view::npos ||
+        std::sscanf(std::string(text.substr(at, eol - at)).c_str(), "-Y %llu +X %llu", &height,
+                    &width) != 2) {
+        return;  // stb_image reports it, or reads an orientation illum does not check
+    }
+    if (width == 0 || height == 0) return;  // check_size refused it already
+    at = eol + 1;
+    auto truncated = [&] {
+        fail(fmt::format("truncated: the {}x{} Radiance HDR image's pixel data ends early",
+                         width, height));
+    };
+    for (unsigned long long y = 0; y < height; ++y) {
+        const size_t left = encoded.size() - at;
+        const bool rle = width >= 8 && width < 32768 && left >= 4 && encoded[at] == 2 &&
+                         encoded[at + 1] == 2 && (encoded[at + 2] & 0x80) == 0;
+        if (!rle) {
+            // Flat RGBE from here to the end, 4 bytes per pixel.
+            if (left / 4 / width < height - y) truncated();
+            return;
+        }
+        if ((uint64_t{encoded[at + 2]} << 8 | encoded[at + 3]) != width) return;  // stb reports
+        at += 4;
+        for (int channel = 0; channel < 4; ++channel) {
+            for (unsigned long long x = 0; x < width;) {
+                if (at >= encoded.size()) truncated();
+                unsigned count = encoded[at++];
+                size_t bytes = count;  // a literal packet
+                if (count > 128) {
+                    count -= 128;
+                    bytes = 1;  // a run: one value
+                }
+                if (count == 0) fail("corrupt Radiance HDR data: an empty run-length packet");
+                if (count > width - x) return;  // stb_image reports it
+                if (encoded.size() - at < bytes) truncated();
+                at += bytes;
+                x += count;
+            }
+        }
+    }
+}
+
 scene::Texture decode(std::span<const uint8_t> encoded, std::string name, scene::ColorSpace cs) {
     if (encoded.empty())
         fail("no data (0 bytes)");
@@ -170,6 +223,7 @@ scene::Texture decode(std::span<const uint8_t> encoded, std::string name, scene:
     check_size(width, height);
     check_pnm_size(encoded);
     check_tga_size(encoded);
+    check_hdr_data(encoded);
 
     std::vector<Color> texels;
     if (stbi_is_hdr_from_memory(bytes, length) != 0) {

@@ -177,6 +177,24 @@ TEST_F(TextureIo, TruncatedTgaIsRefusedBeforeDecoding) {
         << msg;
 }
 
+TEST_F(TextureIo, RunLengthHdrIsCheckedBeforeDecoding) {
+    // Width 8 is run-length coded: per channel, runs (count + 128, value) or literals.
+    std::string header = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 1 +X 8\n";
+    Bytes good = concat(header, {2, 2, 0, 8, 136, 128, 136, 64, 136, 32, 136, 129});
+    Texture t = load_texture(write("good.hdr", good), ColorSpace::Linear);
+    // RGBE (128, 64, 32, 129): mantissa / 256 * 2^(129 - 128) = (1, 0.5, 0.25).
+    expect_color_near(t.levels[0].at(7, 0), Color(1, 0.5f, 0.25f), 1e-6f, "rle hdr");
+    // A zero-length literal packet: stb_image 2.27 loops on it for minutes (found by
+    // fuzz_texture; tests/data/fuzz-regressions/texture-hdr-empty-packet.hdr).
+    Bytes empty = concat(header, {2, 2, 0, 8, 136, 128, 136, 64, 0, 8, 136, 128});
+    std::string msg = error_of([&] { load_texture(write("empty.hdr", empty), ColorSpace::Srgb); });
+    EXPECT_NE(msg.find("an empty run-length packet"), std::string::npos) << msg;
+    // Pixel data that ends early (stb_image would fill it with zeros).
+    Bytes cut = concat(header, {2, 2, 0, 8, 136, 128, 136, 64});
+    msg = error_of([&] { load_texture(write("cut.hdr", cut), ColorSpace::Srgb); });
+    EXPECT_NE(msg.find("truncated: the 8x1 Radiance HDR image"), std::string::npos) << msg;
+}
+
 TEST_F(TextureIo, PpmPgmAndTga) {
     // Binary PPM, top row first: red; green.
     Texture ppm = load_texture(write("a.ppm", concat("P6\n1 2\n255\n", {255, 0, 0, 0, 255, 0})),
