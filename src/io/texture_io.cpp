@@ -15,6 +15,7 @@
 #include <cstring>
 #include <memory>
 #include <optional>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -68,16 +69,21 @@ const std::array<float, 256>& linear8_table() {
     return table;
 }
 
-// Copies `rgb` (3 values per texel, top row first) into texels bottom row first, each value
-// mapped by `decode`.
+// Copies `pixels` (`channels` values per texel: grey, grey + alpha, RGB or RGBA; top row first)
+// into RGB texels bottom row first, each value mapped by `decode`.
 template <typename T, typename Decode>
-std::vector<Color> flip_rows(const T* rgb, int width, int height, Decode decode) {
+std::vector<Color> flip_rows(const T* pixels, int width, int height, Decode decode,
+                             int channels = 3) {
     std::vector<Color> texels(static_cast<size_t>(width) * static_cast<size_t>(height));
+    const size_t c = static_cast<size_t>(channels);
+    const size_t g = channels >= 3 ? 1 : 0;  // the offset of green and blue: 0 for grey
     for (int j = 0; j < height; ++j) {
-        const T* row = rgb + static_cast<size_t>(height - 1 - j) * static_cast<size_t>(width) * 3;
+        const T* row =
+            pixels + static_cast<size_t>(height - 1 - j) * static_cast<size_t>(width) * c;
         Color* out = texels.data() + static_cast<size_t>(j) * static_cast<size_t>(width);
-        for (int i = 0; i < width; ++i) {
-            out[i] = Color(decode(row[3 * i]), decode(row[3 * i + 1]), decode(row[3 * i + 2]));
+        for (size_t i = 0; i < static_cast<size_t>(width); ++i) {
+            const T* p = row + c * i;
+            out[i] = Color(decode(p[0]), decode(p[g]), decode(p[2 * g]));
         }
     }
     return texels;
@@ -136,6 +142,90 @@ std::optional<std::pair<uint32_t, uint32_t>> png_header_size(std::span<const uin
     return std::pair{be32(16), be32(20)};
 }
 
+/// stb_image also reads a short TGA without complaint (the missing pixels are zeros), so an
+/// 18-byte file could claim 16384x16384 and be decoded into gigabytes (found by fuzz_texture).
+/// TGA has no magic number: stb_image takes a file for one when no other format claims it,
+/// which `other_format` approximates by the other formats' signatures.
+void check_tga_size(std::span<const uint8_t> encoded) {
+    auto starts = [&](std::string_view magic) {
+        return encoded.size() >= magic.size() &&
+               std::equal(magic.begin(), magic.end(), encoded.begin(),
+                          [](char m, uint8_t b) { return static_cast<uint8_t>(m) == b; });
+    };
+    bool other_format = starts("\xff\xd8") || starts("\x89PNG") || starts("GIF8") ||
+                        starts("BM") || starts("8BPS") || starts("\x53\x80\xf6\x34") ||
+                        starts("P5") || starts("P6") || starts("#?");
+    if (other_format || encoded.size() < 18) return;
+    auto u16 = [&](size_t at) { return uint64_t{encoded[at]} | uint64_t{encoded[at + 1]} << 8; };
+    const uint64_t type = encoded[2];
+    const uint64_t pixels = u16(12) * u16(14);
+    const uint64_t bytes_per_pixel = (uint64_t{encoded[16]} + 7) / 8;
+    const uint64_t colormap = encoded[1] == 1 ? u16(5) * ((uint64_t{encoded[7]} + 7) / 8) : 0;
+    const uint64_t at = 18 + uint64_t{encoded[0]} + colormap;
+    // Run-length coded (types 9-11): at least one packet (a byte and a pixel) per 128 pixels.
+    uint64_t needed = type >= 9 ? (pixels + 127) / 128 * (1 + bytes_per_pixel)
+                                : pixels * bytes_per_pixel;
+    uint64_t have = at <= encoded.size() ? encoded.size() - at : 0;
+    if (have < needed) {
+        fail(fmt::format("truncated: the {}x{} TGA image needs at least {} bytes of pixel data, "
+                         "the file has {}",
+                         u16(12), u16(14), needed, have));
+    }
+}
+
+/// stb_image's Radiance HDR reader loops without end on a zero-length run-length packet and
+/// fills a short file's missing pixels with zeros (a 57-byte file took minutes: found by
+/// fuzz_texture), so the scan lines are walked here first: each must be complete, and every
+/// packet non-empty.
+void check_hdr_data(std::span<const uint8_t> encoded) {
+    const std::string_view text(reinterpret_cast<const char*>(encoded.data()), encoded.size());
+    if (text.rfind("#?", 0) != 0) return;
+    size_t at = text.find("\n\n");  // the header ends with an empty line
+    if (at == std::string_view::npos) return;  // stb_image reports it
+    at += 2;
+    size_t eol = text.find('\n', at);
+    unsigned long long height = 0, width = 0;
+    if (eol == std::string_view::npos ||
+        std::sscanf(std::string(text.substr(at, eol - at)).c_str(), "-Y %llu +X %llu", &height,
+                    &width) != 2) {
+        return;  // stb_image reports it, or reads an orientation illum does not check
+    }
+    if (width == 0 || height == 0) return;  // check_size refused it already
+    at = eol + 1;
+    auto truncated = [&] {
+        fail(fmt::format("truncated: the {}x{} Radiance HDR image's pixel data ends early",
+                         width, height));
+    };
+    for (unsigned long long y = 0; y < height; ++y) {
+        const size_t left = encoded.size() - at;
+        const bool rle = width >= 8 && width < 32768 && left >= 4 && encoded[at] == 2 &&
+                         encoded[at + 1] == 2 && (encoded[at + 2] & 0x80) == 0;
+        if (!rle) {
+            // Flat RGBE from here to the end, 4 bytes per pixel.
+            if (left / 4 / width < height - y) truncated();
+            return;
+        }
+        if ((uint64_t{encoded[at + 2]} << 8 | encoded[at + 3]) != width) return;  // stb reports
+        at += 4;
+        for (int channel = 0; channel < 4; ++channel) {
+            for (unsigned long long x = 0; x < width;) {
+                if (at >= encoded.size()) truncated();
+                unsigned count = encoded[at++];
+                size_t bytes = count;  // a literal packet
+                if (count > 128) {
+                    count -= 128;
+                    bytes = 1;  // a run: one value
+                }
+                if (count == 0) fail("corrupt Radiance HDR data: an empty run-length packet");
+                if (count > width - x) return;  // stb_image reports it
+                if (encoded.size() - at < bytes) truncated();
+                at += bytes;
+                x += count;
+            }
+        }
+    }
+}
+
 scene::Texture decode(std::span<const uint8_t> encoded, std::string name, scene::ColorSpace cs) {
     if (encoded.empty())
         fail("no data (0 bytes)");
@@ -153,6 +243,8 @@ scene::Texture decode(std::span<const uint8_t> encoded, std::string name, scene:
     }
     check_size(width, height);
     check_pnm_size(encoded);
+    check_tga_size(encoded);
+    check_hdr_data(encoded);
 
     std::vector<Color> texels;
     if (stbi_is_hdr_from_memory(bytes, length) != 0) {
@@ -163,21 +255,35 @@ scene::Texture decode(std::span<const uint8_t> encoded, std::string name, scene:
         check_size(width, height);
         texels = flip_rows(data.get(), width, height, [](float v) { return v; });
     } else if (stbi_is_16_bit_from_memory(bytes, length) != 0) {
+        // The file's own channels, expanded to RGB here: stb_image 2.27 converts a 16-bit PNM's
+        // channels with its 8-bit routine, returning half the buffer (found by fuzz_texture).
         std::unique_ptr<stbi_us, StbiFree> data(
-            stbi_load_16_from_memory(bytes, length, &width, &height, &channels, 3));
+            stbi_load_16_from_memory(bytes, length, &width, &height, &channels, 0));
         if (!data)
             fail("corrupt or unsupported image (stb_image: " + stb_reason() + ")");
         check_size(width, height);
+        if (channels < 1 || channels > 4)
+            fail(fmt::format("unsupported number of channels: {}", channels));
+        if (encoded[0] == 'P') {
+            // PNM's 16-bit values are big-endian; stb_image 2.27 returns them as they lie.
+            const size_t count = static_cast<size_t>(width) * static_cast<size_t>(height) *
+                                 static_cast<size_t>(channels);
+            for (stbi_us* v = data.get(); v != data.get() + count; ++v) {
+                *v = static_cast<stbi_us>((*v >> 8) | (*v << 8));
+            }
+        }
         if (cs == scene::ColorSpace::Srgb) {
             // A table is cheaper than a pow per value once an image has more than ~20k texels.
             std::vector<float> table(65536);
             for (size_t i = 0; i < table.size(); ++i) {
                 table[i] = srgb_to_linear(static_cast<float>(i) / 65535.0f);
             }
-            texels = flip_rows(data.get(), width, height, [&](stbi_us v) { return table[v]; });
+            texels = flip_rows(data.get(), width, height, [&](stbi_us v) { return table[v]; },
+                               channels);
         } else {
-            texels = flip_rows(data.get(), width, height,
-                               [](stbi_us v) { return static_cast<float>(v) / 65535.0f; });
+            texels = flip_rows(
+                data.get(), width, height,
+                [](stbi_us v) { return static_cast<float>(v) / 65535.0f; }, channels);
         }
     } else {
         std::unique_ptr<stbi_uc, StbiFree> data(

@@ -19,3 +19,5 @@ illum_test(io_nesting_guard_test SOURCES nesting_guard_test.cpp LIBS illum_io LA
 # --confine (MeshImportOptions::confine, SceneLoadOptions::confine).
 illum_test(io_confine_test SOURCES confine_test.cpp LIBS illum_io LABEL unit)
 illum_test(io_render_state_test SOURCES render_state_test.cpp LIBS illum_io LABEL unit)
+# The inputs the fuzzers found (tests/data/fuzz-regressions/, docs/fuzzing.md).
+illum_test(io_fuzz_regressions_test SOURCES fuzz_regressions_test.cpp LIBS illum_io LABEL unit)

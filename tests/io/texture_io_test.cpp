@@ -141,6 +141,60 @@ TEST_F(TextureIo, SixteenBitPngKeepsItsPrecision) {
     expect_color_near(rgb.levels[0].at(0, 0), Color(1, 0, 0.5000076f), 1e-7f, "rgb16");
 }
 
+TEST_F(TextureIo, SixteenBitGreyPgmAndGreyAlphaPng) {
+    // stb_image 2.27 converts a 16-bit PNM to 3 channels with its 8-bit routine (half the
+    // buffer: a heap overflow, found by fuzz_texture); illum expands the channels itself.
+    // 16-bit binary PGM, big-endian, 3x1: 65535, 32768, 0.
+    Texture pgm = load_texture(write("deep.pgm", concat("P5\n3 1\n65535\n",
+                                                        {0xff, 0xff, 0x80, 0x00, 0x00, 0x00})),
+                               ColorSpace::Linear);
+    EXPECT_EQ(pgm.levels[0].at(0, 0), Color(1));
+    expect_color_near(pgm.levels[0].at(1, 0), Color(0.5000076f), 1e-7f, "pgm16 32768");
+    EXPECT_EQ(pgm.levels[0].at(2, 0), Color(0));
+    // 16-bit grey + alpha and RGBA PNGs: alpha dropped.
+    Texture ga = load_texture(write("ga16.png", make_png(1, 1, 16, 4, {0x80, 0x00, 0x12, 0x34})),
+                              ColorSpace::Linear);
+    expect_color_near(ga.levels[0].at(0, 0), Color(0.5000076f), 1e-7f, "ga16");
+    Texture rgba = load_texture(
+        write("rgba16.png",
+              make_png(1, 1, 16, 6, {0x00, 0x00, 0xff, 0xff, 0x80, 0x00, 0x12, 0x34})),
+        ColorSpace::Linear);
+    expect_color_near(rgba.levels[0].at(0, 0), Color(0, 1, 0.5000076f), 1e-7f, "rgba16");
+    // The fuzzer's input (3x2, 12 of the 12 bytes): decodes without reading past the buffer.
+    Texture found = load_texture(fs::path(ILLUM_SOURCE_DIR) /
+                                     "tests/data/fuzz-regressions/texture-pgm16-grey.pgm",
+                                 ColorSpace::Srgb);
+    EXPECT_EQ(found.levels[0].width, 3);
+}
+
+TEST_F(TextureIo, TruncatedTgaIsRefusedBeforeDecoding) {
+    // A run-length coded TGA header claiming 4112x4112 followed by one packet: stb_image would
+    // decode it (the missing pixels as zeros) into 200 MB of texels; found by fuzz_texture.
+    Bytes tga = {0, 0, 10, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0x10, 0x10, 0x10, 0x10, 24, 0,
+                 0x83, 1, 2, 3};
+    std::string msg = error_of([&] { load_texture(write("big.tga", tga), ColorSpace::Srgb); });
+    EXPECT_NE(msg.find("truncated: the 4112x4112 TGA image needs at least"), std::string::npos)
+        << msg;
+}
+
+TEST_F(TextureIo, RunLengthHdrIsCheckedBeforeDecoding) {
+    // Width 8 is run-length coded: per channel, runs (count + 128, value) or literals.
+    std::string header = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 1 +X 8\n";
+    Bytes good = concat(header, {2, 2, 0, 8, 136, 128, 136, 64, 136, 32, 136, 129});
+    Texture t = load_texture(write("good.hdr", good), ColorSpace::Linear);
+    // RGBE (128, 64, 32, 129): mantissa / 256 * 2^(129 - 128) = (1, 0.5, 0.25).
+    expect_color_near(t.levels[0].at(7, 0), Color(1, 0.5f, 0.25f), 1e-6f, "rle hdr");
+    // A zero-length literal packet: stb_image 2.27 loops on it for minutes (found by
+    // fuzz_texture; tests/data/fuzz-regressions/texture-hdr-empty-packet.hdr).
+    Bytes empty = concat(header, {2, 2, 0, 8, 136, 128, 136, 64, 0, 8, 136, 128});
+    std::string msg = error_of([&] { load_texture(write("empty.hdr", empty), ColorSpace::Srgb); });
+    EXPECT_NE(msg.find("an empty run-length packet"), std::string::npos) << msg;
+    // Pixel data that ends early (stb_image would fill it with zeros).
+    Bytes cut = concat(header, {2, 2, 0, 8, 136, 128, 136, 64});
+    msg = error_of([&] { load_texture(write("cut.hdr", cut), ColorSpace::Srgb); });
+    EXPECT_NE(msg.find("truncated: the 8x1 Radiance HDR image"), std::string::npos) << msg;
+}
+
 TEST_F(TextureIo, PpmPgmAndTga) {
     // Binary PPM, top row first: red; green.
     Texture ppm = load_texture(write("a.ppm", concat("P6\n1 2\n255\n", {255, 0, 0, 0, 255, 0})),
