@@ -49,15 +49,19 @@ struct FileSpec {
     std::string symlink;             // a symbolic link to this path
     std::string text;                // text, or the bytes of hex
     std::string copy;                // a file of the source tree
-    std::optional<size_t> bytes;     // copy: only the first bytes
+    std::string from;                // a file that the case's `before` command wrote
+    std::optional<size_t> bytes;     // copy, from: only the first bytes
+    std::optional<size_t> flip;      // from: the offset of a byte whose bits are inverted
     std::string head, repeat, close, tail;  // head + count x repeat + count x close + tail
-    size_t count = 0;
+    size_t count = 0;                // ("{i}" in repeat: the copy's number, from 1)
 
-    std::string contents() const;
+    std::string contents(const std::filesystem::path& dir) const;
 };
 
 struct Case {
     std::string id, group, what, args, message;
+    std::string before;                // illum's arguments for a first run that must succeed
+    bool on_stdout = false;            // the message is looked for on stdout (explain's tree)
     int exit = -1;
     std::vector<FileSpec> files;
     std::vector<std::string> creates;  // what a success may add besides its -o file
@@ -95,16 +99,26 @@ std::string hex_bytes(std::string hex) {
     return out;
 }
 
-std::string FileSpec::contents() const {
-    if (!copy.empty()) {
-        std::string out = read_file(source_dir / copy);
+std::string FileSpec::contents(const fs::path& dir) const {
+    if (!copy.empty() || !from.empty()) {
+        std::string out = read_file(copy.empty() ? dir / from : source_dir / copy);
         if (bytes) out.resize(std::min(*bytes, out.size()));
+        if (flip) {
+            if (*flip >= out.size()) throw std::runtime_error(name + ": flip past the end");
+            out[*flip] = static_cast<char>(~out[*flip]);
+        }
         return out;
     }
     if (!repeat.empty()) {
         std::string out = head;
         out.reserve(head.size() + (repeat.size() + close.size()) * count + tail.size());
-        for (size_t i = 0; i < count; ++i) out += repeat;
+        for (size_t i = 0; i < count; ++i) {
+            size_t from = 0;
+            for (size_t at; (at = repeat.find("{i}", from)) != std::string::npos; from = at + 3) {
+                out.append(repeat, from, at - from).append(std::to_string(i + 1));
+            }
+            out.append(repeat, from);
+        }
         for (size_t i = 0; i < count; ++i) out += close;
         return out + tail;
     }
@@ -139,9 +153,14 @@ FileSpec read_file_spec(const toml::table& t) {
     if (auto copy = t["copy"].value<std::string>()) {
         if (!fs::is_regular_file(source_dir / *copy)) throw std::runtime_error("no file " + *copy);
         f.copy = *copy;
-        if (auto n = t["bytes"].value<int64_t>()) f.bytes = static_cast<size_t>(*n);
         ++kinds;
     }
+    if (auto from = t["from"].value<std::string>()) {
+        f.from = *from;
+        if (auto n = t["flip"].value<int64_t>()) f.flip = static_cast<size_t>(*n);
+        ++kinds;
+    }
+    if (auto n = t["bytes"].value<int64_t>()) f.bytes = static_cast<size_t>(*n);
     if (auto repeat = t["repeat"].value<std::string>()) {
         f.repeat = *repeat;
         f.count = static_cast<size_t>(t["count"].value_or(int64_t{0}));
@@ -152,8 +171,8 @@ FileSpec read_file_spec(const toml::table& t) {
         ++kinds;
     }
     if (kinds != 1) {
-        throw std::runtime_error(f.name + ": give exactly one of text, hex, copy, repeat, dir, fifo, "
-                                 "symlink");
+        throw std::runtime_error(f.name + ": give exactly one of text, hex, copy, from, repeat, "
+                                 "dir, fifo, symlink");
     }
     return f;
 }
@@ -191,6 +210,9 @@ CaseFile load_case_file() {
         c.args = t["args"].value_or(std::string("\x01"));
         c.exit = t["exit"].value_or(-1);
         c.message = t["message"].value_or(std::string());
+        c.before = t["before"].value_or(std::string());
+        const std::string stream = t["stream"].value_or(std::string("stderr"));
+        c.on_stdout = stream == "stdout";
         auto fail = [&](const std::string& why) {
             throw std::runtime_error("case \"" + c.id + "\": " + why);
         };
@@ -199,6 +221,7 @@ CaseFile load_case_file() {
             fail("id must be a-z, 0-9 and -");
         }
         if (!ids.insert(c.id).second) fail("a second case with this id");
+        if (stream != "stderr" && stream != "stdout") fail("stream must be stderr or stdout");
         if (!group_ids.count(c.group)) fail("unknown group \"" + c.group + "\"");
         if (c.what.empty()) fail("no what");
         if (c.args == "\x01") fail("no args");
@@ -206,7 +229,7 @@ CaseFile load_case_file() {
         if (c.message.empty() || c.message.find('\n') != std::string::npos) {
             fail("message must be one non-empty line");
         }
-        for (const std::string* s : {&c.what, &c.args, &c.message}) {
+        for (const std::string* s : {&c.what, &c.args, &c.message, &c.before}) {
             if (s->find('`') != std::string::npos) fail("no backticks, please (the doc's table)");
         }
         if (const toml::array* creates = t["creates"].as_array()) {
@@ -221,6 +244,9 @@ CaseFile load_case_file() {
                     c.files.push_back(read_file_spec(*f.as_table()));
                 } catch (const std::exception& e) {
                     fail(e.what());
+                }
+                if (!c.files.back().from.empty() && c.before.empty()) {
+                    fail(c.files.back().name + ": from needs a before command");
                 }
             }
         }
@@ -271,9 +297,10 @@ std::string doc_table(const CaseFile& file) {
         s << "| id | input | command | exit | stderr contains |\n"
           << "|---|---|---|---|---|\n";
         for (const Case* c : rows) {
-            s << "| `" << c->id << "` | " << cell(c->what) << " | `illum"
-              << (c->args.empty() ? "" : " ") << cell(c->args) << "` | " << c->exit << " | `"
-              << cell(c->message) << "` |\n";
+            s << "| `" << c->id << "` | " << cell(c->what) << " | ";
+            if (!c->before.empty()) s << "`illum " << cell(c->before) << "`, then ";
+            s << "`illum" << (c->args.empty() ? "" : " ") << cell(c->args) << "` | " << c->exit
+              << " | " << (c->on_stdout ? "stdout: " : "") << "`" << cell(c->message) << "` |\n";
         }
     }
     s << table_end;
@@ -424,18 +451,33 @@ TEST_P(BadInput, EndsAsTheTableSays) {
     fs::create_directories(dir);
 
     std::ofstream(dir / "ok.toml", std::ios::binary) << c.ok_scene;
-    for (const FileSpec& f : c.files) {
+    auto make = [&](const FileSpec& f) {
         fs::create_directories((dir / f.name).parent_path());
         if (f.dir) {
             fs::create_directories(dir / f.name);
         } else if (f.fifo) {
-            ASSERT_EQ(mkfifo((dir / f.name).c_str(), 0644), 0) << f.name;
+            EXPECT_EQ(mkfifo((dir / f.name).c_str(), 0644), 0) << f.name;
         } else if (!f.symlink.empty()) {
             fs::create_symlink(f.symlink, dir / f.name);
         } else {
-            std::ofstream(dir / f.name, std::ios::binary) << f.contents();
+            std::ofstream(dir / f.name, std::ios::binary) << f.contents(dir);
         }
+    };
+    for (const FileSpec& f : c.files) {
+        if (f.from.empty()) make(f);
     }
+    if (!c.before.empty()) {
+        // A first run that makes what the case needs (a render state); it must succeed.
+        const Outcome r = run_illum(dir, split_args(c.before), root / "before-stdout.txt",
+                                    root / "before-stderr.txt");
+        ASSERT_TRUE(!r.timed_out && r.signal == 0 && r.code == 0)
+            << "before: illum " << c.before << " ended with code " << r.code << ", signal "
+            << r.signal << "\nstderr:\n" << read_file(root / "before-stderr.txt");
+    }
+    for (const FileSpec& f : c.files) {
+        if (!f.from.empty()) make(f);
+    }
+    ASSERT_FALSE(HasFailure());
     const std::vector<std::string> args = split_args(c.args);
     const std::string output = output_of(args);
     // A failed command must leave an existing output alone: give it one to leave alone.
@@ -463,16 +505,23 @@ TEST_P(BadInput, EndsAsTheTableSays) {
         EXPECT_NE(err.find(excerpt), std::string::npos)
             << shown << "\nstderr lacks: " << excerpt << "\nstderr:\n" << err;
     }
-    EXPECT_NE(err.find(c.message), std::string::npos)
-        << shown << "\nstderr lacks: " << c.message << "\nstderr:\n" << err;
+    if (c.on_stdout) {
+        const std::string out = read_file(root / "stdout.txt");
+        EXPECT_NE(out.find(c.message), std::string::npos)
+            << shown << "\nstdout lacks: " << c.message << "\nstdout:\n" << out;
+    } else {
+        EXPECT_NE(err.find(c.message), std::string::npos)
+            << shown << "\nstderr lacks: " << c.message << "\nstderr:\n" << err;
+    }
 
     auto after = snapshot(dir);
     if (c.exit == 0) {
-        // A success writes its output (and what the case says it creates), nothing else: no
-        // temporary file.
-        ASSERT_FALSE(output.empty()) << "a case with exit 0 needs -o";
-        EXPECT_TRUE(after.count(output)) << shown << ": no output " << output;
-        after.erase(output);
+        // A success writes its output, if it has -o (and what the case says it creates),
+        // nothing else: no temporary file.
+        if (!output.empty()) {
+            EXPECT_TRUE(after.count(output)) << shown << ": no output " << output;
+            after.erase(output);
+        }
         for (const std::string& name : c.creates) {
             EXPECT_TRUE(after.count(name)) << shown << ": did not create " << name;
             after.erase(name);
