@@ -15,6 +15,7 @@
 #include <cstring>
 #include <map>
 #include <optional>
+#include <unordered_set>
 #include <vector>
 
 #include "core/error.h"
@@ -360,10 +361,20 @@ void check_gltf_nodes(std::string_view t, const std::string& file,
             }
         }
     }
-    // Each node's depth, found by walking up its parents; a walk that comes back is a cycle.
+    // Each node's depth, found by walking up its parents (each node is walked once: the depths
+    // found are kept); a walk that comes back is a cycle, and one longer than the limit is too
+    // deep whatever lies above, so no walk takes more than max_node_depth + 1 steps.
+    auto too_deep = [&](std::string_view node) {
+        fail_at(t, parent_of.at(node).second, file,
+                fmt::format("the glTF node hierarchy is deeper than {} levels; the most illum "
+                            "reads is {}",
+                            max_node_depth, max_node_depth));
+    };
     std::map<std::string_view, int> depth;
+    std::unordered_set<std::string_view> on_path;
     for (const auto& [id, node] : nodes) {
         std::vector<std::string_view> path;
+        on_path.clear();
         std::string_view at = id;
         int base = 0;
         for (;;) {
@@ -371,11 +382,12 @@ void check_gltf_nodes(std::string_view t, const std::string& file,
                 base = d->second;
                 break;
             }
-            if (std::find(path.begin(), path.end(), at) != path.end()) {
+            if (!on_path.insert(at).second) {
                 fail_at(t, parent_of.at(at).second, file,
                         fmt::format("the glTF node hierarchy has a cycle through node {}",
                                     cut(at)));
             }
+            if (path.size() > static_cast<size_t>(max_node_depth)) too_deep(path.back());
             path.push_back(at);
             auto p = parent_of.find(at);
             if (p == parent_of.end()) {
@@ -386,12 +398,7 @@ void check_gltf_nodes(std::string_view t, const std::string& file,
         }
         for (size_t k = path.size(); k-- > 0;) {
             depth[path[k]] = ++base;
-            if (base > max_node_depth) {
-                fail_at(t, parent_of.at(path[k]).second, file,
-                        fmt::format("the glTF node hierarchy is deeper than {} levels; the most "
-                                    "illum reads is {}",
-                                    max_node_depth, max_node_depth));
-            }
+            if (base > max_node_depth) too_deep(path[k]);
         }
     }
 }

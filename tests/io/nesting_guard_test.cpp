@@ -196,6 +196,13 @@ TEST_F(ModelNesting, GltfNodeHierarchyDepthCyclesAndSharedChildren) {
     EXPECT_NE(e.find("the glTF node hierarchy is deeper than 1024 levels"), std::string::npos)
         << e;
     EXPECT_EQ(error_of(write("ok.gltf", gltf_with_nodes(chain(max_node_depth + 1)))), "");
+    // Leaf first (node k's child is k - 1): each walk up from a node is cut at the limit; walked
+    // to the root from every node, this file took 82 s.
+    std::string reversed = "[{}";
+    for (int i = 1; i < 100000; ++i) reversed += ", {\"children\": [" + std::to_string(i - 1) + "]}";
+    e = error_of(write("reversed.gltf", gltf_with_nodes(reversed + "]")));
+    EXPECT_NE(e.find("the glTF node hierarchy is deeper than 1024 levels"), std::string::npos)
+        << e;
     EXPECT_NE(error_of(write("chain2.gltf", gltf_with_nodes(chain(max_node_depth + 2))))
                   .find("deeper than 1024"),
               std::string::npos);
