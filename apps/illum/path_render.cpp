@@ -139,6 +139,21 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
     // No state beside /dev/stdout or a FIFO: there is no folder to put it in.
     const bool stream = io::writes_straight(out);
     const std::filesystem::path state_path = io::render_state_path(out);
+    // The state's name is the image's plus ".illum-state": for an image name near the file
+    // system's limit it cannot exist. Checkpoints need it, so refuse them now rather than after
+    // the first K seconds; an interrupt then writes the image alone and says so.
+    const long name_max = ::pathconf(
+        out.parent_path().empty() ? "." : out.parent_path().c_str(), _PC_NAME_MAX);
+    const bool state_fits =
+        stream || state_path.filename().string().size() <= static_cast<size_t>(
+                                                               name_max > 0 ? name_max : 255);
+    if (!state_fits && (o.checkpoint > 0.0 || !o.resume.empty())) {
+        throw UsageError(fmt::format("-o {}: the render state's name '{}' would be longer than "
+                                     "the {} bytes a file name may have; --checkpoint and "
+                                     "--resume need it: choose a shorter -o",
+                                     out.string(), state_path.filename().string(),
+                                     name_max > 0 ? name_max : 255));
+    }
     int image_spp = -1, state_spp = -1;  // what is on disk, to write each only once
     auto write_image_at = [&](const trace::Film& f, int spp) {
         if (image_spp == spp) return;
@@ -146,7 +161,7 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
         image_spp = spp;
     };
     auto write_state_at = [&](const trace::Film& f, int spp, uint64_t nonfinite) {
-        if (stream || state_spp == spp) return;
+        if (stream || !state_fits || state_spp == spp) return;
         info.spp = static_cast<uint32_t>(spp);
         info.nonfinite_samples = resumed_nonfinite + nonfinite;
         io::write_render_state(state_path, info, f.sum, f.sum_sq);
@@ -220,8 +235,9 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
         throw Interrupted(fmt::format(
             "interrupted by {}: wrote {} with the {} whole samples per pixel done{}",
             signal_name(InterruptGuard::signal_number()), out.string(), s.spp,
-            stream ? std::string()
-                   : fmt::format("; continue with --resume {}", state_path.string())));
+            stream        ? std::string()
+            : !state_fits ? fmt::format("; no render state: its name would be too long")
+                          : fmt::format("; continue with --resume {}", state_path.string())));
     }
 }
 
