@@ -352,6 +352,12 @@ void check_gltf_nodes(std::string_view t, const std::string& file,
     for (const auto& [id, node] : nodes) {
         for (const auto& [child, offset] : node.children) {
             auto [it, inserted] = parent_of.try_emplace(child, std::pair{std::string_view(id), offset});
+            if (!inserted && it->second.first == id) {
+                fail_at(t, offset, file,
+                        fmt::format("glTF node {} is listed twice among node {}'s children; "
+                                    "importing it would copy it once per path",
+                                    cut(child), cut(id)));
+            }
             if (!inserted) {
                 fail_at(t, offset, file,
                         fmt::format("glTF node {} is a child of more than one node ({} and {}); "

@@ -216,7 +216,7 @@ TEST_F(ModelNesting, GltfNodeHierarchyDepthCyclesAndSharedChildren) {
         nodes += "{\"children\": [" + std::to_string(i + 1) + ", " + std::to_string(i + 1) + "]}, ";
     }
     e = error_of(write("dag.gltf", gltf_with_nodes(nodes + "{}]")));
-    EXPECT_NE(e.find("glTF node 1 is a child of more than one node"), std::string::npos) << e;
+    EXPECT_NE(e.find("glTF node 1 is listed twice among node 0's children"), std::string::npos) << e;
     // Escaped keys and indices written as floats are what a JSON reader makes of them.
     e = error_of(write("esc.gltf", R"({"node\u0073": [{"children": [1.0]}, {"children": [0e0]}]})"));
     EXPECT_NE(e.find("has a cycle"), std::string::npos) << e;
