@@ -13,6 +13,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     try {
         io::import_scene(path);
     } catch (const IoError&) {
+    } catch (const InputError&) {
+        // The checks before assimp (io/nesting_guard.h) name the file's line and column.
     }
     return 0;
 }

@@ -35,10 +35,12 @@
 #include "core/error.h"
 #include "core/text.h"
 #include "io/import_rules.h"
+#include "io/isolated.h"
 #include "io/nesting_guard.h"
 #include "io/obj.h"
 #include "io/ply.h"
 #include "io/texture_io.h"
+#include "scene/memory.h"
 #include "scene/normals.h"
 
 namespace illum::io {
@@ -46,6 +48,10 @@ namespace illum::io {
 namespace {
 
 namespace fs = std::filesystem;
+
+/// The probe's time limit (probe_assimp): the largest assimp-testmodels file loads in well
+/// under a second, a 100 MB glTF in a few seconds.
+constexpr unsigned assimp_probe_seconds = 300;
 
 /// One vertex of a built mesh, compared by the bits of its values.
 struct VertexKey {
@@ -638,6 +644,76 @@ private:
     mutable std::optional<std::string> m_refused;
 };
 
+/// assimp's ReadFile with illum's settings; throws IoError when assimp cannot read the file or
+/// it names a file outside options.confine.
+const aiScene* read_with_assimp(Assimp::Importer& importer, const fs::path& path,
+                                const MeshImportOptions& options) {
+    const std::string shown = path.string();
+    ConfinedIOSystem* io = nullptr;
+    if (!options.confine.empty()) {
+        io = new ConfinedIOSystem(path, options.confine);
+        importer.SetIOHandler(io);  // the importer owns and deletes it
+    }
+    const aiScene* scene = importer.ReadFile(shown, aiProcess_Triangulate);
+    if (io && io->refused()) {
+        rules::check_confined(*io->refused(), "a file (buffer or image)", shown, options.confine);
+    }
+    if (!scene || !scene->mRootNode) {
+        throw IoError(fmt::format("cannot import mesh file \"{}\": {}", shown,
+                                  cut(importer.GetErrorString(), 2 * max_quoted_chars)));
+    }
+    return scene;
+}
+
+/// assimp's readers crash on some malformed files (5.2.5's glTF readers: ai_assert's abort,
+/// NULL dereferences, heap overflows; docs/fuzzing.md), and the next version will have others:
+/// read the file in a child process first, and refuse it if that child dies. Its error (an
+/// unreadable file, a confinement refusal) is thrown as the in-process read would throw it,
+/// without reading the file twice. Costs a second parse of files that load (docs/import.md).
+void probe_assimp(const fs::path& path, const MeshImportOptions& options) {
+    const std::string shown = path.string();
+    IsolatedResult result = run_isolated(
+        [&]() -> std::string {
+            try {
+                Assimp::Importer importer;
+                read_with_assimp(importer, path, options);
+                return "L";
+            } catch (const IoError& e) {
+                return std::string("E") + e.what();
+            } catch (const std::exception& e) {
+                return std::string("X") + e.what();
+            }
+        },
+        {assimp_probe_seconds, scene::default_memory_limit()});
+    switch (result.kind) {
+        case IsolatedResult::Kind::Finished:
+            if (result.output.rfind('E', 0) == 0) throw IoError(result.output.substr(1));
+            if (result.output.rfind('X', 0) == 0) {
+                throw IoError(fmt::format("cannot import mesh file \"{}\": assimp failed: {}",
+                                          shown, cut(result.output.substr(1), max_quoted_chars)));
+            }
+            return;  // it loads: read it here
+        case IsolatedResult::Kind::Signalled:
+            throw IoError(fmt::format("cannot import mesh file \"{}\": assimp crashed reading it "
+                                      "({}); the file is malformed",
+                                      shown, signal_name(result.signal)));
+        case IsolatedResult::Kind::TimedOut:
+            throw IoError(fmt::format("cannot import mesh file \"{}\": assimp took longer than "
+                                      "{} s to read it",
+                                      shown, assimp_probe_seconds));
+        case IsolatedResult::Kind::Exited:
+            // A sanitizer's report (a heap overflow inside assimp) ends the child this way.
+            throw IoError(fmt::format("cannot import mesh file \"{}\": assimp failed reading it "
+                                      "(its process exited with status {}); the file is "
+                                      "malformed",
+                                      shown, result.exit_status));
+        case IsolatedResult::Kind::NotRun:
+            throw IoError(fmt::format("cannot import mesh file \"{}\": cannot start the process "
+                                      "that reads it: {}",
+                                      shown, result.output));
+    }
+}
+
 ImportedMesh import_mesh_file(const fs::path& path, const MeshImportOptions& options) {
     const std::string shown = path.string();
     // The same checks and messages as the own readers (assimp would only say "Unable to open
@@ -652,20 +728,9 @@ ImportedMesh import_mesh_file(const fs::path& path, const MeshImportOptions& opt
     // assimp's readers recurse once per level of nesting: refuse what would overflow the stack.
     check_model_nesting(path);
 
+    probe_assimp(path, options);
     Assimp::Importer importer;
-    ConfinedIOSystem* io = nullptr;
-    if (!options.confine.empty()) {
-        io = new ConfinedIOSystem(path, options.confine);
-        importer.SetIOHandler(io);  // the importer owns and deletes it
-    }
-    const aiScene* scene = importer.ReadFile(shown, aiProcess_Triangulate);
-    if (io && io->refused()) {
-        rules::check_confined(*io->refused(), "a file (buffer or image)", shown, options.confine);
-    }
-    if (!scene || !scene->mRootNode) {
-        throw IoError(fmt::format("cannot import mesh file \"{}\": {}", shown,
-                                  cut(importer.GetErrorString(), 2 * max_quoted_chars)));
-    }
+    const aiScene* scene = read_with_assimp(importer, path, options);
 
     ImportedMesh out;
     out.format = metadata_string(*scene, "SourceAsset_Format");

@@ -396,6 +396,125 @@ void check_gltf_nodes(std::string_view t, const std::string& file,
     }
 }
 
+/// One accessor, buffer view or buffer of a glTF file: where it starts and its scalar properties
+/// as written (numbers as node_index writes them, strings decoded, at most 256 bytes).
+struct GltfItem {
+    size_t offset = 0;
+    std::map<std::string, std::string> values;
+    size_t data_bytes = 0;  ///< a buffer's base64 data URI: the bytes it decodes to
+    bool data_uri = false;
+};
+
+struct GltfData {
+    std::map<std::string, GltfItem> accessors, views, buffers;
+};
+
+/// A non-negative integer property (below 2^53), nullopt when missing; `bad` when present but
+/// something else.
+std::optional<uint64_t> gltf_count(const GltfItem& item, const std::string& key, bool& bad) {
+    auto it = item.values.find(key);
+    if (it == item.values.end()) return std::nullopt;
+    const std::string& text = it->second;
+    if (text.empty() || !std::all_of(text.begin(), text.end(), [](char c) {
+            return c >= '0' && c <= '9';
+        }) || text.size() > 15) {
+        bad = true;
+        return std::nullopt;
+    }
+    return std::stoull(text);
+}
+
+/// The accessors' and buffer views' ranges, checked against what they read from (glTF 1 and 2):
+/// assimp 5.2 trusts them, and an accessor past its buffer view or a view past its buffer makes
+/// it abort (ai_assert), dereference NULL or copy past the buffer (docs/fuzzing.md). Accessors
+/// without a buffer view (sparse, Draco-compressed) are left to assimp.
+void check_gltf_data(std::string_view t, const std::string& file, const GltfData& data) {
+    auto fail = [&](const GltfItem& item, const std::string& message) {
+        fail_at(t, item.offset, file, message);
+    };
+    auto count = [&](const GltfItem& item, const char* what, const std::string& id,
+                     const std::string& key, std::optional<uint64_t> fallback) -> uint64_t {
+        bool bad = false;
+        std::optional<uint64_t> v = gltf_count(item, key, bad);
+        if (bad || (!v && !fallback)) {
+            fail(item, fmt::format("glTF {} {}: \"{}\" must be a non-negative integer{}", what,
+                                   cut(id), key, bad ? "" : " (it is missing)"));
+        }
+        return v ? *v : *fallback;
+    };
+    for (const auto& [id, buffer] : data.buffers) {
+        uint64_t length = count(buffer, "buffer", id, "byteLength", std::nullopt);
+        if (buffer.data_uri && buffer.data_bytes < length) {
+            fail(buffer, fmt::format("glTF buffer {}: its data URI holds {} bytes, less than its "
+                                     "byteLength {}",
+                                     cut(id), buffer.data_bytes, length));
+        }
+    }
+    for (const auto& [id, view] : data.views) {
+        auto name = view.values.find("buffer");
+        auto buffer = name == view.values.end() ? data.buffers.end() : data.buffers.find(name->second);
+        if (buffer == data.buffers.end()) {
+            fail(view, fmt::format("glTF buffer view {} names no buffer of the file", cut(id)));
+        }
+        uint64_t offset = count(view, "buffer view", id, "byteOffset", 0);
+        uint64_t length = count(view, "buffer view", id, "byteLength", std::nullopt);
+        uint64_t size = count(buffer->second, "buffer", buffer->first, "byteLength", 0);
+        if (offset + length > size) {
+            fail(view, fmt::format("glTF buffer view {}: bytes {} to {} are past the end of "
+                                   "buffer {} ({} bytes)",
+                                   cut(id), offset, offset + length, cut(buffer->first), size));
+        }
+    }
+    for (const auto& [id, accessor] : data.accessors) {
+        auto name = accessor.values.find("bufferView");
+        if (name == accessor.values.end()) continue;
+        auto view = data.views.find(name->second);
+        if (view == data.views.end()) {
+            fail(accessor, fmt::format("glTF accessor {} names buffer view {}, which the file does "
+                                       "not have",
+                                       cut(id), cut(name->second)));
+        }
+        uint64_t component = 0;
+        switch (count(accessor, "accessor", id, "componentType", std::nullopt)) {
+            case 5120: case 5121: component = 1; break;
+            case 5122: case 5123: component = 2; break;
+            case 5125: case 5126: component = 4; break;
+            default:
+                fail(accessor, fmt::format("glTF accessor {}: componentType {} is not one of 5120, "
+                                           "5121, 5122, 5123, 5125, 5126",
+                                           cut(id), accessor.values.at("componentType")));
+        }
+        static const std::map<std::string, uint64_t> components = {
+            {"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3}, {"VEC4", 4},
+            {"MAT2", 4},   {"MAT3", 9}, {"MAT4", 16}};
+        auto type = accessor.values.find("type");
+        auto n = type == accessor.values.end() ? components.end() : components.find(type->second);
+        if (n == components.end()) {
+            fail(accessor, fmt::format("glTF accessor {}: \"type\" must be one of SCALAR, VEC2, "
+                                       "VEC3, VEC4, MAT2, MAT3, MAT4",
+                                       cut(id)));
+        }
+        uint64_t element = component * n->second;
+        uint64_t elements = count(accessor, "accessor", id, "count", std::nullopt);
+        uint64_t offset = count(accessor, "accessor", id, "byteOffset", 0);
+        // glTF 2 puts the stride on the view, glTF 1 on the accessor; 0 means packed.
+        uint64_t stride = count(view->second, "buffer view", view->first, "byteStride", 0);
+        if (stride == 0) stride = count(accessor, "accessor", id, "byteStride", 0);
+        if (stride == 0) stride = element;
+        uint64_t length = count(view->second, "buffer view", view->first, "byteLength", 0);
+        // In 64 bits: count and stride are below 2^53 and 2^8 in any file that fits a view.
+        long double end = static_cast<long double>(offset) +
+                          (elements > 0 ? static_cast<long double>(elements - 1) * stride + element
+                                        : 0.0L);
+        if (end > static_cast<long double>(length)) {
+            fail(accessor, fmt::format("glTF accessor {}: {} elements of {} bytes from byte {} "
+                                       "need {} bytes, more than buffer view {} holds ({})",
+                                       cut(id), elements, element, offset,
+                                       static_cast<uint64_t>(end), cut(view->first), length));
+        }
+    }
+}
+
 /// JSON nesting, and for glTF (a root object with "nodes") the node hierarchy.
 void check_json(std::string_view t, const std::string& file) {
     struct Open {
@@ -410,6 +529,29 @@ void check_json(std::string_view t, const std::string& file) {
     auto node_id = [&]() -> std::optional<std::string> {
         if (open.size() < 2 || !open[0].object || open[0].key != "nodes") return std::nullopt;
         return open[1].object ? open[1].key : std::to_string(open[1].index);
+    };
+    GltfData data;
+    // The accessor, buffer view or buffer that an object opened (open.size() == 2) or a value
+    // read (open.size() == 3) at this place belongs to, or nullptr.
+    auto data_item = [&](bool create, size_t offset) -> GltfItem* {
+        size_t depth = create ? 2 : 3;
+        if (open.size() != depth || !open[0].object || (!create && !open[2].object)) {
+            return nullptr;
+        }
+        auto* section = open[0].key == "accessors"     ? &data.accessors
+                        : open[0].key == "bufferViews" ? &data.views
+                        : open[0].key == "buffers"     ? &data.buffers
+                                                       : nullptr;
+        if (!section) return nullptr;
+        std::string id = open[1].object ? open[1].key : std::to_string(open[1].index);
+        if (create) {
+            GltfItem& item = (*section)[id];
+            item = GltfItem{};  // a repeated id: the last one counts, as for a JSON reader
+            item.offset = offset;
+            return &item;
+        }
+        auto it = section->find(id);
+        return it == section->end() ? nullptr : &it->second;
     };
     auto in_children = [&] {
         return open.size() == 4 && node_id() && open[2].object && open[2].key == "children" &&
@@ -426,6 +568,21 @@ void check_json(std::string_view t, const std::string& file) {
                 open.back().expect_key = false;
             } else if (in_children()) {  // glTF 1: children by id
                 nodes[*node_id()].children.emplace_back(json_string(t, i, end, 256), i);
+            } else if (GltfItem* item = data_item(false, i)) {
+                const std::string& key = open.back().key;
+                std::string value = json_string(t, i, end, 256);
+                if (key == "uri" && value.starts_with("data:")) {
+                    std::string_view raw = t.substr(i + 1, end - i - 2);
+                    size_t comma = raw.find(',');
+                    item->data_uri = comma != std::string_view::npos &&
+                                     raw.substr(0, comma).ends_with(";base64");
+                    if (item->data_uri) {
+                        std::string_view payload = raw.substr(comma + 1);
+                        while (payload.ends_with('=')) payload.remove_suffix(1);
+                        item->data_bytes = payload.size() * 3 / 4;  // 4 characters: 3 bytes
+                    }
+                }
+                item->values[key] = std::move(value);
             }
             i = end;
             continue;
@@ -437,6 +594,7 @@ void check_json(std::string_view t, const std::string& file) {
             }
             if (open.size() == 2 && c == '{') {
                 if (auto id = node_id()) nodes[*id];  // a node without children is a node
+                data_item(true, i);
             }
             open.push_back({c == '{', {}, 0, c == '{'});
             ++i;
@@ -463,6 +621,8 @@ void check_json(std::string_view t, const std::string& file) {
             while (end < n && std::strchr("0123456789+-.eE", t[end]) && t[end] != '\0') ++end;
             if (in_children()) {
                 nodes[*node_id()].children.emplace_back(node_index(t.substr(i, end - i)), i);
+            } else if (GltfItem* item = data_item(false, i)) {
+                item->values[open.back().key] = node_index(t.substr(i, end - i));
             }
             i = end;
             continue;
@@ -470,6 +630,7 @@ void check_json(std::string_view t, const std::string& file) {
         ++i;
     }
     if (!nodes.empty()) check_gltf_nodes(t, file, nodes);
+    check_gltf_data(t, file, data);
 }
 
 /// XML element nesting (Collada, and assimp's other XML formats).

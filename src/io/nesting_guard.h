@@ -34,7 +34,9 @@ void check_toml_nesting(std::string_view text, const std::string& source_name);
 /// Checks a model file before assimp reads it, by what the file holds: JSON (.gltf) and the
 /// JSON chunk of a binary glTF (.glb) against max_nesting_depth, and their node hierarchy
 /// against max_node_depth, a cycle, or a node that is the child of several nodes (which
-/// glTF forbids and assimp would copy once per path: exponentially many); XML (Collada and
+/// glTF forbids and assimp would copy once per path: exponentially many), and its buffers,
+/// buffer views and accessors against each other (each inside what it reads, valid component
+/// types: assimp 5.2 trusts them and crashes or overruns otherwise); XML (Collada and
 /// other XML formats); text FBX and text DirectX .x { } blocks. Throws InputError at the
 /// place in the file; other files and formats pass unchecked.
 void check_model_nesting(const std::filesystem::path& path);

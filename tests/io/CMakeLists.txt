@@ -21,3 +21,5 @@ illum_test(io_confine_test SOURCES confine_test.cpp LIBS illum_io LABEL unit)
 illum_test(io_render_state_test SOURCES render_state_test.cpp LIBS illum_io LABEL unit)
 # The inputs the fuzzers found (tests/data/fuzz-regressions/, docs/fuzzing.md).
 illum_test(io_fuzz_regressions_test SOURCES fuzz_regressions_test.cpp LIBS illum_io LABEL unit)
+# io/isolated.h: work in a forked child; a crash, a timeout or a sanitizer's exit is reported.
+illum_test(io_isolated_test SOURCES isolated_test.cpp LIBS illum_io LABEL unit)

@@ -192,7 +192,14 @@ TEST(AssimpTestModels, BrokenGltfFilesLoadOrGiveAnError) {
         files.insert(files.end(), more.begin(), more.end());
     }
     ASSERT_GE(files.size(), 6u);
-    check_all(files);
+    std::vector<fs::path> loaded = check_all(files);
+    // These four end assimp by a signal in any build; the heap overflows are silent without
+    // AddressSanitizer and may load.
+    for (const fs::path& file : loaded) {
+        std::string name = file.filename().string();
+        EXPECT_EQ(name.find("assert"), std::string::npos) << name << " loaded";
+        EXPECT_EQ(name.find("null-deref"), std::string::npos) << name << " loaded";
+    }
 }
 
 TEST(AssimpTestModels, SampleOfEachFormatLoadsOrGivesAnError) {
@@ -224,15 +231,21 @@ TEST(AssimpTestModels, SampleOfEachFormatLoadsOrGivesAnError) {
 
 // glTF files that fuzz/fuzz_assimp found crashing Debian's assimp 5.2.5 inside its glTF 1.0 and
 // 2.0 importers (ai_assert aborts, NULL dereferences, heap overflows; docs/fuzzing.md). illum
-// cannot fix assimp's code; the fix is to keep assimp's crash out of illum's process (or to
-// check such files before assimp reads them). Disabled until then: it fails today. Run it with
-// --gtest_also_run_disabled_tests.
-TEST(AssimpTestModels, DISABLED_FuzzerFoundGltfFilesLoadOrGiveAnError) {
+// cannot fix assimp's code: import_mesh reads each file in a child process first and refuses
+// the file when that child dies (io/isolated.h). The crashing ones must give IoError.
+TEST(AssimpTestModels, FuzzerFoundGltfFilesLoadOrGiveAnError) {
     std::vector<fs::path> files =
         files_in(fs::path(ILLUM_SOURCE_DIR) / "tests/data/fuzz-regressions/assimp-open",
                  {".gltf", ".glb"}, false);
     ASSERT_GE(files.size(), 6u);
-    check_all(files);
+    std::vector<fs::path> loaded = check_all(files);
+    // These four end assimp by a signal in any build; the heap overflows are silent without
+    // AddressSanitizer and may load.
+    for (const fs::path& file : loaded) {
+        std::string name = file.filename().string();
+        EXPECT_EQ(name.find("assert"), std::string::npos) << name << " loaded";
+        EXPECT_EQ(name.find("null-deref"), std::string::npos) << name << " loaded";
+    }
 }
 
 }  // namespace

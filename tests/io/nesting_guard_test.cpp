@@ -218,6 +218,84 @@ TEST_F(ModelNesting, GltfNodeHierarchyDepthCyclesAndSharedChildren) {
     EXPECT_NE(e.find("has a cycle"), std::string::npos) << e;
 }
 
+/// A glTF 2.0 triangle: positions (36 bytes) in buffer view 0, indices (6 bytes) in view 1,
+/// with `accessor0`, `view0` and `buffer` replacing their JSON objects when given.
+std::string gltf_triangle(const std::string& accessor0 = "", const std::string& view0 = "",
+                          const std::string& buffer = "") {
+    // 3 vertices (0,0,0) (1,0,0) (0,1,0), then indices 0 1 2 (uint16), padded to 44 bytes.
+    const std::string data = "AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAABAAIAAAA=";
+    return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+ "nodes": [{"mesh": 0}], "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+ "accessors": [)" +
+           (accessor0.empty() ? R"({"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+   "min": [0, 0, 0], "max": [1, 1, 0]})"
+                              : accessor0) +
+           R"(, {"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}],
+ "bufferViews": [)" +
+           (view0.empty() ? R"({"buffer": 0, "byteLength": 36})" : view0) +
+           R"(, {"buffer": 0, "byteOffset": 36, "byteLength": 6}],
+ "buffers": [)" +
+           (buffer.empty()
+                ? R"({"byteLength": 44, "uri": "data:application/octet-stream;base64,)" + data + "\"}"
+                : buffer) +
+           "]}";
+}
+
+// assimp 5.2 trusts these ranges: past them it aborts, dereferences NULL or copies past its
+// buffer (tests/data/fuzz-regressions/assimp-open/).
+TEST_F(ModelNesting, GltfAccessorsAndBufferViewsMustFitWhatTheyRead) {
+    EXPECT_EQ(error_of(write("ok.gltf", gltf_triangle())), "");
+    EXPECT_NO_THROW(import_mesh(m_dir / "ok.gltf"));
+    std::string e = error_of(write("count.gltf", gltf_triangle(
+        R"({"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3"})")));
+    EXPECT_NE(e.find("count.gltf:3:16: error: glTF accessor 0: 4 elements of 12 bytes from byte "
+                     "0 need 48 bytes, more than buffer view 0 holds (36)"),
+              std::string::npos)
+        << e;
+    e = error_of(write("offset.gltf", gltf_triangle(
+        R"({"bufferView": 0, "byteOffset": 4, "componentType": 5126, "count": 3, "type": "VEC3"})")));
+    EXPECT_NE(e.find("need 40 bytes"), std::string::npos) << e;
+    e = error_of(write("stride.gltf", gltf_triangle("", R"({"buffer": 0, "byteLength": 36, "byteStride": 16})")));
+    EXPECT_NE(e.find("need 44 bytes"), std::string::npos) << e;
+    e = error_of(write("view.gltf", gltf_triangle("", R"({"buffer": 0, "byteOffset": 10, "byteLength": 36})")));
+    EXPECT_NE(e.find("glTF buffer view 0: bytes 10 to 46 are past the end of buffer 0 (44 bytes)"),
+              std::string::npos)
+        << e;
+    e = error_of(write("nobuffer.gltf", gltf_triangle("", R"({"buffr": 0, "byteLength": 36})")));
+    EXPECT_NE(e.find("glTF buffer view 0 names no buffer of the file"), std::string::npos) << e;
+    e = error_of(write("noview.gltf", gltf_triangle(
+        R"({"bufferView": 7, "componentType": 5126, "count": 3, "type": "VEC3"})")));
+    EXPECT_NE(e.find("names buffer view 7, which the file does not have"), std::string::npos) << e;
+    e = error_of(write("type.gltf", gltf_triangle(
+        R"({"bufferView": 0, "componentType": 5127, "count": 3, "type": "VEC3"})")));
+    EXPECT_NE(e.find("componentType 5127 is not one of"), std::string::npos) << e;
+    e = error_of(write("vec.gltf", gltf_triangle(
+        R"({"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC5"})")));
+    EXPECT_NE(e.find("\"type\" must be one of SCALAR"), std::string::npos) << e;
+    e = error_of(write("neg.gltf", gltf_triangle(
+        R"({"bufferView": 0, "componentType": 5126, "count": -3, "type": "VEC3"})")));
+    EXPECT_NE(e.find("glTF accessor 0: \"count\" must be a non-negative integer"),
+              std::string::npos)
+        << e;
+    e = error_of(write("short.gltf", gltf_triangle("", "",
+                                                   R"({"byteLength": 44, "uri": "data:;base64,AAAA"})")));
+    EXPECT_NE(e.find("glTF buffer 0: its data URI holds 3 bytes, less than its byteLength 44"),
+              std::string::npos)
+        << e;
+    // Accessors without a buffer view (zeros, or sparse or compressed data) are assimp's.
+    EXPECT_EQ(error_of(write("noview-ok.gltf", gltf_triangle(
+                  R"({"componentType": 5126, "count": 3, "type": "VEC3"})"))),
+              "");
+    // glTF 1.0: ids, and the stride on the accessor.
+    e = error_of(write("v1.gltf", R"({"accessors": {"a": {"bufferView": "v", "byteStride": 16,
+ "componentType": 5126, "count": 3, "type": "VEC3"}}, "bufferViews": {"v": {"buffer": "b",
+ "byteLength": 36}}, "buffers": {"b": {"byteLength": 36, "uri": "b.bin"}}})"));
+    EXPECT_NE(e.find("glTF accessor a: 3 elements of 12 bytes from byte 0 need 44 bytes, more "
+                     "than buffer view v holds (36)"),
+              std::string::npos)
+        << e;
+}
+
 TEST_F(ModelNesting, XmlFbxAndDirectXBlocks) {
     std::string dae = "<?xml version=\"1.0\"?>\n<!-- <a><a><a> -->\n<COLLADA>" +
                       repeat("<node a=\"<>\">", 100000) + repeat("</node>", 100000) +
