@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "mini_json.h"
+#include "support/stop_signals.h"
 
 namespace illum {
 namespace {
@@ -53,20 +54,6 @@ std::string many_lights_scene() {
          "[[object]]\nshape = \"plane\"\nrotate = [90, 0, 0]\nscale = [10, 1, 10]\n"
          "material = \"m\"\n";
     return s;
-}
-
-/// Whether the process has handlers for both SIGINT and SIGTERM (/proc/PID/status SigCgt):
-/// then a signal reaches illum's InterruptGuard instead of ending the process at once.
-bool catches_stop_signals(pid_t pid) {
-    std::ifstream in("/proc/" + std::to_string(pid) + "/status");
-    std::string line;
-    while (std::getline(in, line)) {
-        if (line.rfind("SigCgt:", 0) != 0) continue;
-        unsigned long long mask = std::stoull(line.substr(7), nullptr, 16);
-        auto bit = [](int sig) { return 1ULL << (sig - 1); };
-        return (mask & bit(SIGINT)) != 0 && (mask & bit(SIGTERM)) != 0;
-    }
-    return false;
 }
 
 struct Outcome {
@@ -120,7 +107,7 @@ protected:
         bool ready = false;
         while (elapsed(start) < 60) {
             if (waitpid(pid, &status, WNOHANG) == pid) break;  // ended before the signal
-            if ((ready = catches_stop_signals(pid))) break;
+            if ((ready = test::catches_stop_signals(pid))) break;
             std::this_thread::sleep_for(std::chrono::milliseconds(5));
         }
         if (!ready) {

@@ -27,6 +27,7 @@
 #include "core/error.h"
 #include "io/image_io.h"
 #include "io/render_state.h"
+#include "support/stop_signals.h"
 
 namespace illum {
 namespace {
@@ -175,6 +176,7 @@ TEST_F(Resume, StoppedBySigintOrSigtermThenResumedIsBitIdentical) {
             std::mt19937 rng(seed);
             double delay = std::uniform_real_distribution<double>(0.1, 0.8)(rng) * seconds;
             pid_t pid = spawn(render_args("out.pfm", spp));
+            test::wait_until_catching_stop_signals(pid);  // else the signal ends it at once
             std::this_thread::sleep_for(std::chrono::duration<double>(delay));
             ::kill(pid, sig);
             Exit e = wait_for(pid);
@@ -268,6 +270,7 @@ TEST_F(Resume, StopsSoonAtALargeResolution) {
                                      "--width", "1024", "--height", "1024", "--spp", "1000",
                                      "--checkpoint", "0.001", "-o", "big.exr"};
     pid_t pid = spawn(args);
+    test::wait_until_catching_stop_signals(pid);
     for (int i = 0; i < 1200 && !fs::exists(dir() / "big.exr.illum-state"); ++i)
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
     auto start = clock_type::now();
@@ -287,7 +290,8 @@ TEST_F(Resume, StoppedBeforeTheFirstPassWritesNothing) {
     write_file(dir() / "big.pfm", "an earlier render");
     pid_t pid = spawn({"render", "cornell.toml", "--renderer", "path", "--width", "2048",
                        "--height", "2048", "--spp", "8", "--threads", "1", "-o", "big.pfm"});
-    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    test::wait_until_catching_stop_signals(pid);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
     ::kill(pid, SIGTERM);
     Exit e = wait_for(pid);
     EXPECT_EQ(e.code, 3) << e.err;
