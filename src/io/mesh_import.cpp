@@ -703,8 +703,8 @@ void probe_assimp(const fs::path& path, const MeshImportOptions& options) {
                                       shown, assimp_probe_seconds));
         case IsolatedResult::Kind::Exited:
             // A sanitizer's report (a heap overflow inside assimp) ends the child this way.
-            throw IoError(fmt::format("cannot import mesh file \"{}\": assimp failed reading it "
-                                      "(its process exited with status {}); the file is "
+            throw IoError(fmt::format("cannot import mesh file \"{}\": assimp crashed reading "
+                                      "it (its process exited with status {}); the file is "
                                       "malformed",
                                       shown, result.exit_status));
         case IsolatedResult::Kind::NotRun:

@@ -29,9 +29,14 @@ TEST(Isolated, ACrashIsReportedWithItsSignal) {
             return "survived";
         },
         {10, 0});
+#if defined(__SANITIZE_ADDRESS__)
+    // AddressSanitizer catches SIGSEGV itself, reports and exits with status 1.
+    EXPECT_EQ(r.kind, Kind::Exited);
+#else
     EXPECT_EQ(r.kind, Kind::Signalled);
     EXPECT_EQ(r.signal, SIGSEGV);
-    EXPECT_EQ(signal_name(r.signal), "SIGSEGV");
+#endif
+    EXPECT_EQ(signal_name(SIGSEGV), "SIGSEGV");
     r = run_isolated([]() -> std::string { std::abort(); }, {10, 0});
     EXPECT_EQ(r.kind, Kind::Signalled);
     EXPECT_EQ(r.signal, SIGABRT);
@@ -56,6 +61,11 @@ TEST(Isolated, AnExitWithoutAReportIsNotSuccess) {
 }
 
 TEST(Isolated, TheAddressSpaceLimitBoundsAllocations) {
+#if defined(__SANITIZE_ADDRESS__)
+    // ASan reserves terabytes of shadow memory, so the child gets no address-space limit there,
+    // and the 8 GB below would really be written.
+    GTEST_SKIP() << "no address-space limit under AddressSanitizer";
+#endif
     IsolatedResult r = run_isolated(
         []() -> std::string {
             try {
@@ -67,9 +77,7 @@ TEST(Isolated, TheAddressSpaceLimitBoundsAllocations) {
         },
         {30, uint64_t{256} << 20});
     ASSERT_EQ(r.kind, Kind::Finished);
-#if !defined(__SANITIZE_ADDRESS__)
     EXPECT_EQ(r.output, "bad_alloc");
-#endif
 }
 
 }  // namespace
