@@ -9,20 +9,10 @@
 #include <cstdio>
 #include <cstring>
 
+#include "core/sanitizers.h"
+
 namespace illum::io {
 namespace {
-
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool under_asan = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool under_asan = true;
-#else
-constexpr bool under_asan = false;
-#endif
-#else
-constexpr bool under_asan = false;
-#endif
 
 /// The process's current virtual size (/proc/self/statm), 0 when unknown.
 uint64_t mapped_bytes() {
@@ -65,7 +55,7 @@ IsolatedResult run_isolated(const std::function<std::string()>& work,
                             const IsolationLimits& limits) {
     // Measured before fork: the child must not allocate more than it has to before `work`.
     uint64_t address_space = 0;
-    if (limits.extra_address_space > 0 && !under_asan) {
+    if (limits.extra_address_space > 0 && !under_address_sanitizer) {
         if (uint64_t mapped = mapped_bytes()) address_space = mapped + limits.extra_address_space;
     }
     int fds[2];

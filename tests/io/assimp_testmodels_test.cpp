@@ -25,24 +25,13 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/sanitizers.h"
 #include "io/scene_import.h"
 
 namespace illum::io {
 namespace {
 
 namespace fs = std::filesystem;
-
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool under_asan = true;  // ASan reserves terabytes of shadow: no RLIMIT_AS
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool under_asan = true;
-#else
-constexpr bool under_asan = false;
-#endif
-#else
-constexpr bool under_asan = false;
-#endif
 
 /// Generous: the largest sample file loads in well under a second.
 constexpr unsigned budget_seconds = 60;
@@ -80,7 +69,7 @@ Outcome load_in_child(const fs::path& path) {
     if (pid < 0) return {Outcome::Crashed, "fork() failed"};
     if (pid == 0) {
         close(fds[0]);
-        if (!under_asan) {
+        if (!under_address_sanitizer) {
             rlimit limit{address_space_limit, address_space_limit};
             setrlimit(RLIMIT_AS, &limit);
         }
