@@ -6,3 +6,5 @@ foreach(target fuzz_scene_toml fuzz_obj fuzz_ply fuzz_texture fuzz_assimp)
   target_link_libraries(${target} PRIVATE illum_io illum_options)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
+# The texture fuzzer reads image headers itself (stbi_info_from_memory).
+target_link_libraries(fuzz_texture PRIVATE PkgConfig::STB)

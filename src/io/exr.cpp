@@ -28,6 +28,77 @@ namespace {
 /// The largest EXR image read: 2^28 pixels, as a scene's [image] (3 GiB of float RGB already).
 constexpr int64_t max_exr_pixels = int64_t{1} << 28;
 
+/// Refuses a data window of more than max_exr_pixels, in 64 bits (the corners are any ints).
+void check_data_window(int64_t min_x, int64_t min_y, int64_t max_x, int64_t max_y,
+                       const std::string& name) {
+    const int64_t w = max_x - min_x + 1, h = max_y - min_y + 1;
+    if (w < 1 || h < 1 || w * h > max_exr_pixels) {
+        throw IoError(fmt::format("cannot read '{}': the data window is {}x{}; at most {} "
+                                  "(2^28) pixels are allowed",
+                                  name, w, h, max_exr_pixels));
+    }
+}
+
+int32_t read_int32(const unsigned char* p) {
+    uint32_t v = uint32_t{p[0]} | uint32_t{p[1]} << 8 | uint32_t{p[2]} << 16 | uint32_t{p[3]} << 24;
+    return static_cast<int32_t>(v);
+}
+
+/// Walks the header (each part's, in a multi-part file) before OpenEXR sees the file:
+/// OpenEXR allocates and clears an attribute's declared size before reading it, so a 64-byte
+/// file declaring a 1.8 GB attribute took 1.8 GB and a second (found by fuzz_texture). Every
+/// attribute must fit in the file, and every data window within max_exr_pixels. The layout
+/// (OpenEXR's "File Layout"): magic, version flags, then per header the attributes as
+/// name\0 type\0 int32 size, value, ended by an empty name; a multi-part file's headers end
+/// with one more empty name.
+void check_exr_header(const std::vector<unsigned char>& bytes, const std::string& name) {
+    auto bad = [&](const std::string& why) {
+        throw IoError("cannot read '" + name + "': not a valid EXR file: " + why);
+    };
+    if (bytes.size() < 8) bad("shorter than its 8-byte preamble");
+    const bool multipart = (read_int32(bytes.data() + 4) & 0x1000) != 0;
+    size_t at = 8;
+    auto word = [&]() {  // a NUL-terminated string at `at`
+        const auto* end = static_cast<const unsigned char*>(
+            std::memchr(bytes.data() + at, 0, bytes.size() - at));
+        if (!end) bad("the header ends inside an attribute's name or type");
+        std::string w(reinterpret_cast<const char*>(bytes.data() + at),
+                      static_cast<size_t>(end - (bytes.data() + at)));
+        at += w.size() + 1;
+        return w;
+    };
+    for (int part = 0;; ++part) {
+        if (at >= bytes.size()) bad("the header ends before its last attribute");
+        if (bytes[at] == 0) {  // an empty header: the end of a multi-part file's headers
+            if (part == 0) bad("the header has no attributes");
+            break;
+        }
+        for (;;) {
+            if (at >= bytes.size()) bad("the header ends before its last attribute");
+            if (bytes[at] == 0) {
+                ++at;
+                break;
+            }
+            std::string attribute = word();
+            std::string type = word();
+            if (bytes.size() - at < 4) bad("the header ends inside attribute '" + attribute + "'");
+            const int64_t size = read_int32(bytes.data() + at);
+            at += 4;
+            if (size < 0 || static_cast<uint64_t>(size) > bytes.size() - at) {
+                bad(fmt::format("attribute '{}' claims {} bytes; the file has {} after it",
+                                attribute.substr(0, 32), size, bytes.size() - at));
+            }
+            if (attribute == "dataWindow" && type == "box2i" && size == 16) {
+                const unsigned char* v = bytes.data() + at;
+                check_data_window(read_int32(v), read_int32(v + 4), read_int32(v + 8),
+                                  read_int32(v + 12), name);
+            }
+            at += static_cast<size_t>(size);
+        }
+        if (!multipart) break;
+    }
+}
+
 class MemoryOStream final : public Imf::OStream {
 public:
     explicit MemoryOStream(std::vector<unsigned char>& out) : Imf::OStream("memory"), m_out(out) {}
@@ -50,7 +121,9 @@ public:
     MemoryIStream(const std::vector<unsigned char>& in, const std::string& name)
         : Imf::IStream(name.c_str()), m_in(in) {}
     bool read(char c[], int n) override {
-        if (m_pos + static_cast<size_t>(n) > m_in.size())
+        if (n == 0) return m_pos < m_in.size();  // OpenEXR asks for 0 bytes into nullptr
+        // In this order: a seek past the end (a bad chunk offset) must not wrap m_pos + n.
+        if (n < 0 || m_pos > m_in.size() || static_cast<size_t>(n) > m_in.size() - m_pos)
             throw Iex::InputExc("unexpected end of file");
         std::memcpy(c, m_in.data() + m_pos, static_cast<size_t>(n));
         m_pos += static_cast<size_t>(n);
@@ -111,20 +184,16 @@ std::vector<unsigned char> encode_exr(const image::Image& img, ExrPixelType type
 
 image::Image decode_exr(const std::vector<unsigned char>& bytes, const std::string& name) {
     try {
+        check_exr_header(bytes, name);
         MemoryIStream stream(bytes, name);
         Imf::InputFile file(stream);
         const Imath::Box2i dw = file.header().dataWindow();
-        // In 64 bits (the corners are any ints), and refused before anything is allocated: a
-        // 400-byte header could otherwise ask for gigabytes (found by fuzz_texture).
-        const int64_t w64 = int64_t{dw.max.x} - dw.min.x + 1;
-        const int64_t h64 = int64_t{dw.max.y} - dw.min.y + 1;
-        if (w64 < 1 || h64 < 1 || w64 * h64 > max_exr_pixels) {
-            throw IoError(fmt::format("cannot read '{}': the data window is {}x{}; at most {} "
-                                      "(2^28) pixels are allowed",
-                                      name, w64, h64, max_exr_pixels));
-        }
-        const int w = static_cast<int>(w64);
-        const int h = static_cast<int>(h64);
+        // Refused before anything is allocated: a 400-byte header could otherwise ask for
+        // gigabytes (found by fuzz_texture). check_exr_header saw it already; OpenEXR's reading
+        // is what the pixels follow, so it is checked again.
+        check_data_window(dw.min.x, dw.min.y, dw.max.x, dw.max.y, name);
+        const int w = dw.max.x - dw.min.x + 1;
+        const int h = dw.max.y - dw.min.y + 1;
         const size_t n = static_cast<size_t>(w) * static_cast<size_t>(h);
         const Imf::ChannelList& channels = file.header().channels();
         bool grey = channels.findChannel("R") == nullptr && channels.findChannel("Y") != nullptr;

@@ -28,6 +28,7 @@
 #include <unordered_set>
 #include <utility>
 #include <vector>
+#include <sys/stat.h>
 
 #include "core/error.h"
 #include "core/text.h"
@@ -48,14 +49,14 @@ constexpr size_t block_bytes = size_t{1} << 20;
 // ---- Lines ------------------------------------------------------------------------------
 
 
-/// The logical lines of a text file, read through one buffer of about a MiB (or from memory):
+/// The logical lines of a text file, read through one buffer of up to about a MiB (or from memory):
 /// without their "\n" or "\r\n", and with lines that end in a backslash joined to the next (the
 /// backslash read as a space), as the OBJ and MTL specifications continue lines.
 class LineReader {
 public:
     /// `kind` names the file in errors: "OBJ", "MTL".
     LineReader(std::FILE* file, std::string_view kind, const std::string& shown)
-        : m_file(file), m_kind(kind), m_shown(shown), m_buffer(block_bytes) {
+        : m_file(file), m_kind(kind), m_shown(shown), m_buffer(first_buffer_bytes(file)) {
         m_pos = m_end = m_buffer.data();
     }
     /// All of the text at once (an OBJ file converted from UTF-16).
@@ -103,6 +104,15 @@ private:
 
     size_t available() const { return static_cast<size_t>(m_end - m_pos); }
 
+    /// A small file gets a buffer of its own size (a MiB of zeroed memory per file is most of
+    /// the cost of reading thousands of small MTL or OBJ files); others, or when the size is
+    /// unknown (a pipe), block_bytes.
+    static size_t first_buffer_bytes(std::FILE* file) {
+        struct stat info {};
+        if (fstat(fileno(file), &info) != 0 || !S_ISREG(info.st_mode)) return block_bytes;
+        return std::clamp<size_t>(static_cast<size_t>(info.st_size) + 1, 4096, block_bytes);
+    }
+
     /// Ends in a backslash, spaces and tabs after it allowed.
     static bool continues(std::string_view s) {
         size_t last = s.find_last_not_of(" \t");
@@ -138,7 +148,7 @@ private:
         size_t have = available();
         if (have >= max_line_bytes) too_long();
         if (have > 0 && m_pos != m_buffer.data()) std::memmove(m_buffer.data(), m_pos, have);
-        if (have + block_bytes / 2 > m_buffer.size()) m_buffer.resize(2 * m_buffer.size());
+        if (2 * have > m_buffer.size()) m_buffer.resize(2 * m_buffer.size());  // a long line
         m_pos = m_buffer.data();
         size_t got = std::fread(m_buffer.data() + have, 1, m_buffer.size() - have, m_file);
         if (got < m_buffer.size() - have) {
@@ -1135,7 +1145,7 @@ ImportedMesh read_obj(const std::filesystem::path& path, const MeshImportOptions
         bool utf16 = got == 2 && ((bom[0] == 0xFE && bom[1] == 0xFF) || (bom[0] == 0xFF && bom[1] == 0xFE));
         if (utf16) {
             std::string bytes(reinterpret_cast<char*>(bom), 2);
-            std::vector<char> block(block_bytes);
+            std::vector<char> block(size_t{64} << 10);
             for (size_t n; (n = std::fread(block.data(), 1, block.size(), file.get())) > 0;) {
                 bytes.append(block.data(), n);
             }

@@ -179,7 +179,11 @@ constexpr size_t max_line_bytes = size_t{16} << 20;
 class BlockReader {
 public:
     BlockReader(std::FILE* file, uint64_t file_size, const std::string& shown)
-        : m_file(file), m_file_size(file_size), m_shown(shown), m_buffer(block_size) {
+        : m_file(file),
+          m_file_size(file_size),
+          m_shown(shown),
+          // A small file gets a buffer of its own size, not a MiB of zeroed memory.
+          m_buffer(static_cast<size_t>(std::clamp<uint64_t>(file_size + 1, 4096, block_size))) {
         m_pos = m_end = m_buffer.data();
     }
 

@@ -98,6 +98,30 @@ TEST(Exr, AHugeDataWindowIsRefusedBeforeAllocating) {
     }
 }
 
+TEST(Exr, AnAttributeLargerThanTheFileIsRefusedBeforeOpenExrAllocatesIt) {
+    // Found by fuzz_texture: 64 bytes whose first attribute declares 1,852,397,312 bytes of
+    // value. OpenEXR allocates and clears that much before it finds the file short (1.8 GB and
+    // a second under ASan); illum's walk of the header refuses it first, naming the attribute.
+    std::vector<unsigned char> bytes = {0x76, 0x2f, 0x31, 0x01, 0x02, 0x00, 0x00, 0x00};
+    for (char c : std::string("chanen\0\0", 8)) bytes.push_back(static_cast<unsigned char>(c));
+    for (int c : {0x00, 0x57, 0x69, 0x6e}) bytes.push_back(static_cast<unsigned char>(c));  // size 0x6e695700
+    bytes.resize(64, 0x20);
+    try {
+        io::decode_exr(bytes, "short.exr");
+        FAIL() << "no error";
+    } catch (const IoError& e) {
+        EXPECT_NE(std::string(e.what()).find("attribute 'chanen' claims 1852397312 bytes"),
+                  std::string::npos)
+            << e.what();
+    }
+    // Every attribute of a real file fits: the header walk accepts what encode_exr writes.
+    auto good = io::encode_exr(image::Image(3, 2), io::ExrPixelType::Float);
+    EXPECT_EQ(io::decode_exr(good, "good.exr").width, 3);
+    // A file cut inside its header is refused by the walk too.
+    good.resize(40);
+    EXPECT_THROW(io::decode_exr(good, "cut.exr"), IoError);
+}
+
 TEST(ToneMap, Operators) {
     using image::ToneMap;
     EXPECT_FLOAT_EQ(image::tone_map_value(ToneMap::None, 0.25f), 0.25f);
