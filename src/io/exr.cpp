@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <string>
 
 #include "core/error.h"
@@ -44,6 +45,22 @@ int32_t read_int32(const unsigned char* p) {
     return static_cast<int32_t>(v);
 }
 
+/// The size of a value of one of OpenEXR's predefined fixed-size attribute types (the file
+/// format's "Attribute Types"); nullopt for the others (string, chlist, preview, vectors, and
+/// types OpenEXR does not know, which it keeps as opaque bytes of the declared size).
+std::optional<int64_t> fixed_value_size(const std::string& type) {
+    static const std::pair<const char*, int64_t> sizes[] = {
+        {"box2i", 16}, {"box2f", 16}, {"chromaticities", 32}, {"compression", 1},
+        {"double", 8}, {"envmap", 1}, {"float", 4}, {"int", 4}, {"keycode", 28},
+        {"lineOrder", 1}, {"m33f", 36}, {"m33d", 72}, {"m44f", 64}, {"m44d", 128},
+        {"rational", 8}, {"tiledesc", 9}, {"timecode", 8}, {"v2i", 8}, {"v2f", 8},
+        {"v2d", 16}, {"v3i", 12}, {"v3f", 12}, {"v3d", 24}, {"deepImageState", 1}};
+    for (const auto& [name, size] : sizes) {
+        if (type == name) return size;
+    }
+    return std::nullopt;
+}
+
 /// Walks the header (each part's, in a multi-part file) before OpenEXR sees the file:
 /// OpenEXR allocates and clears an attribute's declared size before reading it, so a 64-byte
 /// file declaring a 1.8 GB attribute took 1.8 GB and a second (found by fuzz_texture). Every
@@ -56,16 +73,52 @@ void check_exr_header(const std::vector<unsigned char>& bytes, const std::string
         throw IoError("cannot read '" + name + "': not a valid EXR file: " + why);
     };
     if (bytes.size() < 8) bad("shorter than its 8-byte preamble");
-    const bool multipart = (read_int32(bytes.data() + 4) & 0x1000) != 0;
+    const int32_t flags = read_int32(bytes.data() + 4);
+    const bool multipart = (flags & 0x1000) != 0;
+    // Names and type names: at most 31 bytes, or 255 with the long-names flag. A longer one is
+    // read by OpenEXR as a shorter name and the rest as what follows, so the walk must refuse it.
+    const size_t max_name = (flags & 0x400) != 0 ? 255 : 31;
     size_t at = 8;
     auto word = [&]() {  // a NUL-terminated string at `at`
-        const auto* end = static_cast<const unsigned char*>(
-            std::memchr(bytes.data() + at, 0, bytes.size() - at));
-        if (!end) bad("the header ends inside an attribute's name or type");
+        size_t n = std::min(bytes.size() - at, max_name + 1);
+        const auto* end =
+            static_cast<const unsigned char*>(std::memchr(bytes.data() + at, 0, n));
+        if (!end) {
+            bad(n == max_name + 1 ? fmt::format("an attribute name or type is longer than {} "
+                                                "bytes",
+                                                max_name)
+                                  : "the header ends inside an attribute's name or type");
+        }
         std::string w(reinterpret_cast<const char*>(bytes.data() + at),
                       static_cast<size_t>(end - (bytes.data() + at)));
         at += w.size() + 1;
         return w;
+    };
+    // The two variable-size types that OpenEXR reads by their structure, not their size: a
+    // channel list is entries (name\0, 16 bytes) ended by an empty name; a preview is width and
+    // height, then 4 bytes a pixel (OpenEXR allocates width x height x 4 from those two).
+    auto check_channel_list = [&](const unsigned char* v, size_t n, const std::string& attr) {
+        size_t i = 0;
+        for (;;) {
+            if (i >= n) bad("channel list '" + attr.substr(0, 32) + "' ends without its end mark");
+            if (v[i] == 0) break;
+            const auto* end = static_cast<const unsigned char*>(
+                std::memchr(v + i, 0, std::min(n - i, max_name + 1)));
+            if (!end || static_cast<size_t>(end - v) + 1 + 16 > n) {
+                bad("channel list '" + attr.substr(0, 32) + "' has a malformed channel");
+            }
+            i = static_cast<size_t>(end - v) + 1 + 16;
+        }
+        if (i + 1 != n) bad("channel list '" + attr.substr(0, 32) + "' is not its declared size");
+    };
+    auto check_preview = [&](const unsigned char* v, size_t n, const std::string& attr) {
+        if (n < 8) bad("preview '" + attr.substr(0, 32) + "' is shorter than its size fields");
+        const uint64_t w = static_cast<uint32_t>(read_int32(v));
+        const uint64_t h = static_cast<uint32_t>(read_int32(v + 4));
+        if ((w != 0 && h > (n - 8) / 4 / w) || 8 + 4 * w * h != n) {  // no wrap-around
+            bad(fmt::format("preview '{}' of {}x{} pixels is {} bytes long", attr.substr(0, 32),
+                            w, h, n));
+        }
     };
     for (int part = 0;; ++part) {
         if (at >= bytes.size()) bad("the header ends before its last attribute");
@@ -88,10 +141,19 @@ void check_exr_header(const std::vector<unsigned char>& bytes, const std::string
                 bad(fmt::format("attribute '{}' claims {} bytes; the file has {} after it",
                                 attribute.substr(0, 32), size, bytes.size() - at));
             }
-            if (attribute == "dataWindow" && type == "box2i" && size == 16) {
-                const unsigned char* v = bytes.data() + at;
-                check_data_window(read_int32(v), read_int32(v + 4), read_int32(v + 8),
-                                  read_int32(v + 12), name);
+            // OpenEXR reads a value of a fixed-size type by its type, whatever its declared
+            // size: a box2i declared 0 bytes long makes it take the next 16 bytes of header as
+            // the value and go on out of step (found by fuzz_texture).
+            if (auto fixed = fixed_value_size(type); fixed && *fixed != size) {
+                bad(fmt::format("attribute '{}' of type {} is {} bytes long; that type has {}",
+                                attribute.substr(0, 32), type, size, *fixed));
+            }
+            const unsigned char* value = bytes.data() + at;
+            if (type == "chlist") check_channel_list(value, static_cast<size_t>(size), attribute);
+            if (type == "preview") check_preview(value, static_cast<size_t>(size), attribute);
+            if (attribute == "dataWindow" && type == "box2i") {
+                check_data_window(read_int32(value), read_int32(value + 4),
+                                  read_int32(value + 8), read_int32(value + 12), name);
             }
             at += static_cast<size_t>(size);
         }
