@@ -180,9 +180,20 @@ void check_tga_size(std::span<const uint8_t> encoded) {
 void check_hdr_data(std::span<const uint8_t> encoded) {
     const std::string_view text(reinterpret_cast<const char*>(encoded.data()), encoded.size());
     if (text.rfind("#?", 0) != 0) return;
-    size_t at = text.find("\n\n");  // the header ends with an empty line
-    if (at == std::string_view::npos) return;  // stb_image reports it
-    at += 2;
+    // The header ends with an empty line, or, as stb_image reads it, a line that starts with a
+    // NUL byte (found by fuzz_texture: "\n\0\0...\n" ended stb's header but not this walk).
+    size_t at = text.find('\n');
+    for (;;) {
+        if (at == std::string_view::npos) return;  // stb_image reports it
+        ++at;
+        if (at < text.size() && (text[at] == '\n' || text[at] == '\0')) {
+            at = text.find('\n', at);
+            if (at == std::string_view::npos) return;
+            ++at;
+            break;
+        }
+        at = text.find('\n', at);
+    }
     size_t eol = text.find('\n', at);
     unsigned long long height = 0, width = 0;
     if (eol == std::string_view::npos ||
