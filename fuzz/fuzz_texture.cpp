@@ -33,7 +33,8 @@ std::optional<int64_t> claimed_texels(const uint8_t* data, size_t size, bool exr
         const uint8_t* v = at + key.size();
         int64_t w = int64_t{int32_at(v + 8)} - int32_at(v) + 1;
         int64_t h = int64_t{int32_at(v + 12)} - int32_at(v + 4) + 1;
-        return w > 0 && h > 0 ? std::optional<int64_t>(w * h) : std::nullopt;
+        if (w <= 0 || h <= 0) return std::nullopt;
+        return w > (int64_t{1} << 31) / h ? int64_t{1} << 31 : w * h;  // no overflow
     }
     int width = 0, height = 0, channels = 0;
     if (!stbi_info_from_memory(data, static_cast<int>(size), &width, &height, &channels)) {

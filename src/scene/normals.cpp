@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <map>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -160,12 +161,15 @@ std::vector<uint32_t> weld_positions(std::span<const Vec3> positions) {
     }
     if (first_finite == none) return weld;
     const float eps = weld_relative_tolerance * glm::length(hi - lo);
-    if (!(eps > 0.0f)) {
-        // All finite positions are one point (or the box overflowed float): exact comparison.
+    if (!(eps > 0.0f) || !std::isfinite(16.0f * eps)) {
+        // All finite positions are one point, or the box is too large for float (corners near
+        // +-3e38, found by fuzz_ply: the grid's cells would be infinite and its cell numbers
+        // NaN): exact duplicates only.
+        std::map<std::array<float, 3>, uint32_t> first;
         for (size_t i = 0; i < n; ++i) {
-            if (is_finite(positions[i]) && positions[i] == positions[first_finite]) {
-                weld[i] = first_finite;
-            }
+            const Vec3& p = positions[i];
+            if (!is_finite(p)) continue;
+            weld[i] = first.try_emplace({p.x, p.y, p.z}, static_cast<uint32_t>(i)).first->second;
         }
         return weld;
     }

@@ -308,6 +308,16 @@ TEST(Weld, JoinsPositionsWithinTheToleranceOnly) {
     }
 }
 
+TEST(Weld, ABoxTooLargeForFloatWeldsExactDuplicatesOnly) {
+    // Corners near +-3e38 (found by fuzz_ply): the diagonal overflows to infinity, and the
+    // welding grid's cells with it; exact duplicates still weld, nothing else does, and no
+    // NaN reaches an integer conversion (UBSan reported it).
+    const float big = 3e38f;
+    std::vector<Vec3> p = {{-big, 0, 0}, {big, 0, 0}, {1, 2, 3}, {-big, 0, 0}, {1, 2, 3.5f},
+                           {1, 2, 3}};
+    EXPECT_EQ(weld_positions(p), (std::vector<uint32_t>{0, 1, 2, 0, 4, 2}));
+}
+
 // ---- closed surfaces (the viewer's back-face culling) ----------------------------------------
 
 TEST(ClosedSurface, SpheresAndCubesAreClosedPlanesAreNot) {
