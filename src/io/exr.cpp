@@ -33,7 +33,7 @@ constexpr int64_t max_exr_pixels = int64_t{1} << 28;
 void check_data_window(int64_t min_x, int64_t min_y, int64_t max_x, int64_t max_y,
                        const std::string& name) {
     const int64_t w = max_x - min_x + 1, h = max_y - min_y + 1;
-    if (w < 1 || h < 1 || w * h > max_exr_pixels) {
+    if (w < 1 || h < 1 || w > max_exr_pixels / h) {  // w * h may not fit in 64 bits
         throw IoError(fmt::format("cannot read '{}': the data window is {}x{}; at most {} "
                                   "(2^28) pixels are allowed",
                                   name, w, h, max_exr_pixels));
