@@ -1,9 +1,10 @@
 // The scene file reader (io::parse_scene: toml++, then illum's checks), from memory. File
 // references resolve in a private folder holding a small OBJ, PLY and texture (tri.obj,
 // tri.ply, tex.ppm), so that `file = ...` and `texture = ...` reach the importers too.
-// The memory budget is 17 MiB (as `--memory-limit 17M`; 16 MiB of it is the process's own): a valid scene that asks for millions
-// of triangles is refused by the budget's check (which is fuzzed that way) instead of being
-// tessellated, slow work under ASan that reaches no new code.
+// The memory budget is 1 MiB (as `--memory-limit 1M` would be for loading alone: the estimate
+// counts the scene's meshes, textures and parsed text, not the process or a renderer), so a
+// scene that asks for more than ~20,000 triangles is refused by the budget's check (fuzzed that
+// way) instead of being tessellated and subdivided, slow work under ASan that reaches no new code.
 #include <exception>
 #include <vector>
 
@@ -27,7 +28,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     (void)files;
     std::vector<Diagnostic> warnings;
     io::SceneLoadOptions options;
-    options.memory = scene::memory_budget(uint64_t{17} << 20);
+    options.memory = scene::memory_budget(uint64_t{1} << 20);
     try {
         io::parse_scene(fuzz::as_text(data, size), "fuzz.toml", fuzz::work_dir(), &warnings,
                         options);

@@ -5,7 +5,7 @@
 # any crash, leak, timeout or out-of-memory; the input that failed is left in
 # build-fuzz/findings/TARGET/. docs/fuzzing.md has the long runs.
 #
-# Usage: scripts/fuzz.sh [--runs N] [--seconds S] [TARGET...]
+# Usage: scripts/fuzz.sh [--runs N] [--seconds S] [--max-len BYTES] [TARGET...]
 #          (targets: scene_toml obj ply texture assimp; default all)
 #        scripts/fuzz.sh --merge-seeds [TARGET...]
 #          (rebuilds fuzz/corpus/ from the seeds of fuzz/collect_seeds.py)
@@ -14,12 +14,14 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${ILLUM_FUZZ_BUILD:-$root/build-fuzz}"
 runs=2000
 seconds=60
+max_len=65536
 merge=0
 targets=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --runs) runs="$2"; shift 2 ;;
     --seconds) seconds="$2"; shift 2 ;;
+    --max-len) max_len="$2"; shift 2 ;;
     --merge-seeds) merge=1; shift ;;
     *) targets+=("$1"); shift ;;
   esac
@@ -39,7 +41,7 @@ cmake --build "$build" --target $(printf 'fuzz_%s ' "${targets[@]}")
 export ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$root/fuzz/lsan.supp"
-common=(-rss_limit_mb=2048 -timeout=10 -max_len=65536)
+common=(-rss_limit_mb=2048 -timeout=10 -max_len="$max_len")
 
 dict() {
   case "$1" in
