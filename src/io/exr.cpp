@@ -40,6 +40,16 @@ void check_data_window(int64_t min_x, int64_t min_y, int64_t max_x, int64_t max_
     }
 }
 
+/// An attribute name from a file, for a message: at most 32 bytes, others than printable ASCII
+/// shown as '?'.
+std::string shown_name(const std::string& name) {
+    std::string shown = name.substr(0, 32);
+    for (char& c : shown) {
+        if (c < 0x20 || c > 0x7e) c = '?';
+    }
+    return shown;
+}
+
 int32_t read_int32(const unsigned char* p) {
     uint32_t v = uint32_t{p[0]} | uint32_t{p[1]} << 8 | uint32_t{p[2]} << 16 | uint32_t{p[3]} << 24;
     return static_cast<int32_t>(v);
@@ -100,23 +110,23 @@ void check_exr_header(const std::vector<unsigned char>& bytes, const std::string
     auto check_channel_list = [&](const unsigned char* v, size_t n, const std::string& attr) {
         size_t i = 0;
         for (;;) {
-            if (i >= n) bad("channel list '" + attr.substr(0, 32) + "' ends without its end mark");
+            if (i >= n) bad("channel list '" + shown_name(attr) + "' ends without its end mark");
             if (v[i] == 0) break;
             const auto* end = static_cast<const unsigned char*>(
                 std::memchr(v + i, 0, std::min(n - i, max_name + 1)));
             if (!end || static_cast<size_t>(end - v) + 1 + 16 > n) {
-                bad("channel list '" + attr.substr(0, 32) + "' has a malformed channel");
+                bad("channel list '" + shown_name(attr) + "' has a malformed channel");
             }
             i = static_cast<size_t>(end - v) + 1 + 16;
         }
-        if (i + 1 != n) bad("channel list '" + attr.substr(0, 32) + "' is not its declared size");
+        if (i + 1 != n) bad("channel list '" + shown_name(attr) + "' is not its declared size");
     };
     auto check_preview = [&](const unsigned char* v, size_t n, const std::string& attr) {
-        if (n < 8) bad("preview '" + attr.substr(0, 32) + "' is shorter than its size fields");
+        if (n < 8) bad("preview '" + shown_name(attr) + "' is shorter than its size fields");
         const uint64_t w = static_cast<uint32_t>(read_int32(v));
         const uint64_t h = static_cast<uint32_t>(read_int32(v + 4));
         if ((w != 0 && h > (n - 8) / 4 / w) || 8 + 4 * w * h != n) {  // no wrap-around
-            bad(fmt::format("preview '{}' of {}x{} pixels is {} bytes long", attr.substr(0, 32),
+            bad(fmt::format("preview '{}' of {}x{} pixels is {} bytes long", shown_name(attr),
                             w, h, n));
         }
     };
@@ -134,19 +144,21 @@ void check_exr_header(const std::vector<unsigned char>& bytes, const std::string
             }
             std::string attribute = word();
             std::string type = word();
-            if (bytes.size() - at < 4) bad("the header ends inside attribute '" + attribute + "'");
+            if (bytes.size() - at < 4) {
+                bad("the header ends inside attribute '" + shown_name(attribute) + "'");
+            }
             const int64_t size = read_int32(bytes.data() + at);
             at += 4;
             if (size < 0 || static_cast<uint64_t>(size) > bytes.size() - at) {
                 bad(fmt::format("attribute '{}' claims {} bytes; the file has {} after it",
-                                attribute.substr(0, 32), size, bytes.size() - at));
+                                shown_name(attribute), size, bytes.size() - at));
             }
             // OpenEXR reads a value of a fixed-size type by its type, whatever its declared
             // size: a box2i declared 0 bytes long makes it take the next 16 bytes of header as
             // the value and go on out of step (found by fuzz_texture).
             if (auto fixed = fixed_value_size(type); fixed && *fixed != size) {
                 bad(fmt::format("attribute '{}' of type {} is {} bytes long; that type has {}",
-                                attribute.substr(0, 32), type, size, *fixed));
+                                shown_name(attribute), type, size, *fixed));
             }
             const unsigned char* value = bytes.data() + at;
             if (type == "chlist") check_channel_list(value, static_cast<size_t>(size), attribute);

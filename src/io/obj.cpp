@@ -28,6 +28,7 @@
 #include <unordered_set>
 #include <utility>
 #include <vector>
+
 #include <sys/stat.h>
 
 #include "core/error.h"
@@ -49,9 +50,9 @@ constexpr size_t block_bytes = size_t{1} << 20;
 // ---- Lines ------------------------------------------------------------------------------
 
 
-/// The logical lines of a text file, read through one buffer of up to about a MiB (or from memory):
-/// without their "\n" or "\r\n", and with lines that end in a backslash joined to the next (the
-/// backslash read as a space), as the OBJ and MTL specifications continue lines.
+/// The logical lines of a text file, read through one buffer of up to about a MiB (or from
+/// memory): without their "\n" or "\r\n", and with lines that end in a backslash joined to the
+/// next (the backslash read as a space), as the OBJ and MTL specifications continue lines.
 class LineReader {
 public:
     /// `kind` names the file in errors: "OBJ", "MTL".
