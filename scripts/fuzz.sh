@@ -12,7 +12,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${ILLUM_FUZZ_BUILD:-$root/build-fuzz}"
-runs=2000
+runs=20000
 seconds=60
 max_len=65536
 merge=0
