@@ -24,17 +24,24 @@ int32_t int32_at(const uint8_t* p) {
     return v;
 }
 
-/// The texels the header claims: stb_image's formats, or an EXR file's first dataWindow.
+/// The texels the header claims: stb_image's formats, or an EXR file's largest dataWindow.
 std::optional<int64_t> claimed_texels(const uint8_t* data, size_t size, bool exr) {
     if (exr) {
+        // Every dataWindow the header has (OpenEXR keeps the last one): the largest claim.
         constexpr std::string_view key("dataWindow\0box2i\0\x10\0\0\0", 21);
-        const auto* at = std::search(data, data + size, key.begin(), key.end());
-        if (size - static_cast<size_t>(at - data) < key.size() + 16) return std::nullopt;
-        const uint8_t* v = at + key.size();
-        int64_t w = int64_t{int32_at(v + 8)} - int32_at(v) + 1;
-        int64_t h = int64_t{int32_at(v + 12)} - int32_at(v + 4) + 1;
-        if (w <= 0 || h <= 0) return std::nullopt;
-        return w > (int64_t{1} << 31) / h ? int64_t{1} << 31 : w * h;  // no overflow
+        std::optional<int64_t> most;
+        for (const uint8_t* at = data;;) {
+            at = std::search(at, data + size, key.begin(), key.end());
+            if (size - static_cast<size_t>(at - data) < key.size() + 16) return most;
+            const uint8_t* v = at + key.size();
+            int64_t w = int64_t{int32_at(v + 8)} - int32_at(v) + 1;
+            int64_t h = int64_t{int32_at(v + 12)} - int32_at(v + 4) + 1;
+            if (w > 0 && h > 0) {
+                int64_t texels = w > (int64_t{1} << 31) / h ? int64_t{1} << 31 : w * h;
+                most = std::max(most.value_or(0), texels);
+            }
+            at = v;
+        }
     }
     int width = 0, height = 0, channels = 0;
     if (!stbi_info_from_memory(data, static_cast<int>(size), &width, &height, &channels)) {
