@@ -8,6 +8,9 @@
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "core/error.h"
 #include "image/tonemap.h"
@@ -98,82 +101,64 @@ TEST(Exr, AHugeDataWindowIsRefusedBeforeAllocating) {
     }
 }
 
+/// decode_exr refuses `bytes` with an IoError whose message contains `fragment`.
+void expect_exr_refused(const std::vector<unsigned char>& bytes, const std::string& fragment) {
+    try {
+        io::decode_exr(bytes, "bad.exr");
+        ADD_FAILURE() << "no error; expected \"" << fragment << "\"";
+    } catch (const IoError& e) {
+        EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+}
+
+/// An EXR preamble (magic, version 2: one part, scan lines) and one attribute `name` of `type`
+/// with `value`, its size as the value's length; the header is left unended, padded with zeros.
+std::vector<unsigned char> exr_with_attribute(const std::string& name, const std::string& type,
+                                              const std::vector<unsigned char>& value,
+                                              std::optional<uint32_t> declared = std::nullopt) {
+    std::vector<unsigned char> bytes = {0x76, 0x2f, 0x31, 0x01, 0x02, 0x00, 0x00, 0x00};
+    std::string head = name + '\0' + type + '\0';
+    bytes.insert(bytes.end(), head.begin(), head.end());
+    const uint32_t n = declared.value_or(static_cast<uint32_t>(value.size()));
+    for (int b = 0; b < 4; ++b) bytes.push_back(static_cast<unsigned char>(n >> (8 * b)));
+    bytes.insert(bytes.end(), value.begin(), value.end());
+    bytes.resize(bytes.size() + 64, 0);
+    return bytes;
+}
+
 TEST(Exr, AnAttributeLargerThanTheFileIsRefusedBeforeOpenExrAllocatesIt) {
     // Found by fuzz_texture: 64 bytes whose first attribute declares 1,852,397,312 bytes of
     // value. OpenEXR allocates and clears that much before it finds the file short (1.8 GB and
     // a second under ASan); illum's walk of the header refuses it first, naming the attribute.
-    std::vector<unsigned char> bytes = {0x76, 0x2f, 0x31, 0x01, 0x02, 0x00, 0x00, 0x00};
-    for (char c : std::string("chanen\0\0", 8)) bytes.push_back(static_cast<unsigned char>(c));
-    for (int c : {0x00, 0x57, 0x69, 0x6e}) bytes.push_back(static_cast<unsigned char>(c));  // size 0x6e695700
-    bytes.resize(64, 0x20);
-    try {
-        io::decode_exr(bytes, "short.exr");
-        FAIL() << "no error";
-    } catch (const IoError& e) {
-        EXPECT_NE(std::string(e.what()).find("attribute 'chanen' claims 1852397312 bytes"),
-                  std::string::npos)
-            << e.what();
-    }
+    expect_exr_refused(exr_with_attribute("chanen", "", {}, 0x6e695700u),
+                       "attribute 'chanen' claims 1852397312 bytes");
     // Every attribute of a real file fits: the header walk accepts what encode_exr writes.
     auto good = io::encode_exr(image::Image(3, 2), io::ExrPixelType::Float);
     EXPECT_EQ(io::decode_exr(good, "good.exr").width, 3);
     // A name of more than 31 bytes (without the long-names flag) is refused: OpenEXR reads
     // only 32 bytes of it and the rest as the type and size that follow (found by fuzz_texture:
     // a 1.3 KB file that allocated and cleared hundreds of MB that way).
-    std::vector<unsigned char> long_name = {0x76, 0x2f, 0x31, 0x01, 0x02, 0x00, 0x00, 0x00};
-    long_name.insert(long_name.end(), 40, 'a');
-    long_name.resize(200, 0);
-    try {
-        io::decode_exr(long_name, "long.exr");
-        FAIL() << "no error";
-    } catch (const IoError& e) {
-        EXPECT_NE(std::string(e.what()).find("longer than 31 bytes"), std::string::npos)
-            << e.what();
-    }
+    expect_exr_refused(exr_with_attribute(std::string(40, 'a'), "int", {0, 0, 0, 0}),
+                       "longer than 31 bytes");
     // A fixed-size value declared with another size is refused: OpenEXR reads a box2i's 16
     // bytes whatever the size says, and goes on reading the header out of step.
-    auto zero_window = io::encode_exr(image::Image(3, 2), io::ExrPixelType::Float);
+    auto zero_window = good;
     const std::string window_key("dataWindow\0box2i\0", 17);
     auto key_at = std::search(zero_window.begin(), zero_window.end(), window_key.begin(),
                               window_key.end());
     ASSERT_NE(key_at, zero_window.end());
     std::fill(key_at + 17, key_at + 21, 0);  // the declared size
-    try {
-        io::decode_exr(zero_window, "window.exr");
-        FAIL() << "no error";
-    } catch (const IoError& e) {
-        EXPECT_NE(std::string(e.what()).find("of type box2i is 0 bytes long; that type has 16"),
-                  std::string::npos)
-            << e.what();
-    }
+    expect_exr_refused(zero_window, "of type box2i is 0 bytes long; that type has 16");
     // The two types that OpenEXR reads by their structure must fill their declared size: a
     // preview's width x height x 4 bytes (OpenEXR allocates that much first) and a channel list.
-    auto with_attribute = [](const std::string& type, std::vector<unsigned char> value) {
-        std::vector<unsigned char> bytes = {0x76, 0x2f, 0x31, 0x01, 0x02, 0x00, 0x00, 0x00};
-        std::string head = std::string("p\0", 2) + type + '\0';
-        bytes.insert(bytes.end(), head.begin(), head.end());
-        const auto n = static_cast<uint32_t>(value.size());
-        for (int b = 0; b < 4; ++b) bytes.push_back(static_cast<unsigned char>(n >> (8 * b)));
-        bytes.insert(bytes.end(), value.begin(), value.end());
-        bytes.resize(bytes.size() + 64, 0);
-        return bytes;
-    };
-    const std::vector<std::pair<std::string, std::vector<unsigned char>>> malformed = {
-        {"preview", {0xff, 0xff, 0, 0, 0xff, 0xff, 0, 0, 1, 2, 3, 4}},  // 65535^2 pixels
-        {"chlist", {'R', 0, 1, 0, 0, 0}},                              // an entry cut short
-        {"chlist", {'R', 0, 1, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0}},  // no end mark
-    };
-    for (const auto& [type, value] : malformed) {
-        try {
-            io::decode_exr(with_attribute(type, value), "attr.exr");
-            ADD_FAILURE() << type << ": no error";
-        } catch (const IoError& e) {
-            EXPECT_NE(std::string(e.what()).find(type == "preview" ? "preview 'p'"
-                                                                    : "channel list 'p'"),
-                      std::string::npos)
-                << e.what();
-        }
-    }
+    expect_exr_refused(exr_with_attribute("p", "preview", {0xff, 0xff, 0, 0, 0xff, 0xff, 0, 0,
+                                                           1, 2, 3, 4}),  // 65535^2 pixels
+                       "preview 'p' of 65535x65535 pixels is 12 bytes long");
+    expect_exr_refused(exr_with_attribute("p", "chlist", {'R', 0, 1, 0, 0, 0}),  // cut short
+                       "channel list 'p' has a malformed channel");
+    expect_exr_refused(exr_with_attribute("p", "chlist", {'R', 0, 1, 0, 0, 0, 0, 0, 0, 0, 1, 0,
+                                                          0, 0, 1, 0, 0, 0}),  // no end mark
+                       "channel list 'p' ends without its end mark");
     // A file cut inside its header is refused by the walk too.
     good.resize(40);
     EXPECT_THROW(io::decode_exr(good, "cut.exr"), IoError);
