@@ -4,9 +4,9 @@
 
 #include <algorithm>
 #include <array>
-#include <map>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -161,7 +161,9 @@ std::vector<uint32_t> weld_positions(std::span<const Vec3> positions) {
     }
     if (first_finite == none) return weld;
     const float eps = weld_relative_tolerance * glm::length(hi - lo);
-    if (!(eps > 0.0f) || !std::isfinite(16.0f * eps)) {
+    // Grid cells 16 eps wide (below).
+    const float cell = 16.0f * eps;
+    if (!(eps > 0.0f) || !std::isfinite(cell)) {
         // All finite positions are one point, or the box is too large for float (corners near
         // +-3e38, found by fuzz_ply: the grid's cells would be infinite and its cell numbers
         // NaN): exact duplicates only.
@@ -179,7 +181,6 @@ std::vector<uint32_t> weld_positions(std::span<const Vec3> positions) {
     // about 1.4 cells per point). At most 1e6 / 16 cells per axis, so a cell key packs exactly
     // into 64 bits. The cells live in an open-addressing table
     // (linear probing) of chain heads: std::unordered_map was ten times slower here.
-    const float cell = 16.0f * eps;
     auto key = [](std::array<int64_t, 3> c) {
         return static_cast<uint64_t>(c[0] + 1) | (static_cast<uint64_t>(c[1] + 1) << 21) |
                (static_cast<uint64_t>(c[2] + 1) << 42);
