@@ -56,6 +56,25 @@ bool combo(const char* label, int& index, const char* const (&items)[N]) {
     return ImGui::Combo(label, &index, items, static_cast<int>(N));
 }
 
+/// A combo box of E's names (core/enum_names.h); true when the user picked another value.
+template <NamedEnum E>
+bool enum_combo(const char* label, E& value) {
+    bool changed = false;
+    // The names are string literals, so their data() is NUL-terminated.
+    if (ImGui::BeginCombo(label, enum_name(value).data())) {
+        for (const EnumName<E>& entry : enum_table<E>()) {
+            bool selected = entry.value == value;
+            if (ImGui::Selectable(entry.name.data(), selected) && !selected) {
+                value = entry.value;
+                changed = true;
+            }
+            if (selected) ImGui::SetItemDefaultFocus();
+        }
+        ImGui::EndCombo();
+    }
+    return changed;
+}
+
 constexpr int panel_width = 376;  // pixels: the panel's strip at the left of the window
 
 class Viewer {
@@ -338,20 +357,14 @@ private:
     void render_panel() {
         if (!ImGui::CollapsingHeader("Render settings", ImGuiTreeNodeFlags_DefaultOpen)) return;
         scene::RenderSettings& r = m_scene.render;
-        static const char* const shadings[] = {"flat", "gouraud", "phong"};
-        static const char* const models[] = {"phong", "blinn-phong", "lambert", "opengl"};
-        static const char* const rules[] = {"face", "provoking"};
-        static const char* const encodings[] = {"raw", "srgb"};
-        int shading = static_cast<int>(r.shading), model = static_cast<int>(r.model);
-        int rule = static_cast<int>(r.flat_rule), enc = static_cast<int>(m_scene.image.encoding);
-        if (combo("shading", shading, shadings)) r.shading = static_cast<scene::ShadingMode>(shading), m_changed = true;
-        if (combo("model", model, models)) r.model = static_cast<scene::IlluminationModel>(model), m_changed = true;
-        if (combo("flat rule", rule, rules)) r.flat_rule = static_cast<scene::FlatRule>(rule), m_changed = true;
+        m_changed |= enum_combo("shading", r.shading);
+        m_changed |= enum_combo("model", r.model);
+        m_changed |= enum_combo("flat rule", r.flat_rule);
         m_changed |= color_edit("global ambient", r.global_ambient);
         m_changed |= ImGui::Checkbox("two-sided", &r.two_sided);
         ImGui::SameLine();
         m_changed |= ImGui::Checkbox("local viewer", &r.local_viewer);
-        if (combo("encoding", enc, encodings)) m_scene.image.encoding = static_cast<scene::Encoding>(enc), m_changed = true;
+        m_changed |= enum_combo("encoding", m_scene.image.encoding);
         m_changed |= color_edit("background", m_scene.image.background);
         m_changed |= ImGui::SliderFloat("fov", &m_scene.camera.fov, 5.0f, 120.0f);
         m_changed |= ImGui::Checkbox("wireframe", &m_draw.wireframe);
@@ -392,7 +405,6 @@ private:
     void lights_panel() {
         if (m_options.open_panels) ImGui::SetNextItemOpen(true, ImGuiCond_Once);
         if (!ImGui::CollapsingHeader("Lights")) return;
-        static const char* const kinds[] = {"point", "directional", "spot"};
         ImGui::TextDisabled("Ctrl + drag in the view moves light 0");
         for (size_t i = 0; i < m_scene.lights.size(); ++i) {
             scene::Light& l = m_scene.lights[i];
@@ -400,11 +412,11 @@ private:
             std::string title = fmt::format("light {} {}", i, l.name);
             if (m_options.open_panels && i == 0) ImGui::SetNextItemOpen(true, ImGuiCond_Once);
             if (ImGui::TreeNode(title.c_str())) {
-                int kind = static_cast<int>(l.kind());
-                if (combo("type", kind, kinds)) {
-                    l.position.w = kind == 1 ? 0.0f : 1.0f;
-                    if (kind == 2 && l.spot_cutoff == 180.0f) l.spot_cutoff = 30.0f;
-                    if (kind != 2) l.spot_cutoff = 180.0f;
+                scene::LightKind kind = l.kind();
+                if (enum_combo("type", kind)) {
+                    l.position.w = kind == scene::LightKind::Directional ? 0.0f : 1.0f;
+                    if (kind == scene::LightKind::Spot && l.spot_cutoff == 180.0f) l.spot_cutoff = 30.0f;
+                    if (kind != scene::LightKind::Spot) l.spot_cutoff = 180.0f;
                     m_changed = true;
                 }
                 m_changed |= ImGui::DragFloat3(l.position.w == 0.0f ? "direction" : "position",
@@ -461,8 +473,14 @@ private:
 
     void objects_panel() {
         if (!ImGui::CollapsingHeader("Objects")) return;
-        static const char* const normals[] = {"file", "average", "area", "angle"};
-        static const char* const schemes[] = {"midpoint", "loop"};
+        // "file": the shape's or file's own normals, as the scene file's `normals` key says.
+        static const std::vector<const char*> normals = [] {
+            std::vector<const char*> out = {"file"};
+            for (std::string_view name : enum_names<scene::NormalWeighting>()) {
+                out.push_back(name.data());
+            }
+            return out;
+        }();
         bool rebuild = false;
         for (size_t i = 0; i < m_scene.objects.size(); ++i) {
             scene::Object& o = m_scene.objects[i];
@@ -474,7 +492,7 @@ private:
                 m_changed |= ImGui::DragFloat3("rotate", &o.rotate.x, 0.5f);
                 m_changed |= ImGui::DragFloat3("scale", &o.scale.x, 0.01f);
                 int n = o.normals ? static_cast<int>(*o.normals) + 1 : 0;
-                if (combo("normals", n, normals)) {
+                if (ImGui::Combo("normals", &n, normals.data(), static_cast<int>(normals.size()))) {
                     if (n == 0) {
                         o.normals.reset();
                     } else {
@@ -486,11 +504,7 @@ private:
                     rebuild = ImGui::IsItemDeactivatedAfterEdit() || true;
                 }
                 if (ImGui::SliderInt("subdivide", &o.subdivide, 0, 5)) rebuild = true;
-                int scheme = static_cast<int>(o.scheme);
-                if (combo("scheme", scheme, schemes)) {
-                    o.scheme = static_cast<scene::SubdivisionScheme>(scheme);
-                    rebuild = true;
-                }
+                rebuild |= enum_combo("scheme", o.scheme);
                 ImGui::TreePop();
             }
             ImGui::PopID();

@@ -22,45 +22,6 @@ namespace illum::cli {
 
 namespace {
 
-std::string lower(std::string s) {
-    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return s;
-}
-
-/// A CLI11 check that accepts any of `names`, case-insensitively, and lists them otherwise.
-/// (Done here rather than with CLI::IsMember(..., CLI::ignore_case) as a transform, which gave
-/// the option no value in the sanitizer build.)
-CLI::Validator one_of(std::vector<std::string> names) {
-    std::string list;
-    for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-    return CLI::Validator(
-        [names, list](std::string& value) -> std::string {
-            for (const std::string& n : names) {
-                if (lower(value) == n) return {};
-            }
-            return fmt::format("\"{}\" is not one of: {}", value, list);
-        },
-        "{" + list + "}");
-}
-
-// The values reach these already checked by one_of (add_override_options), in any case.
-scene::ShadingMode parse_shading(const std::string& value) {
-    std::string s = lower(value);
-    if (s == "flat") return scene::ShadingMode::Flat;
-    if (s == "gouraud") return scene::ShadingMode::Gouraud;
-    if (s == "phong") return scene::ShadingMode::Phong;
-    throw UsageError(fmt::format("--shading: unknown shading \"{}\"", s));
-}
-
-scene::IlluminationModel parse_model(const std::string& value) {
-    std::string s = lower(value);
-    if (s == "phong") return scene::IlluminationModel::Phong;
-    if (s == "blinn-phong") return scene::IlluminationModel::BlinnPhong;
-    if (s == "lambert") return scene::IlluminationModel::Lambert;
-    if (s == "opengl") return scene::IlluminationModel::OpenGL;
-    throw UsageError(fmt::format("--model: unknown model \"{}\"", s));
-}
-
 /// The value as a finite number, if the whole of it is one.
 std::optional<double> finite_value(const std::string& value) {
     const char* begin = value.c_str();
@@ -74,6 +35,22 @@ std::optional<double> finite_value(const std::string& value) {
 }
 
 }  // namespace
+
+// Done here rather than with CLI::IsMember(..., CLI::ignore_case) as a transform, which gave
+// the option no value in the sanitizer build.
+CLI::Validator one_of(std::vector<std::string_view> names) {
+    std::string list;
+    for (std::string_view n : names) list += (list.empty() ? "" : ", ") + std::string(n);
+    return CLI::Validator(
+        [names, list](std::string& value) -> std::string {
+            std::string lowered = ascii_lower(value);
+            for (std::string_view n : names) {
+                if (lowered == n) return {};
+            }
+            return fmt::format("\"{}\" is not one of: {}", value, list);
+        },
+        "{" + list + "}");
+}
 
 CLI::Validator non_negative_number() {
     return CLI::Validator(
@@ -108,16 +85,17 @@ void add_override_options(CLI::App& cmd, SceneOverrides& o) {
     cmd.add_option("--height", o.height, "Image height in pixels (overrides [image] height)")
         ->check(CLI::Range(1, scene::max_image_side))
         ->group("Scene overrides");
-    cmd.add_option("--shading", o.shading, "Shading: flat, gouraud or phong (overrides [render])")
-        ->check(one_of({"flat", "gouraud", "phong"}))
+    add_enum_option(cmd, "--shading", o.shading,
+                    fmt::format("Shading: {} (overrides [render])",
+                                enum_choices<scene::ShadingMode>()))
         ->group("Scene overrides");
-    cmd.add_option("--model", o.model,
-                   "Illumination model: phong, blinn-phong, lambert or opengl (overrides [render])")
-        ->check(one_of({"phong", "blinn-phong", "lambert", "opengl"}))
+    add_enum_option(cmd, "--model", o.model,
+                    fmt::format("Illumination model: {} (overrides [render])",
+                                enum_choices<scene::IlluminationModel>()))
         ->group("Scene overrides");
-    cmd.add_option("--encoding", o.encoding,
-                   "PNG encoding: raw or srgb (overrides [image] encoding)")
-        ->check(one_of({"raw", "srgb"}))
+    add_enum_option(cmd, "--encoding", o.encoding,
+                    fmt::format("PNG encoding: {} (overrides [image] encoding)",
+                                enum_choices<scene::Encoding>()))
         ->group("Scene overrides");
     cmd.add_option("--aa", o.aa, "Anti-aliasing: N x N samples per pixel, box-filtered")
         ->check(CLI::Range(1, scene::max_aa))
@@ -158,7 +136,7 @@ scene::Scene load_scene_with_overrides(const std::filesystem::path& path,
                                                       o.aa);
         if (!problem.empty()) throw UsageError(fmt::format("--width/--height: {}", problem));
     }
-    if (lower(path.extension().string()) == ".toml") {
+    if (ascii_lower(path.extension().string()) == ".toml") {
         std::vector<Diagnostic> warnings;
         io::SceneLoadOptions options;
         options.confine = o.confine;
@@ -214,12 +192,9 @@ scene::Scene load_scene_with_overrides(const std::filesystem::path& path,
 
     if (o.width) scene.image.width = *o.width;
     if (o.height) scene.image.height = *o.height;
-    if (o.shading) scene.render.shading = parse_shading(*o.shading);
-    if (o.model) scene.render.model = parse_model(*o.model);
-    if (o.encoding) {
-        scene.image.encoding = lower(*o.encoding) == "raw" ? scene::Encoding::Raw
-                                                           : scene::Encoding::Srgb;
-    }
+    if (o.shading) scene.render.shading = *o.shading;
+    if (o.model) scene.render.model = *o.model;
+    if (o.encoding) scene.image.encoding = *o.encoding;
 
     std::string problem = scene::check_image_size(scene.image.width, scene.image.height, o.aa);
     if (!problem.empty()) throw UsageError(fmt::format("--aa {}: {}", o.aa, problem));

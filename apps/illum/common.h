@@ -10,7 +10,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/enum_names.h"
 #include "core/error.h"
+#include "core/text.h"
 #include "raster/rasterizer.h"
 #include "scene/memory.h"
 #include "scene/scene.h"
@@ -39,9 +41,9 @@ struct Command {
 struct SceneOverrides {
     std::optional<int> width;
     std::optional<int> height;
-    std::optional<std::string> shading;   ///< flat | gouraud | phong
-    std::optional<std::string> model;     ///< phong | blinn-phong | lambert | opengl
-    std::optional<std::string> encoding;  ///< raw | srgb
+    std::optional<scene::ShadingMode> shading;
+    std::optional<scene::IlluminationModel> model;
+    std::optional<scene::Encoding> encoding;
     int aa = 1;
     int threads = 0;
     /// --memory-limit, in bytes (0: none); unset: the default budget (scene::memory_budget).
@@ -58,6 +60,31 @@ CLI::Validator non_negative_number();
 CLI::Validator finite_number();
 /// Refuses an empty file name (-o "" would otherwise mean the default output).
 CLI::Validator file_name();
+/// Accepts any of `names`, in any case, and lists them otherwise.
+CLI::Validator one_of(std::vector<std::string_view> names);
+
+/// An option whose value is one of E's names (core/enum_names.h), in any case, stored in `out`;
+/// the help shows the names and the default.
+template <NamedEnum E>
+CLI::Option* add_enum_option(CLI::App& cmd, const std::string& flag, E& out,
+                             const std::string& description) {
+    return cmd
+        .add_option_function<std::string>(
+            flag, [&out](const std::string& value) { out = *parse_enum<E>(ascii_lower(value)); },
+            description)
+        ->check(one_of(enum_names<E>()))
+        ->default_str(std::string(enum_name(out)));
+}
+/// The same for an optional setting (unset: the scene file's value).
+template <NamedEnum E>
+CLI::Option* add_enum_option(CLI::App& cmd, const std::string& flag, std::optional<E>& out,
+                             const std::string& description) {
+    return cmd
+        .add_option_function<std::string>(
+            flag, [&out](const std::string& value) { out = *parse_enum<E>(ascii_lower(value)); },
+            description)
+        ->check(one_of(enum_names<E>()));
+}
 
 /// Adds --width --height --shading --model --aa --threads --encoding --confine --memory-limit
 /// to `cmd`, with their ranges checked by CLI11 (width, height in [1, scene::max_image_side]; aa

@@ -104,11 +104,6 @@ Variation parse_vary(const std::string& arg) {
     return v;
 }
 
-std::string lower(std::string s) {
-    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return s;
-}
-
 image::Transfer transfer_of(scene::Encoding e) {
     return e == scene::Encoding::Srgb ? image::Transfer::Srgb : image::Transfer::Linear;
 }
@@ -160,9 +155,9 @@ void run_compare(const CompareArgs& args) {
     };
     if (o.width) flag("image.width", std::to_string(*o.width));
     if (o.height) flag("image.height", std::to_string(*o.height));
-    if (o.shading) flag("render.shading", lower(*o.shading));
-    if (o.model) flag("render.model", lower(*o.model));
-    if (o.encoding) flag("image.encoding", lower(*o.encoding));
+    if (o.shading) flag("render.shading", scene::to_string(*o.shading));
+    if (o.model) flag("render.model", scene::to_string(*o.model));
+    if (o.encoding) flag("image.encoding", scene::to_string(*o.encoding));
 
     const std::string text = io::read_scene_text(scene_path);
     // One key: one row. Two keys: rows = the first, columns = the second.

@@ -25,8 +25,8 @@ void write_output(const image::Image& linear, const std::filesystem::path& out,
                   const scene::Scene& scene, const PathCliOptions& o) {
     std::string ext = io::image_extension(out);
     if (ext == ".png") {
-        image::ToneMap tm = image::tone_map_from_string(o.tonemap).value_or(image::ToneMap::None);
-        io::write_image(image::tone_mapped(linear, tm, o.exposure), out, scene.image.encoding);
+        io::write_image(image::tone_mapped(linear, o.tonemap, o.exposure), out,
+                        scene.image.encoding);
     } else {
         io::write_image(linear, out, scene.image.encoding);  // linear radiance
     }
@@ -57,22 +57,17 @@ void add_path_options(CLI::App& cmd, PathCliOptions& o) {
                    "(atomically); 0 = only at the end")
         ->check(non_negative_number())
         ->group(group);
-    cmd.add_option("--filter", o.filter, "Pixel filter: box (1 pixel), tent (radius 1), gaussian")
-        ->check(CLI::IsMember({"box", "tent", "gaussian"}))
-        ->capture_default_str()
+    add_enum_option(cmd, "--filter", o.filter,
+                    "Pixel filter: box (1 pixel), tent (radius 1), gaussian")
         ->group(group);
     cmd.add_option("--exposure", o.exposure, "PNG only: scale by 2^EXPOSURE before tone mapping")
         ->check(finite_number())
         ->capture_default_str()
         ->group(group);
-    cmd.add_option("--tonemap", o.tonemap, "PNG only: none (clip), reinhard or aces")
-        ->check(CLI::IsMember({"none", "reinhard", "aces"}))
-        ->capture_default_str()
+    add_enum_option(cmd, "--tonemap", o.tonemap, "PNG only: none (clip), reinhard or aces")
         ->group(group);
-    cmd.add_option("--sampler", o.sampler,
-                   "Sample sequence: sobol (Owen-scrambled, the default) or independent")
-        ->check(CLI::IsMember({"sobol", "independent"}))
-        ->capture_default_str()
+    add_enum_option(cmd, "--sampler", o.sampler,
+                    "Sample sequence: sobol (Owen-scrambled, the default) or independent")
         ->group(group);
     cmd.add_option("--resume", o.resume,
                    "Continue the render state STATE (OUT.illum-state, written at checkpoints, "
@@ -99,9 +94,8 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
     options.seed = o.seed;
     options.time_limit = o.time_limit;
     options.max_depth = scene.render.max_depth;
-    options.filter = trace::pixel_filter_from_string(o.filter).value_or(trace::PixelFilter::Box);
-    options.sequence = o.sampler == "independent" ? SampleSequence::Independent
-                                                  : SampleSequence::Sobol;
+    options.filter = o.filter;
+    options.sequence = o.sampler;
     options.threads = threads;
 
     // The render state: what the film depends on, checked against a state to resume.
@@ -111,8 +105,8 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
     info.height = scene.image.height;
     info.seed = o.seed;
     info.max_depth = options.max_depth;
-    info.filter = o.filter;
-    info.sampler = o.sampler;
+    info.filter = trace::to_string(o.filter);
+    info.sampler = to_string(o.sampler);
     info.scene = io::scene_digest(scene);
     trace::Film film(scene.image.width, scene.image.height);
     uint64_t resumed_nonfinite = 0;
@@ -230,7 +224,7 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
                              : std::string(),
                format_count(static_cast<double>(s.paths) / std::max(s.seconds, 1e-9)),
                format_count(static_cast<double>(s.rays) / std::max(s.seconds, 1e-9)), s.seconds,
-               o.seed, o.filter, options.max_depth);
+               o.seed, trace::to_string(o.filter), options.max_depth);
     if (s.stopped) {
         throw Interrupted(fmt::format(
             "interrupted by {}: wrote {} with the {} whole samples per pixel done{}",

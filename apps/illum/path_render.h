@@ -7,7 +7,10 @@
 #include <filesystem>
 #include <string>
 
+#include "core/sampler.h"
+#include "image/tonemap.h"
 #include "scene/scene.h"
+#include "trace/film.h"
 
 namespace illum::cli {
 
@@ -16,10 +19,10 @@ struct PathCliOptions {
     uint32_t seed = 0;
     double time_limit = 0.0;  ///< seconds; 0 = none
     double checkpoint = 0.0;  ///< seconds between writes of the image so far; 0 = never
-    std::string filter = "box";
+    trace::PixelFilter filter = trace::PixelFilter::Box;
     float exposure = 0.0f;  ///< stops, PNG only
-    std::string tonemap = "none";
-    std::string sampler = "sobol";
+    image::ToneMap tonemap = image::ToneMap::None;
+    SampleSequence sampler = SampleSequence::Sobol;
     std::string resume;  ///< a render state to continue (--resume); empty = none
 };
 

@@ -19,7 +19,9 @@
 
 #include <bit>
 #include <cstdint>
+#include <string>
 
+#include "core/enum_names.h"
 #include "core/math.h"
 
 namespace illum {
@@ -125,6 +127,12 @@ enum class SampleSequence {
     Sobol,        ///< Owen-scrambled, shuffled Sobol (the default)
     Independent,  ///< hashed counter: independent uniform numbers
 };
+inline constexpr EnumName<SampleSequence> sample_sequence_names[] = {
+    {"sobol", SampleSequence::Sobol},
+    {"independent", SampleSequence::Independent},
+};
+constexpr EnumTable<SampleSequence> names_of(SampleSequence) { return sample_sequence_names; }
+inline std::string to_string(SampleSequence value) { return std::string(enum_name(value)); }
 
 /// The per-(seed, pixel) hash that sample_2d_hashed starts from.
 inline constexpr uint32_t pixel_hash(uint32_t seed, uint32_t pixel) { return hash_u32(seed, pixel); }

@@ -24,4 +24,7 @@ std::string excerpt(std::string_view line, int& column, size_t max = max_quoted_
 /// "12,345,678": counts in messages that may be large.
 std::string with_commas(size_t n);
 
+/// `text` with A-Z made a-z (locale-independent): file extensions, case-insensitive names.
+std::string ascii_lower(std::string_view text);
+
 }  // namespace illum

@@ -5,22 +5,6 @@
 
 namespace illum::image {
 
-std::string to_string(ToneMap tone_map) {
-    switch (tone_map) {
-        case ToneMap::None: return "none";
-        case ToneMap::Reinhard: return "reinhard";
-        case ToneMap::Aces: return "aces";
-    }
-    return "?";
-}
-
-std::optional<ToneMap> tone_map_from_string(std::string_view name) {
-    if (name == "none") return ToneMap::None;
-    if (name == "reinhard") return ToneMap::Reinhard;
-    if (name == "aces") return ToneMap::Aces;
-    return std::nullopt;
-}
-
 float tone_map_value(ToneMap tone_map, float c) {
     if (std::isnan(c)) return 0.0f;
     c = std::max(c, 0.0f);

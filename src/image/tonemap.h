@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "core/color.h"
+#include "core/enum_names.h"
 #include "image/image.h"
 
 namespace illum::image {
@@ -18,9 +19,13 @@ enum class ToneMap {
     Aces,      ///< Narkowicz's fit of the ACES filmic curve (2015), per channel, clamped to [0, 1]
 };
 
-std::string to_string(ToneMap tone_map);
-std::optional<ToneMap> tone_map_from_string(std::string_view name);
-inline constexpr std::string_view tone_map_names[] = {"none", "reinhard", "aces"};
+inline constexpr EnumName<ToneMap> tone_map_names[] = {
+    {"none", ToneMap::None},
+    {"reinhard", ToneMap::Reinhard},
+    {"aces", ToneMap::Aces},
+};
+constexpr EnumTable<ToneMap> names_of(ToneMap) { return tone_map_names; }
+inline std::string to_string(ToneMap value) { return std::string(enum_name(value)); }
 
 /// The operator on one linear value c (after exposure).
 float tone_map_value(ToneMap tone_map, float c);

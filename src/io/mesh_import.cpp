@@ -83,11 +83,6 @@ bool is_finite(const aiVector3D& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
-std::string lower(std::string s) {
-    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return s;
-}
-
 /// Builds one scene::Mesh from assimp meshes, joining bit-identical vertices.
 class MeshBuilder {
 public:
@@ -719,7 +714,7 @@ ImportedMesh import_mesh_file(const fs::path& path, const MeshImportOptions& opt
     // The same checks and messages as the own readers (assimp would only say "Unable to open
     // file"; the system says why).
     rules::open_mesh_file(path);
-    std::string extension = lower(path.extension().string());
+    std::string extension = ascii_lower(path.extension().string());
     // PLY and OBJ have illum's own readers: faster and leaner than assimp's, and the OBJ
     // reader honours smoothing groups, which assimp 5.2 drops.
     if (extension == ".ply") return import_ply(path, options);

@@ -720,11 +720,6 @@ void check_braces(std::string_view t, const std::string& file, bool fbx) {
     }
 }
 
-std::string lower(std::string s) {
-    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return s;
-}
-
 }  // namespace
 
 void check_model_nesting(const fs::path& path) {
@@ -749,7 +744,7 @@ void check_model_nesting(const fs::path& path) {
     char c = t[first];
     if (c == '{' || c == '[') return check_json(t, file);
     if (c == '<') return check_xml(t, file);
-    std::string extension = lower(path.extension().string());
+    std::string extension = ascii_lower(path.extension().string());
     if (extension == ".fbx" && !t.starts_with("Kaydara FBX Binary")) {
         return check_braces(t, file, /*fbx=*/true);
     }

@@ -11,6 +11,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -70,54 +71,28 @@ constexpr std::string_view object_keys[] = {
     "name",  "shape",  "radius",      "stacks",    "slices", "file",  "translate", "rotate",
     "scale", "material", "normals", "crease_angle", "subdivide", "scheme", "part"};
 
-template <class E>
-struct EnumName {
-    std::string_view name;
-    E value;
-};
+/// `normals`: "file" keeps the shape's or file's own normals (no weighting); the others are
+/// NormalWeighting's names.
+constexpr auto normals_names = [] {
+    std::array<EnumName<std::optional<scene::NormalWeighting>>,
+               std::size(scene::normal_weighting_names) + 1>
+        out{};
+    out[0] = {"file", std::nullopt};
+    for (size_t i = 0; i < std::size(scene::normal_weighting_names); ++i) {
+        out[i + 1] = {scene::normal_weighting_names[i].name, scene::normal_weighting_names[i].value};
+    }
+    return out;
+}();
 
-constexpr EnumName<scene::Projection> projection_names[] = {
-    {"perspective", scene::Projection::Perspective},
-    {"orthographic", scene::Projection::Orthographic}};
-constexpr EnumName<scene::Encoding> encoding_names[] = {{"raw", scene::Encoding::Raw},
-                                                        {"srgb", scene::Encoding::Srgb}};
-constexpr EnumName<scene::ShadingMode> shading_names[] = {{"flat", scene::ShadingMode::Flat},
-                                                          {"gouraud", scene::ShadingMode::Gouraud},
-                                                          {"phong", scene::ShadingMode::Phong}};
-constexpr EnumName<scene::IlluminationModel> model_names[] = {
-    {"phong", scene::IlluminationModel::Phong},
-    {"blinn-phong", scene::IlluminationModel::BlinnPhong},
-    {"lambert", scene::IlluminationModel::Lambert},
-    {"opengl", scene::IlluminationModel::OpenGL}};
-constexpr EnumName<scene::FlatRule> flat_rule_names[] = {{"face", scene::FlatRule::Face},
-                                                         {"provoking", scene::FlatRule::Provoking}};
-/// `normals`: "file" keeps the shape's or file's own normals (no weighting).
-constexpr EnumName<std::optional<scene::NormalWeighting>> normals_names[] = {
-    {"file", std::nullopt},
-    {"average", scene::NormalWeighting::Average},
-    {"area", scene::NormalWeighting::Area},
-    {"angle", scene::NormalWeighting::Angle}};
-constexpr EnumName<scene::SubdivisionScheme> scheme_names[] = {
-    {"midpoint", scene::SubdivisionScheme::Midpoint}, {"loop", scene::SubdivisionScheme::Loop}};
-constexpr EnumName<scene::TextureWrap> wrap_names[] = {
-    {"repeat", scene::TextureWrap::Repeat},
-    {"clamp", scene::TextureWrap::ClampToEdge},
-    {"mirrored_repeat", scene::TextureWrap::MirroredRepeat}};
-constexpr EnumName<scene::TextureFilter> min_filter_names[] = {
-    {"nearest", scene::TextureFilter::Nearest},
-    {"linear", scene::TextureFilter::Linear},
-    {"nearest_mipmap_nearest", scene::TextureFilter::NearestMipmapNearest},
-    {"linear_mipmap_nearest", scene::TextureFilter::LinearMipmapNearest},
-    {"nearest_mipmap_linear", scene::TextureFilter::NearestMipmapLinear},
-    {"linear_mipmap_linear", scene::TextureFilter::LinearMipmapLinear}};
-constexpr EnumName<scene::TextureFilter> mag_filter_names[] = {
-    {"nearest", scene::TextureFilter::Nearest}, {"linear", scene::TextureFilter::Linear}};
-constexpr EnumName<scene::ColorSpace> color_space_names[] = {
-    {"srgb", scene::ColorSpace::Srgb}, {"linear", scene::ColorSpace::Linear}};
-constexpr EnumName<scene::ShapeKind> shape_names[] = {{"sphere", scene::ShapeKind::Sphere},
-                                                      {"plane", scene::ShapeKind::Plane},
-                                                      {"cube", scene::ShapeKind::Cube},
-                                                      {"mesh", scene::ShapeKind::Mesh}};
+/// `mag_filter`: only the filters that read level 0 (OpenGL's magnification).
+constexpr auto mag_filter_names = [] {
+    std::array<EnumName<scene::TextureFilter>, 2> out{};
+    size_t n = 0;
+    for (const auto& entry : scene::texture_filter_names) {
+        if (!scene::uses_mipmaps(entry.value)) out[n++] = entry;
+    }
+    return out;
+}();
 
 /// Optimal-string-alignment distance: Levenshtein plus adjacent transpositions, so that the
 /// common typo "raidus" is one edit from "radius".
@@ -175,7 +150,7 @@ std::string join_names(Names names) {
 }
 
 template <class E>
-std::vector<std::string_view> enum_names(std::span<const EnumName<E>> names) {
+std::vector<std::string_view> names_in(std::span<const EnumName<E>> names) {
     std::vector<std::string_view> out;
     for (const auto& n : names) out.push_back(n.name);
     return out;
@@ -531,7 +506,7 @@ private:
         const toml::node* n = t.get(key);
         if (!n) return true;
         std::string path = path_of(prefix, key);
-        std::vector<std::string_view> valid = enum_names(names);
+        std::vector<std::string_view> valid = names_in(names);
         const auto* s = n->as_string();
         if (!s) {
             error(n->source(), fmt::format("{}: expected a string (one of: {}), got {}", path,
@@ -547,6 +522,12 @@ private:
         error(n->source(), fmt::format("{}: unknown value \"{}\"{}; expected one of: {}", path,
                                        cut(s->get()), did_you_mean(s->get(), valid), join_names(valid)));
         return false;
+    }
+
+    /// The same with E's own name table.
+    template <NamedEnum E>
+    bool read_enum(const toml::table& t, std::string_view prefix, std::string_view key, E& out) {
+        return read_enum<E>(t, prefix, key, out, enum_table<E>());
     }
 
     /// Reads exactly `count` numbers, or with `allow_scalar` one number for all of them.
@@ -826,17 +807,15 @@ private:
             }
             read_string(*t, path, "file", file);
             scene::TextureWrap wrap = tex.sampler.wrap_s;
-            if (read_enum<scene::TextureWrap>(*t, path, "wrap", wrap, wrap_names)) {
+            if (read_enum(*t, path, "wrap", wrap)) {
                 tex.sampler.wrap_s = tex.sampler.wrap_t = wrap;
             }
-            read_enum<scene::TextureWrap>(*t, path, "wrap_s", tex.sampler.wrap_s, wrap_names);
-            read_enum<scene::TextureWrap>(*t, path, "wrap_t", tex.sampler.wrap_t, wrap_names);
-            read_enum<scene::TextureFilter>(*t, path, "min_filter", tex.sampler.min_filter,
-                                            min_filter_names);
+            read_enum(*t, path, "wrap_s", tex.sampler.wrap_s);
+            read_enum(*t, path, "wrap_t", tex.sampler.wrap_t);
+            read_enum(*t, path, "min_filter", tex.sampler.min_filter);
             read_enum<scene::TextureFilter>(*t, path, "mag_filter", tex.sampler.mag_filter,
                                             mag_filter_names);
-            read_enum<scene::ColorSpace>(*t, path, "color_space", tex.color_space,
-                                         color_space_names);
+            read_enum(*t, path, "color_space", tex.color_space);
             if (const toml::node* scale = t->get("scale")) {
                 Vec2 v = tex.scale;
                 if (read_numbers(*scale, path_of(path, "scale"), 2, true, &v.x)) tex.scale = v;
@@ -1058,7 +1037,7 @@ private:
         ok &= read_float(t, p, "fov", cam.fov, Range::open(0.0, 180.0));
         ok &= read_float(t, p, "near", cam.near, Range::above(0.0));
         ok &= read_float(t, p, "far", cam.far, Range::above(0.0));
-        ok &= read_enum<scene::Projection>(t, p, "projection", cam.projection, projection_names);
+        ok &= read_enum(t, p, "projection", cam.projection);
         ok &= read_float(t, p, "ortho_height", cam.ortho_height, Range::above(0.0));
         // The checks between keys only make sense once each key is valid on its own.
         if (!ok) return;
@@ -1107,19 +1086,19 @@ private:
                                            max_image_pixels));
         }
         read_color(t, p, "background", image.background);
-        read_enum<scene::Encoding>(t, p, "encoding", image.encoding, encoding_names);
+        read_enum(t, p, "encoding", image.encoding);
     }
 
     void parse_render(const toml::table& t, scene::RenderSettings& render) {
         constexpr std::string_view p = "render";
         check_keys(t, p, render_keys);
         render.loc = loc_of(t);
-        read_enum<scene::ShadingMode>(t, p, "shading", render.shading, shading_names);
-        read_enum<scene::IlluminationModel>(t, p, "model", render.model, model_names);
+        read_enum(t, p, "shading", render.shading);
+        read_enum(t, p, "model", render.model);
         read_color(t, p, "global_ambient", render.global_ambient);
         read_bool(t, p, "local_viewer", render.local_viewer);
         read_bool(t, p, "two_sided", render.two_sided);
-        read_enum<scene::FlatRule>(t, p, "flat_rule", render.flat_rule, flat_rule_names);
+        read_enum(t, p, "flat_rule", render.flat_rule);
         read_int(t, p, "max_depth", render.max_depth, 1, 64);  // ray tracers only
     }
 
@@ -1245,12 +1224,12 @@ private:
         bool shape_ok = false;
         if (!t.get("shape")) {
             error(t.source(), fmt::format("{}: missing key \"shape\"; expected one of: {}", p,
-                                          join_names(enum_names<scene::ShapeKind>(shape_names))));
+                                          enum_choices<scene::ShapeKind>()));
         } else {
-            shape_ok = read_enum<scene::ShapeKind>(t, p, "shape", obj.shape, shape_names);
+            shape_ok = read_enum(t, p, "shape", obj.shape);
         }
         std::string_view shape_name =
-            shape_ok ? shape_names[static_cast<int>(obj.shape)].name : std::string_view();
+            shape_ok ? enum_name(obj.shape) : std::string_view();
         bool sphere_ok = read_float(t, p, "radius", obj.radius, Range::above(0.0));
         sphere_ok &= read_int(t, p, "stacks", obj.stacks, 2, max_sphere_divisions);
         sphere_ok &= read_int(t, p, "slices", obj.slices, 3, max_sphere_divisions);
@@ -1263,7 +1242,7 @@ private:
                                                          normals_names);
         read_float(t, p, "crease_angle", obj.crease_angle, Range::closed(0.0, 180.0));
         read_int(t, p, "subdivide", obj.subdivide, 0, max_subdivide);
-        read_enum<scene::SubdivisionScheme>(t, p, "scheme", obj.scheme, scheme_names);
+        read_enum(t, p, "scheme", obj.scheme);
 
         std::string material_name = "default";
         bool material_given = t.get("material") != nullptr;

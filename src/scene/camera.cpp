@@ -22,7 +22,7 @@ std::string Camera::to_string() const {
         "Camera{{eye={} target={} up={} fov={:g} near={:g} far={:g} projection={} "
         "ortho_height={:g}}}",
         illum::to_string(eye), illum::to_string(target), illum::to_string(up), fov, near, far,
-        projection == Projection::Perspective ? "perspective" : "orthographic", ortho_height);
+        scene::to_string(projection), ortho_height);
 }
 
 }  // namespace illum::scene

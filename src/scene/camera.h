@@ -3,12 +3,19 @@
 
 #include <string>
 
+#include "core/enum_names.h"
 #include "core/math.h"
 #include "core/source_loc.h"
 
 namespace illum::scene {
 
 enum class Projection { Perspective, Orthographic };
+inline constexpr EnumName<Projection> projection_names[] = {
+    {"perspective", Projection::Perspective},
+    {"orthographic", Projection::Orthographic},
+};
+constexpr EnumTable<Projection> names_of(Projection) { return projection_names; }
+inline std::string to_string(Projection value) { return std::string(enum_name(value)); }
 
 struct Camera {
     Vec3 eye{0.0f, 0.0f, 5.0f};

@@ -9,12 +9,20 @@
 #include <string>
 
 #include "core/color.h"
+#include "core/enum_names.h"
 #include "core/math.h"
 #include "core/source_loc.h"
 
 namespace illum::scene {
 
 enum class LightKind { Point, Directional, Spot };
+inline constexpr EnumName<LightKind> light_kind_names[] = {
+    {"point", LightKind::Point},
+    {"directional", LightKind::Directional},
+    {"spot", LightKind::Spot},
+};
+constexpr EnumTable<LightKind> names_of(LightKind) { return light_kind_names; }
+inline std::string to_string(LightKind value) { return std::string(enum_name(value)); }
 
 struct Light {
     /// World space. w = 1: point light at xyz; w = 0: directional light shining from
@@ -36,7 +44,5 @@ struct Light {
     LightKind kind() const;
     std::string to_string() const;
 };
-
-std::string to_string(LightKind kind);
 
 }  // namespace illum::scene

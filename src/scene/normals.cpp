@@ -130,22 +130,6 @@ void compute_smooth_normals(Mesh& mesh, NormalWeighting weighting,
 
 }  // namespace
 
-std::string to_string(NormalWeighting weighting) {
-    switch (weighting) {
-        case NormalWeighting::Average: return "average";
-        case NormalWeighting::Area: return "area";
-        case NormalWeighting::Angle: return "angle";
-    }
-    return "unknown";
-}
-
-std::optional<NormalWeighting> normal_weighting_from_string(std::string_view name) {
-    if (name == "average") return NormalWeighting::Average;
-    if (name == "area") return NormalWeighting::Area;
-    if (name == "angle") return NormalWeighting::Angle;
-    return std::nullopt;
-}
-
 std::vector<uint32_t> weld_positions(std::span<const Vec3> positions) {
     const size_t n = positions.size();
     if (n >= none) throw std::length_error("weld_positions: more than 2^32 - 1 positions");

@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/enum_names.h"
 #include "core/math.h"
 #include "scene/mesh.h"
 
@@ -25,12 +26,14 @@ enum class NormalWeighting {
     Angle,
 };
 
-/// "average", "area", "angle": the scene-file spelling.
-std::string to_string(NormalWeighting weighting);
-/// The inverse of to_string (exact, lower case); nullopt for any other name.
-std::optional<NormalWeighting> normal_weighting_from_string(std::string_view name);
-/// The names normal_weighting_from_string accepts, in order, for "expected one of" messages.
-inline constexpr std::string_view normal_weighting_names[] = {"average", "area", "angle"};
+/// The scene-file spelling.
+inline constexpr EnumName<NormalWeighting> normal_weighting_names[] = {
+    {"average", NormalWeighting::Average},
+    {"area", NormalWeighting::Area},
+    {"angle", NormalWeighting::Angle},
+};
+constexpr EnumTable<NormalWeighting> names_of(NormalWeighting) { return normal_weighting_names; }
+inline std::string to_string(NormalWeighting value) { return std::string(enum_name(value)); }
 
 /// Positions closer than this times the bounding-box diagonal are welded (the same vertex).
 /// Large enough for float round-off (a UV sphere's seam, where sin(2 pi) != 0 in float), far

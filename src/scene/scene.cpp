@@ -9,15 +9,6 @@ LightKind Light::kind() const {
     return is_directional() ? LightKind::Directional : LightKind::Point;
 }
 
-std::string to_string(LightKind kind) {
-    switch (kind) {
-        case LightKind::Point: return "point";
-        case LightKind::Directional: return "directional";
-        case LightKind::Spot: return "spot";
-    }
-    return "?";
-}
-
 std::string Light::to_string() const {
     return fmt::format(
         "Light{{{}name=\"{}\" position={} ambient={} diffuse={} specular={} attenuation={} "
@@ -65,35 +56,6 @@ std::string Object::to_string() const {
                        name, illum::scene::to_string(shape), mesh.to_string(),
                        illum::to_string(translate), illum::to_string(rotate),
                        illum::to_string(scale), material);
-}
-
-std::string to_string(Encoding e) { return e == Encoding::Raw ? "raw" : "srgb"; }
-std::string to_string(ShadingMode s) {
-    switch (s) {
-        case ShadingMode::Flat: return "flat";
-        case ShadingMode::Gouraud: return "gouraud";
-        case ShadingMode::Phong: return "phong";
-    }
-    return "?";
-}
-std::string to_string(IlluminationModel m) {
-    switch (m) {
-        case IlluminationModel::Phong: return "phong";
-        case IlluminationModel::BlinnPhong: return "blinn-phong";
-        case IlluminationModel::Lambert: return "lambert";
-        case IlluminationModel::OpenGL: return "opengl";
-    }
-    return "?";
-}
-std::string to_string(FlatRule r) { return r == FlatRule::Face ? "face" : "provoking"; }
-std::string to_string(ShapeKind s) {
-    switch (s) {
-        case ShapeKind::Sphere: return "sphere";
-        case ShapeKind::Plane: return "plane";
-        case ShapeKind::Cube: return "cube";
-        case ShapeKind::Mesh: return "mesh";
-    }
-    return "?";
 }
 
 std::string Scene::to_string() const {

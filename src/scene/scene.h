@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/color.h"
+#include "core/enum_names.h"
 #include "core/math.h"
 #include "core/source_loc.h"
 #include "scene/camera.h"
@@ -24,6 +25,43 @@ enum class ShadingMode { Flat, Gouraud, Phong };
 enum class IlluminationModel { Phong, BlinnPhong, Lambert, OpenGL };
 enum class FlatRule { Face, Provoking };
 enum class ShapeKind { Sphere, Plane, Cube, Mesh };
+
+// The scene-file spellings.
+inline constexpr EnumName<Encoding> encoding_names[] = {
+    {"raw", Encoding::Raw},
+    {"srgb", Encoding::Srgb},
+};
+constexpr EnumTable<Encoding> names_of(Encoding) { return encoding_names; }
+inline std::string to_string(Encoding value) { return std::string(enum_name(value)); }
+inline constexpr EnumName<ShadingMode> shading_mode_names[] = {
+    {"flat", ShadingMode::Flat},
+    {"gouraud", ShadingMode::Gouraud},
+    {"phong", ShadingMode::Phong},
+};
+constexpr EnumTable<ShadingMode> names_of(ShadingMode) { return shading_mode_names; }
+inline std::string to_string(ShadingMode value) { return std::string(enum_name(value)); }
+inline constexpr EnumName<IlluminationModel> illumination_model_names[] = {
+    {"phong", IlluminationModel::Phong},
+    {"blinn-phong", IlluminationModel::BlinnPhong},
+    {"lambert", IlluminationModel::Lambert},
+    {"opengl", IlluminationModel::OpenGL},
+};
+constexpr EnumTable<IlluminationModel> names_of(IlluminationModel) { return illumination_model_names; }
+inline std::string to_string(IlluminationModel value) { return std::string(enum_name(value)); }
+inline constexpr EnumName<FlatRule> flat_rule_names[] = {
+    {"face", FlatRule::Face},
+    {"provoking", FlatRule::Provoking},
+};
+constexpr EnumTable<FlatRule> names_of(FlatRule) { return flat_rule_names; }
+inline std::string to_string(FlatRule value) { return std::string(enum_name(value)); }
+inline constexpr EnumName<ShapeKind> shape_kind_names[] = {
+    {"sphere", ShapeKind::Sphere},
+    {"plane", ShapeKind::Plane},
+    {"cube", ShapeKind::Cube},
+    {"mesh", ShapeKind::Mesh},
+};
+constexpr EnumTable<ShapeKind> names_of(ShapeKind) { return shape_kind_names; }
+inline std::string to_string(ShapeKind value) { return std::string(enum_name(value)); }
 
 struct ImageSettings {
     int width = 640;   ///< pixels, >= 1
@@ -92,11 +130,5 @@ struct Scene {
     }
     std::string to_string() const;
 };
-
-std::string to_string(Encoding e);
-std::string to_string(ShadingMode s);
-std::string to_string(IlluminationModel m);
-std::string to_string(FlatRule r);
-std::string to_string(ShapeKind s);
 
 }  // namespace illum::scene

@@ -243,20 +243,6 @@ Mesh loop_once(const Mesh& mesh, std::vector<uint32_t>& weld) {
 
 }  // namespace
 
-std::string to_string(SubdivisionScheme scheme) {
-    switch (scheme) {
-        case SubdivisionScheme::Midpoint: return "midpoint";
-        case SubdivisionScheme::Loop: return "loop";
-    }
-    return "unknown";
-}
-
-std::optional<SubdivisionScheme> subdivision_scheme_from_string(std::string_view name) {
-    if (name == "midpoint") return SubdivisionScheme::Midpoint;
-    if (name == "loop") return SubdivisionScheme::Loop;
-    return std::nullopt;
-}
-
 Mesh subdivide(const Mesh& mesh, SubdivisionScheme scheme, int levels) {
     if (levels < 0) {
         throw std::invalid_argument(

@@ -6,6 +6,7 @@
 #include <string>
 #include <string_view>
 
+#include "core/enum_names.h"
 #include "scene/mesh.h"
 
 namespace illum::scene {
@@ -19,12 +20,13 @@ enum class SubdivisionScheme {
     Loop,
 };
 
-/// "midpoint", "loop": the scene-file spelling.
-std::string to_string(SubdivisionScheme scheme);
-/// The inverse of to_string (exact, lower case); nullopt for any other name.
-std::optional<SubdivisionScheme> subdivision_scheme_from_string(std::string_view name);
-/// The names subdivision_scheme_from_string accepts, in order, for "expected one of" messages.
-inline constexpr std::string_view subdivision_scheme_names[] = {"midpoint", "loop"};
+/// The scene-file spelling.
+inline constexpr EnumName<SubdivisionScheme> subdivision_scheme_names[] = {
+    {"midpoint", SubdivisionScheme::Midpoint},
+    {"loop", SubdivisionScheme::Loop},
+};
+constexpr EnumTable<SubdivisionScheme> names_of(SubdivisionScheme) { return subdivision_scheme_names; }
+inline std::string to_string(SubdivisionScheme value) { return std::string(enum_name(value)); }
 
 /// Subdivides `mesh` `levels` times (levels >= 0; 0 returns a copy). Each level splits every
 /// triangle (a, b, c) into (a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca): 4^levels times

@@ -159,58 +159,6 @@ TextureLevel downsample(const TextureLevel& src) {
 
 }  // namespace
 
-std::string to_string(TextureWrap wrap) {
-    switch (wrap) {
-        case TextureWrap::Repeat: return "repeat";
-        case TextureWrap::ClampToEdge: return "clamp";
-        case TextureWrap::MirroredRepeat: return "mirrored_repeat";
-    }
-    return "unknown";
-}
-
-std::optional<TextureWrap> texture_wrap_from_string(std::string_view name) {
-    if (name == "repeat") return TextureWrap::Repeat;
-    if (name == "clamp") return TextureWrap::ClampToEdge;
-    if (name == "mirrored_repeat") return TextureWrap::MirroredRepeat;
-    return std::nullopt;
-}
-
-std::string to_string(TextureFilter filter) {
-    switch (filter) {
-        case TextureFilter::Nearest: return "nearest";
-        case TextureFilter::Linear: return "linear";
-        case TextureFilter::NearestMipmapNearest: return "nearest_mipmap_nearest";
-        case TextureFilter::LinearMipmapNearest: return "linear_mipmap_nearest";
-        case TextureFilter::NearestMipmapLinear: return "nearest_mipmap_linear";
-        case TextureFilter::LinearMipmapLinear: return "linear_mipmap_linear";
-    }
-    return "unknown";
-}
-
-std::optional<TextureFilter> texture_filter_from_string(std::string_view name) {
-    if (name == "nearest") return TextureFilter::Nearest;
-    if (name == "linear") return TextureFilter::Linear;
-    if (name == "nearest_mipmap_nearest") return TextureFilter::NearestMipmapNearest;
-    if (name == "linear_mipmap_nearest") return TextureFilter::LinearMipmapNearest;
-    if (name == "nearest_mipmap_linear") return TextureFilter::NearestMipmapLinear;
-    if (name == "linear_mipmap_linear") return TextureFilter::LinearMipmapLinear;
-    return std::nullopt;
-}
-
-std::string to_string(ColorSpace space) {
-    switch (space) {
-        case ColorSpace::Srgb: return "srgb";
-        case ColorSpace::Linear: return "linear";
-    }
-    return "unknown";
-}
-
-std::optional<ColorSpace> color_space_from_string(std::string_view name) {
-    if (name == "srgb") return ColorSpace::Srgb;
-    if (name == "linear") return ColorSpace::Linear;
-    return std::nullopt;
-}
-
 Texture Texture::from_texels(std::string name, int width, int height, std::vector<Color> texels) {
     if (width < 1 || height < 1) {
         throw std::invalid_argument(

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/color.h"
+#include "core/enum_names.h"
 #include "core/math.h"
 #include "core/srgb.h"  // srgb_to_linear: the decode that sRGB textures go through
 
@@ -22,12 +23,14 @@ enum class TextureWrap {
     MirroredRepeat,  ///< GL_MIRRORED_REPEAT: every other copy mirrored (0 1 2 | 2 1 0 | 0 1 2)
 };
 
-/// "repeat", "clamp", "mirrored_repeat": the scene-file spelling.
-std::string to_string(TextureWrap wrap);
-/// The inverse of to_string (exact, lower case); nullopt for any other name.
-std::optional<TextureWrap> texture_wrap_from_string(std::string_view name);
-/// The names texture_wrap_from_string accepts, in order, for "expected one of" messages.
-inline constexpr std::string_view texture_wrap_names[] = {"repeat", "clamp", "mirrored_repeat"};
+/// The scene-file spelling.
+inline constexpr EnumName<TextureWrap> texture_wrap_names[] = {
+    {"repeat", TextureWrap::Repeat},
+    {"clamp", TextureWrap::ClampToEdge},
+    {"mirrored_repeat", TextureWrap::MirroredRepeat},
+};
+constexpr EnumTable<TextureWrap> names_of(TextureWrap) { return texture_wrap_names; }
+inline std::string to_string(TextureWrap value) { return std::string(enum_name(value)); }
 
 /// GL_TEXTURE_MIN_FILTER / GL_TEXTURE_MAG_FILTER values.
 enum class TextureFilter {
@@ -39,21 +42,19 @@ enum class TextureFilter {
     LinearMipmapLinear,    ///< trilinear: bilinear in the two nearest levels, blended
 };
 
-/// "nearest", "linear", "nearest_mipmap_nearest", "linear_mipmap_nearest",
-/// "nearest_mipmap_linear", "linear_mipmap_linear".
-std::string to_string(TextureFilter filter);
-std::optional<TextureFilter> texture_filter_from_string(std::string_view name);
-inline constexpr std::string_view texture_filter_names[] = {
-    "nearest",
-    "linear",
-    "nearest_mipmap_nearest",
-    "linear_mipmap_nearest",
-    "nearest_mipmap_linear",
-    "linear_mipmap_linear",
+inline constexpr EnumName<TextureFilter> texture_filter_names[] = {
+    {"nearest", TextureFilter::Nearest},
+    {"linear", TextureFilter::Linear},
+    {"nearest_mipmap_nearest", TextureFilter::NearestMipmapNearest},
+    {"linear_mipmap_nearest", TextureFilter::LinearMipmapNearest},
+    {"nearest_mipmap_linear", TextureFilter::NearestMipmapLinear},
+    {"linear_mipmap_linear", TextureFilter::LinearMipmapLinear},
 };
+constexpr EnumTable<TextureFilter> names_of(TextureFilter) { return texture_filter_names; }
+inline std::string to_string(TextureFilter value) { return std::string(enum_name(value)); }
 
 /// True for the four *_mipmap_* filters (they read levels other than 0).
-inline bool uses_mipmaps(TextureFilter filter) {
+constexpr bool uses_mipmaps(TextureFilter filter) {
     return filter != TextureFilter::Nearest && filter != TextureFilter::Linear;
 }
 
@@ -61,10 +62,12 @@ inline bool uses_mipmaps(TextureFilter filter) {
 /// already linear (normal maps, roughness, masks).
 enum class ColorSpace { Srgb, Linear };
 
-/// "srgb", "linear".
-std::string to_string(ColorSpace space);
-std::optional<ColorSpace> color_space_from_string(std::string_view name);
-inline constexpr std::string_view color_space_names[] = {"srgb", "linear"};
+inline constexpr EnumName<ColorSpace> color_space_names[] = {
+    {"srgb", ColorSpace::Srgb},
+    {"linear", ColorSpace::Linear},
+};
+constexpr EnumTable<ColorSpace> names_of(ColorSpace) { return color_space_names; }
+inline std::string to_string(ColorSpace value) { return std::string(enum_name(value)); }
 
 /// OpenGL's sampler state, with OpenGL's defaults except min_filter: GL's default is
 /// NEAREST_MIPMAP_LINEAR; illum defaults to trilinear, which is what renderers ask for.

@@ -4,15 +4,6 @@
 
 namespace illum::shading {
 
-std::string to_string(GlossyModel model) {
-    switch (model) {
-        case GlossyModel::None: return "none";
-        case GlossyModel::Phong: return "phong";
-        case GlossyModel::BlinnPhong: return "blinn-phong";
-    }
-    return "?";
-}
-
 Bsdf& Bsdf::finalize() {
     Color ks = glossy_ks();
     float w_d = std::max(0.0f, channel_mean(diffuse.albedo));

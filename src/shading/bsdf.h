@@ -48,6 +48,7 @@
 #include <string>
 
 #include "core/color.h"
+#include "core/enum_names.h"
 #include "core/frame.h"
 #include "core/math.h"
 #include "core/warp.h"
@@ -153,8 +154,13 @@ struct BlinnPhongLobe {
 
 /// The glossy lobe a material's `model` gives.
 enum class GlossyModel { None, Phong, BlinnPhong };
-
-std::string to_string(GlossyModel model);
+inline constexpr EnumName<GlossyModel> glossy_model_names[] = {
+    {"none", GlossyModel::None},
+    {"phong", GlossyModel::Phong},
+    {"blinn-phong", GlossyModel::BlinnPhong},
+};
+constexpr EnumTable<GlossyModel> names_of(GlossyModel) { return glossy_model_names; }
+inline std::string to_string(GlossyModel value) { return std::string(enum_name(value)); }
 
 /// A material's BSDF: a linear mixture of a Lambert lobe (kd), a glossy lobe (ks, s), a mirror
 /// (r) and a smooth dielectric (t, ior), each weight a colour, with kd + ks + r + t <= 1 per

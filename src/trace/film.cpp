@@ -7,22 +7,6 @@
 
 namespace illum::trace {
 
-std::string to_string(PixelFilter filter) {
-    switch (filter) {
-        case PixelFilter::Box: return "box";
-        case PixelFilter::Tent: return "tent";
-        case PixelFilter::Gaussian: return "gaussian";
-    }
-    return "?";
-}
-
-std::optional<PixelFilter> pixel_filter_from_string(std::string_view name) {
-    if (name == "box") return PixelFilter::Box;
-    if (name == "tent") return PixelFilter::Tent;
-    if (name == "gaussian") return PixelFilter::Gaussian;
-    return std::nullopt;
-}
-
 namespace {
 
 /// Inverse CDF of the triangle density 1 - |x| on [-1, 1].

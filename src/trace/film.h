@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "core/color.h"
+#include "core/enum_names.h"
 #include "core/math.h"
 #include "image/image.h"
 
@@ -27,9 +28,13 @@ namespace illum::trace {
 
 enum class PixelFilter { Box, Tent, Gaussian };
 
-std::string to_string(PixelFilter filter);
-std::optional<PixelFilter> pixel_filter_from_string(std::string_view name);
-inline constexpr std::string_view pixel_filter_names[] = {"box", "tent", "gaussian"};
+inline constexpr EnumName<PixelFilter> pixel_filter_names[] = {
+    {"box", PixelFilter::Box},
+    {"tent", PixelFilter::Tent},
+    {"gaussian", PixelFilter::Gaussian},
+};
+constexpr EnumTable<PixelFilter> names_of(PixelFilter) { return pixel_filter_names; }
+inline std::string to_string(PixelFilter value) { return std::string(enum_name(value)); }
 
 /// The offset from the pixel centre, in pixels, for u in [0, 1)^2.
 Vec2 sample_pixel_filter(PixelFilter filter, Vec2 u);

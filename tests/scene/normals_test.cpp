@@ -277,9 +277,9 @@ TEST(Normals, BadInputThrows) {
 
 TEST(Normals, NamesRoundTrip) {
     for (NormalWeighting w : all_weightings) {
-        EXPECT_EQ(normal_weighting_from_string(to_string(w)), w);
+        EXPECT_EQ(parse_enum<NormalWeighting>(to_string(w)), w);
     }
-    EXPECT_EQ(normal_weighting_from_string("file"), std::nullopt);
+    EXPECT_EQ(parse_enum<NormalWeighting>("file"), std::nullopt);
     EXPECT_EQ(std::size(normal_weighting_names), 3u);
 }
 

@@ -403,7 +403,7 @@ TEST(Subdivision, TextureCoordinatesAreInterpolatedAtEdgeMidpoints) {
 
 TEST(Subdivision, NamesRoundTrip) {
     for (SubdivisionScheme s : both_schemes) {
-        EXPECT_EQ(subdivision_scheme_from_string(to_string(s)), s);
+        EXPECT_EQ(parse_enum<SubdivisionScheme>(to_string(s)), s);
     }
-    EXPECT_EQ(subdivision_scheme_from_string("catmull-clark"), std::nullopt);
+    EXPECT_EQ(parse_enum<SubdivisionScheme>("catmull-clark"), std::nullopt);
 }

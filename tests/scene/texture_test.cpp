@@ -71,25 +71,25 @@ float level_mean(const TextureLevel& level) {
 }  // namespace
 
 TEST(Texture, NamesRoundTrip) {
-    for (std::string_view name : texture_wrap_names) {
-        ASSERT_TRUE(texture_wrap_from_string(name)) << name;
-        EXPECT_EQ(to_string(*texture_wrap_from_string(name)), name);
+    for (std::string_view name : enum_names<TextureWrap>()) {
+        ASSERT_TRUE(parse_enum<TextureWrap>(name)) << name;
+        EXPECT_EQ(to_string(*parse_enum<TextureWrap>(name)), name);
     }
-    for (std::string_view name : texture_filter_names) {
-        ASSERT_TRUE(texture_filter_from_string(name)) << name;
-        EXPECT_EQ(to_string(*texture_filter_from_string(name)), name);
+    for (std::string_view name : enum_names<TextureFilter>()) {
+        ASSERT_TRUE(parse_enum<TextureFilter>(name)) << name;
+        EXPECT_EQ(to_string(*parse_enum<TextureFilter>(name)), name);
     }
-    for (std::string_view name : color_space_names) {
-        ASSERT_TRUE(color_space_from_string(name)) << name;
-        EXPECT_EQ(to_string(*color_space_from_string(name)), name);
+    for (std::string_view name : enum_names<ColorSpace>()) {
+        ASSERT_TRUE(parse_enum<ColorSpace>(name)) << name;
+        EXPECT_EQ(to_string(*parse_enum<ColorSpace>(name)), name);
     }
-    EXPECT_EQ(texture_wrap_from_string("clamp"), TextureWrap::ClampToEdge);
-    EXPECT_EQ(texture_filter_from_string("linear_mipmap_nearest"), TextureFilter::LinearMipmapNearest);
-    EXPECT_EQ(color_space_from_string("srgb"), ColorSpace::Srgb);
-    EXPECT_FALSE(texture_wrap_from_string("Repeat"));
-    EXPECT_FALSE(texture_wrap_from_string("clamp_to_edge"));
-    EXPECT_FALSE(texture_filter_from_string("trilinear"));
-    EXPECT_FALSE(color_space_from_string("sRGB"));
+    EXPECT_EQ(parse_enum<TextureWrap>("clamp"), TextureWrap::ClampToEdge);
+    EXPECT_EQ(parse_enum<TextureFilter>("linear_mipmap_nearest"), TextureFilter::LinearMipmapNearest);
+    EXPECT_EQ(parse_enum<ColorSpace>("srgb"), ColorSpace::Srgb);
+    EXPECT_FALSE(parse_enum<TextureWrap>("Repeat"));
+    EXPECT_FALSE(parse_enum<TextureWrap>("clamp_to_edge"));
+    EXPECT_FALSE(parse_enum<TextureFilter>("trilinear"));
+    EXPECT_FALSE(parse_enum<ColorSpace>("sRGB"));
     EXPECT_FALSE(uses_mipmaps(TextureFilter::Nearest));
     EXPECT_FALSE(uses_mipmaps(TextureFilter::Linear));
     EXPECT_TRUE(uses_mipmaps(TextureFilter::NearestMipmapNearest));

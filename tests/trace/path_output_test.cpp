@@ -179,8 +179,8 @@ TEST(ToneMap, Operators) {
     // Exposure in stops, before the operator.
     image::Image img(1, 1, Color(0.5f));
     EXPECT_FLOAT_EQ(image::tone_mapped(img, ToneMap::Reinhard, 1.0f).pixels[0].x, 0.5f);
-    EXPECT_EQ(image::tone_map_from_string("aces"), ToneMap::Aces);
-    EXPECT_FALSE(image::tone_map_from_string("filmic"));
+    EXPECT_EQ(parse_enum<ToneMap>("aces"), ToneMap::Aces);
+    EXPECT_FALSE(parse_enum<ToneMap>("filmic"));
 }
 
 TEST(PixelFilter, OffsetsFollowTheFilter) {
@@ -211,7 +211,7 @@ TEST(PixelFilter, OffsetsFollowTheFilter) {
     EXPECT_LE(box_max, 0.5);
     EXPECT_LE(tent_max, 1.0);
     EXPECT_LE(gauss_max, 1.5 + 1e-6);
-    EXPECT_EQ(trace::pixel_filter_from_string("tent"), PixelFilter::Tent);
+    EXPECT_EQ(parse_enum<PixelFilter>("tent"), PixelFilter::Tent);
 }
 
 }  // namespace
