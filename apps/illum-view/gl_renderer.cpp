@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <compare>
 #include <map>
 #include <string>
@@ -63,14 +64,27 @@ const std::string& source_of(const ShaderSources& sources, const std::string& na
     return it->second;
 }
 
-// The light kinds of lighting.glsl's LIGHT_KINDS.
-constexpr int LIGHT_DIRECTIONAL = 1, LIGHT_ATTENUATED = 2, LIGHT_SPOT = 4;
+/// The constants lighting.glsl compares with, from their C++ definitions, so that the shaders
+/// never hold a copy: MAX_LIGHTS, MODEL_<NAME> for each illumination model (its name upper-cased,
+/// '-' as '_'; the value is the enum's) and the LIGHT_* bits of shading::light_flags.
+std::string shared_constants() {
+    std::string out = "#define MAX_LIGHTS " + std::to_string(GlRenderer::max_lights) + "\n";
+    for (const auto& entry : scene::illumination_model_names) {
+        std::string name = "MODEL_";
+        for (char c : entry.name) name += c == '-' ? '_' : static_cast<char>(std::toupper(c));
+        out += "#define " + name + " " + std::to_string(static_cast<int>(entry.value)) + "\n";
+    }
+    out += "#define LIGHT_DIRECTIONAL " + std::to_string(shading::light_directional) + "\n";
+    out += "#define LIGHT_ATTENUATED " + std::to_string(shading::light_attenuated) + "\n";
+    out += "#define LIGHT_SPOT " + std::to_string(shading::light_spot) + "\n";
+    return out;
+}
 
 /// What a scene program is specialised on: the constants defined before lighting.glsl.
 struct ProgramKey {
     int shading = 3;  ///< SHADING: 0 flat (face), 1 flat (provoking), 2 Gouraud, 3 Phong
-    int model = 0;    ///< MODEL: model_index
-    std::vector<int> light_kinds;  ///< per light: LIGHT_DIRECTIONAL | LIGHT_ATTENUATED | LIGHT_SPOT
+    int model = 0;    ///< MODEL: the IlluminationModel's value
+    std::vector<int> light_kinds;  ///< per light: shading::light_flags
     bool textured = false;
     bool two_sided = false;
     bool local_viewer = false;
@@ -83,7 +97,7 @@ struct ProgramKey {
         std::string kinds;
         for (int k : light_kinds) kinds += (kinds.empty() ? "" : ", ") + std::to_string(k);
         if (kinds.empty()) kinds = "0";
-        return "#define SHADING " + std::to_string(shading) + "\n#define MODEL " +
+        return shared_constants() + "#define SHADING " + std::to_string(shading) + "\n#define MODEL " +
                std::to_string(model) + "\n#define LIGHT_COUNT " +
                std::to_string(light_kinds.size()) + "\nconst int LIGHT_KINDS[" +
                std::to_string(std::max<size_t>(light_kinds.size(), 1)) + "] = int[](" + kinds +
@@ -190,7 +204,7 @@ Programs make_programs(const ShaderSources& src) {
         for (int s = 0; s < 4; ++s) {
             ProgramKey key;
             key.shading = s;
-            key.light_kinds = {LIGHT_DIRECTIONAL};
+            key.light_kinds = {shading::light_directional};
             p.scene_program(key);
         }
         const std::string header = "#version 330 core\n#line 1\n";
@@ -260,16 +274,6 @@ GLint gl_mag_filter(scene::TextureFilter f) {
         default:
             return GL_LINEAR;
     }
-}
-
-int model_index(scene::IlluminationModel m) {
-    switch (m) {
-        case scene::IlluminationModel::Phong: return 0;
-        case scene::IlluminationModel::BlinnPhong: return 1;
-        case scene::IlluminationModel::Lambert: return 2;
-        case scene::IlluminationModel::OpenGL: return 3;
-    }
-    return 0;
 }
 
 void uniform3(GLint loc, const Vec3& v) { glUniform3f(loc, v.x, v.y, v.z); }
@@ -511,15 +515,11 @@ void GlRenderer::draw(const scene::Scene& scene, int width, int height,
     } else if (r.shading == scene::ShadingMode::Gouraud) {
         key.shading = 2;
     }
-    key.model = model_index(r.model);
+    key.model = static_cast<int>(r.model);
     // The derived constants from shading::prepare_light, so that both renderers start from the
     // same numbers.
     const std::vector<shading::PreparedLight> lights = shading::prepare_lights(scene.lights);
-    for (const shading::PreparedLight& l : lights) {
-        key.light_kinds.push_back((l.directional ? LIGHT_DIRECTIONAL : 0) |
-                                  (l.attenuated ? LIGHT_ATTENUATED : 0) |
-                                  (l.spot ? LIGHT_SPOT : 0));
-    }
+    for (const shading::PreparedLight& l : lights) key.light_kinds.push_back(shading::light_flags(l));
     key.two_sided = r.two_sided;
     key.local_viewer = r.local_viewer;
     const SceneProgram* current = nullptr;

@@ -26,6 +26,7 @@
 //     writers clamp when they encode 8-bit output.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -56,6 +57,33 @@ struct PreparedLight {
 
 PreparedLight prepare_light(const scene::Light& light);
 std::vector<PreparedLight> prepare_lights(std::span<const scene::Light> lights);
+
+/// What a prepared light is, as bits: the viewer's shaders are specialised on them.
+enum LightFlag : int { light_directional = 1, light_attenuated = 2, light_spot = 4 };
+inline int light_flags(const PreparedLight& light) {
+    return (light.directional ? light_directional : 0) | (light.attenuated ? light_attenuated : 0) |
+           (light.spot ? light_spot : 0);
+}
+
+/// A spot's factor from c, the cosine between its axis and the ray from the light to the
+/// point: c^spot_exponent inside the cut-off (c >= cos cutoff), 0 outside.
+inline float spot_factor_of_cosine(const PreparedLight& light, float c) {
+    return c >= light.cos_cutoff ? std::pow(c, light.spot_exponent) : 0.0f;
+}
+/// OpenGL's spot factor for the unit vector l from the point towards the light: 1 for a light
+/// that is not a spot; else spot_factor_of_cosine of c = max(0, -l . spot_direction).
+/// Applied to w = 0 lights too, as OpenGL does.
+inline float spot_factor(const PreparedLight& light, const Vec3& l) {
+    if (!light.spot) return 1.0f;
+    return spot_factor_of_cosine(light, glm::max(0.0f, -glm::dot(l, light.spot_direction)));
+}
+
+/// f_att = 1 / (kc + kl d + kq d^2) at distance d from a w != 0 light; exactly 1 for OpenGL's
+/// default [1, 0, 0] and for w = 0 lights.
+inline float distance_attenuation(const PreparedLight& light, float d) {
+    if (light.directional || !light.attenuated) return 1.0f;
+    return 1.0f / (light.attenuation.x + light.attenuation.y * d + light.attenuation.z * d * d);
+}
 
 /// Where the viewer is: OpenGL's local viewer (v = normalize(eye - p)) or infinite viewer
 /// (v = the camera's backward direction, (0, 0, 1) in eye space).
@@ -95,18 +123,9 @@ inline LightTerm light_term(IlluminationModel model, const Vec3& p, const Vec3& 
         t.distance = glm::length(to_light);
         // One division and three products rather than three divisions.
         t.l = t.distance > 0.0f ? to_light * (1.0f / t.distance) : n;
-        // f_att = 1 / (kc + kl d + kq d^2); skipped (exactly 1) for OpenGL's default [1, 0, 0].
-        if (light.attenuated) {
-            float d = t.distance;
-            t.attenuation = 1.0f / (light.attenuation.x + light.attenuation.y * d +
-                                    light.attenuation.z * d * d);
-        }
+        t.attenuation = distance_attenuation(light, t.distance);
     }
-    if (light.spot) {
-        // The cosine between the spot axis and the ray from the light to the point.
-        float c = glm::max(0.0f, -glm::dot(t.l, light.spot_direction));
-        t.spot = c >= light.cos_cutoff ? std::pow(c, light.spot_exponent) : 0.0f;
-    }
+    t.spot = spot_factor(light, t.l);
     t.n_dot_l = glm::dot(n, t.l);
     float scale = t.attenuation * t.spot;
     t.ambient = scale * light.ambient * m.ambient;

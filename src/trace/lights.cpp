@@ -63,29 +63,15 @@ LightSampler::LightSampler(const TraceScene& ts) {
     }
     float radius = bounding_radius(ts);
     for (const scene::Light& light : scene.lights) {
-        DeltaLight d{};
         Color intensity = pi * glm::max(light.diffuse, Color(0.0f));
         if (!(shading::channel_mean(intensity) > 0.0f) || !is_finite(intensity)) continue;
-        d.directional = light.is_directional();
-        d.intensity = intensity;
-        if (d.directional) {
-            Vec3 dir = Vec3(light.position);
-            if (!(glm::length(dir) > 0.0f)) continue;
-            d.position = glm::normalize(dir);
-        } else {
-            d.position = Vec3(light.position) / light.position.w;
-            if (!is_finite(d.position)) continue;
-        }
-        d.spot = light.is_spot();
-        if (d.spot) {
-            d.spot_direction = glm::normalize(light.spot_direction);
-            d.spot_exponent = light.spot_exponent;
-            d.cos_cutoff = std::cos(radians(light.spot_cutoff));
-        }
+        if (light.is_directional() && !(glm::length(Vec3(light.position)) > 0.0f)) continue;
+        DeltaLight d{shading::prepare_light(light), intensity};
+        if (!is_finite(d.light.position)) continue;
         float mean = shading::channel_mean(intensity);
-        float p = d.directional ? pi * radius * radius * mean
-                  : d.spot      ? two_pi * (1.0f - d.cos_cutoff) * mean
-                                : 4.0f * pi * mean;
+        float p = d.light.directional ? pi * radius * radius * mean
+                  : d.light.spot      ? two_pi * (1.0f - d.light.cos_cutoff) * mean
+                                      : 4.0f * pi * mean;
         m_deltas.push_back(d);
         power.push_back(p);
     }

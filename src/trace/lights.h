@@ -31,6 +31,7 @@
 #include "core/color.h"
 #include "core/math.h"
 #include "core/warp.h"
+#include "shading/illumination.h"
 #include "trace/trace_scene.h"
 
 namespace illum::trace {
@@ -84,12 +85,9 @@ private:
         Color le;
     };
     struct DeltaLight {
-        bool directional;
-        Vec3 position;   ///< point, or unit direction towards the light
+        /// Position or unit direction, spot axis and cut-off, as the rasterizer sees them.
+        shading::PreparedLight light;
         Color intensity;  ///< I (point, spot) or E (directional)
-        bool spot;
-        Vec3 spot_direction;
-        float spot_exponent, cos_cutoff;
     };
 
     std::vector<Triangle> m_triangles;
@@ -149,24 +147,24 @@ inline bool LightSampler::sample(const Vec3& p, Vec2 u, LightSample& s) const {
     s.delta = true;
     s.pdf = p_select;
     s.normal = Vec3(0.0f);
-    if (d.directional) {
-        s.wi = d.position;
+    if (d.light.directional) {
+        s.wi = d.light.position;
         s.distance = std::numeric_limits<float>::infinity();
         s.li = d.intensity;
         s.point = Vec3(0.0f);
         return true;
     }
-    Vec3 to_light = d.position - p;
+    Vec3 to_light = d.light.position - p;
     float dist2 = glm::dot(to_light, to_light);
     if (!(dist2 > 0.0f)) return false;
     s.distance = std::sqrt(dist2);
     s.wi = to_light / s.distance;
-    s.point = d.position;
+    s.point = d.light.position;
     float spot = 1.0f;
-    if (d.spot) {
-        float c = std::max(0.0f, -glm::dot(s.wi, d.spot_direction));
-        if (c < d.cos_cutoff) return false;
-        spot = std::pow(c, d.spot_exponent);
+    if (d.light.spot) {
+        float c = std::max(0.0f, -glm::dot(s.wi, d.light.spot_direction));
+        if (c < d.light.cos_cutoff) return false;  // outside the cone: nothing to trace
+        spot = shading::spot_factor_of_cosine(d.light, c);
     }
     s.li = d.intensity * (spot / dist2);
     return true;

@@ -10,19 +10,14 @@
 // shading::prepare_light (unit spot direction, cos of the cut-off, w = 0 directions unit).
 //
 // Each program is specialised (gl_renderer.cpp, ProgramKey): the C++ side defines MODEL,
-// LIGHT_COUNT, LIGHT_KINDS (per light, the LIGHT_* bits below), TEXTURED, TWO_SIDED and
-// LOCAL_VIEWER as constants before this file, so the compiler unrolls the light loop and drops
-// the branches not taken (llvmpipe runs uniform branches and dynamically indexed uniforms per
-// fragment: they took 2.5 times the time of Phong shading).
-
-#define MAX_LIGHTS 16
-#define MODEL_PHONG 0
-#define MODEL_BLINN_PHONG 1
-#define MODEL_LAMBERT 2
-#define MODEL_OPENGL 3
-#define LIGHT_DIRECTIONAL 1  // w = 0
-#define LIGHT_ATTENUATED 2   // attenuation != (1, 0, 0)
-#define LIGHT_SPOT 4         // spot_cutoff != 180
+// LIGHT_COUNT, LIGHT_KINDS (per light, LIGHT_* bits), TEXTURED, TWO_SIDED and LOCAL_VIEWER as
+// constants before this file, so the compiler unrolls the light loop and drops the branches not
+// taken (llvmpipe runs uniform branches and dynamically indexed uniforms per fragment: they took
+// 2.5 times the time of Phong shading). It also defines the constants these are compared with,
+// from their C++ definitions (shared_constants): MAX_LIGHTS; MODEL_PHONG, MODEL_BLINN_PHONG,
+// MODEL_LAMBERT, MODEL_OPENGL (scene::IlluminationModel); LIGHT_DIRECTIONAL (w = 0),
+// LIGHT_ATTENUATED (attenuation != (1, 0, 0)), LIGHT_SPOT (spot_cutoff != 180)
+// (shading::light_flags).
 
 struct Light {
     vec3 position;  // point, or unit direction towards the light (directional)
