@@ -31,7 +31,8 @@ build_illum "$work/tree" "$work/tree/build" || { echo "render-identity: build of
 build_illum "$root" "$root/build" || { echo "render-identity: build of the working tree failed" >&2; exit 2; }
 
 mapfile -t scenes < <(cd "$root" && { find examples -name '*.toml' -type f;
-    echo tests/data/scenes/full.toml; echo tests/data/scenes/whitted_worst_case.toml; } | LC_ALL=C sort)
+    echo tests/data/scenes/full.toml; echo tests/data/scenes/every_key.toml;
+    echo tests/data/scenes/whitted_worst_case.toml; } | LC_ALL=C sort)
 
 render_all() {  # ILLUM OUT_DIR
     local illum="$1" out="$2" scene name

@@ -18,7 +18,7 @@ foreach(f ${shader_files})
 endforeach()
 configure_file(shader_sources.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp @ONLY)
 
-add_library(illum_viewer_gl STATIC gl_context.cpp gl_renderer.cpp scene_load.cpp scene_write.cpp
+add_library(illum_viewer_gl STATIC gl_context.cpp gl_renderer.cpp scene_load.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp)
 target_include_directories(illum_viewer_gl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(illum_viewer_gl

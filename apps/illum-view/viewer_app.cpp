@@ -22,10 +22,10 @@
 #include "gl_renderer.h"
 #include "io/image_io.h"
 #include "io/scene_toml.h"
+#include "io/scene_write.h"
 #include "scene/normals.h"
 #include "scene/subdivision.h"
 #include "scene_load.h"
-#include "scene_write.h"
 #include "view_jobs.h"
 
 namespace illum::view {
@@ -74,6 +74,9 @@ bool enum_combo(const char* label, E& value) {
     }
     return changed;
 }
+
+/// The first line of the scene files the viewer writes.
+constexpr std::string_view saved_by = "Written by illum-view.";
 
 constexpr int panel_width = 376;  // pixels: the panel's strip at the left of the window
 
@@ -193,7 +196,7 @@ private:
                 io::SceneLoadOptions options;
                 options.memory = m_options.memory;
                 options.render = scene::RenderKind::Viewer;
-                next = io::parse_scene(to_toml(m_scene), m_scene.source_file, source.parent_path(),
+                next = io::parse_scene(io::to_toml(m_scene, saved_by), m_scene.source_file, source.parent_path(),
                                        nullptr, options);
                 next.source_file = m_scene.source_file;
             } else {
@@ -333,7 +336,7 @@ private:
         ImGui::SameLine();
         if (ImGui::Button("Save scene")) {
             try {
-                save_scene(m_scene, m_save_path);
+                io::save_scene(m_scene, m_save_path, saved_by);
                 m_message = fmt::format("saved {}: `illum render {}` draws this view",
                                         m_save_path, m_save_path);
             } catch (const std::exception& e) {

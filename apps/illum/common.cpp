@@ -16,6 +16,7 @@
 #include "core/text.h"
 #include "io/scene_import.h"
 #include "io/scene_toml.h"
+#include "io/scene_write.h"
 #include "scene/limits.h"
 
 namespace illum::cli {

@@ -18,33 +18,6 @@ namespace {
 /// Width of the image for a file camera with an aspect ratio; the height follows from it.
 constexpr int image_width_for_file_camera = 640;
 
-/// A TOML basic string.
-std::string quoted(const std::string& s) {
-    std::string out = "\"";
-    for (char c : s) {
-        auto u = static_cast<unsigned char>(c);
-        if (c == '"' || c == '\\') {
-            out += '\\';
-            out += c;
-        } else if (u < 0x20 || u == 0x7f) {
-            out += fmt::format("\\u{:04X}", unsigned{u});
-        } else {
-            out += c;
-        }
-    }
-    return out + "\"";
-}
-
-/// Shortest text that reads back as the same float; TOML takes "5" for 5.0 where floats go.
-std::string number(float x) { return fmt::format("{}", x + 0.0f); }  // + 0: no "-0"
-
-std::string array(std::initializer_list<float> values) {
-    std::string out = "[";
-    for (float v : values) out += (out.size() > 1 ? ", " : "") + number(v);
-    return out + "]";
-}
-
-std::string array(const Vec3& v) { return array({v.x, v.y, v.z}); }
 
 }  // namespace
 
@@ -169,42 +142,6 @@ ImportedScene import_scene(const std::filesystem::path& path,
     }
     for (scene::Light& light : scene.lights) light.loc.file = path.string();
     return out;
-}
-
-std::string to_toml(const scene::Camera& c) {
-    std::string out = "[camera]\n";
-    out += "eye = " + array(c.eye) + "\n";
-    out += "target = " + array(c.target) + "\n";
-    out += "up = " + array(c.up) + "\n";
-    if (c.projection == scene::Projection::Orthographic) {
-        out += "projection = \"orthographic\"\n";
-        out += "ortho_height = " + number(c.ortho_height) + "\n";
-    } else {
-        out += "fov = " + number(c.fov) + "\n";
-    }
-    out += "near = " + number(c.near) + "\n";
-    out += "far = " + number(c.far) + "\n";
-    return out;
-}
-
-std::string to_toml(const scene::Light& l) {
-    std::string out = "[[light]]\n";
-    if (!l.name.empty()) out += "name = " + quoted(l.name) + "\n";
-    out += "position = " + array({l.position.x, l.position.y, l.position.z, l.position.w}) + "\n";
-    out += "ambient = " + array(l.ambient) + "\n";
-    out += "diffuse = " + array(l.diffuse) + "\n";
-    out += "specular = " + array(l.specular) + "\n";
-    if (!l.is_directional()) out += "attenuation = " + array(l.attenuation) + "\n";
-    if (l.is_spot()) {
-        out += "spot_direction = " + array(l.spot_direction) + "\n";
-        out += "spot_exponent = " + number(l.spot_exponent) + "\n";
-        out += "spot_cutoff = " + number(l.spot_cutoff) + "\n";
-    }
-    return out;
-}
-
-std::string to_toml(const scene::ImageSettings& image) {
-    return fmt::format("[image]\nwidth = {}\nheight = {}\n", image.width, image.height);
 }
 
 }  // namespace illum::io

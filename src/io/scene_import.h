@@ -38,11 +38,4 @@ scene::Camera framing_camera(const Vec3& centre, float radius);
 /// A white directional light from the camera's eye direction, with a little ambient (0.1).
 scene::Light headlight(const scene::Camera& camera);
 
-/// The camera as a scene file's [camera] table, to paste into a scene file.
-std::string to_toml(const scene::Camera& camera);
-/// The light as a scene file's [[light]] table (spot keys only for a spot light).
-std::string to_toml(const scene::Light& light);
-/// The image size as a scene file's [image] table (width and height only).
-std::string to_toml(const scene::ImageSettings& image);
-
 }  // namespace illum::io

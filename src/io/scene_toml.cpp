@@ -1469,6 +1469,18 @@ std::string read_scene_text(const fs::path& path) {
     return text;
 }
 
+std::vector<std::string> scene_format_keys() {
+    std::vector<std::string> out;
+    const std::pair<std::string_view, Names> tables[] = {
+        {"camera", camera_keys}, {"image", image_keys},       {"render", render_keys},
+        {"light", light_keys},   {"material", material_keys}, {"material.texture", texture_keys},
+        {"object", object_keys}};
+    for (const auto& [table, keys] : tables) {
+        for (std::string_view key : keys) out.push_back(fmt::format("{}.{}", table, key));
+    }
+    return out;
+}
+
 std::string check_override_key(std::string_view key) {
     if (key.empty()) return "empty key";
     if (key.find_first_of(".[") != std::string_view::npos) {

@@ -88,6 +88,10 @@ scene::Scene load_scene_with(const std::filesystem::path& path,
                              std::vector<Diagnostic>* warnings = nullptr,
                              const SceneLoadOptions& options = {});
 
+/// Every key of the scene format, as "table.key": "camera.eye", "light.spot_cutoff",
+/// "material.texture.wrap", "object.part" (docs/scene-format.md documents each).
+std::vector<std::string> scene_format_keys();
+
 /// The text of a scene file, with the checks load_scene makes (regular file, size cap). Throws
 /// IoError naming the path and the reason.
 std::string read_scene_text(const std::filesystem::path& path);

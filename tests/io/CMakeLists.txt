@@ -23,3 +23,5 @@ illum_test(io_render_state_test SOURCES render_state_test.cpp LIBS illum_io LABE
 illum_test(io_fuzz_regressions_test SOURCES fuzz_regressions_test.cpp LIBS illum_io LABEL unit)
 # io/isolated.h: work in a forked child; a crash, a timeout or a sanitizer's exit is reported.
 illum_test(io_isolated_test SOURCES isolated_test.cpp LIBS illum_io LABEL unit)
+# io::to_toml, the scene writer: read -> write -> read is the identity for every example.
+illum_test(io_scene_write_test SOURCES scene_write_test.cpp LIBS illum_io illum_raster LABEL unit)

@@ -1,4 +1,5 @@
 #include "io/scene_import.h"
+#include "io/scene_write.h"
 
 #include <gtest/gtest.h>
 

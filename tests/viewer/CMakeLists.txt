@@ -24,6 +24,3 @@ target_compile_definitions(viewer_cli_test PRIVATE ILLUM_VIEW_EXE="$<TARGET_FILE
   ILLUM_EXE="$<TARGET_FILE:illum>")
 add_dependencies(viewer_cli_test illum-view illum)
 
-# "Save scene": the viewer's TOML writer round-trips through io::load_scene.
-illum_test(viewer_scene_write_test SOURCES scene_write_test.cpp
-  LIBS illum_viewer_gl illum_io illum_raster LABEL unit)

@@ -1,4 +1,4 @@
-#include "scene_write.h"
+#include "io/scene_write.h"
 
 #include <fmt/format.h>
 
@@ -7,15 +7,15 @@
 #include <vector>
 
 #include "io/image_io.h"
-#include "io/scene_import.h"
 
-namespace illum::view {
+namespace illum::io {
 
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string number(float v) { return fmt::format("{}", v); }
+/// Shortest text that reads back as the same float; TOML takes "5" for 5.0 where floats go.
+std::string number(float x) { return fmt::format("{}", x + 0.0f); }  // + 0: no "-0"
 
 std::string array(std::initializer_list<float> v) {
     std::string out = "[";
@@ -31,8 +31,8 @@ std::string quoted(const std::string& s) {
         if (c == '"' || c == '\\') {
             out += '\\';
             out += c;
-        } else if (static_cast<unsigned char>(c) < 0x20) {
-            out += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
+        } else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+            out += fmt::format("\\u{:04X}", static_cast<unsigned>(static_cast<unsigned char>(c)));
         } else {
             out += c;
         }
@@ -75,54 +75,21 @@ std::vector<std::string> unique_names(const std::vector<scene::Material>& materi
     return names;
 }
 
-const char* model_name(scene::IlluminationModel m) {
-    switch (m) {
-        case scene::IlluminationModel::Phong: return "phong";
-        case scene::IlluminationModel::BlinnPhong: return "blinn-phong";
-        case scene::IlluminationModel::Lambert: return "lambert";
-        case scene::IlluminationModel::OpenGL: return "opengl";
-    }
-    return "phong";
-}
-
-const char* shading_name(scene::ShadingMode s) {
-    switch (s) {
-        case scene::ShadingMode::Flat: return "flat";
-        case scene::ShadingMode::Gouraud: return "gouraud";
-        case scene::ShadingMode::Phong: return "phong";
-    }
-    return "phong";
-}
-
-const char* shape_name(scene::ShapeKind s) {
-    switch (s) {
-        case scene::ShapeKind::Sphere: return "sphere";
-        case scene::ShapeKind::Plane: return "plane";
-        case scene::ShapeKind::Cube: return "cube";
-        case scene::ShapeKind::Mesh: return "mesh";
-    }
-    return "mesh";
-}
-
 }  // namespace
 
-std::string to_toml(const scene::Scene& s) {
-    std::string out = "# Written by illum-view.\n\n";
-    out += io::to_toml(s.camera) + "\n";
+std::string to_toml(const scene::Scene& s, std::string_view comment) {
+    std::string out = fmt::format("# {}\n\n", comment);
+    out += to_toml(s.camera) + "\n";
     out += fmt::format("[image]\nwidth = {}\nheight = {}\nbackground = {}\nencoding = \"{}\"\n\n",
                        s.image.width, s.image.height, array(s.image.background),
-                       s.image.encoding == scene::Encoding::Raw ? "raw" : "srgb");
+                       scene::to_string(s.image.encoding));
     const scene::RenderSettings& r = s.render;
     out += fmt::format(
         "[render]\nshading = \"{}\"\nmodel = \"{}\"\nglobal_ambient = {}\nlocal_viewer = {}\n"
         "two_sided = {}\nflat_rule = \"{}\"\nmax_depth = {}\n\n",
-        shading_name(r.shading), model_name(r.model), array(r.global_ambient), r.local_viewer,
-        r.two_sided, r.flat_rule == scene::FlatRule::Face ? "face" : "provoking", r.max_depth);
-    for (const scene::Light& l : s.lights) {
-        std::string t = io::to_toml(l);
-        // io::to_toml leaves out what does not apply; a spot's keys matter for spots only.
-        out += t + "\n";
-    }
+        scene::to_string(r.shading), scene::to_string(r.model), array(r.global_ambient),
+        r.local_viewer, r.two_sided, scene::to_string(r.flat_rule), r.max_depth);
+    for (const scene::Light& l : s.lights) out += to_toml(l) + "\n";
     const std::vector<std::string> names = unique_names(s.materials);
     for (size_t i = 0; i < s.materials.size(); ++i) {
         const scene::Material& m = s.materials[i];
@@ -160,7 +127,7 @@ std::string to_toml(const scene::Scene& s) {
     for (const scene::Object& o : s.objects) {
         out += "[[object]]\n";
         if (!o.name.empty()) out += "name = " + quoted(o.name) + "\n";
-        out += fmt::format("shape = \"{}\"\n", shape_name(o.shape));
+        out += fmt::format("shape = \"{}\"\n", scene::to_string(o.shape));
         if (o.shape == scene::ShapeKind::Sphere) {
             out += fmt::format("radius = {}\nstacks = {}\nslices = {}\n", number(o.radius),
                                o.stacks, o.slices);
@@ -188,9 +155,46 @@ std::string to_toml(const scene::Scene& s) {
     return out;
 }
 
-void save_scene(const scene::Scene& scene, const std::filesystem::path& path) {
-    std::string text = to_toml(scene);
+void save_scene(const scene::Scene& scene, const std::filesystem::path& path,
+                std::string_view comment) {
+    std::string text = to_toml(scene, comment);
     io::write_file_atomically(path, std::vector<unsigned char>(text.begin(), text.end()));
 }
 
-}  // namespace illum::view
+std::string to_toml(const scene::Camera& c) {
+    std::string out = "[camera]\n";
+    out += "eye = " + array(c.eye) + "\n";
+    out += "target = " + array(c.target) + "\n";
+    out += "up = " + array(c.up) + "\n";
+    if (c.projection == scene::Projection::Orthographic) {
+        out += "projection = \"orthographic\"\n";
+        out += "ortho_height = " + number(c.ortho_height) + "\n";
+    } else {
+        out += "fov = " + number(c.fov) + "\n";
+    }
+    out += "near = " + number(c.near) + "\n";
+    out += "far = " + number(c.far) + "\n";
+    return out;
+}
+
+std::string to_toml(const scene::Light& l) {
+    std::string out = "[[light]]\n";
+    if (!l.name.empty()) out += "name = " + quoted(l.name) + "\n";
+    out += "position = " + array({l.position.x, l.position.y, l.position.z, l.position.w}) + "\n";
+    out += "ambient = " + array(l.ambient) + "\n";
+    out += "diffuse = " + array(l.diffuse) + "\n";
+    out += "specular = " + array(l.specular) + "\n";
+    if (!l.is_directional()) out += "attenuation = " + array(l.attenuation) + "\n";
+    if (l.is_spot()) {
+        out += "spot_direction = " + array(l.spot_direction) + "\n";
+        out += "spot_exponent = " + number(l.spot_exponent) + "\n";
+        out += "spot_cutoff = " + number(l.spot_cutoff) + "\n";
+    }
+    return out;
+}
+
+std::string to_toml(const scene::ImageSettings& image) {
+    return fmt::format("[image]\nwidth = {}\nheight = {}\n", image.width, image.height);
+}
+
+}  // namespace illum::io

@@ -1,17 +1,21 @@
-// view::to_toml: a scene written by the viewer's "Save scene" reads back (io::parse_scene) into
-// the same scene, and `illum render` of it draws the same image.
+// io::to_toml: a scene written (the viewer's "Save scene") reads back (io::parse_scene) into
+// the same scene, for every example and every key, and `illum render` of it draws the same
+// image.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
+#include <vector>
 
 #include "io/scene_import.h"
 #include "io/scene_toml.h"
 #include "raster/rasterizer.h"
-#include "scene_write.h"
+#include "io/scene_write.h"
 
-namespace illum::view {
+namespace illum::io {
 namespace {
 
 namespace fs = std::filesystem;
@@ -20,10 +24,61 @@ scene::Scene reload(const scene::Scene& s) {
     return io::parse_scene(to_toml(s), "written.toml", fs::path(ILLUM_TEST_OUTPUT_DIR));
 }
 
-/// `meshes`: compare the built meshes too (not when `a`'s geometry options were edited without
-/// rebuilding, as the viewer rebuilds through this very round trip).
+/// Every example scene file, and the test scene that sets every key.
+std::vector<std::string> scene_files() {
+    std::vector<std::string> out;
+    for (const auto& entry : fs::recursive_directory_iterator(fs::path(ILLUM_SOURCE_DIR) / "examples")) {
+        if (entry.path().extension() == ".toml") {
+            out.push_back(fs::relative(entry.path(), ILLUM_SOURCE_DIR).string());
+        }
+    }
+    std::sort(out.begin(), out.end());
+    out.push_back("tests/data/scenes/full.toml");
+    out.push_back("tests/data/scenes/every_key.toml");
+    return out;
+}
+
+void expect_same_material(const scene::Material& ma, const scene::Material& mb) {
+    EXPECT_EQ(ma.ambient, mb.ambient);
+    EXPECT_EQ(ma.diffuse, mb.diffuse);
+    EXPECT_EQ(ma.specular, mb.specular);
+    EXPECT_EQ(ma.emission, mb.emission);
+    EXPECT_EQ(ma.shininess, mb.shininess);
+    EXPECT_EQ(ma.reflectivity, mb.reflectivity);
+    EXPECT_EQ(ma.transmission, mb.transmission);
+    EXPECT_EQ(ma.ior, mb.ior);
+    EXPECT_EQ(ma.texture.loaded(), mb.texture.loaded());
+    // A model's texture that did not load is written as a comment: the material is untextured.
+    if (ma.texture.loaded() && !ma.texture.embedded) {
+        EXPECT_EQ(ma.texture.file, mb.texture.file);
+        EXPECT_EQ(ma.texture.color_space, mb.texture.color_space);
+        EXPECT_EQ(ma.texture.scale, mb.texture.scale);
+        EXPECT_EQ(ma.texture.offset, mb.texture.offset);
+        EXPECT_EQ(ma.texture.sampler.wrap_s, mb.texture.sampler.wrap_s);
+        EXPECT_EQ(ma.texture.sampler.wrap_t, mb.texture.sampler.wrap_t);
+        EXPECT_EQ(ma.texture.sampler.min_filter, mb.texture.sampler.min_filter);
+        EXPECT_EQ(ma.texture.sampler.mag_filter, mb.texture.sampler.mag_filter);
+    }
+}
+
+/// Everything a scene file sets, and what the loader builds from it. `meshes`: compare the built
+/// meshes too (not when `a`'s geometry options were edited without rebuilding, as the viewer
+/// rebuilds through this very round trip). Values a renderer never reads are not compared (a
+/// perspective camera's ortho_height, a directional light's attenuation, the spot keys of a
+/// light that is not a spot): the writer leaves them out.
 void expect_same(const scene::Scene& a, const scene::Scene& b, bool meshes = true) {
-    EXPECT_EQ(a.camera.to_string(), b.camera.to_string());
+    const scene::Camera &ca = a.camera, &cb = b.camera;
+    EXPECT_EQ(ca.eye, cb.eye);
+    EXPECT_EQ(ca.target, cb.target);
+    EXPECT_EQ(ca.up, cb.up);
+    EXPECT_EQ(ca.near, cb.near);
+    EXPECT_EQ(ca.far, cb.far);
+    EXPECT_EQ(ca.projection, cb.projection);
+    if (ca.projection == scene::Projection::Perspective) {
+        EXPECT_EQ(ca.fov, cb.fov);
+    } else {
+        EXPECT_EQ(ca.ortho_height, cb.ortho_height);
+    }
     EXPECT_EQ(a.image.width, b.image.width);
     EXPECT_EQ(a.image.height, b.image.height);
     EXPECT_EQ(a.image.background, b.image.background);
@@ -34,6 +89,7 @@ void expect_same(const scene::Scene& a, const scene::Scene& b, bool meshes = tru
     EXPECT_EQ(a.render.local_viewer, b.render.local_viewer);
     EXPECT_EQ(a.render.two_sided, b.render.two_sided);
     EXPECT_EQ(a.render.flat_rule, b.render.flat_rule);
+    EXPECT_EQ(a.render.max_depth, b.render.max_depth);
     ASSERT_EQ(a.lights.size(), b.lights.size());
     for (size_t i = 0; i < a.lights.size(); ++i) {
         scene::Light la = a.lights[i], lb = b.lights[i];
@@ -47,50 +103,56 @@ void expect_same(const scene::Scene& a, const scene::Scene& b, bool meshes = tru
     }
     ASSERT_EQ(a.objects.size(), b.objects.size());
     for (size_t i = 0; i < a.objects.size(); ++i) {
+        SCOPED_TRACE("object " + std::to_string(i));
         const scene::Object &oa = a.objects[i], &ob = b.objects[i];
+        EXPECT_EQ(oa.name, ob.name);
         EXPECT_EQ(oa.shape, ob.shape);
+        if (oa.shape == scene::ShapeKind::Sphere) {
+            EXPECT_EQ(oa.radius, ob.radius);
+            EXPECT_EQ(oa.stacks, ob.stacks);
+            EXPECT_EQ(oa.slices, ob.slices);
+        }
         EXPECT_EQ(oa.part, ob.part);
         EXPECT_EQ(oa.translate, ob.translate);
         EXPECT_EQ(oa.rotate, ob.rotate);
         EXPECT_EQ(oa.scale, ob.scale);
-        EXPECT_EQ(oa.subdivide, ob.subdivide);
         EXPECT_EQ(oa.normals, ob.normals);
+        if (oa.normals) EXPECT_EQ(oa.crease_angle, ob.crease_angle);
+        EXPECT_EQ(oa.subdivide, ob.subdivide);
+        if (oa.subdivide > 0) EXPECT_EQ(oa.scheme, ob.scheme);
         if (meshes) {
             EXPECT_EQ(oa.mesh.positions, ob.mesh.positions);
             EXPECT_EQ(oa.mesh.normals, ob.mesh.normals);
+            EXPECT_EQ(oa.mesh.uvs, ob.mesh.uvs);
             EXPECT_EQ(oa.mesh.indices, ob.mesh.indices);
         }
-        const scene::Material &ma = a.materials[oa.material], &mb = b.materials[ob.material];
-        EXPECT_EQ(ma.name, mb.name);
-        EXPECT_EQ(ma.ambient, mb.ambient);
-        EXPECT_EQ(ma.diffuse, mb.diffuse);
-        EXPECT_EQ(ma.specular, mb.specular);
-        EXPECT_EQ(ma.emission, mb.emission);
-        EXPECT_EQ(ma.shininess, mb.shininess);
-        EXPECT_EQ(ma.texture.loaded(), mb.texture.loaded());
-        EXPECT_EQ(ma.texture.scale, mb.texture.scale);
-        EXPECT_EQ(ma.texture.offset, mb.texture.offset);
-        EXPECT_EQ(ma.texture.sampler.min_filter, mb.texture.sampler.min_filter);
+        expect_same_material(a.materials[oa.material], b.materials[ob.material]);
+        EXPECT_EQ(a.materials[oa.material].name, b.materials[ob.material].name);
+    }
+    // Materials no object uses are written too.
+    for (const scene::Material& ma : a.materials) {
+        auto found = std::find_if(b.materials.begin(), b.materials.end(),
+                                  [&](const scene::Material& mb) { return mb.name == ma.name; });
+        ASSERT_NE(found, b.materials.end()) << "material " << ma.name;
+        expect_same_material(ma, *found);
     }
 }
 
 class SceneWrite : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(SceneWrite, RoundTripsThroughTheLoader) {
-    fs::path file = fs::path(ILLUM_SOURCE_DIR) / "examples" / GetParam();
+    fs::path file = fs::path(ILLUM_SOURCE_DIR) / GetParam();
     scene::Scene original = io::load_scene(file);
     scene::Scene again = reload(original);
     expect_same(original, again);
+    // Written again, the same text: the writer's output is a fixed point of read -> write.
+    EXPECT_EQ(to_toml(again), to_toml(original));
     // And draws the same picture.
     image::Image a = raster::render(original), b = raster::render(again);
     EXPECT_EQ(a.pixels, b.pixels);
 }
 
-INSTANTIATE_TEST_SUITE_P(Examples, SceneWrite,
-                         ::testing::Values("lecture/all-three.toml", "lecture/spot-light.toml",
-                                           "lecture/textured.toml", "lecture/attenuation.toml",
-                                           "lecture/gouraud-subdivided-2.toml", "lecture/mesh.toml",
-                                           "lecture/emission-ambient.toml", "lecture/flat.toml"),
+INSTANTIATE_TEST_SUITE_P(Scenes, SceneWrite, ::testing::ValuesIn(scene_files()),
                          [](const auto& info) {
                              std::string n = info.param;
                              for (char& c : n) {
@@ -98,6 +160,29 @@ INSTANTIATE_TEST_SUITE_P(Examples, SceneWrite,
                              }
                              return n;
                          });
+
+// every_key.toml sets every key the reader knows, so that the round trip above covers each;
+// docs/scene-format.md documents each.
+TEST(SceneWrite, TheTestSceneSetsEveryKey) {
+    auto read = [](const fs::path& p) {
+        std::ifstream in(p);
+        return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    };
+    const std::string scene = read(fs::path(ILLUM_SOURCE_DIR) / "tests/data/scenes/every_key.toml");
+    const std::string docs = read(fs::path(ILLUM_SOURCE_DIR) / "docs/scene-format.md");
+    ASSERT_FALSE(scene.empty());
+    ASSERT_FALSE(docs.empty());
+    std::vector<std::string> keys = io::scene_format_keys();
+    EXPECT_GT(keys.size(), 50u);
+    for (const std::string& path : keys) {
+        std::string key = path.substr(path.rfind('.') + 1);
+        bool set = scene.find("\n" + key + " = ") != std::string::npos ||
+                   scene.find("{ " + key + " = ") != std::string::npos ||
+                   scene.find(", " + key + " = ") != std::string::npos;
+        EXPECT_TRUE(set) << path << " is not set in every_key.toml";
+        EXPECT_NE(docs.find("`" + key + "`"), std::string::npos) << path << " is not in the docs";
+    }
+}
 
 // The viewer's edits (a changed light, material and setting) survive the round trip.
 TEST(SceneWrite, EditedState) {
@@ -183,4 +268,4 @@ TEST(SceneWrite, EmbeddedTextureComesBackFromTheModel) {
 }
 
 }  // namespace
-}  // namespace illum::view
+}  // namespace illum::io
