@@ -39,5 +39,5 @@ target_link_libraries(illum_imgui_backends PUBLIC PkgConfig::IMGUI glfw PkgConfi
 find_package(Threads REQUIRED)
 add_executable(illum-view main.cpp viewer_app.cpp view_jobs.cpp)
 target_link_libraries(illum-view PRIVATE illum_viewer_gl illum_imgui_backends illum_io
-  illum_raster illum_trace PkgConfig::EPOXY glfw CLI11::CLI11 fmt::fmt Threads::Threads
+  illum_render PkgConfig::EPOXY glfw CLI11::CLI11 fmt::fmt Threads::Threads
   illum_options)

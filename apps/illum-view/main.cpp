@@ -15,6 +15,7 @@
 #include "gl_context.h"
 #include "gl_renderer.h"
 #include "io/image_io.h"
+#include "render/render.h"
 #include "scene/limits.h"
 #include "scene/memory.h"
 #include "scene_load.h"
@@ -75,11 +76,15 @@ int main(int argc, char** argv) {
     app.add_option("--ui-screenshot", ui_screenshot,
                    "Interactive: with --frames, write the window (panels included) to this PNG "
                    "before closing");
-    std::string offline;
+    std::optional<render::Renderer> offline;
+    std::vector<std::string> renderer_names;
+    for (std::string_view name : enum_names<render::Renderer>()) renderer_names.emplace_back(name);
     bool open_panels = false;
-    app.add_option("--render-view", offline,
-                   "Interactive: start 'render this view' at once with this renderer")
-        ->check(CLI::IsMember({"rasterizer", "whitted", "path"}));
+    app.add_option_function<std::string>(
+           "--render-view",
+           [&offline](const std::string& value) { offline = parse_enum<render::Renderer>(value); },
+           "Interactive: start 'render this view' at once with this renderer")
+        ->check(CLI::IsMember(renderer_names));
     app.add_flag("--open-panels", open_panels, "Interactive: open the lights panel");
     app.add_option("--shaders", shader_dir,
                    "Read the GLSL sources from this folder instead of the built-in ones");

@@ -7,10 +7,7 @@
 #include <exception>
 #include <new>
 
-#include "raster/rasterizer.h"
-#include "trace/path.h"
-#include "trace/trace_scene.h"
-#include "trace/whitted.h"
+#include "render/render.h"
 
 namespace illum::view {
 
@@ -21,14 +18,12 @@ RenderJobs::~RenderJobs() {
 
 void RenderJobs::cancel() { ++m_job; }
 
-void RenderJobs::start(const scene::Scene& scene, OfflineRenderer renderer, int path_spp,
+void RenderJobs::start(const scene::Scene& scene, render::Renderer renderer, int path_spp,
                        const scene::MemoryBudget& budget) {
     cancel();
     if (m_thread.joinable()) m_thread.join();  // a path pass or a raster frame: short
     uint64_t job = m_job.load();
-    const scene::RenderKind kind = renderer == OfflineRenderer::Rasterizer ? scene::RenderKind::Raster
-                                   : renderer == OfflineRenderer::Whitted  ? scene::RenderKind::Whitted
-                                                                           : scene::RenderKind::Path;
+    const scene::RenderKind kind = render::render_kind(renderer);
     // The job renders a copy of the scene: the estimate counts the meshes twice.
     scene::MemoryEstimate estimate = scene::estimate_render(scene, kind);
     estimate.add("the viewer's own copy of the scene",
@@ -48,20 +43,13 @@ void RenderJobs::start(const scene::Scene& scene, OfflineRenderer renderer, int 
                 .count();
         };
         try {
-            if (renderer == OfflineRenderer::Rasterizer) {
-                image::Image img = raster::render(s);
-                publish(job, std::move(img), fmt::format("rasterizer: {:.0f} ms", ms()));
-            } else if (renderer == OfflineRenderer::Whitted) {
-                image::Image img = trace::render_whitted(s);
-                publish(job, std::move(img), fmt::format("Whitted: {:.0f} ms", ms()));
-            } else {
-                trace::TraceScene ts(s);
-                trace::PathOptions o;
-                o.spp = path_spp;
-                // The path tracer's stop flag is set here, by this thread, from the atomic job
-                // number: a volatile flag written by the UI thread would be a data race
-                // (found by the ThreadSanitizer build). render_path checks it after on_pass.
-                volatile std::sig_atomic_t stop = 0;
+            render::RenderOptions o;
+            o.spp = path_spp;
+            // The path tracer's stop flag is set here, by this thread, from the atomic job
+            // number: a volatile flag written by the UI thread would be a data race (found by
+            // the ThreadSanitizer build). render_path checks it after on_pass.
+            volatile std::sig_atomic_t stop = 0;
+            if (renderer == render::Renderer::Path) {
                 o.stop = &stop;
                 o.on_pass = [&](const trace::PathProgress& p, const trace::Film& film) {
                     if (m_job.load() != job) stop = 1;
@@ -69,11 +57,15 @@ void RenderJobs::start(const scene::Scene& scene, OfflineRenderer renderer, int 
                             fmt::format("path: {}/{} spp, {:.1f} s", p.spp_done, p.spp_target,
                                         p.elapsed));
                 };
-                trace::PathResult r = trace::render_path(ts, o);
-                publish(job, r.film.image(),
-                        fmt::format("path: {} spp, {:.1f} s{}", r.stats.spp, r.stats.seconds,
-                                    r.stats.stopped ? " (stopped)" : ""));
             }
+            render::RenderResult r = render::render(s, renderer, std::move(o));
+            std::string status =
+                renderer == render::Renderer::Raster    ? fmt::format("rasterizer: {:.0f} ms", ms())
+                : renderer == render::Renderer::Whitted ? fmt::format("Whitted: {:.0f} ms", ms())
+                                                        : fmt::format("path: {} spp, {:.1f} s{}",
+                                                                      r.path.spp, r.path.seconds,
+                                                                      r.stopped ? " (stopped)" : "");
+            publish(job, std::move(r.image), status);
         } catch (const std::bad_alloc&) {
             set_status(job, "error: out of memory while rendering (the copy of the scene, the "
                             "renderer's structures, the image)");

@@ -12,12 +12,11 @@
 #include <thread>
 
 #include "image/image.h"
+#include "render/render.h"
 #include "scene/memory.h"
 #include "scene/scene.h"
 
 namespace illum::view {
-
-enum class OfflineRenderer { Rasterizer, Whitted, Path };
 
 class RenderJobs {
 public:
@@ -29,7 +28,7 @@ public:
     /// Starts rendering `scene` (copied) with `renderer`, cancelling the job before. A render
     /// whose estimate (scene/memory.h: the copy, the renderer's structures, the image) exceeds
     /// `budget` is not started; the status says why.
-    void start(const scene::Scene& scene, OfflineRenderer renderer, int path_spp = 64,
+    void start(const scene::Scene& scene, render::Renderer renderer, int path_spp = 64,
                const scene::MemoryBudget& budget = scene::memory_budget(std::nullopt));
     /// Cancels the running job, if any (the image shown so far stays).
     void cancel();

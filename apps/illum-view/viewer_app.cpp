@@ -122,12 +122,9 @@ public:
             ImGui::Render();
             ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
             ++frame;
-            if (frame == 1 && !m_options.offline.empty()) {
-                static const char* const names[] = {"rasterizer", "whitted", "path"};
-                for (int i = 0; i < 3; ++i) {
-                    if (m_options.offline == names[i]) m_offline = i;
-                }
-                m_jobs.start(m_scene, static_cast<OfflineRenderer>(m_offline), m_path_spp,
+            if (frame == 1 && m_options.offline) {
+                m_offline = *m_options.offline;
+                m_jobs.start(m_scene, m_offline, m_path_spp,
                              m_options.memory);
                 m_side_open = true;
             }
@@ -517,11 +514,10 @@ private:
 
     void offline_panel() {
         if (!ImGui::CollapsingHeader("Render this view", ImGuiTreeNodeFlags_DefaultOpen)) return;
-        static const char* const renderers[] = {"rasterizer", "Whitted", "path tracer"};
-        combo("renderer", m_offline, renderers);
+        enum_combo("renderer", m_offline);
         ImGui::SliderInt("path spp", &m_path_spp, 1, 1024, "%d", ImGuiSliderFlags_Logarithmic);
         if (ImGui::Button("Render")) {
-            m_jobs.start(m_scene, static_cast<OfflineRenderer>(m_offline), m_path_spp,
+            m_jobs.start(m_scene, m_offline, m_path_spp,
                              m_options.memory);
             m_side_open = true;
         }
@@ -583,7 +579,7 @@ private:
             // The view or the scene changed: an offline render of the old one is stale.
             if (m_jobs.running()) m_jobs.cancel();
             if (m_follow && m_side_open && m_side_w > 0) {
-                m_jobs.start(m_scene, static_cast<OfflineRenderer>(m_offline), m_path_spp,
+                m_jobs.start(m_scene, m_offline, m_path_spp,
                              m_options.memory);
             }
             m_changed = false;
@@ -643,7 +639,8 @@ private:
     GLuint m_timer = 0;
     bool m_timer_pending = false;
     RenderJobs m_jobs;
-    int m_offline = 0, m_path_spp = 64;
+    render::Renderer m_offline = render::Renderer::Raster;
+    int m_path_spp = 64;
     bool m_follow = false, m_side_open = false;
     GLuint m_side_texture = 0;
     int m_side_w = 0, m_side_h = 0;

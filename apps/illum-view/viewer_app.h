@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "render/render.h"
 #include "scene/memory.h"
 
 namespace illum::view {
@@ -19,9 +20,8 @@ struct AppOptions {
     /// included) to `ui_screenshot` and exit.
     int frames = 0;
     std::string ui_screenshot;
-    /// Start "render this view" with this renderer on the first frame: rasterizer, whitted,
-    /// path (empty: none).
-    std::string offline;
+    /// Start "render this view" with this renderer on the first frame (unset: none).
+    std::optional<render::Renderer> offline;
     bool open_panels = false;  ///< open the Lights panel and light 0 (for screenshots)
     /// Scenes opened and views rendered are refused beyond this (as `illum --memory-limit`).
     scene::MemoryBudget memory = scene::memory_budget(std::nullopt);

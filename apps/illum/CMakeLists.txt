@@ -8,6 +8,6 @@ add_executable(illum
   compare_command.cpp
   path_render.cpp
   interrupt.cpp)
-target_link_libraries(illum PRIVATE illum_io illum_raster illum_trace illum_image CLI11::CLI11 fmt::fmt
+target_link_libraries(illum PRIVATE illum_io illum_render illum_image CLI11::CLI11 fmt::fmt
   illum_options)
 target_compile_definitions(illum PRIVATE ILLUM_VERSION="${PROJECT_VERSION}")

@@ -15,6 +15,7 @@
 #include "commands.h"
 #include "explain_report.h"
 #include "raster/explain.h"
+#include "render/render.h"
 #include "trace/whitted.h"
 
 namespace illum::cli {
@@ -26,7 +27,7 @@ struct ExplainArgs {
     std::string pixel;  ///< "X,Y", checked by pixel_validator
     bool json = false;
     SceneOverrides overrides;
-    std::string renderer = "raster";  ///< raster | whitted
+    render::Renderer renderer = render::Renderer::Raster;  ///< raster or whitted
 };
 
 struct PixelXY {
@@ -58,9 +59,13 @@ const CLI::Validator pixel_validator(
     "X,Y", "PIXEL");
 
 void run_explain(const ExplainArgs& args) {
-    scene::Scene scene = load_scene_with_overrides(
-        args.scene_file, args.overrides,
-        args.renderer == "whitted" ? scene::RenderKind::Whitted : scene::RenderKind::Raster);
+    if (args.renderer == render::Renderer::Path) {
+        // Checked here, not by the option's validator, so that the message can say why.
+        throw UsageError("--renderer path: explain follows one pixel through the raster or "
+                         "whitted renderer; a path-traced pixel is a mean of random paths");
+    }
+    scene::Scene scene = load_scene_with_overrides(args.scene_file, args.overrides,
+                                                   render::render_kind(args.renderer));
     PixelXY p = *parse_pixel(args.pixel);
     if (p.x >= scene.image.width || p.y >= scene.image.height) {
         throw UsageError(fmt::format(
@@ -68,7 +73,7 @@ void run_explain(const ExplainArgs& args) {
             scene.image.width, scene.image.height, scene.image.width - 1,
             scene.image.height - 1));
     }
-    if (args.renderer == "whitted") {
+    if (args.renderer == render::Renderer::Whitted) {
         trace::WhittedExplanation w = trace::explain_whitted(scene, p.x, p.y);
         fmt::print("{}", args.json ? trace::whitted_explain_json(w, scene)
                                    : trace::whitted_explain_text(w, scene));
@@ -94,11 +99,10 @@ Command add_explain_command(CLI::App& parent) {
         ->check(pixel_validator);
     cmd->add_flag("--json", args->json, "Print one JSON object instead of the text report");
     add_override_options(*cmd, args->overrides);
-    cmd->add_option("--renderer", args->renderer,
+    add_enum_option(*cmd, "--renderer", args->renderer,
                     "raster (default) or whitted: for whitted, the ray tree of the pixel "
                     "centre (per light the shadow test and the terms, the reflected and "
-                    "refracted rays with their Fresnel weights)")
-        ->check(CLI::IsMember({"raster", "whitted"}));
+                    "refracted rays with their Fresnel weights)");
     cmd->footer(
         "The report follows the rasterizer exactly: for flat shading the single evaluation per "
         "triangle, for gouraud the three vertex evaluations and their blend, for phong the "

@@ -14,8 +14,7 @@
 #include "core/error.h"
 #include "io/image_io.h"
 #include "io/render_state.h"
-#include "trace/path.h"
-#include "trace/trace_scene.h"
+#include "render/render.h"
 
 namespace illum::cli {
 
@@ -88,14 +87,12 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
         throw UsageError(fmt::format("-o {}: the path tracer writes .png, .pfm or .exr", out.string()));
 
     InterruptGuard interrupt;  // from here on, SIGINT and SIGTERM stop the render cleanly
-    trace::TraceScene ts(scene);
-    trace::PathOptions options;
+    render::RenderOptions options;
     options.spp = o.spp;
     options.seed = o.seed;
     options.time_limit = o.time_limit;
-    options.max_depth = scene.render.max_depth;
     options.filter = o.filter;
-    options.sequence = o.sampler;
+    options.sampler = o.sampler;
     options.threads = threads;
 
     // The render state: what the film depends on, checked against a state to resume.
@@ -104,7 +101,7 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
     info.width = scene.image.width;
     info.height = scene.image.height;
     info.seed = o.seed;
-    info.max_depth = options.max_depth;
+    info.max_depth = scene.render.max_depth;
     info.filter = trace::to_string(o.filter);
     info.sampler = to_string(o.sampler);
     info.scene = io::scene_digest(scene);
@@ -197,19 +194,20 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
         }
     };
 
-    trace::PathResult result = trace::render_path(ts, options, std::move(film));
+    options.resume = std::move(film);
+    render::RenderResult result = render::render(scene, render::Renderer::Path, std::move(options));
     if (printed_bar) fmt::print(stderr, "\n");
 
-    const trace::PathStats& s = result.stats;
+    const trace::PathStats& s = result.path;
     if (s.stopped && s.spp == 0) {
         // A black image would clobber what `out` held, and a state of nothing saves nothing.
         throw Interrupted(fmt::format("interrupted by {} before the first samples were whole: "
                                       "nothing written",
                                       signal_name(InterruptGuard::signal_number())));
     }
-    write_image_at(result.film, s.spp);
+    write_image_at(*result.film, s.spp);
     if (s.stopped || o.checkpoint > 0.0 || !o.resume.empty())
-        write_state_at(result.film, s.spp, s.nonfinite_samples);
+        write_state_at(*result.film, s.spp, s.nonfinite_samples);
     if (s.nonfinite_samples > 0) {
         fmt::print(stderr, "illum: warning: {} samples were NaN or infinite; counted as 0\n",
                    s.nonfinite_samples);
@@ -224,7 +222,7 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
                              : std::string(),
                format_count(static_cast<double>(s.paths) / std::max(s.seconds, 1e-9)),
                format_count(static_cast<double>(s.rays) / std::max(s.seconds, 1e-9)), s.seconds,
-               o.seed, trace::to_string(o.filter), options.max_depth);
+               o.seed, trace::to_string(o.filter), scene.render.max_depth);
     if (s.stopped) {
         throw Interrupted(fmt::format(
             "interrupted by {}: wrote {} with the {} whole samples per pixel done{}",

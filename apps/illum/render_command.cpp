@@ -16,8 +16,7 @@
 #include "interrupt.h"
 #include "io/image_io.h"
 #include "path_render.h"
-#include "raster/rasterizer.h"
-#include "trace/whitted.h"
+#include "render/render.h"
 
 namespace illum::cli {
 
@@ -27,8 +26,8 @@ struct RenderArgs {
     std::string scene_file;
     std::string output;  ///< empty: <scene stem>.png in the current directory
     SceneOverrides overrides;
-    std::string renderer = "raster";  ///< raster | whitted | path
-    PathCliOptions path;              ///< --renderer path only
+    render::Renderer renderer = render::Renderer::Raster;
+    PathCliOptions path;  ///< --renderer path only
 };
 
 size_t triangle_count(const scene::Scene& scene) {
@@ -40,50 +39,42 @@ size_t triangle_count(const scene::Scene& scene) {
 void run_render(const RenderArgs& args) {
     using clock = std::chrono::steady_clock;
     auto start = clock::now();
-    if (!args.path.resume.empty() && args.renderer != "path")
+    if (!args.path.resume.empty() && args.renderer != render::Renderer::Path)
         throw UsageError("--resume continues a path tracer's render state: add --renderer path");
-    const scene::RenderKind kind = args.renderer == "path"      ? scene::RenderKind::Path
-                                   : args.renderer == "whitted" ? scene::RenderKind::Whitted
-                                                                : scene::RenderKind::Raster;
-    scene::Scene scene = load_scene_with_overrides(args.scene_file, args.overrides, kind);
+    scene::Scene scene = load_scene_with_overrides(args.scene_file, args.overrides,
+                                                   render::render_kind(args.renderer));
     std::filesystem::path out =
         args.output.empty()
             ? std::filesystem::path(args.scene_file).stem().concat(".png")
             : std::filesystem::path(args.output);
     prepare_output_folder(out);
 
-    if (args.renderer == "path") {
+    if (args.renderer == render::Renderer::Path) {
         // Progressive: writes checkpoints and the final image itself (path_render.cpp).
         while_building("path tracing (the Embree scene, the film)", [&] {
             run_path_render(scene, out, args.path, args.overrides.threads);
         });
         return;
     }
-    auto render_start = clock::now();
-    image::Image img;
     // Not progressive: an interrupted render has no whole image, so it writes nothing and any
     // existing file at `out` stays as it was. A signal during the write lets it finish.
     InterruptGuard interrupt;
-    trace::WhittedStats whitted;
-    if (args.renderer == "whitted") {
-        trace::WhittedOptions options;
-        options.threads = args.overrides.threads;
-        options.aa = args.overrides.aa;
-        options.stop = InterruptGuard::flag();
-        img = while_building("Whitted ray tracing (the Embree scene, the image)",
-                             [&] { return trace::render_whitted(scene, options, &whitted); });
-    } else {
-        raster::RasterOptions options = raster_options(args.overrides);
-        options.stop = InterruptGuard::flag();
-        img = while_building("rasterizing (vertex arrays, frame buffers)",
-                             [&] { return raster::render(scene, options); });
-    }
+    render::RenderOptions options;
+    options.threads = args.overrides.threads;
+    options.aa = args.overrides.aa;
+    options.stop = InterruptGuard::flag();
+    render::RenderResult result = while_building(
+        args.renderer == render::Renderer::Whitted
+            ? "Whitted ray tracing (the Embree scene, the image)"
+            : "rasterizing (vertex arrays, frame buffers)",
+        [&] { return render::render(scene, args.renderer, std::move(options)); });
+    const image::Image& img = result.image;
+    const trace::WhittedStats& whitted = result.whitted;
     if (InterruptGuard::signal_number() != 0) {
         throw Interrupted(fmt::format("interrupted by {} before the image was complete; nothing "
                                       "written",
                                       signal_name(InterruptGuard::signal_number())));
     }
-    auto render_end = clock::now();
     // Atomic: a failure here leaves any existing file at `out` untouched.
     io::write_image(img, out, scene.image.encoding);
     auto end = clock::now();
@@ -93,13 +84,13 @@ void run_render(const RenderArgs& args) {
                "illum: wrote {} ({}x{}, {} triangles, {}, {} model, aa {}, {}) in "
                "{:.3f} s (render {:.3f} s){}\n",
                out.string(), img.width, img.height, triangle_count(scene),
-               args.renderer == "raster"
+               args.renderer == render::Renderer::Raster
                    ? scene::to_string(scene.render.shading) + " shading"
-                   : fmt::format("{} renderer, max_depth {}", args.renderer,
+                   : fmt::format("{} renderer, max_depth {}", render::to_string(args.renderer),
                                  scene.render.max_depth),
                scene::to_string(scene.render.model),
                args.overrides.aa, scene::to_string(scene.image.encoding), seconds(end - start),
-               seconds(render_end - render_start),
+               result.seconds,
                // The pixels where the budget cut branches of non-negligible weight may show it.
                whitted.pruned_by_budget == 0
                    ? ""
@@ -119,11 +110,10 @@ Command add_render_command(CLI::App& parent) {
                     "default <scene name>.png in the current directory")
         ->check(file_name());
     add_override_options(*cmd, args->overrides);
-    cmd->add_option("--renderer", args->renderer,
+    add_enum_option(*cmd, "--renderer", args->renderer,
                     "raster (the rasterizer, default) or whitted (the Whitted ray tracer: "
-                    "shadows, mirrors, refraction; --shading is not used) or path (the path tracer: "
-                    "global illumination; .exr/.pfm linear, .png tone-mapped)")
-        ->check(CLI::IsMember({"raster", "whitted", "path"}));
+                    "shadows, mirrors, refraction; --shading is not used) or path (the path "
+                    "tracer: global illumination; .exr/.pfm linear, .png tone-mapped)");
     add_path_options(*cmd, args->path);
     cmd->footer(
         "Flags override the scene file. The image is written to a temporary file, fsynced and "

@@ -2,7 +2,7 @@
 # the viewer too, and in the ThreadSanitizer build (ILLUM_TSAN).
 illum_test(view_jobs_test
   SOURCES view_jobs_test.cpp ${PROJECT_SOURCE_DIR}/apps/illum-view/view_jobs.cpp
-  LIBS illum_raster illum_trace LABEL unit)
+  LIBS illum_render LABEL unit)
 target_include_directories(view_jobs_test PRIVATE ${PROJECT_SOURCE_DIR}/apps/illum-view)
 
 # illum-view against illum's software rasterizer (issue 5, items 2 and 5). Built only with the

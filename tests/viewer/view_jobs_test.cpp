@@ -29,8 +29,8 @@ RenderJobs::Snapshot wait_for_result(RenderJobs& jobs) {
 
 TEST(RenderJobs, EachRendererPublishesAnImage) {
     scene::Scene s = small_scene(8, 6);
-    for (OfflineRenderer r :
-         {OfflineRenderer::Rasterizer, OfflineRenderer::Whitted, OfflineRenderer::Path}) {
+    for (render::Renderer r :
+         {render::Renderer::Raster, render::Renderer::Whitted, render::Renderer::Path}) {
         RenderJobs jobs;
         jobs.start(s, r, 2);
         RenderJobs::Snapshot snap = wait_for_result(jobs);
@@ -43,13 +43,13 @@ TEST(RenderJobs, EachRendererPublishesAnImage) {
 TEST(RenderJobs, ANewRequestCancelsTheRunningPathRender) {
     scene::Scene s = small_scene(16, 16);
     RenderJobs jobs;
-    jobs.start(s, OfflineRenderer::Path, 1 << 20);  // would run for hours
+    jobs.start(s, render::Renderer::Path, 1 << 20);  // would run for hours
     // Poll from this thread while the worker renders, as the UI does every frame.
     while (!jobs.poll(0)) std::this_thread::yield();
-    jobs.start(s, OfflineRenderer::Rasterizer);  // stops the path tracer after its pass
+    jobs.start(s, render::Renderer::Raster);  // stops the path tracer after its pass
     RenderJobs::Snapshot snap = wait_for_result(jobs);
     EXPECT_EQ(snap.status.rfind("rasterizer", 0), 0u) << snap.status;
-    jobs.start(s, OfflineRenderer::Path, 1 << 20);
+    jobs.start(s, render::Renderer::Path, 1 << 20);
     jobs.cancel();  // and the destructor joins the stopped worker
 }
 

@@ -1,0 +1,78 @@
+#include "render/render.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <stdexcept>
+#include <utility>
+
+#include "raster/rasterizer.h"
+#include "scene/limits.h"
+#include "trace/trace_scene.h"
+
+namespace illum::render {
+
+scene::RenderKind render_kind(Renderer renderer) {
+    switch (renderer) {
+        case Renderer::Raster: return scene::RenderKind::Raster;
+        case Renderer::Whitted: return scene::RenderKind::Whitted;
+        case Renderer::Path: return scene::RenderKind::Path;
+    }
+    return scene::RenderKind::Raster;
+}
+
+RenderResult render(const scene::Scene& scene, Renderer renderer, RenderOptions options) {
+    using clock = std::chrono::steady_clock;
+    const auto start = clock::now();
+    if (renderer != Renderer::Path && (options.aa < 1 || options.aa > scene::max_aa)) {
+        throw std::invalid_argument(fmt::format("aa {} is out of range; allowed [1, {}]",
+                                                options.aa, scene::max_aa));
+    }
+    RenderResult result;
+    switch (renderer) {
+        case Renderer::Raster: {
+            raster::RasterOptions o;
+            o.threads = options.threads;
+            o.aa = options.aa;
+            o.stop = options.stop;
+            result.image = raster::render(scene, o);
+            result.stopped = options.stop != nullptr && *options.stop != 0;
+            break;
+        }
+        case Renderer::Whitted: {
+            trace::WhittedOptions o;
+            o.threads = options.threads;
+            o.aa = options.aa;
+            o.stop = options.stop;
+            result.image = trace::render_whitted(scene, o, &result.whitted);
+            result.stopped = result.whitted.stopped;
+            break;
+        }
+        case Renderer::Path: {
+            trace::TraceScene ts(scene);
+            trace::PathOptions o;
+            o.spp = options.spp;
+            o.seed = options.seed;
+            o.max_depth = scene.render.max_depth;
+            o.filter = options.filter;
+            o.sequence = options.sampler;
+            o.threads = options.threads;
+            o.time_limit = options.time_limit;
+            o.stop = options.stop;
+            o.on_pass = std::move(options.on_pass);
+            trace::PathResult r =
+                options.resume
+                    ? trace::render_path(ts, o, std::move(*options.resume))
+                    : trace::render_path(ts, o);
+            result.image = r.film.image();
+            result.path = r.stats;
+            result.stopped = r.stats.stopped;
+            result.film = std::move(r.film);
+            break;
+        }
+    }
+    result.seconds = std::chrono::duration<double>(clock::now() - start).count();
+    return result;
+}
+
+}  // namespace illum::render
