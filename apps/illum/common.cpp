@@ -127,6 +127,42 @@ void add_override_options(CLI::App& cmd, SceneOverrides& o) {
         ->group("Rendering");
 }
 
+void check_flags_for_renderer(const CLI::App& cmd, render::Renderer renderer) {
+    using render::Renderer;
+    struct FlagUse {
+        const char* flag;
+        std::vector<Renderer> renderers;
+    };
+    // The renderer-specific flags; the others (size, model, encoding, threads, ...) every
+    // renderer reads.
+    static const FlagUse uses[] = {
+        {"--aa", {Renderer::Raster, Renderer::Whitted}},
+        {"--shading", {Renderer::Raster}},
+        {"--spp", {Renderer::Path}},
+        {"--seed", {Renderer::Path}},
+        {"--time-limit", {Renderer::Path}},
+        {"--checkpoint", {Renderer::Path}},
+        {"--filter", {Renderer::Path}},
+        {"--exposure", {Renderer::Path}},
+        {"--tonemap", {Renderer::Path}},
+        {"--sampler", {Renderer::Path}},
+    };
+    for (const FlagUse& use : uses) {
+        const CLI::Option* option = cmd.get_option_no_throw(use.flag);
+        if (option == nullptr || option->count() == 0) continue;
+        if (std::find(use.renderers.begin(), use.renderers.end(), renderer) !=
+            use.renderers.end()) {
+            continue;
+        }
+        std::string names;
+        for (Renderer r : use.renderers) {
+            names += fmt::format("{}--renderer {}", names.empty() ? "" : " or ", render::to_string(r));
+        }
+        throw UsageError(fmt::format("{} is not used by --renderer {}: only with {}", use.flag,
+                                     render::to_string(renderer), names));
+    }
+}
+
 scene::Scene load_scene_with_overrides(const std::filesystem::path& path,
                                        const SceneOverrides& o, scene::RenderKind kind) {
     scene::Scene scene;

@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "core/text.h"
 #include "raster/rasterizer.h"
+#include "render/render.h"
 #include "scene/memory.h"
 #include "scene/scene.h"
 
@@ -90,6 +91,11 @@ CLI::Option* add_enum_option(CLI::App& cmd, const std::string& flag, std::option
 /// to `cmd`, with their ranges checked by CLI11 (width, height in [1, scene::max_image_side]; aa
 /// in [1, 16]; threads >= 0; --confine an existing folder; a memory size).
 void add_override_options(CLI::App& cmd, SceneOverrides& overrides);
+
+/// Refuses (UsageError) a flag on `cmd`'s command line that `renderer` does not read, naming
+/// the renderers that do: `illum render s.toml --tonemap aces` would otherwise write the same
+/// image as without it. (Scene keys are not checked: one scene file serves every renderer.)
+void check_flags_for_renderer(const CLI::App& cmd, render::Renderer renderer);
 
 /// Loads the scene (warnings to stderr) and applies the overrides. Throws InputError or
 /// IoError from the loader, UsageError when the image would be too large to render, and

@@ -110,7 +110,12 @@ Command add_explain_command(CLI::App& parent) {
         "A pixel showing the background says so (JSON: \"hit\": false) and exits 0.\n"
         "Exit codes: 0 success, 1 bad scene file or I/O error, 2 bad usage (also a pixel "
         "outside the image).");
-    return {cmd, [args] { run_explain(*args); }};
+    return {cmd, [args, cmd] {
+                if (args->renderer != render::Renderer::Path) {
+                    check_flags_for_renderer(*cmd, args->renderer);
+                }
+                run_explain(*args);
+            }};
 }
 
 }  // namespace illum::cli

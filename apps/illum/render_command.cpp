@@ -124,7 +124,10 @@ Command add_render_command(CLI::App& parent) {
         "(SIGINT or SIGTERM; the path tracer writes the whole samples done so far, with its "
         "render state OUT.illum-state for --resume; the rasterizer and the Whitted tracer "
         "write nothing).");
-    return {cmd, [args] { run_render(*args); }};
+    return {cmd, [args, cmd] {
+                check_flags_for_renderer(*cmd, args->renderer);
+                run_render(*args);
+            }};
 }
 
 }  // namespace illum::cli
