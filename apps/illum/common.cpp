@@ -14,7 +14,7 @@
 
 #include "core/error.h"
 #include "core/text.h"
-#include "io/scene_import.h"
+#include "io/load_any.h"
 #include "io/scene_toml.h"
 #include "io/scene_write.h"
 #include "scene/limits.h"
@@ -173,57 +173,28 @@ scene::Scene load_scene_with_overrides(const std::filesystem::path& path,
                                                       o.aa);
         if (!problem.empty()) throw UsageError(fmt::format("--width/--height: {}", problem));
     }
-    if (ascii_lower(path.extension().string()) == ".toml") {
-        std::vector<Diagnostic> warnings;
-        io::SceneLoadOptions options;
-        options.confine = o.confine;
-        options.memory = budget;
-        options.render = kind;
-        options.aa = o.aa;
-        options.width = o.width;
-        options.height = o.height;
-        scene = while_building("loading " + path.string(),
-                               [&] { return io::load_scene(path, &warnings, options); });
-        // At most max_listed_diagnostics of them, then "… and N more warnings".
-        if (!warnings.empty()) fmt::print(stderr, "{}\n", format_diagnostics(warnings));
-    } else {
-        // A model file (OBJ, glTF, PLY, ...) as a whole scene: say what was made up for it, in
-        // TOML that can be pasted into a scene file.
-        // Its size is only known once read; estimate it from the file's (scene/memory.h).
-        std::error_code ec;
-        uint64_t file_bytes = std::filesystem::file_size(path, ec);
-        if (!ec) {
-            scene::MemoryEstimate estimate;
-            estimate.add(fmt::format("model file \"{}\" ({})", path.filename().string(),
-                                     scene::format_bytes(file_bytes)),
-                         file_bytes * scene::mesh_file_bytes_per_byte);
-            uint64_t triangles = file_bytes / scene::mesh_file_bytes_per_triangle;
-            scene::add_render_items(estimate, kind, {triangles / 2, triangles}, {}, 1,
-                                    o.width.value_or(640), o.height.value_or(480), o.aa);
-            scene::check_memory(estimate, budget, "rendering " + path.string());
-        }
-        io::ImportedScene imported = while_building(
-            "importing " + path.string(), [&] { return io::import_scene(path, o.confine); });
-        size_t listed = std::min(imported.warnings.size(), max_listed_diagnostics);
-        for (size_t i = 0; i < listed; ++i) {
-            fmt::print(stderr, "{}: warning: {}\n", path.string(), imported.warnings[i]);
-        }
-        if (imported.warnings.size() > listed) {
-            fmt::print(stderr, "{}: \u2026 and {} more warnings\n", path.string(),
-                       with_commas(imported.warnings.size() - listed));
-        }
-        if (imported.degenerate_triangles > 0) {
-            fmt::print(stderr, "{}: warning: {} degenerate triangles dropped\n", path.string(),
-                       imported.degenerate_triangles);
-        }
-        scene = std::move(imported.scene);
+    io::SceneLoadOptions options;
+    options.confine = o.confine;
+    options.memory = budget;
+    options.render = kind;
+    options.aa = o.aa;
+    options.width = o.width;
+    options.height = o.height;
+    io::LoadedScene loaded = while_building("loading " + path.string(),
+                                            [&] { return io::load_any_scene(path, options); });
+    // At most max_listed_diagnostics of them, then "… and N more warnings".
+    if (!loaded.warnings.empty()) fmt::print(stderr, "{}\n", format_diagnostics(loaded.warnings));
+    scene = std::move(loaded.scene);
+    if (!loaded.from_scene_file) {
+        // A model file as a whole scene: say what was made up for it, in TOML that can be
+        // pasted into a scene file.
         std::string toml;
-        if (imported.image_from_file) toml += io::to_toml(scene.image);
+        if (loaded.image_from_file) toml += io::to_toml(scene.image);
         toml += io::to_toml(scene.camera);
         for (const scene::Light& light : scene.lights) toml += io::to_toml(light);
         fmt::print(stderr, "# {} camera and {} used for {}:\n{}",
-                   imported.default_camera ? "default" : "the file's",
-                   imported.default_light ? "default light" : "the file's lights", path.string(),
+                   loaded.default_camera ? "default" : "the file's",
+                   loaded.default_light ? "default light" : "the file's lights", path.string(),
                    toml);
     }
 
