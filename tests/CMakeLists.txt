@@ -29,3 +29,13 @@ foreach(dir ${test_dirs})
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# The installed package (cmake/IllumInstall.cmake): a project outside the tree finds it with
+# find_package(illum CONFIG), links illum::illum and renders. Not with the sanitizers: a
+# consumer built without them cannot link their instrumented libraries.
+if(NOT ILLUM_SANITIZE AND NOT ILLUM_TSAN)
+  add_test(NAME Package.AConsumerBuildsAndRendersFromTheInstalledPrefix
+    COMMAND bash ${PROJECT_SOURCE_DIR}/tests/package/run.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(Package.AConsumerBuildsAndRendersFromTheInstalledPrefix PROPERTIES
+    LABELS package TIMEOUT 300)
+endif()

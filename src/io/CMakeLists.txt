@@ -3,4 +3,5 @@ add_library(illum_io scene_toml.cpp mesh_import.cpp import_rules.cpp obj.cpp ply
   material_textures.cpp exr.cpp nesting_guard.cpp isolated.cpp)
 target_link_libraries(illum_io
   PUBLIC illum_scene illum_image
-  PRIVATE tomlplusplus::tomlplusplus assimp::assimp PkgConfig::STB OpenEXR::OpenEXR ZLIB::ZLIB)
+  PRIVATE tomlplusplus::tomlplusplus assimp::assimp
+    $<BUILD_INTERFACE:PkgConfig::STB> OpenEXR::OpenEXR ZLIB::ZLIB)
