@@ -7,7 +7,7 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 set(illum_libraries illum_core illum_scene illum_shading illum_image illum_io illum_raster
-  illum_trace illum_render)
+  illum_trace illum_render illum_report)
 
 configure_file(${PROJECT_SOURCE_DIR}/cmake/version.h.in
   ${PROJECT_BINARY_DIR}/include/illum/version.h @ONLY)

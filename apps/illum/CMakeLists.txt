@@ -4,10 +4,9 @@ add_executable(illum
   common.cpp
   render_command.cpp
   explain_command.cpp
-  explain_report.cpp
   compare_command.cpp
   path_render.cpp
   interrupt.cpp)
-target_link_libraries(illum PRIVATE illum_io illum_render illum_image CLI11::CLI11 fmt::fmt
+target_link_libraries(illum PRIVATE illum_io illum_render illum_report illum_image CLI11::CLI11 fmt::fmt
   illum_options)
 target_compile_definitions(illum PRIVATE ILLUM_VERSION="${PROJECT_VERSION}")

@@ -13,9 +13,10 @@
 #include <string_view>
 
 #include "commands.h"
-#include "explain_report.h"
 #include "raster/explain.h"
 #include "render/render.h"
+#include "report/explain_report.h"
+#include "report/whitted_report.h"
 #include "trace/whitted.h"
 
 namespace illum::cli {
@@ -75,15 +76,15 @@ void run_explain(const ExplainArgs& args) {
     }
     if (args.renderer == render::Renderer::Whitted) {
         trace::WhittedExplanation w = trace::explain_whitted(scene, p.x, p.y);
-        fmt::print("{}", args.json ? trace::whitted_explain_json(w, scene)
-                                   : trace::whitted_explain_text(w, scene));
+        fmt::print("{}", args.json ? report::whitted_explain_json(w, scene)
+                                   : report::whitted_explain_text(w, scene));
         return;
     }
     raster::ExplainResult r =
         raster::explain_pixel(scene, p.x, p.y, raster_options(args.overrides));
     std::string report = args.json
-                             ? explain_json(r, scene)
-                             : explain_text(r, scene, {args.scene_file, args.overrides.aa});
+                             ? report::explain_json(r, scene)
+                             : report::explain_text(r, scene, {args.scene_file, args.overrides.aa});
     fmt::print("{}", report);
 }
 

@@ -222,7 +222,8 @@ TEST_F(RenderStop, WhittedWorstCaseFinishesAndExplainStatesThePruning) {
     test::Json j = test::JsonParser::parse(read_file(dir() / "explain.json"));
     EXPECT_EQ(j["max_depth"].number(), 64);
     EXPECT_EQ(j["ray_budget"].number(), 1024);
-    EXPECT_NEAR(j["min_weight"].number(), 1.0 / 8192.0, 1e-12);
+    // A float, written as the shortest text that reads back as the same float.
+    EXPECT_EQ(static_cast<float>(j["min_weight"].number()), 1.0f / 8192.0f);
     EXPECT_EQ(j["rays"].number(), 1024);
     EXPECT_GT(j["pruned_by_budget"].number(), 0);
     int listed = 0;

@@ -26,6 +26,7 @@ TEST(Layers, NoLayerIncludesAHigherOne) {
         {"raster", {"core", "scene", "shading", "image", "raster"}},
         {"trace", {"core", "scene", "shading", "image", "trace"}},
         {"render", {"core", "scene", "shading", "image", "raster", "trace", "render"}},
+        {"report", {"core", "scene", "shading", "image", "raster", "trace", "report"}},
     };
     const fs::path src = fs::path(ILLUM_SOURCE_DIR) / "src";
     const std::regex include(R"(^\s*#\s*include\s*"([a-z_]+)/)");

@@ -1,5 +1,6 @@
 // The Whitted ray tracer and the optics it uses. Expected values are hand calculations and
 // closed forms (Snell's law, Fresnel's equations, the lateral shift through a slab).
+#include "report/whitted_report.h"
 #include "trace/whitted.h"
 
 #include <gtest/gtest.h>
@@ -346,9 +347,9 @@ TEST(WhittedScene, CheckerFloorFollowsTheJsonRule) {
 TEST(Whitted, ExplainJsonAndTextNameTheTerms) {
     scene::Scene s = shadow_scene(true);
     WhittedExplanation e = explain_whitted(s, 0, 0);
-    std::string text = whitted_explain_text(e, s);
+    std::string text = report::whitted_explain_text(e, s);
     EXPECT_NE(text.find("BLOCKED"), std::string::npos);
-    std::string json = whitted_explain_json(e, s);
+    std::string json = report::whitted_explain_json(e, s);
     EXPECT_NE(json.find("\"visible\": false"), std::string::npos);
     EXPECT_NE(json.find("\"renderer\": \"whitted\""), std::string::npos);
 }
@@ -436,12 +437,12 @@ TEST(WhittedPruning, ExplainStatesTheBudgetPruning) {
     bool listed = false;
     for (const WhittedNode& n : e.nodes) listed |= n.pruned == WhittedPrune::Budget;
     EXPECT_TRUE(listed);
-    std::string text = whitted_explain_text(e, s);
+    std::string text = report::whitted_explain_text(e, s);
     EXPECT_NE(text.find("ray budget (1024 reflected and refracted rays) is spent"),
               std::string::npos);
     EXPECT_NE(text.find("the whole tree: 1024 reflected and refracted rays traced"),
               std::string::npos);
-    std::string json = whitted_explain_json(e, s);
+    std::string json = report::whitted_explain_json(e, s);
     EXPECT_NE(json.find("\"pruned\": \"ray_budget\""), std::string::npos);
     EXPECT_NE(json.find("\"ray_budget\": 1024, \"rays\": 1024"), std::string::npos);
 }
@@ -455,9 +456,9 @@ TEST(WhittedPruning, NegligibleInternalReflectionsArePrunedByWeight) {
     WhittedExplanation e = explain_whitted(s, 0, 0);
     EXPECT_GT(e.pruned_by_weight, 0u);
     EXPECT_EQ(e.pruned_by_budget, 0u);
-    std::string text = whitted_explain_text(e, s);
+    std::string text = report::whitted_explain_text(e, s);
     EXPECT_NE(text.find("below min_weight 0.00012207"), std::string::npos) << text;
-    EXPECT_NE(whitted_explain_json(e, s).find("_pruned\": \"weight\""), std::string::npos);
+    EXPECT_NE(report::whitted_explain_json(e, s).find("_pruned\": \"weight\""), std::string::npos);
     WhittedExplanation full = explain_whitted(s, 0, 0, unlimited);
     EXPECT_EQ(full.pruned_by_weight, 0u);
     EXPECT_GT(full.rays, e.rays);

@@ -1,4 +1,4 @@
-#include "explain_report.h"
+#include "report/explain_report.h"
 
 #include <fmt/format.h>
 
@@ -8,8 +8,9 @@
 #include <vector>
 
 #include "image/encode.h"
+#include "report/json.h"
 
-namespace illum::cli {
+namespace illum::report {
 
 namespace {
 
@@ -267,49 +268,13 @@ std::string stored_values(const Color& c, scene::Encoding encoding) {
 
 // ---- JSON --------------------------------------------------------------------------------------
 
-std::string jnum(float x) {
-    if (!std::isfinite(x)) return "null";  // JSON has no NaN or infinity
-    return fmt::format("{}", x);  // the shortest text that reads back as the same float
-}
-std::string jvec(const Vec3& v) {
-    return fmt::format("[{}, {}, {}]", jnum(v.x), jnum(v.y), jnum(v.z));
-}
-std::string jbool(bool b) { return b ? "true" : "false"; }
-std::string jstr(const std::string& s) {
-    std::string out = "\"";
-    for (unsigned char ch : s) {
-        switch (ch) {
-            case '"': out += "\\\""; break;
-            case '\\': out += "\\\\"; break;
-            case '\n': out += "\\n"; break;
-            case '\t': out += "\\t"; break;
-            case '\r': out += "\\r"; break;
-            default:
-                if (ch < 0x20) {
-                    out += fmt::format("\\u{:04x}", ch);
-                } else {
-                    out += static_cast<char>(ch);
-                }
-        }
-    }
-    return out + "\"";
-}
-
-/// `{"k": v, ...}` from pre-rendered values, in order.
-std::string jobject(const std::vector<std::pair<std::string, std::string>>& fields,
-                    const std::string& indent = "", bool multiline = false) {
-    std::string out = "{";
-    for (size_t i = 0; i < fields.size(); ++i) {
-        if (i > 0) out += ",";
-        if (multiline) {
-            out += "\n" + indent + "  ";
-        } else if (i > 0) {
-            out += " ";
-        }
-        out += jstr(fields[i].first) + ": " + fields[i].second;
-    }
-    if (multiline && !fields.empty()) out += "\n" + indent;
-    return out + "}";
+std::string jnum(float x) { return json_number(x); }
+std::string jvec(const Vec3& v) { return json_vec(v); }
+std::string jbool(bool b) { return json_bool(b); }
+std::string jstr(const std::string& s) { return json_string(s); }
+std::string jobject(const JsonFields& fields, const std::string& indent = "",
+                    bool multiline = false) {
+    return json_object(fields, indent, multiline);
 }
 
 std::string jlights(const std::vector<shading::LightTerm>& terms, const scene::Scene& scene,
@@ -509,4 +474,4 @@ std::string explain_json(const raster::ExplainResult& r, const scene::Scene& sce
     return jobject(top, "", true) + "\n";
 }
 
-}  // namespace illum::cli
+}  // namespace illum::report

@@ -5,41 +5,22 @@
 #include <cmath>
 #include <string>
 
-#include "trace/whitted.h"
+#include "report/json.h"
+#include "report/whitted_report.h"
 
-namespace illum::trace {
+namespace illum::report {
+
+using namespace trace;
 
 namespace {
 
 std::string vec(const Vec3& v) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", v.x, v.y, v.z); }
 std::string vec2(const Vec2& v) { return fmt::format("({:.6g}, {:.6g})", v.x, v.y); }
 
-std::string jnum(float f) {
-    if (!std::isfinite(f)) return "null";  // JSON has no infinity
-    return fmt::format("{:.9g}", f);
-}
-std::string jvec(const Vec3& v) {
-    return fmt::format("[{}, {}, {}]", jnum(v.x), jnum(v.y), jnum(v.z));
-}
-std::string jvec2(const Vec2& v) { return fmt::format("[{}, {}]", jnum(v.x), jnum(v.y)); }
-std::string jstr(const std::string& s) {
-    std::string out = "\"";
-    for (char ch : s) {
-        switch (ch) {
-            case '"': out += "\\\""; break;
-            case '\\': out += "\\\\"; break;
-            case '\n': out += "\\n"; break;
-            case '\t': out += "\\t"; break;
-            default:
-                if (static_cast<unsigned char>(ch) < 0x20) {
-                    out += fmt::format("\\u{:04x}", static_cast<int>(ch));
-                } else {
-                    out += ch;
-                }
-        }
-    }
-    return out + "\"";
-}
+std::string jnum(float f) { return json_number(f); }
+std::string jvec(const Vec3& v) { return json_vec(v); }
+std::string jvec2(const Vec2& v) { return json_vec(v); }
+std::string jstr(const std::string& s) { return json_string(s); }
 
 std::string light_name(const scene::Scene& scene, size_t i) {
     const std::string& name = scene.lights[i].name;
@@ -221,4 +202,4 @@ std::string whitted_explain_json(const WhittedExplanation& e, const scene::Scene
     return s;
 }
 
-}  // namespace illum::trace
+}  // namespace illum::report

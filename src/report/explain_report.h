@@ -7,7 +7,7 @@
 #include "raster/explain.h"
 #include "scene/scene.h"
 
-namespace illum::cli {
+namespace illum::report {
 
 struct ReportContext {
     std::string scene_file;  ///< as the user named it
@@ -32,4 +32,4 @@ std::string explain_text(const raster::ExplainResult& r, const scene::Scene& sce
 ///     emission, global_ambient, unclamped, total}: one for flat and phong, three for gouraud.
 std::string explain_json(const raster::ExplainResult& r, const scene::Scene& scene);
 
-}  // namespace illum::cli
+}  // namespace illum::report
