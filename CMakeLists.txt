@@ -13,6 +13,7 @@ option(ILLUM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(ILLUM_BUILD_TESTS "Build the tests" ON)
 option(ILLUM_BUILD_BENCH "Build the benchmarks" ON)
 option(ILLUM_BUILD_VIEWER "Build illum-view, the OpenGL viewer (GLFW, libepoxy, Dear ImGui)" ON)
+option(ILLUM_BUILD_PYTHON "Build the illum Python module (pybind11, NumPy)" ON)
 # Only the io libraries and the libFuzzer fuzzers in fuzz/ (clang; ASan + UBSan): docs/fuzzing.md.
 option(ILLUM_FUZZ "Build the libFuzzer fuzzers of the file readers instead of the project" OFF)
 # ThreadSanitizer; only the libraries and tests that run threads are built (docs/fuzzing.md).
@@ -52,6 +53,10 @@ if(ILLUM_TSAN)
   return()
 endif()
 add_subdirectory(apps/illum)
+# Not with the sanitizers: an instrumented module cannot be loaded into the python3 binary.
+if(ILLUM_BUILD_PYTHON AND NOT ILLUM_SANITIZE)
+  add_subdirectory(python)
+endif()
 if(ILLUM_BUILD_VIEWER)
   add_subdirectory(apps/illum-view)  # finds glfw3, epoxy and imgui itself
 endif()

@@ -9,6 +9,9 @@ include(CMakePackageConfigHelpers)
 set(illum_libraries illum_core illum_scene illum_shading illum_image illum_io illum_raster
   illum_trace illum_render illum_report)
 
+# Position-independent, so that the Python module (a shared object) can link them.
+set_target_properties(${illum_libraries} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 configure_file(${PROJECT_SOURCE_DIR}/cmake/version.h.in
   ${PROJECT_BINARY_DIR}/include/illum/version.h @ONLY)
 

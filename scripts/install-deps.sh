@@ -20,6 +20,8 @@ packages=(
   # llvmpipe, and Xvfb for the headless screenshot tests (tests/viewer/)
   libglfw3-dev libepoxy-dev libimgui-dev libegl-dev libegl1 libegl-mesa0 libgl1 libglx-mesa0
   libgl1-mesa-dri xvfb xauth
+  # the Python module (python/): pybind11, NumPy and pytest for its tests
+  python3-dev pybind11-dev python3-numpy python3-pytest
 )
 
 sudo=""

@@ -33,6 +33,14 @@ endforeach()
 # The installed package (cmake/IllumInstall.cmake): a project outside the tree finds it with
 # find_package(illum CONFIG), links illum::illum and renders. Not with the sanitizers: a
 # consumer built without them cannot link their instrumented libraries.
+if(ILLUM_BUILD_PYTHON AND NOT ILLUM_SANITIZE AND NOT ILLUM_TSAN)
+  # The Python module's tests (python/tests, pytest), against the module just built.
+  add_test(NAME Python.Pytest
+    COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${PROJECT_BINARY_DIR}/python
+      ILLUM_SOURCE_DIR=${PROJECT_SOURCE_DIR} ILLUM_TEST_OUTPUT_DIR=${PROJECT_BINARY_DIR}/test-output
+      ${ILLUM_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
+  set_tests_properties(Python.Pytest PROPERTIES LABELS python TIMEOUT 600)
+endif()
 if(NOT ILLUM_SANITIZE AND NOT ILLUM_TSAN)
   add_test(NAME Package.AConsumerBuildsAndRendersFromTheInstalledPrefix
     COMMAND bash ${PROJECT_SOURCE_DIR}/tests/package/run.sh ${PROJECT_BINARY_DIR})
