@@ -141,3 +141,19 @@ def test_a_model_file_is_a_scene_but_has_no_keys():
     assert s.triangle_count > 0
     with pytest.raises(ValueError, match="model file"):
         s.set("shading", "flat")
+
+
+def test_the_worked_example_runs_and_shows_the_lecture_result():
+    # docs/python.md's example: Gouraud loses the highlight, Phong keeps it, subdivision brings
+    # Gouraud towards Phong.
+    import subprocess
+    import sys
+    result = subprocess.run(
+        [sys.executable, str(SOURCE / "examples/python/gouraud_vs_phong.py"), str(OUT)],
+        capture_output=True, text=True, check=True)
+    lines = result.stdout.splitlines()
+    peak = {l.split(":")[0].strip(): float(l.split()[-1]) for l in lines if "brightest pixel" in l}
+    assert peak["phong"] > 1.5 * peak["gouraud"]
+    errors = [float(l.split()[-1]) for l in lines if "RMSE against phong" in l]
+    assert errors == sorted(errors, reverse=True) and len(errors) == 3
+    assert (OUT / "gouraud-vs-phong.png").exists()
