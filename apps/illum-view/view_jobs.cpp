@@ -46,8 +46,8 @@ void RenderJobs::start(const scene::Scene& scene, render::Renderer renderer, int
             render::RenderOptions o;
             o.spp = path_spp;
             // The path tracer's stop flag is set here, by this thread, from the atomic job
-            // number: a volatile flag written by the UI thread would be a data race (found by
-            // the ThreadSanitizer build). render_path checks it after on_pass.
+            // number: a volatile flag written by the UI thread would be a data race.
+            // render_path checks it after on_pass.
             volatile std::sig_atomic_t stop = 0;
             if (renderer == render::Renderer::Path) {
                 o.stop = &stop;

@@ -20,7 +20,7 @@
 
 namespace illum::cli {
 
-/// Exit codes (issue 2, section 4): 0 success, 1 bad input (scene file, I/O), 2 bad usage.
+/// Exit codes: 0 success, 1 bad input (scene file, I/O), 2 bad usage.
 inline constexpr int exit_ok = 0;
 inline constexpr int exit_input = 1;
 inline constexpr int exit_usage = 2;

@@ -73,7 +73,7 @@ std::optional<int64_t> fixed_value_size(const std::string& type) {
 
 /// Walks the header (each part's, in a multi-part file) before OpenEXR sees the file:
 /// OpenEXR allocates and clears an attribute's declared size before reading it, so a 64-byte
-/// file declaring a 1.8 GB attribute took 1.8 GB and a second (found by fuzz_texture). Every
+/// file declaring a 1.8 GB attribute takes 1.8 GB and a second. Every
 /// attribute must fit in the file, and every data window within max_exr_pixels. The layout
 /// (OpenEXR's "File Layout"): magic, version flags, then per header the attributes as
 /// name\0 type\0 int32 size, value, ended by an empty name; a multi-part file's headers end

@@ -143,7 +143,7 @@ std::optional<std::pair<uint32_t, uint32_t>> png_header_size(std::span<const uin
 }
 
 /// stb_image also reads a short TGA without complaint (the missing pixels are zeros), so an
-/// 18-byte file could claim 16384x16384 and be decoded into gigabytes (found by fuzz_texture).
+/// 18-byte file could claim 16384x16384 and be decoded into gigabytes.
 /// TGA has no magic number: stb_image takes a file for one when no other format claims it,
 /// which `other_format` approximates by the other formats' signatures.
 void check_tga_size(std::span<const uint8_t> encoded) {
@@ -174,14 +174,13 @@ void check_tga_size(std::span<const uint8_t> encoded) {
 }
 
 /// stb_image's Radiance HDR reader loops without end on a zero-length run-length packet and
-/// fills a short file's missing pixels with zeros (a 57-byte file took minutes: found by
-/// fuzz_texture), so the scan lines are walked here first: each must be complete, and every
+/// fills a short file's missing pixels with zeros (a 57-byte file can take minutes), so the scan lines are walked here first: each must be complete, and every
 /// packet non-empty.
 void check_hdr_data(std::span<const uint8_t> encoded) {
     const std::string_view text(reinterpret_cast<const char*>(encoded.data()), encoded.size());
     if (text.rfind("#?", 0) != 0) return;
     // The header ends with an empty line, or, as stb_image reads it, a line that starts with a
-    // NUL byte (found by fuzz_texture: "\n\0\0...\n" ended stb's header but not this walk).
+    // NUL byte ("\n\0\0...\n" ends stb's header, so it must end this walk too).
     size_t at = text.find('\n');
     for (;;) {
         if (at == std::string_view::npos) return;  // stb_image reports it

@@ -34,7 +34,7 @@ struct Material {
     Color specular{0.0f};  ///< ks
     Color emission{0.0f};  ///< emitted colour, added unlit
     float shininess = 0.0f;  ///< s, [0, 128] in OpenGL; illum accepts any value >= 0
-    // For the ray tracer (issue 4); the OpenGL equation does not read these. Mapped from
+    // For the ray tracers; the OpenGL equation does not read these. Mapped from
     // MTL and glTF as docs/import.md says.
     Color reflectivity{0.0f};  ///< mirror reflection colour (MTL illum 3-9: Ks)
     Color transmission{0.0f};  ///< colour transmitted through the surface (MTL illum 4, 6, 7, 9)

@@ -149,8 +149,8 @@ std::vector<uint32_t> weld_positions(std::span<const Vec3> positions) {
     const float cell = 16.0f * eps;
     if (!(eps > 0.0f) || !std::isfinite(cell)) {
         // All finite positions are one point, or the box is too large for float (corners near
-        // +-3e38, found by fuzz_ply: the grid's cells would be infinite and its cell numbers
-        // NaN): exact duplicates only.
+        // +-3e38: the grid's cells would be infinite and its cell numbers NaN): exact duplicates
+        // only.
         std::map<std::array<float, 3>, uint32_t> first;
         for (size_t i = 0; i < n; ++i) {
             const Vec3& p = positions[i];

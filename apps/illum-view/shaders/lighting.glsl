@@ -12,8 +12,8 @@
 // Each program is specialised (gl_renderer.cpp, ProgramKey): the C++ side defines MODEL,
 // LIGHT_COUNT, LIGHT_KINDS (per light, LIGHT_* bits), TEXTURED, TWO_SIDED and LOCAL_VIEWER as
 // constants before this file, so the compiler unrolls the light loop and drops the branches not
-// taken (llvmpipe runs uniform branches and dynamically indexed uniforms per fragment: they took
-// 2.5 times the time of Phong shading). It also defines the constants these are compared with,
+// taken (llvmpipe runs uniform branches and dynamically indexed uniforms per fragment;
+// docs/viewer.md has the measurement). It also defines the constants these are compared with,
 // from their C++ definitions (shared_constants): MAX_LIGHTS; MODEL_PHONG, MODEL_BLINN_PHONG,
 // MODEL_LAMBERT, MODEL_OPENGL (scene::IlluminationModel); LIGHT_DIRECTIONAL (w = 0),
 // LIGHT_ATTENUATED (attenuation != (1, 0, 0)), LIGHT_SPOT (spot_cutoff != 180)
