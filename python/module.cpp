@@ -135,15 +135,17 @@ public:
         }
     }
 
-    py::array_t<float> render(const std::string& renderer, int aa, int spp, uint32_t seed,
-                              int threads, const std::string& filter, const std::string& sampler) {
+    py::array_t<float> render(const std::string& renderer, int aa, std::optional<int> spp,
+                              std::optional<uint32_t> seed, int threads,
+                              const std::optional<std::string>& filter,
+                              const std::optional<std::string>& sampler) {
         render::RenderOptions o;
         o.aa = aa;
         o.spp = spp;
         o.seed = seed;
         o.threads = threads;
-        o.filter = enum_argument<trace::PixelFilter>(filter, "filter");
-        o.sampler = enum_argument<SampleSequence>(sampler, "sampler");
+        if (filter) o.filter = enum_argument<PixelFilter>(*filter, "filter");
+        if (sampler) o.sampler = enum_argument<SampleSequence>(*sampler, "sampler");
         render::Renderer r = enum_argument<render::Renderer>(renderer, "renderer");
         image::Image img;
         {
@@ -171,7 +173,7 @@ public:
 
     /// One render per value of `key`, side by side in a labelled sheet (as `illum compare`).
     py::array_t<float> compare(const std::string& key, const py::sequence& values,
-                               const std::string& renderer, int spp) {
+                               const std::string& renderer, std::optional<int> spp) {
         image::SheetSpec spec;
         spec.title = (m_name.empty() ? std::string("scene") : fs::path(m_name).filename().string()) +
                      "   " + key;
@@ -257,15 +259,17 @@ PYBIND11_MODULE(illum, m) {
              "key such as \"shading\" or \"shininess\" goes everywhere it means something); "
              "raises InputError with the scene file's message when the value is refused")
         .def("render", &PyScene::render, py::arg("renderer") = "raster", py::kw_only(),
-             py::arg("aa") = 1, py::arg("spp") = 64, py::arg("seed") = 0, py::arg("threads") = 0,
-             py::arg("filter") = "box", py::arg("sampler") = "sobol",
+             py::arg("aa") = 1, py::arg("spp") = py::none(), py::arg("seed") = py::none(),
+             py::arg("threads") = 0, py::arg("filter") = py::none(),
+             py::arg("sampler") = py::none(),
              "Render with 'raster', 'whitted' or 'path': a float32 array (height, width, 3) of "
-             "linear values")
+             "linear values. The path tracer's spp, seed, filter and sampler default to the "
+             "scene's [render] keys")
         .def("explain", &PyScene::explain, py::arg("x"), py::arg("y"),
              py::arg("renderer") = "raster",
              "How pixel (x, y) gets its colour: the report of `illum explain --json` as a dict")
         .def("compare", &PyScene::compare, py::arg("key"), py::arg("values"),
-             py::arg("renderer") = "raster", py::kw_only(), py::arg("spp") = 64,
+             py::arg("renderer") = "raster", py::kw_only(), py::arg("spp") = py::none(),
              "One render per value of key, in a labelled sheet (as `illum compare --vary`)")
         .def("to_toml", &PyScene::to_toml, "The scene as a scene file")
         .def_property_readonly("width", [](const PyScene& s) { return s.scene().image.width; })

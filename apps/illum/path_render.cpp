@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "common.h"
+#include "scene/limits.h"
 #include "interrupt.h"
 #include "image/tonemap.h"
 #include "core/error.h"
@@ -20,8 +21,24 @@ namespace illum::cli {
 
 namespace {
 
+/// The path tracer's settings: each flag, or the scene's key of the same name.
+struct PathSettings {
+    int spp;
+    uint32_t seed;
+    PixelFilter filter;
+    float exposure;
+    ToneMap tonemap;
+    SampleSequence sampler;
+};
+
+PathSettings resolve(const PathCliOptions& o, const scene::RenderSettings& r) {
+    return {o.spp.value_or(r.spp),       o.seed.value_or(r.seed),
+            o.filter.value_or(r.filter), o.exposure.value_or(r.exposure),
+            o.tonemap.value_or(r.tonemap), o.sampler.value_or(r.sampler)};
+}
+
 void write_output(const image::Image& linear, const std::filesystem::path& out,
-                  const scene::Scene& scene, const PathCliOptions& o) {
+                  const scene::Scene& scene, const PathSettings& o) {
     std::string ext = io::image_extension(out);
     if (ext == ".png") {
         io::write_image(image::tone_mapped(linear, o.tonemap, o.exposure), out,
@@ -42,11 +59,14 @@ std::string format_count(double n) {
 
 void add_path_options(CLI::App& cmd, PathCliOptions& o) {
     const char* group = "Path tracer (--renderer path)";
-    cmd.add_option("--spp", o.spp, "Samples per pixel; 0 = as many as --time-limit allows")
+    cmd.add_option("--spp", o.spp,
+                   "Samples per pixel; 0 = as many as --time-limit allows (default: [render] spp, "
+                   "64)")
         ->check(non_negative_number())
-        ->capture_default_str()
+        ->check(CLI::Range(0, scene::max_spp))
         ->group(group);
-    cmd.add_option("--seed", o.seed, "Seed of the sample sequence")->capture_default_str()->group(group);
+    cmd.add_option("--seed", o.seed, "Seed of the sample sequence (default: [render] seed, 0)")
+        ->group(group);
     cmd.add_option("--time-limit", o.time_limit,
                    "Stop after this many seconds (between passes); 0 = no limit")
         ->check(non_negative_number())
@@ -57,16 +77,20 @@ void add_path_options(CLI::App& cmd, PathCliOptions& o) {
         ->check(non_negative_number())
         ->group(group);
     add_enum_option(cmd, "--filter", o.filter,
-                    "Pixel filter: box (1 pixel), tent (radius 1), gaussian")
+                    "Pixel filter: box (1 pixel), tent (radius 1), gaussian (default: [render] "
+                    "filter, box)")
         ->group(group);
-    cmd.add_option("--exposure", o.exposure, "PNG only: scale by 2^EXPOSURE before tone mapping")
+    cmd.add_option("--exposure", o.exposure,
+                   "PNG only: scale by 2^EXPOSURE before tone mapping (default: [render] "
+                   "exposure, 0)")
         ->check(finite_number())
-        ->capture_default_str()
         ->group(group);
-    add_enum_option(cmd, "--tonemap", o.tonemap, "PNG only: none (clip), reinhard or aces")
+    add_enum_option(cmd, "--tonemap", o.tonemap,
+                    "PNG only: none (clip), reinhard or aces (default: [render] tonemap, none)")
         ->group(group);
     add_enum_option(cmd, "--sampler", o.sampler,
-                    "Sample sequence: sobol (Owen-scrambled, the default) or independent")
+                    "Sample sequence: sobol (Owen-scrambled) or independent (default: [render] "
+                    "sampler, sobol)")
         ->group(group);
     cmd.add_option("--resume", o.resume,
                    "Continue the render state STATE (OUT.illum-state, written at checkpoints, "
@@ -79,8 +103,9 @@ void add_path_options(CLI::App& cmd, PathCliOptions& o) {
 
 void run_path_render(const scene::Scene& scene, const std::filesystem::path& out,
                      const PathCliOptions& o, int threads) {
+    const PathSettings ps = resolve(o, scene.render);
     using clock = std::chrono::steady_clock;
-    if (o.spp == 0 && !(o.time_limit > 0.0))
+    if (ps.spp == 0 && !(o.time_limit > 0.0))
         throw UsageError("--spp 0 needs a --time-limit");
     std::string ext = io::image_extension(out);
     if (ext != ".png" && ext != ".pfm" && ext != ".exr")
@@ -88,11 +113,11 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
 
     InterruptGuard interrupt;  // from here on, SIGINT and SIGTERM stop the render cleanly
     render::RenderOptions options;
-    options.spp = o.spp;
-    options.seed = o.seed;
+    options.spp = ps.spp;
+    options.seed = ps.seed;
     options.time_limit = o.time_limit;
-    options.filter = o.filter;
-    options.sampler = o.sampler;
+    options.filter = ps.filter;
+    options.sampler = ps.sampler;
     options.threads = threads;
 
     // The render state: what the film depends on, checked against a state to resume.
@@ -100,10 +125,10 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
     info.version = ILLUM_VERSION;
     info.width = scene.image.width;
     info.height = scene.image.height;
-    info.seed = o.seed;
+    info.seed = ps.seed;
     info.max_depth = scene.render.max_depth;
-    info.filter = trace::to_string(o.filter);
-    info.sampler = to_string(o.sampler);
+    info.filter = to_string(ps.filter);
+    info.sampler = to_string(ps.sampler);
     info.scene = io::scene_digest(scene);
     trace::Film film(scene.image.width, scene.image.height);
     uint64_t resumed_nonfinite = 0;
@@ -117,9 +142,9 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
                                       "render ({})",
                                       o.resume, list));
         }
-        if (o.spp > 0 && state.info.spp > static_cast<uint32_t>(o.spp)) {
+        if (ps.spp > 0 && state.info.spp > static_cast<uint32_t>(ps.spp)) {
             throw UsageError(fmt::format("--resume {}: the state has {} spp, more than --spp {}",
-                                         o.resume, state.info.spp, o.spp));
+                                         o.resume, state.info.spp, ps.spp));
         }
         film.sum = std::move(state.sum);
         film.sum_sq = std::move(state.sum_sq);
@@ -148,7 +173,7 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
     int image_spp = -1, state_spp = -1;  // what is on disk, to write each only once
     auto write_image_at = [&](const trace::Film& f, int spp) {
         if (image_spp == spp) return;
-        write_output(f.image(), out, scene, o);
+        write_output(f.image(), out, scene, ps);
         image_spp = spp;
     };
     auto write_state_at = [&](const trace::Film& f, int spp, uint64_t nonfinite) {
@@ -222,7 +247,7 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
                              : std::string(),
                format_count(static_cast<double>(s.paths) / std::max(s.seconds, 1e-9)),
                format_count(static_cast<double>(s.rays) / std::max(s.seconds, 1e-9)), s.seconds,
-               o.seed, trace::to_string(o.filter), scene.render.max_depth);
+               ps.seed, to_string(ps.filter), scene.render.max_depth);
     if (s.stopped) {
         throw Interrupted(fmt::format(
             "interrupted by {}: wrote {} with the {} whole samples per pixel done{}",

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "core/sampler.h"
@@ -15,14 +16,15 @@
 namespace illum::cli {
 
 struct PathCliOptions {
-    int spp = 64;
-    uint32_t seed = 0;
+    // Unset: the scene's [render] key of the same name (scene::RenderSettings).
+    std::optional<int> spp;
+    std::optional<uint32_t> seed;
     double time_limit = 0.0;  ///< seconds; 0 = none
     double checkpoint = 0.0;  ///< seconds between writes of the image so far; 0 = never
-    trace::PixelFilter filter = trace::PixelFilter::Box;
-    float exposure = 0.0f;  ///< stops, PNG only
-    image::ToneMap tonemap = image::ToneMap::None;
-    SampleSequence sampler = SampleSequence::Sobol;
+    std::optional<PixelFilter> filter;
+    std::optional<float> exposure;  ///< stops, PNG only
+    std::optional<ToneMap> tonemap;
+    std::optional<SampleSequence> sampler;
     std::string resume;  ///< a render state to continue (--resume); empty = none
 };
 

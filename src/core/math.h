@@ -1,7 +1,8 @@
 // Vector math for illum: GLM with the GLSL/OpenGL conventions the lecture and the viewer use.
 #pragma once
 
-#define GLM_FORCE_XYZW_ONLY  // plain x, y, z, w members: simpler to read in a debugger
+// GLM's own switch (not an illum macro): plain x, y, z, w members, simpler in a debugger.
+#define GLM_FORCE_XYZW_ONLY  // NOLINT(readability-identifier-naming)
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 

@@ -134,6 +134,16 @@ inline constexpr EnumName<SampleSequence> sample_sequence_names[] = {
 constexpr EnumTable<SampleSequence> names_of(SampleSequence) { return sample_sequence_names; }
 inline std::string to_string(SampleSequence value) { return std::string(enum_name(value)); }
 
+/// The path tracer's pixel filter (trace/film.h samples it).
+enum class PixelFilter { Box, Tent, Gaussian };
+inline constexpr EnumName<PixelFilter> pixel_filter_names[] = {
+    {"box", PixelFilter::Box},
+    {"tent", PixelFilter::Tent},
+    {"gaussian", PixelFilter::Gaussian},
+};
+constexpr EnumTable<PixelFilter> names_of(PixelFilter) { return pixel_filter_names; }
+inline std::string to_string(PixelFilter value) { return std::string(enum_name(value)); }
+
 /// The per-(seed, pixel) hash that sample_2d_hashed starts from.
 inline constexpr uint32_t pixel_hash(uint32_t seed, uint32_t pixel) { return hash_u32(seed, pixel); }
 

@@ -13,19 +13,7 @@
 
 namespace illum::image {
 
-enum class ToneMap {
-    None,      ///< exposure only, then clipped to [0, 1] by the writer
-    Reinhard,  ///< c / (1 + c) per channel (Reinhard et al. 2002, the simple global operator)
-    Aces,      ///< Narkowicz's fit of the ACES filmic curve (2015), per channel, clamped to [0, 1]
-};
-
-inline constexpr EnumName<ToneMap> tone_map_names[] = {
-    {"none", ToneMap::None},
-    {"reinhard", ToneMap::Reinhard},
-    {"aces", ToneMap::Aces},
-};
-constexpr EnumTable<ToneMap> names_of(ToneMap) { return tone_map_names; }
-inline std::string to_string(ToneMap value) { return std::string(enum_name(value)); }
+using illum::ToneMap;  // core/color.h: a scene setting ([render] tonemap) as well
 
 /// The operator on one linear value c (after exposure).
 float tone_map_value(ToneMap tone_map, float c);

@@ -55,9 +55,9 @@ constexpr std::string_view top_keys[] = {"camera", "image",    "render",
 constexpr std::string_view camera_keys[] = {"eye",  "target", "up",         "fov",
                                             "near", "far",    "projection", "ortho_height"};
 constexpr std::string_view image_keys[] = {"width", "height", "background", "encoding"};
-constexpr std::string_view render_keys[] = {"shading",      "model",     "global_ambient",
-                                            "local_viewer", "two_sided", "flat_rule",
-                                            "max_depth"};
+constexpr std::string_view render_keys[] = {
+    "shading", "model", "global_ambient", "local_viewer", "two_sided", "flat_rule", "max_depth",
+    "spp",     "seed",  "filter",         "sampler",      "tonemap",   "exposure"};
 constexpr std::string_view light_keys[] = {"name",           "position",      "ambient",
                                            "diffuse",        "specular",      "attenuation",
                                            "spot_direction", "spot_exponent", "spot_cutoff"};
@@ -458,6 +458,14 @@ private:
 
     bool read_int(const toml::table& t, std::string_view prefix, std::string_view key, int& out,
                   int64_t lo, int64_t hi) {
+        int64_t x = out;
+        if (!read_int64(t, prefix, key, x, lo, hi)) return false;
+        out = static_cast<int>(x);
+        return true;
+    }
+
+    bool read_int64(const toml::table& t, std::string_view prefix, std::string_view key,
+                    int64_t& out, int64_t lo, int64_t hi) {
         const toml::node* n = t.get(key);
         if (!n) return true;
         std::string path = path_of(prefix, key);
@@ -471,7 +479,7 @@ private:
                   fmt::format("{}: {} is out of range; allowed [{}, {}]", path, i->get(), lo, hi));
             return false;
         }
-        out = static_cast<int>(i->get());
+        out = i->get();
         return true;
     }
 
@@ -1100,6 +1108,16 @@ private:
         read_bool(t, p, "two_sided", render.two_sided);
         read_enum(t, p, "flat_rule", render.flat_rule);
         read_int(t, p, "max_depth", render.max_depth, 1, 64);  // ray tracers only
+        // The path tracer's.
+        read_int(t, p, "spp", render.spp, 1, scene::max_spp);
+        int64_t seed = render.seed;
+        if (read_int64(t, p, "seed", seed, 0, std::numeric_limits<uint32_t>::max())) {
+            render.seed = static_cast<uint32_t>(seed);
+        }
+        read_enum(t, p, "filter", render.filter);
+        read_enum(t, p, "sampler", render.sampler);
+        read_enum(t, p, "tonemap", render.tonemap);
+        read_float(t, p, "exposure", render.exposure, Range::any());
     }
 
     scene::Light parse_light(const toml::table& t, size_t index) {

@@ -86,9 +86,13 @@ std::string to_toml(const scene::Scene& s, std::string_view comment) {
     const scene::RenderSettings& r = s.render;
     out += fmt::format(
         "[render]\nshading = \"{}\"\nmodel = \"{}\"\nglobal_ambient = {}\nlocal_viewer = {}\n"
-        "two_sided = {}\nflat_rule = \"{}\"\nmax_depth = {}\n\n",
+        "two_sided = {}\nflat_rule = \"{}\"\nmax_depth = {}\n",
         scene::to_string(r.shading), scene::to_string(r.model), array(r.global_ambient),
         r.local_viewer, r.two_sided, scene::to_string(r.flat_rule), r.max_depth);
+    out += fmt::format(
+        "spp = {}\nseed = {}\nfilter = \"{}\"\nsampler = \"{}\"\ntonemap = \"{}\"\nexposure = {}\n\n",
+        r.spp, r.seed, to_string(r.filter), to_string(r.sampler), to_string(r.tonemap),
+        number(r.exposure));
     for (const scene::Light& l : s.lights) out += to_toml(l) + "\n";
     const std::vector<std::string> names = unique_names(s.materials);
     for (size_t i = 0; i < s.materials.size(); ++i) {

@@ -51,11 +51,11 @@ RenderResult render(const scene::Scene& scene, Renderer renderer, RenderOptions 
         case Renderer::Path: {
             trace::TraceScene ts(scene);
             trace::PathOptions o;
-            o.spp = options.spp;
-            o.seed = options.seed;
+            o.spp = options.spp.value_or(scene.render.spp);
+            o.seed = options.seed.value_or(scene.render.seed);
             o.max_depth = scene.render.max_depth;
-            o.filter = options.filter;
-            o.sequence = options.sampler;
+            o.filter = options.filter.value_or(scene.render.filter);
+            o.sequence = options.sampler.value_or(scene.render.sampler);
             o.threads = options.threads;
             o.time_limit = options.time_limit;
             o.stop = options.stop;

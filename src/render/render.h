@@ -41,11 +41,12 @@ scene::RenderKind render_kind(Renderer renderer);
 struct RenderOptions {
     int threads = 0;  ///< worker threads; 0 = all cores
     int aa = 1;       ///< raster and Whitted: aa x aa samples per pixel, box-filtered; >= 1
-    // The path tracer's settings (trace/path.h); its path length is the scene's max_depth.
-    int spp = 64;                  ///< samples per pixel; 0 = until time_limit
-    uint32_t seed = 0;
-    trace::PixelFilter filter = trace::PixelFilter::Box;
-    SampleSequence sampler = SampleSequence::Sobol;
+    // The path tracer's settings (trace/path.h); unset, the scene's [render] keys of the same
+    // names (scene::RenderSettings). Its path length is the scene's max_depth.
+    std::optional<int> spp;  ///< samples per pixel; 0 = until time_limit
+    std::optional<uint32_t> seed;
+    std::optional<PixelFilter> filter;
+    std::optional<SampleSequence> sampler;
     double time_limit = 0.0;  ///< seconds, checked between passes; 0 = none
     /// Polled while rendering: once non-zero (a signal handler's flag) the render stops. The
     /// rasterizer's and the Whitted tracer's image is then incomplete (RenderResult::stopped);

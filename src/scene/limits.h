@@ -18,6 +18,9 @@ inline constexpr int64_t max_image_pixels = int64_t{1} << 28;
 inline constexpr int64_t max_image_samples = int64_t{1} << 30;
 /// --aa N: N x N samples per pixel.
 inline constexpr int max_aa = 16;
+/// The path tracer's samples per pixel ([render] spp, --spp): 2^24, far beyond convergence of
+/// any scene (the film counts in 32 bits, and a pass adds whole samples).
+inline constexpr int max_spp = 1 << 24;
 
 /// Sphere stacks and slices.
 inline constexpr int max_sphere_divisions = 4096;

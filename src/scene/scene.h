@@ -9,6 +9,7 @@
 #include "core/color.h"
 #include "core/enum_names.h"
 #include "core/math.h"
+#include "core/sampler.h"
 #include "core/source_loc.h"
 #include "scene/camera.h"
 #include "scene/light.h"
@@ -81,6 +82,13 @@ struct RenderSettings {
     /// Ray tracers: at most this many ray segments per path (the camera ray counts as one);
     /// beyond, a ray returns black. [1, 64].
     int max_depth = 10;
+    // The path tracer's settings; `illum render` flags of the same names override them.
+    int spp = 64;       ///< samples per pixel, [1, max_spp]
+    uint32_t seed = 0;  ///< of the sample sequence
+    PixelFilter filter = PixelFilter::Box;
+    SampleSequence sampler = SampleSequence::Sobol;
+    ToneMap tonemap = ToneMap::None;  ///< 8-bit output only
+    float exposure = 0.0f;            ///< stops (x 2^exposure), 8-bit output only; finite
     SourceLoc loc;
 };
 

@@ -59,7 +59,9 @@ PreparedLight prepare_light(const scene::Light& light);
 std::vector<PreparedLight> prepare_lights(std::span<const scene::Light> lights);
 
 /// What a prepared light is, as bits: the viewer's shaders are specialised on them.
-enum LightFlag : int { light_directional = 1, light_attenuated = 2, light_spot = 4 };
+inline constexpr int light_directional = 1;  ///< w = 0
+inline constexpr int light_attenuated = 2;   ///< attenuation != (1, 0, 0)
+inline constexpr int light_spot = 4;         ///< spot_cutoff != 180
 inline int light_flags(const PreparedLight& light) {
     return (light.directional ? light_directional : 0) | (light.attenuated ? light_attenuated : 0) |
            (light.spot ? light_spot : 0);

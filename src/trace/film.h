@@ -22,19 +22,12 @@
 #include "core/color.h"
 #include "core/enum_names.h"
 #include "core/math.h"
+#include "core/sampler.h"
 #include "image/image.h"
 
 namespace illum::trace {
 
-enum class PixelFilter { Box, Tent, Gaussian };
-
-inline constexpr EnumName<PixelFilter> pixel_filter_names[] = {
-    {"box", PixelFilter::Box},
-    {"tent", PixelFilter::Tent},
-    {"gaussian", PixelFilter::Gaussian},
-};
-constexpr EnumTable<PixelFilter> names_of(PixelFilter) { return pixel_filter_names; }
-inline std::string to_string(PixelFilter value) { return std::string(enum_name(value)); }
+using illum::PixelFilter;  // core/sampler.h: a scene setting ([render] filter) as well
 
 /// The offset from the pixel centre, in pixels, for u in [0, 1)^2.
 Vec2 sample_pixel_filter(PixelFilter filter, Vec2 u);

@@ -190,6 +190,31 @@ TEST_F(IllumCli, RenderFlagsOverrideTheScene) {
     EXPECT_EQ(j["model"].string(), "blinn-phong");
 }
 
+// The path tracer's settings are [render] keys, and the flags of the same names override them:
+// a scene saying spp = 3, seed = 5, filter = tent renders exactly what the flags give on a scene
+// without them, and a flag beats the key.
+TEST_F(IllumCli, PathSettingsAreRenderKeysThatFlagsOverride) {
+    const std::string keys = "[render]\nspp = 3\nseed = 5\nfilter = \"tent\"\n";
+    std::string with_keys = plane_scene;
+    size_t at = with_keys.find("[render]\n");
+    ASSERT_NE(at, std::string::npos);
+    with_keys.replace(at, std::string("[render]\n").size(), keys);
+    scene("keys.toml", with_keys);
+    scene("plain.toml", plane_scene);
+    const std::string common = " --renderer path --width 8 --height 4 --threads 1";
+    ASSERT_EQ(run("render keys.toml -o keys.pfm" + common).code, 0);
+    RunResult flags = run("render plain.toml -o flags.pfm --spp 3 --seed 5 --filter tent" + common);
+    ASSERT_EQ(flags.code, 0) << flags.err;
+    EXPECT_EQ(read_file(dir() / "keys.pfm"), read_file(dir() / "flags.pfm"));
+    ASSERT_EQ(run("render plain.toml -o other.pfm --spp 3 --seed 6 --filter tent" + common).code, 0);
+    EXPECT_NE(read_file(dir() / "other.pfm"), read_file(dir() / "flags.pfm"));  // the seed counts
+    RunResult over = run("render keys.toml -o over.pfm --seed 6" + common);
+    ASSERT_EQ(over.code, 0) << over.err;
+    EXPECT_EQ(read_file(dir() / "over.pfm"), read_file(dir() / "other.pfm"));
+    EXPECT_NE(over.err.find("3 spp"), std::string::npos) << over.err;
+    EXPECT_NE(over.err.find("seed 6, filter tent"), std::string::npos) << over.err;
+}
+
 TEST_F(IllumCli, RenderPfm) {
     scene("wall.toml", plane_scene);
     RunResult r = run("render wall.toml -o out.pfm");

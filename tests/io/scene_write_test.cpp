@@ -90,6 +90,12 @@ void expect_same(const scene::Scene& a, const scene::Scene& b, bool meshes = tru
     EXPECT_EQ(a.render.two_sided, b.render.two_sided);
     EXPECT_EQ(a.render.flat_rule, b.render.flat_rule);
     EXPECT_EQ(a.render.max_depth, b.render.max_depth);
+    EXPECT_EQ(a.render.spp, b.render.spp);
+    EXPECT_EQ(a.render.seed, b.render.seed);
+    EXPECT_EQ(a.render.filter, b.render.filter);
+    EXPECT_EQ(a.render.sampler, b.render.sampler);
+    EXPECT_EQ(a.render.tonemap, b.render.tonemap);
+    EXPECT_EQ(a.render.exposure, b.render.exposure);
     ASSERT_EQ(a.lights.size(), b.lights.size());
     for (size_t i = 0; i < a.lights.size(); ++i) {
         scene::Light la = a.lights[i], lb = b.lights[i];
