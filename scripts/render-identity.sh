@@ -58,10 +58,24 @@ render_all() {  # ILLUM OUT_DIR
 echo "render-identity: rendering ${#scenes[@]} scenes with each build"
 render_all "$work/tree/build/apps/illum/illum" "$work/out-old"
 render_all "$root/build/apps/illum/illum" "$work/out-new"
-# Logs name temporary paths and times: compare only their exit lines.
+# Logs name temporary paths and times: compare only their exit lines. A scene that only the
+# new build reads (it uses keys added since OLD_COMMIT) is listed, not counted.
 different=0
+compared=0
+declare -A only_new=()
+for f in "$work/out-old"/*.log; do
+    g="$work/out-new/$(basename "$f")"
+    if [[ "$(tail -n 1 "$f")" != "exit 0" && "$(tail -n 1 "$g")" == "exit 0" ]]; then
+        name="$(basename "$f" .log)"
+        only_new[$name]=1
+        echo "NEW: $name renders only with the working tree (it fails at $old: $(grep -m1 error "$f"))"
+    fi
+done
 for f in "$work/out-old"/*; do
     g="$work/out-new/$(basename "$f")"
+    base="$(basename "$f")"
+    [[ -n "${only_new[${base%%.*}]:-}" ]] && continue
+    compared=$((compared + 1))
     if [[ "$f" == *.log ]]; then
         cmp -s <(tail -n 1 "$f") <(tail -n 1 "$g") || { echo "DIFFERENT exit: $(basename "$f")"; different=$((different + 1)); }
     elif ! cmp -s "$f" "$g"; then
@@ -69,9 +83,8 @@ for f in "$work/out-old"/*; do
         different=$((different + 1))
     fi
 done
-count=$(ls "$work/out-old" | wc -l)
 if [[ $different -gt 0 ]]; then
-    echo "render-identity: $different of $count outputs differ between $old and the working tree"
+    echo "render-identity: $different of $compared outputs differ between $old and the working tree"
     exit 1
 fi
-echo "render-identity: all $count outputs identical between $old and the working tree"
+echo "render-identity: all $compared outputs identical between $old and the working tree"
