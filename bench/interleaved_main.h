@@ -24,8 +24,8 @@ inline bool is_representative(const benchmark::BenchmarkReporter::Run& run) {
 /// ("illum/sphere16k_512/phong/min_time:2.000/real_time" -> "illum/sphere16k_512/phong").
 inline std::string registered_name(const benchmark::BenchmarkReporter::Run& run) {
     std::string name = run.benchmark_name();
-    for (const char* suffix : {"/min_time", "/iterations", "/repeats", "/manual_time",
-                               "/real_time", "_median"}) {
+    for (const char* suffix :
+         {"/min_time", "/iterations", "/repeats", "/manual_time", "/real_time", "_median"}) {
         name = name.substr(0, name.find(suffix));
     }
     return name;

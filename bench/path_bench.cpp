@@ -24,6 +24,13 @@
 //
 // Without blender on PATH the Cycles part is skipped (said so), and illum's speed is still
 // measured at the 256-spp error figure recorded in tests/data/cornell/README.md.
+#include "core/sampler.h"
+#include "image/metrics.h"
+#include "io/exr.h"
+#include "io/scene_toml.h"
+#include "trace/path.h"
+#include "trace/trace_scene.h"
+
 #include <embree3/rtcore.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -41,13 +48,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include "core/sampler.h"
-#include "image/metrics.h"
-#include "io/exr.h"
-#include "io/scene_toml.h"
-#include "trace/path.h"
-#include "trace/trace_scene.h"
 
 using namespace illum;
 namespace fs = std::filesystem;
@@ -168,8 +168,8 @@ std::vector<double> mse_curve(uint32_t seed, int max_spp, int threads,
 /// reaches target^2, and that mean's root in *reached; 0 if not within max_spp. One seed's
 /// curve alone would stop at a lucky dip: at a few hundred spp its error wanders by several
 /// per cent from one multiple of 4 to the next (the nets of Sobol's powers of two).
-int spp_to_reach(double target, int seeds, int max_spp, int threads,
-                 const image::Image& reference, double* reached) {
+int spp_to_reach(double target, int seeds, int max_spp, int threads, const image::Image& reference,
+                 double* reached) {
     std::vector<std::vector<double>> curves;
     for (int k = 1; k <= seeds; ++k)
         curves.push_back(mse_curve(static_cast<uint32_t>(k), max_spp, threads, reference));
@@ -279,32 +279,36 @@ int main(int argc, char** argv) {
                         rest += d2;
                     }
                 }
-                std::printf("  seed %d: %.0f %% of the squared error in the %zu pixels the light "
-                            "covers\n", k, 100.0 * bright / (bright + rest), n_bright);
+                std::printf(
+                    "  seed %d: %.0f %% of the squared error in the %zu pixels the light "
+                    "covers\n",
+                    k, 100.0 * bright / (bright + rest), n_bright);
             }
             if (k == 2) {
                 double d = image::rmse(first, img);
                 std::printf("  own noise (RMSE between seeds 1 and 2 / sqrt 2): %.5f\n",
                             d / std::sqrt(2.0));
             }
-            std::printf("  illum %d spp seed %d: render %.2f s, RMSE %.5f, %.2fM paths/s, "
-                        "%.2fM rays/s\n",
-                        quick, k, i.render, i.rmse, static_cast<double>(i.paths) / i.render * 1e-6,
-                        static_cast<double>(i.rays) / i.render * 1e-6);
+            std::printf(
+                "  illum %d spp seed %d: render %.2f s, RMSE %.5f, %.2fM paths/s, "
+                "%.2fM rays/s\n",
+                quick, k, i.render, i.rmse, static_cast<double>(i.paths) / i.render * 1e-6,
+                static_cast<double>(i.rays) / i.render * 1e-6);
             e.push_back(i.rmse * i.rmse);
             ps.push_back(static_cast<double>(i.paths) / i.render);
         }
         double mse = 0.0;
         for (double x : e) mse += x;
         mse /= static_cast<double>(e.size());
-        std::printf("illum %d spp: RMSE %.5f (root of the mean MSE over %d seeds), %.2fM paths/s "
-                    "(median); spp for RMSE %.4f at this rate: %.0f\n",
-                    quick, std::sqrt(mse), seeds, median(ps) * 1e-6, recorded_cycles_rmse,
-                    quick * mse / (recorded_cycles_rmse * recorded_cycles_rmse));
+        std::printf(
+            "illum %d spp: RMSE %.5f (root of the mean MSE over %d seeds), %.2fM paths/s "
+            "(median); spp for RMSE %.4f at this rate: %.0f\n",
+            quick, std::sqrt(mse), seeds, median(ps) * 1e-6, recorded_cycles_rmse,
+            quick * mse / (recorded_cycles_rmse * recorded_cycles_rmse));
         return 0;
     }
-    std::printf("Cornell box 256x256, reference %s, %d threads, %d repetitions\n",
-                ref_path.c_str(), threads, reps);
+    std::printf("Cornell box 256x256, reference %s, %d threads, %d repetitions\n", ref_path.c_str(),
+                threads, reps);
 
     bool blender = have_blender();
     std::vector<CyclesRun> cycles;
@@ -312,8 +316,9 @@ int main(int argc, char** argv) {
     if (blender) {
         // A first Cycles run measures the target error (and warms the file cache).
         CyclesRun c = run_cycles(256, 100, reference);
-        std::printf("  cycles 256 spp (seed 100, warm-up): render %.2f s, process %.2f s, RMSE %.5f\n",
-                    c.render, c.wall, c.rmse);
+        std::printf(
+            "  cycles 256 spp (seed 100, warm-up): render %.2f s, process %.2f s, RMSE %.5f\n",
+            c.render, c.wall, c.rmse);
         if (std::isfinite(c.rmse)) target = c.rmse;
     } else {
         std::printf("  blender not found: Cycles runs skipped; target RMSE %.4f (recorded)\n",
@@ -328,23 +333,26 @@ int main(int argc, char** argv) {
         std::printf("illum did not reach RMSE %.5f within %d spp\n", target, reach_max_spp);
         return 1;
     }
-    std::printf("  illum reaches RMSE %.5f (target %.5f; root of the mean MSE of seeds 1-%d) at "
-                "%d spp\n", reached, target, reach_seeds, n);
+    std::printf(
+        "  illum reaches RMSE %.5f (target %.5f; root of the mean MSE of seeds 1-%d) at "
+        "%d spp\n",
+        reached, target, reach_seeds, n);
 
     std::vector<IllumRun> illum;
     for (int r = 0; r < reps; ++r) {
         // Interleaved: Cycles, illum, Cycles, illum, ...
         if (blender) {
             CyclesRun c = run_cycles(256, r, reference);
-            std::printf("  cycles 256 spp (seed %d): render %.2f s, process %.2f s, RMSE %.5f\n",
-                        r, c.render, c.wall, c.rmse);
+            std::printf("  cycles 256 spp (seed %d): render %.2f s, process %.2f s, RMSE %.5f\n", r,
+                        c.render, c.wall, c.rmse);
             cycles.push_back(c);
         }
         IllumRun i = run_illum(n, 1, threads, reference);
-        std::printf("  illum %d spp: render %.2f s, process %.2f s, RMSE %.5f, %.2fM paths/s, "
-                    "%.2fM rays/s\n",
-                    n, i.render, i.wall, i.rmse, static_cast<double>(i.paths) / i.render * 1e-6,
-                    static_cast<double>(i.rays) / i.render * 1e-6);
+        std::printf(
+            "  illum %d spp: render %.2f s, process %.2f s, RMSE %.5f, %.2fM paths/s, "
+            "%.2fM rays/s\n",
+            n, i.render, i.wall, i.rmse, static_cast<double>(i.paths) / i.render * 1e-6,
+            static_cast<double>(i.rays) / i.render * 1e-6);
         illum.push_back(i);
     }
     std::vector<double> ir, iw, ips, irs;
@@ -355,12 +363,14 @@ int main(int argc, char** argv) {
         irs.push_back(static_cast<double>(i.rays) / i.render);
     }
     double raw = embree_raw_rays_per_second(threads);
-    std::printf("\nillum: %d spp to RMSE %.5f: render %.2f s, process %.2f s (medians); %.2fM "
-                "paths/s, %.2fM rays/s\n",
-                n, target, median(ir), median(iw), median(ips) * 1e-6, median(irs) * 1e-6);
-    std::printf("Embree rtcIntersect1, random rays in the box: %.2fM rays/s; illum's rays/s are "
-                "%.0f%% of it\n",
-                raw * 1e-6, 100.0 * median(irs) / raw);
+    std::printf(
+        "\nillum: %d spp to RMSE %.5f: render %.2f s, process %.2f s (medians); %.2fM "
+        "paths/s, %.2fM rays/s\n",
+        n, target, median(ir), median(iw), median(ips) * 1e-6, median(irs) * 1e-6);
+    std::printf(
+        "Embree rtcIntersect1, random rays in the box: %.2fM rays/s; illum's rays/s are "
+        "%.0f%% of it\n",
+        raw * 1e-6, 100.0 * median(irs) / raw);
     if (blender) {
         std::vector<double> cr, cw, ce;
         for (const CyclesRun& c : cycles) {
@@ -370,9 +380,10 @@ int main(int argc, char** argv) {
         }
         std::printf("cycles: 256 spp: render %.2f s, process %.2f s, RMSE %.5f (medians)\n",
                     median(cr), median(cw), median(ce));
-        std::printf("ratio illum / cycles, time to Cycles' 256-spp error: render %.2f, whole "
-                    "process %.2f (target <= 0.5)\n",
-                    median(ir) / median(cr), median(iw) / median(cw));
+        std::printf(
+            "ratio illum / cycles, time to Cycles' 256-spp error: render %.2f, whole "
+            "process %.2f (target <= 0.5)\n",
+            median(ir) / median(cr), median(iw) / median(cw));
         // Each illum run against the Cycles run just before it: steadier than the ratio of
         // medians when the machine's load drifts during the benchmark.
         std::vector<double> pr, pw;
@@ -380,8 +391,10 @@ int main(int argc, char** argv) {
             pr.push_back(illum[k].render / cycles[k].render);
             pw.push_back(illum[k].wall / cycles[k].wall);
         }
-        std::printf("median of the paired ratios (each illum run / the Cycles run before it): "
-                    "render %.2f, whole process %.2f\n", median(pr), median(pw));
+        std::printf(
+            "median of the paired ratios (each illum run / the Cycles run before it): "
+            "render %.2f, whole process %.2f\n",
+            median(pr), median(pw));
     }
     return 0;
 }

@@ -4,12 +4,12 @@
 // tests/data/cornell/cycles_cornell_256.exr (tests/data/cornell/README.md).
 //
 //   build/bench/path_reference A.exr B.exr OUT.exr
-#include <cmath>
-#include <cstdio>
-
 #include "image/image.h"
 #include "image/metrics.h"
 #include "io/exr.h"
+
+#include <cmath>
+#include <cstdio>
 
 int main(int argc, char** argv) {
     using namespace illum;
@@ -24,11 +24,13 @@ int main(int argc, char** argv) {
         return 1;
     }
     image::Image mean(a.width, a.height);
-    for (size_t i = 0; i < a.pixels.size(); ++i) mean.pixels[i] = 0.5f * (a.pixels[i] + b.pixels[i]);
+    for (size_t i = 0; i < a.pixels.size(); ++i)
+        mean.pixels[i] = 0.5f * (a.pixels[i] + b.pixels[i]);
     io::write_exr(mean, argv[3]);
     double d = image::rmse(a, b);
-    std::printf("RMSE(A, B) %.7f; per-render MSE %.4e (RMSE %.6f); MSE of the mean %.4e (RMSE "
-                "%.6f)\n",
-                d, d * d / 2.0, d / std::sqrt(2.0), d * d / 4.0, d / 2.0);
+    std::printf(
+        "RMSE(A, B) %.7f; per-render MSE %.4e (RMSE %.6f); MSE of the mean %.4e (RMSE "
+        "%.6f)\n",
+        d, d * d / 2.0, d / std::sqrt(2.0), d * d / 4.0, d / 2.0);
     return 0;
 }

@@ -17,9 +17,15 @@
 // at 1920x1080 with model = opengl and flat_rule = provoking (what llvmpipe's fixed-function
 // path draws), by both renderers. Without the package the bunny benchmarks are skipped with an
 // error message; the others still run.
-#include <benchmark/benchmark.h>
-
+#include "core/error.h"
+#include "image/image.h"
 #include "interleaved_main.h"
+#include "io/scene_toml.h"
+#include "raster/rasterizer.h"
+#include "scene/primitives.h"
+#include "support/gl_reference.h"
+
+#include <benchmark/benchmark.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -27,13 +33,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include "core/error.h"
-#include "image/image.h"
-#include "io/scene_toml.h"
-#include "raster/rasterizer.h"
-#include "scene/primitives.h"
-#include "support/gl_reference.h"
 
 using namespace illum;
 
@@ -96,8 +95,8 @@ void run_illum(benchmark::State& state, const scene::Scene& s) {
         benchmark::DoNotOptimize(img.pixels.data());
         benchmark::ClobberMemory();
     }
-    state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                               benchmark::Counter::kIsRate);
+    state.counters["fps"] =
+        benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
     state.counters["threads"] = options.threads;
 }
 
@@ -111,8 +110,8 @@ void run_llvmpipe(benchmark::State& state, const scene::Scene& s) {
     }
     gl.draw();  // warm-up: shaders compiled, buffers resident
     for (auto _ : state) gl.draw();
-    state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                               benchmark::Counter::kIsRate);
+    state.counters["fps"] =
+        benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
     state.SetLabel(gl.renderer());
 }
 
@@ -138,8 +137,10 @@ const LoadedBunny& bunny_scene() {
         try {
             b.scene = io::load_scene(bunny_scene_file);
         } catch (const InputError& e) {
-            b.error = std::string("cannot load ") + bunny_scene_file + " (is Debian's glmark2-data "
-                      "installed? scripts/install-deps.sh): " + e.what();
+            b.error = std::string("cannot load ") + bunny_scene_file +
+                      " (is Debian's glmark2-data "
+                      "installed? scripts/install-deps.sh): " +
+                      e.what();
         } catch (const std::exception& e) {
             b.error = std::string("cannot load ") + bunny_scene_file + ": " + e.what();
         }
@@ -188,8 +189,10 @@ public:
     }
     void Finalize() override {
         ConsoleReporter::Finalize();
-        std::printf("\nillum / llvmpipe frame-rate ratio (same run, %d threads each; > 1: illum "
-                    "faster)\n", bench_threads());
+        std::printf(
+            "\nillum / llvmpipe frame-rate ratio (same run, %d threads each; > 1: illum "
+            "faster)\n",
+            bench_threads());
         for (const auto& [name, seconds] : m_seconds) {
             if (name.rfind("illum/", 0) != 0) continue;
             std::string peer = "llvmpipe/" + name.substr(6);

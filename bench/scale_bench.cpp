@@ -25,19 +25,17 @@
 //   started by a small helper process forked first thing in main: Linux counts the parent's
 //   resident memory at the fork into a child's ru_maxrss, so children of the benchmark itself
 //   (which holds the loaded mesh) would be charged for it.
-#include <benchmark/benchmark.h>
-
+#include "core/error.h"
+#include "image/image.h"
 #include "interleaved_main.h"
+#include "io/mesh_import.h"
+#include "raster/rasterizer.h"
 
-#include <fmt/format.h>
-#include <spawn.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
+#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
-#include <assimp/Importer.hpp>
+#include <benchmark/benchmark.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <array>
@@ -49,13 +47,12 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <spawn.h>
 #include <string>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <vector>
-
-#include "core/error.h"
-#include "image/image.h"
-#include "io/mesh_import.h"
-#include "raster/rasterizer.h"
 
 extern char** environ;
 
@@ -89,7 +86,9 @@ std::string grid_header() {
         grid_side, grid_vertices, grid_triangles);
 }
 
-uint64_t grid_file_size() { return grid_header().size() + grid_vertices * 12 + grid_triangles * 13; }
+uint64_t grid_file_size() {
+    return grid_header().size() + grid_vertices * 12 + grid_triangles * 13;
+}
 
 /// The surface: a few smooth waves, about +-0.15, so that the shading has something to show.
 float height(float x, float y) {
@@ -122,7 +121,8 @@ void ensure_grid_file() {
     for (int j = 0; j < grid_side; ++j) {
         row.clear();
         for (int i = 0; i < grid_side; ++i) {
-            float x = -1.0f + step * static_cast<float>(i), y = -1.0f + step * static_cast<float>(j);
+            float x = -1.0f + step * static_cast<float>(i),
+                  y = -1.0f + step * static_cast<float>(j);
             put_le(row, x);
             put_le(row, y);
             put_le(row, height(x, y));
@@ -134,7 +134,8 @@ void ensure_grid_file() {
         for (int i = 0; i + 1 < grid_side; ++i) {
             // Counter-clockwise seen from +z (x right, y up).
             uint32_t a = static_cast<uint32_t>(j * grid_side + i), c = a + grid_side;
-            for (std::array<uint32_t, 3> t : {std::array{a, a + 1, c + 1}, std::array{a, c + 1, c}}) {
+            for (std::array<uint32_t, 3> t :
+                 {std::array{a, a + 1, c + 1}, std::array{a, c + 1, c}}) {
                 put_le(row, uint8_t{3});
                 for (uint32_t v : t) put_le(row, v);
             }
@@ -218,7 +219,8 @@ void bm_load(benchmark::State& state) {
             illum_s = seconds_since(t0);
             illum_tris = m.mesh.triangle_count();
             if (m.format.rfind("PLY", 0) != 0) {
-                state.SkipWithError(("io::import_mesh did not use the PLY reader: " + m.format).c_str());
+                state.SkipWithError(
+                    ("io::import_mesh did not use the PLY reader: " + m.format).c_str());
             }
         };
         auto load_assimp = [&] {
@@ -227,8 +229,9 @@ void bm_load(benchmark::State& state) {
             const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate);
             assimp_s = seconds_since(t0);  // with the import's own teardown excluded
             if (!scene) {
-                state.SkipWithError(("assimp cannot read the file: " +
-                                     std::string(importer.GetErrorString())).c_str());
+                state.SkipWithError(
+                    ("assimp cannot read the file: " + std::string(importer.GetErrorString()))
+                        .c_str());
                 return;
             }
             assimp_tris = assimp_triangles(*scene);
@@ -247,8 +250,8 @@ void bm_load(benchmark::State& state) {
     state.counters["ratio"] = assimp_s > 0 ? illum_s / assimp_s : 0.0;
     state.counters["triangles"] = static_cast<double>(illum_tris);
     if (illum_tris != assimp_tris) {
-        state.SkipWithError(fmt::format("illum reads {} triangles, assimp {}", illum_tris,
-                                        assimp_tris).c_str());
+        state.SkipWithError(
+            fmt::format("illum reads {} triangles, assimp {}", illum_tris, assimp_tris).c_str());
     }
 }
 
@@ -269,8 +272,8 @@ void bm_render(benchmark::State& state, scene::ShadingMode shading) {
         benchmark::DoNotOptimize(img.pixels.data());
         benchmark::ClobberMemory();
     }
-    state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                               benchmark::Counter::kIsRate);
+    state.counters["fps"] =
+        benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
     state.counters["triangles"] = static_cast<double>(s.objects[0].mesh.triangle_count());
 }
 
@@ -352,7 +355,8 @@ public:
         Result r;
         if (m_pid < 0) return r;
         std::string line = mode + "\n";
-        if (write(m_request, line.data(), line.size()) != static_cast<ssize_t>(line.size())) return r;
+        if (write(m_request, line.data(), line.size()) != static_cast<ssize_t>(line.size()))
+            return r;
         char buffer[256];
         if (!std::fgets(buffer, sizeof buffer, m_response)) return r;
         int ok = 0;
@@ -410,8 +414,8 @@ private:
             close(out[0]);
             int status = 0;
             rusage usage{};
-            bool ok = spawned == 0 && wait4(pid, &status, 0, &usage) == pid &&
-                      WIFEXITED(status) && WEXITSTATUS(status) == 0;
+            bool ok = spawned == 0 && wait4(pid, &status, 0, &usage) == pid && WIFEXITED(status) &&
+                      WEXITSTATUS(status) == 0;
             double seconds = seconds_since(t0);
             output.erase(output.find_last_not_of("\n") + 1);
             std::string answer = fmt::format("{} {} {} {}\n", ok ? 1 : 0,
@@ -466,8 +470,8 @@ int main(int argc, char** argv) {
             ->MinTime(2.0);
     }
     for (std::string mode : {"illum", "assimp"}) {
-        std::string name = mode == "illum" ? "peak_rss/illum_load_render_1080p"
-                                           : "peak_rss/assimp_import";
+        std::string name =
+            mode == "illum" ? "peak_rss/illum_load_render_1080p" : "peak_rss/assimp_import";
         benchmark::RegisterBenchmark(name.c_str(), bm_peak, mode)
             ->Unit(benchmark::kMillisecond)
             ->UseManualTime()

@@ -19,9 +19,12 @@
 //
 //   build-trace/bench/whitted_bench
 //   ILLUM_BENCH_THREADS=1 build-trace/bench/whitted_bench   (default 2 threads, as POV-Ray's)
-#include <benchmark/benchmark.h>
-
 #include "interleaved_main.h"
+#include "io/scene_toml.h"
+#include "trace/trace_scene.h"
+#include "trace/whitted.h"
+
+#include <benchmark/benchmark.h>
 #include <embree3/rtcore.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -34,10 +37,6 @@
 #include <filesystem>
 #include <map>
 #include <string>
-
-#include "io/scene_toml.h"
-#include "trace/trace_scene.h"
-#include "trace/whitted.h"
 
 namespace {
 
@@ -82,8 +81,8 @@ void run_process(benchmark::State& state, const std::string& command) {
 
 void bm_process_illum(benchmark::State& state) {
     std::string cmd = std::string(ILLUM_CLI) + " render " + scene_file +
-                      " --renderer whitted --threads " + std::to_string(bench_threads()) +
-                      " -o " + (out_dir() / "illum.png").string() + " 2>/dev/null";
+                      " --renderer whitted --threads " + std::to_string(bench_threads()) + " -o " +
+                      (out_dir() / "illum.png").string() + " 2>/dev/null";
     run_process(state, cmd);
 }
 
@@ -158,27 +157,27 @@ void bm_rays_embree_mix(benchmark::State& state) {
             const size_t total = n_rays + n_shadow;
             tbb::parallel_for(tbb::blocked_range<size_t>(0, total, 4096),
                               [&](const tbb::blocked_range<size_t>& r) {
-                uint64_t n = 0;
-                RTCIntersectContext ctx;
-                rtcInitIntersectContext(&ctx);
-                for (size_t i = r.begin(); i < r.end(); ++i) {
-                    if (i < n_rays) {
-                        RTCRayHit rh;
-                        to_rtc(log.rays[i], rh.ray);
-                        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-                        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-                        rtcIntersect1(rtc, &ctx, &rh);
-                        n += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
-                    } else {
-                        RTCRay ray;
-                        to_rtc(log.shadow_rays[i - n_rays], ray);
-                        ray.mask = opaque;
-                        rtcOccluded1(rtc, &ctx, &ray);
-                        n += ray.tfar < 0.0f;
-                    }
-                }
-                hits += n;
-            });
+                                  uint64_t n = 0;
+                                  RTCIntersectContext ctx;
+                                  rtcInitIntersectContext(&ctx);
+                                  for (size_t i = r.begin(); i < r.end(); ++i) {
+                                      if (i < n_rays) {
+                                          RTCRayHit rh;
+                                          to_rtc(log.rays[i], rh.ray);
+                                          rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                                          rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+                                          rtcIntersect1(rtc, &ctx, &rh);
+                                          n += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+                                      } else {
+                                          RTCRay ray;
+                                          to_rtc(log.shadow_rays[i - n_rays], ray);
+                                          ray.mask = opaque;
+                                          rtcOccluded1(rtc, &ctx, &ray);
+                                          n += ray.tfar < 0.0f;
+                                      }
+                                  }
+                                  hits += n;
+                              });
         });
     };
     pass();  // warm-up
@@ -201,28 +200,29 @@ void bm_rays_embree_camera(benchmark::State& state) {
     std::atomic<uint64_t> hits{0};
     auto pass = [&] {
         arena.execute([&] {
-            tbb::parallel_for(tbb::blocked_range<int>(0, h, 16), [&](const tbb::blocked_range<int>& r) {
-                uint64_t n = 0;
-                RTCIntersectContext ctx;
-                rtcInitIntersectContext(&ctx);
-                for (int y = r.begin(); y < r.end(); ++y) {
-                    for (int x = 0; x < w; ++x) {
-                        Ray ray = camera.ray({float(x) + 0.5f, float(y) + 0.5f});
-                        RTCRayHit rh;
-                        rh.ray.org_x = ray.origin.x, rh.ray.org_y = ray.origin.y,
-                        rh.ray.org_z = ray.origin.z;
-                        rh.ray.dir_x = ray.direction.x, rh.ray.dir_y = ray.direction.y,
-                        rh.ray.dir_z = ray.direction.z;
-                        rh.ray.tnear = ray.tmin, rh.ray.tfar = ray.tmax;
-                        rh.ray.time = 0, rh.ray.mask = ~0u, rh.ray.id = 0, rh.ray.flags = 0;
-                        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-                        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-                        rtcIntersect1(rtc, &ctx, &rh);
-                        n += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+            tbb::parallel_for(
+                tbb::blocked_range<int>(0, h, 16), [&](const tbb::blocked_range<int>& r) {
+                    uint64_t n = 0;
+                    RTCIntersectContext ctx;
+                    rtcInitIntersectContext(&ctx);
+                    for (int y = r.begin(); y < r.end(); ++y) {
+                        for (int x = 0; x < w; ++x) {
+                            Ray ray = camera.ray({float(x) + 0.5f, float(y) + 0.5f});
+                            RTCRayHit rh;
+                            rh.ray.org_x = ray.origin.x, rh.ray.org_y = ray.origin.y,
+                            rh.ray.org_z = ray.origin.z;
+                            rh.ray.dir_x = ray.direction.x, rh.ray.dir_y = ray.direction.y,
+                            rh.ray.dir_z = ray.direction.z;
+                            rh.ray.tnear = ray.tmin, rh.ray.tfar = ray.tmax;
+                            rh.ray.time = 0, rh.ray.mask = ~0u, rh.ray.id = 0, rh.ray.flags = 0;
+                            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                            rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+                            rtcIntersect1(rtc, &ctx, &rh);
+                            n += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+                        }
                     }
-                }
-                hits += n;
-            });
+                    hits += n;
+                });
         });
     };
     pass();  // warm-up
@@ -256,8 +256,9 @@ public:
                     bench_threads());
         auto illum = m_seconds.find("process/illum"), pov = m_seconds.find("process/povray");
         if (illum != m_seconds.end() && pov != m_seconds.end()) {
-            std::printf("  whole process: illum %.3f s, POV-Ray %.3f s, ratio %.3f (target <= 0.33)\n",
-                        illum->second, pov->second, illum->second / pov->second);
+            std::printf(
+                "  whole process: illum %.3f s, POV-Ray %.3f s, ratio %.3f (target <= 0.33)\n",
+                illum->second, pov->second, illum->second / pov->second);
         } else {
             std::printf("  whole process: POV-Ray not measured (not installed?)\n");
         }
@@ -271,14 +272,16 @@ public:
         auto ri = m_rate.find("rays/illum"), rm = m_rate.find("rays/embree_mix"),
              rc = m_rate.find("rays/embree_camera");
         if (ri != m_rate.end() && rc != m_rate.end()) {
-            std::printf("  rays: illum %.2f M/s (all Whitted rays, shaded) against Embree raw "
-                        "rtcIntersect1 on the camera rays %.2f M/s: %.0f %% (target >= 70 %%)\n",
-                        ri->second / 1e6, rc->second / 1e6, 100.0 * ri->second / rc->second);
+            std::printf(
+                "  rays: illum %.2f M/s (all Whitted rays, shaded) against Embree raw "
+                "rtcIntersect1 on the camera rays %.2f M/s: %.0f %% (target >= 70 %%)\n",
+                ri->second / 1e6, rc->second / 1e6, 100.0 * ri->second / rc->second);
         }
         if (ri != m_rate.end() && rm != m_rate.end()) {
-            std::printf("  rays: illum %.2f M/s against Embree raw rtcIntersect1/rtcOccluded1 on "
-                        "the same ray mix %.2f M/s: %.0f %%\n",
-                        ri->second / 1e6, rm->second / 1e6, 100.0 * ri->second / rm->second);
+            std::printf(
+                "  rays: illum %.2f M/s against Embree raw rtcIntersect1/rtcOccluded1 on "
+                "the same ray mix %.2f M/s: %.0f %%\n",
+                ri->second / 1e6, rm->second / 1e6, 100.0 * ri->second / rm->second);
         }
     }
 

@@ -14,6 +14,12 @@
 //      and refracted edges, where both renderers point-sample one ray per pixel and float
 //      rounding decides which side a sample falls on.
 // Everything else is compared.
+#include "image/image.h"
+#include "image/metrics.h"
+#include "io/image_io.h"
+#include "io/scene_toml.h"
+#include "trace/trace_scene.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -21,12 +27,6 @@
 #include <cstdio>
 #include <string>
 #include <vector>
-
-#include "image/image.h"
-#include "image/metrics.h"
-#include "io/image_io.h"
-#include "io/scene_toml.h"
-#include "trace/trace_scene.h"
 
 using illum::Color;
 using illum::image::Image;
@@ -91,8 +91,8 @@ int main(int argc, char** argv) {
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
             size_t i = static_cast<size_t>(y) * w + x;
-            illum::Ray r = illum::trace::primary_ray(scene.camera, w, h,
-                                                     {float(x) + 0.5f, float(y) + 0.5f});
+            illum::Ray r =
+                illum::trace::primary_ray(scene.camera, w, h, {float(x) + 0.5f, float(y) + 0.5f});
             if (r.direction.y < 0.0f) {
                 float t = -r.origin.y / r.direction.y;
                 illum::Vec3 p = r.at(t);

@@ -1,11 +1,11 @@
 // The OBJ reader and its MTL libraries (io::read_obj). The input is an OBJ file, optionally
 // followed by the line "#--mtl--" and an MTL file, written as fuzz.obj and fuzz.mtl in a
 // private folder (`mtllib fuzz.mtl` in the OBJ part reads it).
-#include <string_view>
-
 #include "core/error.h"
 #include "fuzz_util.h"
 #include "io/obj.h"
+
+#include <string_view>
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     using namespace illum;

@@ -4,17 +4,16 @@
 // An image whose header claims more than 2^16 texels but no more than illum's limit (2^28) is
 // valid work, not a new path: decoding it takes 0.05-1 s under ASan, so it is only read to its
 // header. Claims beyond the limit are decoded, to fuzz the refusal.
-#include <stb_image.h>
-
-#include <algorithm>
-#include <cstring>
-#include <optional>
-#include <string_view>
-
 #include "core/error.h"
 #include "fuzz_util.h"
 #include "io/image_io.h"
 #include "io/texture_io.h"
+
+#include <algorithm>
+#include <cstring>
+#include <optional>
+#include <stb_image.h>
+#include <string_view>
 
 namespace {
 

@@ -1,8 +1,6 @@
 // Shared by the fuzzers: a private folder for the files that the path-based readers need.
 #pragma once
 
-#include <unistd.h>
-
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -10,6 +8,7 @@
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <unistd.h>
 
 namespace illum::fuzz {
 

@@ -2,25 +2,24 @@
 // through the scene file's own checks, render with any renderer into a NumPy array, explain a
 // pixel into a dict, compose comparison sheets. Errors are Python exceptions with the same
 // messages as the command line's. docs/python.md has the worked example.
-#include <pybind11/numpy.h>
-#include <pybind11/pybind11.h>
-#include <pybind11/stl.h>
-#include <pybind11/stl/filesystem.h>
-
-#include <fmt/format.h>
-
-#include <cmath>
-#include <filesystem>
-#include <optional>
-#include <string>
-#include <vector>
-
 #include "core/text.h"
 #include "illum/illum.h"
 #include "image/sheet.h"
 #include "io/font.h"
 #include "report/explain_report.h"
 #include "report/whitted_report.h"
+
+#include <fmt/format.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <cmath>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
 
 namespace py = pybind11;
 namespace fs = std::filesystem;
@@ -55,9 +54,10 @@ std::string toml_value(const py::handle& value) {
         }
         return out + "]";
     }
-    throw py::type_error("illum: a key's value must be a number, a boolean, a string or a list "
-                         "of numbers, not " +
-                         py::str(py::type::of(value).attr("__name__")).cast<std::string>());
+    throw py::type_error(
+        "illum: a key's value must be a number, a boolean, a string or a list "
+        "of numbers, not " +
+        py::str(py::type::of(value).attr("__name__")).cast<std::string>());
 }
 
 py::array_t<float> to_numpy(const image::Image& img) {
@@ -81,7 +81,8 @@ image::Image from_numpy(const py::array_t<float, py::array::c_style | py::array:
     image::Image img(static_cast<int>(a.shape(1)), static_cast<int>(a.shape(0)));
     auto v = a.unchecked<3>();
     for (int y = 0; y < img.height; ++y) {
-        for (int x = 0; x < img.width; ++x) img.at(x, y) = Color(v(y, x, 0), v(y, x, 1), v(y, x, 2));
+        for (int x = 0; x < img.width; ++x)
+            img.at(x, y) = Color(v(y, x, 0), v(y, x, 1), v(y, x, 2));
     }
     return img;
 }
@@ -89,8 +90,8 @@ image::Image from_numpy(const py::array_t<float, py::array::c_style | py::array:
 template <NamedEnum E>
 E enum_argument(const std::string& value, const char* what) {
     if (auto e = parse_enum<E>(ascii_lower(value))) return *e;
-    throw py::value_error(fmt::format("illum: {} \"{}\" is not one of: {}", what, value,
-                                      enum_choices<E>()));
+    throw py::value_error(
+        fmt::format("illum: {} \"{}\" is not one of: {}", what, value, enum_choices<E>()));
 }
 
 /// A scene and where it came from, so that set() can read it again with its overrides.
@@ -122,9 +123,10 @@ public:
     /// messages. The scene is read again with every key set so far.
     void set(const std::string& key, const py::handle& value) {
         if (!m_text) {
-            throw py::value_error("illum: set() needs a scene read from a scene file or TOML "
-                                  "text; this one was imported from a model file (edit it in "
-                                  "a scene file that names the model instead)");
+            throw py::value_error(
+                "illum: set() needs a scene read from a scene file or TOML "
+                "text; this one was imported from a model file (edit it in "
+                "a scene file that names the model instead)");
         }
         m_overrides.push_back({key, toml_value(value), "set(\"" + key + "\")"});
         try {
@@ -164,9 +166,10 @@ public:
         } else if (r == render::Renderer::Whitted) {
             json = report::whitted_explain_json(trace::explain_whitted(m_scene, x, y), m_scene);
         } else {
-            throw py::value_error("illum: explain follows one pixel through the raster or "
-                                  "whitted renderer; a path-traced pixel is a mean of random "
-                                  "paths");
+            throw py::value_error(
+                "illum: explain follows one pixel through the raster or "
+                "whitted renderer; a path-traced pixel is a mean of random "
+                "paths");
         }
         return py::module_::import("json").attr("loads")(json);
     }
@@ -175,8 +178,9 @@ public:
     py::array_t<float> compare(const std::string& key, const py::sequence& values,
                                const std::string& renderer, std::optional<int> spp) {
         image::SheetSpec spec;
-        spec.title = (m_name.empty() ? std::string("scene") : fs::path(m_name).filename().string()) +
-                     "   " + key;
+        spec.title =
+            (m_name.empty() ? std::string("scene") : fs::path(m_name).filename().string()) + "   " +
+            key;
         std::vector<render::Renderer> renderers;
         for (const py::handle& value : values) {
             PyScene variant = *this;
@@ -214,8 +218,8 @@ private:
     void check_pixel(int x, int y) const {
         if (x < 0 || y < 0 || x >= m_scene.image.width || y >= m_scene.image.height) {
             throw py::index_error(fmt::format(
-                "illum: pixel {},{} is outside the {}x{} image (x in [0, {}], y in [0, {}])", x,
-                y, m_scene.image.width, m_scene.image.height, m_scene.image.width - 1,
+                "illum: pixel {},{} is outside the {}x{} image (x in [0, {}], y in [0, {}])", x, y,
+                m_scene.image.width, m_scene.image.height, m_scene.image.width - 1,
                 m_scene.image.height - 1));
         }
     }
@@ -274,22 +278,24 @@ PYBIND11_MODULE(illum, m) {
         .def("to_toml", &PyScene::to_toml, "The scene as a scene file")
         .def_property_readonly("width", [](const PyScene& s) { return s.scene().image.width; })
         .def_property_readonly("height", [](const PyScene& s) { return s.scene().image.height; })
-        .def_property_readonly("encoding", [](const PyScene& s) {
-            return scene::to_string(s.scene().image.encoding);
-        })
-        .def_property_readonly("materials", [](const PyScene& s) {
-            std::vector<std::string> names;
-            for (const scene::Material& mat : s.scene().materials) names.push_back(mat.name);
-            return names;
-        })
-        .def_property_readonly("light_count", [](const PyScene& s) {
-            return s.scene().lights.size();
-        })
-        .def_property_readonly("triangle_count", [](const PyScene& s) {
-            size_t n = 0;
-            for (const scene::Object& o : s.scene().objects) n += o.mesh.triangle_count();
-            return n;
-        })
+        .def_property_readonly(
+            "encoding", [](const PyScene& s) { return scene::to_string(s.scene().image.encoding); })
+        .def_property_readonly("materials",
+                               [](const PyScene& s) {
+                                   std::vector<std::string> names;
+                                   for (const scene::Material& mat : s.scene().materials)
+                                       names.push_back(mat.name);
+                                   return names;
+                               })
+        .def_property_readonly("light_count",
+                               [](const PyScene& s) { return s.scene().lights.size(); })
+        .def_property_readonly("triangle_count",
+                               [](const PyScene& s) {
+                                   size_t n = 0;
+                                   for (const scene::Object& o : s.scene().objects)
+                                       n += o.mesh.triangle_count();
+                                   return n;
+                               })
         .def_property_readonly("warnings", &PyScene::warnings)
         .def("__repr__", [](const PyScene& s) {
             return fmt::format("<illum.Scene {}x{}, {} objects, {} lights>", s.scene().image.width,
@@ -306,7 +312,8 @@ PYBIND11_MODULE(illum, m) {
         "write_image",
         [](const py::array_t<float, py::array::c_style | py::array::forcecast>& a,
            const fs::path& path, const std::string& encoding) {
-            io::write_image(from_numpy(a), path, enum_argument<scene::Encoding>(encoding, "encoding"));
+            io::write_image(from_numpy(a), path,
+                            enum_argument<scene::Encoding>(encoding, "encoding"));
         },
         py::arg("image"), py::arg("path"), py::arg("encoding") = "srgb",
         "Write a (height, width, 3) array of linear values: .png (8-bit, encoded), .pfm, .exr");

@@ -45,9 +45,8 @@ void check_version(const char* how) {
     glGetIntegerv(GL_MAJOR_VERSION, &major);
     glGetIntegerv(GL_MINOR_VERSION, &minor);
     if (major * 10 + minor < 33) {
-        throw NoContextError(std::string(how) + ": the context is OpenGL " +
-                             std::to_string(major) + "." + std::to_string(minor) +
-                             "; illum-view needs 3.3 core");
+        throw NoContextError(std::string(how) + ": the context is OpenGL " + std::to_string(major) +
+                             "." + std::to_string(minor) + "; illum-view needs 3.3 core");
     }
 }
 
@@ -80,11 +79,12 @@ std::unique_ptr<GlContext> GlContext::window(const ContextOptions& o) {
 
 std::unique_ptr<GlContext> GlContext::surfaceless() {
     if (!epoxy_has_egl_extension(EGL_NO_DISPLAY, "EGL_MESA_platform_surfaceless")) {
-        throw NoContextError("EGL has no EGL_MESA_platform_surfaceless (is Mesa's libegl-mesa0 "
-                             "installed?)");
+        throw NoContextError(
+            "EGL has no EGL_MESA_platform_surfaceless (is Mesa's libegl-mesa0 "
+            "installed?)");
     }
-    EGLDisplay dpy = eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY,
-                                              nullptr);
+    EGLDisplay dpy =
+        eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
     EGLint major = 0, minor = 0;
     if (dpy == EGL_NO_DISPLAY || !eglInitialize(dpy, &major, &minor)) {
         throw NoContextError("cannot initialise the EGL surfaceless display: " +
@@ -104,8 +104,10 @@ std::unique_ptr<GlContext> GlContext::surfaceless() {
             throw fail("no EGL config for desktop OpenGL");
         }
     }
-    const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3,
-                                      EGL_CONTEXT_MINOR_VERSION, 3,
+    const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION,
+                                      3,
+                                      EGL_CONTEXT_MINOR_VERSION,
+                                      3,
                                       EGL_CONTEXT_OPENGL_PROFILE_MASK,
                                       EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
                                       EGL_NONE};

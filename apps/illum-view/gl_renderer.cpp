@@ -1,8 +1,10 @@
 #include "gl_renderer.h"
 
+#include "scene/normals.h"
+#include "shading/illumination.h"
+
 #include <epoxy/gl.h>
 #include <fmt/format.h>
-
 #include <glm/gtc/type_ptr.hpp>
 
 #include <algorithm>
@@ -13,9 +15,6 @@
 #include <string>
 #include <utility>
 #include <vector>
-
-#include "scene/normals.h"
-#include "shading/illumination.h"
 
 namespace illum::view {
 
@@ -97,12 +96,13 @@ struct ProgramKey {
         std::string kinds;
         for (int k : light_kinds) kinds += (kinds.empty() ? "" : ", ") + std::to_string(k);
         if (kinds.empty()) kinds = "0";
-        return shared_constants() + "#define SHADING " + std::to_string(shading) + "\n#define MODEL " +
-               std::to_string(model) + "\n#define LIGHT_COUNT " +
+        return shared_constants() + "#define SHADING " + std::to_string(shading) +
+               "\n#define MODEL " + std::to_string(model) + "\n#define LIGHT_COUNT " +
                std::to_string(light_kinds.size()) + "\nconst int LIGHT_KINDS[" +
                std::to_string(std::max<size_t>(light_kinds.size(), 1)) + "] = int[](" + kinds +
-               ");\nconst bool TEXTURED = " + flag(textured) + ";\nconst bool TWO_SIDED = " +
-               flag(two_sided) + ";\nconst bool LOCAL_VIEWER = " + flag(local_viewer) + ";\n";
+               ");\nconst bool TEXTURED = " + flag(textured) +
+               ";\nconst bool TWO_SIDED = " + flag(two_sided) +
+               ";\nconst bool LOCAL_VIEWER = " + flag(local_viewer) + ";\n";
     }
 };
 
@@ -132,9 +132,9 @@ SceneProgram make_scene_program(const ShaderSources& src, const ProgramKey& key)
                                   header + lighting + "#line 1\n" + source_of(src, "scene.vert"),
                                   label + "scene.vert (after lighting.glsl)"));
         if (shading == 0) {
-            shaders.push_back(compile(GL_GEOMETRY_SHADER,
-                                      header + lighting + "#line 1\n" + source_of(src, "scene.geom"),
-                                      label + "scene.geom (after lighting.glsl)"));
+            shaders.push_back(compile(
+                GL_GEOMETRY_SHADER, header + lighting + "#line 1\n" + source_of(src, "scene.geom"),
+                label + "scene.geom (after lighting.glsl)"));
         }
         shaders.push_back(compile(GL_FRAGMENT_SHADER,
                                   header + lighting + "#line 1\n" + source_of(src, "scene.frag"),
@@ -164,10 +164,10 @@ SceneProgram make_scene_program(const ShaderSources& src, const ProgramKey& key)
     p.texture_offset = loc("u_texture_offset");
     for (int i = 0; i < GlRenderer::max_lights; ++i) {
         std::string b = "u_lights[" + std::to_string(i) + "].";
-        p.lights[static_cast<size_t>(i)] = {
-            loc(b + "position"),    loc(b + "ambient"),        loc(b + "diffuse"),
-            loc(b + "specular"),    loc(b + "attenuation"),    loc(b + "spot_direction"),
-            loc(b + "spot_exponent"), loc(b + "cos_cutoff")};
+        p.lights[static_cast<size_t>(i)] = {loc(b + "position"),      loc(b + "ambient"),
+                                            loc(b + "diffuse"),       loc(b + "specular"),
+                                            loc(b + "attenuation"),   loc(b + "spot_direction"),
+                                            loc(b + "spot_exponent"), loc(b + "cos_cutoff")};
     }
     return p;
 }
@@ -208,16 +208,14 @@ Programs make_programs(const ShaderSources& src) {
             p.scene_program(key);
         }
         const std::string header = "#version 330 core\n#line 1\n";
-        p.solid = link({compile(GL_VERTEX_SHADER, header + source_of(src, "solid.vert"),
-                                "solid.vert"),
-                        compile(GL_FRAGMENT_SHADER, header + source_of(src, "solid.frag"),
-                                "solid.frag")},
-                       "the line program");
-        p.present = link({compile(GL_VERTEX_SHADER, header + source_of(src, "present.vert"),
-                                  "present.vert"),
-                          compile(GL_FRAGMENT_SHADER, header + source_of(src, "present.frag"),
-                                  "present.frag")},
-                         "the present program");
+        p.solid =
+            link({compile(GL_VERTEX_SHADER, header + source_of(src, "solid.vert"), "solid.vert"),
+                  compile(GL_FRAGMENT_SHADER, header + source_of(src, "solid.frag"), "solid.frag")},
+                 "the line program");
+        p.present = link(
+            {compile(GL_VERTEX_SHADER, header + source_of(src, "present.vert"), "present.vert"),
+             compile(GL_FRAGMENT_SHADER, header + source_of(src, "present.frag"), "present.frag")},
+            "the present program");
     } catch (...) {
         p.destroy();
         throw;
@@ -269,10 +267,8 @@ GLint gl_mag_filter(scene::TextureFilter f) {
     switch (f) {
         case scene::TextureFilter::Nearest:
         case scene::TextureFilter::NearestMipmapNearest:
-        case scene::TextureFilter::NearestMipmapLinear:
-            return GL_NEAREST;
-        default:
-            return GL_LINEAR;
+        case scene::TextureFilter::NearestMipmapLinear: return GL_NEAREST;
+        default: return GL_LINEAR;
     }
 }
 
@@ -313,7 +309,8 @@ struct GlRenderer::Impl {
             if (m.normals_vbo != 0) glDeleteBuffers(1, &m.normals_vbo);
         }
         meshes.clear();
-        if (!textures.empty()) glDeleteTextures(static_cast<GLsizei>(textures.size()), textures.data());
+        if (!textures.empty())
+            glDeleteTextures(static_cast<GLsizei>(textures.size()), textures.data());
         textures.clear();
     }
 
@@ -325,9 +322,10 @@ struct GlRenderer::Impl {
         glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_renderbuffer);
         const int most = std::min(max_texture, max_renderbuffer);
         if (w > most || h > most) {
-            throw std::runtime_error(fmt::format("{} x {} is larger than this OpenGL's framebuffers "
-                                                 "({} x {} at most)",
-                                                 w, h, most, most));
+            throw std::runtime_error(
+                fmt::format("{} x {} is larger than this OpenGL's framebuffers "
+                            "({} x {} at most)",
+                            w, h, most, most));
         }
         if (fbo == 0) {
             glGenFramebuffers(1, &fbo);
@@ -437,7 +435,8 @@ void GlRenderer::upload(const scene::Scene& scene) {
     for (const scene::Object& o : scene.objects) {
         GpuMesh g;
         // The check sorts 3 edges per triangle: skipped for the largest meshes.
-        g.closed = o.mesh.triangle_count() <= max_culled_triangles && scene::is_closed_surface(o.mesh);
+        g.closed =
+            o.mesh.triangle_count() <= max_culled_triangles && scene::is_closed_surface(o.mesh);
         if (!o.mesh.positions.empty()) {
             g.lo = g.hi = o.mesh.positions[0];
             for (const Vec3& p : o.mesh.positions) {
@@ -519,7 +518,8 @@ void GlRenderer::draw(const scene::Scene& scene, int width, int height,
     // The derived constants from shading::prepare_light, so that both renderers start from the
     // same numbers.
     const std::vector<shading::PreparedLight> lights = shading::prepare_lights(scene.lights);
-    for (const shading::PreparedLight& l : lights) key.light_kinds.push_back(shading::light_flags(l));
+    for (const shading::PreparedLight& l : lights)
+        key.light_kinds.push_back(shading::light_flags(l));
     key.two_sided = r.two_sided;
     key.local_viewer = r.local_viewer;
     const SceneProgram* current = nullptr;
@@ -577,8 +577,8 @@ void GlRenderer::draw(const scene::Scene& scene, int width, int height,
         }
         // Textured as raster::detail::ObjectTexture::of decides.
         const scene::TextureMap& map = m.texture;
-        key.textured = map.loaded() && o.mesh.has_uvs() &&
-                       static_cast<size_t>(map.index) < d.textures.size();
+        key.textured =
+            map.loaded() && o.mesh.has_uvs() && static_cast<size_t>(map.index) < d.textures.size();
         const SceneProgram& p = use(key);
         Mat3 normal_from_object = glm::transpose(glm::inverse(Mat3(world_from_object)));
         glUniformMatrix4fv(p.world_from_object, 1, GL_FALSE, glm::value_ptr(world_from_object));
@@ -593,7 +593,8 @@ void GlRenderer::draw(const scene::Scene& scene, int width, int height,
             glBindTexture(GL_TEXTURE_2D, d.textures[static_cast<size_t>(map.index)]);
             glSamplerParameteri(d.sampler, GL_TEXTURE_WRAP_S, gl_wrap(map.sampler.wrap_s));
             glSamplerParameteri(d.sampler, GL_TEXTURE_WRAP_T, gl_wrap(map.sampler.wrap_t));
-            glSamplerParameteri(d.sampler, GL_TEXTURE_MIN_FILTER, gl_filter(map.sampler.min_filter));
+            glSamplerParameteri(d.sampler, GL_TEXTURE_MIN_FILTER,
+                                gl_filter(map.sampler.min_filter));
             glSamplerParameteri(d.sampler, GL_TEXTURE_MAG_FILTER,
                                 gl_mag_filter(map.sampler.mag_filter));
             glUniform2f(p.texture_size, static_cast<float>(t.width()),
@@ -657,8 +658,8 @@ image::Image GlRenderer::read_back() {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
     for (int y = 0; y < d.height; ++y) {
         // GL's row 0 is the bottom one; the image's row 0 is the top.
-        const float* row = rgba.data() + 4 * static_cast<size_t>(d.height - 1 - y) *
-                                             static_cast<size_t>(d.width);
+        const float* row =
+            rgba.data() + 4 * static_cast<size_t>(d.height - 1 - y) * static_cast<size_t>(d.width);
         for (int x = 0; x < d.width; ++x) {
             const float* q = row + 4 * static_cast<size_t>(x);
             img.at(x, y) = Color(q[0], q[1], q[2]);

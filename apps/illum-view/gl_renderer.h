@@ -7,14 +7,14 @@
 // Needs a current OpenGL 3.3 core context (GlContext) for its whole life.
 #pragma once
 
+#include "image/image.h"
+#include "scene/scene.h"
+#include "shader_sources.h"
+
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
 #include <string>
-
-#include "image/image.h"
-#include "scene/scene.h"
-#include "shader_sources.h"
 
 namespace illum::view {
 
@@ -31,8 +31,8 @@ struct DrawOptions {
     bool ambient = true;  ///< global ambient and every light's La ka
     bool diffuse = true;
     bool specular = true;
-    bool wireframe = false;  ///< triangle edges over the shaded surface
-    bool normals = false;    ///< vertex normals as lines
+    bool wireframe = false;      ///< triangle edges over the shaded surface
+    bool normals = false;        ///< vertex normals as lines
     float normal_length = 0.1f;  ///< world units (before the object's scale)
 };
 

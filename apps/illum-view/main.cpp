@@ -1,16 +1,4 @@
 // illum-view: the interactive viewer (docs/viewer.md), and its headless screenshot mode.
-#include <CLI/CLI.hpp>
-#include <fmt/format.h>
-
-#include <chrono>
-#include <cstdio>
-#include <exception>
-#include <optional>
-#include <string>
-#include <vector>
-
-#include <epoxy/gl.h>
-
 #include "core/error.h"
 #include "gl_context.h"
 #include "gl_renderer.h"
@@ -20,6 +8,17 @@
 #include "scene/memory.h"
 #include "scene_load.h"
 #include "viewer_app.h"
+
+#include <CLI/CLI.hpp>
+#include <epoxy/gl.h>
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <optional>
+#include <string>
+#include <vector>
 
 #if defined(__SANITIZE_ADDRESS__)
 // Mesa, GLFW and X keep a few allocations (glapi, LLVM's JIT, Xlib) until the process ends;
@@ -129,10 +128,10 @@ int main(int argc, char** argv) {
                     renderer.draw(scene, scene.image.width, scene.image.height);
                     glFinish();
                 }
-                double ms = std::chrono::duration<double, std::milli>(
-                                std::chrono::steady_clock::now() - t0)
-                                .count() /
-                            bench_frames;
+                double ms =
+                    std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                        .count() /
+                    bench_frames;
                 fmt::print("{}x{}, {}: {:.2f} ms per frame ({:.1f} fps) over {} frames\n",
                            scene.image.width, scene.image.height, context->describe(), ms,
                            1000.0 / ms, bench_frames);

@@ -1,11 +1,11 @@
 // Opening a file in the viewer: a scene file, or a model file as a whole scene.
 #pragma once
 
-#include <string>
-#include <vector>
-
 #include "scene/memory.h"
 #include "scene/scene.h"
+
+#include <string>
+#include <vector>
 
 namespace illum::view {
 

@@ -1,13 +1,13 @@
 #include "view_jobs.h"
 
+#include "render/render.h"
+
 #include <fmt/format.h>
 
 #include <chrono>
 #include <csignal>
 #include <exception>
 #include <new>
-
-#include "render/render.h"
 
 namespace illum::view {
 
@@ -59,16 +59,17 @@ void RenderJobs::start(const scene::Scene& scene, render::Renderer renderer, int
                 };
             }
             render::RenderResult r = render::render(s, renderer, std::move(o));
-            std::string status =
-                renderer == render::Renderer::Raster    ? fmt::format("rasterizer: {:.0f} ms", ms())
-                : renderer == render::Renderer::Whitted ? fmt::format("Whitted: {:.0f} ms", ms())
-                                                        : fmt::format("path: {} spp, {:.1f} s{}",
-                                                                      r.path.spp, r.path.seconds,
-                                                                      r.stopped ? " (stopped)" : "");
+            std::string status = renderer == render::Renderer::Raster
+                                     ? fmt::format("rasterizer: {:.0f} ms", ms())
+                                 : renderer == render::Renderer::Whitted
+                                     ? fmt::format("Whitted: {:.0f} ms", ms())
+                                     : fmt::format("path: {} spp, {:.1f} s{}", r.path.spp,
+                                                   r.path.seconds, r.stopped ? " (stopped)" : "");
             publish(job, std::move(r.image), status);
         } catch (const std::bad_alloc&) {
-            set_status(job, "error: out of memory while rendering (the copy of the scene, the "
-                            "renderer's structures, the image)");
+            set_status(job,
+                       "error: out of memory while rendering (the copy of the scene, the "
+                       "renderer's structures, the image)");
         } catch (const std::exception& e) {
             set_status(job, std::string("error: ") + e.what());
         }

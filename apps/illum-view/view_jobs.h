@@ -4,17 +4,17 @@
 // the path tracer stops after its current pass.
 #pragma once
 
+#include "image/image.h"
+#include "render/render.h"
+#include "scene/memory.h"
+#include "scene/scene.h"
+
 #include <atomic>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <thread>
-
-#include "image/image.h"
-#include "render/render.h"
-#include "scene/memory.h"
-#include "scene/scene.h"
 
 namespace illum::view {
 
@@ -34,9 +34,9 @@ public:
     void cancel();
 
     struct Snapshot {
-        image::Image image;       ///< linear
-        std::string status;       ///< "rasterizer: 12 ms", "path: 16/64 spp", an error
-        uint64_t version = 0;     ///< increases with every new image
+        image::Image image;    ///< linear
+        std::string status;    ///< "rasterizer: 12 ms", "path: 16/64 spp", an error
+        uint64_t version = 0;  ///< increases with every new image
     };
     /// The newest image (partial for the path tracer), if it is newer than `version`.
     std::optional<Snapshot> poll(uint64_t version);

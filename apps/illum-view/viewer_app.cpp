@@ -2,21 +2,6 @@
 
 #include <epoxy/gl.h>
 #define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
-#include <fmt/format.h>
-#include <imgui.h>
-#include <imgui_impl_glfw.h>
-#include <imgui_impl_opengl3.h>
-
-#include <algorithm>
-#include <chrono>
-#include <cmath>
-#include <cstdio>
-#include <exception>
-#include <filesystem>
-#include <string>
-#include <vector>
-
 #include "core/error.h"
 #include "gl_context.h"
 #include "gl_renderer.h"
@@ -27,6 +12,21 @@
 #include "scene/subdivision.h"
 #include "scene_load.h"
 #include "view_jobs.h"
+
+#include <GLFW/glfw3.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+#include <string>
+#include <vector>
 
 namespace illum::view {
 
@@ -124,8 +124,7 @@ public:
             ++frame;
             if (frame == 1 && m_options.offline) {
                 m_offline = *m_options.offline;
-                m_jobs.start(m_scene, m_offline, m_path_spp,
-                             m_options.memory);
+                m_jobs.start(m_scene, m_offline, m_path_spp, m_options.memory);
                 m_side_open = true;
             }
             // Scripted runs wait for the offline render (up to a minute) before the last frame.
@@ -134,9 +133,10 @@ public:
                 if (!m_options.ui_screenshot.empty()) save_window(m_options.ui_screenshot);
                 if (timed_frames > 0) {
                     double mean = timed_ms / timed_frames;
-                    fmt::print("illum-view: {}x{} view: {:.2f} ms per frame ({:.1f} fps) over {} "
-                               "frames, panels and swap included; scene pass {:.2f} ms\n",
-                               m_view_w, m_view_h, mean, 1000.0 / mean, timed_frames, m_draw_ms);
+                    fmt::print(
+                        "illum-view: {}x{} view: {:.2f} ms per frame ({:.1f} fps) over {} "
+                        "frames, panels and swap included; scene pass {:.2f} ms\n",
+                        m_view_w, m_view_h, mean, 1000.0 / mean, timed_frames, m_draw_ms);
                 }
                 break;
             }
@@ -166,7 +166,8 @@ private:
             m_error.clear();
             m_message = fmt::format("opened {}", path);
             for (const std::string& w : loaded.warnings) fmt::print(stderr, "{}\n", w);
-            if (!loaded.warnings.empty()) m_message += fmt::format(" ({} warnings on stderr)", loaded.warnings.size());
+            if (!loaded.warnings.empty())
+                m_message += fmt::format(" ({} warnings on stderr)", loaded.warnings.size());
             m_save_path = (std::filesystem::path(path).parent_path() /
                            (std::filesystem::path(path).stem().string() + "-view.toml"))
                               .string();
@@ -193,8 +194,8 @@ private:
                 io::SceneLoadOptions options;
                 options.memory = m_options.memory;
                 options.render = scene::RenderKind::Viewer;
-                next = io::parse_scene(io::to_toml(m_scene, saved_by), m_scene.source_file, source.parent_path(),
-                                       nullptr, options);
+                next = io::parse_scene(io::to_toml(m_scene, saved_by), m_scene.source_file,
+                                       source.parent_path(), nullptr, options);
                 next.source_file = m_scene.source_file;
             } else {
                 next = m_scene;
@@ -204,7 +205,8 @@ private:
                     if (o.normals) {
                         auto copied = scene::compute_normals(o.mesh, *o.normals, o.crease_angle);
                         if (o.mesh.has_uvs()) {
-                            for (uint32_t from : copied) o.mesh.uvs.push_back(Vec2(o.mesh.uvs[from]));
+                            for (uint32_t from : copied)
+                                o.mesh.uvs.push_back(Vec2(o.mesh.uvs[from]));
                         }
                     }
                     if (o.subdivide > 0) o.mesh = scene::subdivide(o.mesh, o.scheme, o.subdivide);
@@ -224,8 +226,8 @@ private:
         try {
             m_renderer->draw(m_scene, m_scene.image.width, m_scene.image.height, m_draw);
             io::write_image(m_renderer->read_back(), path, m_scene.image.encoding);
-            m_message = fmt::format("wrote {} ({}x{})", path, m_scene.image.width,
-                                    m_scene.image.height);
+            m_message =
+                fmt::format("wrote {} ({}x{})", path, m_scene.image.width, m_scene.image.height);
         } catch (const std::exception& e) {
             fail(e.what());
         }
@@ -334,8 +336,8 @@ private:
         if (ImGui::Button("Save scene")) {
             try {
                 io::save_scene(m_scene, m_save_path, saved_by);
-                m_message = fmt::format("saved {}: `illum render {}` draws this view",
-                                        m_save_path, m_save_path);
+                m_message = fmt::format("saved {}: `illum render {}` draws this view", m_save_path,
+                                        m_save_path);
             } catch (const std::exception& e) {
                 fail(e.what());
             }
@@ -349,7 +351,8 @@ private:
                 m_message = "shaders reloaded";
                 m_error.clear();
             } catch (const std::exception& e) {
-                fail(fmt::format("shaders not reloaded; keeping the last good ones:\n{}", e.what()));
+                fail(
+                    fmt::format("shaders not reloaded; keeping the last good ones:\n{}", e.what()));
             }
         }
     }
@@ -415,7 +418,8 @@ private:
                 scene::LightKind kind = l.kind();
                 if (enum_combo("type", kind)) {
                     l.position.w = kind == scene::LightKind::Directional ? 0.0f : 1.0f;
-                    if (kind == scene::LightKind::Spot && l.spot_cutoff == 180.0f) l.spot_cutoff = 30.0f;
+                    if (kind == scene::LightKind::Spot && l.spot_cutoff == 180.0f)
+                        l.spot_cutoff = 30.0f;
                     if (kind != scene::LightKind::Spot) l.spot_cutoff = 180.0f;
                     m_changed = true;
                 }
@@ -425,11 +429,13 @@ private:
                 m_changed |= color_edit("Ld", l.diffuse);
                 m_changed |= color_edit("Ls", l.specular);
                 if (l.position.w != 0.0f) {
-                    m_changed |= ImGui::DragFloat3("attenuation", &l.attenuation.x, 0.01f, 0.0f, 10.0f);
+                    m_changed |=
+                        ImGui::DragFloat3("attenuation", &l.attenuation.x, 0.01f, 0.0f, 10.0f);
                 }
                 if (l.is_spot()) {
                     m_changed |= ImGui::DragFloat3("spot direction", &l.spot_direction.x, 0.02f);
-                    m_changed |= ImGui::SliderFloat("spot exponent", &l.spot_exponent, 0.0f, 128.0f);
+                    m_changed |=
+                        ImGui::SliderFloat("spot exponent", &l.spot_exponent, 0.0f, 128.0f);
                     m_changed |= ImGui::SliderFloat("spot cutoff", &l.spot_cutoff, 0.0f, 90.0f);
                 }
                 if (ImGui::SmallButton("remove")) {
@@ -485,7 +491,8 @@ private:
         for (size_t i = 0; i < m_scene.objects.size(); ++i) {
             scene::Object& o = m_scene.objects[i];
             ImGui::PushID(static_cast<int>(i));
-            std::string title = fmt::format("{} ({} triangles)", o.name.empty() ? fmt::format("object {}", i) : o.name,
+            std::string title = fmt::format("{} ({} triangles)",
+                                            o.name.empty() ? fmt::format("object {}", i) : o.name,
                                             o.mesh.triangle_count());
             if (ImGui::TreeNode(title.c_str())) {
                 m_changed |= ImGui::DragFloat3("translate", &o.translate.x, 0.02f);
@@ -500,7 +507,8 @@ private:
                     }
                     rebuild = true;
                 }
-                if (o.normals && ImGui::SliderFloat("crease angle", &o.crease_angle, 0.0f, 180.0f)) {
+                if (o.normals &&
+                    ImGui::SliderFloat("crease angle", &o.crease_angle, 0.0f, 180.0f)) {
                     rebuild = ImGui::IsItemDeactivatedAfterEdit() || true;
                 }
                 if (ImGui::SliderInt("subdivide", &o.subdivide, 0, 5)) rebuild = true;
@@ -517,8 +525,7 @@ private:
         enum_combo("renderer", m_offline);
         ImGui::SliderInt("path spp", &m_path_spp, 1, 1024, "%d", ImGuiSliderFlags_Logarithmic);
         if (ImGui::Button("Render")) {
-            m_jobs.start(m_scene, m_offline, m_path_spp,
-                             m_options.memory);
+            m_jobs.start(m_scene, m_offline, m_path_spp, m_options.memory);
             m_side_open = true;
         }
         ImGui::SameLine();
@@ -562,13 +569,15 @@ private:
         }
         if (!m_side_open || m_side_w == 0) return;
         ImGui::SetNextWindowSize(ImVec2(420, 360), ImGuiCond_FirstUseEver);
-        ImGui::SetNextWindowPos(ImVec2(ImGui::GetIO().DisplaySize.x - 430, 8), ImGuiCond_FirstUseEver);
+        ImGui::SetNextWindowPos(ImVec2(ImGui::GetIO().DisplaySize.x - 430, 8),
+                                ImGuiCond_FirstUseEver);
         if (ImGui::Begin("Rendered view", &m_side_open)) {
             ImVec2 avail = ImGui::GetContentRegionAvail();
             float s = std::min(avail.x / static_cast<float>(m_side_w),
                                avail.y / static_cast<float>(m_side_h));
-            ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(m_side_texture)),
-                         ImVec2(s * static_cast<float>(m_side_w), s * static_cast<float>(m_side_h)));
+            ImGui::Image(
+                reinterpret_cast<ImTextureID>(static_cast<intptr_t>(m_side_texture)),
+                ImVec2(s * static_cast<float>(m_side_w), s * static_cast<float>(m_side_h)));
         }
         ImGui::End();
     }
@@ -579,8 +588,7 @@ private:
             // The view or the scene changed: an offline render of the old one is stale.
             if (m_jobs.running()) m_jobs.cancel();
             if (m_follow && m_side_open && m_side_w > 0) {
-                m_jobs.start(m_scene, m_offline, m_path_spp,
-                             m_options.memory);
+                m_jobs.start(m_scene, m_offline, m_path_spp, m_options.memory);
             }
             m_changed = false;
         }

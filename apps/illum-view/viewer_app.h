@@ -3,11 +3,11 @@
 // an orbit / pan / zoom camera, drag and drop of files, and errors shown in the window.
 #pragma once
 
-#include <optional>
-#include <string>
-
 #include "render/render.h"
 #include "scene/memory.h"
+
+#include <optional>
+#include <string>
 
 namespace illum::view {
 

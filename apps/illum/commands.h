@@ -1,9 +1,9 @@
 // The subcommands of `illum`, one source file each.
 #pragma once
 
-#include <CLI/CLI.hpp>
-
 #include "common.h"
+
+#include <CLI/CLI.hpp>
 
 namespace illum::cli {
 

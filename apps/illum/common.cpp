@@ -1,5 +1,12 @@
 #include "common.h"
 
+#include "core/error.h"
+#include "core/text.h"
+#include "io/load_any.h"
+#include "io/scene_toml.h"
+#include "io/scene_write.h"
+#include "scene/limits.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -11,13 +18,6 @@
 #include <cstdlib>
 #include <optional>
 #include <vector>
-
-#include "core/error.h"
-#include "core/text.h"
-#include "io/load_any.h"
-#include "io/scene_toml.h"
-#include "io/scene_write.h"
-#include "scene/limits.h"
 
 namespace illum::cli {
 
@@ -86,9 +86,9 @@ void add_override_options(CLI::App& cmd, SceneOverrides& o) {
     cmd.add_option("--height", o.height, "Image height in pixels (overrides [image] height)")
         ->check(CLI::Range(1, scene::max_image_side))
         ->group("Scene overrides");
-    add_enum_option(cmd, "--shading", o.shading,
-                    fmt::format("Shading: {} (overrides [render])",
-                                enum_choices<scene::ShadingMode>()))
+    add_enum_option(
+        cmd, "--shading", o.shading,
+        fmt::format("Shading: {} (overrides [render])", enum_choices<scene::ShadingMode>()))
         ->group("Scene overrides");
     add_enum_option(cmd, "--model", o.model,
                     fmt::format("Illumination model: {} (overrides [render])",
@@ -156,21 +156,22 @@ void check_flags_for_renderer(const CLI::App& cmd, render::Renderer renderer) {
         }
         std::string names;
         for (Renderer r : use.renderers) {
-            names += fmt::format("{}--renderer {}", names.empty() ? "" : " or ", render::to_string(r));
+            names +=
+                fmt::format("{}--renderer {}", names.empty() ? "" : " or ", render::to_string(r));
         }
         throw UsageError(fmt::format("{} is not used by --renderer {}: only with {}", use.flag,
                                      render::to_string(renderer), names));
     }
 }
 
-scene::Scene load_scene_with_overrides(const std::filesystem::path& path,
-                                       const SceneOverrides& o, scene::RenderKind kind) {
+scene::Scene load_scene_with_overrides(const std::filesystem::path& path, const SceneOverrides& o,
+                                       scene::RenderKind kind) {
     scene::Scene scene;
     const scene::MemoryBudget budget = o.budget();
     // The flags' image size first (exit code 2), before any memory goes into the scene.
     if (o.width || o.height) {
-        std::string problem = scene::check_image_size(o.width.value_or(1), o.height.value_or(1),
-                                                      o.aa);
+        std::string problem =
+            scene::check_image_size(o.width.value_or(1), o.height.value_or(1), o.aa);
         if (!problem.empty()) throw UsageError(fmt::format("--width/--height: {}", problem));
     }
     io::SceneLoadOptions options;

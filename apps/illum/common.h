@@ -2,14 +2,6 @@
 // warnings printed, the exit codes and the error that means "bad usage found after parsing".
 #pragma once
 
-#include <CLI/CLI.hpp>
-
-#include <filesystem>
-#include <functional>
-#include <optional>
-#include <stdexcept>
-#include <string>
-
 #include "core/enum_names.h"
 #include "core/error.h"
 #include "core/text.h"
@@ -17,6 +9,14 @@
 #include "render/render.h"
 #include "scene/memory.h"
 #include "scene/scene.h"
+
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <stdexcept>
+#include <string>
 
 namespace illum::cli {
 
@@ -105,8 +105,8 @@ scene::Scene load_scene_with_overrides(const std::filesystem::path& path,
                                        const SceneOverrides& overrides,
                                        scene::RenderKind kind = scene::RenderKind::Raster);
 
-/// Runs `f`, turning a std::bad_alloc into illum::OutOfMemory("out of memory while WHAT"), so that the
-/// user learns which stage ran out (main() prints it, exit code 1).
+/// Runs `f`, turning a std::bad_alloc into illum::OutOfMemory("out of memory while WHAT"), so that
+/// the user learns which stage ran out (main() prints it, exit code 1).
 template <class F>
 auto while_building(const std::string& what, F&& f) -> decltype(f()) {
     try {

@@ -4,6 +4,19 @@
 // columns = the second), lays the renders out in a labelled grid (image/sheet.h) and writes one
 // image, atomically, with the scene's encoding. --diff adds under each render a heat map of its
 // difference from the first, with a colour bar.
+#include "commands.h"
+#include "core/error.h"
+#include "core/text.h"
+#include "image/metrics.h"
+#include "image/sheet.h"
+#include "interrupt.h"
+#include "io/font.h"
+#include "io/image_io.h"
+#include "io/scene_toml.h"
+#include "raster/rasterizer.h"
+#include "scene/limits.h"
+#include "scene/memory.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -17,19 +30,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include "commands.h"
-#include "interrupt.h"
-#include "core/error.h"
-#include "core/text.h"
-#include "image/metrics.h"
-#include "image/sheet.h"
-#include "io/font.h"
-#include "io/image_io.h"
-#include "io/scene_toml.h"
-#include "raster/rasterizer.h"
-#include "scene/limits.h"
-#include "scene/memory.h"
 
 namespace illum::cli {
 
@@ -84,9 +84,10 @@ std::vector<std::string> split_values(const std::string& text) {
 Variation parse_vary(const std::string& arg) {
     size_t eq = arg.find('=');
     if (eq == std::string::npos) {
-        throw UsageError(fmt::format("--vary \"{}\": expected KEY=V1,V2,... (for example "
-                                     "shading=flat,gouraud,phong)",
-                                     arg));
+        throw UsageError(
+            fmt::format("--vary \"{}\": expected KEY=V1,V2,... (for example "
+                        "shading=flat,gouraud,phong)",
+                        arg));
     }
     Variation v;
     v.key = arg.substr(0, eq);
@@ -131,18 +132,18 @@ void run_compare(const CompareArgs& args) {
     std::vector<Variation> vary;
     for (const std::string& a : args.vary) vary.push_back(parse_vary(a));
     if (vary.size() > 2) {
-        throw UsageError(fmt::format("--vary given {} times; a sheet has rows and columns, so at "
-                                     "most 2",
-                                     vary.size()));
+        throw UsageError(
+            fmt::format("--vary given {} times; a sheet has rows and columns, so at "
+                        "most 2",
+                        vary.size()));
     }
     if (vary.size() == 2 && vary[0].key == vary[1].key) {
         throw UsageError(fmt::format("--vary {} given twice", vary[0].key));
     }
     std::filesystem::path scene_path = args.scene_file;
-    std::filesystem::path out = args.output.empty()
-                                    ? std::filesystem::path(scene_path.stem().string() +
-                                                            "-compare.png")
-                                    : std::filesystem::path(args.output);
+    std::filesystem::path out =
+        args.output.empty() ? std::filesystem::path(scene_path.stem().string() + "-compare.png")
+                            : std::filesystem::path(args.output);
     prepare_output_folder(out);
     // Before rendering, so that a missing or broken font fails fast.
     image::Font font(io::load_font(args.font));
@@ -164,8 +165,8 @@ void run_compare(const CompareArgs& args) {
     const size_t rows = vary.size() == 2 ? vary[0].values.size() : 1;
     const size_t cols = vary.back().values.size();
     if (rows * cols > static_cast<size_t>(scene::max_compare_renders)) {
-        throw UsageError(fmt::format("--vary: {} x {} = {} renders; a sheet holds at most {}",
-                                     rows, cols, rows * cols, scene::max_compare_renders));
+        throw UsageError(fmt::format("--vary: {} x {} = {} renders; a sheet holds at most {}", rows,
+                                     cols, rows * cols, scene::max_compare_renders));
     }
     // Every cell keeps its scene and image until the sheet is composed: each variant is loaded
     // with the whole estimate checked (the cells so far, the rest as the largest of them).
@@ -196,14 +197,13 @@ void run_compare(const CompareArgs& args) {
                 Cell cell;
                 cell.label = label;
                 cell.one_line = one_line;
-                cell.scene = io::parse_scene_with(text, scene_path.string(),
-                                                  scene_path.parent_path(), overrides, &warnings,
-                                                  load);
+                cell.scene =
+                    io::parse_scene_with(text, scene_path.string(), scene_path.parent_path(),
+                                         overrides, &warnings, load);
                 // What this cell keeps (its meshes, textures and image, the image's copy in the
                 // sheet, with --diff its heat map) until the sheet is written.
-                uint64_t image = scene::frame_bytes(scene::RenderKind::Whitted,
-                                                    cell.scene.image.width,
-                                                    cell.scene.image.height, 1);
+                uint64_t image = scene::frame_bytes(
+                    scene::RenderKind::Whitted, cell.scene.image.width, cell.scene.image.height, 1);
                 held.add(fmt::format("render {} ({}; {} x {})", cells.size() + 1, cut(one_line),
                                      cell.scene.image.width, cell.scene.image.height),
                          scene::estimate_render(cell.scene, scene::RenderKind::None).total +
@@ -257,8 +257,8 @@ void run_compare(const CompareArgs& args) {
         image::SheetLayout layout = image::layout_sheet(shape);
         std::string problem = scene::check_image_size(layout.width, layout.height);
         if (!problem.empty()) {
-            throw UsageError(fmt::format("--vary: the sheet of {} renders would be {}",
-                                         cells.size(), problem));
+            throw UsageError(
+                fmt::format("--vary: the sheet of {} renders would be {}", cells.size(), problem));
         }
     }
 
@@ -276,9 +276,10 @@ void run_compare(const CompareArgs& args) {
         cell.image = reencode(rasterizer.render(cell.scene, options),
                               transfer_of(cell.scene.image.encoding), transfer);
         if (InterruptGuard::signal_number() != 0) {
-            throw Interrupted(fmt::format("interrupted by {} before the sheet was complete; "
-                                          "nothing written",
-                                          signal_name(InterruptGuard::signal_number())));
+            throw Interrupted(
+                fmt::format("interrupted by {} before the sheet was complete; "
+                            "nothing written",
+                            signal_name(InterruptGuard::signal_number())));
         }
     }
     auto render_end = clock::now();
@@ -335,8 +336,8 @@ void run_compare(const CompareArgs& args) {
     }
     spec.rows = static_cast<int>(spec.cells.size() / cols);
     if (any_heat_map) {
-        spec.color_bar = image::ColorBar{
-            scale, "|cell \u2212 first cell|: largest channel difference (linear)"};
+        spec.color_bar =
+            image::ColorBar{scale, "|cell \u2212 first cell|: largest channel difference (linear)"};
     }
 
     image::SheetStyle style;
@@ -346,8 +347,7 @@ void run_compare(const CompareArgs& args) {
     auto end = clock::now();
 
     auto seconds = [](auto d) { return std::chrono::duration<double>(d).count(); };
-    fmt::print(stderr,
-               "illum: wrote {} ({}x{}, {} renders{}, {}) in {:.3f} s (render {:.3f} s)\n",
+    fmt::print(stderr, "illum: wrote {} ({}x{}, {} renders{}, {}) in {:.3f} s (render {:.3f} s)\n",
                out.string(), sheet.width, sheet.height, cells.size(),
                args.diff ? fmt::format(", largest difference {:.3g}", worst) : "",
                scene::to_string(encoding), seconds(end - start),

@@ -4,6 +4,13 @@
 // vector, the material, and per light l, r or h, n·l, the attenuation and spot factors, the
 // ambient, diffuse and specular terms, and the total: the lecture's equation filled in with
 // numbers, or the same as one JSON object.
+#include "commands.h"
+#include "raster/explain.h"
+#include "render/render.h"
+#include "report/explain_report.h"
+#include "report/whitted_report.h"
+#include "trace/whitted.h"
+
 #include <fmt/format.h>
 
 #include <charconv>
@@ -11,13 +18,6 @@
 #include <memory>
 #include <string>
 #include <string_view>
-
-#include "commands.h"
-#include "raster/explain.h"
-#include "render/render.h"
-#include "report/explain_report.h"
-#include "report/whitted_report.h"
-#include "trace/whitted.h"
 
 namespace illum::cli {
 
@@ -62,8 +62,9 @@ const CLI::Validator pixel_validator(
 void run_explain(const ExplainArgs& args) {
     if (args.renderer == render::Renderer::Path) {
         // Checked here, not by the option's validator, so that the message can say why.
-        throw UsageError("--renderer path: explain follows one pixel through the raster or "
-                         "whitted renderer; a path-traced pixel is a mean of random paths");
+        throw UsageError(
+            "--renderer path: explain follows one pixel through the raster or "
+            "whitted renderer; a path-traced pixel is a mean of random paths");
     }
     scene::Scene scene = load_scene_with_overrides(args.scene_file, args.overrides,
                                                    render::render_kind(args.renderer));
@@ -71,8 +72,7 @@ void run_explain(const ExplainArgs& args) {
     if (p.x >= scene.image.width || p.y >= scene.image.height) {
         throw UsageError(fmt::format(
             "--pixel {},{} is outside the {}x{} image (x in [0, {}], y in [0, {}])", p.x, p.y,
-            scene.image.width, scene.image.height, scene.image.width - 1,
-            scene.image.height - 1));
+            scene.image.width, scene.image.height, scene.image.width - 1, scene.image.height - 1));
     }
     if (args.renderer == render::Renderer::Whitted) {
         trace::WhittedExplanation w = trace::explain_whitted(scene, p.x, p.y);

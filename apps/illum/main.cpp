@@ -1,5 +1,10 @@
 // The `illum` command: parses the command line (CLI11), runs one subcommand and turns errors
 // into messages on stderr and exit codes. The library throws; only this file catches.
+#include "commands.h"
+#include "common.h"
+#include "core/error.h"
+#include "interrupt.h"
+
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -9,11 +14,6 @@
 #include <new>
 #include <string>
 #include <vector>
-
-#include "commands.h"
-#include "common.h"
-#include "core/error.h"
-#include "interrupt.h"
 
 int main(int argc, char** argv) {
     using namespace illum::cli;

@@ -1,21 +1,21 @@
 #include "path_render.h"
 
+#include "common.h"
+#include "core/error.h"
+#include "image/tonemap.h"
+#include "interrupt.h"
+#include "io/image_io.h"
+#include "io/render_state.h"
+#include "render/render.h"
+#include "scene/limits.h"
+
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
-
-#include "common.h"
-#include "scene/limits.h"
-#include "interrupt.h"
-#include "image/tonemap.h"
-#include "core/error.h"
-#include "io/image_io.h"
-#include "io/render_state.h"
-#include "render/render.h"
+#include <unistd.h>
 
 namespace illum::cli {
 
@@ -32,8 +32,8 @@ struct PathSettings {
 };
 
 PathSettings resolve(const PathCliOptions& o, const scene::RenderSettings& r) {
-    return {o.spp.value_or(r.spp),       o.seed.value_or(r.seed),
-            o.filter.value_or(r.filter), o.exposure.value_or(r.exposure),
+    return {o.spp.value_or(r.spp),         o.seed.value_or(r.seed),
+            o.filter.value_or(r.filter),   o.exposure.value_or(r.exposure),
             o.tonemap.value_or(r.tonemap), o.sampler.value_or(r.sampler)};
 }
 
@@ -105,11 +105,11 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
                      const PathCliOptions& o, int threads) {
     const PathSettings ps = resolve(o, scene.render);
     using clock = std::chrono::steady_clock;
-    if (ps.spp == 0 && !(o.time_limit > 0.0))
-        throw UsageError("--spp 0 needs a --time-limit");
+    if (ps.spp == 0 && !(o.time_limit > 0.0)) throw UsageError("--spp 0 needs a --time-limit");
     std::string ext = io::image_extension(out);
     if (ext != ".png" && ext != ".pfm" && ext != ".exr")
-        throw UsageError(fmt::format("-o {}: the path tracer writes .png, .pfm or .exr", out.string()));
+        throw UsageError(
+            fmt::format("-o {}: the path tracer writes .png, .pfm or .exr", out.string()));
 
     InterruptGuard interrupt;  // from here on, SIGINT and SIGTERM stop the render cleanly
     render::RenderOptions options;
@@ -138,9 +138,10 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
         if (!differences.empty()) {
             std::string list;
             for (const std::string& d : differences) list += (list.empty() ? "" : "; ") + d;
-            throw IoError(fmt::format("cannot resume from '{}': it is the state of another "
-                                      "render ({})",
-                                      o.resume, list));
+            throw IoError(
+                fmt::format("cannot resume from '{}': it is the state of another "
+                            "render ({})",
+                            o.resume, list));
         }
         if (ps.spp > 0 && state.info.spp > static_cast<uint32_t>(ps.spp)) {
             throw UsageError(fmt::format("--resume {}: the state has {} spp, more than --spp {}",
@@ -158,17 +159,16 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
     // The state's name is the image's plus ".illum-state": for an image name near the file
     // system's limit it cannot exist. Checkpoints need it, so refuse them now rather than after
     // the first K seconds; an interrupt then writes the image alone and says so.
-    const long name_max = ::pathconf(
-        out.parent_path().empty() ? "." : out.parent_path().c_str(), _PC_NAME_MAX);
-    const bool state_fits =
-        stream || state_path.filename().string().size() <= static_cast<size_t>(
-                                                               name_max > 0 ? name_max : 255);
+    const long name_max =
+        ::pathconf(out.parent_path().empty() ? "." : out.parent_path().c_str(), _PC_NAME_MAX);
+    const bool state_fits = stream || state_path.filename().string().size() <=
+                                          static_cast<size_t>(name_max > 0 ? name_max : 255);
     if (!state_fits && (o.checkpoint > 0.0 || !o.resume.empty())) {
-        throw UsageError(fmt::format("-o {}: the render state's name '{}' would be longer than "
-                                     "the {} bytes a file name may have; --checkpoint and "
-                                     "--resume need it: choose a shorter -o",
-                                     out.string(), state_path.filename().string(),
-                                     name_max > 0 ? name_max : 255));
+        throw UsageError(fmt::format(
+            "-o {}: the render state's name '{}' would be longer than "
+            "the {} bytes a file name may have; --checkpoint and "
+            "--resume need it: choose a shorter -o",
+            out.string(), state_path.filename().string(), name_max > 0 ? name_max : 255));
     }
     int image_spp = -1, state_spp = -1;  // what is on disk, to write each only once
     auto write_image_at = [&](const trace::Film& f, int spp) {
@@ -198,7 +198,7 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
             write_state_at(film, p.spp_done, p.nonfinite_samples);
             last_write = now;
         }
-        double fraction = p.spp_target > 0 ? static_cast<double>(p.spp_done) / p.spp_target
+        double fraction = p.spp_target > 0     ? static_cast<double>(p.spp_done) / p.spp_target
                           : o.time_limit > 0.0 ? std::min(1.0, p.elapsed / o.time_limit)
                                                : 0.0;
         std::string left = p.remaining >= 0.0 ? fmt::format("{:.1f} s left", p.remaining) : "";
@@ -226,9 +226,10 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
     const trace::PathStats& s = result.path;
     if (s.stopped && s.spp == 0) {
         // A black image would clobber what `out` held, and a state of nothing saves nothing.
-        throw Interrupted(fmt::format("interrupted by {} before the first samples were whole: "
-                                      "nothing written",
-                                      signal_name(InterruptGuard::signal_number())));
+        throw Interrupted(
+            fmt::format("interrupted by {} before the first samples were whole: "
+                        "nothing written",
+                        signal_name(InterruptGuard::signal_number())));
     }
     write_image_at(*result.film, s.spp);
     if (s.stopped || o.checkpoint > 0.0 || !o.resume.empty())
@@ -241,8 +242,8 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
                "illum: path tracer: {} spp{}, {} paths/s, {} rays/s, {:.3f} s, seed {}, filter "
                "{}, max_depth {}\n",
                s.spp,
-               s.stopped     ? fmt::format(" (stopped by {})",
-                                           signal_name(InterruptGuard::signal_number()))
+               s.stopped
+                   ? fmt::format(" (stopped by {})", signal_name(InterruptGuard::signal_number()))
                : s.timed_out ? std::string(" (time limit)")
                              : std::string(),
                format_count(static_cast<double>(s.paths) / std::max(s.seconds, 1e-9)),

@@ -2,16 +2,16 @@
 // (progress on stderr, checkpoints, Ctrl-C), kept apart from render_command.cpp.
 #pragma once
 
+#include "core/sampler.h"
+#include "image/tonemap.h"
+#include "scene/scene.h"
+#include "trace/film.h"
+
 #include <CLI/CLI.hpp>
 
 #include <filesystem>
 #include <optional>
 #include <string>
-
-#include "core/sampler.h"
-#include "image/tonemap.h"
-#include "scene/scene.h"
-#include "trace/film.h"
 
 namespace illum::cli {
 

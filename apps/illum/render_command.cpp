@@ -4,6 +4,12 @@
 // Renders the scene with the rasterizer and writes the image (PNG or PFM by extension)
 // atomically; prints one summary line to stderr. SIGINT or SIGTERM stops a raster or Whitted
 // render within a tile and writes nothing (exit 3; the path tracer keeps its whole samples).
+#include "commands.h"
+#include "interrupt.h"
+#include "io/image_io.h"
+#include "path_render.h"
+#include "render/render.h"
+
 #include <fmt/format.h>
 
 #include <chrono>
@@ -11,12 +17,6 @@
 #include <filesystem>
 #include <memory>
 #include <string>
-
-#include "commands.h"
-#include "interrupt.h"
-#include "io/image_io.h"
-#include "path_render.h"
-#include "render/render.h"
 
 namespace illum::cli {
 
@@ -43,17 +43,15 @@ void run_render(const RenderArgs& args) {
         throw UsageError("--resume continues a path tracer's render state: add --renderer path");
     scene::Scene scene = load_scene_with_overrides(args.scene_file, args.overrides,
                                                    render::render_kind(args.renderer));
-    std::filesystem::path out =
-        args.output.empty()
-            ? std::filesystem::path(args.scene_file).stem().concat(".png")
-            : std::filesystem::path(args.output);
+    std::filesystem::path out = args.output.empty()
+                                    ? std::filesystem::path(args.scene_file).stem().concat(".png")
+                                    : std::filesystem::path(args.output);
     prepare_output_folder(out);
 
     if (args.renderer == render::Renderer::Path) {
         // Progressive: writes checkpoints and the final image itself (path_render.cpp).
-        while_building("path tracing (the Embree scene, the film)", [&] {
-            run_path_render(scene, out, args.path, args.overrides.threads);
-        });
+        while_building("path tracing (the Embree scene, the film)",
+                       [&] { run_path_render(scene, out, args.path, args.overrides.threads); });
         return;
     }
     // Not progressive: an interrupted render has no whole image, so it writes nothing and any
@@ -63,17 +61,18 @@ void run_render(const RenderArgs& args) {
     options.threads = args.overrides.threads;
     options.aa = args.overrides.aa;
     options.stop = InterruptGuard::flag();
-    render::RenderResult result = while_building(
-        args.renderer == render::Renderer::Whitted
-            ? "Whitted ray tracing (the Embree scene, the image)"
-            : "rasterizing (vertex arrays, frame buffers)",
-        [&] { return render::render(scene, args.renderer, std::move(options)); });
+    render::RenderResult result =
+        while_building(args.renderer == render::Renderer::Whitted
+                           ? "Whitted ray tracing (the Embree scene, the image)"
+                           : "rasterizing (vertex arrays, frame buffers)",
+                       [&] { return render::render(scene, args.renderer, std::move(options)); });
     const image::Image& img = result.image;
     const trace::WhittedStats& whitted = result.whitted;
     if (InterruptGuard::signal_number() != 0) {
-        throw Interrupted(fmt::format("interrupted by {} before the image was complete; nothing "
-                                      "written",
-                                      signal_name(InterruptGuard::signal_number())));
+        throw Interrupted(
+            fmt::format("interrupted by {} before the image was complete; nothing "
+                        "written",
+                        signal_name(InterruptGuard::signal_number())));
     }
     // Atomic: a failure here leaves any existing file at `out` untouched.
     io::write_image(img, out, scene.image.encoding);
@@ -88,9 +87,8 @@ void run_render(const RenderArgs& args) {
                    ? scene::to_string(scene.render.shading) + " shading"
                    : fmt::format("{} renderer, max_depth {}", render::to_string(args.renderer),
                                  scene.render.max_depth),
-               scene::to_string(scene.render.model),
-               args.overrides.aa, scene::to_string(scene.image.encoding), seconds(end - start),
-               result.seconds,
+               scene::to_string(scene.render.model), args.overrides.aa,
+               scene::to_string(scene.image.encoding), seconds(end - start), result.seconds,
                // The pixels where the budget cut branches of non-negligible weight may show it.
                whitted.pruned_by_budget == 0
                    ? ""

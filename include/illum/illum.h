@@ -27,8 +27,8 @@
 // problem), IoError, scene::MemoryLimitError; the library never exits the process.
 #pragma once
 
-#include "illum/version.h"  // ILLUM_VERSION_MAJOR, _MINOR, _PATCH and ILLUM_VERSION_STRING
 #include "core/error.h"
+#include "illum/version.h"  // ILLUM_VERSION_MAJOR, _MINOR, _PATCH and ILLUM_VERSION_STRING
 #include "image/image.h"
 #include "image/metrics.h"
 #include "io/image_io.h"

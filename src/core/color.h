@@ -1,10 +1,10 @@
 // Linear RGB colour. Colours stay linear floats until an image is written (ARCHITECTURE.md).
 #pragma once
 
-#include <string>
-
 #include "core/enum_names.h"
 #include "core/math.h"
+
+#include <string>
 
 namespace illum {
 

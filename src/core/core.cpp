@@ -1,11 +1,11 @@
-#include <fmt/format.h>
-
-#include <algorithm>
-
 #include "core/error.h"
 #include "core/math.h"
 #include "core/source_loc.h"
 #include "core/text.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
 
 namespace illum {
 
@@ -83,8 +83,7 @@ std::string format_diagnostics(const std::vector<Diagnostic>& diagnostics) {
 }
 
 InputError::InputError(std::vector<Diagnostic> diagnostics)
-    : std::runtime_error(format_diagnostics(diagnostics)),
-      m_diagnostics(std::move(diagnostics)) {}
+    : std::runtime_error(format_diagnostics(diagnostics)), m_diagnostics(std::move(diagnostics)) {}
 
 InputError::InputError(Diagnostic diagnostic)
     : InputError(std::vector<Diagnostic>{std::move(diagnostic)}) {}

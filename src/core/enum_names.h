@@ -4,8 +4,8 @@
 // table, so that a name is written once.
 //
 //   enum class Fruit { Apple, Pear };
-//   inline constexpr EnumName<Fruit> fruit_names[] = {{"apple", Fruit::Apple}, {"pear", Fruit::Pear}};
-//   constexpr EnumTable<Fruit> names_of(Fruit) { return fruit_names; }
+//   inline constexpr EnumName<Fruit> fruit_names[] = {{"apple", Fruit::Apple}, {"pear",
+//   Fruit::Pear}}; constexpr EnumTable<Fruit> names_of(Fruit) { return fruit_names; }
 #pragma once
 
 #include <optional>

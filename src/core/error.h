@@ -2,12 +2,12 @@
 // The library throws these; only apps/ print them and choose an exit code.
 #pragma once
 
+#include "core/source_loc.h"
+
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include "core/source_loc.h"
 
 namespace illum {
 
@@ -17,7 +17,8 @@ enum class Severity { Error, Warning };
 struct Diagnostic {
     Severity severity = Severity::Error;
     SourceLoc loc;
-    std::string message;      ///< e.g. "light[0].spot_cutoff: 120 is out of range; allowed [0, 90] or 180"
+    std::string
+        message;  ///< e.g. "light[0].spot_cutoff: 120 is out of range; allowed [0, 90] or 180"
     std::string source_line;  ///< the offending line of the file, for the excerpt; may be empty
     /// When set, source_line is only a window of the line (set_source_line) and this is the
     /// 1-based character of it that the caret marks; 0: source_line is the whole line.

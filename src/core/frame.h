@@ -2,9 +2,9 @@
 // sampling warps.
 #pragma once
 
-#include <cmath>
-
 #include "core/math.h"
+
+#include <cmath>
 
 namespace illum {
 

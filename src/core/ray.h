@@ -4,12 +4,12 @@
 // are fine; any change to an existing declaration is announced here first.
 #pragma once
 
+#include "core/math.h"
+
 #include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
-
-#include "core/math.h"
 
 namespace illum {
 

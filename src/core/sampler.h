@@ -17,12 +17,12 @@
 // Numbers are in [0, 1): 24 random bits, (x >> 8) * 2^-24, never 1.
 #pragma once
 
+#include "core/enum_names.h"
+#include "core/math.h"
+
 #include <bit>
 #include <cstdint>
 #include <string>
-
-#include "core/enum_names.h"
-#include "core/math.h"
 
 namespace illum {
 
@@ -119,9 +119,7 @@ inline constexpr uint32_t sobol_1(uint32_t index) {
 }
 
 /// 32-bit fixed point -> float in [0, 1) with 24 bits (exactly representable, never 1).
-inline constexpr float unit_float(uint32_t x) {
-    return static_cast<float>(x >> 8) * 0x1p-24f;
-}
+inline constexpr float unit_float(uint32_t x) { return static_cast<float>(x >> 8) * 0x1p-24f; }
 
 enum class SampleSequence {
     Sobol,        ///< Owen-scrambled, shuffled Sobol (the default)
@@ -145,7 +143,9 @@ constexpr EnumTable<PixelFilter> names_of(PixelFilter) { return pixel_filter_nam
 inline std::string to_string(PixelFilter value) { return std::string(enum_name(value)); }
 
 /// The per-(seed, pixel) hash that sample_2d_hashed starts from.
-inline constexpr uint32_t pixel_hash(uint32_t seed, uint32_t pixel) { return hash_u32(seed, pixel); }
+inline constexpr uint32_t pixel_hash(uint32_t seed, uint32_t pixel) {
+    return hash_u32(seed, pixel);
+}
 
 /// The three scrambling seeds of one dimension pair of one pixel: h shuffles the sample index,
 /// hx and hy scramble the two coordinates. A function of (pixel hash, pair) only, so a pixel's
@@ -173,8 +173,8 @@ inline Vec2 sample_2d_seeded(SampleSequence sequence, const PairSeeds& seeds,
     uint32_t j = reverse_bits(laine_karras_permutation(reversed_index, seeds.h));
     uint32_t x = reverse_bits(laine_karras_permutation(j, seeds.hx));
     const auto& t = detail::sobol_1_reversed_tables.t;
-    uint32_t y_rev = t[0][j & 0xffu] ^ t[1][(j >> 8) & 0xffu] ^ t[2][(j >> 16) & 0xffu] ^
-                     t[3][j >> 24];
+    uint32_t y_rev =
+        t[0][j & 0xffu] ^ t[1][(j >> 8) & 0xffu] ^ t[2][(j >> 16) & 0xffu] ^ t[3][j >> 24];
     uint32_t y = reverse_bits(laine_karras_permutation(y_rev, seeds.hy));
     return {unit_float(x), unit_float(y)};
 }

@@ -2,10 +2,10 @@
 // density. Area-preserving (or smooth) maps, so stratified input stays stratified.
 #pragma once
 
+#include "core/math.h"
+
 #include <algorithm>
 #include <cmath>
-
-#include "core/math.h"
 
 namespace illum {
 
@@ -18,9 +18,11 @@ inline constexpr float inv_four_pi = 1.0f / (4.0f * pi);
 /// few multiply-adds instead of a libm call in the hot sampling warps.
 inline Vec2 sin_cos_quarter(float x) {
     float x2 = x * x;
-    float s = x * (1.0f + x2 * (-1.0f / 6.0f + x2 * (1.0f / 120.0f +
-                                                     x2 * (-1.0f / 5040.0f + x2 * (1.0f / 362880.0f)))));
-    float c = 1.0f + x2 * (-0.5f + x2 * (1.0f / 24.0f + x2 * (-1.0f / 720.0f + x2 * (1.0f / 40320.0f))));
+    float s =
+        x * (1.0f + x2 * (-1.0f / 6.0f +
+                          x2 * (1.0f / 120.0f + x2 * (-1.0f / 5040.0f + x2 * (1.0f / 362880.0f)))));
+    float c =
+        1.0f + x2 * (-0.5f + x2 * (1.0f / 24.0f + x2 * (-1.0f / 720.0f + x2 * (1.0f / 40320.0f))));
     return {s, c};
 }
 

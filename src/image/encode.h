@@ -1,9 +1,9 @@
 // From linear float colour to stored 8-bit values: OpenGL's unorm conversion and sRGB.
 #pragma once
 
-#include <cstdint>
-
 #include "core/color.h"
+
+#include <cstdint>
 
 namespace illum::image {
 

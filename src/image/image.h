@@ -1,10 +1,10 @@
 // A float RGB image in linear colour. Row 0 is the top row of the written file.
 #pragma once
 
+#include "core/color.h"
+
 #include <cstddef>
 #include <vector>
-
-#include "core/color.h"
 
 namespace illum::image {
 

@@ -22,8 +22,7 @@ void require_same_size(const Image& a, const Image& b) {
 
 double rmse(const Image& a, const Image& b) {
     require_same_size(a, b);
-    if (a.pixels.empty())
-        return 0.0;
+    if (a.pixels.empty()) return 0.0;
     double sum = 0.0;
     for (size_t i = 0; i < a.pixels.size(); ++i) {
         for (int c = 0; c < 3; ++c) {
@@ -36,8 +35,7 @@ double rmse(const Image& a, const Image& b) {
 
 double psnr(const Image& a, const Image& b) {
     double e = rmse(a, b);
-    if (e == 0.0)
-        return std::numeric_limits<double>::infinity();
+    if (e == 0.0) return std::numeric_limits<double>::infinity();
     return -20.0 * std::log10(e);  // 10 log10(1 / mse) for a peak of 1
 }
 
@@ -48,8 +46,7 @@ double max_error(const Image& a, const Image& b) {
         for (int c = 0; c < 3; ++c) {
             double d =
                 std::abs(static_cast<double>(a.pixels[i][c]) - static_cast<double>(b.pixels[i][c]));
-            if (std::isnan(d))
-                return d;  // a NaN difference is the worst there is
+            if (std::isnan(d)) return d;  // a NaN difference is the worst there is
             worst = std::max(worst, d);
         }
     }
@@ -58,18 +55,15 @@ double max_error(const Image& a, const Image& b) {
 
 double fraction_within(const Image& a, const Image& b, float tolerance) {
     require_same_size(a, b);
-    if (a.pixels.empty())
-        return 1.0;
+    if (a.pixels.empty()) return 1.0;
     size_t good = 0;
     for (size_t i = 0; i < a.pixels.size(); ++i) {
         bool ok = true;
         for (int c = 0; c < 3; ++c) {
             // Written so that a NaN difference fails.
-            if (!(std::abs(a.pixels[i][c] - b.pixels[i][c]) <= tolerance))
-                ok = false;
+            if (!(std::abs(a.pixels[i][c] - b.pixels[i][c]) <= tolerance)) ok = false;
         }
-        if (ok)
-            ++good;
+        if (ok) ++good;
     }
     return static_cast<double>(good) / static_cast<double>(a.pixels.size());
 }

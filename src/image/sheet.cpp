@@ -1,15 +1,15 @@
 #include "image/sheet.h"
 
+#include "image/encode.h"
+
 #include <fmt/format.h>
-#include <stb_truetype.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <stb_truetype.h>
 #include <stdexcept>
-
-#include "image/encode.h"
 
 namespace illum::image {
 
@@ -64,15 +64,15 @@ std::vector<std::string_view> split_lines(std::string_view text) {
 
 /// matplotlib's viridis at t = 0, 1/9, ..., 1 (its 10-colour sampling: #440154 ... #fde725).
 constexpr std::array<std::array<unsigned char, 3>, 10> viridis_table = {{{68, 1, 84},
-                                                                        {72, 40, 120},
-                                                                        {62, 73, 137},
-                                                                        {49, 104, 142},
-                                                                        {38, 130, 142},
-                                                                        {31, 158, 137},
-                                                                        {53, 183, 121},
-                                                                        {110, 206, 88},
-                                                                        {181, 222, 43},
-                                                                        {253, 231, 37}}};
+                                                                         {72, 40, 120},
+                                                                         {62, 73, 137},
+                                                                         {49, 104, 142},
+                                                                         {38, 130, 142},
+                                                                         {31, 158, 137},
+                                                                         {53, 183, 121},
+                                                                         {110, 206, 88},
+                                                                         {181, 222, 43},
+                                                                         {253, 231, 37}}};
 
 void fill_rect(Image& img, const Rect& r, Color linear) {
     int x0 = std::max(r.x, 0), y0 = std::max(r.y, 0);
@@ -143,8 +143,8 @@ float Font::text_width(std::string_view text, float pixel_height) const {
         stbtt_GetCodepointHMetrics(info, cps[i], &advance, &lsb);
         x += static_cast<float>(advance) * scale;
         if (i + 1 < cps.size()) {
-            x += static_cast<float>(stbtt_GetCodepointKernAdvance(info, cps[i], cps[i + 1])) *
-                 scale;
+            x +=
+                static_cast<float>(stbtt_GetCodepointKernAdvance(info, cps[i], cps[i + 1])) * scale;
         }
     }
     return x;
@@ -166,8 +166,8 @@ Font::Mask Font::render(std::string_view text, float pixel_height) const {
         float origin = std::floor(pen);
         float shift = pen - origin;  // subpixel position, so spacing stays even
         int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-        stbtt_GetCodepointBitmapBoxSubpixel(info, cps[i], scale, scale, shift, 0.0f, &x0, &y0,
-                                            &x1, &y1);
+        stbtt_GetCodepointBitmapBoxSubpixel(info, cps[i], scale, scale, shift, 0.0f, &x0, &y0, &x1,
+                                            &y1);
         int w = x1 - x0, h = y1 - y0;
         if (w > 0 && h > 0) {
             glyph.assign(static_cast<size_t>(w) * static_cast<size_t>(h), 0);
@@ -189,15 +189,14 @@ Font::Mask Font::render(std::string_view text, float pixel_height) const {
         stbtt_GetCodepointHMetrics(info, cps[i], &advance, &lsb);
         pen += static_cast<float>(advance) * scale;
         if (i + 1 < cps.size()) {
-            pen += static_cast<float>(stbtt_GetCodepointKernAdvance(info, cps[i], cps[i + 1])) *
-                   scale;
+            pen +=
+                static_cast<float>(stbtt_GetCodepointKernAdvance(info, cps[i], cps[i + 1])) * scale;
         }
     }
     return mask;
 }
 
-std::string fit_text(const Font& font, std::string_view text, float pixel_height,
-                     float max_width) {
+std::string fit_text(const Font& font, std::string_view text, float pixel_height, float max_width) {
     if (font.text_width(text, pixel_height) <= max_width) return std::string(text);
     // Code point boundaries, so that "…" never splits a UTF-8 sequence.
     std::vector<size_t> ends;
@@ -241,8 +240,8 @@ Color viridis(float t) {
 
 Image heat_map(const Image& a, const Image& b, float full_scale, Transfer transfer) {
     if (a.width != b.width || a.height != b.height) {
-        throw std::invalid_argument(fmt::format("heat_map: {}x{} and {}x{} differ in size",
-                                                a.width, a.height, b.width, b.height));
+        throw std::invalid_argument(fmt::format("heat_map: {}x{} and {}x{} differ in size", a.width,
+                                                a.height, b.width, b.height));
     }
     if (!(full_scale > 0.0f)) throw std::invalid_argument("heat_map: full_scale must be > 0");
     Image out(a.width, a.height);
@@ -365,7 +364,8 @@ Image compose_sheet(const SheetSpec& spec, const Font& font, const SheetStyle& s
         int steps = near(2.0) || near(4.0) || near(8.0) ? 4 : near(6.0) ? 6 : 5;
         Color tick_color = linear_from_display(style.text, tf);
         for (int i = 0; i <= steps; ++i) {
-            int tx = b.x + static_cast<int>(std::lround(static_cast<double>(b.width - 1) * i / steps));
+            int tx =
+                b.x + static_cast<int>(std::lround(static_cast<double>(b.width - 1) * i / steps));
             fill_rect(sheet, {tx, b.y + b.height, 1, 4}, tick_color);
             std::string text = fmt::format("{:g}", scale * i / steps);
             Font::Mask m = font.render(text, style.label_px);

@@ -7,14 +7,14 @@
 // that after encoding they come out as chosen, and the cells are copied unchanged.
 #pragma once
 
+#include "core/color.h"
+#include "image/image.h"
+
 #include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include "core/color.h"
-#include "image/image.h"
 
 namespace illum::image {
 
@@ -55,8 +55,7 @@ private:
 };
 
 /// `text`, shortened with "…" until it fits `max_width` pixels at `pixel_height`.
-std::string fit_text(const Font& font, std::string_view text, float pixel_height,
-                     float max_width);
+std::string fit_text(const Font& font, std::string_view text, float pixel_height, float max_width);
 
 /// Blends `color` (a display colour) into `img` through `mask`, its top-left corner at (x, y),
 /// clipped to the image. The blend is done on display values, as the font's hinting and
@@ -83,8 +82,9 @@ struct Rect {
 };
 
 struct SheetCell {
-    Image image;        ///< 0 x 0 leaves the slot blank
-    std::string label;  ///< drawn centred above the image, shortened to its width; '\n' splits lines
+    Image image;  ///< 0 x 0 leaves the slot blank
+    std::string
+        label;  ///< drawn centred above the image, shortened to its width; '\n' splits lines
 };
 
 /// A horizontal colour bar under the grid: viridis from 0 to `scale`, with ticks.
@@ -104,9 +104,9 @@ struct SheetSpec {
 struct SheetStyle {
     float title_px = 18.0f;
     float label_px = 14.0f;
-    int margin = 16;     ///< around everything
-    int gap = 12;        ///< between cells, and between the title, the grid and the bar
-    int label_gap = 4;   ///< between a label and its image
+    int margin = 16;    ///< around everything
+    int gap = 12;       ///< between cells, and between the title, the grid and the bar
+    int label_gap = 4;  ///< between a label and its image
     int bar_height = 14;
     int bar_max_width = 360;
     int min_width = 360;  ///< of the sheet, so that the title and bar have room

@@ -3,13 +3,13 @@
 // tone mapped.
 #pragma once
 
-#include <optional>
-#include <string>
-#include <string_view>
-
 #include "core/color.h"
 #include "core/enum_names.h"
 #include "image/image.h"
+
+#include <optional>
+#include <string>
+#include <string_view>
 
 namespace illum::image {
 

@@ -1,26 +1,25 @@
 #include "io/exr.h"
 
+#include "core/error.h"
+#include "io/image_io.h"
+
+#include <fmt/format.h>
+
+#include <Iex.h>
 #include <ImfChannelList.h>
+#include <ImfCompression.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfIO.h>
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
-#include <ImfCompression.h>
-#include <Iex.h>
-#include <half.h>
-
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <half.h>
 #include <optional>
 #include <string>
-
-#include "core/error.h"
-#include "io/image_io.h"
 
 namespace illum::io {
 
@@ -34,9 +33,10 @@ void check_data_window(int64_t min_x, int64_t min_y, int64_t max_x, int64_t max_
                        const std::string& name) {
     const int64_t w = max_x - min_x + 1, h = max_y - min_y + 1;
     if (w < 1 || h < 1 || w > max_exr_pixels / h) {  // w * h may not fit in 64 bits
-        throw IoError(fmt::format("cannot read '{}': the data window is {}x{}; at most {} "
-                                  "(2^28) pixels are allowed",
-                                  name, w, h, max_exr_pixels));
+        throw IoError(
+            fmt::format("cannot read '{}': the data window is {}x{}; at most {} "
+                        "(2^28) pixels are allowed",
+                        name, w, h, max_exr_pixels));
     }
 }
 
@@ -60,11 +60,14 @@ int32_t read_int32(const unsigned char* p) {
 /// types OpenEXR does not know, which it keeps as opaque bytes of the declared size).
 std::optional<int64_t> fixed_value_size(const std::string& type) {
     static const std::pair<const char*, int64_t> sizes[] = {
-        {"box2i", 16}, {"box2f", 16}, {"chromaticities", 32}, {"compression", 1},
-        {"double", 8}, {"envmap", 1}, {"float", 4}, {"int", 4}, {"keycode", 28},
-        {"lineOrder", 1}, {"m33f", 36}, {"m33d", 72}, {"m44f", 64}, {"m44d", 128},
-        {"rational", 8}, {"tiledesc", 9}, {"timecode", 8}, {"v2i", 8}, {"v2f", 8},
-        {"v2d", 16}, {"v3i", 12}, {"v3f", 12}, {"v3d", 24}, {"deepImageState", 1}};
+        {"box2i", 16},      {"box2f", 16},   {"chromaticities", 32},
+        {"compression", 1}, {"double", 8},   {"envmap", 1},
+        {"float", 4},       {"int", 4},      {"keycode", 28},
+        {"lineOrder", 1},   {"m33f", 36},    {"m33d", 72},
+        {"m44f", 64},       {"m44d", 128},   {"rational", 8},
+        {"tiledesc", 9},    {"timecode", 8}, {"v2i", 8},
+        {"v2f", 8},         {"v2d", 16},     {"v3i", 12},
+        {"v3f", 12},        {"v3d", 24},     {"deepImageState", 1}};
     for (const auto& [name, size] : sizes) {
         if (type == name) return size;
     }
@@ -91,8 +94,7 @@ void check_exr_header(const std::vector<unsigned char>& bytes, const std::string
     size_t at = 8;
     auto word = [&]() {  // a NUL-terminated string at `at`
         size_t n = std::min(bytes.size() - at, max_name + 1);
-        const auto* end =
-            static_cast<const unsigned char*>(std::memchr(bytes.data() + at, 0, n));
+        const auto* end = static_cast<const unsigned char*>(std::memchr(bytes.data() + at, 0, n));
         if (!end) {
             bad(n == max_name + 1 ? fmt::format("an attribute name or type is longer than {} "
                                                 "bytes",
@@ -126,8 +128,8 @@ void check_exr_header(const std::vector<unsigned char>& bytes, const std::string
         const uint64_t w = static_cast<uint32_t>(read_int32(v));
         const uint64_t h = static_cast<uint32_t>(read_int32(v + 4));
         if ((w != 0 && h > (n - 8) / 4 / w) || 8 + 4 * w * h != n) {  // no wrap-around
-            bad(fmt::format("preview '{}' of {}x{} pixels is {} bytes long", shown_name(attr),
-                            w, h, n));
+            bad(fmt::format("preview '{}' of {}x{} pixels is {} bytes long", shown_name(attr), w, h,
+                            n));
         }
     };
     for (int part = 0;; ++part) {
@@ -164,8 +166,8 @@ void check_exr_header(const std::vector<unsigned char>& bytes, const std::string
             if (type == "chlist") check_channel_list(value, static_cast<size_t>(size), attribute);
             if (type == "preview") check_preview(value, static_cast<size_t>(size), attribute);
             if (attribute == "dataWindow" && type == "box2i") {
-                check_data_window(read_int32(value), read_int32(value + 4),
-                                  read_int32(value + 8), read_int32(value + 12), name);
+                check_data_window(read_int32(value), read_int32(value + 4), read_int32(value + 8),
+                                  read_int32(value + 12), name);
             }
             at += static_cast<size_t>(size);
         }
@@ -277,12 +279,11 @@ image::Image decode_exr(const std::vector<unsigned char>& bytes, const std::stri
         for (size_t c = 0; c < 3; ++c) {
             // Slices are addressed by absolute pixel coordinates: shift the base by the origin.
             char* base = reinterpret_cast<char*>(planes.data() + c * n) -
-                         (static_cast<ptrdiff_t>(dw.min.x) +
-                          static_cast<ptrdiff_t>(dw.min.y) * w) *
+                         (static_cast<ptrdiff_t>(dw.min.x) + static_cast<ptrdiff_t>(dw.min.y) * w) *
                              static_cast<ptrdiff_t>(sizeof(float));
             fb.insert(grey ? "Y" : names[c],
-                      Imf::Slice(Imf::FLOAT, base, sizeof(float), sizeof(float) * static_cast<size_t>(w),
-                                 1, 1, 0.0));
+                      Imf::Slice(Imf::FLOAT, base, sizeof(float),
+                                 sizeof(float) * static_cast<size_t>(w), 1, 1, 0.0));
             if (grey) break;
         }
         file.setFrameBuffer(fb);

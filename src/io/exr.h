@@ -3,10 +3,10 @@
 // image (io/image_io.h: a temporary file renamed over the target).
 #pragma once
 
+#include "image/image.h"
+
 #include <filesystem>
 #include <vector>
-
-#include "image/image.h"
 
 namespace illum::io {
 

@@ -12,21 +12,20 @@
 //   written straight into, appending, as a shell redirection does: renaming over it would
 //   replace the node with a regular file. So is any path that leads through /proc or /dev/fd
 //   (/dev/stdout when stdout is a file): only the kernel can follow those links.
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
+#include "core/error.h"
+#include "io/image_io.h"
 
 #include <cerrno>
 #include <climits>
 #include <cstdio>
 #include <cstring>
+#include <fcntl.h>
 #include <optional>
 #include <random>
 #include <string>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <vector>
-
-#include "core/error.h"
-#include "io/image_io.h"
 
 namespace illum::io {
 

@@ -1,23 +1,23 @@
 #include "io/font.h"
 
+#include "core/error.h"
+
 #include <fmt/format.h>
-#include <stb_truetype.h>
 
 #include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <iterator>
-
-#include "core/error.h"
+#include <stb_truetype.h>
 
 namespace illum::io {
 
 std::vector<unsigned char> load_font(const std::filesystem::path& path) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) {
-        throw IoError(fmt::format("cannot open font \"{}\": {}", path.string(),
-                                  std::filesystem::exists(path, ec) ? "not a regular file"
-                                                                    : "no such file"));
+        throw IoError(
+            fmt::format("cannot open font \"{}\": {}", path.string(),
+                        std::filesystem::exists(path, ec) ? "not a regular file" : "no such file"));
     }
     std::ifstream in(path, std::ios::binary);
     if (!in) {

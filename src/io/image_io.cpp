@@ -1,10 +1,8 @@
 #include "io/image_io.h"
 
-#include <fcntl.h>
-#include <stb_image.h>
-#include <sys/stat.h>
-#include <unistd.h>
-#include <zlib.h>
+#include "core/error.h"
+#include "image/encode.h"
+#include "io/exr.h"
 
 #include <algorithm>
 #include <bit>
@@ -13,14 +11,15 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <fcntl.h>
 #include <limits>
+#include <stb_image.h>
 #include <string>
+#include <sys/stat.h>
 #include <thread>
+#include <unistd.h>
 #include <vector>
-
-#include "core/error.h"
-#include "image/encode.h"
-#include "io/exr.h"
+#include <zlib.h>
 
 namespace illum::io {
 
@@ -152,7 +151,8 @@ std::vector<unsigned char> encode_png(const image::Image& img, scene::Encoding e
     std::vector<unsigned char> filtered(stride * h);
     // Parts: whole rows, at most one per hardware thread, none smaller than ~1 MB.
     const size_t raw = stride * h;
-    size_t parts = std::clamp<size_t>(raw >> 20, 1, std::max(1u, std::thread::hardware_concurrency()));
+    size_t parts =
+        std::clamp<size_t>(raw >> 20, 1, std::max(1u, std::thread::hardware_concurrency()));
     parts = std::min<size_t>(parts, 8);
     std::vector<size_t> first_row(parts + 1);
     for (size_t p = 0; p <= parts; ++p) first_row[p] = h * p / parts;
@@ -256,21 +256,18 @@ std::vector<unsigned char> encode_pfm(const image::Image& img) {
 
 std::vector<unsigned char> read_all(const fs::path& path) {
     int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0)
-        fail_read(path, std::strerror(errno));
+    if (fd < 0) fail_read(path, std::strerror(errno));
     std::vector<unsigned char> bytes;
     unsigned char buffer[1 << 16];
     for (;;) {
         ssize_t n = ::read(fd, buffer, sizeof buffer);
         if (n < 0) {
-            if (errno == EINTR)
-                continue;
+            if (errno == EINTR) continue;
             int err = errno;
             ::close(fd);
             fail_read(path, std::strerror(err));
         }
-        if (n == 0)
-            break;
+        if (n == 0) break;
         bytes.insert(bytes.end(), buffer, buffer + n);
     }
     ::close(fd);
@@ -281,8 +278,7 @@ image::Image decode_png(const std::vector<unsigned char>& bytes, const fs::path&
     int w = 0, h = 0, channels = 0;
     unsigned char* data =
         stbi_load_from_memory(bytes.data(), static_cast<int>(bytes.size()), &w, &h, &channels, 3);
-    if (data == nullptr)
-        fail_read(path, std::string("not a valid PNG: ") + stbi_failure_reason());
+    if (data == nullptr) fail_read(path, std::string("not a valid PNG: ") + stbi_failure_reason());
     image::Image img(w, h);
     for (size_t i = 0; i < img.pixels.size(); ++i) {
         for (int c = 0; c < 3; ++c) {
@@ -309,8 +305,7 @@ image::Image decode_pfm(const std::vector<unsigned char>& bytes, const fs::path&
         return t;
     };
     std::string magic = token();
-    if (magic != "PF" && magic != "Pf")
-        fail_read(path, "not a PFM file (expected 'PF' or 'Pf')");
+    if (magic != "PF" && magic != "Pf") fail_read(path, "not a PFM file (expected 'PF' or 'Pf')");
     int channels = magic == "PF" ? 3 : 1;
     long w = 0, h = 0;
     double scale = 0.0;

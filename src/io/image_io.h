@@ -5,13 +5,13 @@
 // or device (/dev/null, /dev/stdout) is written straight into (file_write.cpp).
 #pragma once
 
+#include "image/image.h"
+#include "scene/scene.h"
+
 #include <filesystem>
 #include <span>
 #include <string>
 #include <vector>
-
-#include "image/image.h"
-#include "scene/scene.h"
 
 namespace illum::io {
 

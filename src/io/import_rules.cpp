@@ -1,5 +1,8 @@
 #include "io/import_rules.h"
 
+#include "core/error.h"
+#include "core/text.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -7,9 +10,6 @@
 #include <cmath>
 #include <cstring>
 #include <system_error>
-
-#include "core/error.h"
-#include "core/text.h"
 
 namespace illum::io::rules {
 
@@ -27,9 +27,10 @@ File open_mesh_file(const fs::path& path) {
     }
     // A FIFO would block the open, a device such as /dev/zero never end.
     if (!fs::is_regular_file(status)) {
-        throw IoError(fmt::format("cannot open mesh file \"{}\": not a regular file (a FIFO, "
-                                  "socket or device)",
-                                  shown));
+        throw IoError(
+            fmt::format("cannot open mesh file \"{}\": not a regular file (a FIFO, "
+                        "socket or device)",
+                        shown));
     }
     File file(std::fopen(shown.c_str(), "rb"));
     if (!file) {
@@ -101,11 +102,11 @@ void check_confined(const fs::path& file, std::string_view what, const std::stri
                     const fs::path& root) {
     if (is_confined(file, root)) return;
     fs::path resolved = resolved_path(file);
-    throw IoError(fmt::format("{} \"{}\" named by \"{}\" resolves to \"{}\", outside the "
-                              "folder that references are confined to (\"{}\")",
-                              what, cut(file.string(), path_chars), referrer,
-                              cut(resolved.empty() ? file.string() : resolved.string(), path_chars),
-                              root.string()));
+    throw IoError(fmt::format(
+        "{} \"{}\" named by \"{}\" resolves to \"{}\", outside the "
+        "folder that references are confined to (\"{}\")",
+        what, cut(file.string(), path_chars), referrer,
+        cut(resolved.empty() ? file.string() : resolved.string(), path_chars), root.string()));
 }
 
 namespace {

@@ -4,6 +4,10 @@
 // documented for users in docs/import.md.
 #pragma once
 
+#include "core/color.h"
+#include "core/math.h"
+#include "scene/material.h"
+
 #include <cstddef>
 #include <cstdio>
 #include <filesystem>
@@ -11,10 +15,6 @@
 #include <optional>
 #include <string>
 #include <string_view>
-
-#include "core/color.h"
-#include "core/math.h"
-#include "scene/material.h"
 
 namespace illum::io::rules {
 
@@ -65,17 +65,17 @@ bool is_confined(const std::filesystem::path& file, const std::filesystem::path&
 /// keys by their MTL names, or what assimp maps from other formats. Non-finite values count
 /// as not given.
 struct ClassicMaterialKeys {
-    std::optional<Color> ambient;   ///< Ka
-    std::optional<Color> diffuse;   ///< Kd
-    std::optional<Color> specular;  ///< Ks
-    std::optional<Color> emission;  ///< Ke
-    std::optional<float> shininess;  ///< Ns: the Phong exponent itself, kept as it is (>= 0)
-    std::optional<float> ior;        ///< Ni (> 0)
-    std::optional<float> dissolve;   ///< d, or another format's opacity
+    std::optional<Color> ambient;       ///< Ka
+    std::optional<Color> diffuse;       ///< Kd
+    std::optional<Color> specular;      ///< Ks
+    std::optional<Color> emission;      ///< Ke
+    std::optional<float> shininess;     ///< Ns: the Phong exponent itself, kept as it is (>= 0)
+    std::optional<float> ior;           ///< Ni (> 0)
+    std::optional<float> dissolve;      ///< d, or another format's opacity
     std::optional<float> transparency;  ///< Tr: opacity = 1 - Tr, only without a d
     std::optional<Color> transmission_filter;  ///< Tf, for illum 6 and 7 (1 1 1 when absent)
-    std::optional<int> illum;  ///< MTL illum 0..10
-    std::string texture;       ///< map_Kd (or the format's diffuse texture), already resolved
+    std::optional<int> illum;                  ///< MTL illum 0..10
+    std::string texture;  ///< map_Kd (or the format's diffuse texture), already resolved
 };
 
 /// Sets `out`'s fields from the keys given; what the file leaves out keeps `out`'s value

@@ -20,11 +20,11 @@ struct IsolationLimits {
 /// How the child ended.
 struct IsolatedResult {
     enum class Kind {
-        Finished,  ///< `work` returned; `output` is what it returned
-        Signalled, ///< ended by `signal` (SIGSEGV, SIGABRT, ...)
-        TimedOut,  ///< still running after the limit's seconds
-        Exited,    ///< exited with `exit_status` without reporting (a sanitizer's report)
-        NotRun,    ///< fork or pipe failed; `output` says why
+        Finished,   ///< `work` returned; `output` is what it returned
+        Signalled,  ///< ended by `signal` (SIGSEGV, SIGABRT, ...)
+        TimedOut,   ///< still running after the limit's seconds
+        Exited,     ///< exited with `exit_status` without reporting (a sanitizer's report)
+        NotRun,     ///< fork or pipe failed; `output` says why
     } kind = Kind::NotRun;
     std::string output;
     int signal = 0;

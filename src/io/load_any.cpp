@@ -1,12 +1,12 @@
 #include "io/load_any.h"
 
-#include <fmt/format.h>
-
-#include <system_error>
-
 #include "core/text.h"
 #include "io/scene_import.h"
 #include "scene/memory.h"
+
+#include <fmt/format.h>
+
+#include <system_error>
 
 namespace illum::io {
 
@@ -35,12 +35,15 @@ LoadedScene load_any_scene(const std::filesystem::path& path, const SceneLoadOpt
     }
     ImportedScene imported = import_scene(path, options.confine);
     for (const std::string& w : imported.warnings) {
-        out.warnings.push_back(Diagnostic{Severity::Warning, SourceLoc{path.string(), 0, 0}, w, {}});
+        out.warnings.push_back(
+            Diagnostic{Severity::Warning, SourceLoc{path.string(), 0, 0}, w, {}});
     }
     if (imported.degenerate_triangles > 0) {
         out.warnings.push_back(Diagnostic{
-            Severity::Warning, SourceLoc{path.string(), 0, 0},
-            fmt::format("{} degenerate triangles dropped", imported.degenerate_triangles), {}});
+            Severity::Warning,
+            SourceLoc{path.string(), 0, 0},
+            fmt::format("{} degenerate triangles dropped", imported.degenerate_triangles),
+            {}});
     }
     out.scene = std::move(imported.scene);
     if (out.scene.source_file.empty()) out.scene.source_file = path.string();

@@ -2,14 +2,14 @@
 // the library all open a path through load_any_scene.
 #pragma once
 
+#include "core/error.h"
+#include "io/scene_toml.h"
+#include "scene/scene.h"
+
 #include <cstddef>
 #include <filesystem>
 #include <string>
 #include <vector>
-
-#include "core/error.h"
-#include "io/scene_toml.h"
-#include "scene/scene.h"
 
 namespace illum::io {
 

@@ -1,10 +1,10 @@
 #include "io/material_textures.h"
 
+#include "io/texture_io.h"
+
 #include <map>
 #include <string>
 #include <utility>
-
-#include "io/texture_io.h"
 
 namespace illum::io {
 

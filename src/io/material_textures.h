@@ -1,11 +1,11 @@
 // Loading the texture files that a scene's materials name.
 #pragma once
 
-#include <cstddef>
-#include <functional>
-
 #include "core/error.h"
 #include "scene/scene.h"
+
+#include <cstddef>
+#include <functional>
 
 namespace illum::io {
 

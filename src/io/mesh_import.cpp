@@ -11,13 +11,23 @@
 // triangles are dropped here, counted.
 #include "io/mesh_import.h"
 
-#include <fmt/format.h>
+#include "core/error.h"
+#include "core/text.h"
+#include "io/import_rules.h"
+#include "io/isolated.h"
+#include "io/nesting_guard.h"
+#include "io/obj.h"
+#include "io/ply.h"
+#include "io/texture_io.h"
+#include "scene/memory.h"
+#include "scene/normals.h"
 
 #include <assimp/DefaultIOSystem.h>
+#include <assimp/Importer.hpp>
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
-#include <assimp/Importer.hpp>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <array>
@@ -31,17 +41,6 @@
 #include <optional>
 #include <string_view>
 #include <unordered_map>
-
-#include "core/error.h"
-#include "core/text.h"
-#include "io/import_rules.h"
-#include "io/isolated.h"
-#include "io/nesting_guard.h"
-#include "io/obj.h"
-#include "io/ply.h"
-#include "io/texture_io.h"
-#include "scene/memory.h"
-#include "scene/normals.h"
 
 namespace illum::io {
 
@@ -153,9 +152,8 @@ public:
                 }
                 m_any_uv = true;
             }
-            key.bits = {float_bits(p.x), float_bits(p.y), float_bits(p.z),
-                        float_bits(n.x), float_bits(n.y), float_bits(n.z),
-                        float_bits(uv.x), float_bits(uv.y)};
+            key.bits = {float_bits(p.x), float_bits(p.y), float_bits(p.z),  float_bits(n.x),
+                        float_bits(n.y), float_bits(n.z), float_bits(uv.x), float_bits(uv.y)};
             auto [it, inserted] =
                 m_index_of.try_emplace(key, static_cast<uint32_t>(m_mesh.positions.size()));
             if (inserted) {
@@ -222,7 +220,8 @@ private:
         // Each vertex's position, numbered by its first vertex (positions compared by bits).
         struct PositionHash {
             size_t operator()(const std::array<uint32_t, 3>& k) const {
-                return (size_t{k[0]} * 0x9e3779b97f4a7c15ull) ^ (size_t{k[1]} * 0xc2b2ae3d27d4eb4full) ^
+                return (size_t{k[0]} * 0x9e3779b97f4a7c15ull) ^
+                       (size_t{k[1]} * 0xc2b2ae3d27d4eb4full) ^
                        (size_t{k[2]} * 0x165667b19e3779f9ull);
             }
         };
@@ -264,12 +263,12 @@ private:
 
 /// Walks the node tree depth first, children in file order, with each node's world transform.
 template <class Visit>
-void walk_nodes(const std::string& path, const aiNode& node, const aiMatrix4x4& parent,
-                int depth, Visit&& visit) {
+void walk_nodes(const std::string& path, const aiNode& node, const aiMatrix4x4& parent, int depth,
+                Visit&& visit) {
     if (depth > max_node_depth) {
-        throw IoError(fmt::format(
-            "mesh file \"{}\": the node hierarchy is deeper than {} levels (a cycle?)", path,
-            max_node_depth));
+        throw IoError(
+            fmt::format("mesh file \"{}\": the node hierarchy is deeper than {} levels (a cycle?)",
+                        path, max_node_depth));
     }
     aiMatrix4x4 world_from_node = parent * node.mTransformation;
     visit(node, world_from_node);
@@ -385,9 +384,10 @@ void convert_camera(const aiScene& scene, bool gltf2, ImportedMesh& out) {
     aiVector3D up = (rotation * c.mUp).Normalize();
     if (!is_finite(eye) || !is_finite(forward) || !is_finite(up) ||
         forward.SquareLength() == 0.0f || up.SquareLength() == 0.0f) {
-        out.warnings.push_back(fmt::format("camera \"{}\" has no usable position or direction; "
-                                           "the default camera is used",
-                                           cut(c.mName.C_Str())));
+        out.warnings.push_back(
+            fmt::format("camera \"{}\" has no usable position or direction; "
+                        "the default camera is used",
+                        cut(c.mName.C_Str())));
         return;
     }
     scene::Camera camera;
@@ -405,13 +405,12 @@ void convert_camera(const aiScene& scene, bool gltf2, ImportedMesh& out) {
     if (std::isfinite(c.mClipPlaneNear) && c.mClipPlaneNear > 0.0f) {
         camera.near = c.mClipPlaneNear;
     }
-    camera.far = std::isfinite(c.mClipPlaneFar) && c.mClipPlaneFar > camera.near
-                     ? c.mClipPlaneFar
-                     : 0.0f;
+    camera.far =
+        std::isfinite(c.mClipPlaneFar) && c.mClipPlaneFar > camera.near ? c.mClipPlaneFar : 0.0f;
     if (c.mOrthographicWidth > 0.0f) {
-        out.warnings.push_back(fmt::format(
-            "camera \"{}\" is orthographic; it is imported as a perspective camera",
-            cut(c.mName.C_Str())));
+        out.warnings.push_back(
+            fmt::format("camera \"{}\" is orthographic; it is imported as a perspective camera",
+                        cut(c.mName.C_Str())));
     }
     out.camera = camera;
     out.camera_aspect = aspect;
@@ -457,9 +456,7 @@ void convert_lights(const aiScene& scene, bool gltf2, ImportedMesh& out) {
                 // + 0: no -0 in what `to_toml` prints
                 light.position = Vec4(Vec3(0.0f) - to_vec3(direction) + 0.0f, 0.0f);
                 break;
-            case aiLightSource_POINT:
-                light.position = Vec4(to_vec3(position), 1.0f);
-                break;
+            case aiLightSource_POINT: light.position = Vec4(to_vec3(position), 1.0f); break;
             case aiLightSource_SPOT:
                 light.position = Vec4(to_vec3(position), 1.0f);
                 light.spot_direction = to_vec3(direction);
@@ -516,8 +513,7 @@ void check_off_counts(const fs::path& path, const std::string& shown) {
             at = end;
         }
     }
-    if (words.size() < 4 || words[0].size() < 3 ||
-        words[0].substr(words[0].size() - 3) != "OFF") {
+    if (words.size() < 4 || words[0].size() < 3 || words[0].substr(words[0].size() - 3) != "OFF") {
         return;  // no header or not ASCII OFF: left to assimp
     }
     auto vertices = parse_number<unsigned long long>(words[1]);
@@ -564,9 +560,9 @@ void decode_embedded_textures(const aiScene& scene, const std::string& shown, Im
                         rgba[4 * i + 2] = texel.b;
                         rgba[4 * i + 3] = texel.a;
                     }
-                    out.textures.push_back(texture_from_rgba8(
-                        name, static_cast<int>(t->mWidth), static_cast<int>(t->mHeight), rgba,
-                        scene::ColorSpace::Srgb));
+                    out.textures.push_back(texture_from_rgba8(name, static_cast<int>(t->mWidth),
+                                                              static_cast<int>(t->mHeight), rgba,
+                                                              scene::ColorSpace::Srgb));
                 }
                 it->second = static_cast<int32_t>(out.textures.size() - 1);
             } catch (const std::exception& e) {
@@ -689,23 +685,27 @@ void probe_assimp(const fs::path& path, const MeshImportOptions& options) {
             }
             return;  // it loads: read it here
         case IsolatedResult::Kind::Signalled:
-            throw IoError(fmt::format("cannot import mesh file \"{}\": assimp crashed reading it "
-                                      "({}); the file is malformed",
-                                      shown, signal_name(result.signal)));
+            throw IoError(
+                fmt::format("cannot import mesh file \"{}\": assimp crashed reading it "
+                            "({}); the file is malformed",
+                            shown, signal_name(result.signal)));
         case IsolatedResult::Kind::TimedOut:
-            throw IoError(fmt::format("cannot import mesh file \"{}\": assimp took longer than "
-                                      "{} s to read it",
-                                      shown, assimp_probe_seconds));
+            throw IoError(
+                fmt::format("cannot import mesh file \"{}\": assimp took longer than "
+                            "{} s to read it",
+                            shown, assimp_probe_seconds));
         case IsolatedResult::Kind::Exited:
             // A sanitizer's report (a heap overflow inside assimp) ends the child this way.
-            throw IoError(fmt::format("cannot import mesh file \"{}\": assimp crashed reading "
-                                      "it (its process exited with status {}); the file is "
-                                      "malformed",
-                                      shown, result.exit_status));
+            throw IoError(
+                fmt::format("cannot import mesh file \"{}\": assimp crashed reading "
+                            "it (its process exited with status {}); the file is "
+                            "malformed",
+                            shown, result.exit_status));
         case IsolatedResult::Kind::NotRun:
-            throw IoError(fmt::format("cannot import mesh file \"{}\": cannot start the process "
-                                      "that reads it: {}",
-                                      shown, result.output));
+            throw IoError(
+                fmt::format("cannot import mesh file \"{}\": cannot start the process "
+                            "that reads it: {}",
+                            shown, result.output));
     }
 }
 
@@ -765,9 +765,10 @@ ImportedMesh import_mesh_file(const fs::path& path, const MeshImportOptions& opt
     auto mesh_at = [&](const aiNode& node, unsigned i) -> const aiMesh* {
         unsigned index = node.mMeshes[i];
         if (index >= scene->mNumMeshes || !scene->mMeshes[index]) {
-            throw IoError(fmt::format("mesh file \"{}\": node \"{}\" uses mesh {}, but the file "
-                                      "has {} meshes",
-                                      shown, node.mName.C_Str(), index, scene->mNumMeshes));
+            throw IoError(
+                fmt::format("mesh file \"{}\": node \"{}\" uses mesh {}, but the file "
+                            "has {} meshes",
+                            shown, node.mName.C_Str(), index, scene->mNumMeshes));
         }
         return scene->mMeshes[index];
     };
@@ -808,9 +809,9 @@ ImportedMesh import_mesh_file(const fs::path& path, const MeshImportOptions& opt
                            MeshPart part;
                            part.name = node.mName.C_Str();
                            if (node.mNumMeshes > 1) {
-                               part.name += "/" + (mesh.mName.length > 0
-                                                       ? std::string(mesh.mName.C_Str())
-                                                       : std::to_string(i));
+                               part.name +=
+                                   "/" + (mesh.mName.length > 0 ? std::string(mesh.mName.C_Str())
+                                                                : std::to_string(i));
                            }
                            part.mesh = builder.finish();
                            part.material = material_of(mesh);

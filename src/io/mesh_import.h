@@ -1,17 +1,17 @@
 // Mesh files through assimp (docs/import.md lists what is read and the mapping rules).
 #pragma once
 
+#include "scene/camera.h"
+#include "scene/light.h"
+#include "scene/material.h"
+#include "scene/mesh.h"
+
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include "scene/camera.h"
-#include "scene/light.h"
-#include "scene/material.h"
-#include "scene/mesh.h"
 
 namespace illum::io {
 

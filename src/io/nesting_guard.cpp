@@ -1,25 +1,24 @@
 #include "io/nesting_guard.h"
 
-#include <fmt/format.h>
+#include "core/error.h"
+#include "core/text.h"
 
-#include <fcntl.h>
-#include <sys/mman.h>
-#include <sys/stat.h>
-#include <unistd.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <cstdlib>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
+#include <fcntl.h>
 #include <map>
 #include <optional>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <unordered_set>
 #include <vector>
-
-#include "core/error.h"
-#include "core/text.h"
 
 namespace illum::io {
 
@@ -56,9 +55,10 @@ namespace fs = std::filesystem;
 }
 
 std::string too_deep(std::string_view what, int limit) {
-    return fmt::format("{} nested deeper than {} levels; the most illum reads is {} (a limit "
-                       "that keeps the parser's stack bounded)",
-                       what, limit, limit);
+    return fmt::format(
+        "{} nested deeper than {} levels; the most illum reads is {} (a limit "
+        "that keeps the parser's stack bounded)",
+        what, limit, limit);
 }
 
 // ---- TOML ---------------------------------------------------------------------------------
@@ -66,8 +66,8 @@ std::string too_deep(std::string_view what, int limit) {
 /// TOML's bare-key characters, and any non-ASCII byte (counting too many parts is harmless;
 /// missing one that a parser with Unicode bare keys reads would not be).
 bool is_bare_key_char(char c) {
-    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
-           c == '_' || c == '-' || static_cast<unsigned char>(c) >= 0x80;
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '-' || static_cast<unsigned char>(c) >= 0x80;
 }
 
 /// Index just past the TOML string that starts at `i` (basic, literal, or either multi-line);
@@ -158,9 +158,9 @@ void check_toml_nesting(std::string_view t, const std::string& file) {
                         ++parts;
                         // [[a.b]]: b is an array, its element table one level further.
                         if (parts + (array ? 1 : 0) > limit) {
-                            fail_at(t, j, file,
-                                    too_deep(array ? "array-of-tables header" : "table header",
-                                             limit));
+                            fail_at(
+                                t, j, file,
+                                too_deep(array ? "array-of-tables header" : "table header", limit));
                         }
                         if (h == '"' || h == '\'') {
                             j = skip_toml_string(t, j);
@@ -246,8 +246,8 @@ public:
         if (fd < 0) return;
         struct stat st {};
         if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
-            void* p = ::mmap(nullptr, static_cast<size_t>(st.st_size), PROT_READ, MAP_PRIVATE,
-                             fd, 0);
+            void* p =
+                ::mmap(nullptr, static_cast<size_t>(st.st_size), PROT_READ, MAP_PRIVATE, fd, 0);
             if (p != MAP_FAILED) {
                 m_data = p;
                 m_size = static_cast<size_t>(st.st_size);
@@ -313,8 +313,8 @@ std::string json_string(std::string_view t, size_t i, size_t end, size_t max) {
                 for (; k < 4 && j + 1 < last && std::isxdigit(static_cast<unsigned char>(t[j + 1]));
                      ++k) {
                     char h = t[++j];
-                    code = code * 16 + static_cast<unsigned>(
-                                           h <= '9' ? h - '0' : (h | 0x20) - 'a' + 10);
+                    code = code * 16 +
+                           static_cast<unsigned>(h <= '9' ? h - '0' : (h | 0x20) - 'a' + 10);
                 }
                 out += code < 0x80 ? static_cast<char>(code) : '?';
                 break;
@@ -351,7 +351,8 @@ void check_gltf_nodes(std::string_view t, const std::string& file,
     std::map<std::string_view, std::pair<std::string_view, size_t>> parent_of;  // child -> parent
     for (const auto& [id, node] : nodes) {
         for (const auto& [child, offset] : node.children) {
-            auto [it, inserted] = parent_of.try_emplace(child, std::pair{std::string_view(id), offset});
+            auto [it, inserted] =
+                parent_of.try_emplace(child, std::pair{std::string_view(id), offset});
             if (!inserted && it->second.first == id) {
                 fail_at(t, offset, file,
                         fmt::format("glTF node {} is listed twice among node {}'s children; "
@@ -389,9 +390,9 @@ void check_gltf_nodes(std::string_view t, const std::string& file,
                 break;
             }
             if (!on_path.insert(at).second) {
-                fail_at(t, parent_of.at(at).second, file,
-                        fmt::format("the glTF node hierarchy has a cycle through node {}",
-                                    cut(at)));
+                fail_at(
+                    t, parent_of.at(at).second, file,
+                    fmt::format("the glTF node hierarchy has a cycle through node {}", cut(at)));
             }
             if (path.size() > static_cast<size_t>(max_node_depth)) too_deep(path.back());
             path.push_back(at);
@@ -428,9 +429,9 @@ std::optional<uint64_t> gltf_count(const GltfItem& item, const std::string& key,
     auto it = item.values.find(key);
     if (it == item.values.end()) return std::nullopt;
     const std::string& text = it->second;
-    if (text.empty() || !std::all_of(text.begin(), text.end(), [](char c) {
-            return c >= '0' && c <= '9';
-        }) || text.size() > 15) {
+    if (text.empty() ||
+        !std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; }) ||
+        text.size() > 15) {
         bad = true;
         return std::nullopt;
     }
@@ -465,7 +466,8 @@ void check_gltf_data(std::string_view t, const std::string& file, const GltfData
     }
     for (const auto& [id, view] : data.views) {
         auto name = view.values.find("buffer");
-        auto buffer = name == view.values.end() ? data.buffers.end() : data.buffers.find(name->second);
+        auto buffer =
+            name == view.values.end() ? data.buffers.end() : data.buffers.find(name->second);
         if (buffer == data.buffers.end()) {
             fail(view, fmt::format("glTF buffer view {} names no buffer of the file", cut(id)));
         }
@@ -489,9 +491,12 @@ void check_gltf_data(std::string_view t, const std::string& file, const GltfData
         }
         uint64_t component = 0;
         switch (count(accessor, "accessor", id, "componentType", std::nullopt)) {
-            case 5120: case 5121: component = 1; break;
-            case 5122: case 5123: component = 2; break;
-            case 5125: case 5126: component = 4; break;
+            case 5120:
+            case 5121: component = 1; break;
+            case 5122:
+            case 5123: component = 2; break;
+            case 5125:
+            case 5126: component = 4; break;
             default:
                 fail(accessor, fmt::format("glTF accessor {}: componentType {} is not one of 5120, "
                                            "5121, 5122, 5123, 5125, 5126",
@@ -516,9 +521,9 @@ void check_gltf_data(std::string_view t, const std::string& file, const GltfData
         if (stride == 0) stride = element;
         uint64_t length = count(view->second, "buffer view", view->first, "byteLength", 0);
         // In 64 bits: count and stride are below 2^53 and 2^8 in any file that fits a view.
-        long double end = static_cast<long double>(offset) +
-                          (elements > 0 ? static_cast<long double>(elements - 1) * stride + element
-                                        : 0.0L);
+        long double end =
+            static_cast<long double>(offset) +
+            (elements > 0 ? static_cast<long double>(elements - 1) * stride + element : 0.0L);
         if (end > static_cast<long double>(length)) {
             fail(accessor, fmt::format("glTF accessor {}: {} elements of {} bytes from byte {} "
                                        "need {} bytes, more than buffer view {} holds ({})",
@@ -711,8 +716,8 @@ void check_braces(std::string_view t, const std::string& file, bool fbx) {
             while (i < n && t[i] != '"' && t[i] != '\n') ++i;
         } else if (c == '{') {
             if (++depth > max_nesting_depth) {
-                fail_at(t, i, file, too_deep(fbx ? "FBX block" : "DirectX block",
-                                             max_nesting_depth));
+                fail_at(t, i, file,
+                        too_deep(fbx ? "FBX block" : "DirectX block", max_nesting_depth));
             }
         } else if (c == '}') {
             depth = std::max(0, depth - 1);

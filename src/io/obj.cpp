@@ -6,6 +6,11 @@
 // checked against the final counts once the file is read.
 #include "io/obj.h"
 
+#include "core/error.h"
+#include "core/text.h"
+#include "io/import_rules.h"
+#include "scene/normals.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -16,25 +21,19 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <map>
 #include <memory>
-#include <functional>
 #include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <sys/stat.h>
 #include <unordered_map>
 #include <unordered_set>
 #include <utility>
 #include <vector>
-
-#include <sys/stat.h>
-
-#include "core/error.h"
-#include "core/text.h"
-#include "io/import_rules.h"
-#include "scene/normals.h"
 
 namespace illum::io {
 
@@ -48,7 +47,6 @@ constexpr size_t max_line_bytes = size_t{64} << 20;
 constexpr size_t block_bytes = size_t{1} << 20;
 
 // ---- Lines ------------------------------------------------------------------------------
-
 
 /// The logical lines of a text file, read through one buffer of up to about a MiB (or from
 /// memory): without their "\n" or "\r\n", and with lines that end in a backslash joined to the
@@ -164,8 +162,8 @@ private:
     }
 
     [[noreturn]] void too_long() const {
-        throw IoError(fmt::format("{} file \"{}\": line {} is longer than {} MiB", m_kind,
-                                  m_shown, m_line + 1, max_line_bytes >> 20));
+        throw IoError(fmt::format("{} file \"{}\": line {} is longer than {} MiB", m_kind, m_shown,
+                                  m_line + 1, max_line_bytes >> 20));
     }
 };
 
@@ -193,7 +191,8 @@ std::string_view next_word(std::string_view& rest) {
 /// The line without its comment: '#' starts one anywhere (exporters write trailing ones).
 std::string_view strip_comment(std::string_view line) {
     const void* hash = line.empty() ? nullptr : std::memchr(line.data(), '#', line.size());
-    if (hash) line = line.substr(0, static_cast<size_t>(static_cast<const char*>(hash) - line.data()));
+    if (hash)
+        line = line.substr(0, static_cast<size_t>(static_cast<const char*>(hash) - line.data()));
     return line;
 }
 
@@ -223,7 +222,8 @@ std::string utf8_from_utf16(std::string_view bytes, bool big_endian) {
     std::string out;
     out.reserve(bytes.size() / 2);
     auto unit = [&](size_t i) -> uint32_t {
-        auto b0 = static_cast<unsigned char>(bytes[i]), b1 = static_cast<unsigned char>(bytes[i + 1]);
+        auto b0 = static_cast<unsigned char>(bytes[i]),
+             b1 = static_cast<unsigned char>(bytes[i + 1]);
         return big_endian ? (uint32_t{b0} << 8 | b1) : (uint32_t{b1} << 8 | b0);
     };
     for (size_t i = 2; i + 1 < bytes.size(); i += 2) {
@@ -327,7 +327,8 @@ public:
                     c[n++] = number(w);
                 }
                 if (n == 0) fail(fmt::format("{}: the colour is missing", key));
-                if (n == 2) fail(fmt::format("{}: expected r g b (or one value for all three)", key));
+                if (n == 2)
+                    fail(fmt::format("{}: expected r g b (or one value for all three)", key));
                 into = n == 1 ? Color(c[0]) : Color(c[0], c[1], c[2]);
             };
             if (iequals(key, "Ka")) {
@@ -363,8 +364,10 @@ public:
                 // Options (-s u v w, -o ..., -clamp on, ...) come first: the file is last.
                 std::string_view args = trim(rest);
                 size_t space = args.find_last_of(" \t");
-                std::string_view file = space == std::string_view::npos ? args : args.substr(space + 1);
-                if (!file.empty()) keys.texture = rules::resolve_model_file(std::string(file), path);
+                std::string_view file =
+                    space == std::string_view::npos ? args : args.substr(space + 1);
+                if (!file.empty())
+                    keys.texture = rules::resolve_model_file(std::string(file), path);
             }
             // Other keys (map_Ks, bump, Pr, ...) are not read.
         }
@@ -569,8 +572,7 @@ private:
             case 'm':
                 if (keyword == "mtllib") return material_library(trim(rest));
                 break;
-            default:
-                break;
+            default: break;
         }
         // vp, cstype, curv, surf, ... (free-form geometry), maplib, usemap, lod, ...
         if (m_unknown_lines++ == 0) m_first_unknown_line = m_line;
@@ -599,7 +601,8 @@ private:
         // x y z, x y z w (w divides, as assimp does: a rational weight of 1 is the rule),
         // x y z r g b [a] (vertex colours, which illum does not use).
         if (n != 3 && n != 4 && n != 6 && n != 7) {
-            fail("v: expected x y z [w] (or x y z r g b), got {}", count_of(n, "number", "numbers"));
+            fail("v: expected x y z [w] (or x y z r g b), got {}",
+                 count_of(n, "number", "numbers"));
         }
         Vec3 p(v[0], v[1], v[2]);
         if (n == 4 && v[3] != 1.0f) {
@@ -724,8 +727,8 @@ private:
         }
         if (!is_object) return;
         // A new smoothing scope: group numbers of different objects are different groups.
-        auto [it, inserted] =
-            m_scope_of.try_emplace(std::string(name), static_cast<uint32_t>(m_scope_implicit_group.size()));
+        auto [it, inserted] = m_scope_of.try_emplace(
+            std::string(name), static_cast<uint32_t>(m_scope_implicit_group.size()));
         if (inserted) m_scope_implicit_group.push_back(m_next_group++);
         m_scope = it->second;
         update_group();
@@ -773,9 +776,7 @@ private:
 
     void update_group() {
         switch (m_smoothing) {
-            case Smoothing::Implicit:
-                m_group = m_scope_implicit_group[m_scope];
-                break;
+            case Smoothing::Implicit: m_group = m_scope_implicit_group[m_scope]; break;
             case Smoothing::Numbered: {
                 auto [it, inserted] =
                     m_group_of.try_emplace(uint64_t{m_scope} << 32 | m_group_number, m_next_group);
@@ -783,8 +784,7 @@ private:
                 m_group = it->second;
                 break;
             }
-            case Smoothing::Off:
-                break;  // a group per face
+            case Smoothing::Off: break;  // a group per face
         }
     }
 
@@ -796,7 +796,8 @@ private:
     void compute_missing_normals(scene::Mesh& mesh, std::vector<uint8_t>& has_normal,
                                  std::vector<uint8_t>& has_uv, const std::vector<uint32_t>& groups);
     void carve_parts(ImportedMesh& out, const std::vector<Run>& runs,
-                     const std::vector<uint8_t>& has_uv, const std::vector<uint32_t>& part_material);
+                     const std::vector<uint8_t>& has_uv,
+                     const std::vector<uint32_t>& part_material);
 };
 
 /// Every group the same: compute_normals's faster path (no groups) gives the same normals.
@@ -832,10 +833,12 @@ ImportedMesh ObjReader::finish() {
     if (m_options.merged && out.materials.size() > 1) {
         out.triangle_material.resize(out.mesh.triangle_count());
         for (size_t i = 0; i < runs.size(); ++i) {
-            size_t end = i + 1 < runs.size() ? runs[i + 1].first_triangle : out.mesh.triangle_count();
-            std::fill(out.triangle_material.begin() + static_cast<ptrdiff_t>(runs[i].first_triangle),
-                      out.triangle_material.begin() + static_cast<ptrdiff_t>(end),
-                      part_material[runs[i].part]);
+            size_t end =
+                i + 1 < runs.size() ? runs[i + 1].first_triangle : out.mesh.triangle_count();
+            std::fill(
+                out.triangle_material.begin() + static_cast<ptrdiff_t>(runs[i].first_triangle),
+                out.triangle_material.begin() + static_cast<ptrdiff_t>(end),
+                part_material[runs[i].part]);
         }
     }
     if (m_options.parts) carve_parts(out, runs, has_uv, part_material);
@@ -843,21 +846,22 @@ ImportedMesh ObjReader::finish() {
 
     if (m_unknown_lines > 0) {
         std::string keywords;
-        for (const std::string& k : m_unknown_keywords) keywords += (keywords.empty() ? "" : ", ") + k;
+        for (const std::string& k : m_unknown_keywords)
+            keywords += (keywords.empty() ? "" : ", ") + k;
         out.warnings.push_back(fmt::format(
             "{} with statements illum does not read ({}{}) ignored, the first at line {}",
             count_of(m_unknown_lines, "line", "lines"), keywords,
             m_unknown_keywords.size() == 5 ? ", ..." : "", m_first_unknown_line));
     }
     if (m_short_faces > 0) {
-        out.warnings.push_back(fmt::format(
-            "{} with fewer than 3 vertices skipped, the first at line {}",
-            count_of(m_short_faces, "face", "faces"), m_first_short_face_line));
+        out.warnings.push_back(
+            fmt::format("{} with fewer than 3 vertices skipped, the first at line {}",
+                        count_of(m_short_faces, "face", "faces"), m_first_short_face_line));
     }
     if (m_zero_w > 0) {
-        out.warnings.push_back(fmt::format(
-            "{} with w = 0 read as x y z, the first at line {}",
-            count_of(m_zero_w, "vertex", "vertices"), m_first_zero_w_line));
+        out.warnings.push_back(fmt::format("{} with w = 0 read as x y z, the first at line {}",
+                                           count_of(m_zero_w, "vertex", "vertices"),
+                                           m_first_zero_w_line));
     }
     return out;
 }
@@ -953,9 +957,9 @@ void ObjReader::build(ImportedMesh& out, std::vector<Run>& runs, std::vector<uin
         if (t[1] != none) {
             uv = m_uvs[t[1]];
             if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) {
-                throw IoError(fmt::format(
-                    "mesh file \"{}\": a texture coordinate is not finite: ({}, {})", m_shown,
-                    uv.x, uv.y));
+                throw IoError(
+                    fmt::format("mesh file \"{}\": a texture coordinate is not finite: ({}, {})",
+                                m_shown, uv.x, uv.y));
             }
             any_uv = true;
         }
@@ -978,7 +982,8 @@ void ObjReader::build(ImportedMesh& out, std::vector<Run>& runs, std::vector<uin
         // In place: kept <= t, so the corners of later triangles are still to be read.
         for (size_t k = 0; k < 3; ++k) m_corners[3 * kept + k] = vertex(m_corners[3 * t + k]);
         if (!m_groups.empty()) m_groups[kept] = m_groups[t];
-        if (runs.empty() || runs.back().part != m_runs[run].part) runs.push_back({kept, m_runs[run].part});
+        if (runs.empty() || runs.back().part != m_runs[run].part)
+            runs.push_back({kept, m_runs[run].part});
         ++kept;
     }
     if (kept == 0) {
@@ -1025,7 +1030,8 @@ void ObjReader::compute_missing_normals(scene::Mesh& mesh, std::vector<uint8_t>&
         mesh.normals.clear();
         std::span<const uint32_t> g;
         if (!one_group(groups)) g = groups;
-        for (uint32_t from : scene::compute_normals(mesh, scene::NormalWeighting::Average, 180.0f, g)) {
+        for (uint32_t from :
+             scene::compute_normals(mesh, scene::NormalWeighting::Average, 180.0f, g)) {
             copy_vertex_attributes(from);
         }
         return;
@@ -1087,7 +1093,8 @@ void ObjReader::carve_parts(ImportedMesh& out, const std::vector<Run>& runs,
                             const std::vector<uint32_t>& part_material) {
     const scene::Mesh& mesh = out.mesh;
     std::vector<std::vector<uint32_t>> runs_of(m_parts.size());
-    for (size_t r = 0; r < runs.size(); ++r) runs_of[runs[r].part].push_back(static_cast<uint32_t>(r));
+    for (size_t r = 0; r < runs.size(); ++r)
+        runs_of[runs[r].part].push_back(static_cast<uint32_t>(r));
     std::map<std::string, size_t> parts_named;
     for (size_t p = 0; p < m_parts.size(); ++p) {
         if (!runs_of[p].empty()) ++parts_named[m_parts[p].object];
@@ -1143,7 +1150,8 @@ ImportedMesh read_obj(const std::filesystem::path& path, const MeshImportOptions
         // UTF-16 (with its byte-order mark) is converted whole; everything else streams.
         unsigned char bom[2] = {0, 0};
         size_t got = std::fread(bom, 1, 2, file.get());
-        bool utf16 = got == 2 && ((bom[0] == 0xFE && bom[1] == 0xFF) || (bom[0] == 0xFF && bom[1] == 0xFE));
+        bool utf16 =
+            got == 2 && ((bom[0] == 0xFE && bom[1] == 0xFF) || (bom[0] == 0xFF && bom[1] == 0xFE));
         if (utf16) {
             std::string bytes(reinterpret_cast<char*>(bom), 2);
             std::vector<char> block(size_t{64} << 10);

@@ -4,9 +4,9 @@
 // final arrays. What is read, and how, is in docs/import.md ("OBJ / MTL").
 #pragma once
 
-#include <filesystem>
-
 #include "io/mesh_import.h"
+
+#include <filesystem>
 
 namespace illum::io {
 

@@ -5,6 +5,10 @@
 // vertices, binary faces that are a single index list).
 #include "io/ply.h"
 
+#include "core/error.h"
+#include "core/text.h"
+#include "io/import_rules.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -21,10 +25,6 @@
 #include <new>
 #include <optional>
 #include <string_view>
-
-#include "core/error.h"
-#include "core/text.h"
-#include "io/import_rules.h"
 
 namespace illum::io {
 
@@ -55,11 +55,11 @@ constexpr bool is_integer(Scalar t) { return t != Scalar::Float32 && t != Scalar
 /// PLY 1.0's names and the sized ones that most writers use today.
 std::optional<Scalar> scalar_named(std::string_view name) {
     static constexpr std::pair<std::string_view, Scalar> names[] = {
-        {"char", Scalar::Int8},      {"int8", Scalar::Int8},      {"uchar", Scalar::Uint8},
-        {"uint8", Scalar::Uint8},    {"short", Scalar::Int16},    {"int16", Scalar::Int16},
-        {"ushort", Scalar::Uint16},  {"uint16", Scalar::Uint16},  {"int", Scalar::Int32},
-        {"int32", Scalar::Int32},    {"uint", Scalar::Uint32},    {"uint32", Scalar::Uint32},
-        {"float", Scalar::Float32},  {"float32", Scalar::Float32}, {"double", Scalar::Float64},
+        {"char", Scalar::Int8},       {"int8", Scalar::Int8},       {"uchar", Scalar::Uint8},
+        {"uint8", Scalar::Uint8},     {"short", Scalar::Int16},     {"int16", Scalar::Int16},
+        {"ushort", Scalar::Uint16},   {"uint16", Scalar::Uint16},   {"int", Scalar::Int32},
+        {"int32", Scalar::Int32},     {"uint", Scalar::Uint32},     {"uint32", Scalar::Uint32},
+        {"float", Scalar::Float32},   {"float32", Scalar::Float32}, {"double", Scalar::Float64},
         {"float64", Scalar::Float64},
     };
     for (const auto& [n, t] : names) {
@@ -91,15 +91,40 @@ T load(const char* p) {
     }
 }
 
-template <Scalar T> struct CppType;
-template <> struct CppType<Scalar::Int8> { using type = int8_t; };
-template <> struct CppType<Scalar::Uint8> { using type = uint8_t; };
-template <> struct CppType<Scalar::Int16> { using type = int16_t; };
-template <> struct CppType<Scalar::Uint16> { using type = uint16_t; };
-template <> struct CppType<Scalar::Int32> { using type = int32_t; };
-template <> struct CppType<Scalar::Uint32> { using type = uint32_t; };
-template <> struct CppType<Scalar::Float32> { using type = float; };
-template <> struct CppType<Scalar::Float64> { using type = double; };
+template <Scalar T>
+struct CppType;
+template <>
+struct CppType<Scalar::Int8> {
+    using type = int8_t;
+};
+template <>
+struct CppType<Scalar::Uint8> {
+    using type = uint8_t;
+};
+template <>
+struct CppType<Scalar::Int16> {
+    using type = int16_t;
+};
+template <>
+struct CppType<Scalar::Uint16> {
+    using type = uint16_t;
+};
+template <>
+struct CppType<Scalar::Int32> {
+    using type = int32_t;
+};
+template <>
+struct CppType<Scalar::Uint32> {
+    using type = uint32_t;
+};
+template <>
+struct CppType<Scalar::Float32> {
+    using type = float;
+};
+template <>
+struct CppType<Scalar::Float64> {
+    using type = double;
+};
 
 template <bool Swap>
 double load_number(const char* p, Scalar t) {
@@ -190,7 +215,9 @@ public:
     const char* pos() const { return m_pos; }
     size_t available() const { return static_cast<size_t>(m_end - m_pos); }
     /// The offset in the file of pos().
-    uint64_t offset() const { return m_buffer_offset + static_cast<uint64_t>(m_pos - m_buffer.data()); }
+    uint64_t offset() const {
+        return m_buffer_offset + static_cast<uint64_t>(m_pos - m_buffer.data());
+    }
     uint64_t file_size() const { return m_file_size; }
     uint64_t remaining() const { return m_file_size - std::min(m_file_size, offset()); }
 
@@ -250,14 +277,15 @@ private:
     bool refill(size_t n) {
         if (m_eof) return false;
         if (n > max_line_bytes) {
-            throw IoError(fmt::format(
-                "PLY file \"{}\": a line or element at byte {} is longer than {} MiB", m_shown,
-                offset(), max_line_bytes >> 20));
+            throw IoError(
+                fmt::format("PLY file \"{}\": a line or element at byte {} is longer than {} MiB",
+                            m_shown, offset(), max_line_bytes >> 20));
         }
         size_t have = available();
         m_buffer_offset = offset();
         if (have > 0 && m_pos != m_buffer.data()) std::memmove(m_buffer.data(), m_pos, have);
-        if (n > m_buffer.size()) m_buffer.resize(std::min(max_line_bytes, std::max(n, 2 * m_buffer.size())));
+        if (n > m_buffer.size())
+            m_buffer.resize(std::min(max_line_bytes, std::max(n, 2 * m_buffer.size())));
         m_pos = m_buffer.data();
         m_end = m_pos + have;
         while (!m_eof && available() < n) {
@@ -274,10 +302,10 @@ private:
     }
 
     [[noreturn]] void read_failed() {
-        throw IoError(fmt::format("cannot read PLY file \"{}\": {}", m_shown, std::strerror(errno)));
+        throw IoError(
+            fmt::format("cannot read PLY file \"{}\": {}", m_shown, std::strerror(errno)));
     }
 };
-
 
 /// Splits a line at spaces and tabs.
 class Words {
@@ -367,7 +395,7 @@ private:
     int m_index_property = -1;  // of the face element
     bool m_vertices_read = false;
     bool m_faces_before_vertices = false;
-    size_t m_short_faces = 0;       // fewer than 3 indices
+    size_t m_short_faces = 0;  // fewer than 3 indices
     size_t m_zero_normals = 0;
     size_t m_lines_with_extra_values = 0, m_first_line_with_extra_values = 0;
     bool m_reserved_for_polygons = false;
@@ -395,8 +423,8 @@ private:
     }
     [[noreturn]] void truncated(const Element& e, uint64_t index) const {
         if (m_encoding == Encoding::Ascii) {
-            fail("the file ends after line {}, in {} {} of {} (truncated?)", m_line, e.name,
-                 index, e.count);
+            fail("the file ends after line {}, in {} {} of {} (truncated?)", m_line, e.name, index,
+                 e.count);
         }
         fail("the file ends in {} {} of {} (truncated?)", e.name, index, e.count);
     }
@@ -427,8 +455,9 @@ private:
             if (keyword == "format") {
                 std::string_view encoding, version;
                 if (!words.next(encoding) || !words.next(version) || !words.empty()) {
-                    fail_at_line("expected \"format <ascii|binary_little_endian|binary_big_endian> "
-                                 "1.0\"");
+                    fail_at_line(
+                        "expected \"format <ascii|binary_little_endian|binary_big_endian> "
+                        "1.0\"");
                 }
                 if (encoding == "ascii") {
                     m_encoding = Encoding::Ascii;
@@ -437,12 +466,14 @@ private:
                 } else if (encoding == "binary_big_endian") {
                     m_encoding = Encoding::BinaryBigEndian;
                 } else {
-                    fail_at_line("unknown format \"{}\"; expected ascii, binary_little_endian "
-                                 "or binary_big_endian",
-                                 cut(encoding));
+                    fail_at_line(
+                        "unknown format \"{}\"; expected ascii, binary_little_endian "
+                        "or binary_big_endian",
+                        cut(encoding));
                 }
                 if (version != "1.0" && version != "1") {
-                    fail_at_line("unsupported PLY version \"{}\"; this reader knows 1.0", cut(version));
+                    fail_at_line("unsupported PLY version \"{}\"; this reader knows 1.0",
+                                 cut(version));
                 }
                 m_out.format = fmt::format("PLY {} 1.0", encoding);
                 have_format = true;
@@ -452,7 +483,8 @@ private:
                     fail_at_line("expected \"element <name> <count>\"");
                 }
                 auto n = parse<uint64_t>(count);
-                if (!n) fail_at_line("element \"{}\": \"{}\" is not a count", cut(name), cut(count));
+                if (!n)
+                    fail_at_line("element \"{}\": \"{}\" is not a count", cut(name), cut(count));
                 Element e;
                 e.name = cut(name);  // only ever quoted in messages, compared with short names
                 e.count = *n;
@@ -466,13 +498,14 @@ private:
                 // Blender3D..."); other readers pass over it, so this one does too. Many such
                 // lines are binary data after a missing end_header, not a header.
                 if (++unknown_lines > max_unknown_header_lines) {
-                    fail_at_line("more than {} header lines are not PLY keywords: the header "
-                                 "has no end_header line, or this is not a PLY file",
-                                 max_unknown_header_lines);
+                    fail_at_line(
+                        "more than {} header lines are not PLY keywords: the header "
+                        "has no end_header line, or this is not a PLY file",
+                        max_unknown_header_lines);
                 }
-                m_out.warnings.push_back(fmt::format(
-                    "header line {} (\"{}\") is not a PLY keyword; it is ignored", m_line,
-                    cut(line, 60)));
+                m_out.warnings.push_back(
+                    fmt::format("header line {} (\"{}\") is not a PLY keyword; it is ignored",
+                                m_line, cut(line, 60)));
             }
         }
         if (!have_format) fail("the header has no format line");
@@ -486,10 +519,11 @@ private:
         auto scalar = [&](std::string_view t) {
             auto s = scalar_named(t);
             if (!s) {
-                fail_at_line("unknown property type \"{}\"; expected one of char uchar short "
-                             "ushort int uint float double int8 uint8 int16 uint16 int32 uint32 "
-                             "float32 float64",
-                             cut(t));
+                fail_at_line(
+                    "unknown property type \"{}\"; expected one of char uchar short "
+                    "ushort int uint float double int8 uint8 int16 uint16 int32 uint32 "
+                    "float32 float64",
+                    cut(t));
             }
             return *s;
         };
@@ -531,8 +565,8 @@ private:
             }
             int& chosen = name == "vertex" ? m_vertex_element : m_face_element;
             if (chosen >= 0) {
-                m_out.warnings.push_back(fmt::format(
-                    "a second \"{}\" element (line {}) is skipped", cut(name), m_elements[e].line));
+                m_out.warnings.push_back(fmt::format("a second \"{}\" element (line {}) is skipped",
+                                                     cut(name), m_elements[e].line));
                 continue;
             }
             chosen = static_cast<int>(e);
@@ -583,9 +617,10 @@ private:
         m_index_property = face.find("vertex_indices");
         if (m_index_property < 0) m_index_property = face.find("vertex_index");
         if (m_index_property < 0) {
-            fail("the face element (line {}) has no list \"vertex_indices\" (or "
-                 "\"vertex_index\")",
-                 face.line);
+            fail(
+                "the face element (line {}) has no list \"vertex_indices\" (or "
+                "\"vertex_index\")",
+                face.line);
         }
         const Property& indices = face.properties[static_cast<size_t>(m_index_property)];
         if (!indices.is_list) {
@@ -610,11 +645,12 @@ private:
             if (size == 0) continue;
             uint64_t left = budget - needed;
             if (e.count > left / size) {
-                fail("the header declares {} (line {}) of at least {} bytes each, but only {} "
-                     "bytes of data follow the header{}",
-                     count_of(e.count, e.name), e.line, size, data,
-                     needed > 0 ? fmt::format(", {} of them for the elements before", needed)
-                                : std::string());
+                fail(
+                    "the header declares {} (line {}) of at least {} bytes each, but only {} "
+                    "bytes of data follow the header{}",
+                    count_of(e.count, e.name), e.line, size, data,
+                    needed > 0 ? fmt::format(", {} of them for the elements before", needed)
+                               : std::string());
             }
             needed += e.count * size;
         }
@@ -633,7 +669,8 @@ private:
         } else if (!e.has_lists()) {
             bool all_float = true;
             for (int p : m_slot_property) {
-                if (p >= 0) all_float &= e.properties[static_cast<size_t>(p)].type == Scalar::Float32;
+                if (p >= 0)
+                    all_float &= e.properties[static_cast<size_t>(p)].type == Scalar::Float32;
             }
             bool swap = (m_encoding == Encoding::BinaryBigEndian) ==
                         (std::endian::native == std::endian::little);
@@ -719,8 +756,8 @@ private:
                 for (size_t i = 0; i < batch; ++i, p += stride) {
                     Vec3 v(value_at(p, X), value_at(p, Y), value_at(p, Z));
                     if (!is_finite(v)) {
-                        fail("vertex {} has a non-finite position ({}, {}, {})", done + i, v.x,
-                             v.y, v.z);
+                        fail("vertex {} has a non-finite position ({}, {}, {})", done + i, v.x, v.y,
+                             v.z);
                     }
                     mesh.positions[done + i] = v;
                 }
@@ -743,7 +780,8 @@ private:
     void read_listed_vertices(const Element& e) {
         std::vector<int> slot_of_property(e.properties.size(), -1);
         for (int s = 0; s < slot_count; ++s) {
-            if (m_slot_property[s] >= 0) slot_of_property[static_cast<size_t>(m_slot_property[s])] = s;
+            if (m_slot_property[s] >= 0)
+                slot_of_property[static_cast<size_t>(m_slot_property[s])] = s;
         }
         std::array<float, slot_count> value{};
         for (uint64_t v = 0; v < e.count; ++v) {
@@ -768,7 +806,8 @@ private:
     void read_ascii_vertices(const Element& e) {
         std::vector<int> slot_of_property(e.properties.size(), -1);
         for (int s = 0; s < slot_count; ++s) {
-            if (m_slot_property[s] >= 0) slot_of_property[static_cast<size_t>(m_slot_property[s])] = s;
+            if (m_slot_property[s] >= 0)
+                slot_of_property[static_cast<size_t>(m_slot_property[s])] = s;
         }
         std::array<float, slot_count> value{};
         std::string_view line, word;
@@ -824,7 +863,8 @@ private:
 
     uint64_t checked_count(int64_t count, const Element& e, uint64_t index,
                            const Property& p) const {
-        if (count < 0) fail_in_data("{} {}: list \"{}\" has {} items", cut(e.name), index, cut(p.name), count);
+        if (count < 0)
+            fail_in_data("{} {}: list \"{}\" has {} items", cut(e.name), index, cut(p.name), count);
         return static_cast<uint64_t>(count);
     }
 
@@ -835,7 +875,8 @@ private:
                            uint64_t bytes_per_index) {
         if (corners < 3) return;
         uint64_t by_count = faces_left * (corners - 2);
-        uint64_t by_size = m_in.remaining() / std::max<uint64_t>(1, min_face_bytes + (corners - 3) * bytes_per_index);
+        uint64_t by_size = m_in.remaining() /
+                           std::max<uint64_t>(1, min_face_bytes + (corners - 3) * bytes_per_index);
         auto& indices = m_out.mesh.indices;
         indices.reserve(indices.size() + 3 * static_cast<size_t>(std::min(by_count, by_size) + 1));
     }
@@ -858,9 +899,9 @@ private:
 
     void read_faces(const Element& e) {
         const Property& list = e.properties[static_cast<size_t>(m_index_property)];
-        const uint64_t min_face_bytes =
-            m_encoding == Encoding::Ascii ? e.min_size(m_encoding) + 6
-                                          : e.binary_size() + 3 * size_of(list.type);
+        const uint64_t min_face_bytes = m_encoding == Encoding::Ascii
+                                            ? e.min_size(m_encoding) + 6
+                                            : e.binary_size() + 3 * size_of(list.type);
         reserve_triangles(e.count, 3, min_face_bytes, size_of(list.type));
         if (m_encoding == Encoding::Ascii) {
             read_ascii_faces(e, min_face_bytes);
@@ -879,8 +920,10 @@ private:
             // indices int or uint.
             using S = Scalar;
             auto fast = [&]<S C>(std::integral_constant<S, C>) {
-                if (list.type == S::Int32) return read_list_faces<C, S::Int32, Swap>(e, min_face_bytes);
-                if (list.type == S::Uint32) return read_list_faces<C, S::Uint32, Swap>(e, min_face_bytes);
+                if (list.type == S::Int32)
+                    return read_list_faces<C, S::Int32, Swap>(e, min_face_bytes);
+                if (list.type == S::Uint32)
+                    return read_list_faces<C, S::Uint32, Swap>(e, min_face_bytes);
                 read_any_binary_faces<Swap>(e, min_face_bytes);
             };
             switch (list.count_type) {
@@ -947,7 +990,8 @@ private:
                 const Property& p = e.properties[i];
                 if (static_cast<int>(i) == m_index_property) {
                     if (!m_in.ensure(size_of(p.count_type))) truncated(e, f);
-                    uint64_t n = checked_count(load_integer<Swap>(m_in.pos(), p.count_type), e, f, p);
+                    uint64_t n =
+                        checked_count(load_integer<Swap>(m_in.pos(), p.count_type), e, f, p);
                     m_in.advance(size_of(p.count_type));
                     read_binary_polygon<Swap>(e, f, n, p.type, min_face_bytes);
                 } else if (p.is_list) {
@@ -1005,7 +1049,8 @@ private:
         }
         if (!e.has_lists()) {
             uint64_t size = e.binary_size();
-            if (!m_in.skip(e.count * size)) truncated(e, m_in.remaining() / std::max<uint64_t>(1, size));
+            if (!m_in.skip(e.count * size))
+                truncated(e, m_in.remaining() / std::max<uint64_t>(1, size));
             return;
         }
         bool swap = m_encoding == Encoding::BinaryBigEndian;
@@ -1062,7 +1107,9 @@ private:
         std::string_view word;
         if (!words.next(word)) missing_value(e, index, p);
         auto n = parse<int64_t>(word);
-        if (!n) fail_at_line("{} {}: \"{}\" is not a count (list \"{}\")", cut(e.name), index, cut(word), cut(p.name));
+        if (!n)
+            fail_at_line("{} {}: \"{}\" is not a count (list \"{}\")", cut(e.name), index,
+                         cut(word), cut(p.name));
         return checked_count(*n, e, index, p);
     }
 
@@ -1092,9 +1139,9 @@ private:
                     m_line));
             }
         } else if (uint64_t extra = m_in.remaining(); extra > 0) {
-            m_out.warnings.push_back(
-                fmt::format("{} byte{} after the last element {} ignored", extra,
-                            extra == 1 ? "" : "s", extra == 1 ? "is" : "are"));
+            m_out.warnings.push_back(fmt::format("{} byte{} after the last element {} ignored",
+                                                 extra, extra == 1 ? "" : "s",
+                                                 extra == 1 ? "is" : "are"));
         }
         if (m_lines_with_extra_values > 0) {
             m_out.warnings.push_back(fmt::format(
@@ -1104,12 +1151,13 @@ private:
                 m_first_line_with_extra_values, m_lines_with_extra_values == 1 ? "has" : "have"));
         }
         if (m_short_faces > 0) {
-            m_out.warnings.push_back(fmt::format(
-                "{} face{} with fewer than 3 vertices {} dropped", m_short_faces,
-                m_short_faces == 1 ? "" : "s", m_short_faces == 1 ? "was" : "were"));
+            m_out.warnings.push_back(fmt::format("{} face{} with fewer than 3 vertices {} dropped",
+                                                 m_short_faces, m_short_faces == 1 ? "" : "s",
+                                                 m_short_faces == 1 ? "was" : "were"));
         }
         if (m_zero_normals > 0) {
-            m_out.warnings.push_back(fmt::format("{} {} a zero normal", count_of(m_zero_normals, "vertex"),
+            m_out.warnings.push_back(fmt::format("{} {} a zero normal",
+                                                 count_of(m_zero_normals, "vertex"),
                                                  m_zero_normals == 1 ? "has" : "have"));
         }
         if (mesh.indices.empty()) {

@@ -6,12 +6,12 @@
 // triangle scan); this one streams the file through one bounded buffer into the final arrays.
 #pragma once
 
+#include "scene/mesh.h"
+
 #include <cstddef>
 #include <filesystem>
 #include <string>
 #include <vector>
-
-#include "scene/mesh.h"
 
 namespace illum::io {
 

@@ -1,19 +1,18 @@
 #include "io/render_state.h"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-#include <zlib.h>
+#include "core/error.h"
+#include "io/image_io.h"
 
 #include <bit>
 #include <cerrno>
 #include <charconv>
 #include <cstring>
+#include <fcntl.h>
 #include <map>
+#include <sys/stat.h>
 #include <type_traits>
-
-#include "core/error.h"
-#include "io/image_io.h"
+#include <unistd.h>
+#include <zlib.h>
 
 namespace illum::io {
 
@@ -48,7 +47,8 @@ public:
     }
     template <class T>
     void value(const T& v) {
-        static_assert(std::is_trivially_copyable_v<T> && std::has_unique_object_representations_v<T>);
+        static_assert(std::is_trivially_copyable_v<T> &&
+                      std::has_unique_object_representations_v<T>);
         bytes(&v, sizeof v);
     }
     void value(float f) { value(std::bit_cast<uint32_t>(f)); }
@@ -275,9 +275,11 @@ void write_render_state(const fs::path& path, const RenderStateInfo& info,
     auto as_bytes = [](const void* p, size_t n) {
         return std::span<const unsigned char>(static_cast<const unsigned char*>(p), n);
     };
-    std::span<const unsigned char> parts[5] = {
-        prefix, as_bytes(header.data(), header.size()),
-        as_bytes(sum.data(), sum.size_bytes()), as_bytes(sum_sq.data(), sum_sq.size_bytes()), {}};
+    std::span<const unsigned char> parts[5] = {prefix,
+                                               as_bytes(header.data(), header.size()),
+                                               as_bytes(sum.data(), sum.size_bytes()),
+                                               as_bytes(sum_sq.data(), sum_sq.size_bytes()),
+                                               {}};
     uLong crc = crc32_z(0L, Z_NULL, 0);
     for (int i = 0; i < 4; ++i) crc = crc_of(crc, parts[i].data(), parts[i].size());
     unsigned char trailer[4];
@@ -319,10 +321,11 @@ RenderState read_render_state(const fs::path& path) {
     if (std::memcmp(prefix, magic, 8) != 0) fail_read(path, "not an illum render state");
     uint32_t version = get_u32(prefix + 8);
     if (version != format_version)
-        fail_read(path, "format version " + std::to_string(version) + "; this illum reads version " +
-                            std::to_string(format_version));
+        fail_read(path, "format version " + std::to_string(version) +
+                            "; this illum reads version " + std::to_string(format_version));
     uint32_t header_size = get_u32(prefix + 12);
-    if (header_size > max_header) fail_read(path, "corrupt (header length " + std::to_string(header_size) + ")");
+    if (header_size > max_header)
+        fail_read(path, "corrupt (header length " + std::to_string(header_size) + ")");
     std::string header(header_size, '\0');
     read_exact(header.data(), header_size, "header");
     crc = crc_of(crc, prefix, prefix_size);
@@ -374,7 +377,8 @@ RenderState read_render_state(const fs::path& path) {
     crc = crc_of(crc, state.sum_sq.data(), pixels * sizeof(DVec3));
     unsigned char trailer[4];
     read_exact(trailer, 4, "checksum");
-    if (get_u32(trailer) != static_cast<uint32_t>(crc)) fail_read(path, "corrupt (checksum mismatch)");
+    if (get_u32(trailer) != static_cast<uint32_t>(crc))
+        fail_read(path, "corrupt (checksum mismatch)");
     return state;
 }
 

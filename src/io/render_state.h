@@ -15,14 +15,14 @@
 // Every pixel has `spp` samples (the film holds whole passes only).
 #pragma once
 
+#include "core/math.h"
+#include "scene/scene.h"
+
 #include <cstdint>
 #include <filesystem>
 #include <span>
 #include <string>
 #include <vector>
-
-#include "core/math.h"
-#include "scene/scene.h"
 
 namespace illum::io {
 
@@ -35,7 +35,7 @@ struct SceneDigest {
     uint64_t render = 0;  ///< the [render] settings
     uint64_t lights = 0;
     uint64_t materials = 0;
-    uint64_t objects = 0;  ///< shapes, transforms, meshes as tessellated
+    uint64_t objects = 0;   ///< shapes, transforms, meshes as tessellated
     uint64_t textures = 0;  ///< decoded texels
 };
 

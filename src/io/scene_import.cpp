@@ -1,5 +1,9 @@
 #include "io/scene_import.h"
 
+#include "core/text.h"
+#include "io/material_textures.h"
+#include "io/mesh_import.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -7,17 +11,12 @@
 #include <limits>
 #include <map>
 
-#include "core/text.h"
-#include "io/material_textures.h"
-#include "io/mesh_import.h"
-
 namespace illum::io {
 
 namespace {
 
 /// Width of the image for a file camera with an aspect ratio; the height follows from it.
 constexpr int image_width_for_file_camera = 640;
-
 
 }  // namespace
 
@@ -70,7 +69,8 @@ ImportedScene import_scene(const std::filesystem::path& path,
             if (inserted) {
                 scene::Material m = imported.materials[part.material];
                 if (m.texture.loaded()) {  // embedded in the file
-                    scene.textures.push_back(imported.textures[static_cast<size_t>(m.texture.index)]);
+                    scene.textures.push_back(
+                        imported.textures[static_cast<size_t>(m.texture.index)]);
                     m.texture.index = static_cast<int32_t>(scene.textures.size() - 1);
                 }
                 scene.materials.push_back(std::move(m));
@@ -118,9 +118,8 @@ ImportedScene import_scene(const std::filesystem::path& path,
     if (imported.camera) {
         scene.camera = *imported.camera;
         if (scene.camera.far == 0.0f) {  // glTF's infinite projection: far enough for the model
-            scene.camera.far =
-                std::max(2.0f * (glm::length(scene.camera.eye - centre) + radius),
-                         2.0f * scene.camera.near);
+            scene.camera.far = std::max(2.0f * (glm::length(scene.camera.eye - centre) + radius),
+                                        2.0f * scene.camera.near);
         }
         if (imported.camera_aspect > 0.0f) {
             scene.image.width = image_width_for_file_camera;

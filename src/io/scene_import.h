@@ -1,23 +1,23 @@
 // Whole scenes from model files through assimp: `illum render model.gltf` (docs/import.md).
 #pragma once
 
+#include "scene/camera.h"
+#include "scene/light.h"
+#include "scene/scene.h"
+
 #include <cstddef>
 #include <filesystem>
 #include <string>
 #include <vector>
 
-#include "scene/camera.h"
-#include "scene/light.h"
-#include "scene/scene.h"
-
 namespace illum::io {
 
 struct ImportedScene {
     scene::Scene scene;
-    bool default_camera = false;  ///< the file has no camera: one framing the model was made
-    bool default_light = false;   ///< the file has no light: a headlight was added
-    bool image_from_file = false;  ///< [image] height follows the file camera's aspect ratio
-    size_t degenerate_triangles = 0;  ///< dropped while importing
+    bool default_camera = false;        ///< the file has no camera: one framing the model was made
+    bool default_light = false;         ///< the file has no light: a headlight was added
+    bool image_from_file = false;       ///< [image] height follows the file camera's aspect ratio
+    size_t degenerate_triangles = 0;    ///< dropped while importing
     std::vector<std::string> warnings;  ///< what the file has and illum does not honour
 };
 

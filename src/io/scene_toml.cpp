@@ -6,8 +6,16 @@
 // InputError (pbrt's deferred errors), so a user fixes a file in one round.
 #include "io/scene_toml.h"
 
-#include <fmt/format.h>
+#include "core/text.h"
+#include "io/import_rules.h"
+#include "io/material_textures.h"
+#include "io/mesh_import.h"
+#include "io/nesting_guard.h"
+#include "io/texture_io.h"
+#include "scene/limits.h"
+#include "scene/primitives.h"
 
+#include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -24,15 +32,6 @@
 #include <sstream>
 #include <utility>
 #include <variant>
-
-#include "core/text.h"
-#include "io/import_rules.h"
-#include "io/material_textures.h"
-#include "io/mesh_import.h"
-#include "io/nesting_guard.h"
-#include "io/texture_io.h"
-#include "scene/limits.h"
-#include "scene/primitives.h"
 
 namespace illum::io {
 
@@ -64,11 +63,11 @@ constexpr std::string_view light_keys[] = {"name",           "position",      "a
 constexpr std::string_view material_keys[] = {"ambient",      "diffuse",      "specular",
                                               "emission",     "shininess",    "texture",
                                               "reflectivity", "transmission", "ior"};
-constexpr std::string_view texture_keys[] = {"file",       "wrap",        "wrap_s",
-                                             "wrap_t",     "min_filter",  "mag_filter",
+constexpr std::string_view texture_keys[] = {"file",        "wrap",       "wrap_s",
+                                             "wrap_t",      "min_filter", "mag_filter",
                                              "color_space", "scale",      "offset"};
 constexpr std::string_view object_keys[] = {
-    "name",  "shape",  "radius",      "stacks",    "slices", "file",  "translate", "rotate",
+    "name",  "shape",    "radius",  "stacks",       "slices",    "file",   "translate", "rotate",
     "scale", "material", "normals", "crease_angle", "subdivide", "scheme", "part"};
 
 /// `normals`: "file" keeps the shape's or file's own normals (no weighting); the others are
@@ -79,7 +78,8 @@ constexpr auto normals_names = [] {
         out{};
     out[0] = {"file", std::nullopt};
     for (size_t i = 0; i < std::size(scene::normal_weighting_names); ++i) {
-        out[i + 1] = {scene::normal_weighting_names[i].name, scene::normal_weighting_names[i].value};
+        out[i + 1] = {scene::normal_weighting_names[i].name,
+                      scene::normal_weighting_names[i].value};
     }
     return out;
 }();
@@ -246,12 +246,15 @@ std::variant<std::vector<PathSegment>, std::string> split_override_path(std::str
         }
         if (i < key.size() && key[i] == '[') {
             size_t close = key.find(']', i);
-            std::string_view digits =
-                close == std::string_view::npos ? std::string_view() : key.substr(i + 1, close - i - 1);
+            std::string_view digits = close == std::string_view::npos
+                                          ? std::string_view()
+                                          : key.substr(i + 1, close - i - 1);
             bool ok = !digits.empty() && digits.size() < 10 &&
                       std::all_of(digits.begin(), digits.end(),
                                   [](char c) { return c >= '0' && c <= '9'; });
-            if (!ok) return fmt::format("\"{}\": expected [N] with N = 0, 1, ... after \"{}\"", key, seg.name);
+            if (!ok)
+                return fmt::format("\"{}\": expected [N] with N = 0, 1, ... after \"{}\"", key,
+                                   seg.name);
             seg.index = std::stoul(std::string(digits));
             i = close + 1;
         }
@@ -269,9 +272,10 @@ std::variant<std::vector<PathSegment>, std::string> split_override_path(std::str
 }
 
 /// Where each bare key goes; material keys go to every material.
-constexpr std::pair<Names, std::string_view> bare_key_sections[] = {
-    {render_keys, "render"}, {material_keys, "material"}, {image_keys, "image"},
-    {camera_keys, "camera"}};
+constexpr std::pair<Names, std::string_view> bare_key_sections[] = {{render_keys, "render"},
+                                                                    {material_keys, "material"},
+                                                                    {image_keys, "image"},
+                                                                    {camera_keys, "camera"}};
 
 std::optional<std::string_view> bare_key_section(std::string_view key) {
     for (const auto& [keys, section] : bare_key_sections) {
@@ -527,8 +531,9 @@ private:
                 return true;
             }
         }
-        error(n->source(), fmt::format("{}: unknown value \"{}\"{}; expected one of: {}", path,
-                                       cut(s->get()), did_you_mean(s->get(), valid), join_names(valid)));
+        error(n->source(),
+              fmt::format("{}: unknown value \"{}\"{}; expected one of: {}", path, cut(s->get()),
+                          did_you_mean(s->get(), valid), join_names(valid)));
         return false;
     }
 
@@ -629,7 +634,8 @@ private:
             root = toml::parse(m_text, m_file);
         } catch (const toml::parse_error& e) {
             // toml++ quotes whole keys in some messages: cut them to a line.
-            error(e.source(), fmt::format("syntax error: {}", cut(e.description(), 2 * max_quoted_chars)));
+            error(e.source(),
+                  fmt::format("syntax error: {}", cut(e.description(), 2 * max_quoted_chars)));
             return;
         }
         for (size_t i = 0; i < m_overrides.size(); ++i) apply_override(root, m_overrides[i], i);
@@ -643,8 +649,7 @@ private:
             error(key.source(),
                   fmt::format("unknown {} \"{}\"{}",
                               value.is_table() || value.is_array_of_tables() ? "table" : "key",
-                              cut(k),
-                              hint));
+                              cut(k), hint));
         }
         if (const toml::table* t = section(root, "camera")) parse_camera(*t, scene.camera);
         if (const toml::table* t = section(root, "image")) parse_image(*t, scene.image);
@@ -681,8 +686,8 @@ private:
     /// False, with an error, when the file has more than `most` of `key` (objects, lights, ...).
     bool within_count(const toml::table& root, std::string_view key, size_t count, int64_t most) {
         if (count <= static_cast<size_t>(most)) return true;
-        error(root.get(key)->source(), fmt::format("{}: {} entries; at most {} are allowed", key,
-                                                   count, most));
+        error(root.get(key)->source(),
+              fmt::format("{}: {} entries; at most {} are allowed", key, count, most));
         return false;
     }
 
@@ -716,9 +721,8 @@ private:
                 size = scene::subdivided_size(scene::sphere_size(stacks, slices), levels);
                 what += fmt::format(" (sphere, {} x {} stacks x slices", stacks, slices);
             } else if (shape == "cube" || shape == "plane") {
-                size = scene::subdivided_size(shape == "cube" ? scene::MeshSize{24, 12}
-                                                              : scene::MeshSize{4, 2},
-                                              levels);
+                size = scene::subdivided_size(
+                    shape == "cube" ? scene::MeshSize{24, 12} : scene::MeshSize{4, 2}, levels);
                 what += fmt::format(" ({}", shape);
             } else if (shape == "mesh" && t["file"].is_string()) {
                 // The import's size is only known once it is read: estimate it from the file's
@@ -756,8 +760,8 @@ private:
             }
             estimate.add(std::move(what), bytes);
         }
-        if (largest_build > 0) estimate.add("building the largest mesh (temporaries)",
-                                            largest_build);
+        if (largest_build > 0)
+            estimate.add("building the largest mesh (temporaries)", largest_build);
         std::map<std::string, bool> textures;
         for (const scene::Material& m : scene.materials) {
             const std::string& file = m.texture.file;
@@ -778,11 +782,11 @@ private:
         scene::add_render_items(estimate, m_options.render, all, spheres, objects.size(), width,
                                 height, m_options.aa);
         if (estimate.total > m_options.memory.limit && !m_errors.empty()) return false;
-        scene::check_memory(estimate, m_options.memory,
-                            fmt::format("{} {}",
-                                        m_options.render == scene::RenderKind::None ? "loading"
-                                                                                    : "rendering",
-                                        m_file));
+        scene::check_memory(
+            estimate, m_options.memory,
+            fmt::format("{} {}",
+                        m_options.render == scene::RenderKind::None ? "loading" : "rendering",
+                        m_file));
         return true;
     }
 
@@ -939,26 +943,26 @@ private:
             } else if (!n) {
                 // Optional sections may be created; a named material or a light may not, as a
                 // typo would then silently vary nothing.
-                bool creatable = i == 0 ? seg.name == "camera" || seg.name == "image" ||
-                                              seg.name == "render" || seg.name == "material"
-                                        : i == 1 && path[0].name == "material" &&
-                                              seg.name == "default";
+                bool creatable =
+                    i == 0 ? seg.name == "camera" || seg.name == "image" || seg.name == "render" ||
+                                 seg.name == "material"
+                           : i == 1 && path[0].name == "material" && seg.name == "default";
                 if (!creatable) {
                     std::vector<std::string_view> have;
                     for (auto&& [k, v] : *table) {
                         if (v.is_table() || v.is_array_of_tables()) have.push_back(k.str());
                     }
-                    override_error(o, fmt::format("{}: \"{}\" is not in the scene{}{}{}", o.key,
-                                                  here, did_you_mean(seg.name, have),
-                                                  have.empty() ? "" : "; it has: ",
-                                                  join_names(have)));
+                    override_error(o,
+                                   fmt::format("{}: \"{}\" is not in the scene{}{}{}", o.key, here,
+                                               did_you_mean(seg.name, have),
+                                               have.empty() ? "" : "; it has: ", join_names(have)));
                     return;
                 }
                 n = table->insert(seg.name, toml::table{}).first->second.as_table();
             }
             if (!n->is_table()) {
-                override_error(o, fmt::format("{}: {} is {}, not a table", o.key, here,
-                                              type_name(*n)));
+                override_error(
+                    o, fmt::format("{}: {} is {}, not a table", o.key, here, type_name(*n)));
                 return;
             }
             table = n->as_table();
@@ -984,7 +988,8 @@ private:
                 return;
             }
             try {
-                parsed = toml::parse(padding + "v = " + toml_quoted(v), std::string_view(source_id));
+                parsed =
+                    toml::parse(padding + "v = " + toml_quoted(v), std::string_view(source_id));
             } catch (const toml::parse_error& e2) {
                 error(e2.source(), fmt::format("{}: {} is not a TOML value: {}", shown, o.value,
                                                e2.description()));
@@ -999,8 +1004,7 @@ private:
         key_region.begin.column = static_cast<toml::source_index>(shown.size() - key.size() + 1);
         key_region.end = key_region.begin;
         // Moved, not copied: toml++ keeps a node's source region only on a move.
-        table->insert_or_assign(toml::key(key, std::move(key_region)),
-                                std::move(*parsed.get("v")));
+        table->insert_or_assign(toml::key(key, std::move(key_region)), std::move(*parsed.get("v")));
     }
 
     const toml::table* section(const toml::table& root, std::string_view key) {
@@ -1090,8 +1094,7 @@ private:
             const toml::node* n = t.get("height") ? t.get("height") : t.get("width");
             error(n->source(), fmt::format("image: {} x {} = {} pixels is too large; at most {} "
                                            "(2^28) pixels are allowed",
-                                           image.width, image.height, pixels,
-                                           max_image_pixels));
+                                           image.width, image.height, pixels, max_image_pixels));
         }
         read_color(t, p, "background", image.background);
         read_enum(t, p, "encoding", image.encoding);
@@ -1246,8 +1249,7 @@ private:
         } else {
             shape_ok = read_enum(t, p, "shape", obj.shape);
         }
-        std::string_view shape_name =
-            shape_ok ? enum_name(obj.shape) : std::string_view();
+        std::string_view shape_name = shape_ok ? enum_name(obj.shape) : std::string_view();
         bool sphere_ok = read_float(t, p, "radius", obj.radius, Range::above(0.0));
         sphere_ok &= read_int(t, p, "stacks", obj.stacks, 2, max_sphere_divisions);
         sphere_ok &= read_int(t, p, "slices", obj.slices, 3, max_sphere_divisions);
@@ -1344,9 +1346,9 @@ private:
         } catch (const std::exception& e) {
             // E.g. Loop subdivision of a non-manifold mesh.
             error(where ? where->source() : t.source(),
-                  fmt::format("{}: {}", path_of(prefix, where ? (t.get("subdivide") ? "subdivide"
-                                                                                    : "normals")
-                                                          : "shape"),
+                  fmt::format("{}: {}",
+                              path_of(prefix, where ? (t.get("subdivide") ? "subdivide" : "normals")
+                                                    : "shape"),
                               e.what()));
         }
     }
@@ -1428,8 +1430,8 @@ private:
                 m.texture.index = static_cast<int32_t>(m_scene->textures.size() - 1);
             }
             if (m.texture.has_file()) {
-                m_texture_origins[materials.size()] = {file_node.source(),
-                                                       path_of(prefix, "file"), true};
+                m_texture_origins[materials.size()] = {file_node.source(), path_of(prefix, "file"),
+                                                       true};
             }
             materials.push_back(std::move(m));
             added = m_import_materials
@@ -1454,15 +1456,17 @@ std::string read_scene_text(const fs::path& path) {
     }
     // A FIFO or a device (/dev/zero, a terminal) could block or never end.
     if (!fs::is_regular_file(status)) {
-        throw IoError(fmt::format("cannot open scene file \"{}\": not a regular file (a FIFO, "
-                                  "socket or device)",
-                                  path.string()));
+        throw IoError(
+            fmt::format("cannot open scene file \"{}\": not a regular file (a FIFO, "
+                        "socket or device)",
+                        path.string()));
     }
     auto too_large = [&](uint64_t bytes) {
-        return IoError(fmt::format("scene file \"{}\" is {}; at most {} are allowed (meshes "
-                                   "belong in mesh files)",
-                                   path.string(), scene::format_bytes(bytes),
-                                   scene::format_bytes(scene::max_scene_file_bytes)));
+        return IoError(
+            fmt::format("scene file \"{}\" is {}; at most {} are allowed (meshes "
+                        "belong in mesh files)",
+                        path.string(), scene::format_bytes(bytes),
+                        scene::format_bytes(scene::max_scene_file_bytes)));
     };
     uintmax_t size = fs::file_size(path, ec);
     if (!ec && size > static_cast<uintmax_t>(scene::max_scene_file_bytes)) throw too_large(size);
@@ -1513,9 +1517,10 @@ std::string check_override_key(std::string_view key) {
         all.insert(all.end(), keys.begin(), keys.end());
         list += fmt::format("{}{} ([{}])", list.empty() ? "" : "; ", join_names(keys), section);
     }
-    return fmt::format("unknown key \"{}\"{}; a key without a table is one of: {}; or give a "
-                       "dotted path such as material.NAME.shininess or light[0].position",
-                       key, did_you_mean(key, all), list);
+    return fmt::format(
+        "unknown key \"{}\"{}; a key without a table is one of: {}; or give a "
+        "dotted path such as material.NAME.shininess or light[0].position",
+        key, did_you_mean(key, all), list);
 }
 
 scene::Scene parse_scene(std::string_view text, const std::string& source_name,
@@ -1533,8 +1538,7 @@ scene::Scene parse_scene_with(std::string_view text, const std::string& source_n
 
 scene::Scene load_scene(const std::filesystem::path& path, std::vector<Diagnostic>* warnings,
                         const SceneLoadOptions& options) {
-    return parse_scene(read_scene_text(path), path.string(), path.parent_path(), warnings,
-                       options);
+    return parse_scene(read_scene_text(path), path.string(), path.parent_path(), warnings, options);
 }
 
 scene::Scene load_scene_with(const std::filesystem::path& path,

@@ -1,15 +1,15 @@
 // Scene files in TOML (toml++). The format and every key: docs/scene-format.md.
 #pragma once
 
+#include "core/error.h"
+#include "scene/memory.h"
+#include "scene/scene.h"
+
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include "core/error.h"
-#include "scene/memory.h"
-#include "scene/scene.h"
 
 namespace illum::io {
 

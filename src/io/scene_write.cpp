@@ -1,12 +1,12 @@
 #include "io/scene_write.h"
 
+#include "io/image_io.h"
+
 #include <fmt/format.h>
 
 #include <initializer_list>
 #include <set>
 #include <vector>
-
-#include "io/image_io.h"
 
 namespace illum::io {
 
@@ -90,7 +90,8 @@ std::string to_toml(const scene::Scene& s, std::string_view comment) {
         scene::to_string(r.shading), scene::to_string(r.model), array(r.global_ambient),
         r.local_viewer, r.two_sided, scene::to_string(r.flat_rule), r.max_depth);
     out += fmt::format(
-        "spp = {}\nseed = {}\nfilter = \"{}\"\nsampler = \"{}\"\ntonemap = \"{}\"\nexposure = {}\n\n",
+        "spp = {}\nseed = {}\nfilter = \"{}\"\nsampler = \"{}\"\ntonemap = \"{}\"\nexposure = "
+        "{}\n\n",
         r.spp, r.seed, to_string(r.filter), to_string(r.sampler), to_string(r.tonemap),
         number(r.exposure));
     for (const scene::Light& l : s.lights) out += to_toml(l) + "\n";

@@ -4,13 +4,13 @@
 // model.gltf`, which prints the camera and lights it made up as TOML to paste.
 #pragma once
 
-#include <filesystem>
-#include <string>
-#include <string_view>
-
 #include "scene/camera.h"
 #include "scene/light.h"
 #include "scene/scene.h"
+
+#include <filesystem>
+#include <string>
+#include <string_view>
 
 namespace illum::io {
 

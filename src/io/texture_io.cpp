@@ -2,8 +2,10 @@
 // provides it, and image_io.cpp uses the same library.
 #include "io/texture_io.h"
 
+#include "core/error.h"
+#include "core/srgb.h"
+
 #include <fmt/format.h>
-#include <stb_image.h>
 
 #include <algorithm>
 #include <array>
@@ -15,12 +17,10 @@
 #include <cstring>
 #include <memory>
 #include <optional>
+#include <stb_image.h>
 #include <string_view>
 #include <utility>
 #include <vector>
-
-#include "core/error.h"
-#include "core/srgb.h"
 
 namespace illum::io {
 
@@ -54,7 +54,8 @@ void check_size(int64_t width, int64_t height) {
 const std::array<float, 256>& srgb8_table() {
     static const std::array<float, 256> table = [] {
         std::array<float, 256> t{};
-        for (int i = 0; i < 256; ++i) t[static_cast<size_t>(i)] = srgb_to_linear(static_cast<float>(i) / 255.0f);
+        for (int i = 0; i < 256; ++i)
+            t[static_cast<size_t>(i)] = srgb_to_linear(static_cast<float>(i) / 255.0f);
         return t;
     }();
     return table;
@@ -130,8 +131,8 @@ void check_pnm_size(std::span<const uint8_t> encoded) {
 std::optional<std::pair<uint32_t, uint32_t>> png_header_size(std::span<const uint8_t> encoded) {
     static constexpr uint8_t signature[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
     static constexpr uint8_t ihdr[] = {'I', 'H', 'D', 'R'};
-    if (encoded.size() < 24 || !std::equal(std::begin(signature), std::end(signature),
-                                           encoded.begin()) ||
+    if (encoded.size() < 24 ||
+        !std::equal(std::begin(signature), std::end(signature), encoded.begin()) ||
         !std::equal(std::begin(ihdr), std::end(ihdr), encoded.begin() + 12)) {
         return std::nullopt;
     }
@@ -152,9 +153,9 @@ void check_tga_size(std::span<const uint8_t> encoded) {
                std::equal(magic.begin(), magic.end(), encoded.begin(),
                           [](char m, uint8_t b) { return static_cast<uint8_t>(m) == b; });
     };
-    bool other_format = starts("\xff\xd8") || starts("\x89PNG") || starts("GIF8") ||
-                        starts("BM") || starts("8BPS") || starts("\x53\x80\xf6\x34") ||
-                        starts("P5") || starts("P6") || starts("#?");
+    bool other_format = starts("\xff\xd8") || starts("\x89PNG") || starts("GIF8") || starts("BM") ||
+                        starts("8BPS") || starts("\x53\x80\xf6\x34") || starts("P5") ||
+                        starts("P6") || starts("#?");
     if (other_format || encoded.size() < 18) return;
     auto u16 = [&](size_t at) { return uint64_t{encoded[at]} | uint64_t{encoded[at + 1]} << 8; };
     const uint64_t type = encoded[2];
@@ -163,19 +164,20 @@ void check_tga_size(std::span<const uint8_t> encoded) {
     const uint64_t colormap = encoded[1] == 1 ? u16(5) * ((uint64_t{encoded[7]} + 7) / 8) : 0;
     const uint64_t at = 18 + uint64_t{encoded[0]} + colormap;
     // Run-length coded (types 9-11): at least one packet (a byte and a pixel) per 128 pixels.
-    uint64_t needed = type >= 9 ? (pixels + 127) / 128 * (1 + bytes_per_pixel)
-                                : pixels * bytes_per_pixel;
+    uint64_t needed =
+        type >= 9 ? (pixels + 127) / 128 * (1 + bytes_per_pixel) : pixels * bytes_per_pixel;
     uint64_t have = at <= encoded.size() ? encoded.size() - at : 0;
     if (have < needed) {
-        fail(fmt::format("truncated: the {}x{} TGA image needs at least {} bytes of pixel data, "
-                         "the file has {}",
-                         u16(12), u16(14), needed, have));
+        fail(
+            fmt::format("truncated: the {}x{} TGA image needs at least {} bytes of pixel data, "
+                        "the file has {}",
+                        u16(12), u16(14), needed, have));
     }
 }
 
 /// stb_image's Radiance HDR reader loops without end on a zero-length run-length packet and
-/// fills a short file's missing pixels with zeros (a 57-byte file can take minutes), so the scan lines are walked here first: each must be complete, and every
-/// packet non-empty.
+/// fills a short file's missing pixels with zeros (a 57-byte file can take minutes), so the scan
+/// lines are walked here first: each must be complete, and every packet non-empty.
 void check_hdr_data(std::span<const uint8_t> encoded) {
     const std::string_view text(reinterpret_cast<const char*>(encoded.data()), encoded.size());
     if (text.rfind("#?", 0) != 0) return;
@@ -195,16 +197,15 @@ void check_hdr_data(std::span<const uint8_t> encoded) {
     }
     size_t eol = text.find('\n', at);
     unsigned long long height = 0, width = 0;
-    if (eol == std::string_view::npos ||
-        std::sscanf(std::string(text.substr(at, eol - at)).c_str(), "-Y %llu +X %llu", &height,
-                    &width) != 2) {
+    if (eol == std::string_view::npos || std::sscanf(std::string(text.substr(at, eol - at)).c_str(),
+                                                     "-Y %llu +X %llu", &height, &width) != 2) {
         return;  // stb_image reports it, or reads an orientation illum does not check
     }
     if (width == 0 || height == 0) return;  // check_size refused it already
     at = eol + 1;
     auto truncated = [&] {
-        fail(fmt::format("truncated: the {}x{} Radiance HDR image's pixel data ends early",
-                         width, height));
+        fail(fmt::format("truncated: the {}x{} Radiance HDR image's pixel data ends early", width,
+                         height));
     };
     for (unsigned long long y = 0; y < height; ++y) {
         const size_t left = encoded.size() - at;
@@ -237,8 +238,7 @@ void check_hdr_data(std::span<const uint8_t> encoded) {
 }
 
 scene::Texture decode(std::span<const uint8_t> encoded, std::string name, scene::ColorSpace cs) {
-    if (encoded.empty())
-        fail("no data (0 bytes)");
+    if (encoded.empty()) fail("no data (0 bytes)");
     if (encoded.size() > static_cast<size_t>(INT_MAX))
         fail(fmt::format("{} bytes is more than stb_image reads (2 GiB)", encoded.size()));
     const auto* bytes = reinterpret_cast<const stbi_uc*>(encoded.data());
@@ -260,8 +260,7 @@ scene::Texture decode(std::span<const uint8_t> encoded, std::string name, scene:
     if (stbi_is_hdr_from_memory(bytes, length) != 0) {
         std::unique_ptr<float, StbiFree> data(
             stbi_loadf_from_memory(bytes, length, &width, &height, &channels, 3));
-        if (!data)
-            fail("corrupt or unsupported image (stb_image: " + stb_reason() + ")");
+        if (!data) fail("corrupt or unsupported image (stb_image: " + stb_reason() + ")");
         check_size(width, height);
         texels = flip_rows(data.get(), width, height, [](float v) { return v; });
     } else if (stbi_is_16_bit_from_memory(bytes, length) != 0) {
@@ -269,8 +268,7 @@ scene::Texture decode(std::span<const uint8_t> encoded, std::string name, scene:
         // channels with its 8-bit routine, returning half the buffer (found by fuzz_texture).
         std::unique_ptr<stbi_us, StbiFree> data(
             stbi_load_16_from_memory(bytes, length, &width, &height, &channels, 0));
-        if (!data)
-            fail("corrupt or unsupported image (stb_image: " + stb_reason() + ")");
+        if (!data) fail("corrupt or unsupported image (stb_image: " + stb_reason() + ")");
         check_size(width, height);
         if (channels < 1 || channels > 4)
             fail(fmt::format("unsupported number of channels: {}", channels));
@@ -288,8 +286,8 @@ scene::Texture decode(std::span<const uint8_t> encoded, std::string name, scene:
             for (size_t i = 0; i < table.size(); ++i) {
                 table[i] = srgb_to_linear(static_cast<float>(i) / 65535.0f);
             }
-            texels = flip_rows(data.get(), width, height, [&](stbi_us v) { return table[v]; },
-                               channels);
+            texels = flip_rows(
+                data.get(), width, height, [&](stbi_us v) { return table[v]; }, channels);
         } else {
             texels = flip_rows(
                 data.get(), width, height,
@@ -298,8 +296,7 @@ scene::Texture decode(std::span<const uint8_t> encoded, std::string name, scene:
     } else {
         std::unique_ptr<stbi_uc, StbiFree> data(
             stbi_load_from_memory(bytes, length, &width, &height, &channels, 3));
-        if (!data)
-            fail("corrupt or unsupported image (stb_image: " + stb_reason() + ")");
+        if (!data) fail("corrupt or unsupported image (stb_image: " + stb_reason() + ")");
         check_size(width, height);
         const std::array<float, 256>& table =
             cs == scene::ColorSpace::Srgb ? srgb8_table() : linear8_table();
@@ -317,16 +314,14 @@ std::vector<uint8_t> read_file(const fs::path& path) {
     }
     std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
                                                          &std::fclose);
-    if (!file)
-        fail(std::strerror(errno));
+    if (!file) fail(std::strerror(errno));
     std::vector<uint8_t> bytes;
     uint8_t buffer[1 << 16];
     for (;;) {
         size_t n = std::fread(buffer, 1, sizeof buffer, file.get());
         bytes.insert(bytes.end(), buffer, buffer + n);
         if (n < sizeof buffer) {
-            if (std::ferror(file.get()))
-                fail(std::strerror(errno));  // e.g. EISDIR for a folder
+            if (std::ferror(file.get())) fail(std::strerror(errno));  // e.g. EISDIR for a folder
             break;
         }
         if (bytes.size() > static_cast<size_t>(INT_MAX))

@@ -11,14 +11,14 @@
 // Every error is an IoError naming the file (or the embedded name) and the reason.
 #pragma once
 
+#include "scene/texture.h"
+
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <span>
 #include <string>
 #include <utility>
-
-#include "scene/texture.h"
 
 namespace illum::io {
 

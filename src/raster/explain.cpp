@@ -1,10 +1,10 @@
 #include "raster/explain.h"
 
+#include "raster/pipeline.h"
+
 #include <fmt/format.h>
 
 #include <stdexcept>
-
-#include "raster/pipeline.h"
 
 namespace illum::raster {
 
@@ -139,8 +139,8 @@ ExplainResult explain_pixel(Rasterizer& rasterizer, const scene::Scene& scene, i
         r.texel = probe->texel;
         if (r.shading == scene::ShadingMode::Gouraud) {
             const auto& e = r.evaluations;
-            r.split.primary = w.x * e[0].split.primary + w.y * e[1].split.primary +
-                              w.z * e[2].split.primary;
+            r.split.primary =
+                w.x * e[0].split.primary + w.y * e[1].split.primary + w.z * e[2].split.primary;
             r.split.secondary = w.x * e[0].split.secondary + w.y * e[1].split.secondary +
                                 w.z * e[2].split.secondary;
         } else {
@@ -150,8 +150,7 @@ ExplainResult explain_pixel(Rasterizer& rasterizer, const scene::Scene& scene, i
     }
     return r;
 }
-ExplainResult explain_pixel(const scene::Scene& scene, int x, int y,
-                            const RasterOptions& options) {
+ExplainResult explain_pixel(const scene::Scene& scene, int x, int y, const RasterOptions& options) {
     Rasterizer rasterizer;
     return explain_pixel(rasterizer, scene, x, y, options);
 }

@@ -21,16 +21,16 @@
 //   - v = shading::Viewer{camera.eye, camera.backward(), render.local_viewer}.view_vector(p).
 #pragma once
 
-#include <array>
-#include <cstdint>
-#include <string>
-#include <vector>
-
 #include "core/color.h"
 #include "core/math.h"
 #include "raster/rasterizer.h"
 #include "scene/scene.h"
 #include "shading/illumination.h"
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
 
 namespace illum::raster {
 
@@ -50,25 +50,25 @@ struct SurfacePoint {
 
 /// One evaluation of the illumination model: its inputs and the term-by-term result.
 struct Evaluation {
-    SurfacePoint point;    ///< world position and the normal the model saw (after two-sided)
-    Vec3 view{0.0f};       ///< unit v from the point towards the eye
+    SurfacePoint point;  ///< world position and the normal the model saw (after two-sided)
+    Vec3 view{0.0f};     ///< unit v from the point towards the eye
     shading::Breakdown breakdown;
     shading::SplitColor split;  ///< the same colour split for texturing (shade_split)
 };
 
 /// Everything the rasterizer computes for one pixel, with every intermediate value.
 struct ExplainResult {
-    int x = 0, y = 0;     ///< the pixel (row 0 at the top)
-    bool hit = false;     ///< false: the background shows; only `color` is meaningful then
-    Color color{0.0f};    ///< what `render` writes at this pixel (before encoding), aa = 1
+    int x = 0, y = 0;   ///< the pixel (row 0 at the top)
+    bool hit = false;   ///< false: the background shows; only `color` is meaningful then
+    Color color{0.0f};  ///< what `render` writes at this pixel (before encoding), aa = 1
 
     uint32_t object = 0;  ///< index into Scene::objects
     std::string object_name;
-    uint32_t triangle = 0;  ///< triangle index in the object's mesh
+    uint32_t triangle = 0;               ///< triangle index in the object's mesh
     std::array<uint32_t, 3> vertices{};  ///< the triangle's vertex indices, in order
-    Vec3 barycentric{0.0f};  ///< perspective-correct weights of those vertices
+    Vec3 barycentric{0.0f};              ///< perspective-correct weights of those vertices
     bool back_facing = false;
-    float depth = 0.0f;      ///< window depth in [0, 1]
+    float depth = 0.0f;  ///< window depth in [0, 1]
 
     scene::ShadingMode shading = scene::ShadingMode::Phong;
     scene::IlluminationModel model = scene::IlluminationModel::Phong;
@@ -97,9 +97,9 @@ struct ExplainResult {
     /// color = primary * texel + secondary (GL_MODULATE with the separate specular colour).
     bool textured = false;
     std::string texture_name;
-    Vec2 uv{0.0f};            ///< interpolated texture coordinate (before scale and offset)
+    Vec2 uv{0.0f};  ///< interpolated texture coordinate (before scale and offset)
     Vec2 duv_dx{0.0f}, duv_dy{0.0f};
-    float lod = 0.0f;         ///< OpenGL's lambda
+    float lod = 0.0f;  ///< OpenGL's lambda
     Color texel{1.0f};
     shading::SplitColor split;  ///< for gouraud, the barycentric blend of the vertices' splits
 };

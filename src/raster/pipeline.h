@@ -2,14 +2,14 @@
 // `illum explain` must mirror. Not part of the public API.
 #pragma once
 
-#include <cstdint>
-#include <span>
-#include <vector>
-
 #include "core/color.h"
 #include "core/math.h"
 #include "scene/scene.h"
 #include "shading/illumination.h"
+
+#include <cstdint>
+#include <span>
+#include <vector>
 
 namespace illum::raster::detail {
 

@@ -8,6 +8,8 @@
 #include <emmintrin.h>
 #endif
 
+#include "raster/pipeline.h"
+
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -15,8 +17,6 @@
 #include <cmath>
 #include <limits>
 #include <type_traits>
-
-#include "raster/pipeline.h"
 
 namespace illum::raster {
 
@@ -68,9 +68,9 @@ constexpr int n_clip_planes = 6;
 struct TriangleSetup {
     int32_t x[3], y[3];
     float z[3];
-    float inv_area;       ///< 1 / doubled area, fixed-point units
-    uint32_t triangle;    ///< global index: objects in order, then triangles in mesh order
-    bool small;           ///< extent below 2^14 fixed-point units: 32-bit edge functions
+    float inv_area;     ///< 1 / doubled area, fixed-point units
+    uint32_t triangle;  ///< global index: objects in order, then triangles in mesh order
+    bool small;         ///< extent below 2^14 fixed-point units: 32-bit edge functions
 
     /// The pixels whose centres (x + 0.5) lie in the bounding box, clamped to a frame (not
     /// stored: recomputing it is cheaper than moving it through memory).
@@ -105,14 +105,18 @@ inline bool is_top_left(int32_t ax, int32_t ay, int32_t bx, int32_t by) {
 struct Frame {
     int width = 0, height = 0;  ///< render resolution (supersampled)
     int tiles_x = 0, tiles_y = 0;
-    float guard = 1.0f;  ///< guard band: clip at |x|, |y| <= guard * w
-    std::vector<float> depth;         ///< kept only for a probe
-    std::vector<uint32_t> visible;    ///< kept only for a probe: the triangle, or no_triangle
+    float guard = 1.0f;             ///< guard band: clip at |x|, |y| <= guard * w
+    std::vector<float> depth;       ///< kept only for a probe
+    std::vector<uint32_t> visible;  ///< kept only for a probe: the triangle, or no_triangle
 
     /// The clip planes as dot(plane, v) >= 0: near, far, and the guard band at the sides.
     std::array<Vec4, n_clip_planes> clip_planes() const {
-        return {{{0, 0, 1, 1}, {0, 0, -1, 1}, {1, 0, 0, guard}, {-1, 0, 0, guard},
-                 {0, 1, 0, guard}, {0, -1, 0, guard}}};
+        return {{{0, 0, 1, 1},
+                 {0, 0, -1, 1},
+                 {1, 0, 0, guard},
+                 {-1, 0, 0, guard},
+                 {0, 1, 0, guard},
+                 {0, -1, 0, guard}}};
     }
     /// Bit p set when v is outside plane p; all bits set for a NaN or infinite vertex.
     static unsigned outcode(const std::array<Vec4, n_clip_planes>& planes, const Vec4& v) {
@@ -183,7 +187,7 @@ struct Rasterizer::Impl {
     int arena_concurrency = 0;
     Frame frame;
     Vertices vertices;
-    image::Image supersampled;  ///< the render target when anti-aliasing
+    image::Image supersampled;                   ///< the render target when anti-aliasing
     std::vector<uint32_t> object_vertex_base;    ///< prefix sums over objects
     std::vector<uint32_t> object_triangle_base;  ///< prefix sums, one past the end at back
     std::vector<uint8_t> back_facing;            ///< per global triangle
@@ -211,7 +215,8 @@ struct Rasterizer::Impl {
     uint32_t object_of(uint32_t triangle) const {
         return static_cast<uint32_t>(std::upper_bound(object_triangle_base.begin(),
                                                       object_triangle_base.end(), triangle) -
-                                     object_triangle_base.begin()) - 1;
+                                     object_triangle_base.begin()) -
+               1;
     }
     /// Global vertex indices of a global triangle.
     std::array<uint32_t, 3> corners(const scene::Scene& scene, uint32_t object,
@@ -256,7 +261,7 @@ Vec3 perspective_weights(const WeightPlanes& planes, Vec2 ndc) {
 /// 2x2 pixel quads).
 struct TextureCoordinates {
     Vec2 uv[3]{};
-    Vec2 uv_x{0.0f}, uv_y{0.0f};  ///< sum(c_i.x uv_i), sum(c_i.y uv_i)
+    Vec2 uv_x{0.0f}, uv_y{0.0f};       ///< sum(c_i.x uv_i), sum(c_i.y uv_i)
     float sum_x = 0.0f, sum_y = 0.0f;  ///< sum(c_i.x), sum(c_i.y)
     Vec2 ndc_per_pixel{0.0f};
 
@@ -289,9 +294,7 @@ struct TextureCoordinates {
 
 #if defined(__SSE2__)
 /// (0, 1, 2, 3) * d (SSE2 has no 32-bit multiply).
-inline __m128i lane_multiples(int32_t d) {
-    return _mm_setr_epi32(0, d, 2 * d, 3 * d);
-}
+inline __m128i lane_multiples(int32_t d) { return _mm_setr_epi32(0, d, 2 * d, 3 * d); }
 #endif
 
 /// Draws triangle `s` over pixels [x0, x1] x [y0, y1] of a tile whose top-left pixel is
@@ -336,8 +339,9 @@ void rasterize(const TriangleSetup& s, int x0, int y0, int x1, int y1, int tx, i
         const __m128i min0 = _mm_set1_epi32(bias0 - 1), min1 = _mm_set1_epi32(bias1 - 1),
                       min2 = _mm_set1_epi32(bias2 - 1);
         const __m128i id = _mm_set1_epi32(static_cast<int>(s.triangle));
-        const __m128 z_step = _mm_set1_ps(4.0f * dz_dx), z_down = _mm_set1_ps(
-            static_cast<float>(dy1) * dz1 + static_cast<float>(dy2) * dz2);
+        const __m128 z_step = _mm_set1_ps(4.0f * dz_dx),
+                     z_down =
+                         _mm_set1_ps(static_cast<float>(dy1) * dz1 + static_cast<float>(dy2) * dz2);
         const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
         __m128 z_row = _mm_add_ps(
             _mm_set1_ps(s.z[0] + static_cast<float>(row1) * dz1 + static_cast<float>(row2) * dz2),
@@ -354,8 +358,9 @@ void rasterize(const TriangleSetup& s, int x0, int y0, int x1, int y1, int tx, i
                     _mm_cmpgt_epi32(v2, min2));
                 if (x1 - x < 3) {  // lanes past the box
                     static const int32_t tail[7] = {-1, -1, -1, -1, 0, 0, 0};
-                    inside = _mm_and_si128(inside, _mm_loadu_si128(reinterpret_cast<const __m128i*>(
-                                                       &tail[3 - (x1 - x)])));
+                    inside = _mm_and_si128(
+                        inside,
+                        _mm_loadu_si128(reinterpret_cast<const __m128i*>(&tail[3 - (x1 - x)])));
                 }
                 if (_mm_movemask_ps(_mm_castsi128_ps(inside))) {
                     __m128 zc = _mm_min_ps(_mm_max_ps(z, zero), one);
@@ -363,12 +368,12 @@ void rasterize(const TriangleSetup& s, int x0, int y0, int x1, int y1, int tx, i
                     // GL_LESS; the tile sees its triangles in primitive order.
                     __m128i pass = _mm_and_si128(inside, _mm_castps_si128(_mm_cmplt_ps(zc, old)));
                     __m128 pass_ps = _mm_castsi128_ps(pass);
-                    _mm_storeu_ps(depth, _mm_or_ps(_mm_and_ps(pass_ps, zc),
-                                                   _mm_andnot_ps(pass_ps, old)));
+                    _mm_storeu_ps(depth,
+                                  _mm_or_ps(_mm_and_ps(pass_ps, zc), _mm_andnot_ps(pass_ps, old)));
                     __m128i old_id = _mm_loadu_si128(reinterpret_cast<const __m128i*>(tri));
-                    _mm_storeu_si128(reinterpret_cast<__m128i*>(tri),
-                                     _mm_or_si128(_mm_and_si128(pass, id),
-                                                  _mm_andnot_si128(pass, old_id)));
+                    _mm_storeu_si128(
+                        reinterpret_cast<__m128i*>(tri),
+                        _mm_or_si128(_mm_and_si128(pass, id), _mm_andnot_si128(pass, old_id)));
                 }
                 v0 = _mm_add_epi32(v0, step0);
                 v1 = _mm_add_epi32(v1, step1);
@@ -461,43 +466,43 @@ void Rasterizer::Impl::vertex_stage(const scene::Scene& scene, const Mat4& clip_
         ObjectTransform transform(object);
         size_t base = object_vertex_base[o];
         const bool textured = static_cast<bool>(object_texture[o]);
-        tbb::parallel_for(
-            tbb::blocked_range<size_t>(0, object.mesh.vertex_count(), 1024),
-            [&](const tbb::blocked_range<size_t>& r) {
-                for (size_t i = r.begin(); i != r.end(); ++i) {
-                    Vec3 p = transform.position(object.mesh.positions[i]);
-                    Vec3 nrm = transform.normal(object.mesh.normals[i]);
-                    if (keep_attributes) {
-                        vertices.position[base + i] = p;
-                        vertices.normal[base + i] = nrm;
-                    }
-                    Vec4 clip = clip_from_world * Vec4(p, 1.0f);
-                    vertices.clip[base + i] = clip;
-                    unsigned code = Frame::outcode(planes, clip);
-                    WindowVertex& w = vertices.window[base + i];
-                    if (code == 0) w = frame.to_window(clip);
-                    w.outcode = code;
-                    if (lit_per_vertex && textured) {
-                        // GL_SEPARATE_SPECULAR_COLOR: the two colours interpolated apart.
-                        shading::SplitColor c = ctx.shade_split(p, nrm, material);
-                        vertices.front[base + i] = c.primary;
-                        vertices.front_specular[base + i] = c.secondary;
-                        if (ctx.two_sided) {
-                            c = ctx.shade_split(p, -nrm, material);
-                            vertices.back[base + i] = c.primary;
-                            vertices.back_specular[base + i] = c.secondary;
-                        }
-                    } else if (lit_per_vertex) {
-                        vertices.front[base + i] = ctx.shade(p, nrm, material);
-                        if (ctx.two_sided) vertices.back[base + i] = ctx.shade(p, -nrm, material);
-                    }
-                }
-            });
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, object.mesh.vertex_count(), 1024),
+                          [&](const tbb::blocked_range<size_t>& r) {
+                              for (size_t i = r.begin(); i != r.end(); ++i) {
+                                  Vec3 p = transform.position(object.mesh.positions[i]);
+                                  Vec3 nrm = transform.normal(object.mesh.normals[i]);
+                                  if (keep_attributes) {
+                                      vertices.position[base + i] = p;
+                                      vertices.normal[base + i] = nrm;
+                                  }
+                                  Vec4 clip = clip_from_world * Vec4(p, 1.0f);
+                                  vertices.clip[base + i] = clip;
+                                  unsigned code = Frame::outcode(planes, clip);
+                                  WindowVertex& w = vertices.window[base + i];
+                                  if (code == 0) w = frame.to_window(clip);
+                                  w.outcode = code;
+                                  if (lit_per_vertex && textured) {
+                                      // GL_SEPARATE_SPECULAR_COLOR: the two colours interpolated
+                                      // apart.
+                                      shading::SplitColor c = ctx.shade_split(p, nrm, material);
+                                      vertices.front[base + i] = c.primary;
+                                      vertices.front_specular[base + i] = c.secondary;
+                                      if (ctx.two_sided) {
+                                          c = ctx.shade_split(p, -nrm, material);
+                                          vertices.back[base + i] = c.primary;
+                                          vertices.back_specular[base + i] = c.secondary;
+                                      }
+                                  } else if (lit_per_vertex) {
+                                      vertices.front[base + i] = ctx.shade(p, nrm, material);
+                                      if (ctx.two_sided)
+                                          vertices.back[base + i] = ctx.shade(p, -nrm, material);
+                                  }
+                              }
+                          });
     }
 }
 
-void Rasterizer::Impl::emit(Bins& out, uint32_t triangle, const WindowVertex* v,
-                            bool set_facing) {
+void Rasterizer::Impl::emit(Bins& out, uint32_t triangle, const WindowVertex* v, bool set_facing) {
     TriangleSetup s;
     for (int k = 0; k < 3; ++k) {
         s.x[k] = v[k].x;
@@ -527,8 +532,7 @@ void Rasterizer::Impl::emit(Bins& out, uint32_t triangle, const WindowVertex* v,
     }
 }
 
-void Rasterizer::Impl::setup_triangle(Bins& bins_out, uint32_t triangle,
-                                      const uint32_t corner[3]) {
+void Rasterizer::Impl::setup_triangle(Bins& bins_out, uint32_t triangle, const uint32_t corner[3]) {
     WindowVertex w[3] = {vertices.window[corner[0]], vertices.window[corner[1]],
                          vertices.window[corner[2]]};
     if (w[0].outcode & w[1].outcode & w[2].outcode) return;  // outside one plane, or not finite
@@ -595,8 +599,8 @@ void Rasterizer::Impl::triangle_stage(const scene::Scene& scene) {
     });
 }
 
-void Rasterizer::Impl::tile_stage(const scene::Scene& scene, const LightingContext& ctx,
-                                  int tile, image::Image* out, bool keep_visibility) {
+void Rasterizer::Impl::tile_stage(const scene::Scene& scene, const LightingContext& ctx, int tile,
+                                  image::Image* out, bool keep_visibility) {
     int tx = (tile % frame.tiles_x) * tile_size, ty = (tile / frame.tiles_x) * tile_size;
     int tx1 = std::min(tx + tile_size, frame.width) - 1;
     int ty1 = std::min(ty + tile_size, frame.height) - 1;
@@ -635,7 +639,7 @@ void Rasterizer::Impl::resolve_tile(const scene::Scene& scene, const LightingCon
         uint32_t object = 0;
         WeightPlanes planes{};
         Color flat{0.0f};
-        Color color[3]{};             // Gouraud: the vertex colours
+        Color color[3]{};                 // Gouraud: the vertex colours
         Vec3 position[3]{}, normal[3]{};  // Phong: the vertex attributes
         const scene::Material* material = nullptr;
         bool flip = false;
@@ -643,7 +647,7 @@ void Rasterizer::Impl::resolve_tile(const scene::Scene& scene, const LightingCon
         ObjectTexture texture;
         TextureCoordinates uv;
         Color flat_specular{0.0f};
-        Color specular[3]{};          // Gouraud: the vertex specular colours
+        Color specular[3]{};  // Gouraud: the vertex specular colours
     } cur;
     for (int y = y0; y <= y1; ++y) {
         Color* row = &out.at(0, y);
@@ -685,13 +689,12 @@ void Rasterizer::Impl::resolve_tile(const scene::Scene& scene, const LightingCon
                         cur.flat = lit[c[2]];
                         if (textured) cur.flat_specular = lit_specular[c[2]];
                     } else {
-                        FacePoint f = face_point(vertices.position[c[0]],
-                                                 vertices.position[c[1]],
+                        FacePoint f = face_point(vertices.position[c[0]], vertices.position[c[1]],
                                                  vertices.position[c[2]]);
                         Vec3 n = cur.flip ? -f.normal : f.normal;
                         if (textured) {
-                            shading::SplitColor split = ctx.shade_split(f.centroid, n,
-                                                                        *cur.material);
+                            shading::SplitColor split =
+                                ctx.shade_split(f.centroid, n, *cur.material);
                             cur.flat = split.primary;
                             cur.flat_specular = split.secondary;
                         } else {
@@ -722,8 +725,8 @@ void Rasterizer::Impl::resolve_tile(const scene::Scene& scene, const LightingCon
                 }
                 // Phong shading: position and normal interpolated, the normal renormalised.
                 Vec3 p = w.x * cur.position[0] + w.y * cur.position[1] + w.z * cur.position[2];
-                Vec3 n = glm::normalize(w.x * cur.normal[0] + w.y * cur.normal[1] +
-                                        w.z * cur.normal[2]);
+                Vec3 n =
+                    glm::normalize(w.x * cur.normal[0] + w.y * cur.normal[1] + w.z * cur.normal[2]);
                 row[x] = ctx.shade(p, cur.flip ? -n : n, *cur.material);
                 continue;
             }
@@ -740,8 +743,8 @@ void Rasterizer::Impl::resolve_tile(const scene::Scene& scene, const LightingCon
                        w.x * cur.specular[0] + w.y * cur.specular[1] + w.z * cur.specular[2]};
             } else {
                 Vec3 p = w.x * cur.position[0] + w.y * cur.position[1] + w.z * cur.position[2];
-                Vec3 n = glm::normalize(w.x * cur.normal[0] + w.y * cur.normal[1] +
-                                        w.z * cur.normal[2]);
+                Vec3 n =
+                    glm::normalize(w.x * cur.normal[0] + w.y * cur.normal[1] + w.z * cur.normal[2]);
                 lit = ctx.shade_split(p, cur.flip ? -n : n, *cur.material);
             }
             row[x] = ctx.modulate(lit, texel);
@@ -758,9 +761,9 @@ void Rasterizer::Impl::prepare(const scene::Scene& scene, int width, int height,
     frame.ndc_per_pixel = {2.0f / static_cast<float>(width), 2.0f / static_cast<float>(height)};
     // Keep fixed-point coordinates within 2^28 so that edge products fit in 64 bits: window
     // coordinates stay within (guard + 1) / 2 frame sizes of the origin.
-    frame.guard = std::max(
-        1.0f, std::floor(static_cast<float>(1 << 20) / static_cast<float>(std::max(width, height))) -
-                  1.0f);
+    frame.guard = std::max(1.0f, std::floor(static_cast<float>(1 << 20) /
+                                            static_cast<float>(std::max(width, height))) -
+                                     1.0f);
     float aspect = static_cast<float>(width) / static_cast<float>(height);
     Mat4 clip_from_world = scene.camera.clip_from_view(aspect) * scene.camera.view_from_world();
     vertex_stage(scene, clip_from_world, ctx);

@@ -10,14 +10,14 @@
 // count, the image is the same at any thread count.
 #pragma once
 
+#include "core/math.h"
+#include "image/image.h"
+#include "scene/scene.h"
+
 #include <csignal>
 #include <cstdint>
 #include <memory>
 #include <optional>
-
-#include "core/math.h"
-#include "image/image.h"
-#include "scene/scene.h"
 
 namespace illum::raster {
 
@@ -31,17 +31,17 @@ struct RasterOptions {
 
 /// What covers one pixel (its centre), as the rasterizer saw it.
 struct PixelProbe {
-    uint32_t object = 0;    ///< index into Scene::objects
-    uint32_t triangle = 0;  ///< triangle index in that object's mesh
+    uint32_t object = 0;     ///< index into Scene::objects
+    uint32_t triangle = 0;   ///< triangle index in that object's mesh
     Vec3 barycentric{0.0f};  ///< perspective-correct weights of the triangle's three vertices
     bool back_facing = false;
     float depth = 0.0f;  ///< window depth in [0, 1]
     /// Textured objects (a loaded texture and texture coordinates): what the pixel samples.
     bool textured = false;
-    Vec2 uv{0.0f};                   ///< interpolated, before the material's scale and offset
+    Vec2 uv{0.0f};                    ///< interpolated, before the material's scale and offset
     Vec2 duv_dx{0.0f}, duv_dy{0.0f};  ///< per pixel, for the mipmap level
-    float lod = 0.0f;                ///< OpenGL's lambda (after scale)
-    Color texel{1.0f};               ///< the filtered texture colour
+    float lod = 0.0f;                 ///< OpenGL's lambda (after scale)
+    Color texel{1.0f};                ///< the filtered texture colour
 };
 
 /// Holds the frame buffers between frames so that repeated renders reuse their memory.

@@ -1,14 +1,14 @@
 #include "render/render.h"
 
+#include "raster/rasterizer.h"
+#include "scene/limits.h"
+#include "trace/trace_scene.h"
+
 #include <fmt/format.h>
 
 #include <chrono>
 #include <stdexcept>
 #include <utility>
-
-#include "raster/rasterizer.h"
-#include "scene/limits.h"
-#include "trace/trace_scene.h"
 
 namespace illum::render {
 
@@ -25,8 +25,8 @@ RenderResult render(const scene::Scene& scene, Renderer renderer, RenderOptions 
     using clock = std::chrono::steady_clock;
     const auto start = clock::now();
     if (renderer != Renderer::Path && (options.aa < 1 || options.aa > scene::max_aa)) {
-        throw std::invalid_argument(fmt::format("aa {} is out of range; allowed [1, {}]",
-                                                options.aa, scene::max_aa));
+        throw std::invalid_argument(
+            fmt::format("aa {} is out of range; allowed [1, {}]", options.aa, scene::max_aa));
     }
     RenderResult result;
     switch (renderer) {
@@ -60,10 +60,9 @@ RenderResult render(const scene::Scene& scene, Renderer renderer, RenderOptions 
             o.time_limit = options.time_limit;
             o.stop = options.stop;
             o.on_pass = std::move(options.on_pass);
-            trace::PathResult r =
-                options.resume
-                    ? trace::render_path(ts, o, std::move(*options.resume))
-                    : trace::render_path(ts, o);
+            trace::PathResult r = options.resume
+                                      ? trace::render_path(ts, o, std::move(*options.resume))
+                                      : trace::render_path(ts, o);
             result.image = r.film.image();
             result.path = r.stats;
             result.stopped = r.stats.stopped;

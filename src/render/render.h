@@ -4,13 +4,6 @@
 // renderer is chosen in one way everywhere (by Renderer, whose names are the --renderer values).
 #pragma once
 
-#include <csignal>
-#include <cstdint>
-#include <functional>
-#include <optional>
-#include <string>
-#include <vector>
-
 #include "core/enum_names.h"
 #include "core/sampler.h"
 #include "image/image.h"
@@ -19,6 +12,13 @@
 #include "trace/film.h"
 #include "trace/path.h"
 #include "trace/whitted.h"
+
+#include <csignal>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
 
 namespace illum::render {
 
@@ -63,16 +63,16 @@ struct RenderResult {
     /// Linear values: the rasterizer's and the Whitted tracer's colours, or the path tracer's
     /// mean radiance per pixel. The image writers clamp and encode.
     image::Image image;
-    bool stopped = false;  ///< by RenderOptions::stop
-    double seconds = 0.0;  ///< rendering alone, not loading
+    bool stopped = false;             ///< by RenderOptions::stop
+    double seconds = 0.0;             ///< rendering alone, not loading
     trace::WhittedStats whitted;      ///< Whitted only
     trace::PathStats path;            ///< path tracer only
     std::optional<trace::Film> film;  ///< path tracer only: the sums, for a render state
 };
 
 /// Renders scene.image.width x height with `renderer`. Throws std::invalid_argument for options
-/// out of range (aa outside [1, scene::max_aa]; spp < 0, or 0 without a time limit) and what the renderers throw
-/// (the Embree scene's errors, std::bad_alloc).
+/// out of range (aa outside [1, scene::max_aa]; spp < 0, or 0 without a time limit) and what the
+/// renderers throw (the Embree scene's errors, std::bad_alloc).
 RenderResult render(const scene::Scene& scene, Renderer renderer, RenderOptions options = {});
 
 }  // namespace illum::render

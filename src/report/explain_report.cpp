@@ -1,14 +1,14 @@
 #include "report/explain_report.h"
 
+#include "image/encode.h"
+#include "report/json.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <iterator>
 #include <vector>
-
-#include "image/encode.h"
-#include "report/json.h"
 
 namespace illum::report {
 
@@ -88,15 +88,15 @@ std::string light_label(const scene::Light& l, size_t i) {
 
 std::string describe_light(const scene::Light& l) {
     Vec3 xyz(l.position);
-    std::string s = l.is_directional()
-                        ? fmt::format("directional light from ({}, {}, {})", num(xyz.x),
-                                      num(xyz.y), num(xyz.z))
-                        : fmt::format("point light at ({}, {}, {})", num(xyz.x / l.position.w),
-                                      num(xyz.y / l.position.w), num(xyz.z / l.position.w));
+    std::string s =
+        l.is_directional()
+            ? fmt::format("directional light from ({}, {}, {})", num(xyz.x), num(xyz.y), num(xyz.z))
+            : fmt::format("point light at ({}, {}, {})", num(xyz.x / l.position.w),
+                          num(xyz.y / l.position.w), num(xyz.z / l.position.w));
     if (l.is_spot()) {
         s += fmt::format(", spot towards ({}, {}, {}), cutoff {}°, exponent {}",
-                         num(l.spot_direction.x), num(l.spot_direction.y),
-                         num(l.spot_direction.z), num(l.spot_cutoff), num(l.spot_exponent));
+                         num(l.spot_direction.x), num(l.spot_direction.y), num(l.spot_direction.z),
+                         num(l.spot_cutoff), num(l.spot_exponent));
     }
     return s + fmt::format("; La = {}, Ld = {}, Ls = {}", col(l.ambient), col(l.diffuse),
                            col(l.specular));
@@ -155,7 +155,7 @@ void write_light(std::string& out, const scene::Light& light, size_t index,
         tab.row({"h", "= (l + v)/|l + v|", "= " + vec(t.r_or_h)});
     }
     tab.row({"n·l", "", "= " + fix(t.n_dot_l),
-             lambert        ? ""
+             lambert       ? ""
              : t.highlight ? "f = 1 (n·l > 0)"
                            : "f = 0 (n·l ≤ 0: no highlight)"});
     if (!lambert) tab.row({lobe, "", "= " + fix(t.spec_cos)});
@@ -165,8 +165,8 @@ void write_light(std::string& out, const scene::Light& light, size_t index,
         Vec3 k = light.attenuation;
         float d = t.distance;
         tab.row({"att", "= 1/(kc + kl·d + kq·d²)", "= " + fix(t.attenuation),
-                 fmt::format("{}1/({} + {}·{} + {}·{})", from, num(k.x), num(k.y), num(d),
-                             num(k.z), num(d * d))});
+                 fmt::format("{}1/({} + {}·{} + {}·{})", from, num(k.x), num(k.y), num(d), num(k.z),
+                             num(d * d))});
     }
     if (!light.is_spot()) {
         tab.row({"spot", "", "= " + fix(t.spot), "not a spot light (cutoff 180°)"});
@@ -179,9 +179,8 @@ void write_light(std::string& out, const scene::Light& light, size_t index,
                                  num(light.spot_cutoff))});
         } else {
             tab.row({"spot", "= max(0, −l·axis)^e", "= " + fix(t.spot),
-                     fmt::format("{}{}^{}; {}° off the axis: inside the {}° cutoff", from,
-                                 num(c), num(light.spot_exponent), num(off_axis),
-                                 num(light.spot_cutoff))});
+                     fmt::format("{}{}^{}; {}° off the axis: inside the {}° cutoff", from, num(c),
+                                 num(light.spot_exponent), num(off_axis), num(light.spot_cutoff))});
         }
     }
     const std::string scale = fmt::format("{}·{}", num(t.attenuation), num(t.spot));
@@ -318,9 +317,10 @@ std::string explain_text(const raster::ExplainResult& r, const scene::Scene& sce
     std::string out = fmt::format("illum explain: pixel ({}, {}) of {} ({}x{})\n", r.x, r.y,
                                   ctx.scene_file, scene.image.width, scene.image.height);
     if (!r.hit) {
-        out += fmt::format("\n  background: no triangle covers this pixel's centre.\n"
-                           "  colour = {}  ->  {}\n",
-                           vec(r.color), stored_values(r.color, scene.image.encoding));
+        out += fmt::format(
+            "\n  background: no triangle covers this pixel's centre.\n"
+            "  colour = {}  ->  {}\n",
+            vec(r.color), stored_values(r.color, scene.image.encoding));
         return out;
     }
     out += fmt::format("  {} shading · {} model · {} viewer · {}-sided lighting\n\n",
@@ -330,10 +330,10 @@ std::string explain_text(const raster::ExplainResult& r, const scene::Scene& sce
     const scene::Object& object = scene.objects[r.object];
     Table hit;
     std::string name = r.object_name.empty() ? "" : fmt::format(" \"{}\"", r.object_name);
-    hit.row({"object", fmt::format("{}{} ({}), triangle {}: vertices {}, {}, {}; {} face", r.object,
-                                   name, scene::to_string(object.shape), r.triangle,
-                                   r.vertices[0], r.vertices[1], r.vertices[2],
-                                   r.back_facing ? "back" : "front")});
+    hit.row(
+        {"object", fmt::format("{}{} ({}), triangle {}: vertices {}, {}, {}; {} face", r.object,
+                               name, scene::to_string(object.shape), r.triangle, r.vertices[0],
+                               r.vertices[1], r.vertices[2], r.back_facing ? "back" : "front")});
     hit.row({"weights", fmt::format("{}  perspective-correct barycentrics; depth {:.6f}",
                                     vec(r.barycentric), r.depth)});
     hit.row({"material", describe_material(r.material)});
@@ -357,15 +357,16 @@ std::string explain_text(const raster::ExplainResult& r, const scene::Scene& sce
         case ShadingMode::Gouraud: {
             const char* names[3] = {"I0", "I1", "I2"};
             for (size_t k = 0; k < 3; ++k) {
-                out += fmt::format("\n  vertex {} (mesh index {}), weight {}: {}\n", k,
-                                   r.vertices[k], fix(r.barycentric[static_cast<int>(k)]),
-                                   names[k]);
+                out +=
+                    fmt::format("\n  vertex {} (mesh index {}), weight {}: {}\n", k, r.vertices[k],
+                                fix(r.barycentric[static_cast<int>(k)]), names[k]);
                 write_evaluation(out, r.evaluations[k], scene, r, "    ");
             }
             out += "\n";
             Table blend;
-            blend.row({"I", fmt::format("= {}·I0 + {}·I1 + {}·I2", fix(r.barycentric.x),
-                                        fix(r.barycentric.y), fix(r.barycentric.z)),
+            blend.row({"I",
+                       fmt::format("= {}·I0 + {}·I1 + {}·I2", fix(r.barycentric.x),
+                                   fix(r.barycentric.y), fix(r.barycentric.z)),
                        "= " + vec(r.terms.total)});
             blend.write(out, "  ");
             break;
@@ -375,9 +376,9 @@ std::string explain_text(const raster::ExplainResult& r, const scene::Scene& sce
     if (r.textured) {
         out += "\n";
         Table tex;
-        tex.row({"texture", fmt::format("\"{}\" at uv {}; lod {} (d uv / dx {}, d uv / dy {})",
-                                        r.texture_name, vec(r.uv), fix(r.lod), vec(r.duv_dx),
-                                        vec(r.duv_dy))});
+        tex.row({"texture",
+                 fmt::format("\"{}\" at uv {}; lod {} (d uv / dx {}, d uv / dy {})", r.texture_name,
+                             vec(r.uv), fix(r.lod), vec(r.duv_dx), vec(r.duv_dy))});
         tex.row({"texel", "= " + vec(r.texel)});
         tex.row({"modulated", "primary (emission + ambient + diffuse) = " + vec(r.split.primary)});
         tex.row({"added", "secondary (specular) = " + vec(r.split.secondary)});
@@ -387,9 +388,10 @@ std::string explain_text(const raster::ExplainResult& r, const scene::Scene& sce
     out += fmt::format("\n  final colour = {}  ->  {}\n", vec(r.color),
                        stored_values(r.color, scene.image.encoding));
     if (ctx.aa > 1) {
-        out += fmt::format("  (with --aa {} the rendered pixel averages {}x{} samples; this is "
-                           "the sample at its centre)\n",
-                           ctx.aa, ctx.aa, ctx.aa);
+        out += fmt::format(
+            "  (with --aa {} the rendered pixel averages {}x{} samples; this is "
+            "the sample at its centre)\n",
+            ctx.aa, ctx.aa, ctx.aa);
     }
     return out;
 }
@@ -461,15 +463,17 @@ std::string explain_json(const raster::ExplainResult& r, const scene::Scene& sce
          {"color", jvec(r.color)},
          {"evaluations", evaluations}});
     if (r.textured) {
-        top.push_back({"texture", jobject({{"name", jstr(r.texture_name)},
-                                           {"uv", fmt::format("[{}, {}]", jnum(r.uv.x), jnum(r.uv.y))},
-                                           {"duv_dx", fmt::format("[{}, {}]", jnum(r.duv_dx.x), jnum(r.duv_dx.y))},
-                                           {"duv_dy", fmt::format("[{}, {}]", jnum(r.duv_dy.x), jnum(r.duv_dy.y))},
-                                           {"lod", jnum(r.lod)},
-                                           {"texel", jvec(r.texel)},
-                                           {"primary", jvec(r.split.primary)},
-                                           {"secondary", jvec(r.split.secondary)}},
-                                          "  ", true)});
+        top.push_back(
+            {"texture",
+             jobject({{"name", jstr(r.texture_name)},
+                      {"uv", fmt::format("[{}, {}]", jnum(r.uv.x), jnum(r.uv.y))},
+                      {"duv_dx", fmt::format("[{}, {}]", jnum(r.duv_dx.x), jnum(r.duv_dx.y))},
+                      {"duv_dy", fmt::format("[{}, {}]", jnum(r.duv_dy.x), jnum(r.duv_dy.y))},
+                      {"lod", jnum(r.lod)},
+                      {"texel", jvec(r.texel)},
+                      {"primary", jvec(r.split.primary)},
+                      {"secondary", jvec(r.split.secondary)}},
+                     "  ", true)});
     }
     return jobject(top, "", true) + "\n";
 }

@@ -2,10 +2,10 @@
 // numbers (text), or one JSON object for scripts and tests.
 #pragma once
 
-#include <string>
-
 #include "raster/explain.h"
 #include "scene/scene.h"
+
+#include <string>
 
 namespace illum::report {
 

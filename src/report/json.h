@@ -2,12 +2,12 @@
 // rendered to text, joined into objects and arrays in the order given.
 #pragma once
 
+#include "core/math.h"
+
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
-
-#include "core/math.h"
 
 namespace illum::report {
 

@@ -1,12 +1,13 @@
 // The text and JSON reports of `illum explain --renderer whitted`.
+#include "report/whitted_report.h"
+
+#include "report/json.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <string>
-
-#include "report/json.h"
-#include "report/whitted_report.h"
 
 namespace illum::report {
 
@@ -35,9 +36,10 @@ std::string prune_reason(WhittedPrune p, const Color& weight, const WhittedLimit
         return fmt::format("pruned: weight {:.6g} (largest channel) below min_weight {:.6g}",
                            max_channel(weight), limits.min_weight);
     }
-    return fmt::format("pruned: its camera sample's ray budget ({} reflected and refracted "
-                       "rays) is spent",
-                       limits.ray_budget);
+    return fmt::format(
+        "pruned: its camera sample's ray budget ({} reflected and refracted "
+        "rays) is spent",
+        limits.ray_budget);
 }
 
 /// " (ray [k])", " (ray [k], pruned: ...)", " (pruned: ...)" or "" after a child's weight.
@@ -58,9 +60,8 @@ const char* prune_json(WhittedPrune p) {
 }  // namespace
 
 std::string whitted_explain_text(const WhittedExplanation& e, const scene::Scene& scene) {
-    std::string s = fmt::format("pixel ({}, {}), Whitted ray tracer, model {}, max_depth {}\n",
-                                e.x, e.y, scene::to_string(scene.render.model),
-                                scene.render.max_depth);
+    std::string s = fmt::format("pixel ({}, {}), Whitted ray tracer, model {}, max_depth {}\n", e.x,
+                                e.y, scene::to_string(scene.render.model), scene.render.max_depth);
     s += "  I = local + R L(reflected) + T (F L(reflected) + (1 - F) L(refracted))\n";
     s += fmt::format(
         "  pruning: a child ray is not traced (black) when its weight's largest channel is below "
@@ -100,8 +101,7 @@ std::string whitted_explain_text(const WhittedExplanation& e, const scene::Scene
         s += fmt::format("{}  p = {}  n = {} ({} side)  v = {}\n", indent, vec(h.position),
                          vec(n.normal), h.front_face ? "front" : "back", vec(n.view));
         if (n.textured) {
-            s += fmt::format("{}  texture at uv {}: texel {}\n", indent, vec2(h.uv),
-                             vec(n.texel));
+            s += fmt::format("{}  texture at uv {}: texel {}\n", indent, vec2(h.uv), vec(n.texel));
         }
         s += fmt::format("{}  emission {} + global ambient * ka {}\n", indent, vec(n.emission),
                          vec(n.global_ambient));
@@ -109,11 +109,10 @@ std::string whitted_explain_text(const WhittedExplanation& e, const scene::Scene
             std::string shadow = !l.shadow_ray ? "no shadow ray (no diffuse or specular term)"
                                  : l.visible   ? "shadow ray: visible"
                                                : "shadow ray: BLOCKED (ambient only)";
-            s += fmt::format(
-                "{}  {}: n.l = {:.6g}; {}; ambient {} diffuse {} specular {}{}\n", indent,
-                light_name(scene, l.index), l.term.n_dot_l, shadow, vec(l.term.ambient),
-                vec(l.term.diffuse), vec(l.term.specular),
-                l.shadow_ray && !l.visible ? " (diffuse and specular dropped)" : "");
+            s += fmt::format("{}  {}: n.l = {:.6g}; {}; ambient {} diffuse {} specular {}{}\n",
+                             indent, light_name(scene, l.index), l.term.n_dot_l, shadow,
+                             vec(l.term.ambient), vec(l.term.diffuse), vec(l.term.specular),
+                             l.shadow_ray && !l.visible ? " (diffuse and specular dropped)" : "");
         }
         s += fmt::format("{}  local = {}\n", indent, vec(n.local));
         if (n.transmission != Color(0.0f)) {
@@ -150,9 +149,9 @@ std::string whitted_explain_json(const WhittedExplanation& e, const scene::Scene
         "{{\"renderer\": \"whitted\", \"pixel\": [{}, {}], \"color\": {}, \"max_depth\": {}, "
         "\"model\": {}, \"min_weight\": {}, \"ray_budget\": {}, \"rays\": {}, "
         "\"pruned_by_weight\": {}, \"pruned_by_budget\": {}, \"nodes\": [",
-        e.x, e.y, jvec(e.color), scene.render.max_depth,
-        jstr(scene::to_string(scene.render.model)), jnum(e.limits.min_weight),
-        e.limits.ray_budget, e.rays, e.pruned_by_weight, e.pruned_by_budget);
+        e.x, e.y, jvec(e.color), scene.render.max_depth, jstr(scene::to_string(scene.render.model)),
+        jnum(e.limits.min_weight), e.limits.ray_budget, e.rays, e.pruned_by_weight,
+        e.pruned_by_budget);
     for (size_t k = 0; k < e.nodes.size(); ++k) {
         const WhittedNode& n = e.nodes[k];
         if (k > 0) s += ", ";
@@ -171,18 +170,18 @@ std::string whitted_explain_json(const WhittedExplanation& e, const scene::Scene
                 "\"normal\": {}, \"view\": {}, \"front_face\": {}, \"uv\": {}, \"textured\": {}, "
                 "\"texel\": {}, \"emission\": {}, \"global_ambient\": {}, \"lights\": [",
                 h.object, jstr(obj.name), jstr(scene::to_string(obj.shape)), h.primitive,
-                h.material, jstr(m.name), jnum(h.t), jvec(h.position), jvec(n.normal),
-                jvec(n.view), h.front_face, jvec2(h.uv), n.textured, jvec(n.texel),
-                jvec(n.emission), jvec(n.global_ambient));
+                h.material, jstr(m.name), jnum(h.t), jvec(h.position), jvec(n.normal), jvec(n.view),
+                h.front_face, jvec2(h.uv), n.textured, jvec(n.texel), jvec(n.emission),
+                jvec(n.global_ambient));
             for (size_t i = 0; i < n.lights.size(); ++i) {
                 const WhittedLight& l = n.lights[i];
                 if (i > 0) s += ", ";
                 s += fmt::format(
                     "{{\"index\": {}, \"name\": {}, \"l\": {}, \"n_dot_l\": {}, \"ambient\": {}, "
                     "\"diffuse\": {}, \"specular\": {}, \"shadow_ray\": {}, \"visible\": {}}}",
-                    l.index, jstr(light_name(scene, l.index)), jvec(l.term.l),
-                    jnum(l.term.n_dot_l), jvec(l.term.ambient), jvec(l.term.diffuse),
-                    jvec(l.term.specular), l.shadow_ray, l.visible);
+                    l.index, jstr(light_name(scene, l.index)), jvec(l.term.l), jnum(l.term.n_dot_l),
+                    jvec(l.term.ambient), jvec(l.term.diffuse), jvec(l.term.specular), l.shadow_ray,
+                    l.visible);
             }
             s += fmt::format(
                 "], \"local\": {}, \"reflectivity\": {}, \"transmission\": {}, \"cos_i\": {}, "
@@ -191,10 +190,10 @@ std::string whitted_explain_json(const WhittedExplanation& e, const scene::Scene
                 "\"refracted_child\": {}, \"reflected_pruned\": {}, \"refracted_pruned\": {}, "
                 "\"reflected\": {}, \"refracted\": {}",
                 jvec(n.local), jvec(n.reflectivity), jvec(n.transmission), jnum(n.cos_i),
-                jnum(n.eta), jnum(n.fresnel), n.total_internal_reflection,
-                jvec(n.reflected_weight), jvec(n.refracted_weight), n.reflected_child,
-                n.refracted_child, prune_json(n.reflected_pruned), prune_json(n.refracted_pruned),
-                jvec(n.reflected), jvec(n.refracted));
+                jnum(n.eta), jnum(n.fresnel), n.total_internal_reflection, jvec(n.reflected_weight),
+                jvec(n.refracted_weight), n.reflected_child, n.refracted_child,
+                prune_json(n.reflected_pruned), prune_json(n.refracted_pruned), jvec(n.reflected),
+                jvec(n.refracted));
         }
         s += fmt::format(", \"radiance\": {}}}", jvec(n.radiance));
     }

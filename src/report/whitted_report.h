@@ -1,10 +1,10 @@
 // The report of `illum explain --renderer whitted`: the ray tree of one pixel as text or JSON.
 #pragma once
 
-#include <string>
-
 #include "scene/scene.h"
 #include "trace/whitted.h"
+
+#include <string>
 
 namespace illum::report {
 

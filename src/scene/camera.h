@@ -1,11 +1,11 @@
 // The camera: gluLookAt + gluPerspective / glOrtho, as OpenGL defines them.
 #pragma once
 
-#include <string>
-
 #include "core/enum_names.h"
 #include "core/math.h"
 #include "core/source_loc.h"
+
+#include <string>
 
 namespace illum::scene {
 
@@ -21,8 +21,8 @@ struct Camera {
     Vec3 eye{0.0f, 0.0f, 5.0f};
     Vec3 target{0.0f, 0.0f, 0.0f};
     Vec3 up{0.0f, 1.0f, 0.0f};
-    float fov = 45.0f;  ///< vertical field of view in degrees, in (0, 180); perspective only
-    float near = 0.1f;  ///< > 0
+    float fov = 45.0f;   ///< vertical field of view in degrees, in (0, 180); perspective only
+    float near = 0.1f;   ///< > 0
     float far = 100.0f;  ///< > near
     Projection projection = Projection::Perspective;
     /// Orthographic only: the height of the view volume in world units (width = height * aspect).

@@ -6,12 +6,12 @@
 // be a spot too); `kind()` names the case for messages and for `illum explain`.
 #pragma once
 
-#include <string>
-
 #include "core/color.h"
 #include "core/enum_names.h"
 #include "core/math.h"
 #include "core/source_loc.h"
+
+#include <string>
 
 namespace illum::scene {
 
@@ -34,9 +34,9 @@ struct Light {
     /// [constant, linear, quadratic]: f_att = 1 / (kc + kl d + kq d^2), for w != 0 lights only.
     Vec3 attenuation{1.0f, 0.0f, 0.0f};
     Vec3 spot_direction{0.0f, 0.0f, -1.0f};  ///< world space; normalised when used
-    float spot_exponent = 0.0f;             ///< [0, 128]
-    float spot_cutoff = 180.0f;             ///< degrees: [0, 90], or 180 = not a spot
-    std::string name;                       ///< optional, for messages and `explain`
+    float spot_exponent = 0.0f;              ///< [0, 128]
+    float spot_cutoff = 180.0f;              ///< degrees: [0, 90], or 180 = not a spot
+    std::string name;                        ///< optional, for messages and `explain`
     SourceLoc loc;
 
     bool is_directional() const { return position.w == 0.0f; }

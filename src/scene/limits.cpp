@@ -16,9 +16,10 @@ std::string check_image_size(int64_t width, int64_t height, int64_t aa) {
                            width, height, pixels, max_image_pixels);
     }
     if (pixels * aa * aa > max_image_samples) {
-        return fmt::format("{} x {} pixels with {} x {} anti-aliasing samples is {} samples; at "
-                           "most {} (2^30) are allowed",
-                           width, height, aa, aa, pixels * aa * aa, max_image_samples);
+        return fmt::format(
+            "{} x {} pixels with {} x {} anti-aliasing samples is {} samples; at "
+            "most {} (2^30) are allowed",
+            width, height, aa, aa, pixels * aa * aa, max_image_samples);
     }
     return {};
 }

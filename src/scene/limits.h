@@ -35,7 +35,8 @@ inline constexpr int64_t max_objects = int64_t{1} << 20;
 inline constexpr int64_t max_lights = 4096;
 inline constexpr int64_t max_materials = 65536;
 /// Bytes of one scene file: toml++ keeps every value as a node with its source position, about
-/// 24 times the text (measured, scene/memory.h), so 64 MiB of text is already ~1.5 GB parsed. Hand-written scenes are kilobytes; meshes belong in mesh files.
+/// 24 times the text (measured, scene/memory.h), so 64 MiB of text is already ~1.5 GB parsed.
+/// Hand-written scenes are kilobytes; meshes belong in mesh files.
 inline constexpr int64_t max_scene_file_bytes = int64_t{64} << 20;
 
 /// Renders in one `illum compare` sheet (rows x columns).

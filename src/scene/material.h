@@ -1,12 +1,12 @@
 // A material with OpenGL's fields and defaults (glMaterial; the lecture's ka, kd, ks, s).
 #pragma once
 
-#include <cstdint>
-#include <string>
-
 #include "core/color.h"
 #include "core/source_loc.h"
 #include "scene/texture.h"
+
+#include <cstdint>
+#include <string>
 
 namespace illum::scene {
 
@@ -18,9 +18,9 @@ struct TextureMap {
     std::string file;
     TextureSampler sampler;
     ColorSpace color_space = ColorSpace::Srgb;  ///< how the file's values are decoded
-    Vec2 scale{1.0f};   ///< texture coordinates are scaled, then offset (a texture matrix)
+    Vec2 scale{1.0f};  ///< texture coordinates are scaled, then offset (a texture matrix)
     Vec2 offset{0.0f};
-    int32_t index = -1;  ///< into Scene::textures; -1 = none (no file, or it failed to load)
+    int32_t index = -1;     ///< into Scene::textures; -1 = none (no file, or it failed to load)
     bool embedded = false;  ///< `file` names an image inside the model file, not a file
 
     bool has_file() const { return !file.empty(); }
@@ -29,10 +29,10 @@ struct TextureMap {
 
 struct Material {
     std::string name = "default";
-    Color ambient{0.2f};   ///< ka
-    Color diffuse{0.8f};   ///< kd
-    Color specular{0.0f};  ///< ks
-    Color emission{0.0f};  ///< emitted colour, added unlit
+    Color ambient{0.2f};     ///< ka
+    Color diffuse{0.8f};     ///< kd
+    Color specular{0.0f};    ///< ks
+    Color emission{0.0f};    ///< emitted colour, added unlit
     float shininess = 0.0f;  ///< s, [0, 128] in OpenGL; illum accepts any value >= 0
     // For the ray tracers; the OpenGL equation does not read these. Mapped from
     // MTL and glTF as docs/import.md says.

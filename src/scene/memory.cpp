@@ -1,15 +1,15 @@
 #include "scene/memory.h"
 
+#include "core/text.h"
+#include "scene/scene.h"
+
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
-
-#include "core/text.h"
-#include "scene/scene.h"
+#include <unistd.h>
 
 namespace illum::scene {
 
@@ -84,8 +84,8 @@ uint64_t renderer_bytes(RenderKind kind, MeshSize size) {
     return 0;
 }
 
-void add_render_items(MemoryEstimate& estimate, RenderKind kind, MeshSize size,
-                      MeshSize spheres, uint64_t objects, int64_t width, int64_t height, int aa) {
+void add_render_items(MemoryEstimate& estimate, RenderKind kind, MeshSize size, MeshSize spheres,
+                      uint64_t objects, int64_t width, int64_t height, int aa) {
     if (objects > 0) {
         estimate.add(fmt::format("records and tables of {} objects", objects),
                      mul(objects, object_bytes));
@@ -124,10 +124,10 @@ MemoryEstimate estimate_render(const Scene& scene, RenderKind kind, int aa) {
             spheres.vertices = add(spheres.vertices, size.vertices);
             spheres.triangles = add(spheres.triangles, size.triangles);
         }
-        estimate.add(fmt::format("object[{}]{} ({} triangles)", i,
-                                 o.name.empty() ? "" : fmt::format(" \"{}\"", cut(o.name)),
-                                 size.triangles),
-                     mesh_bytes(size));
+        estimate.add(
+            fmt::format("object[{}]{} ({} triangles)", i,
+                        o.name.empty() ? "" : fmt::format(" \"{}\"", cut(o.name)), size.triangles),
+            mesh_bytes(size));
     }
     for (const Texture& t : scene.textures) {
         uint64_t texels = 0;
@@ -202,8 +202,8 @@ void check_memory(const MemoryEstimate& estimate, const MemoryBudget& budget,
     if (budget.limit == 0 || estimate.total <= budget.limit) return;
     std::string list;
     for (const MemoryItem& item : estimate.largest) {
-        list += fmt::format("{}{}: {}", list.empty() ? "" : "; ", item.what,
-                            format_bytes(item.bytes));
+        list +=
+            fmt::format("{}{}: {}", list.empty() ? "" : "; ", item.what, format_bytes(item.bytes));
     }
     if (estimate.count > estimate.largest.size()) {
         list += fmt::format("; and {} more", estimate.count - estimate.largest.size());

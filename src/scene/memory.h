@@ -100,7 +100,7 @@ struct MemoryEstimate {
     static constexpr size_t kept = 5;
 
     uint64_t total = 0;
-    uint64_t count = 0;              ///< items added
+    uint64_t count = 0;               ///< items added
     std::vector<MemoryItem> largest;  ///< at most `kept`, largest first
 
     void add(std::string what, uint64_t bytes);
@@ -121,8 +121,8 @@ MemoryEstimate estimate_render(const Scene& scene, RenderKind kind, int aa = 1);
 /// `size` in all, the frame buffers and the process. `spheres` is the part of `size` that is
 /// sphere objects: the tracers intersect those exactly, keeping only a world-space copy of the
 /// mesh (mesh_bytes) instead of Embree triangles.
-void add_render_items(MemoryEstimate& estimate, RenderKind kind, MeshSize size,
-                      MeshSize spheres, uint64_t objects, int64_t width, int64_t height, int aa);
+void add_render_items(MemoryEstimate& estimate, RenderKind kind, MeshSize size, MeshSize spheres,
+                      uint64_t objects, int64_t width, int64_t height, int aa);
 
 // ---- the budget ----------------------------------------------------------------------------
 

@@ -1,11 +1,11 @@
 // An indexed triangle mesh: the one geometry type every renderer consumes.
 #pragma once
 
+#include "core/math.h"
+
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include "core/math.h"
 
 namespace illum::scene {
 

@@ -253,9 +253,9 @@ std::vector<uint32_t> compute_normals(Mesh& mesh, NormalWeighting weighting,
                         smoothing_groups.size(), triangles));
     }
     if (!(crease_angle_degrees >= 0.0f && crease_angle_degrees <= 180.0f)) {
-        throw std::invalid_argument(fmt::format(
-            "compute_normals: crease angle {} is out of range; allowed [0, 180]",
-            crease_angle_degrees));
+        throw std::invalid_argument(
+            fmt::format("compute_normals: crease angle {} is out of range; allowed [0, 180]",
+                        crease_angle_degrees));
     }
     const bool fully_smooth = crease_angle_degrees >= 180.0f;
     const float cos_crease = std::cos(radians(crease_angle_degrees));

@@ -2,16 +2,16 @@
 // crease angles and smoothing groups; and the position welding that they (and subdivision) use.
 #pragma once
 
+#include "core/enum_names.h"
+#include "core/math.h"
+#include "scene/mesh.h"
+
 #include <cstdint>
 #include <optional>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include "core/enum_names.h"
-#include "core/math.h"
-#include "scene/mesh.h"
 
 namespace illum::scene {
 

@@ -52,23 +52,22 @@ Mat4 Object::world_from_object() const {
 }
 
 std::string Object::to_string() const {
-    return fmt::format("Object{{name=\"{}\" shape={} {} translate={} rotate={} scale={} material={}}}",
-                       name, illum::scene::to_string(shape), mesh.to_string(),
-                       illum::to_string(translate), illum::to_string(rotate),
-                       illum::to_string(scale), material);
+    return fmt::format(
+        "Object{{name=\"{}\" shape={} {} translate={} rotate={} scale={} material={}}}", name,
+        illum::scene::to_string(shape), mesh.to_string(), illum::to_string(translate),
+        illum::to_string(rotate), illum::to_string(scale), material);
 }
 
 std::string Scene::to_string() const {
-    std::string s = fmt::format("Scene{{file=\"{}\"\n  {}\n  image {}x{} background={} encoding={}\n"
-                                "  render shading={} model={} global_ambient={} local_viewer={} "
-                                "two_sided={} flat_rule={}\n",
-                                source_file, camera.to_string(), image.width, image.height,
-                                illum::to_string(image.background),
-                                illum::scene::to_string(image.encoding),
-                                illum::scene::to_string(render.shading),
-                                illum::scene::to_string(render.model),
-                                illum::to_string(render.global_ambient), render.local_viewer,
-                                render.two_sided, illum::scene::to_string(render.flat_rule));
+    std::string s = fmt::format(
+        "Scene{{file=\"{}\"\n  {}\n  image {}x{} background={} encoding={}\n"
+        "  render shading={} model={} global_ambient={} local_viewer={} "
+        "two_sided={} flat_rule={}\n",
+        source_file, camera.to_string(), image.width, image.height,
+        illum::to_string(image.background), illum::scene::to_string(image.encoding),
+        illum::scene::to_string(render.shading), illum::scene::to_string(render.model),
+        illum::to_string(render.global_ambient), render.local_viewer, render.two_sided,
+        illum::scene::to_string(render.flat_rule));
     for (const Light& l : lights) s += "  " + l.to_string() + "\n";
     for (const Material& m : materials) s += "  " + m.to_string() + "\n";
     for (const Object& o : objects) s += "  " + o.to_string() + "\n";

@@ -1,11 +1,6 @@
 // The scene: a plain value that loaders fill in and renderers read (ARCHITECTURE.md).
 #pragma once
 
-#include <cstdint>
-#include <optional>
-#include <string>
-#include <vector>
-
 #include "core/color.h"
 #include "core/enum_names.h"
 #include "core/math.h"
@@ -18,6 +13,11 @@
 #include "scene/normals.h"
 #include "scene/subdivision.h"
 #include "scene/texture.h"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
 
 namespace illum::scene {
 
@@ -47,7 +47,9 @@ inline constexpr EnumName<IlluminationModel> illumination_model_names[] = {
     {"lambert", IlluminationModel::Lambert},
     {"opengl", IlluminationModel::OpenGL},
 };
-constexpr EnumTable<IlluminationModel> names_of(IlluminationModel) { return illumination_model_names; }
+constexpr EnumTable<IlluminationModel> names_of(IlluminationModel) {
+    return illumination_model_names;
+}
 inline std::string to_string(IlluminationModel value) { return std::string(enum_name(value)); }
 inline constexpr EnumName<FlatRule> flat_rule_names[] = {
     {"face", FlatRule::Face},
@@ -110,7 +112,7 @@ struct Object {
     float crease_angle = 180.0f;  ///< degrees, [0, 180]
     int subdivide = 0;            ///< levels of subdivision applied after the normals
     SubdivisionScheme scheme = SubdivisionScheme::Midpoint;
-    Mesh mesh;            ///< object space, as rendered (normals and subdivision applied)
+    Mesh mesh;  ///< object space, as rendered (normals and subdivision applied)
     Vec3 translate{0.0f};
     Vec3 rotate{0.0f};  ///< degrees about x, then y, then z (applied in that order)
     Vec3 scale{1.0f};

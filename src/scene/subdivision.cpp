@@ -1,5 +1,7 @@
 #include "scene/subdivision.h"
 
+#include "scene/normals.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -8,8 +10,6 @@
 #include <span>
 #include <stdexcept>
 #include <utility>
-
-#include "scene/normals.h"
 
 namespace illum::scene {
 
@@ -245,8 +245,7 @@ Mesh loop_once(const Mesh& mesh, std::vector<uint32_t>& weld) {
 
 Mesh subdivide(const Mesh& mesh, SubdivisionScheme scheme, int levels) {
     if (levels < 0) {
-        throw std::invalid_argument(
-            fmt::format("subdivide: {} levels; allowed 0 or more", levels));
+        throw std::invalid_argument(fmt::format("subdivide: {} levels; allowed 0 or more", levels));
     }
     check_mesh(mesh);
     Mesh out = mesh;
@@ -258,11 +257,10 @@ Mesh subdivide(const Mesh& mesh, SubdivisionScheme scheme, int levels) {
             }
             for (int i = 0; i < levels; ++i) out = midpoint_once(out);
             break;
-        case SubdivisionScheme::Loop:
-            {
-                std::vector<uint32_t> weld = weld_positions(out.positions);
-                for (int i = 0; i < levels; ++i) out = loop_once(out, weld);
-            }
+        case SubdivisionScheme::Loop: {
+            std::vector<uint32_t> weld = weld_positions(out.positions);
+            for (int i = 0; i < levels; ++i) out = loop_once(out, weld);
+        }
             compute_normals(out, NormalWeighting::Average, 180.0f);
             break;
     }

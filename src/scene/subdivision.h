@@ -2,12 +2,12 @@
 // Loop (1987, smooth, with Hoppe et al.'s boundary rules).
 #pragma once
 
+#include "core/enum_names.h"
+#include "scene/mesh.h"
+
 #include <optional>
 #include <string>
 #include <string_view>
-
-#include "core/enum_names.h"
-#include "scene/mesh.h"
 
 namespace illum::scene {
 
@@ -25,7 +25,9 @@ inline constexpr EnumName<SubdivisionScheme> subdivision_scheme_names[] = {
     {"midpoint", SubdivisionScheme::Midpoint},
     {"loop", SubdivisionScheme::Loop},
 };
-constexpr EnumTable<SubdivisionScheme> names_of(SubdivisionScheme) { return subdivision_scheme_names; }
+constexpr EnumTable<SubdivisionScheme> names_of(SubdivisionScheme) {
+    return subdivision_scheme_names;
+}
 inline std::string to_string(SubdivisionScheme value) { return std::string(enum_name(value)); }
 
 /// Subdivides `mesh` `levels` times (levels >= 0; 0 returns a copy). Each level splits every

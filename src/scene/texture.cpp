@@ -18,8 +18,7 @@ namespace {
 constexpr float coord_limit = 16777216.0f;
 
 float sanitize_coord(float s) {
-    if (std::isnan(s))
-        return 0.0f;
+    if (std::isnan(s)) return 0.0f;
     return std::clamp(s, -coord_limit, coord_limit);
 }
 
@@ -33,14 +32,12 @@ inline int wrap_index(int64_t i, int size, TextureWrap wrap) {
             int64_t m = i % size;
             return static_cast<int>(m < 0 ? m + size : m);
         }
-        case TextureWrap::ClampToEdge:
-            return i < 0 ? 0 : size - 1;
+        case TextureWrap::ClampToEdge: return i < 0 ? 0 : size - 1;
         case TextureWrap::MirroredRepeat: {
             // (size - 1) - mirror((i mod 2 size) - size), mirror(a) = a >= 0 ? a : -(1 + a).
             int64_t period = 2 * static_cast<int64_t>(size);
             int64_t m = i % period;
-            if (m < 0)
-                m += period;
+            if (m < 0) m += period;
             int64_t a = m - size;
             int64_t mirrored = a >= 0 ? a : -(1 + a);
             return static_cast<int>(size - 1 - mirrored);
@@ -74,8 +71,8 @@ inline Color sample_linear(const TextureLevel& level, const TextureSampler& samp
     int j0w = wrap_index(j0, level.height, sampler.wrap_t);
     int j1w = wrap_index(j0 + 1, level.height, sampler.wrap_t);
     return (1.0f - alpha) * (1.0f - beta) * level.at(i0w, j0w) +
-           alpha * (1.0f - beta) * level.at(i1w, j0w) +
-           (1.0f - alpha) * beta * level.at(i0w, j1w) + alpha * beta * level.at(i1w, j1w);
+           alpha * (1.0f - beta) * level.at(i1w, j0w) + (1.0f - alpha) * beta * level.at(i0w, j1w) +
+           alpha * beta * level.at(i1w, j1w);
 }
 
 // Whether a filter's within-level part is GL_LINEAR (LINEAR, LINEAR_MIPMAP_*).
@@ -84,8 +81,8 @@ inline bool linear_within_level(TextureFilter filter) {
            filter == TextureFilter::LinearMipmapLinear;
 }
 
-inline Color sample_level(const TextureLevel& level, const TextureSampler& sampler,
-                          bool linear, float s, float t) {
+inline Color sample_level(const TextureLevel& level, const TextureSampler& sampler, bool linear,
+                          float s, float t) {
     return linear ? sample_linear(level, sampler, s, t) : sample_nearest(level, sampler, s, t);
 }
 
@@ -131,7 +128,8 @@ TextureLevel downsample(const TextureLevel& src) {
             const Footprint& f = fx[static_cast<size_t>(x)];
             Color sum(0.0f);
             for (int k = 0; k < f.count; ++k) {
-                sum += f.weight[static_cast<size_t>(k)] * src.at(f.source[static_cast<size_t>(k)], j);
+                sum +=
+                    f.weight[static_cast<size_t>(k)] * src.at(f.source[static_cast<size_t>(k)], j);
             }
             rows[static_cast<size_t>(j) * static_cast<size_t>(w) + static_cast<size_t>(x)] = sum;
         }
@@ -147,8 +145,8 @@ TextureLevel downsample(const TextureLevel& src) {
             Color sum(0.0f);
             for (int k = 0; k < f.count; ++k) {
                 size_t row = static_cast<size_t>(f.source[static_cast<size_t>(k)]);
-                sum += f.weight[static_cast<size_t>(k)] * rows[row * static_cast<size_t>(w) +
-                                                               static_cast<size_t>(x)];
+                sum += f.weight[static_cast<size_t>(k)] *
+                       rows[row * static_cast<size_t>(w) + static_cast<size_t>(x)];
             }
             dst.texels[static_cast<size_t>(y) * static_cast<size_t>(w) + static_cast<size_t>(x)] =
                 sum;
@@ -186,17 +184,16 @@ float Texture::lod(Vec2 duv_dx, Vec2 duv_dy) const {
     Vec2 size(static_cast<float>(width()), static_cast<float>(height()));
     Vec2 dx = duv_dx * size;
     Vec2 dy = duv_dy * size;
-    float rho = std::max(std::sqrt(dx.x * dx.x + dx.y * dx.y), std::sqrt(dy.x * dy.x + dy.y * dy.y));
+    float rho =
+        std::max(std::sqrt(dx.x * dx.x + dx.y * dx.y), std::sqrt(dy.x * dy.x + dy.y * dy.y));
     return std::log2(rho);  // log2(0) = -infinity: magnification
 }
 
 Color Texture::sample(const TextureSampler& sampler, Vec2 uv, float lambda) const {
-    if (levels.empty())
-        return Color(0.0f);  // a default-constructed texture: nothing to read
+    if (levels.empty()) return Color(0.0f);  // a default-constructed texture: nothing to read
     float s = sanitize_coord(uv.x);
     float t = sanitize_coord(uv.y);
-    if (std::isnan(lambda))
-        lambda = 0.0f;
+    if (std::isnan(lambda)) lambda = 0.0f;
 
     const TextureFilter min = sampler.min_filter;
     float c = 0.0f;
@@ -212,8 +209,7 @@ Color Texture::sample(const TextureSampler& sampler, Vec2 uv, float lambda) cons
     const int q = max_level();
     switch (min) {
         case TextureFilter::Nearest:
-        case TextureFilter::Linear:
-            return sample_level(levels[0], sampler, linear, s, t);
+        case TextureFilter::Linear: return sample_level(levels[0], sampler, linear, s, t);
         case TextureFilter::NearestMipmapNearest:
         case TextureFilter::LinearMipmapNearest: {
             // Clamped first so that an infinite lambda converts without overflow.
@@ -230,8 +226,7 @@ Color Texture::sample(const TextureSampler& sampler, Vec2 uv, float lambda) cons
             int d1 = static_cast<int>(fl);
             float f = lambda - fl;
             Color t1 = sample_level(levels[static_cast<size_t>(d1)], sampler, linear, s, t);
-            if (f == 0.0f)
-                return t1;
+            if (f == 0.0f) return t1;
             int d2 = std::min(d1 + 1, q);
             Color t2 = sample_level(levels[static_cast<size_t>(d2)], sampler, linear, s, t);
             return (1.0f - f) * t1 + f * t2;

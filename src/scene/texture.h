@@ -3,16 +3,16 @@
 // four mipmap filters) so that a textured render can be checked against OpenGL.
 #pragma once
 
+#include "core/color.h"
+#include "core/enum_names.h"
+#include "core/math.h"
+#include "core/srgb.h"  // srgb_to_linear: the decode that sRGB textures go through
+
 #include <cstddef>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include "core/color.h"
-#include "core/enum_names.h"
-#include "core/math.h"
-#include "core/srgb.h"  // srgb_to_linear: the decode that sRGB textures go through
 
 namespace illum::scene {
 
@@ -89,8 +89,7 @@ struct TextureLevel {
     std::vector<Color> texels;  ///< width * height, texel (i, j) at j * width + i
 
     const Color& at(int i, int j) const {
-        return texels[static_cast<size_t>(j) * static_cast<size_t>(width) +
-                      static_cast<size_t>(i)];
+        return texels[static_cast<size_t>(j) * static_cast<size_t>(width) + static_cast<size_t>(i)];
     }
 };
 

@@ -42,11 +42,6 @@
 // mixture (one-sample MIS with the balance heuristic between diffuse and glossy sampling).
 #pragma once
 
-#include <algorithm>
-#include <cmath>
-#include <optional>
-#include <string>
-
 #include "core/color.h"
 #include "core/enum_names.h"
 #include "core/frame.h"
@@ -55,6 +50,11 @@
 #include "scene/material.h"
 #include "scene/scene.h"
 #include "shading/optics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <string>
 
 namespace illum::shading {
 

@@ -27,9 +27,8 @@ std::vector<PreparedLight> prepare_lights(std::span<const scene::Light> lights) 
     return out;
 }
 
-Breakdown shade_explained(const LightingSettings& s, const Vec3& p, const Vec3& n,
-                          const Vec3& v, const scene::Material& m,
-                          std::span<const PreparedLight> lights) {
+Breakdown shade_explained(const LightingSettings& s, const Vec3& p, const Vec3& n, const Vec3& v,
+                          const scene::Material& m, std::span<const PreparedLight> lights) {
     Breakdown b;
     b.emission = m.emission;
     b.global_ambient = s.global_ambient * m.ambient;

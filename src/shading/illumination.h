@@ -26,16 +26,16 @@
 //     writers clamp when they encode 8-bit output.
 #pragma once
 
-#include <cmath>
-#include <cstddef>
-#include <span>
-#include <vector>
-
 #include "core/color.h"
 #include "core/math.h"
 #include "scene/light.h"
 #include "scene/material.h"
 #include "scene/scene.h"
+
+#include <cmath>
+#include <cstddef>
+#include <span>
+#include <vector>
 
 namespace illum::shading {
 
@@ -44,12 +44,12 @@ using scene::IlluminationModel;
 /// A light with its derived constants computed once (unit spot direction, cos of the cut-off),
 /// so that per-pixel evaluation does no trigonometry.
 struct PreparedLight {
-    Vec3 position;      ///< point (w != 0 lights), or unit direction towards the light (w = 0)
-    bool directional;   ///< w = 0
+    Vec3 position;     ///< point (w != 0 lights), or unit direction towards the light (w = 0)
+    bool directional;  ///< w = 0
     Color ambient, diffuse, specular;
-    Vec3 attenuation;   ///< kc, kl, kq
-    bool attenuated;    ///< attenuation != (1, 0, 0)
-    bool spot;          ///< spot_cutoff != 180
+    Vec3 attenuation;     ///< kc, kl, kq
+    bool attenuated;      ///< attenuation != (1, 0, 0)
+    bool spot;            ///< spot_cutoff != 180
     Vec3 spot_direction;  ///< unit
     float spot_exponent;
     float cos_cutoff;
@@ -99,17 +99,17 @@ struct Viewer {
 
 /// One light's contribution at a point, with every intermediate value of the equation.
 struct LightTerm {
-    Vec3 l{0.0f};         ///< unit vector from the point towards the light
-    Vec3 r_or_h{0.0f};    ///< r (phong) or h (blinn-phong, opengl); zero for lambert
-    float n_dot_l = 0.0f;  ///< n.l, unclamped
-    float spec_cos = 0.0f;  ///< max(0, r.v) or max(0, n.h): the base of the specular power
-    float distance = 0.0f;  ///< |light - p|; 0 for w = 0 lights
+    Vec3 l{0.0f};              ///< unit vector from the point towards the light
+    Vec3 r_or_h{0.0f};         ///< r (phong) or h (blinn-phong, opengl); zero for lambert
+    float n_dot_l = 0.0f;      ///< n.l, unclamped
+    float spec_cos = 0.0f;     ///< max(0, r.v) or max(0, n.h): the base of the specular power
+    float distance = 0.0f;     ///< |light - p|; 0 for w = 0 lights
     float attenuation = 1.0f;  ///< att_i
     float spot = 1.0f;         ///< spot_i
     bool highlight = false;    ///< f_i
-    Color ambient{0.0f};   ///< att spot La ka
-    Color diffuse{0.0f};   ///< att spot Ld kd max(0, n.l)
-    Color specular{0.0f};  ///< att spot Ls ks f_i spec_cos^s
+    Color ambient{0.0f};       ///< att spot La ka
+    Color diffuse{0.0f};       ///< att spot Ld kd max(0, n.l)
+    Color specular{0.0f};      ///< att spot Ls ks f_i spec_cos^s
 
     Color sum() const { return ambient + diffuse + specular; }
 };
@@ -199,8 +199,7 @@ inline SplitColor shade_split(const LightingSettings& s, const Vec3& p, const Ve
 template <class Visible>
 inline SplitColor shade_split_shadowed(const LightingSettings& s, const Vec3& p, const Vec3& n,
                                        const Vec3& v, const scene::Material& m,
-                                       std::span<const PreparedLight> lights,
-                                       Visible&& visible) {
+                                       std::span<const PreparedLight> lights, Visible&& visible) {
     SplitColor c;
     c.primary = m.emission + s.global_ambient * m.ambient;
     for (size_t i = 0; i < lights.size(); ++i) {
@@ -246,8 +245,7 @@ struct Breakdown {
     Color total{0.0f};      ///< what `shade` returns
 };
 
-Breakdown shade_explained(const LightingSettings& s, const Vec3& p, const Vec3& n,
-                          const Vec3& v, const scene::Material& m,
-                          std::span<const PreparedLight> lights);
+Breakdown shade_explained(const LightingSettings& s, const Vec3& p, const Vec3& n, const Vec3& v,
+                          const scene::Material& m, std::span<const PreparedLight> lights);
 
 }  // namespace illum::shading

@@ -10,10 +10,10 @@
 //   - cos_i = dot(-d, n) in [0, 1], the cosine of the angle of incidence.
 #pragma once
 
+#include "core/math.h"
+
 #include <cmath>
 #include <optional>
-
-#include "core/math.h"
 
 namespace illum::shading {
 
@@ -22,8 +22,10 @@ inline Vec3 reflect(const Vec3& d, const Vec3& n) { return d - 2.0f * glm::dot(d
 
 /// The Fresnel reflectances of the two polarisations at a smooth dielectric boundary.
 struct FresnelTerms {
-    float rs = 1.0f;  ///< s (perpendicular) polarisation: ((n_i cos_i - n_t cos_t) / (n_i cos_i + n_t cos_t))^2
-    float rp = 1.0f;  ///< p (parallel) polarisation: ((n_t cos_i - n_i cos_t) / (n_t cos_i + n_i cos_t))^2
+    float rs = 1.0f;  ///< s (perpendicular) polarisation: ((n_i cos_i - n_t cos_t) / (n_i cos_i +
+                      ///< n_t cos_t))^2
+    float rp =
+        1.0f;  ///< p (parallel) polarisation: ((n_t cos_i - n_i cos_t) / (n_t cos_i + n_i cos_t))^2
     float cos_t = 0.0f;  ///< cosine of the refraction angle; 0 under total internal reflection
     bool total_internal_reflection = true;
 

@@ -2,11 +2,11 @@
 // shared by TraceScene's queries and the path tracer's lean ones (internal to trace/).
 #pragma once
 
+#include "core/ray.h"
+
 #include <embree3/rtcore.h>
 
 #include <cmath>
-
-#include "core/ray.h"
 
 namespace illum::trace {
 

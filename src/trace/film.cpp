@@ -1,9 +1,9 @@
 #include "trace/film.h"
 
+#include "core/warp.h"
+
 #include <algorithm>
 #include <cmath>
-
-#include "core/warp.h"
 
 namespace illum::trace {
 

@@ -13,17 +13,17 @@
 //            (exact inverse of the truncated radial distribution)
 #pragma once
 
-#include <cstdint>
-#include <optional>
-#include <string>
-#include <string_view>
-#include <vector>
-
 #include "core/color.h"
 #include "core/enum_names.h"
 #include "core/math.h"
 #include "core/sampler.h"
 #include "image/image.h"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
 
 namespace illum::trace {
 
@@ -35,8 +35,8 @@ Vec2 sample_pixel_filter(PixelFilter filter, Vec2 u);
 struct Film {
     int width = 0;
     int height = 0;
-    std::vector<DVec3> sum;      ///< per pixel, row 0 at the top
-    std::vector<DVec3> sum_sq;   ///< per pixel and channel: sum of squared samples
+    std::vector<DVec3> sum;       ///< per pixel, row 0 at the top
+    std::vector<DVec3> sum_sq;    ///< per pixel and channel: sum of squared samples
     std::vector<uint32_t> count;  ///< samples per pixel (non-finite ones included, as 0)
 
     Film() = default;

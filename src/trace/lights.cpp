@@ -1,11 +1,11 @@
 #include "trace/lights.h"
 
+#include "core/warp.h"
+#include "shading/bsdf.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
-#include "core/warp.h"
-#include "shading/bsdf.h"
 
 namespace illum::trace {
 
@@ -101,8 +101,8 @@ LightSampler::LightSampler(const TraceScene& ts) {
     m_triangle_count = m_triangles.size();
 }
 
-float LightSampler::pdf(uint32_t object, uint32_t primitive, const Vec3& p,
-                        const Vec3& light_point, const Vec3& light_normal) const {
+float LightSampler::pdf(uint32_t object, uint32_t primitive, const Vec3& p, const Vec3& light_point,
+                        const Vec3& light_normal) const {
     if (!is_sampled_emitter(object)) return 0.0f;
     size_t i = static_cast<size_t>(m_first_triangle[object]) + primitive;
     if (i >= m_triangles.size()) return 0.0f;

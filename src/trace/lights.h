@@ -21,6 +21,12 @@
 // the radius of the scene's bounding sphere).
 #pragma once
 
+#include "core/color.h"
+#include "core/math.h"
+#include "core/warp.h"
+#include "shading/illumination.h"
+#include "trace/trace_scene.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -28,17 +34,11 @@
 #include <optional>
 #include <vector>
 
-#include "core/color.h"
-#include "core/math.h"
-#include "core/warp.h"
-#include "shading/illumination.h"
-#include "trace/trace_scene.h"
-
 namespace illum::trace {
 
 /// A sampled point on a light, seen from a shading point.
 struct LightSample {
-    Vec3 wi{0.0f};        ///< unit direction from the shading point towards the light
+    Vec3 wi{0.0f};          ///< unit direction from the shading point towards the light
     float distance = 0.0f;  ///< to the light point; infinity for directional lights
     /// What arrives along wi: the radiance Le for area lights; for delta lights the irradiance
     /// on a surface facing the light (I / d^2, or E), so contribution = f |cos| Li / pdf.

@@ -1,5 +1,11 @@
 #include "trace/path.h"
 
+#include "core/frame.h"
+#include "core/ray.h"
+#include "shading/bsdf.h"
+#include "trace/embree_rays.h"
+#include "trace/lights.h"
+
 #include <embree3/rtcore.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -12,12 +18,6 @@
 #include <limits>
 #include <stdexcept>
 #include <vector>
-
-#include "core/frame.h"
-#include "core/ray.h"
-#include "shading/bsdf.h"
-#include "trace/embree_rays.h"
-#include "trace/lights.h"
 
 namespace illum::trace {
 
@@ -82,8 +82,8 @@ public:
                      p2 = m.positions[m.indices[3 * t + 2]];
                 Vec3 c = glm::cross(p1 - p0, p2 - p0);
                 float len = glm::length(c);
-                float edge = std::max({glm::length(p1 - p0), glm::length(p2 - p1),
-                                       glm::length(p0 - p2)});
+                float edge =
+                    std::max({glm::length(p1 - p0), glm::length(p2 - p1), glm::length(p0 - p2)});
                 info[t].normal = len > 0.0f && std::isfinite(len) ? c / len : Vec3(0, 0, 1);
                 info[t].large = !(edge <= large_triangle);
             }
@@ -199,8 +199,8 @@ public:
             // BSDF with a single lobe ignores u_lobe, and roulette starts after rr_depth. (Pair
             // values are a function of their index, so skipping one changes no other.)
             const bool roulette = segment > m_options.rr_depth;
-            const bool one_lobe = bsdf->p_diffuse == 1.0f || bsdf->p_glossy == 1.0f ||
-                                  bsdf->p_mirror == 1.0f;
+            const bool one_lobe =
+                bsdf->p_diffuse == 1.0f || bsdf->p_glossy == 1.0f || bsdf->p_mirror == 1.0f;
             Vec2 u_lobe_rr(0.0f);
             if (roulette || !one_lobe) u_lobe_rr = rng.next_2d();
             float u_lobe = u_lobe_rr.x;
@@ -215,9 +215,9 @@ public:
             prev_delta = bs->delta;
             prev_pdf = bs->pdf;
             prev_p = hit->position;
-            ray = Ray{geometric_reflect ? origin_wo_side
-                                        : offset_ray_origin(hit->position, ng, wi_world),
-                      wi_world, 0.0f, std::numeric_limits<float>::infinity()};
+            ray = Ray{
+                geometric_reflect ? origin_wo_side : offset_ray_origin(hit->position, ng, wi_world),
+                wi_world, 0.0f, std::numeric_limits<float>::infinity()};
 
             // Russian roulette, on the throughput without refraction's radiance scaling. The
             // survival probability is the square root of the throughput (as Cycles'), which ends
@@ -265,8 +265,7 @@ private:
     /// from a table; spheres and very large triangles go through TraceScene::intersect (exact
     /// reprojection, double-precision barycentrics).
     std::optional<SurfaceHit> surface_hit(const Ray& ray, float t, uint32_t object,
-                                          uint32_t primitive, float hit_u,
-                                          float hit_v) const {
+                                          uint32_t primitive, float hit_u, float hit_v) const {
         const std::vector<TriangleInfo>& info = m_triangles[object];
         if (info.empty() || info[primitive].large) return m_ts.intersect(ray);
         const TriangleInfo& tri = info[primitive];
@@ -324,8 +323,8 @@ private:
     LightSampler m_lights;
     Color m_background{0.0f};
     std::vector<shading::Bsdf> m_bsdfs;
-    std::vector<uint8_t> m_emissive;  ///< per material: emission > 0 (or not finite)
-    std::vector<const WorldMesh*> m_meshes;  ///< per object
+    std::vector<uint8_t> m_emissive;          ///< per material: emission > 0 (or not finite)
+    std::vector<const WorldMesh*> m_meshes;   ///< per object
     std::vector<uint32_t> m_object_material;  ///< per object
     std::vector<ObjectTexture> m_textures;
 };
@@ -405,8 +404,9 @@ PathResult render_path(const TraceScene& ts, const PathOptions& options, Film st
                         int lanes = 0;
                         for (int y = by; y < std::min(by + block_height, y1); ++y) {
                             for (int x = bx; x < std::min(bx + block_width, x1); ++x) {
-                                pixels[lanes] = static_cast<size_t>(y) * static_cast<size_t>(width) +
-                                                static_cast<size_t>(x);
+                                pixels[lanes] =
+                                    static_cast<size_t>(y) * static_cast<size_t>(width) +
+                                    static_cast<size_t>(x);
                                 corners[lanes] = Vec2(static_cast<float>(x), static_cast<float>(y));
                                 ++lanes;
                             }
@@ -451,7 +451,8 @@ PathResult render_path(const TraceScene& ts, const PathOptions& options, Film st
         });
     };
 
-    const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
+    const int threads =
+        options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
     tbb::task_arena arena(threads);
     const double pixels = static_cast<double>(width) * height;
     // Automatic passes hold at most max(1 spp, 4 M samples) in `pending` (12 bytes each).
@@ -506,8 +507,9 @@ PathResult render_path(const TraceScene& ts, const PathOptions& options, Film st
         }
         // Passes of about a quarter second: often enough for progress, long enough that the
         // per-pass overhead does not matter. (A stop is seen per tile, within a pass.)
-        pass = options.pass_spp > 0 ? options.pass_spp
-                                    : std::clamp(static_cast<int>(0.25 / per_spp), 1, max_auto_pass);
+        pass = options.pass_spp > 0
+                   ? options.pass_spp
+                   : std::clamp(static_cast<int>(0.25 / per_spp), 1, max_auto_pass);
         if (options.time_limit > 0.0) {
             int left = static_cast<int>((options.time_limit - elapsed) / per_spp);
             pass = std::clamp(left, 1, pass);

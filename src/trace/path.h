@@ -22,14 +22,14 @@
 // are counted (PathStats::nonfinite_samples) and added as 0.
 #pragma once
 
+#include "core/sampler.h"
+#include "trace/film.h"
+#include "trace/trace_scene.h"
+
 #include <csignal>
 #include <cstdint>
 #include <functional>
 #include <optional>
-
-#include "core/sampler.h"
-#include "trace/film.h"
-#include "trace/trace_scene.h"
 
 namespace illum::trace {
 
@@ -43,10 +43,10 @@ enum class PathStrategy {
 };
 
 struct PathProgress {
-    int spp_done = 0;       ///< samples per pixel finished (all pixels)
-    int spp_target = 0;     ///< 0 = none (time limit only)
-    double elapsed = 0.0;   ///< seconds since rendering started
-    double remaining = -1.0;  ///< estimated seconds left; negative = unknown
+    int spp_done = 0;                 ///< samples per pixel finished (all pixels)
+    int spp_target = 0;               ///< 0 = none (time limit only)
+    double elapsed = 0.0;             ///< seconds since rendering started
+    double remaining = -1.0;          ///< estimated seconds left; negative = unknown
     double samples_per_second = 0.0;  ///< camera samples (paths) per second so far
     uint64_t nonfinite_samples = 0;   ///< NaN or infinite samples in the film (this call's)
 };
@@ -54,13 +54,13 @@ struct PathProgress {
 struct PathOptions {
     int spp = 16;  ///< samples per pixel; 0 = until time_limit (which must then be > 0)
     uint32_t seed = 0;
-    int max_depth = 10;   ///< segments per path, >= 1 (1 = emission seen directly only)
-    int rr_depth = 3;     ///< Russian roulette after this many bounces
+    int max_depth = 10;  ///< segments per path, >= 1 (1 = emission seen directly only)
+    int rr_depth = 3;    ///< Russian roulette after this many bounces
     PixelFilter filter = PixelFilter::Box;
     SampleSequence sequence = SampleSequence::Sobol;
     PathStrategy strategy = PathStrategy::Mis;
-    int threads = 0;           ///< 0 = all cores
-    double time_limit = 0.0;   ///< seconds; 0 = none. Checked between passes.
+    int threads = 0;          ///< 0 = all cores
+    double time_limit = 0.0;  ///< seconds; 0 = none. Checked between passes.
     /// Samples per pixel in each pass: 0 = automatic (1, then passes of about 1/4 s, of at
     /// most max(1 spp, 4 M samples)). A pass holds its samples (12 bytes each) until it is
     /// whole and added to the film.
@@ -74,14 +74,14 @@ struct PathOptions {
 };
 
 struct PathStats {
-    int spp = 0;                  ///< samples per pixel in the film (a continued film's included)
-    uint64_t paths = 0;           ///< camera samples traced by this call
-    uint64_t rays = 0;            ///< intersect + occluded calls
-    uint64_t shadow_rays = 0;     ///< occluded calls
+    int spp = 0;               ///< samples per pixel in the film (a continued film's included)
+    uint64_t paths = 0;        ///< camera samples traced by this call
+    uint64_t rays = 0;         ///< intersect + occluded calls
+    uint64_t shadow_rays = 0;  ///< occluded calls
     uint64_t nonfinite_samples = 0;
     double seconds = 0.0;
-    bool stopped = false;     ///< by `stop`
-    bool timed_out = false;   ///< by `time_limit`
+    bool stopped = false;    ///< by `stop`
+    bool timed_out = false;  ///< by `time_limit`
 };
 
 struct PathResult {

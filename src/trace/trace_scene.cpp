@@ -1,5 +1,8 @@
 #include "trace/trace_scene.h"
 
+#include "core/error.h"
+#include "trace/embree_rays.h"
+
 #include <embree3/rtcore.h>
 #include <fmt/format.h>
 
@@ -8,10 +11,6 @@
 #include <limits>
 #include <mutex>
 #include <new>
-
-#include "core/error.h"
-
-#include "trace/embree_rays.h"
 
 namespace illum::trace {
 
@@ -239,8 +238,8 @@ struct TraceScene::Impl {
                 DVec3 pd = DVec3(p0) + u * e1 + v * e2;
                 h.position = Vec3(pd);
             }
-            h.barycentric = Vec3(static_cast<float>(1.0 - u - v), static_cast<float>(u),
-                                 static_cast<float>(v));
+            h.barycentric =
+                Vec3(static_cast<float>(1.0 - u - v), static_cast<float>(u), static_cast<float>(v));
             h.geometric_normal = triangle_normals[h.object][h.primitive];
             h.shading_normal = h.geometric_normal;
             if (!m.normals.empty()) {
@@ -284,8 +283,8 @@ TraceScene::TraceScene(const scene::Scene& scene, const TraceSceneOptions& optio
     : m_impl(std::make_unique<Impl>()) {
     Impl& im = *m_impl;
     im.scene = &scene;
-    im.device = rtcNewDevice(options.device_config.empty() ? nullptr
-                                                           : options.device_config.c_str());
+    im.device =
+        rtcNewDevice(options.device_config.empty() ? nullptr : options.device_config.c_str());
     if (im.device == nullptr) {
         RTCError code = rtcGetDeviceError(nullptr);
         throw EmbreeError(fmt::format("cannot create the Embree device (config \"{}\"): error {}",
@@ -309,20 +308,20 @@ TraceScene::TraceScene(const scene::Scene& scene, const TraceSceneOptions& optio
         const scene::Object& obj = scene.objects[i];
         const scene::Mesh& mesh = obj.mesh;
         if (obj.material >= scene.materials.size()) {
-            throw std::invalid_argument(fmt::format(
-                "object {} (\"{}\"): material index {} out of range ({} materials)", i, obj.name,
-                obj.material, scene.materials.size()));
+            throw std::invalid_argument(
+                fmt::format("object {} (\"{}\"): material index {} out of range ({} materials)", i,
+                            obj.name, obj.material, scene.materials.size()));
         }
         if (mesh.indices.size() % 3 != 0) {
-            throw std::invalid_argument(fmt::format(
-                "object {} (\"{}\"): {} indices, not a multiple of 3", i, obj.name,
-                mesh.indices.size()));
+            throw std::invalid_argument(
+                fmt::format("object {} (\"{}\"): {} indices, not a multiple of 3", i, obj.name,
+                            mesh.indices.size()));
         }
         for (uint32_t idx : mesh.indices) {
             if (idx >= mesh.positions.size()) {
                 throw std::invalid_argument(
-                    fmt::format("object {} (\"{}\"): vertex index {} out of range ({} vertices)",
-                                i, obj.name, idx, mesh.positions.size()));
+                    fmt::format("object {} (\"{}\"): vertex index {} out of range ({} vertices)", i,
+                                obj.name, idx, mesh.positions.size()));
             }
         }
         im.materials[i] = obj.material;
@@ -351,9 +350,9 @@ TraceScene::TraceScene(const scene::Scene& scene, const TraceSceneOptions& optio
         auto id = static_cast<unsigned>(i);
         if (obj.shape == scene::ShapeKind::Sphere) {
             if (!(obj.radius > 0.0f) || !std::isfinite(obj.radius)) {
-                throw std::invalid_argument(fmt::format(
-                    "object {} (\"{}\"): sphere radius {} is not positive", i, obj.name,
-                    obj.radius));
+                throw std::invalid_argument(
+                    fmt::format("object {} (\"{}\"): sphere radius {} is not positive", i, obj.name,
+                                obj.radius));
             }
             auto g = std::make_unique<SphereGeometry>();
             g->sphere.world_from_object = world_from_object;
@@ -362,10 +361,11 @@ TraceScene::TraceScene(const scene::Scene& scene, const TraceSceneOptions& optio
             g->normal_from_object = normal_from_object;
             g->object_from_world_linear = glm::inverse(glm::dmat3(Mat3(world_from_object)));
             g->center = DVec3(Vec3(world_from_object[3]));
-            g->translation_only = Mat3(world_from_object) == Mat3(1.0f) &&
-                                  Mat3(g->sphere.object_from_world) == Mat3(1.0f) &&
-                                  g->object_from_world_linear == glm::dmat3(1.0) &&
-                                  Vec3(g->sphere.object_from_world[3]) == -Vec3(world_from_object[3]);
+            g->translation_only =
+                Mat3(world_from_object) == Mat3(1.0f) &&
+                Mat3(g->sphere.object_from_world) == Mat3(1.0f) &&
+                g->object_from_world_linear == glm::dmat3(1.0) &&
+                Vec3(g->sphere.object_from_world[3]) == -Vec3(world_from_object[3]);
             g->transmissive = im.transmissive[i] != 0;
             g->geom_id = id;
             RTCGeometry geom = rtcNewGeometry(im.device, RTC_GEOMETRY_TYPE_USER);
@@ -397,20 +397,19 @@ TraceScene::TraceScene(const scene::Scene& scene, const TraceSceneOptions& optio
         RTCGeometry geom = rtcNewGeometry(im.device, RTC_GEOMETRY_TYPE_TRIANGLE);
         im.check("rtcNewGeometry(triangle)");
         // Three vertices per triangle: each triangle enlarged about its own centroid.
-        auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(
-            geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-            3 * wm.triangle_count()));
-        auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-            geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
-            wm.triangle_count()));
+        auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                               RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                               3 * wm.triangle_count()));
+        auto* ib = static_cast<unsigned*>(
+            rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                    3 * sizeof(unsigned), wm.triangle_count()));
         if (vb == nullptr || ib == nullptr) {
             rtcReleaseGeometry(geom);
             im.check("rtcSetNewGeometryBuffer");
             throw EmbreeError("rtcSetNewGeometryBuffer: no buffer");
         }
         for (size_t t = 0; t < wm.triangle_count(); ++t) {
-            const Vec3 p[3] = {wm.positions[wm.indices[3 * t]],
-                               wm.positions[wm.indices[3 * t + 1]],
+            const Vec3 p[3] = {wm.positions[wm.indices[3 * t]], wm.positions[wm.indices[3 * t + 1]],
                                wm.positions[wm.indices[3 * t + 2]]};
             const Vec3 centroid = (p[0] + p[1] + p[2]) * (1.0f / 3.0f);
             for (size_t k = 0; k < 3; ++k) {
@@ -436,9 +435,10 @@ TraceScene::TraceScene(const scene::Scene& scene, const TraceSceneOptions& optio
     // Say what was being built; Impl's destructor has released the Embree scene already.
     size_t triangles = 0;
     for (const scene::Object& o : scene.objects) triangles += o.mesh.triangle_count();
-    throw OutOfMemory(fmt::format("out of memory while building the Embree scene ({} objects, {} "
-                                  "triangles)",
-                                  scene.objects.size(), triangles));
+    throw OutOfMemory(
+        fmt::format("out of memory while building the Embree scene ({} objects, {} "
+                    "triangles)",
+                    scene.objects.size(), triangles));
 }
 
 TraceScene::~TraceScene() = default;
@@ -455,9 +455,7 @@ const WorldSphere* TraceScene::sphere(size_t object) const {
 bool TraceScene::transmissive(size_t object) const { return m_impl->transmissive.at(object) != 0; }
 RTCScene TraceScene::rtc_scene() const { return m_impl->rtc_scene; }
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 std::optional<SurfaceHit> TraceScene::intersect(const Ray& ray) const {
     return intersect(ray, HitUv::Always);
@@ -469,8 +467,8 @@ std::optional<SurfaceHit> TraceScene::intersect(const Ray& ray, HitUv uv) const 
     RTCRayHit rh = to_rtc_hit(ray);
     rtcIntersect1(m_impl->rtc_scene, &ctx, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-    return m_impl->surface_hit(ray, rh.ray.tfar, rh.hit.geomID, rh.hit.primID, rh.hit.u,
-                               rh.hit.v, uv);
+    return m_impl->surface_hit(ray, rh.ray.tfar, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v,
+                               uv);
 }
 
 void TraceScene::intersect8(const Ray* rays, int count, std::optional<SurfaceHit>* hits,
@@ -489,8 +487,7 @@ void TraceScene::intersect8(const Ray* rays, int count, std::optional<SurfaceHit
     }
 }
 
-void TraceScene::occluded8(const Ray* rays, int count, bool* occluded,
-                           Occluders occluders) const {
+void TraceScene::occluded8(const Ray* rays, int count, bool* occluded, Occluders occluders) const {
     if (count <= 0) return;
     if (count > 8) throw std::invalid_argument("TraceScene::occluded8: more than 8 rays");
     RTCIntersectContext ctx;
@@ -534,7 +531,8 @@ CameraRays::CameraRays(const scene::Camera& camera, int width, int height) {
 }
 
 Ray CameraRays::ray(Vec2 film_point) const {
-    // The rasterizer's viewport mapping inverted: fx = (ndc.x / 2 + 1/2) W, fy = (1/2 - ndc.y / 2) H.
+    // The rasterizer's viewport mapping inverted: fx = (ndc.x / 2 + 1/2) W, fy = (1/2 - ndc.y / 2)
+    // H.
     float ndc_x = 2.0f * film_point.x * m_inv_width - 1.0f;
     float ndc_y = 1.0f - 2.0f * film_point.y * m_inv_height;
     Ray ray;
@@ -552,7 +550,8 @@ Ray CameraRays::ray(Vec2 film_point) const {
     float len_v = glm::length(dv);
     ray.origin = m_eye;
     ray.direction = glm::normalize(Vec3(m_world_from_view * Vec4(dv, 0.0f)));
-    // Along the unit direction, the near and far planes (z = -near, -far) lie at near |dv|, far |dv|.
+    // Along the unit direction, the near and far planes (z = -near, -far) lie at near |dv|, far
+    // |dv|.
     ray.tmin = m_near * len_v;
     ray.tmax = m_far * len_v;
     return ray;

@@ -30,6 +30,11 @@
 // committed scene); construction is not concurrent.
 #pragma once
 
+#include "core/math.h"
+#include "core/ray.h"
+#include "scene/camera.h"
+#include "scene/scene.h"
+
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -37,11 +42,6 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include "core/math.h"
-#include "core/ray.h"
-#include "scene/camera.h"
-#include "scene/scene.h"
 
 // Embree's opaque handle, so that users of this header need not include Embree.
 typedef struct RTCSceneTy* RTCScene;
@@ -57,9 +57,9 @@ public:
 
 /// The closest surface a ray hits.
 struct SurfaceHit {
-    float t = 0.0f;           ///< ray parameter of the hit (a distance for unit directions)
-    uint32_t object = 0;      ///< index into Scene::objects
-    uint32_t primitive = 0;   ///< triangle index in the object's mesh; 0 for an analytic sphere
+    float t = 0.0f;          ///< ray parameter of the hit (a distance for unit directions)
+    uint32_t object = 0;     ///< index into Scene::objects
+    uint32_t primitive = 0;  ///< triangle index in the object's mesh; 0 for an analytic sphere
     /// Weights of the triangle's three vertices (sum 1) at the hit; (0, 0, 0) for a sphere.
     Vec3 barycentric{0.0f};
     Vec3 position{0.0f};  ///< world space, interpolated from the vertices (not origin + t d)
@@ -111,7 +111,7 @@ inline Vec2 original_barycentrics(float u, float v) {
 
 /// Which surfaces block an occlusion (shadow) ray.
 enum class Occluders {
-    All,     ///< every surface
+    All,  ///< every surface
     /// Only surfaces whose material's transmission is zero in every channel: transmissive
     /// (glass) surfaces let shadow rays pass unchanged. This is the Whitted ray tracer's shadow
     /// rule, as POV-Ray's for a filter colour of (1, 1, 1) (../shared/scenes/whitted.json).
@@ -120,7 +120,7 @@ enum class Occluders {
 
 /// Which texture coordinates intersect() computes (an addition for the ray tracers' hot path).
 enum class HitUv {
-    Always,        ///< SurfaceHit::uv as documented, for every hit
+    Always,  ///< SurfaceHit::uv as documented, for every hit
     /// Only where the object's material has a loaded texture map (Material::texture); (0, 0)
     /// elsewhere. Saves a sphere hit's atan2 and acos where nothing reads its uv.
     TexturedOnly,

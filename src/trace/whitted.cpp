@@ -1,5 +1,7 @@
 #include "trace/whitted.h"
 
+#include "shading/optics.h"
+
 #include <tbb/blocked_range2d.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -9,8 +11,6 @@
 #include <cmath>
 #include <mutex>
 #include <stdexcept>
-
-#include "shading/optics.h"
 
 namespace illum::trace {
 
@@ -32,8 +32,11 @@ struct Context {
     std::vector<uint8_t> unlit_material;
 
     Context(const TraceScene& t, const WhittedLimits& l)
-        : ts(t), scene(t.scene()), lights(shading::prepare_lights(t.scene().lights)),
-          max_depth(t.scene().render.max_depth), limits(l) {
+        : ts(t),
+          scene(t.scene()),
+          lights(shading::prepare_lights(t.scene().lights)),
+          max_depth(t.scene().render.max_depth),
+          limits(l) {
         if (!(l.min_weight >= 0.0f && std::isfinite(l.min_weight)) || l.ray_budget < 0) {
             throw std::invalid_argument(
                 "Whitted limits: min_weight must be finite and >= 0, ray_budget >= 0");
@@ -46,9 +49,9 @@ struct Context {
         bool finite_lights = true;
         for (const shading::PreparedLight& l : lights) {
             // att = 1 / (kc + kl d + kq d^2) must be finite at any distance.
-            bool finite_attenuation = !l.attenuated || (l.attenuation.x > 0.0f &&
-                                                        l.attenuation.y >= 0.0f &&
-                                                        l.attenuation.z >= 0.0f);
+            bool finite_attenuation =
+                !l.attenuated ||
+                (l.attenuation.x > 0.0f && l.attenuation.y >= 0.0f && l.attenuation.z >= 0.0f);
             finite_lights = finite_lights && finite(l.ambient) && finite(l.diffuse) &&
                             finite(l.specular) && finite_attenuation;
         }
@@ -204,8 +207,7 @@ Bounce bounce_of(const Context& c, const Ray& ray, const SurfaceHit& h, const Fr
     b.tex = c.texture(h, m);
     if (b.tex != nullptr) {
         // Rays have no screen-space derivatives: level of detail 0 (the finest level).
-        b.texel =
-            b.tex->sample(m.texture.sampler, h.uv * m.texture.scale + m.texture.offset, 0.0f);
+        b.texel = b.tex->sample(m.texture.sampler, h.uv * m.texture.scale + m.texture.offset, 0.0f);
     }
     b.local = shading::modulate(c.settings.model, split, b.texel);
 
@@ -236,8 +238,8 @@ Bounce bounce_of(const Context& c, const Ray& ray, const SurfaceHit& h, const Fr
 
 /// Everything after the local model's split colour: texture, reflection and refraction, and
 /// the explain record (record != nullptr: node is this ray's entry, light_records its lights).
-Color finish_hit(const Context& c, const Ray& ray, int segment, const SurfaceHit& h,
-                 const Frame& f, const shading::SplitColor& split, Counters& counters,
+Color finish_hit(const Context& c, const Ray& ray, int segment, const SurfaceHit& h, const Frame& f,
+                 const shading::SplitColor& split, Counters& counters,
                  std::vector<WhittedNode>* record, Color weight, size_t node,
                  std::vector<WhittedLight>* light_records) {
     const scene::Material& m = *f.m;
@@ -347,10 +349,8 @@ Color radiance(const Context& c, const Ray& ray, int segment, Counters& counters
     shading::SplitColor split =
         c.unlit_material[h.material] != 0
             ? unlit_split(c, m)
-            : shading::shade_split_shadowed(c.settings, h.position, f.n, f.v, m, c.lights,
-                                            visible);
-    return finish_hit(c, ray, segment, h, f, split, counters, record, weight, node,
-                      &light_records);
+            : shading::shade_split_shadowed(c.settings, h.position, f.n, f.v, m, c.lights, visible);
+    return finish_hit(c, ray, segment, h, f, split, counters, record, weight, node, &light_records);
 }
 
 /// Per-task scratch of the packet path, one level per segment, kept across packets (no
@@ -358,7 +358,7 @@ Color radiance(const Context& c, const Ray& ray, int segment, Counters& counters
 struct PacketScratch {
     struct Level {
         std::vector<shading::LightTerm> terms;  ///< [lane * lights + light]
-        std::vector<uint8_t> lit;  ///< the light's diffuse or specular term is not 0
+        std::vector<uint8_t> lit;               ///< the light's diffuse or specular term is not 0
     };
     std::vector<Level> levels;  ///< [segment - 1]
 };
@@ -479,10 +479,10 @@ void radiance8(const Context& c, const Ray* rays, const Color* weights, const in
         // nothing.
         const Color wr = weights[i] * b.reflected_weight, wt = weights[i] * b.refracted_weight;
         int& left = rays_left[samples[i]];
-        const bool reflect = b.reflects && (!within || prune(c, wr, left, counters) ==
-                                                           WhittedPrune::None);
-        const bool refract = b.refracts && (!within || prune(c, wt, left, counters) ==
-                                                           WhittedPrune::None);
+        const bool reflect =
+            b.reflects && (!within || prune(c, wr, left, counters) == WhittedPrune::None);
+        const bool refract =
+            b.refracts && (!within || prune(c, wt, left, counters) == WhittedPrune::None);
         if (reflect) {
             Ray& r = reflected_rays[n_reflected];
             r = Ray{};
@@ -638,10 +638,10 @@ image::Image render_whitted(const TraceScene& ts, const WhittedOptions& options,
         render_tiles();
     }
     if (stats != nullptr) {
-        stats->camera_rays = c.max_depth < 1 ? 0
-                                             : static_cast<uint64_t>(width) *
-                                                   static_cast<uint64_t>(height) *
-                                                   static_cast<uint64_t>(aa * aa);
+        stats->camera_rays = c.max_depth < 1
+                                 ? 0
+                                 : static_cast<uint64_t>(width) * static_cast<uint64_t>(height) *
+                                       static_cast<uint64_t>(aa * aa);
         stats->secondary_rays = secondary.load();
         stats->shadow_rays = shadow.load();
         stats->pruned_by_weight = pruned_weight.load();

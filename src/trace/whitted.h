@@ -59,18 +59,18 @@
 // time; the 8-bit PNG is identical). `illum explain` traces one ray at a time.
 #pragma once
 
-#include <csignal>
-#include <cstdint>
-#include <optional>
-#include <string>
-#include <vector>
-
 #include "core/color.h"
 #include "core/ray.h"
 #include "image/image.h"
 #include "scene/scene.h"
 #include "shading/illumination.h"
 #include "trace/trace_scene.h"
+
+#include <csignal>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
 
 namespace illum::trace {
 
@@ -141,20 +141,20 @@ enum class WhittedPrune : uint8_t {
 
 /// One ray of the tree that makes a pixel, with everything its colour is made of.
 struct WhittedNode {
-    int segment = 1;           ///< 1 = camera ray
-    std::string kind;          ///< "camera", "reflected" or "refracted"
-    Color weight{1.0f};        ///< its factor in the pixel colour (product along the tree)
+    int segment = 1;     ///< 1 = camera ray
+    std::string kind;    ///< "camera", "reflected" or "refracted"
+    Color weight{1.0f};  ///< its factor in the pixel colour (product along the tree)
     Ray ray;
-    bool beyond_max_depth = false;  ///< black: the path is longer than render.max_depth
+    bool beyond_max_depth = false;             ///< black: the path is longer than render.max_depth
     WhittedPrune pruned = WhittedPrune::None;  ///< not traced (black), and why
-    std::optional<SurfaceHit> hit;  ///< nothing: the background
-    Vec3 normal{0.0f};  ///< n, facing the ray
-    Vec3 view{0.0f};    ///< v = -d
+    std::optional<SurfaceHit> hit;             ///< nothing: the background
+    Vec3 normal{0.0f};                         ///< n, facing the ray
+    Vec3 view{0.0f};                           ///< v = -d
     bool textured = false;
     Color texel{1.0f};
     Color emission{0.0f}, global_ambient{0.0f};
     std::vector<WhittedLight> lights;
-    Color local{0.0f};   ///< the local model's colour (modulated and, for opengl, clamped)
+    Color local{0.0f};  ///< the local model's colour (modulated and, for opengl, clamped)
     Color reflectivity{0.0f}, transmission{0.0f};
     float cos_i = 0.0f;
     float eta = 1.0f;      ///< n_t / n_i of the refraction (transmissive materials)

@@ -4,25 +4,25 @@
 // it was: an existing output untouched, no temporary or half-written file left.
 // A second test keeps docs/reliability.md's table equal to the case file.
 #include <gtest/gtest.h>
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
+#include <toml++/toml.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <optional>
 #include <set>
+#include <signal.h>
 #include <sstream>
 #include <string>
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <thread>
-#include <toml++/toml.h>
+#include <unistd.h>
 #include <vector>
 
 namespace illum {
@@ -33,7 +33,7 @@ namespace fs = std::filesystem;
 const fs::path source_dir = ILLUM_SOURCE_DIR;
 const fs::path cases_file = source_dir / "tests" / "bad_inputs" / "cases.toml";
 const fs::path doc_file = source_dir / "docs" / "reliability.md";
-constexpr int time_guard_seconds = 60;  // only to turn a hang into a failure
+constexpr int time_guard_seconds = 60;             // only to turn a hang into a failure
 constexpr uintmax_t max_output_bytes = 64 * 1024;  // each of stdout and stderr
 constexpr const char* precious = "an existing file that a failed command must not touch\n";
 constexpr const char* table_begin = "<!-- bad-input-table:begin -->";
@@ -46,22 +46,22 @@ struct FileSpec {
     std::string name;
     bool dir = false;
     bool fifo = false;
-    std::string symlink;             // a symbolic link to this path
-    std::string text;                // text, or the bytes of hex
-    std::string copy;                // a file of the source tree
-    std::string from;                // a file that the case's `before` command wrote
-    std::optional<size_t> bytes;     // copy, from: only the first bytes
-    std::optional<size_t> flip;      // from: the offset of a byte whose bits are inverted
+    std::string symlink;                    // a symbolic link to this path
+    std::string text;                       // text, or the bytes of hex
+    std::string copy;                       // a file of the source tree
+    std::string from;                       // a file that the case's `before` command wrote
+    std::optional<size_t> bytes;            // copy, from: only the first bytes
+    std::optional<size_t> flip;             // from: the offset of a byte whose bits are inverted
     std::string head, repeat, close, tail;  // head + count x repeat + count x close + tail
-    size_t count = 0;                // ("{i}" in repeat: the copy's number, from 1)
+    size_t count = 0;                       // ("{i}" in repeat: the copy's number, from 1)
 
     std::string contents(const std::filesystem::path& dir) const;
 };
 
 struct Case {
     std::string id, group, what, args, message;
-    std::string before;                // illum's arguments for a first run that must succeed
-    bool on_stdout = false;            // the message is looked for on stdout (explain's tree)
+    std::string before;      // illum's arguments for a first run that must succeed
+    bool on_stdout = false;  // the message is looked for on stdout (explain's tree)
     int exit = -1;
     std::vector<FileSpec> files;
     std::vector<std::string> creates;  // what a success may add besides its -o file
@@ -171,7 +171,8 @@ FileSpec read_file_spec(const toml::table& t) {
         ++kinds;
     }
     if (kinds != 1) {
-        throw std::runtime_error(f.name + ": give exactly one of text, hex, copy, from, repeat, "
+        throw std::runtime_error(f.name +
+                                 ": give exactly one of text, hex, copy, from, repeat, "
                                  "dir, fifo, symlink");
     }
     return f;
@@ -216,8 +217,8 @@ CaseFile load_case_file() {
         auto fail = [&](const std::string& why) {
             throw std::runtime_error("case \"" + c.id + "\": " + why);
         };
-        if (c.id.empty() || c.id.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789-") !=
-                                std::string::npos) {
+        if (c.id.empty() ||
+            c.id.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789-") != std::string::npos) {
             fail("id must be a-z, 0-9 and -");
         }
         if (!ids.insert(c.id).second) fail("a second case with this id");
@@ -282,7 +283,8 @@ std::string doc_table(const CaseFile& file) {
     std::ostringstream s;
     s << table_begin << "\n"
       << "<!-- Generated from tests/bad_inputs/cases.toml: edit that file, then run\n"
-      << "     ILLUM_UPDATE_DOCS=1 build/tests/apps/bad_input_test --gtest_filter='CaseFile.*' -->\n\n"
+      << "     ILLUM_UPDATE_DOCS=1 build/tests/apps/bad_input_test --gtest_filter='CaseFile.*' "
+         "-->\n\n"
       << "The tests try these " << file.cases.size() << " bad inputs.\n";
     for (const Group& g : file.groups) {
         s << "\n### " << g.title << "\n\n";
@@ -336,9 +338,8 @@ TEST(CaseFile, DocumentListsExactlyTheCases) {
             << doc.substr(0, begin) << expected << doc.substr(end);
         GTEST_SKIP() << "rewrote the table in " << doc_file;
     }
-    EXPECT_EQ(actual, expected)
-        << doc_file << "'s table differs from " << cases_file
-        << "; run with ILLUM_UPDATE_DOCS=1 to rewrite it";
+    EXPECT_EQ(actual, expected) << doc_file << "'s table differs from " << cases_file
+                                << "; run with ILLUM_UPDATE_DOCS=1 to rewrite it";
 }
 
 // ---- running a case ----------------------------------------------------------------------------
@@ -472,7 +473,8 @@ TEST_P(BadInput, EndsAsTheTableSays) {
                                     root / "before-stderr.txt");
         ASSERT_TRUE(!r.timed_out && r.signal == 0 && r.code == 0)
             << "before: illum " << c.before << " ended with code " << r.code << ", signal "
-            << r.signal << "\nstderr:\n" << read_file(root / "before-stderr.txt");
+            << r.signal << "\nstderr:\n"
+            << read_file(root / "before-stderr.txt");
     }
     for (const FileSpec& f : c.files) {
         if (!f.from.empty()) make(f);
@@ -503,15 +505,18 @@ TEST_P(BadInput, EndsAsTheTableSays) {
     EXPECT_EQ(r.code, c.exit) << shown << "\nstderr:\n" << err;
     for (const std::string& excerpt : c.also) {
         EXPECT_NE(err.find(excerpt), std::string::npos)
-            << shown << "\nstderr lacks: " << excerpt << "\nstderr:\n" << err;
+            << shown << "\nstderr lacks: " << excerpt << "\nstderr:\n"
+            << err;
     }
     if (c.on_stdout) {
         const std::string out = read_file(root / "stdout.txt");
         EXPECT_NE(out.find(c.message), std::string::npos)
-            << shown << "\nstdout lacks: " << c.message << "\nstdout:\n" << out;
+            << shown << "\nstdout lacks: " << c.message << "\nstdout:\n"
+            << out;
     } else {
         EXPECT_NE(err.find(c.message), std::string::npos)
-            << shown << "\nstderr lacks: " << c.message << "\nstderr:\n" << err;
+            << shown << "\nstderr lacks: " << c.message << "\nstderr:\n"
+            << err;
     }
 
     auto after = snapshot(dir);
@@ -532,14 +537,13 @@ TEST_P(BadInput, EndsAsTheTableSays) {
         if (was == before.end()) {
             ADD_FAILURE() << shown << ": left " << name << " (" << what << ")";
         } else if (was->second != what) {
-            ADD_FAILURE() << shown << ": changed " << name << ": " << was->second << " -> "
-                          << what;
+            ADD_FAILURE() << shown << ": changed " << name << ": " << was->second << " -> " << what;
         }
     }
     for (const auto& [name, what] : before) {
-        bool written = c.exit == 0 && (name == output || std::find(c.creates.begin(),
-                                                                    c.creates.end(),
-                                                                    name) != c.creates.end());
+        bool written =
+            c.exit == 0 && (name == output ||
+                            std::find(c.creates.begin(), c.creates.end(), name) != c.creates.end());
         EXPECT_TRUE(after.count(name) || written) << shown << ": removed " << name;
     }
     if (!HasFailure()) fs::remove_all(root);  // some cases' files are large

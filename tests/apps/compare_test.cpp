@@ -1,22 +1,22 @@
 // `illum compare` end to end (the built binary, ILLUM_EXE), and the scene-file overrides it
 // is built on (io::parse_scene_with). The sheet is written as PFM, so that each cell can be
 // compared, in linear float and before any encoding, with a single render of the same scene.
-#include <gtest/gtest.h>
-#include <sys/wait.h>
-
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
-#include <string>
-#include <vector>
-
 #include "core/error.h"
 #include "image/metrics.h"
 #include "image/sheet.h"
 #include "io/image_io.h"
 #include "io/scene_toml.h"
 #include "raster/rasterizer.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <vector>
 
 namespace illum {
 namespace {
@@ -127,7 +127,8 @@ void expect_region_equals(const image::Image& sheet, const image::Rect& r,
     ASSERT_EQ(r.height, render.height) << what;
     int differing = 0;
     for (int y = 0; y < r.height; ++y) {
-        for (int x = 0; x < r.width; ++x) differing += sheet.at(r.x + x, r.y + y) != render.at(x, y);
+        for (int x = 0; x < r.width; ++x)
+            differing += sheet.at(r.x + x, r.y + y) != render.at(x, y);
     }
     EXPECT_EQ(differing, 0) << what;
 }
@@ -161,8 +162,8 @@ TEST_F(Compare, TwoKeysAreRowsByColumns) {
     const char* models[] = {"phong", "blinn-phong", "lambert"};
     for (size_t row = 0; row < 2; ++row) {
         for (size_t col = 0; col < 3; ++col) {
-            image::Image single = rasterizer.render(variant(
-                {{"material.red.shininess", shininess[row]}, {"model", models[col]}}));
+            image::Image single = rasterizer.render(
+                variant({{"material.red.shininess", shininess[row]}, {"model", models[col]}}));
             expect_region_equals(sheet, L.images[row * 3 + col], single,
                                  std::string(shininess[row]) + " " + models[col]);
         }
@@ -245,14 +246,13 @@ TEST_F(Compare, MissingTableOrIndexIsAnInputError) {
 // ---- io::parse_scene_with ----------------------------------------------------------------
 
 TEST(SceneOverrides, DottedPathsSetNestedKeys) {
-    scene::Scene s = io::parse_scene_with(
-        two_spheres, "s.toml", ".",
-        {{"material.red.shininess", "7"},
-         {"light[1].position", "[0, 1, 0, 0]"},
-         {"render.shading", "flat"},  // a bare word: a string
-         {"image.background", "[1, 0.5, 0.25]"},
-         {"object[1].translate", "[0, 2, 0]"},
-         {"camera.fov", "40.5"}});
+    scene::Scene s = io::parse_scene_with(two_spheres, "s.toml", ".",
+                                          {{"material.red.shininess", "7"},
+                                           {"light[1].position", "[0, 1, 0, 0]"},
+                                           {"render.shading", "flat"},  // a bare word: a string
+                                           {"image.background", "[1, 0.5, 0.25]"},
+                                           {"object[1].translate", "[0, 2, 0]"},
+                                           {"camera.fov", "40.5"}});
     ASSERT_EQ(s.materials.size(), 3u);  // default, red, blue
     EXPECT_EQ(s.materials[1].name, "red");
     EXPECT_FLOAT_EQ(s.materials[1].shininess, 7.0f);
@@ -280,9 +280,9 @@ TEST(SceneOverrides, BareKeysApplyToEveryMaterial) {
 }
 
 TEST(SceneOverrides, BareRenderAndImageKeysCreateMissingSections) {
-    scene::Scene s = io::parse_scene_with(
-        "[[object]]\nshape = \"cube\"\n", "c.toml", ".",
-        {{"model", "blinn-phong"}, {"width", "20"}, {"local_viewer", "true"}});
+    scene::Scene s =
+        io::parse_scene_with("[[object]]\nshape = \"cube\"\n", "c.toml", ".",
+                             {{"model", "blinn-phong"}, {"width", "20"}, {"local_viewer", "true"}});
     EXPECT_EQ(s.render.model, scene::IlluminationModel::BlinnPhong);
     EXPECT_TRUE(s.render.local_viewer);
     EXPECT_EQ(s.image.width, 20);
@@ -326,8 +326,7 @@ TEST(SceneOverrides, CheckOverrideKey) {
     EXPECT_NE(io::check_override_key("render..shading"), "");
     EXPECT_NE(io::check_override_key("light[a].position"), "");
     EXPECT_NE(io::check_override_key("nonsense"), "");
-    EXPECT_NE(io::check_override_key("shadin").find("did you mean \"shading\""),
-              std::string::npos);
+    EXPECT_NE(io::check_override_key("shadin").find("did you mean \"shading\""), std::string::npos);
 }
 
 }  // namespace

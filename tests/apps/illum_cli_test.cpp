@@ -1,7 +1,8 @@
 // End-to-end tests of the `illum` command: they run the built binary (ILLUM_EXE) on small
 // scene files written to a scratch folder and check exit codes, messages and outputs.
+#include "mini_json.h"
+
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -9,8 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-
-#include "mini_json.h"
+#include <sys/wait.h>
 
 namespace illum {
 namespace {
@@ -172,8 +172,9 @@ TEST_F(IllumCli, RenderDefaultOutputIsSceneStemInCurrentDirectory) {
 TEST_F(IllumCli, RenderFlagsOverrideTheScene) {
     fs::path s = scene("wall.toml", plane_scene);
     // The scene says phong shading, opengl model, raw encoding; names are case-insensitive.
-    RunResult r = run("render wall.toml -o small.png --width 8 --height 4 --shading FLAT "
-                      "--model Lambert --aa 2 --threads 1 --encoding sRGB");
+    RunResult r =
+        run("render wall.toml -o small.png --width 8 --height 4 --shading FLAT "
+            "--model Lambert --aa 2 --threads 1 --encoding sRGB");
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(png_size(read_file(dir() / "small.png")), std::make_pair(8, 4));
     EXPECT_NE(r.err.find("8x4"), std::string::npos) << r.err;
@@ -182,8 +183,9 @@ TEST_F(IllumCli, RenderFlagsOverrideTheScene) {
     EXPECT_NE(r.err.find("aa 2"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("srgb"), std::string::npos) << r.err;
     // explain takes the same overrides.
-    RunResult e = run("explain wall.toml --pixel 7,3 --json --width 8 --height 4 --shading Gouraud "
-                      "--model BLINN-PHONG");
+    RunResult e =
+        run("explain wall.toml --pixel 7,3 --json --width 8 --height 4 --shading Gouraud "
+            "--model BLINN-PHONG");
     ASSERT_EQ(e.code, 0) << e.err;
     Json j = JsonParser::parse(e.out);
     EXPECT_EQ(j["shading"].string(), "gouraud");
@@ -206,7 +208,8 @@ TEST_F(IllumCli, PathSettingsAreRenderKeysThatFlagsOverride) {
     RunResult flags = run("render plain.toml -o flags.pfm --spp 3 --seed 5 --filter tent" + common);
     ASSERT_EQ(flags.code, 0) << flags.err;
     EXPECT_EQ(read_file(dir() / "keys.pfm"), read_file(dir() / "flags.pfm"));
-    ASSERT_EQ(run("render plain.toml -o other.pfm --spp 3 --seed 6 --filter tent" + common).code, 0);
+    ASSERT_EQ(run("render plain.toml -o other.pfm --spp 3 --seed 6 --filter tent" + common).code,
+              0);
     EXPECT_NE(read_file(dir() / "other.pfm"), read_file(dir() / "flags.pfm"));  // the seed counts
     RunResult over = run("render keys.toml -o over.pfm --seed 6" + common);
     ASSERT_EQ(over.code, 0) << over.err;
@@ -277,23 +280,23 @@ TEST_F(IllumCli, UnwritableOutputExitsOne) {
 TEST_F(IllumCli, UsageErrorsExitTwo) {
     scene("wall.toml", plane_scene);
     for (const char* args : {
-             "",                                    // no subcommand
-             "paint wall.toml",                     // unknown subcommand
-             "render",                              // no scene
-             "render wall.toml --aa 0",             // aa in [1, 16]
+             "",                         // no subcommand
+             "paint wall.toml",          // unknown subcommand
+             "render",                   // no scene
+             "render wall.toml --aa 0",  // aa in [1, 16]
              "render wall.toml --aa 17",
-             "render wall.toml --width 0",          // width, height >= 1
+             "render wall.toml --width 0",  // width, height >= 1
              "render wall.toml --height -3",
-             "render wall.toml --threads -1",       // threads >= 0
-             "render wall.toml --shading shiny",    // not flat, gouraud, phong
-             "render wall.toml --model cook",       // not a model
+             "render wall.toml --threads -1",     // threads >= 0
+             "render wall.toml --shading shiny",  // not flat, gouraud, phong
+             "render wall.toml --model cook",     // not a model
              "render wall.toml --encoding gamma",
              "render wall.toml --bogus",
-             "explain wall.toml",                   // --pixel is required
-             "explain wall.toml --pixel 3",         // not X,Y
+             "explain wall.toml",            // --pixel is required
+             "explain wall.toml --pixel 3",  // not X,Y
              "explain wall.toml --pixel 3,y",
              "explain wall.toml --pixel -1,0",
-             "explain wall.toml --pixel 33,0",      // outside the 33x33 image
+             "explain wall.toml --pixel 33,0",  // outside the 33x33 image
              "explain wall.toml --pixel 0,33",
              "explain wall.toml --pixel 10,10 --width 10",  // outside after the override
          }) {
@@ -415,17 +418,17 @@ TEST_F(IllumCli, ExplainBackgroundPixel) {
     ASSERT_EQ(text.code, 0) << text.err;
     EXPECT_NE(text.out.find("background"), std::string::npos) << text.out;
     // The centre is covered.
-    EXPECT_TRUE(JsonParser::parse(run("explain small.toml --pixel 16,16 --json").out)["hit"]
-                    .boolean());
+    EXPECT_TRUE(
+        JsonParser::parse(run("explain small.toml --pixel 16,16 --json").out)["hit"].boolean());
 }
 
 TEST_F(IllumCli, ExplainTextShowsTheEquationFilledIn) {
     scene("wall.toml", plane_scene);
     RunResult r = run("explain wall.toml --pixel 16,16");
     ASSERT_EQ(r.code, 0) << r.err;
-    for (const char* part : {"wall", "light 0", "n·l", "n·h", "att", "spot", "ambient",
-                             "diffuse", "specular", "emission", "global ambient",
-                             "final colour", "0.4033", "1/(1 + 0.5·2 + 0.25·4)"}) {
+    for (const char* part :
+         {"wall", "light 0", "n·l", "n·h", "att", "spot", "ambient", "diffuse", "specular",
+          "emission", "global ambient", "final colour", "0.4033", "1/(1 + 0.5·2 + 0.25·4)"}) {
         EXPECT_NE(r.out.find(part), std::string::npos) << part << "\n" << r.out;
     }
 }

@@ -1,15 +1,15 @@
 // `illum --memory-limit` and the limits shared by the flags, the scene file and --vary (issue
 // 11, section 4): refusals before the work starts, with their exit codes and messages.
+#include "scene/memory.h"
+
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-
-#include "scene/memory.h"
+#include <sys/wait.h>
 
 namespace illum {
 namespace {
@@ -110,8 +110,9 @@ subdivide = 7
 
 TEST_F(MemoryLimitCli, AFlagsImageSizeCountsToo) {
     scene("ball.toml", ball);
-    RunResult r = run("render ball.toml -o out.png --renderer path --width 8000 --height 8000 "
-                      "--memory-limit 2G");
+    RunResult r =
+        run("render ball.toml -o out.png --renderer path --width 8000 --height 8000 "
+            "--memory-limit 2G");
     EXPECT_EQ(r.code, 1) << r.err;
     EXPECT_NE(r.err.find("frame buffers (8000 x 8000): 5.0 GB"), std::string::npos) << r.err;
 }

@@ -3,13 +3,13 @@
 // run() reports as code -1), messages about huge or many mistakes stay short, and --confine
 // refuses references outside its folder.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <sys/wait.h>
 
 namespace illum {
 namespace {
@@ -70,8 +70,8 @@ TEST_F(ParseLimitsCli, DeepFilesEndInExitOneWithAMessage) {
     write("k.toml", "a" + repeat(".a", 49999) + " = 1\n");
     write("at.toml", "[[a" + repeat(".a", 49999) + "]]\n");
     write("d.gltf", repeat("[", 200000) + repeat("]", 200000) + "\n");
-    write("d.dae", "<COLLADA>" + repeat("<node>", 100000) + repeat("</node>", 100000) +
-                       "</COLLADA>\n");
+    write("d.dae",
+          "<COLLADA>" + repeat("<node>", 100000) + repeat("</node>", 100000) + "</COLLADA>\n");
     for (const char* file : {"d.toml", "k.toml", "at.toml", "d.gltf", "d.dae"}) {
         CliRun r = run(std::string("render ") + file + " -o out.png");
         EXPECT_EQ(r.code, 1) << file << ": " << r.err;
@@ -139,8 +139,7 @@ TEST_F(ParseLimitsCli, ConfineRefusesAGltfBufferOutsideTheFolder) {
     EXPECT_EQ(r.code, 0) << r.err;
     r = run("render job/model.gltf --width 8 --height 8 -o b.png --confine job");
     EXPECT_EQ(r.code, 1) << r.err;
-    EXPECT_NE(r.err.find("outside the folder that references are confined to"),
-              std::string::npos)
+    EXPECT_NE(r.err.find("outside the folder that references are confined to"), std::string::npos)
         << r.err;
     EXPECT_NE(r.err.find("tri.bin"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(m_dir / "b.png"));

@@ -3,23 +3,23 @@
 // place the test signals it and checks exit code 3, the message, and that nothing was written
 // (an existing output file keeps its bytes, no temporary file is left). Also the Whitted
 // tracer's bounded worst case through `illum explain --json`.
-#include <fcntl.h>
+#include "mini_json.h"
+#include "support/stop_signals.h"
+
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <sys/wait.h>
 #include <thread>
+#include <unistd.h>
 #include <vector>
-
-#include "mini_json.h"
-#include "support/stop_signals.h"
 
 namespace illum {
 namespace {
@@ -27,8 +27,7 @@ namespace {
 namespace fs = std::filesystem;
 using clock_type = std::chrono::steady_clock;
 
-const std::string worst_case_scene =
-    ILLUM_SOURCE_DIR "/tests/data/scenes/whitted_worst_case.toml";
+const std::string worst_case_scene = ILLUM_SOURCE_DIR "/tests/data/scenes/whitted_worst_case.toml";
 
 std::string read_file(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
@@ -45,7 +44,8 @@ void write_file(const fs::path& p, const std::string& text) {
 /// A plane under 64 lights, Phong shading: a raster render whose cost is in its pixels (the
 /// scene loads at once), so that it is still rendering when the signal comes.
 std::string many_lights_scene() {
-    std::string s = "[camera]\neye = [0, 0, 5]\ntarget = [0, 0, 0]\n[render]\nshading = \"phong\"\n";
+    std::string s =
+        "[camera]\neye = [0, 0, 5]\ntarget = [0, 0, 0]\n[render]\nshading = \"phong\"\n";
     for (int i = 0; i < 64; ++i) {
         s += "[[light]]\nposition = [" + std::to_string(i % 8 - 4) + ", " +
              std::to_string(i / 8 - 4) + ", 2, 1]\ndiffuse = 0.01\nspecular = 0.01\n";
@@ -162,8 +162,7 @@ protected:
                         f == "lights.toml")
                 << "left behind: " << f;
         }
-        std::printf("  %s stopped %.3f s after the signal\n", name.c_str(),
-                    o.seconds_after_signal);
+        std::printf("  %s stopped %.3f s after the signal\n", name.c_str(), o.seconds_after_signal);
     }
 
     void write_many_lights() const { write_file(m_dir / "lights.toml", many_lights_scene()); }
@@ -175,8 +174,8 @@ private:
 // The worst-case scene traces 1024 rays per camera sample: 320 x 240 at aa 2 is some 3e8 rays,
 // far longer than the moment the test waits for the handlers.
 const std::vector<std::string> long_whitted = {
-    "render", worst_case_scene, "--renderer", "whitted", "--width", "320", "--height", "240",
-    "--aa", "2"};
+    "render", worst_case_scene, "--renderer", "whitted", "--width",
+    "320",    "--height",       "240",        "--aa",    "2"};
 const std::vector<std::string> long_raster = {"render",   "lights.toml", "--width", "1200",
                                               "--height", "1200",        "--aa",    "2"};
 
@@ -207,8 +206,8 @@ TEST_F(RenderStop, SigtermStopsACompareAndWritesNothing) {
 
 TEST_F(RenderStop, WhittedWorstCaseFinishesAndExplainStatesThePruning) {
     // The render a user would type finishes (at max_depth 64, before pruning it did not).
-    std::string cmd = "cd '" + dir().string() + "' && '" + std::string(ILLUM_EXE) +
-                      "' render '" + worst_case_scene + "' --renderer whitted -o worst.png " +
+    std::string cmd = "cd '" + dir().string() + "' && '" + std::string(ILLUM_EXE) + "' render '" +
+                      worst_case_scene + "' --renderer whitted -o worst.png " +
                       "2> render.txt && '" + std::string(ILLUM_EXE) + "' explain '" +
                       worst_case_scene +
                       "' --renderer whitted --pixel 4,3 --json > explain.json 2> explain.txt";

@@ -3,31 +3,31 @@
 // random moments (checkpointing at every pass), and resumed from whatever render state is on
 // disk; the finished image must be bit-identical to an uninterrupted render, and what is on
 // disk must never be half-written. Also: a write past `ulimit -f` (SIGXFSZ).
-#include <fcntl.h>
+#include "core/error.h"
+#include "io/image_io.h"
+#include "io/render_state.h"
+#include "support/stop_signals.h"
+
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/resource.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <optional>
 #include <random>
+#include <signal.h>
 #include <sstream>
 #include <string>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <thread>
+#include <unistd.h>
 #include <vector>
-
-#include "core/error.h"
-#include "io/image_io.h"
-#include "io/render_state.h"
-#include "support/stop_signals.h"
 
 namespace illum {
 namespace {
@@ -84,7 +84,9 @@ protected:
             int null = ::open("/dev/null", O_WRONLY);
             ::dup2(null, 1);
             if (fsize) {
-                struct rlimit limit {*fsize, *fsize};
+                struct rlimit limit {
+                    *fsize, *fsize
+                };
                 ::setrlimit(RLIMIT_FSIZE, &limit);
             }
             ::execv(argv[0], argv.data());
@@ -117,8 +119,8 @@ protected:
 
     /// The scene's files, stderr.txt and `extra`: nothing else (no temporary left behind).
     void expect_only(std::vector<std::string> extra) const {
-        std::vector<std::string> want = {"cornell.toml", "green.obj", "light.obj", "red.obj",
-                                         "stderr.txt",   "white.obj"};
+        std::vector<std::string> want = {"cornell.toml", "green.obj",  "light.obj",
+                                         "red.obj",      "stderr.txt", "white.obj"};
         want.insert(want.end(), extra.begin(), extra.end());
         std::sort(want.begin(), want.end());
         EXPECT_EQ(entries(), want);
@@ -139,15 +141,17 @@ constexpr int size = 80;
 constexpr int spp = 64;
 
 std::vector<std::string> render_args(const std::string& out, int samples) {
-    return {"render", "cornell.toml",  "--renderer", "path",  "--width", std::to_string(size),
-            "--height", std::to_string(size), "--spp", std::to_string(samples), "-o", out};
+    return {"render",  "cornell.toml",          "--renderer", "path",
+            "--width", std::to_string(size),    "--height",   std::to_string(size),
+            "--spp",   std::to_string(samples), "-o",         out};
 }
 
 /// The image as the state's film gives it (sum / spp, as floats): what the tracer writes.
 bool image_matches_state(const image::Image& img, const io::RenderState& st) {
     if (img.pixels.size() != st.sum.size()) return false;
     for (size_t i = 0; i < st.sum.size(); ++i) {
-        Color c = st.info.spp > 0 ? Color(st.sum[i] / static_cast<double>(st.info.spp)) : Color(0.0f);
+        Color c =
+            st.info.spp > 0 ? Color(st.sum[i] / static_cast<double>(st.info.spp)) : Color(0.0f);
         if (!(img.pixels[i] == c)) return false;
     }
     return true;
@@ -186,8 +190,9 @@ TEST_F(Resume, StoppedBySigintOrSigtermThenResumedIsBitIdentical) {
             }
             ++stopped_runs;
             ASSERT_EQ(e.code, 3) << e.err;
-            EXPECT_NE(e.err.find(sig == SIGINT ? "interrupted by SIGINT" : "interrupted by SIGTERM"),
-                      std::string::npos)
+            EXPECT_NE(
+                e.err.find(sig == SIGINT ? "interrupted by SIGINT" : "interrupted by SIGTERM"),
+                std::string::npos)
                 << e.err;
             if (e.err.find("nothing written") != std::string::npos) {
                 expect_only({});  // stopped before one whole sample per pixel
@@ -244,8 +249,7 @@ TEST_F(Resume, KilledWhileCheckpointingLeavesWholeFilesThatResume) {
         std::vector<std::string> resume = render_args("out.pfm", spp);
         if (fs::exists(dir() / "out.pfm.illum-state")) {
             io::RenderState st = io::read_render_state(dir() / "out.pfm.illum-state");
-            std::printf("SIGKILL after %.2f s: the state on disk has %u spp\n", delay,
-                        st.info.spp);
+            std::printf("SIGKILL after %.2f s: the state on disk has %u spp\n", delay, st.info.spp);
             EXPECT_LE(st.info.spp, static_cast<uint32_t>(spp));
             resume.insert(resume.end(), {"--resume", "out.pfm.illum-state"});
         }
@@ -266,9 +270,9 @@ TEST_F(Resume, StopsSoonAtALargeResolution) {
     // 1024 x 1024: a pass of one sample per pixel takes seconds here; the stop must not wait
     // for it. SIGINT once the first pass is checkpointed, i.e. during the second. A generous
     // guard only (no timing assertion): the latency is printed.
-    std::vector<std::string> args = {"render", "cornell.toml", "--renderer", "path",
-                                     "--width", "1024", "--height", "1024", "--spp", "1000",
-                                     "--checkpoint", "0.001", "-o", "big.exr"};
+    std::vector<std::string> args = {
+        "render", "cornell.toml", "--renderer", "path",         "--width", "1024", "--height",
+        "1024",   "--spp",        "1000",       "--checkpoint", "0.001",   "-o",   "big.exr"};
     pid_t pid = spawn(args);
     test::wait_until_catching_stop_signals(pid);
     for (int i = 0; i < 1200 && !fs::exists(dir() / "big.exr.illum-state"); ++i)
@@ -331,16 +335,16 @@ TEST_F(Resume, RefusesAnotherRendersStateOrABrokenOne) {
         std::vector<std::string> args = render_args("b.pfm", 4);
         args[5] = "40";  // --width
         args.insert(args.end(), {"--resume", "a.pfm.illum-state"});
-        expect_refused(run(args), 1, "image size: " + std::to_string(size) + "x" +
-                                         std::to_string(size) + " in the state, 40x");
+        expect_refused(run(args), 1,
+                       "image size: " + std::to_string(size) + "x" + std::to_string(size) +
+                           " in the state, 40x");
     }
     expect_refused(resume({}, 1), 2, "the state has 2 spp, more than --spp 1");
     expect_refused(run({"render", "cornell.toml", "-o", "b.pfm", "--resume", "a.pfm.illum-state"}),
                    2, "--resume continues a path tracer's render state: add --renderer path");
     // Another scene: a material, the geometry, max_depth.
     const std::string toml = read_file(dir() / "cornell.toml");
-    write_file(dir() / "cornell.toml",
-               std::string(toml).replace(toml.find("0.725"), 5, "0.726"));
+    write_file(dir() / "cornell.toml", std::string(toml).replace(toml.find("0.725"), 5, "0.726"));
     expect_refused(resume({}), 1, "the scene's materials changed");
     write_file(dir() / "cornell.toml",
                std::string(toml).replace(toml.rfind("max_depth = 64"), 14, "max_depth = 63"));

@@ -1,23 +1,23 @@
 #include "conformance/compare.h"
 
+#include "image/encode.h"
+#include "image/metrics.h"
+#include "io/image_io.h"
+
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include <fmt/format.h>
-
-#include "image/encode.h"
-#include "image/metrics.h"
-#include "io/image_io.h"
-
 namespace illum::test {
 
 std::string Comparison::to_string() const {
-    return fmt::format("{:.4f} % of {} pixels within 1/255 ({} over), {:.4f} % within 4/255, "
-                       "mean error {:.3f}/255, max error {}/255 at ({}, {})",
-                       100.0 * fraction_within, pixels, pixels_over, 100.0 * fraction_within_4,
-                       mean_levels, max_levels, worst_x, worst_y);
+    return fmt::format(
+        "{:.4f} % of {} pixels within 1/255 ({} over), {:.4f} % within 4/255, "
+        "mean error {:.3f}/255, max error {}/255 at ({}, {})",
+        100.0 * fraction_within, pixels, pixels_over, 100.0 * fraction_within_4, mean_levels,
+        max_levels, worst_x, worst_y);
 }
 
 image::Image quantize_unorm8(const image::Image& img) {

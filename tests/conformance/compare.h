@@ -1,10 +1,10 @@
 // Comparing two 8-bit renderings pixel by pixel, and saving them when they differ.
 #pragma once
 
+#include "image/image.h"
+
 #include <filesystem>
 #include <string>
-
-#include "image/image.h"
 
 namespace illum::test {
 
@@ -16,7 +16,7 @@ struct Comparison {
     int max_levels = 0;            ///< the largest channel difference, in 8-bit levels
     long pixels_over = 0;          ///< pixels with some channel more than one level off
     long pixels = 0;
-    int worst_x = 0, worst_y = 0;  ///< where the largest difference is (row 0 at the top)
+    int worst_x = 0, worst_y = 0;    ///< where the largest difference is (row 0 at the top)
     double fraction_within_4 = 0.0;  ///< pixels with every channel within four levels
     double mean_levels = 0.0;        ///< mean absolute channel difference, in 8-bit levels
 

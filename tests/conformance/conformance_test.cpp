@@ -1,17 +1,17 @@
 // OpenGL conformance: each scene rendered by illum's rasterizer (model = opengl, encoding =
 // raw, flat_rule = provoking) and by Mesa's OpenGL, compared pixel by pixel. Pass: every
 // channel within 1/255 on at least 99.95 % of the pixels (ISSUE 2, section 9).
+#include "conformance/compare.h"
+#include "conformance/scenes.h"
+#include "raster/rasterizer.h"
+#include "support/gl_reference.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <vector>
-
-#include "conformance/compare.h"
-#include "conformance/scenes.h"
-#include "raster/rasterizer.h"
-#include "support/gl_reference.h"
 
 namespace illum::test {
 namespace {
@@ -74,8 +74,8 @@ TEST_P(TexturedConformance, MatchesOpenGL) {
     // Magnified textures: the usual criterion (bilinear filtering and wrapping are exact in
     // OpenGL). Minified: where the level or the mipmaps differ the colour moves by a few
     // levels, so most pixels within 4/255 and a mean error below half a level.
-    bool passes = c.minified ? cmp.fraction_within_4 >= 0.99 && cmp.mean_levels <= 0.5
-                             : cmp.passes();
+    bool passes =
+        c.minified ? cmp.fraction_within_4 >= 0.99 && cmp.mean_levels <= 0.5 : cmp.passes();
     const char* keep = std::getenv("ILLUM_CONFORMANCE_IMAGES");
     if (!passes || (keep != nullptr && std::string(keep) == "1")) {
         write_comparison_images(test_output_dir(), illum, gl);
@@ -86,8 +86,7 @@ TEST_P(TexturedConformance, MatchesOpenGL) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(Textures, TexturedConformance,
-                         ::testing::ValuesIn(textured_scene_names()),
+INSTANTIATE_TEST_SUITE_P(Textures, TexturedConformance, ::testing::ValuesIn(textured_scene_names()),
                          [](const auto& info) { return info.param; });
 
 // The lecture's models (phong, blinn-phong, lambert) have no fixed-function equivalent; the
@@ -114,8 +113,7 @@ std::vector<ModelCase> model_cases() {
 std::string case_name(const ModelCase& c) {
     std::string model = scene::to_string(c.model);
     for (char& ch : model) {
-        if (ch == '-')
-            ch = '_';
+        if (ch == '-') ch = '_';
     }
     return c.scene + "_" + model;
 }

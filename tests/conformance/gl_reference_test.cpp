@@ -3,15 +3,15 @@
 // the GLSL per-vertex equation agrees with Mesa's fixed-function lighting.
 #include "support/gl_reference.h"
 
-#include <gtest/gtest.h>
-
-#include <algorithm>
-#include <cstdio>
-
 #include "conformance/compare.h"
 #include "conformance/scenes.h"
 #include "io/image_io.h"
 #include "scene/primitives.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
 
 namespace illum::test {
 namespace {
@@ -161,8 +161,7 @@ TEST_P(GlReferenceScene, GlslMatchesFixedFunction) {
     Comparison cmp = compare_unorm8(a, b);
     std::printf("%-26s fixed-function vs GLSL: %s\n", c.name.c_str(), cmp.to_string().c_str());
     EXPECT_GE(cmp.fraction_within, required_fraction) << cmp.to_string();
-    if (!cmp.passes())
-        write_comparison_images(test_output_dir(), b, a);
+    if (!cmp.passes()) write_comparison_images(test_output_dir(), b, a);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, GlReferenceScene, ::testing::ValuesIn(conformance_scene_names()),

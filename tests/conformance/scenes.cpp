@@ -1,10 +1,10 @@
 #include "conformance/scenes.h"
 
-#include <stdexcept>
-#include <utility>
-
 #include "io/texture_io.h"
 #include "scene/primitives.h"
+
+#include <stdexcept>
+#include <utility>
 
 namespace illum::test {
 
@@ -215,8 +215,7 @@ Scene open_sphere_scene(ShadingMode shading, bool two_sided) {
         float z =
             (sphere.positions[tri[0]].z + sphere.positions[tri[1]].z + sphere.positions[tri[2]].z) /
             3.0f;
-        if (z < 0.35f)
-            open.indices.insert(open.indices.end(), tri, tri + 3);
+        if (z < 0.35f) open.indices.insert(open.indices.end(), tri, tri + 3);
     }
     Object& o = add_object(s, "open_sphere", std::move(open), add_material(s, shiny(20.0f)));
     o.rotate = Vec3(-20.0f, 25.0f, 0.0f);
@@ -308,8 +307,8 @@ TextureImage checker_image(int size, int check) {
 
 /// Adds `image` to the scene's textures (decoded by illum) and to the reference's sources.
 int32_t add_texture(ConformanceScene& c, TextureImage image, scene::ColorSpace space) {
-    c.scene.textures.push_back(io::texture_from_rgba8("conformance", image.width, image.height,
-                                                      image.rgba, space));
+    c.scene.textures.push_back(
+        io::texture_from_rgba8("conformance", image.width, image.height, image.rgba, space));
     c.textures.push_back(std::move(image));
     return static_cast<int32_t>(c.scene.textures.size() - 1);
 }
@@ -353,7 +352,8 @@ ConformanceScene textured_sphere_scene(ShadingMode shading) {
     ConformanceScene c{"textured_sphere", base_scene(shading), {}, true};
     scene::TextureSampler sampler;  // repeat, trilinear, linear
     int32_t t = add_texture(c, cells_image(128, 64, 8), scene::ColorSpace::Srgb);
-    Object& sphere = add_sphere(c.scene, 32, 64, add_material(c.scene, textured_material(t, sampler)));
+    Object& sphere =
+        add_sphere(c.scene, 32, 64, add_material(c.scene, textured_material(t, sampler)));
     sphere.rotate = Vec3(25.0f, 160.0f, 0.0f);  // the seam (s = 0) and the north pole in view
     c.scene.lights.push_back(point_light(Vec3(3.0f, 4.0f, 6.0f)));
     return c;
@@ -405,8 +405,8 @@ std::vector<ConformanceScene> textured_conformance_scenes() {
     scenes.push_back(
         textured_quad_scene("textured_linear_space", phong, linear, scene::ColorSpace::Linear));
     scenes.push_back(textured_sphere_scene(phong));
-    scenes.push_back(textured_floor_scene("textured_floor_trilinear",
-                                          scene::TextureFilter::LinearMipmapLinear));
+    scenes.push_back(
+        textured_floor_scene("textured_floor_trilinear", scene::TextureFilter::LinearMipmapLinear));
     scenes.push_back(textured_floor_scene("textured_floor_bilinear_mipmap",
                                           scene::TextureFilter::LinearMipmapNearest));
     return scenes;
@@ -476,12 +476,10 @@ std::vector<ConformanceScene> conformance_scenes() {
 
 ConformanceScene conformance_scene(const std::string& name) {
     for (ConformanceScene& c : conformance_scenes()) {
-        if (c.name == name)
-            return std::move(c);
+        if (c.name == name) return std::move(c);
     }
     for (ConformanceScene& c : textured_conformance_scenes()) {
-        if (c.name == name)
-            return std::move(c);
+        if (c.name == name) return std::move(c);
     }
     throw std::out_of_range("no conformance scene '" + name + "'");
 }

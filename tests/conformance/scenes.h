@@ -3,11 +3,11 @@
 // flat_rule = provoking, so that OpenGL can draw exactly the same thing.
 #pragma once
 
-#include <string>
-#include <vector>
-
 #include "scene/scene.h"
 #include "support/gl_reference.h"
+
+#include <string>
+#include <vector>
 
 namespace illum::test {
 

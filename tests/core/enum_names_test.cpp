@@ -1,11 +1,7 @@
 // Every enum's name table (core/enum_names.h): names and values one-to-one, the spelling that
 // scene files and flags use, and parsing, to_string and the lists derived from it agreeing.
-#include <gtest/gtest.h>
-
-#include <set>
-#include <string>
-
 #include "core/enum_names.h"
+
 #include "core/sampler.h"
 #include "image/tonemap.h"
 #include "scene/camera.h"
@@ -16,6 +12,11 @@
 #include "scene/texture.h"
 #include "shading/bsdf.h"
 #include "trace/film.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+#include <string>
 
 namespace illum {
 namespace {
@@ -85,7 +86,8 @@ TEST(EnumNames, TheDocumentedSpellings) {
     EXPECT_EQ(parse_enum<scene::TextureFilter>("linear_mipmap_linear"),
               scene::TextureFilter::LinearMipmapLinear);
     EXPECT_EQ(enum_choices<scene::ShadingMode>(), "flat, gouraud, phong");
-    EXPECT_EQ(enum_choices<scene::IlluminationModel>(" | "), "phong | blinn-phong | lambert | opengl");
+    EXPECT_EQ(enum_choices<scene::IlluminationModel>(" | "),
+              "phong | blinn-phong | lambert | opengl");
 }
 
 }  // namespace

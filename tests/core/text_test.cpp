@@ -1,11 +1,11 @@
 #include "core/text.h"
 
+#include "core/error.h"
+
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
-
-#include "core/error.h"
 
 namespace illum {
 namespace {

@@ -1,23 +1,23 @@
 #include "io/image_io.h"
 
-#include <fcntl.h>
+#include "core/error.h"
+
 #include <gtest/gtest.h>
-#include <stdlib.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <bit>
 #include <cstdint>
 #include <cstring>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <random>
+#include <stdlib.h>
 #include <string>
+#include <sys/stat.h>
 #include <thread>
+#include <unistd.h>
 #include <vector>
-
-#include "core/error.h"
 
 namespace illum::io {
 namespace {
@@ -206,8 +206,7 @@ TEST_F(ImageIo, FailedRenameRemovesTemporary) {
 }
 
 TEST_F(ImageIo, UnwritableFolderThrows) {
-    if (::geteuid() == 0)
-        GTEST_SKIP() << "root ignores folder permissions";
+    if (::geteuid() == 0) GTEST_SKIP() << "root ignores folder permissions";
     fs::path sub = m_dir / "ro";
     fs::create_directory(sub);
     fs::permissions(sub, fs::perms::owner_read | fs::perms::owner_exec);
@@ -227,13 +226,12 @@ TEST_F(ImageIo, WritesThroughSymbolicLinks) {
     EXPECT_TRUE(fs::is_symlink(m_dir / "link.png"));
     EXPECT_TRUE(fs::is_symlink(m_dir / "hop.png"));
     EXPECT_EQ(read_image(m_dir / "real" / "target.png").width, 3);
-    EXPECT_EQ((std::vector<std::string>{"target.png"}),
-              [&] {
-                  std::vector<std::string> names;
-                  for (const auto& e : fs::directory_iterator(m_dir / "real"))
-                      names.push_back(e.path().filename());
-                  return names;
-              }());
+    EXPECT_EQ((std::vector<std::string>{"target.png"}), [&] {
+        std::vector<std::string> names;
+        for (const auto& e : fs::directory_iterator(m_dir / "real"))
+            names.push_back(e.path().filename());
+        return names;
+    }());
     // A dangling link: its target is created, as a shell redirection does.
     fs::create_symlink("new.pfm", m_dir / "dangling.pfm");
     write_image(Image(2, 2), m_dir / "dangling.pfm", scene::Encoding::Raw);

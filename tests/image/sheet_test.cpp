@@ -1,15 +1,15 @@
 // Comparison sheets: layout, cells copied exactly, labels drawn, heat maps and the colour map.
 #include "image/sheet.h"
 
+#include "image/encode.h"
+#include "io/font.h"
+
 #include <gtest/gtest.h>
 
 #include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include "image/encode.h"
-#include "io/font.h"
 
 namespace illum::image {
 namespace {
@@ -50,7 +50,8 @@ SheetSpec grid_spec() {
     spec.columns = 3;
     int sizes[6][2] = {{40, 30}, {50, 20}, {30, 30}, {40, 35}, {20, 25}, {30, 10}};
     for (unsigned i = 0; i < 6; ++i) {
-        spec.cells.push_back({random_image(sizes[i][0], sizes[i][1], i), "cell " + std::to_string(i)});
+        spec.cells.push_back(
+            {random_image(sizes[i][0], sizes[i][1], i), "cell " + std::to_string(i)});
     }
     return spec;
 }
@@ -63,7 +64,8 @@ TEST(SheetLayout, GridSizeFromColumnsRowsAndStyle) {
     // Columns as wide as their widest image (40, 50, 30), rows as tall as their tallest (30, 35).
     int label = 14 + style.label_gap;
     EXPECT_EQ(L.width, 2 * style.margin + 40 + 50 + 30 + 2 * style.gap);
-    EXPECT_EQ(L.height, 2 * style.margin + 18 + style.gap + (label + 30) + style.gap + (label + 35));
+    EXPECT_EQ(L.height,
+              2 * style.margin + 18 + style.gap + (label + 30) + style.gap + (label + 35));
     ASSERT_EQ(L.images.size(), 6u);
     for (size_t i = 0; i < 6; ++i) {
         EXPECT_EQ(L.images[i].width, spec.cells[i].image.width);

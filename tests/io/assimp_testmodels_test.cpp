@@ -10,11 +10,11 @@
 // No file needs skipping. invalid/OutOfMemory.off, which claims 3.5e12 vertices and made
 // assimp 5.2 allocate without bound (several GB within seconds), is rejected by the importer's
 // own OFF header check before assimp sees it.
-#include <gtest/gtest.h>
+#include "core/error.h"
+#include "core/sanitizers.h"
+#include "io/scene_import.h"
 
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
+#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cctype>
@@ -22,11 +22,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <vector>
-
-#include "core/error.h"
-#include "core/sanitizers.h"
-#include "io/scene_import.h"
 
 namespace illum::io {
 namespace {
@@ -174,9 +173,9 @@ TEST(AssimpTestModels, BrokenGltfFilesLoadOrGiveAnError) {
     fs::path dir = models_dir();
     if (dir.empty()) GTEST_SKIP() << "assimp-testmodels is not installed";
     std::vector<fs::path> files;
-    for (const char* sub : {"IndexOutOfRange", "RecursiveNodes", "MissingBin",
-                            "BoxWithInfinites-glTF-Binary", "BoxBadNormals-glTF-Binary",
-                            "IncorrectVertexArrays"}) {
+    for (const char* sub :
+         {"IndexOutOfRange", "RecursiveNodes", "MissingBin", "BoxWithInfinites-glTF-Binary",
+          "BoxBadNormals-glTF-Binary", "IncorrectVertexArrays"}) {
         auto more = files_in(dir / "glTF2" / sub, {".gltf", ".glb"}, true);
         files.insert(files.end(), more.begin(), more.end());
     }
@@ -195,8 +194,8 @@ TEST(AssimpTestModels, SampleOfEachFormatLoadsOrGivesAnError) {
     fs::path dir = models_dir();
     if (dir.empty()) GTEST_SKIP() << "assimp-testmodels is not installed";
     std::vector<fs::path> files;
-    for (auto [sub, ext] : {std::pair{"OBJ", ".obj"}, {"PLY", ".ply"}, {"STL", ".stl"},
-                            {"OFF", ".off"}}) {
+    for (auto [sub, ext] :
+         {std::pair{"OBJ", ".obj"}, {"PLY", ".ply"}, {"STL", ".stl"}, {"OFF", ".off"}}) {
         auto more = files_in(dir / sub, {ext}, false);
         files.insert(files.end(), more.begin(), more.end());
     }
@@ -206,13 +205,12 @@ TEST(AssimpTestModels, SampleOfEachFormatLoadsOrGivesAnError) {
     ASSERT_GE(files.size(), 60u);
     // Point clouds, line-only files and the broken ones give IoError; these must load.
     std::vector<fs::path> loaded = check_all(files);
-    for (const char* must : {"OBJ/box.obj", "OBJ/spider.obj", "OBJ/cube_usemtl.obj",
-                             "PLY/cube.ply", "PLY/cube_binary.ply", "STL/Spider_ascii.stl",
-                             "STL/Spider_binary.stl", "OFF/Cube.off",
-                             "glTF2/BoxTextured-glTF/BoxTextured.gltf",
-                             "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb",
-                             "glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb",
-                             "glTF2/cameras/Cameras.gltf"}) {
+    for (const char* must :
+         {"OBJ/box.obj", "OBJ/spider.obj", "OBJ/cube_usemtl.obj", "PLY/cube.ply",
+          "PLY/cube_binary.ply", "STL/Spider_ascii.stl", "STL/Spider_binary.stl", "OFF/Cube.off",
+          "glTF2/BoxTextured-glTF/BoxTextured.gltf",
+          "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb",
+          "glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb", "glTF2/cameras/Cameras.gltf"}) {
         EXPECT_NE(std::find(loaded.begin(), loaded.end(), dir / must), loaded.end())
             << must << " did not load";
     }

@@ -1,16 +1,16 @@
 // --confine: files that a scene or model names must resolve inside the folder (symlinks
 // followed); without confinement they may be anywhere, as desktop users expect.
-#include <gtest/gtest.h>
-
-#include <filesystem>
-#include <fstream>
-#include <string>
-
 #include "core/error.h"
 #include "io/import_rules.h"
 #include "io/mesh_import.h"
 #include "io/scene_import.h"
 #include "io/scene_toml.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
 
 namespace illum::io {
 namespace {
@@ -50,7 +50,8 @@ protected:
 "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
                "min": [0, 0, 0], "max": [1, 1, 0]}],
 "bufferViews": [{"buffer": 0, "byteLength": 36}],
-"buffers": [{"uri": ")" + uri + R"(", "byteLength": 36}]})");
+"buffers": [{"uri": ")" +
+                     uri + R"(", "byteLength": 36}]})");
         return p;
     }
     static MeshImportOptions confined(const fs::path& dir) {
@@ -86,8 +87,7 @@ TEST_F(Confine, GltfBufferEscapingTheFolderIsRefused) {
     EXPECT_EQ(import_error(model, {}), "");  // no confinement: read
     EXPECT_EQ(import_mesh(model).mesh.triangle_count(), 1u);
     std::string e = import_error(model, confined(root()));
-    EXPECT_NE(e.find("outside the folder that references are confined to"), std::string::npos)
-        << e;
+    EXPECT_NE(e.find("outside the folder that references are confined to"), std::string::npos) << e;
     EXPECT_NE(e.find("tri.bin"), std::string::npos) << e;
     EXPECT_NE(e.find(model.string()), std::string::npos) << e;
     EXPECT_NE(e.find(root().string()), std::string::npos) << e;
@@ -139,8 +139,7 @@ TEST_F(Confine, SceneMeshAndTexturePathsEscapingTheFolderAreRefused) {
     write(root() / "tex.toml", "[material.m]\ntexture = \"../outside/t.ppm\"\n");
     EXPECT_EQ(scene_error(root() / "tex.toml", {}), "");
     e = scene_error(root() / "tex.toml", root());
-    EXPECT_NE(e.find("tex.toml:2:11: error: material.m.texture: texture"), std::string::npos)
-        << e;
+    EXPECT_NE(e.find("tex.toml:2:11: error: material.m.texture: texture"), std::string::npos) << e;
     write(root() / "tex2.toml", "[material.m]\ntexture = { file = \"/etc/passwd\" }\n");
     EXPECT_NE(scene_error(root() / "tex2.toml", root()).find("/etc/passwd"), std::string::npos);
 }
@@ -151,10 +150,8 @@ TEST_F(Confine, SymlinkInsideTheFolderPointingOutsideIsRefused) {
     write(root() / "s.toml", "[[object]]\nshape = \"mesh\"\nfile = \"link.obj\"\n");
     write(root() / "d.toml", "[[object]]\nshape = \"mesh\"\nfile = \"linkdir/tri.obj\"\n");
     EXPECT_EQ(scene_error(root() / "s.toml", {}), "");
-    EXPECT_NE(scene_error(root() / "s.toml", root()).find("outside the folder"),
-              std::string::npos);
-    EXPECT_NE(scene_error(root() / "d.toml", root()).find("outside the folder"),
-              std::string::npos);
+    EXPECT_NE(scene_error(root() / "s.toml", root()).find("outside the folder"), std::string::npos);
+    EXPECT_NE(scene_error(root() / "d.toml", root()).find("outside the folder"), std::string::npos);
     // A glTF buffer through the symlinked folder too.
     EXPECT_NE(import_error(gltf("linkdir/tri.bin"), confined(root())).find("outside the folder"),
               std::string::npos);

@@ -1,14 +1,14 @@
 // Every example scene in examples/ loads without errors or warnings and renders something:
 // the examples are what users copy, so they must stay valid as the format grows.
+#include "io/scene_toml.h"
+#include "raster/rasterizer.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
-
-#include "io/scene_toml.h"
-#include "raster/rasterizer.h"
 
 namespace illum {
 namespace {
@@ -17,7 +17,8 @@ namespace fs = std::filesystem;
 
 std::vector<std::string> example_scenes() {
     std::vector<std::string> out;
-    for (const auto& entry : fs::recursive_directory_iterator(fs::path(ILLUM_SOURCE_DIR) / "examples")) {
+    for (const auto& entry :
+         fs::recursive_directory_iterator(fs::path(ILLUM_SOURCE_DIR) / "examples")) {
         if (entry.is_regular_file() && entry.path().extension() == ".toml") {
             out.push_back(fs::relative(entry.path(), ILLUM_SOURCE_DIR).string());
         }

@@ -2,16 +2,16 @@
 // in illum's own readers, kept in tests/data/fuzz-regressions/ and named after the fuzzer that
 // found it: each must now load or end in an IoError that names the file. The assimp-open/
 // folder holds crashes inside assimp itself (tests/io/assimp_testmodels_test.cpp).
-#include <gtest/gtest.h>
-
-#include <filesystem>
-#include <string>
-
 #include "core/error.h"
 #include "io/image_io.h"
 #include "io/mesh_import.h"
 #include "io/scene_toml.h"
 #include "io/texture_io.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
 
 namespace fs = std::filesystem;
 using namespace illum;

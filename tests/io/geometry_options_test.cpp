@@ -1,10 +1,10 @@
 // The [[object]] keys that post-process geometry: normals, crease_angle, subdivide, scheme.
+#include "core/error.h"
+#include "io/scene_toml.h"
+
 #include <gtest/gtest.h>
 
 #include <string>
-
-#include "core/error.h"
-#include "io/scene_toml.h"
 
 namespace illum::io {
 namespace {

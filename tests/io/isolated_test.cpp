@@ -1,13 +1,12 @@
 // io::run_isolated: what the child returns comes back; a crash, a hang or an exit without a
 // report is told apart, and none of them ends the test process.
-#include <gtest/gtest.h>
+#include "io/isolated.h"
 
-#include <unistd.h>
+#include <gtest/gtest.h>
 
 #include <csignal>
 #include <string>
-
-#include "io/isolated.h"
+#include <unistd.h>
 
 namespace illum::io {
 namespace {

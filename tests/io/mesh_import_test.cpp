@@ -1,5 +1,8 @@
 #include "io/mesh_import.h"
 
+#include "core/error.h"
+#include "support/test_png.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,9 +16,6 @@
 #include <string_view>
 #include <utility>
 #include <vector>
-
-#include "core/error.h"
-#include "support/test_png.h"
 
 namespace illum::io {
 namespace {
@@ -129,8 +129,8 @@ TEST(MeshImport, MtlKeysAndIllumModels) {
     const scene::Material& glass = material_named(m, "glass");  // illum 7, d 0.25 then Tr 0.5
     EXPECT_EQ(glass.ior, 1.5f);
     EXPECT_EQ(glass.opacity, 0.25f);  // d wins over Tr (assimp alone gives the last: 0.5)
-    EXPECT_EQ(glass.reflectivity, Color(1.0f));     // Ks
-    EXPECT_EQ(glass.transmission, Color(1.0f));     // Tf, 1 1 1 when not given
+    EXPECT_EQ(glass.reflectivity, Color(1.0f));  // Ks
+    EXPECT_EQ(glass.transmission, Color(1.0f));  // Tf, 1 1 1 when not given
     EXPECT_EQ(glass.illum_model, 7);
 
     const scene::Material& mirror = material_named(m, "mirror");  // illum 3, Tr 0.125
@@ -176,8 +176,8 @@ TEST(MeshImport, PartsOnRequest) {
     const scene::Mesh& glass = m.parts[2].mesh;
     std::vector<Vec3> corners;
     for (uint32_t i : glass.indices) corners.push_back(glass.positions[i]);
-    EXPECT_EQ(corners, (std::vector<Vec3>{{0, 0, 0}, {0, 0, -1}, {1, 0, -1},
-                                          {0, 0, 0}, {1, 0, -1}, {1, 0, 0}}));
+    EXPECT_EQ(corners, (std::vector<Vec3>{
+                           {0, 0, 0}, {0, 0, -1}, {1, 0, -1}, {0, 0, 0}, {1, 0, -1}, {1, 0, 0}}));
     for (const Vec3& n : glass.normals) EXPECT_EQ(n, Vec3(0, -1, 0));  // computed: faces -y
 }
 
@@ -201,8 +201,7 @@ TEST(MeshImport, ReadsAsciiStl) {
     for (size_t i = 0; i < 6; ++i) {
         EXPECT_EQ(m.mesh.positions[m.mesh.indices[i]], v[i]) << i;
         // STL's facet normals become the corners' normals, so the shared corners split.
-        EXPECT_EQ(m.mesh.normals[m.mesh.indices[i]], i < 3 ? Vec3(0, 0, 1) : Vec3(0, -1, 0))
-            << i;
+        EXPECT_EQ(m.mesh.normals[m.mesh.indices[i]], i < 3 ? Vec3(0, 0, 1) : Vec3(0, -1, 0)) << i;
     }
     EXPECT_EQ(m.mesh.vertex_count(), 6u);
     EXPECT_FALSE(m.material.has_value());
@@ -263,7 +262,6 @@ TEST(MeshImport, AllDegenerateIsNoTriangles) {
                                       "\" has no triangles (1 degenerate triangle dropped)");
 }
 
-
 // ---- texture coordinates and textures --------------------------------------------------------
 
 namespace fs = std::filesystem;
@@ -309,8 +307,7 @@ Bytes make_rgb_png(int width, int height, const Bytes& rgb) {
 }
 
 std::string base64(const Bytes& data) {
-    static const char digits[] =
-        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    static const char digits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     std::string out;
     for (size_t i = 0; i < data.size(); i += 3) {
         uint32_t n = uint32_t{data[i]} << 16;
@@ -355,8 +352,8 @@ protected:
         return path;
     }
     fs::path write(const std::string& name, const Bytes& bytes) {
-        return write(name, std::string_view(reinterpret_cast<const char*>(bytes.data()),
-                                            bytes.size()));
+        return write(name,
+                     std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
     }
     /// A glTF of unindexed triangles (no normals) with `positions` (xyz each) and glTF texture
     /// coordinates `uvs` (st each; glTF: (0, 0) is the image's top left), its material's base
@@ -377,18 +374,23 @@ protected:
   "materials": [{"name": "painted",
                  "pbrMetallicRoughness": {"baseColorTexture": {"index": 0}, "metallicFactor": 0}}],
   "textures": [{"source": 0}],
-  "images": [{"uri": ")" + image_uri + R"("}],
-  "buffers": [{"byteLength": )" + std::to_string(buffer.size()) +
+  "images": [{"uri": ")" + image_uri +
+                           R"("}],
+  "buffers": [{"byteLength": )" +
+                           std::to_string(buffer.size()) +
                            R"(, "uri": "data:application/octet-stream;base64,)" + base64(buffer) +
                            R"("}],
   "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": )" +
                            std::to_string(12 * count) + R"(},
-                  {"buffer": 0, "byteOffset": )" + std::to_string(12 * count) +
-                           R"(, "byteLength": )" + std::to_string(8 * count) + R"(}],
+                  {"buffer": 0, "byteOffset": )" +
+                           std::to_string(12 * count) + R"(, "byteLength": )" +
+                           std::to_string(8 * count) + R"(}],
   "accessors": [
-    {"bufferView": 0, "componentType": 5126, "count": )" + std::to_string(count) +
+    {"bufferView": 0, "componentType": 5126, "count": )" +
+                           std::to_string(count) +
                            R"(, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 1]},
-    {"bufferView": 1, "componentType": 5126, "count": )" + std::to_string(count) +
+    {"bufferView": 1, "componentType": 5126, "count": )" +
+                           std::to_string(count) +
                            R"(, "type": "VEC2"}
   ]
 })";

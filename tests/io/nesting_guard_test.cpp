@@ -3,16 +3,16 @@
 // assimp's Collada, FBX, DirectX and glTF node readers); the CLI tests run them end to end.
 #include "io/nesting_guard.h"
 
+#include "core/error.h"
+#include "io/mesh_import.h"
+#include "io/scene_toml.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>
-
-#include "core/error.h"
-#include "io/mesh_import.h"
-#include "io/scene_toml.h"
 
 namespace illum::io {
 namespace {
@@ -76,8 +76,8 @@ TEST(TomlNesting, DottedKeysArraysOfTablesArraysAndInlineTables) {
     EXPECT_NE(toml_error("a = " + repeat("[", limit + 1) + repeat("]", limit + 1) + "\n")
                   .message.find("array nested"),
               std::string::npos);
-    EXPECT_TRUE(toml_error("a = " + repeat("[", limit) + repeat("]", limit) + "\n")
-                    .message.empty());
+    EXPECT_TRUE(
+        toml_error("a = " + repeat("[", limit) + repeat("]", limit) + "\n").message.empty());
     EXPECT_NE(toml_error("a = " + repeat("{b = ", limit) + "1" + repeat("}", limit) + "\n")
                   .message.find("nested deeper"),
               std::string::npos);
@@ -85,9 +85,9 @@ TEST(TomlNesting, DottedKeysArraysOfTablesArraysAndInlineTables) {
     EXPECT_NE(toml_error("a = {" + dotted(limit) + " = 1}\n").message.find("dotted key"),
               std::string::npos);
     // Levels add up across a header and the keys under it.
-    EXPECT_NE(toml_error("[" + dotted(200) + "]\n" + dotted(57) + " = 1\n")
-                  .message.find("dotted key"),
-              std::string::npos);
+    EXPECT_NE(
+        toml_error("[" + dotted(200) + "]\n" + dotted(57) + " = 1\n").message.find("dotted key"),
+        std::string::npos);
     EXPECT_EQ(toml_error("[" + dotted(200) + "]\n" + dotted(57) + " = 1\n").loc.line, 2);
     EXPECT_TRUE(toml_error("[" + dotted(200) + "]\n" + dotted(56) + " = 1\n").message.empty());
 }
@@ -106,8 +106,7 @@ TEST(TomlNesting, StringsAndCommentsAreSkipped) {
     // Quoted key parts with dots in them are one part each.
     EXPECT_TRUE(toml_error("[\"" + dotted(5000) + "\"]\n").message.empty());
     // ... but the nesting after a string is still seen.
-    EXPECT_FALSE(
-        toml_error("s = \"[[[\"\nt = " + repeat("[", limit + 1) + "\n").message.empty());
+    EXPECT_FALSE(toml_error("s = \"[[[\"\nt = " + repeat("[", limit + 1) + "\n").message.empty());
 }
 
 TEST(TomlNesting, SceneParserRefusesBeforeTomlPlusPlusReadsIt) {
@@ -193,16 +192,15 @@ TEST_F(ModelNesting, GlbJsonChunkIsChecked) {
 
 TEST_F(ModelNesting, GltfNodeHierarchyDepthCyclesAndSharedChildren) {
     std::string e = error_of(write("chain.gltf", gltf_with_nodes(chain(100000))));
-    EXPECT_NE(e.find("the glTF node hierarchy is deeper than 1024 levels"), std::string::npos)
-        << e;
+    EXPECT_NE(e.find("the glTF node hierarchy is deeper than 1024 levels"), std::string::npos) << e;
     EXPECT_EQ(error_of(write("ok.gltf", gltf_with_nodes(chain(max_node_depth + 1)))), "");
     // Leaf first (node k's child is k - 1): each walk up from a node is cut at the limit; walked
     // to the root from every node, this file took 82 s.
     std::string reversed = "[{}";
-    for (int i = 1; i < 100000; ++i) reversed += ", {\"children\": [" + std::to_string(i - 1) + "]}";
+    for (int i = 1; i < 100000; ++i)
+        reversed += ", {\"children\": [" + std::to_string(i - 1) + "]}";
     e = error_of(write("reversed.gltf", gltf_with_nodes(reversed + "]")));
-    EXPECT_NE(e.find("the glTF node hierarchy is deeper than 1024 levels"), std::string::npos)
-        << e;
+    EXPECT_NE(e.find("the glTF node hierarchy is deeper than 1024 levels"), std::string::npos) << e;
     EXPECT_NE(error_of(write("chain2.gltf", gltf_with_nodes(chain(max_node_depth + 2))))
                   .find("deeper than 1024"),
               std::string::npos);
@@ -216,12 +214,15 @@ TEST_F(ModelNesting, GltfNodeHierarchyDepthCyclesAndSharedChildren) {
         nodes += "{\"children\": [" + std::to_string(i + 1) + ", " + std::to_string(i + 1) + "]}, ";
     }
     e = error_of(write("dag.gltf", gltf_with_nodes(nodes + "{}]")));
-    EXPECT_NE(e.find("glTF node 1 is listed twice among node 0's children"), std::string::npos) << e;
+    EXPECT_NE(e.find("glTF node 1 is listed twice among node 0's children"), std::string::npos)
+        << e;
     // Escaped keys and indices written as floats are what a JSON reader makes of them.
-    e = error_of(write("esc.gltf", R"({"node\u0073": [{"children": [1.0]}, {"children": [0e0]}]})"));
+    e = error_of(
+        write("esc.gltf", R"({"node\u0073": [{"children": [1.0]}, {"children": [0e0]}]})"));
     EXPECT_NE(e.find("has a cycle"), std::string::npos) << e;
     // glTF 1.0: nodes by id, children as ids.
-    e = error_of(write("v1.gltf", R"({"nodes": {"a": {"children": ["b"]}, "b": {"children": ["a"]}}})"));
+    e = error_of(
+        write("v1.gltf", R"({"nodes": {"a": {"children": ["b"]}, "b": {"children": ["a"]}}})"));
     EXPECT_NE(e.find("has a cycle"), std::string::npos) << e;
 }
 
@@ -234,17 +235,18 @@ std::string gltf_triangle(const std::string& accessor0 = "", const std::string& 
     return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
  "nodes": [{"mesh": 0}], "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
  "accessors": [)" +
-           (accessor0.empty() ? R"({"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+           (accessor0.empty()
+                ? R"({"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
    "min": [0, 0, 0], "max": [1, 1, 0]})"
-                              : accessor0) +
+                : accessor0) +
            R"(, {"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}],
  "bufferViews": [)" +
            (view0.empty() ? R"({"buffer": 0, "byteLength": 36})" : view0) +
            R"(, {"buffer": 0, "byteOffset": 36, "byteLength": 6}],
  "buffers": [)" +
-           (buffer.empty()
-                ? R"({"byteLength": 44, "uri": "data:application/octet-stream;base64,)" + data + "\"}"
-                : buffer) +
+           (buffer.empty() ? R"({"byteLength": 44, "uri": "data:application/octet-stream;base64,)" +
+                                 data + "\"}"
+                           : buffer) +
            "]}";
 }
 
@@ -253,46 +255,56 @@ std::string gltf_triangle(const std::string& accessor0 = "", const std::string& 
 TEST_F(ModelNesting, GltfAccessorsAndBufferViewsMustFitWhatTheyRead) {
     EXPECT_EQ(error_of(write("ok.gltf", gltf_triangle())), "");
     EXPECT_NO_THROW(import_mesh(m_dir / "ok.gltf"));
-    std::string e = error_of(write("count.gltf", gltf_triangle(
-        R"({"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3"})")));
+    std::string e = error_of(write(
+        "count.gltf",
+        gltf_triangle(R"({"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3"})")));
     EXPECT_NE(e.find("count.gltf:3:16: error: glTF accessor 0: 4 elements of 12 bytes from byte "
                      "0 need 48 bytes, more than buffer view 0 holds (36)"),
               std::string::npos)
         << e;
-    e = error_of(write("offset.gltf", gltf_triangle(
-        R"({"bufferView": 0, "byteOffset": 4, "componentType": 5126, "count": 3, "type": "VEC3"})")));
+    e = error_of(write(
+        "offset.gltf",
+        gltf_triangle(
+            R"({"bufferView": 0, "byteOffset": 4, "componentType": 5126, "count": 3, "type": "VEC3"})")));
     EXPECT_NE(e.find("need 40 bytes"), std::string::npos) << e;
-    e = error_of(write("stride.gltf", gltf_triangle("", R"({"buffer": 0, "byteLength": 36, "byteStride": 16})")));
+    e = error_of(write("stride.gltf",
+                       gltf_triangle("", R"({"buffer": 0, "byteLength": 36, "byteStride": 16})")));
     EXPECT_NE(e.find("need 44 bytes"), std::string::npos) << e;
-    e = error_of(write("view.gltf", gltf_triangle("", R"({"buffer": 0, "byteOffset": 10, "byteLength": 36})")));
+    e = error_of(write("view.gltf",
+                       gltf_triangle("", R"({"buffer": 0, "byteOffset": 10, "byteLength": 36})")));
     EXPECT_NE(e.find("glTF buffer view 0: bytes 10 to 46 are past the end of buffer 0 (44 bytes)"),
               std::string::npos)
         << e;
     e = error_of(write("nobuffer.gltf", gltf_triangle("", R"({"buffr": 0, "byteLength": 36})")));
     EXPECT_NE(e.find("glTF buffer view 0 names no buffer of the file"), std::string::npos) << e;
-    e = error_of(write("noview.gltf", gltf_triangle(
-        R"({"bufferView": 7, "componentType": 5126, "count": 3, "type": "VEC3"})")));
+    e = error_of(write(
+        "noview.gltf",
+        gltf_triangle(R"({"bufferView": 7, "componentType": 5126, "count": 3, "type": "VEC3"})")));
     EXPECT_NE(e.find("names buffer view 7, which the file does not have"), std::string::npos) << e;
-    e = error_of(write("type.gltf", gltf_triangle(
-        R"({"bufferView": 0, "componentType": 5127, "count": 3, "type": "VEC3"})")));
+    e = error_of(write(
+        "type.gltf",
+        gltf_triangle(R"({"bufferView": 0, "componentType": 5127, "count": 3, "type": "VEC3"})")));
     EXPECT_NE(e.find("componentType 5127 is not one of"), std::string::npos) << e;
-    e = error_of(write("vec.gltf", gltf_triangle(
-        R"({"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC5"})")));
+    e = error_of(write(
+        "vec.gltf",
+        gltf_triangle(R"({"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC5"})")));
     EXPECT_NE(e.find("\"type\" must be one of SCALAR"), std::string::npos) << e;
-    e = error_of(write("neg.gltf", gltf_triangle(
-        R"({"bufferView": 0, "componentType": 5126, "count": -3, "type": "VEC3"})")));
+    e = error_of(write(
+        "neg.gltf",
+        gltf_triangle(R"({"bufferView": 0, "componentType": 5126, "count": -3, "type": "VEC3"})")));
     EXPECT_NE(e.find("glTF accessor 0: \"count\" must be a non-negative integer"),
               std::string::npos)
         << e;
-    e = error_of(write("short.gltf", gltf_triangle("", "",
-                                                   R"({"byteLength": 44, "uri": "data:;base64,AAAA"})")));
+    e = error_of(write("short.gltf",
+                       gltf_triangle("", "", R"({"byteLength": 44, "uri": "data:;base64,AAAA"})")));
     EXPECT_NE(e.find("glTF buffer 0: its data URI holds 3 bytes, less than its byteLength 44"),
               std::string::npos)
         << e;
     // Accessors without a buffer view (zeros, or sparse or compressed data) are assimp's.
-    EXPECT_EQ(error_of(write("noview-ok.gltf", gltf_triangle(
-                  R"({"componentType": 5126, "count": 3, "type": "VEC3"})"))),
-              "");
+    EXPECT_EQ(
+        error_of(write("noview-ok.gltf",
+                       gltf_triangle(R"({"componentType": 5126, "count": 3, "type": "VEC3"})"))),
+        "");
     // glTF 1.0: ids, and the stride on the accessor.
     e = error_of(write("v1.gltf", R"({"accessors": {"a": {"bufferView": "v", "byteStride": 16,
  "componentType": 5126, "count": 3, "type": "VEC3"}}, "bufferViews": {"v": {"buffer": "b",
@@ -331,8 +343,7 @@ TEST_F(ModelNesting, SceneFileNamingADeepModelReportsItAtTheObject) {
     } catch (const InputError& e) {
         std::string what = e.what();
         EXPECT_NE(what.find("s.toml:3:8: error: object[0].file: "), std::string::npos) << what;
-        EXPECT_NE(what.find("d.gltf:1:257: JSON array nested deeper"), std::string::npos)
-            << what;
+        EXPECT_NE(what.find("d.gltf:1:257: JSON array nested deeper"), std::string::npos) << what;
     }
 }
 

@@ -4,13 +4,14 @@
 // assimp-testmodels against assimp's reading of them.
 #include "io/obj.h"
 
-#include <gtest/gtest.h>
+#include "core/error.h"
+#include "io/mesh_import.h"
 
+#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
-#include <assimp/Importer.hpp>
-
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
@@ -21,9 +22,6 @@
 #include <set>
 #include <string>
 #include <vector>
-
-#include "core/error.h"
-#include "io/mesh_import.h"
 
 namespace illum::io {
 namespace {
@@ -129,12 +127,12 @@ TEST(Obj, EveryIndexFormAndNegativeIndices) {
 }
 
 TEST(Obj, PolygonsAreFansKeepingTheirOrientation) {
-    ImportedMesh m = load("pentagon.obj",
-                          "v 0 0 0\nv 2 0 0\nv 3 2 0\nv 1 3 0\nv -1 2 0\nf 1 2 3 4 5\n");
+    ImportedMesh m =
+        load("pentagon.obj", "v 0 0 0\nv 2 0 0\nv 3 2 0\nv 1 3 0\nv -1 2 0\nf 1 2 3 4 5\n");
     ASSERT_EQ(m.mesh.triangle_count(), 3u);
     const Vec3 v[] = {{0, 0, 0}, {2, 0, 0}, {3, 2, 0}, {1, 3, 0}, {-1, 2, 0}};
-    EXPECT_EQ(corners(m.mesh), (std::vector<Vec3>{v[0], v[1], v[2], v[0], v[2], v[3], v[0],
-                                                  v[3], v[4]}));
+    EXPECT_EQ(corners(m.mesh),
+              (std::vector<Vec3>{v[0], v[1], v[2], v[0], v[2], v[3], v[0], v[3], v[4]}));
     for (size_t t = 0; t < 3; ++t) EXPECT_EQ(m.mesh.face_normal(t), Vec3(0, 0, 1));
     EXPECT_EQ(m.mesh.vertex_count(), 5u);
     EXPECT_FALSE(m.mesh.has_uvs());
@@ -157,7 +155,8 @@ TEST(Obj, VerticesAreJoinedByIndexTriple) {
     EXPECT_EQ(m.mesh.uvs[m.mesh.indices[6]], Vec2(0, 0));
     EXPECT_EQ(m.mesh.uvs[m.mesh.indices[1]], Vec2(1, 0));
     // Equal values under different indices are different vertices (joined by index only).
-    ImportedMesh twice = load("twice.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 0\nf 1 2 3\nf 4 2 3\n");
+    ImportedMesh twice =
+        load("twice.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 0\nf 1 2 3\nf 4 2 3\n");
     EXPECT_EQ(twice.mesh.vertex_count(), 4u);
     EXPECT_EQ(twice.degenerate_triangles, 0u);
 }
@@ -168,7 +167,8 @@ TEST(Obj, ForwardReferencesAndTheWCoordinate) {
     ASSERT_EQ(m.mesh.triangle_count(), 1u);
     EXPECT_EQ(corners(m.mesh), (std::vector<Vec3>{{0, 0, 0}, {2, 0, 0}, {0, 4, 0}}));
     // w = 0 is not divided by (a warning); vertex colours are read past.
-    ImportedMesh zero = load("w0.obj", "v 0 0 0 0\nv 1 0 0 1 0.5 0.5\nv 0 1 0 0.5 0.5 0.5\nf 1 2 3\n");
+    ImportedMesh zero =
+        load("w0.obj", "v 0 0 0 0\nv 1 0 0 1 0.5 0.5\nv 0 1 0 0.5 0.5 0.5\nf 1 2 3\n");
     EXPECT_TRUE(has_warning(zero, "1 vertex with w = 0 read as x y z, the first at line 1"))
         << all_warnings(zero);
     EXPECT_EQ(corners(zero.mesh), (std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}));
@@ -243,7 +243,8 @@ TEST(Obj, UnknownStatementsAndShortFacesAreOneWarningEach) {
 template <class BeforeFace>
 std::string cube(BeforeFace&& before_face) {
     std::string text;
-    for (int i = 0; i < 8; ++i) text += fmt::format("v {} {} {}\n", i & 1, (i >> 1) & 1, (i >> 2) & 1);
+    for (int i = 0; i < 8; ++i)
+        text += fmt::format("v {} {} {}\n", i & 1, (i >> 1) & 1, (i >> 2) & 1);
     int face = 0;
     for (int axis = 0; axis < 3; ++axis) {
         for (int side = 0; side < 2; ++side) {
@@ -256,7 +257,8 @@ std::string cube(BeforeFace&& before_face) {
             auto parity = [](int i) { return ((i & 1) + ((i >> 1) & 1) + ((i >> 2) & 1)) % 2; };
             if (parity(quad[0]) != 0) std::rotate(quad.begin(), quad.begin() + 1, quad.end());
             text += before_face(face++);
-            text += fmt::format("f {} {} {} {}\n", quad[0] + 1, quad[1] + 1, quad[2] + 1, quad[3] + 1);
+            text +=
+                fmt::format("f {} {} {} {}\n", quad[0] + 1, quad[1] + 1, quad[2] + 1, quad[3] + 1);
         }
     }
     return text;
@@ -376,9 +378,9 @@ TEST(ObjParts, OnePartPerNameAndMaterialInOrder) {
     const std::string text =
         "mtllib parts.mtl\n"
         "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\n"
-        "f 1 2 3\n"           // no name, no material yet
+        "f 1 2 3\n"  // no name, no material yet
         "g left\nusemtl red\nf 1 2 3\nusemtl blue\nf 2 4 3\n"
-        "g right\nf 2 4 3\n"  // blue carries over
+        "g right\nf 2 4 3\n"              // blue carries over
         "g left\nusemtl red\nf 1 2 4\n";  // back to (left, red)
     MeshImportOptions both;
     both.parts = true;
@@ -426,7 +428,8 @@ TEST(ObjParts, OnePartPerNameAndMaterialInOrder) {
     EXPECT_EQ(part_corners, expected);
     // Parts have the merged mesh's normals (computed once, over the whole object).
     for (const MeshPart& p : m.parts) {
-        for (size_t v = 0; v < p.mesh.vertex_count(); ++v) EXPECT_TRUE(near(p.mesh.normals[v], {0, 0, 1}));
+        for (size_t v = 0; v < p.mesh.vertex_count(); ++v)
+            EXPECT_TRUE(near(p.mesh.normals[v], {0, 0, 1}));
         EXPECT_FALSE(p.mesh.has_uvs());
     }
 }
@@ -482,9 +485,10 @@ TEST(ObjMaterials, EveryKey) {
 TEST(ObjMaterials, IllumModels) {
     std::string mtl;
     for (int i = 0; i <= 10; ++i) {
-        mtl += fmt::format("newmtl m{}\nKa 0.125 0.125 0.125\nKd 0.5 0.25 0.75\nKs 0.25 0.5 0.75\n"
-                           "d 0.75\nTf 0.5 0.25 0.125\nillum {}\n",
-                           i, i);
+        mtl += fmt::format(
+            "newmtl m{}\nKa 0.125 0.125 0.125\nKd 0.5 0.25 0.75\nKs 0.25 0.5 0.75\n"
+            "d 0.75\nTf 0.5 0.25 0.125\nillum {}\n",
+            i, i);
     }
     write_file("illum.mtl", mtl);
     ImportedMesh m = load("illum.obj", "mtllib illum.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
@@ -525,7 +529,8 @@ TEST(ObjMaterials, DissolveWinsOverTr) {
                "newmtl clamped\nd 1.5\n"
                "newmtl glass\nTf 1 0.5 0.25\nTr 0.5\nillum 6\n"
                "newmtl glass_no_tf\nillum 7\n");
-    ImportedMesh m = load("opacity.obj", "mtllib opacity.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    ImportedMesh m =
+        load("opacity.obj", "mtllib opacity.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
     EXPECT_EQ(material_named(m, "tr_then_d").opacity, 0.25f);
     EXPECT_EQ(material_named(m, "d_then_tr").opacity, 0.25f);
     EXPECT_EQ(material_named(m, "tr_only").opacity, 0.875f);
@@ -584,8 +589,8 @@ TEST(ObjMaterials, MissingLibraryAndUnknownMaterialAreWarnings) {
 TEST(ObjMaterials, UnnamedMaterial) {
     // Blender writes "newmtl " for a slot without a material, and "usemtl " for its faces.
     write_file("unnamed.mtl", "newmtl \nKd 0.25 0.5 0.75\n");
-    ImportedMesh m = load("unnamed.obj",
-                          "mtllib unnamed.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl \nf 1 2 3\n");
+    ImportedMesh m =
+        load("unnamed.obj", "mtllib unnamed.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl \nf 1 2 3\n");
     ASSERT_TRUE(m.material.has_value());
     EXPECT_EQ(m.material->name, "material1");
     EXPECT_EQ(m.material->diffuse, Color(0.25f, 0.5f, 0.75f));
@@ -595,14 +600,16 @@ TEST(ObjMaterials, UnnamedMaterial) {
 
 TEST(ObjErrors, NameThePathAndTheLine) {
     const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
-    EXPECT_EQ(error_of("range.obj", tri + "f 1 2 9\n"),
-              obj_message("range.obj", 4, "vertex index 9 is out of range: the file has 3 vertices"));
+    EXPECT_EQ(
+        error_of("range.obj", tri + "f 1 2 9\n"),
+        obj_message("range.obj", 4, "vertex index 9 is out of range: the file has 3 vertices"));
     EXPECT_EQ(error_of("range_vt.obj", tri + "vt 0 0\nf 1/1 2/2 3/1\n"),
               obj_message("range_vt.obj", 5,
                           "texture coordinate index 2 is out of range: the file has 1 texture "
                           "coordinate"));
-    EXPECT_EQ(error_of("range_vn.obj", tri + "f 1//1 2//1 3//1\n"),
-              obj_message("range_vn.obj", 4, "normal index 1 is out of range: the file has 0 normals"));
+    EXPECT_EQ(
+        error_of("range_vn.obj", tri + "f 1//1 2//1 3//1\n"),
+        obj_message("range_vn.obj", 4, "normal index 1 is out of range: the file has 0 normals"));
     EXPECT_EQ(error_of("negative.obj", tri + "f -1 -2 -4\n"),
               obj_message("negative.obj", 4, "vertex index -4 is out of range: 3 vertices so far"));
     EXPECT_EQ(error_of("zero.obj", tri + "f 0 1 2\n"),
@@ -616,34 +623,42 @@ TEST(ObjErrors, NameThePathAndTheLine) {
     EXPECT_EQ(error_of("count.obj", "v 0 0\n"),
               obj_message("count.obj", 1, "v: expected x y z [w] (or x y z r g b), got 2 numbers"));
     EXPECT_EQ(error_of("vn.obj", "vn 0 1\n"), obj_message("vn.obj", 1, "vn: expected x y z"));
-    EXPECT_EQ(error_of("vt.obj", "vt 0 1 0 1\n"), obj_message("vt.obj", 1, "vt: more than 3 numbers"));
-    EXPECT_EQ(error_of("s.obj", "s smooth\n"),
-              obj_message("s.obj", 1, "s: expected a smoothing group number or off, got \"smooth\""));
+    EXPECT_EQ(error_of("vt.obj", "vt 0 1 0 1\n"),
+              obj_message("vt.obj", 1, "vt: more than 3 numbers"));
+    EXPECT_EQ(
+        error_of("s.obj", "s smooth\n"),
+        obj_message("s.obj", 1, "s: expected a smoothing group number or off, got \"smooth\""));
     // The first line that the file's final counts do not reach, after earlier forward ones.
     EXPECT_EQ(error_of("forward_bad.obj", "f 1 2 3\nf 1 2 5\nf 1 2 4\n" + tri),
-              obj_message("forward_bad.obj", 2, "vertex index 5 is out of range: the file has 3 vertices"));
+              obj_message("forward_bad.obj", 2,
+                          "vertex index 5 is out of range: the file has 3 vertices"));
 }
 
 TEST(ObjErrors, NonFiniteValuesThatTrianglesUse) {
     auto path = [](const char* name) { return (out_dir / name).string(); };
-    EXPECT_EQ(error_of("inf.obj", "v 0 0 0\nv inf 0 0\nv 0 1 0\nf 1 2 3\n"),
-              "mesh file \"" + path("inf.obj") + "\": a vertex position is not finite: (inf, 0, 0)");
-    EXPECT_EQ(error_of("nan_n.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn nan 0 1\nf 1//1 2//1 3//1\n"),
-              "mesh file \"" + path("nan_n.obj") + "\": a vertex normal is not finite: (nan, 0, 1)");
-    EXPECT_EQ(error_of("nan_t.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 inf\nf 1/1 2/1 3/1\n"),
-              "mesh file \"" + path("nan_t.obj") + "\": a texture coordinate is not finite: (0, inf)");
+    EXPECT_EQ(
+        error_of("inf.obj", "v 0 0 0\nv inf 0 0\nv 0 1 0\nf 1 2 3\n"),
+        "mesh file \"" + path("inf.obj") + "\": a vertex position is not finite: (inf, 0, 0)");
+    EXPECT_EQ(
+        error_of("nan_n.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn nan 0 1\nf 1//1 2//1 3//1\n"),
+        "mesh file \"" + path("nan_n.obj") + "\": a vertex normal is not finite: (nan, 0, 1)");
+    EXPECT_EQ(
+        error_of("nan_t.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 inf\nf 1/1 2/1 3/1\n"),
+        "mesh file \"" + path("nan_t.obj") + "\": a texture coordinate is not finite: (0, inf)");
     // An unused one is no error (as assimp's path, which never sees it).
     EXPECT_EQ(error_of("unused_nan.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv nan 0 0\nf 1 2 3\n"), "");
 }
 
 TEST(ObjErrors, MalformedMtlNamesItsPathAndLine) {
     write_file("bad.mtl", "newmtl a\nKd 1 x 0\n");
-    EXPECT_EQ(error_of("bad_mtl.obj", "mtllib bad.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"),
-              "MTL file \"" + (out_dir / "bad.mtl").string() + "\": line 2: Kd: \"x\" is not a number");
+    EXPECT_EQ(
+        error_of("bad_mtl.obj", "mtllib bad.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"),
+        "MTL file \"" + (out_dir / "bad.mtl").string() + "\": line 2: Kd: \"x\" is not a number");
     write_file("bad_illum.mtl", "newmtl a\nillum two\n");
-    EXPECT_EQ(error_of("bad_illum.obj", "mtllib bad_illum.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"),
-              "MTL file \"" + (out_dir / "bad_illum.mtl").string() +
-                  "\": line 2: illum: expected a whole number 0..10, got \"two\"");
+    EXPECT_EQ(
+        error_of("bad_illum.obj", "mtllib bad_illum.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"),
+        "MTL file \"" + (out_dir / "bad_illum.mtl").string() +
+            "\": line 2: illum: expected a whole number 0..10, got \"two\"");
 }
 
 TEST(ObjErrors, MissingFileAndNoTriangles) {
@@ -652,7 +667,8 @@ TEST(ObjErrors, MissingFileAndNoTriangles) {
         read_obj(missing);
         FAIL() << "no error";
     } catch (const IoError& e) {
-        EXPECT_EQ(std::string(e.what()), "cannot open mesh file \"" + missing.string() + "\": no such file");
+        EXPECT_EQ(std::string(e.what()),
+                  "cannot open mesh file \"" + missing.string() + "\": no such file");
     }
     EXPECT_EQ(error_of("lines.obj", "v 0 0 0\nv 1 0 0\nl 1 2\n"),
               "mesh file \"" + (out_dir / "lines.obj").string() + "\" has no triangles");
@@ -661,7 +677,8 @@ TEST(ObjErrors, MissingFileAndNoTriangles) {
 }
 
 TEST(ObjErrors, CorruptFilesLoadOrGiveAnIoError) {
-    write_file("fuzz.mtl", "newmtl a\nKa 0.1 0.2 0.3\nKd 0.5\nd -halo 0.5\nillum 4\nmap_Kd -clamp on t.png\n");
+    write_file("fuzz.mtl",
+               "newmtl a\nKa 0.1 0.2 0.3\nKd 0.5\nd -halo 0.5\nillum 4\nmap_Kd -clamp on t.png\n");
     const std::string good =
         "mtllib fuzz.mtl\no thing\nv 0 0 0\nv 1 0 0\nv 1 1 0 1\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\n"
         "vn 0 0 1\ng side\nusemtl a\ns 1\nf 1/1/1 2/2/1 3/3/1 4/1/1\ns off\nf -4//1 -2//1 -1//1\n"

@@ -4,13 +4,14 @@
 // triangles that assimp reads from them.
 #include "io/ply.h"
 
-#include <gtest/gtest.h>
+#include "core/error.h"
+#include "scene/normals.h"
 
+#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
-#include <assimp/Importer.hpp>
-
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <bit>
@@ -23,9 +24,6 @@
 #include <random>
 #include <string>
 #include <vector>
-
-#include "core/error.h"
-#include "scene/normals.h"
 
 namespace illum::io {
 namespace {
@@ -144,13 +142,13 @@ TEST(Ply, BinaryLittleEndianWithoutNormalsFansAPentagon) {
     for (int i = 0; i < 5; ++i) b.put(v[i].x).put(v[i].y).put(v[i].z).put(uv[i].x).put(uv[i].y);
     b.put(uint8_t{5});
     for (int32_t i : {0, 1, 2, 3, 4}) b.put(i);
-    fs::path path = write_file(
-        "binary_le.ply", std::string("ply\n") + format_line(Order::Little) +
-                             "element vertex 5\nproperty float x\nproperty float y\n"
-                             "property float z\nproperty float u\nproperty float v\n"
-                             "element face 1\nproperty list uchar int vertex_indices\n"
-                             "end_header\n" +
-                             b.str());
+    fs::path path =
+        write_file("binary_le.ply", std::string("ply\n") + format_line(Order::Little) +
+                                        "element vertex 5\nproperty float x\nproperty float y\n"
+                                        "property float z\nproperty float u\nproperty float v\n"
+                                        "element face 1\nproperty list uchar int vertex_indices\n"
+                                        "end_header\n" +
+                                        b.str());
     PlyMesh ply = read_ply(path);
     EXPECT_EQ(ply.format, "PLY binary_little_endian 1.0");
     EXPECT_TRUE(ply.mesh.normals.empty());
@@ -171,30 +169,29 @@ TEST(Ply, BinaryBigEndianWithNormalsAndSeveralListTypes) {
     // Face 0: a triangle with ushort count and uint indices; face 1: a quad.
     b.put(uint16_t{3}).put(uint32_t{0}).put(uint32_t{1}).put(uint32_t{2});
     b.put(uint16_t{4}).put(uint32_t{3}).put(uint32_t{2}).put(uint32_t{1}).put(uint32_t{0});
-    fs::path path = write_file(
-        "binary_be.ply",
-        std::string("ply\n") + format_line(Order::Big) +
-            "element vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
-            "property float nx\nproperty float ny\nproperty float nz\n"
-            "property float texture_u\nproperty float texture_v\n"
-            "element face 2\nproperty list ushort uint vertex_index\nend_header\n" +
-            b.str());
+    fs::path path =
+        write_file("binary_be.ply",
+                   std::string("ply\n") + format_line(Order::Big) +
+                       "element vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+                       "property float nx\nproperty float ny\nproperty float nz\n"
+                       "property float texture_u\nproperty float texture_v\n"
+                       "element face 2\nproperty list ushort uint vertex_index\nend_header\n" +
+                       b.str());
     PlyMesh ply = read_ply(path);
     EXPECT_EQ(ply.format, "PLY binary_big_endian 1.0");
     EXPECT_EQ(ply.mesh.positions, std::vector<Vec3>(v, v + 4));
     EXPECT_EQ(ply.mesh.normals, std::vector<Vec3>(n, n + 4));
-    EXPECT_EQ(ply.mesh.uvs, (std::vector<Vec2>{{0, 1}, {0.25f, 0.75f}, {0.5f, 0.5f},
-                                               {0.75f, 0.25f}}));
+    EXPECT_EQ(ply.mesh.uvs,
+              (std::vector<Vec2>{{0, 1}, {0.25f, 0.75f}, {0.5f, 0.5f}, {0.75f, 0.25f}}));
     EXPECT_EQ(ply.mesh.indices, (std::vector<uint32_t>{0, 1, 2, 3, 2, 1, 3, 1, 0}));
 }
 
-const std::vector<std::string> integer_types = {"char",  "int8",   "uchar", "uint8",
-                                                "short", "int16",  "ushort", "uint16",
-                                                "int",   "int32",  "uint",  "uint32"};
-const std::vector<std::string> all_types = {"char",   "int8",   "uchar",   "uint8",
-                                            "short",  "int16",  "ushort",  "uint16",
-                                            "int",    "int32",  "uint",    "uint32",
-                                            "float",  "float32", "double", "float64"};
+const std::vector<std::string> integer_types = {"char",  "int8",  "uchar",  "uint8",
+                                                "short", "int16", "ushort", "uint16",
+                                                "int",   "int32", "uint",   "uint32"};
+const std::vector<std::string> all_types = {
+    "char", "int8",  "uchar", "uint8",  "short", "int16",   "ushort", "uint16",
+    "int",  "int32", "uint",  "uint32", "float", "float32", "double", "float64"};
 
 /// A unit square in the xy plane as one quad, with positions of type `position_type` and the
 /// face list of `count_type` / `index_type`, in `encoding` ("ascii" or a binary order).
@@ -223,8 +220,8 @@ TEST(Ply, EveryListCountAndIndexTypeInEveryEncoding) {
         for (const std::string& count : integer_types) {
             for (const std::string& index : integer_types) {
                 SCOPED_TRACE(encoding + " list " + count + " " + index);
-                PlyMesh ply =
-                    read_ply(write_file("list_types.ply", square_file(encoding, "float", count, index)));
+                PlyMesh ply = read_ply(
+                    write_file("list_types.ply", square_file(encoding, "float", count, index)));
                 EXPECT_EQ(ply.mesh.indices, (std::vector<uint32_t>{0, 1, 2, 0, 2, 3}));
                 EXPECT_EQ(ply.mesh.positions[2], Vec3(1, 1, 0));
             }
@@ -236,8 +233,8 @@ TEST(Ply, EveryScalarTypeUnderBothSpellingsForPositions) {
     for (std::string encoding : {"ascii", "binary_little_endian", "binary_big_endian"}) {
         for (const std::string& type : all_types) {
             SCOPED_TRACE(encoding + " " + type);
-            PlyMesh ply =
-                read_ply(write_file("scalar_types.ply", square_file(encoding, type, "uchar", "int")));
+            PlyMesh ply = read_ply(
+                write_file("scalar_types.ply", square_file(encoding, type, "uchar", "int")));
             EXPECT_EQ(ply.mesh.positions,
                       (std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}));
             EXPECT_EQ(ply.mesh.triangle_count(), 2u);
@@ -248,8 +245,8 @@ TEST(Ply, EveryScalarTypeUnderBothSpellingsForPositions) {
 TEST(Ply, ValuesOfEachTypeConvertExactly) {
     // One vertex property of each type (as x), beside float y and z.
     const std::pair<std::string, double> values[] = {
-        {"char", -128},     {"uchar", 255},        {"short", -32768},  {"ushort", 65535},
-        {"int", -2000000},  {"uint", 4000000000.0}, {"float", 0.1f},    {"double", 0.1},
+        {"char", -128},    {"uchar", 255},         {"short", -32768}, {"ushort", 65535},
+        {"int", -2000000}, {"uint", 4000000000.0}, {"float", 0.1f},   {"double", 0.1},
     };
     for (Order order : {Order::Little, Order::Big}) {
         for (const auto& [type, value] : values) {
@@ -342,7 +339,9 @@ TEST(Ply, FacesBeforeVerticesAreCheckedForDegeneracyAfterwards) {
 }
 
 TEST(Ply, TextureCoordinatesUnderEachName) {
-    for (auto [u, v] : {std::pair{"s", "t"}, {"u", "v"}, {"texture_u", "texture_v"},
+    for (auto [u, v] : {std::pair{"s", "t"},
+                        {"u", "v"},
+                        {"texture_u", "texture_v"},
                         {"texture_s", "texture_t"}}) {
         SCOPED_TRACE(u);
         PlyMesh ply = read_ply(write_file(
@@ -379,16 +378,15 @@ TEST(Ply, FacesWithFewerThanThreeVerticesAreDroppedWithAWarning) {
         b.put(uint8_t{1}).put(int32_t{0});
         b.put(uint8_t{3}).put(int32_t{0}).put(int32_t{1}).put(int32_t{2});
         b.put(uint8_t{2}).put(int32_t{0}).put(int32_t{1});
-        PlyMesh ply = read_ply(
-            write_file("short_faces.ply",
-                       std::string("ply\n") + format_line(order) +
-                           "element vertex 3\nproperty float x\nproperty float y\n"
-                           "property float z\nelement face 4\n"
-                           "property list uchar int vertex_indices\nend_header\n" +
-                           b.str()));
+        PlyMesh ply = read_ply(write_file(
+            "short_faces.ply", std::string("ply\n") + format_line(order) +
+                                   "element vertex 3\nproperty float x\nproperty float y\n"
+                                   "property float z\nelement face 4\n"
+                                   "property list uchar int vertex_indices\nend_header\n" +
+                                   b.str()));
         EXPECT_EQ(ply.mesh.indices, (std::vector<uint32_t>{0, 1, 2}));
-        EXPECT_EQ(ply.warnings, (std::vector<std::string>{
-                                    "3 faces with fewer than 3 vertices were dropped"}));
+        EXPECT_EQ(ply.warnings,
+                  (std::vector<std::string>{"3 faces with fewer than 3 vertices were dropped"}));
     }
 }
 
@@ -399,9 +397,9 @@ TEST(Ply, DegenerateTrianglesAreDroppedAndCountedAsImportMeshDoes) {
                                       "element face 4\nproperty list uchar int vertex_indices\n"
                                       "end_header\n"
                                       "0 0 0\n1 0 0\n0 1 0\n2 0 0\n1 0 0\n"
-                                      "3 0 1 1\n"    // a repeated index
-                                      "3 0 1 3\n"    // collinear
-                                      "3 0 1 4\n"    // two vertices at one position
+                                      "3 0 1 1\n"  // a repeated index
+                                      "3 0 1 3\n"  // collinear
+                                      "3 0 1 4\n"  // two vertices at one position
                                       "3 1 2 0\n"));
     EXPECT_EQ(ply.degenerate_triangles, 3u);
     EXPECT_EQ(ply.mesh.indices, (std::vector<uint32_t>{1, 2, 0}));
@@ -461,9 +459,9 @@ TEST(Ply, DataAcrossManyBlocksAndCrLfHeaders) {
 }
 
 TEST(Ply, IgnoresHeaderLinesThatAreNotKeywordsWithAWarning) {
-    PlyMesh ply = read_ply(write_file("bare_text.ply",
-                                      "ply\nformat ascii 1.0\nCreated by hand, no comment\n" +
-                                          tri_header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"));
+    PlyMesh ply = read_ply(
+        write_file("bare_text.ply", "ply\nformat ascii 1.0\nCreated by hand, no comment\n" +
+                                        tri_header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"));
     EXPECT_EQ(ply.mesh.triangle_count(), 1u);
     EXPECT_EQ(ply.warnings,
               (std::vector<std::string>{"header line 3 (\"Created by hand, no comment\") is not "
@@ -473,7 +471,8 @@ TEST(Ply, IgnoresHeaderLinesThatAreNotKeywordsWithAWarning) {
 TEST(Ply, WarnsAboutDataAfterTheLastElement) {
     std::string file = square_file("binary_little_endian", "float", "uchar", "int");
     PlyMesh ply = read_ply(write_file("trailing.ply", file + "xyz"));
-    EXPECT_EQ(ply.warnings, (std::vector<std::string>{"3 bytes after the last element are ignored"}));
+    EXPECT_EQ(ply.warnings,
+              (std::vector<std::string>{"3 bytes after the last element are ignored"}));
     ply = read_ply(write_file("trailing_ascii.ply",
                               square_file("ascii", "float", "uchar", "int") + "\n\n3 0 1 2\n"));
     EXPECT_EQ(ply.warnings,
@@ -490,7 +489,6 @@ TEST(Ply, WarnsAboutDataAfterTheLastElement) {
 }
 
 // ---- Errors -------------------------------------------------------------------------------
-
 
 TEST(PlyErrors, MissingFileAndDirectory) {
     fs::path path = out_dir / "no_such.ply";
@@ -518,14 +516,16 @@ TEST(PlyErrors, UnknownFormatTypeOrVersion) {
     EXPECT_EQ(error_of("version.ply", "ply\nformat ascii 2.0\n" + tri_header),
               ply_message("version.ply",
                           "line 2: unsupported PLY version \"2.0\"; this reader knows 1.0"));
-    EXPECT_EQ(error_of("type.ply", "ply\nformat ascii 1.0\nelement vertex 1\n"
-                                   "comment a\nproperty float16 x\nend_header\n"),
+    EXPECT_EQ(error_of("type.ply",
+                       "ply\nformat ascii 1.0\nelement vertex 1\n"
+                       "comment a\nproperty float16 x\nend_header\n"),
               ply_message("type.ply",
                           "line 5: unknown property type \"float16\"; expected one of char uchar "
                           "short ushort int uint float double int8 uint8 int16 uint16 int32 "
                           "uint32 float32 float64"));
-    EXPECT_EQ(error_of("count_type.ply", "ply\nformat ascii 1.0\nelement face 1\n"
-                                         "property list float int vertex_indices\nend_header\n"),
+    EXPECT_EQ(error_of("count_type.ply",
+                       "ply\nformat ascii 1.0\nelement face 1\n"
+                       "property list float int vertex_indices\nend_header\n"),
               ply_message("count_type.ply",
                           "line 4: list \"vertex_indices\" has count type float; a count must be "
                           "an integer type"));
@@ -534,12 +534,14 @@ TEST(PlyErrors, UnknownFormatTypeOrVersion) {
                  "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
                  "property float z\nelement face 1\nproperty list uchar float vertex_indices\n"
                  "end_header\n"),
-        ply_message("index_type.ply", "face property \"vertex_indices\" holds float values; "
-                                      "vertex indices must be integers"));
+        ply_message("index_type.ply",
+                    "face property \"vertex_indices\" holds float values; "
+                    "vertex indices must be integers"));
 }
 
 TEST(PlyErrors, BinaryDataAfterAMissingEndHeader) {
-    std::string lines = "ply\nformat binary_little_endian 1.0\n" + tri_header.substr(0, tri_header.size() - 11);
+    std::string lines =
+        "ply\nformat binary_little_endian 1.0\n" + tri_header.substr(0, tri_header.size() - 11);
     for (int i = 0; i < 20; ++i) lines += "\x01\x02\xff\n";
     EXPECT_EQ(error_of("no_end_binary.ply", lines),
               ply_message("no_end_binary.ply",
@@ -548,52 +550,60 @@ TEST(PlyErrors, BinaryDataAfterAMissingEndHeader) {
 }
 
 TEST(PlyErrors, MissingVerticesOrPositions) {
-    EXPECT_EQ(error_of("no_vertex.ply", "ply\nformat ascii 1.0\nelement face 1\n"
-                                        "property list uchar int vertex_indices\nend_header\n"
-                                        "3 0 1 2\n"),
+    EXPECT_EQ(error_of("no_vertex.ply",
+                       "ply\nformat ascii 1.0\nelement face 1\n"
+                       "property list uchar int vertex_indices\nend_header\n"
+                       "3 0 1 2\n"),
               ply_message("no_vertex.ply", "the header declares no \"vertex\" element"));
-    EXPECT_EQ(error_of("no_y.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
-                                   "property float z\nend_header\n"),
+    EXPECT_EQ(error_of("no_y.ply",
+                       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                       "property float z\nend_header\n"),
               ply_message("no_y.ply", "the vertex element (line 3) has no property \"y\""));
-    EXPECT_EQ(error_of("no_indices.ply", "ply\nformat ascii 1.0\n"
-                                         "element vertex 3\nproperty float x\nproperty float y\n"
-                                         "property float z\nelement face 1\n"
-                                         "property list uchar int corners\nend_header\n"),
-              ply_message("no_indices.ply", "the face element (line 7) has no list "
-                                            "\"vertex_indices\" (or \"vertex_index\")"));
+    EXPECT_EQ(error_of("no_indices.ply",
+                       "ply\nformat ascii 1.0\n"
+                       "element vertex 3\nproperty float x\nproperty float y\n"
+                       "property float z\nelement face 1\n"
+                       "property list uchar int corners\nend_header\n"),
+              ply_message("no_indices.ply",
+                          "the face element (line 7) has no list "
+                          "\"vertex_indices\" (or \"vertex_index\")"));
 }
 
 TEST(PlyErrors, CountsTheFileCannotHoldAreRejectedBeforeAllocating) {
     // A trillion vertices would be 12 TB of positions: the size check comes first.
-    EXPECT_EQ(error_of("huge_vertices.ply", "ply\nformat binary_little_endian 1.0\n"
-                                            "element vertex 1000000000\n"
-                                            "property float x\nproperty float y\n"
-                                            "property float z\nend_header\n"),
+    EXPECT_EQ(error_of("huge_vertices.ply",
+                       "ply\nformat binary_little_endian 1.0\n"
+                       "element vertex 1000000000\n"
+                       "property float x\nproperty float y\n"
+                       "property float z\nend_header\n"),
               ply_message("huge_vertices.ply",
                           "the header declares 1000000000 vertices (line 3) of at least 12 bytes "
                           "each, but only 0 bytes of data follow the header"));
     Bytes b(Order::Little);
     for (int i = 0; i < 9; ++i) b.put(0.0f);
-    EXPECT_EQ(error_of("huge_faces.ply", "ply\nformat binary_little_endian 1.0\n"
-                                         "element vertex 3\nproperty float x\nproperty float y\n"
-                                         "property float z\nelement face 4000000000\n"
-                                         "property list uint int vertex_indices\nend_header\n" +
-                                             b.str()),
+    EXPECT_EQ(error_of("huge_faces.ply",
+                       "ply\nformat binary_little_endian 1.0\n"
+                       "element vertex 3\nproperty float x\nproperty float y\n"
+                       "property float z\nelement face 4000000000\n"
+                       "property list uint int vertex_indices\nend_header\n" +
+                           b.str()),
               ply_message("huge_faces.ply",
                           "the header declares 4000000000 faces (line 7) of at least 4 bytes "
                           "each, but only 36 bytes of data follow the header, 36 of them for "
                           "the elements before"));
-    EXPECT_EQ(error_of("huge_ascii.ply", "ply\nformat ascii 1.0\n"
-                                         "element vertex 18446744073709551615\n"
-                                         "property float x\nproperty float y\n"
-                                         "property float z\nend_header\n0 0 0\n"),
+    EXPECT_EQ(error_of("huge_ascii.ply",
+                       "ply\nformat ascii 1.0\n"
+                       "element vertex 18446744073709551615\n"
+                       "property float x\nproperty float y\n"
+                       "property float z\nend_header\n0 0 0\n"),
               ply_message("huge_ascii.ply",
                           "18446744073709551615 vertices: more than 2^32 - 1, the most that "
                           "32-bit indices can address"));
-    EXPECT_EQ(error_of("huge_other.ply", "ply\nformat ascii 1.0\nelement vertex 3\n"
-                                         "property float x\nproperty float y\nproperty float z\n"
-                                         "element dots 99999999999999\nproperty uchar a\n"
-                                         "end_header\n0 0 0\n0 0 0\n0 0 0\n"),
+    EXPECT_EQ(error_of("huge_other.ply",
+                       "ply\nformat ascii 1.0\nelement vertex 3\n"
+                       "property float x\nproperty float y\nproperty float z\n"
+                       "element dots 99999999999999\nproperty uchar a\n"
+                       "end_header\n0 0 0\n0 0 0\n0 0 0\n"),
               ply_message("huge_other.ply",
                           "the header declares 99999999999999 \"dots\" elements (line 7) of at "
                           "least 2 bytes each, but only 18 bytes of data follow the header, 18 of "
@@ -609,31 +619,32 @@ TEST(PlyErrors, TruncatedData) {
     size_t header = big.find("end_header\n") + 11;
     EXPECT_EQ(error_of("cut_vertices.ply", big.substr(0, header + 28 + 116 - 10)),
               ply_message("cut_vertices.ply", "the file ends in vertex 3 of 4 (truncated?)"));
-    EXPECT_EQ(error_of("cut_ascii.ply", "ply\nformat ascii 1.0\nelement vertex 4\n"
-                                        "property float x\nproperty float y\nproperty float z\n"
-                                        "element face 1\nproperty list uchar int vertex_indices\n"
-                                        "end_header\n0 0 0\n1 0 0\n1 1 0\n4 0 1 2 3\n"),
-              ply_message("cut_ascii.ply",
-                          "the file ends after line 13, in face 0 of 1 (truncated?)"));
-    EXPECT_EQ(error_of("short_line.ply", "ply\nformat ascii 1.0\n" + tri_header +
-                                             "0 0 0\n1 0\n0 1 0\n3 0 1 2\n"),
+    EXPECT_EQ(
+        error_of("cut_ascii.ply",
+                 "ply\nformat ascii 1.0\nelement vertex 4\n"
+                 "property float x\nproperty float y\nproperty float z\n"
+                 "element face 1\nproperty list uchar int vertex_indices\n"
+                 "end_header\n0 0 0\n1 0 0\n1 1 0\n4 0 1 2 3\n"),
+        ply_message("cut_ascii.ply", "the file ends after line 13, in face 0 of 1 (truncated?)"));
+    EXPECT_EQ(error_of("short_line.ply",
+                       "ply\nformat ascii 1.0\n" + tri_header + "0 0 0\n1 0\n0 1 0\n3 0 1 2\n"),
               ply_message("short_line.ply", "line 11: vertex 1 ends before its property \"z\""));
-    EXPECT_EQ(error_of("short_face.ply", "ply\nformat ascii 1.0\n" + tri_header +
-                                             "0 0 0\n1 0 0\n0 1 0\n3 0 1\n"),
+    EXPECT_EQ(error_of("short_face.ply",
+                       "ply\nformat ascii 1.0\n" + tri_header + "0 0 0\n1 0 0\n0 1 0\n3 0 1\n"),
               ply_message("short_face.ply",
                           "line 13: face 0 ends before its property \"vertex_indices\""));
 }
 
 TEST(PlyErrors, BadNumbersInAscii) {
-    EXPECT_EQ(error_of("word.ply", "ply\nformat ascii 1.0\n" + tri_header +
-                                       "0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n"),
-              ply_message("word.ply",
-                          "line 11: vertex 1: \"zero\" is not a number (property \"y\")"));
-    EXPECT_EQ(error_of("fraction.ply", "ply\nformat ascii 1.0\n" + tri_header +
-                                           "0 0 0\n1 0 0\n0 1 0\n3 0 1.5 2\n"),
+    EXPECT_EQ(
+        error_of("word.ply",
+                 "ply\nformat ascii 1.0\n" + tri_header + "0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n"),
+        ply_message("word.ply", "line 11: vertex 1: \"zero\" is not a number (property \"y\")"));
+    EXPECT_EQ(error_of("fraction.ply",
+                       "ply\nformat ascii 1.0\n" + tri_header + "0 0 0\n1 0 0\n0 1 0\n3 0 1.5 2\n"),
               ply_message("fraction.ply", "line 13: face 0: \"1.5\" is not a vertex index"));
-    EXPECT_EQ(error_of("count.ply", "ply\nformat ascii 1.0\n" + tri_header +
-                                        "0 0 0\n1 0 0\n0 1 0\n-3 0 1 2\n"),
+    EXPECT_EQ(error_of("count.ply",
+                       "ply\nformat ascii 1.0\n" + tri_header + "0 0 0\n1 0 0\n0 1 0\n-3 0 1 2\n"),
               ply_message("count.ply", "line 13: face 0: list \"vertex_indices\" has -3 items"));
 }
 
@@ -658,10 +669,10 @@ TEST(PlyErrors, NonFinitePositionsNormalsAndTextureCoordinates) {
         "property float z\nproperty float nx\nproperty float ny\nproperty float nz\n"
         "property float u\nproperty float v\n"
         "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
-    EXPECT_EQ(error_of("nan_normal.ply",
-                       with_normals + "0 0 0 0 0 1 0 0\n1 0 0 0 -inf 1 0 0\n0 1 0 0 0 1 0 0\n"),
-              ply_message("nan_normal.ply",
-                          "line 16: vertex 1 has a non-finite normal (0, -inf, 1)"));
+    EXPECT_EQ(
+        error_of("nan_normal.ply",
+                 with_normals + "0 0 0 0 0 1 0 0\n1 0 0 0 -inf 1 0 0\n0 1 0 0 0 1 0 0\n"),
+        ply_message("nan_normal.ply", "line 16: vertex 1 has a non-finite normal (0, -inf, 1)"));
     EXPECT_EQ(error_of("nan_uv.ply",
                        with_normals + "0 0 0 0 0 1 0 nan\n1 0 0 0 0 1 0 0\n0 1 0 0 0 1 0 0\n"),
               ply_message("nan_uv.ply",
@@ -669,9 +680,10 @@ TEST(PlyErrors, NonFinitePositionsNormalsAndTextureCoordinates) {
 }
 
 TEST(PlyErrors, IndicesOutOfRange) {
-    EXPECT_EQ(error_of("index.ply", "ply\nformat ascii 1.0\n" + tri_header +
-                                        "0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n"),
-              ply_message("index.ply", "line 13: face 0 uses vertex 3, but the file has 3 vertices"));
+    EXPECT_EQ(
+        error_of("index.ply",
+                 "ply\nformat ascii 1.0\n" + tri_header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n"),
+        ply_message("index.ply", "line 13: face 0 uses vertex 3, but the file has 3 vertices"));
     Bytes b(Order::Little);
     for (int i = 0; i < 9; ++i) b.put(static_cast<float>(i % 4));
     b.put(uint8_t{3}).put(int32_t{0}).put(int32_t{-1}).put(int32_t{2});
@@ -684,12 +696,13 @@ TEST(PlyErrors, NoTriangles) {
     auto no_triangles = [](const std::string& name, const std::string& why) {
         return "mesh file \"" + (out_dir / name).string() + "\" has no triangles" + why;
     };
-    EXPECT_EQ(error_of("points.ply", "ply\nformat ascii 1.0\nelement vertex 2\n"
-                                     "property float x\nproperty float y\nproperty float z\n"
-                                     "end_header\n0 0 0\n1 1 1\n"),
+    EXPECT_EQ(error_of("points.ply",
+                       "ply\nformat ascii 1.0\nelement vertex 2\n"
+                       "property float x\nproperty float y\nproperty float z\n"
+                       "end_header\n0 0 0\n1 1 1\n"),
               no_triangles("points.ply", " (it has no face element: a point cloud?)"));
-    EXPECT_EQ(error_of("all_degenerate.ply", "ply\nformat ascii 1.0\n" + tri_header +
-                                                 "0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n"),
+    EXPECT_EQ(error_of("all_degenerate.ply",
+                       "ply\nformat ascii 1.0\n" + tri_header + "0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n"),
               no_triangles("all_degenerate.ply", " (1 degenerate triangle dropped)"));
     EXPECT_EQ(error_of("zero_faces.ply",
                        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
@@ -706,16 +719,18 @@ TEST(PlyNormals, TheSmoothFastPathGivesTheGeneralPathsNormalsBitForBit) {
     // group 1 the general path computes the same thing: the results must be identical. A grid
     // of quads whose middle column is duplicated (a seam the weld joins), with a fold, a
     // degenerate sliver and an unused vertex.
-    std::string file = "ply\nformat ascii 1.0\nelement vertex 17\nproperty float x\n"
-                       "property float y\nproperty float z\nelement face 10\n"
-                       "property list uchar int vertex_indices\nend_header\n";
-    const float v[17][3] = {{0, 0, 0},   {1, 0, 0.5f}, {1, 0, 0.5f}, {2, 0, 0},   {0, 1, 0.25f},
-                            {1, 1, 1},   {1, 1, 1},    {2, 1, -0.5f}, {0, 2, 0},  {1, 2, 0.75f},
-                            {1, 2, 0.75f}, {2, 2, 0},  {3, 0, 1},    {3, 1, -2},  {3, 2, 0.5f},
-                            {1.5f, 0, 0}, {9, 9, 9}};
+    std::string file =
+        "ply\nformat ascii 1.0\nelement vertex 17\nproperty float x\n"
+        "property float y\nproperty float z\nelement face 10\n"
+        "property list uchar int vertex_indices\nend_header\n";
+    const float v[17][3] = {{0, 0, 0},     {1, 0, 0.5f}, {1, 0, 0.5f},  {2, 0, 0},  {0, 1, 0.25f},
+                            {1, 1, 1},     {1, 1, 1},    {2, 1, -0.5f}, {0, 2, 0},  {1, 2, 0.75f},
+                            {1, 2, 0.75f}, {2, 2, 0},    {3, 0, 1},     {3, 1, -2}, {3, 2, 0.5f},
+                            {1.5f, 0, 0},  {9, 9, 9}};
     for (const auto& p : v) file += fmt::format("{} {} {}\n", p[0], p[1], p[2]);
-    file += "4 0 1 5 4\n4 2 3 7 6\n4 4 5 9 8\n4 6 7 11 10\n4 3 12 13 7\n4 7 13 14 11\n"
-            "3 0 15 1\n3 1 2 5\n3 15 3 2\n3 5 6 10\n";
+    file +=
+        "4 0 1 5 4\n4 2 3 7 6\n4 4 5 9 8\n4 6 7 11 10\n4 3 12 13 7\n4 7 13 14 11\n"
+        "3 0 15 1\n3 1 2 5\n3 15 3 2\n3 5 6 10\n";
     for (auto weighting : {scene::NormalWeighting::Average, scene::NormalWeighting::Area,
                            scene::NormalWeighting::Angle}) {
         SCOPED_TRACE(scene::to_string(weighting));
@@ -769,8 +784,7 @@ TEST(PlyBroken, RandomCorruptionLoadsOrGivesAnError) {
                 size_t at = rng() % broken.size();
                 // Mostly bytes of the data; also digits, spaces and newlines of the header.
                 const char pool[] = "0123456789 \n\xff\x80\x01-.e";
-                broken[at] = rng() % 2 ? static_cast<char>(rng())
-                                       : pool[rng() % (sizeof pool - 1)];
+                broken[at] = rng() % 2 ? static_cast<char>(rng()) : pool[rng() % (sizeof pool - 1)];
             }
             expect_loads_or_io_error(broken, encoding + " trial " + std::to_string(trial));
         }
@@ -840,7 +854,8 @@ TEST(PlyTestModels, EachLoadsWithAssimpsTrianglesOrGivesAnError) {
             ++loaded;
             EXPECT_GT(ply.mesh.triangle_count(), 0u);
             // assimp keeps degenerate triangles; the reader drops and counts them.
-            EXPECT_EQ(static_cast<long>(ply.mesh.triangle_count() + ply.degenerate_triangles), theirs);
+            EXPECT_EQ(static_cast<long>(ply.mesh.triangle_count() + ply.degenerate_triangles),
+                      theirs);
             if (!assimp.corners.empty() && ply.degenerate_triangles == 0) {
                 // The same corners in the same order. assimp's ascii number parser (fast_atof)
                 // can be an ulp off the correctly rounded float that std::from_chars gives.
@@ -854,8 +869,8 @@ TEST(PlyTestModels, EachLoadsWithAssimpsTrianglesOrGivesAnError) {
                         << to_string(assimp.corners[c]);
                 }
             }
-            std::printf("  %-50s %zu triangles (assimp %ld)\n",
-                        fs::relative(file, dir).c_str(), ply.mesh.triangle_count(), theirs);
+            std::printf("  %-50s %zu triangles (assimp %ld)\n", fs::relative(file, dir).c_str(),
+                        ply.mesh.triangle_count(), theirs);
         } catch (const IoError& e) {
             EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
             // What assimp reads triangles from, so must this reader.

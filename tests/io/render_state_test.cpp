@@ -2,6 +2,9 @@
 // scene digest telling which part of a scene changed.
 #include "io/render_state.h"
 
+#include "core/error.h"
+#include "scene/primitives.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,9 +13,6 @@
 #include <fstream>
 #include <iterator>
 #include <string>
-
-#include "core/error.h"
-#include "scene/primitives.h"
 
 namespace illum::io {
 namespace {

@@ -1,4 +1,8 @@
 #include "io/scene_import.h"
+
+#include "core/error.h"
+#include "io/mesh_import.h"
+#include "io/scene_toml.h"
 #include "io/scene_write.h"
 
 #include <gtest/gtest.h>
@@ -12,10 +16,6 @@
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include "core/error.h"
-#include "io/mesh_import.h"
-#include "io/scene_toml.h"
 
 namespace illum::io {
 namespace {
@@ -256,7 +256,6 @@ TEST(SceneImport, TomlStringsAreEscaped) {
     l.name = "a \"quoted\" \\ name";
     EXPECT_NE(to_toml(l).find("name = \"a \\\"quoted\\\" \\\\ name\"\n"), std::string::npos);
 }
-
 
 // ---- textures ------------------------------------------------------------------------------
 

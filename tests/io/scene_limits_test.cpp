@@ -1,18 +1,18 @@
 // The loader's bounds (issue 11, section 4): the memory estimate checked before any mesh is built
 // or texture decoded, the caps on the scene file itself and on the counts of its entries.
+#include "core/error.h"
+#include "io/scene_toml.h"
+#include "scene/limits.h"
+#include "scene/memory.h"
+
 #include <gtest/gtest.h>
-#include <sys/resource.h>
-#include <sys/stat.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
-
-#include "core/error.h"
-#include "io/scene_toml.h"
-#include "scene/limits.h"
-#include "scene/memory.h"
+#include <sys/resource.h>
+#include <sys/stat.h>
 
 namespace illum::io {
 namespace {
@@ -36,8 +36,9 @@ SceneLoadOptions limited(uint64_t bytes) {
 std::string spheres(int count, int divisions) {
     std::string text;
     for (int i = 0; i < count; ++i) {
-        text += "[[object]]\nname = \"s" + std::to_string(i) + "\"\nshape = \"sphere\"\nstacks = " +
-                std::to_string(divisions) + "\nslices = " + std::to_string(divisions) + "\n";
+        text += "[[object]]\nname = \"s" + std::to_string(i) +
+                "\"\nshape = \"sphere\"\nstacks = " + std::to_string(divisions) +
+                "\nslices = " + std::to_string(divisions) + "\n";
     }
     return text;
 }
@@ -81,14 +82,16 @@ TEST(SceneLimits, SubdivisionCountsFourfoldPerLevel) {
 
 TEST(SceneLimits, RenderBuffersCountWhenTheRendererIsKnown) {
     SceneLoadOptions o = limited(uint64_t{256} << 20);
-    EXPECT_NO_THROW(parse_scene("[image]\nwidth = 4000\nheight = 4000\n", "t.toml", ".", nullptr, o));
+    EXPECT_NO_THROW(
+        parse_scene("[image]\nwidth = 4000\nheight = 4000\n", "t.toml", ".", nullptr, o));
     o.render = scene::RenderKind::Path;  // 16 M pixels x 84 bytes = 1.3 GB of film
     std::string m = refusal("[image]\nwidth = 4000\nheight = 4000\n", o);
     EXPECT_EQ(m.find("rendering test.toml needs ~"), 0u) << m;
     EXPECT_NE(m.find("frame buffers (4000 x 4000): 1.3 GB"), std::string::npos) << m;
     o.width = 100;  // a flag's size replaces the file's
     o.height = 100;
-    EXPECT_NO_THROW(parse_scene("[image]\nwidth = 4000\nheight = 4000\n", "t.toml", ".", nullptr, o));
+    EXPECT_NO_THROW(
+        parse_scene("[image]\nwidth = 4000\nheight = 4000\n", "t.toml", ".", nullptr, o));
 }
 
 // The 2.3 KB file of issue 11: 40 spheres of 4096 x 4096 want ~70 GB. The default budget (75 %
@@ -115,10 +118,10 @@ TEST(SceneLimits, TextureSizeFromTheHeaderBeforeDecoding) {
     fs::path png = scratch("big.png");
     {
         std::ofstream out(png, std::ios::binary);
-        const unsigned char header[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n',
-                                        0, 0, 0, 13, 'I', 'H', 'D', 'R',
-                                        0, 0, 0x3e, 0x80, 0, 0, 0x3e, 0x80,  // 16000 x 16000
-                                        8, 2, 0, 0, 0, 0, 0, 0, 0};
+        const unsigned char header[] = {0x89, 'P',  'N', 'G', '\r', '\n', 0x1a, '\n', 0,
+                                        0,    0,    13,  'I', 'H',  'D',  'R',  0,    0,
+                                        0x3e, 0x80, 0,   0,   0x3e, 0x80,  // 16000 x 16000
+                                        8,    2,    0,   0,   0,    0,    0,    0,    0};
         out.write(reinterpret_cast<const char*>(header), sizeof header);
     }
     std::string text = "[material.m]\ntexture = \"" + png.string() +
@@ -151,8 +154,9 @@ std::string io_error(const fs::path& p) {
 }
 
 TEST(SceneLimits, SceneFileMustBeARegularFileOfBoundedSize) {
-    EXPECT_EQ(io_error("/dev/zero"),
-              "cannot open scene file \"/dev/zero\": not a regular file (a FIFO, socket or device)");
+    EXPECT_EQ(
+        io_error("/dev/zero"),
+        "cannot open scene file \"/dev/zero\": not a regular file (a FIFO, socket or device)");
     fs::path fifo = scratch("fifo.toml");
     ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
     // Opening a FIFO for reading would block until a writer comes: refused before opening.

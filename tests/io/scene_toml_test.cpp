@@ -1,5 +1,7 @@
 #include "io/scene_toml.h"
 
+#include "core/error.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,8 +13,6 @@
 #include <string_view>
 #include <utility>
 #include <vector>
-
-#include "core/error.h"
 
 namespace illum::io {
 namespace {
@@ -316,7 +316,8 @@ material = "default"
     // multi.obj's parts use "matte", "shiny", "glass", "mirror", "lamp" in that order.
     ASSERT_EQ(s.materials.size(), 4u);  // default, part 1's, part 4's, the merged mesh's
     EXPECT_EQ(s.materials[s.objects[0].material].diffuse, Color(0.75f, 0.5f, 0.25f));  // shiny
-    EXPECT_EQ(s.materials[s.objects[1].material].emission, Color(1.0f, 0.5f, 0.25f));  // lamp, illum 0
+    EXPECT_EQ(s.materials[s.objects[1].material].emission,
+              Color(1.0f, 0.5f, 0.25f));  // lamp, illum 0
     EXPECT_EQ(s.materials[s.objects[2].material].diffuse, Color(0.5f, 0.25f, 0.125f));  // matte
     EXPECT_NE(s.objects[1].material, s.objects[0].material);
     EXPECT_NE(s.objects[1].material, s.objects[2].material);
@@ -327,7 +328,8 @@ TEST(SceneTomlErrors, MeshPartOutOfRange) {
     std::vector<std::string> errors =
         errors_of("[[object]]\nshape = \"mesh\"\nfile = \"../import/multi.obj\"\npart = 5\n");
     ASSERT_EQ(errors.size(), 1u);
-    EXPECT_NE(errors[0].find("test.toml:4:8: error: object[0].part: 5 is out of range; "), std::string::npos)
+    EXPECT_NE(errors[0].find("test.toml:4:8: error: object[0].part: 5 is out of range; "),
+              std::string::npos)
         << errors[0];
     EXPECT_NE(errors[0].find("multi.obj\" has 5 parts, allowed [0, 4]"), std::string::npos)
         << errors[0];
@@ -720,7 +722,6 @@ TEST(LoadScene, MissingFileIsAnIoErrorNamingThePath) {
     }
 }
 
-
 // ---- textures ------------------------------------------------------------------------------
 
 namespace fs = std::filesystem;
@@ -875,10 +876,10 @@ texture = { file = "t.ppm", wrap = "clamp", scale = 3 }
 }
 
 TEST_F(SceneTomlTextures, EveryWrapFilterAndColourSpaceName) {
-    const std::pair<const char*, TextureWrap> wraps[] = {{"repeat", TextureWrap::Repeat},
-                                                         {"clamp", TextureWrap::ClampToEdge},
-                                                         {"mirrored_repeat",
-                                                          TextureWrap::MirroredRepeat}};
+    const std::pair<const char*, TextureWrap> wraps[] = {
+        {"repeat", TextureWrap::Repeat},
+        {"clamp", TextureWrap::ClampToEdge},
+        {"mirrored_repeat", TextureWrap::MirroredRepeat}};
     for (const auto& [name, value] : wraps) {
         SCOPED_TRACE(name);
         Scene s = parse(std::string("[material.m]\ntexture = { file = \"t.ppm\", wrap_s = \"") +
@@ -899,9 +900,9 @@ TEST_F(SceneTomlTextures, EveryWrapFilterAndColourSpaceName) {
                         name + "\" }\n");
         EXPECT_EQ(s.materials[1].texture.sampler.min_filter, value);
         if (value == TextureFilter::Nearest || value == TextureFilter::Linear) {
-            Scene mag = parse(
-                std::string("[material.m]\ntexture = { file = \"t.ppm\", mag_filter = \"") +
-                name + "\" }\n");
+            Scene mag =
+                parse(std::string("[material.m]\ntexture = { file = \"t.ppm\", mag_filter = \"") +
+                      name + "\" }\n");
             EXPECT_EQ(mag.materials[1].texture.sampler.mag_filter, value);
         }
     }
@@ -953,8 +954,8 @@ texture = { file = "grey.ppm", color_space = "srgb" }
     EXPECT_NE(a.index, b.index);
     EXPECT_EQ(a.index, c.index);
     // ((0.2 + 0.055) / 1.055)^2.4 = 0.033105
-    expect_color_near(s.textures[static_cast<size_t>(a.index)].levels[0].at(0, 0),
-                      Color(0.033105f), "srgb");
+    expect_color_near(s.textures[static_cast<size_t>(a.index)].levels[0].at(0, 0), Color(0.033105f),
+                      "srgb");
     expect_color_near(s.textures[static_cast<size_t>(b.index)].levels[0].at(0, 0), Color(0.2f),
                       "linear");
 }
@@ -997,10 +998,10 @@ TEST_F(SceneTomlTextures, MissingTextureFileIsAnErrorNamingThePath) {
     EXPECT_EQ(first_line(error_of("[material.default]\ntexture = \"img/nope.png\"\n")),
               "test.toml:2:11: error: material.default.texture: cannot read '" +
                   path("img/nope.png") + "': No such file or directory");
-    EXPECT_EQ(first_line(error_of(
-                  "[material.m]\ntexture = { file = \"nope.png\", wrap = \"clamp\" }\n")),
-              "test.toml:2:20: error: material.m.texture: cannot read '" + path("nope.png") +
-                  "': No such file or directory");
+    EXPECT_EQ(
+        first_line(error_of("[material.m]\ntexture = { file = \"nope.png\", wrap = \"clamp\" }\n")),
+        "test.toml:2:20: error: material.m.texture: cannot read '" + path("nope.png") +
+            "': No such file or directory");
     // Table forms: at the `file` value, where the name is.
     EXPECT_EQ(first_line(error_of("[material.m.texture]\nfile = \"nope.png\"\n")),
               "test.toml:2:8: error: material.m.texture: cannot read '" + path("nope.png") +
@@ -1019,10 +1020,10 @@ TEST_F(SceneTomlTextures, CorruptTextureFileIsAnError) {
     fs::create_directories(m_dir / "folder.png");
     for (const char* name : {"text.png", "empty.ppm", "folder.png"}) {
         SCOPED_TRACE(name);
-        std::string e = first_line(
-            error_of(std::string("[material.m]\ntexture = \"") + name + "\"\n"));
-        std::string prefix = "test.toml:2:11: error: material.m.texture: cannot read '" +
-                             path(name) + "': ";
+        std::string e =
+            first_line(error_of(std::string("[material.m]\ntexture = \"") + name + "\"\n"));
+        std::string prefix =
+            "test.toml:2:11: error: material.m.texture: cannot read '" + path(name) + "': ";
         EXPECT_EQ(e.substr(0, prefix.size()), prefix) << e;
         EXPECT_GT(e.size(), prefix.size()) << "no reason given: " << e;
     }
@@ -1165,10 +1166,10 @@ material = "m"
 
 /// A one-triangle OBJ with texture coordinates whose MTL material "painted" has `map_Kd`.
 void write_textured_obj(const fs::path& obj, const std::string& map_kd) {
-    write_text(obj,
-               "mtllib " + obj.stem().string() + ".mtl\n"
-               "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
-               "usemtl painted\nf 1/1 2/2 3/3\n");
+    write_text(obj, "mtllib " + obj.stem().string() +
+                        ".mtl\n"
+                        "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
+                        "usemtl painted\nf 1/1 2/2 3/3\n");
     write_text(obj.parent_path() / (obj.stem().string() + ".mtl"),
                "newmtl painted\nKd 1 1 1\nmap_Kd " + map_kd + "\n");
 }
@@ -1282,7 +1283,7 @@ shape = "mesh"
 file = "fold.obj"
 normals = "average"
 )");
-    const Vec2 uv[] = {{0.25f, 0.5f}, {1, 0},        {0.75f, 0.125f},
+    const Vec2 uv[] = {{0.25f, 0.5f}, {1, 0},          {0.75f, 0.125f},
                        {0.25f, 0.5f}, {0.75f, 0.125f}, {0, 1}};
     const scene::Mesh& creased = s.objects[0].mesh;
     ASSERT_EQ(creased.vertex_count(), 6u);  // 4 + 2 copies
@@ -1291,8 +1292,7 @@ normals = "average"
     ASSERT_EQ(creased.indices.size(), 6u);
     for (size_t k = 0; k < 6; ++k) {
         EXPECT_EQ(creased.uvs[creased.indices[k]], uv[k]) << k;
-        EXPECT_EQ(creased.normals[creased.indices[k]], k < 3 ? Vec3(0, 0, 1) : Vec3(1, 0, 0))
-            << k;
+        EXPECT_EQ(creased.normals[creased.indices[k]], k < 3 ? Vec3(0, 0, 1) : Vec3(1, 0, 0)) << k;
     }
     const scene::Mesh& smooth = s.objects[1].mesh;  // crease angle 180: nothing split
     ASSERT_EQ(smooth.vertex_count(), 4u);
@@ -1409,9 +1409,9 @@ TEST_F(SceneTomlTextures, OverridesReachTextureKeys) {
 file = "t.ppm"
 wrap = "clamp"
 )";
-    Scene s = parse(sub_table, nullptr,
-                    {{"material.m.texture.min_filter", "nearest"},
-                     {"material.m.texture.scale", "[2, 4]"}});
+    Scene s = parse(
+        sub_table, nullptr,
+        {{"material.m.texture.min_filter", "nearest"}, {"material.m.texture.scale", "[2, 4]"}});
     const scene::TextureMap& t = s.materials[1].texture;
     EXPECT_EQ(t.sampler.min_filter, TextureFilter::Nearest);
     EXPECT_EQ(t.scale, Vec2(2.0f, 4.0f));
@@ -1424,9 +1424,9 @@ wrap = "clamp"
     EXPECT_EQ(inline_table.materials[1].texture.color_space, ColorSpace::Linear);
 
     // The whole texture, in either form.
-    Scene whole = parse("[material.m]\ntexture = \"missing.png\"\n", nullptr,
-                        {{"material.m.texture",
-                          "{ file = \"t.ppm\", wrap_t = \"mirrored_repeat\" }"}});
+    Scene whole =
+        parse("[material.m]\ntexture = \"missing.png\"\n", nullptr,
+              {{"material.m.texture", "{ file = \"t.ppm\", wrap_t = \"mirrored_repeat\" }"}});
     EXPECT_EQ(whole.materials[1].texture.file, path("t.ppm"));
     EXPECT_EQ(whole.materials[1].texture.sampler.wrap_t, TextureWrap::MirroredRepeat);
     EXPECT_EQ(whole.materials[1].texture.index, 0);
@@ -1446,19 +1446,20 @@ TEST_F(SceneTomlTextures, OverrideErrorsInTextureKeys) {
               "override: error: material.m.texture.wrap_s: unknown value \"bogus\"; expected one "
               "of: repeat, clamp, mirrored_repeat\n"
               "    material.m.texture.wrap_s = bogus\n"
-              "    " + std::string(28, ' ') + "^");
+              "    " +
+                  std::string(28, ' ') + "^");
     // A string texture has no sub-keys.
-    EXPECT_EQ(error_of("[material.m]\ntexture = \"t.ppm\"\n",
-                       {{"material.m.texture.wrap", "clamp"}}),
-              "override: error: material.m.texture.wrap: material.m.texture is a string, not a "
-              "table");
+    EXPECT_EQ(
+        error_of("[material.m]\ntexture = \"t.ppm\"\n", {{"material.m.texture.wrap", "clamp"}}),
+        "override: error: material.m.texture.wrap: material.m.texture is a string, not a "
+        "table");
     EXPECT_EQ(first_line(error_of("[material.m.texture]\nfile = \"t.ppm\"\n",
                                   {{"material.m.texture.filter", "nearest"}})),
               "override: error: unknown key \"filter\" in material.m.texture (did you mean "
               "\"file\"?)");
     // A missing file set by an override names the path.
-    std::string e = error_of("[material.m]\ntexture = \"t.ppm\"\n",
-                             {{"material.m.texture", "\"nope.png\""}});
+    std::string e =
+        error_of("[material.m]\ntexture = \"t.ppm\"\n", {{"material.m.texture", "\"nope.png\""}});
     EXPECT_EQ(first_line(e), "override: error: material.m.texture: cannot read '" +
                                  path("nope.png") + "': No such file or directory");
 }

@@ -1,6 +1,12 @@
 // io::to_toml: a scene written (the viewer's "Save scene") reads back (io::parse_scene) into
 // the same scene, for every example and every key, and `illum render` of it draws the same
 // image.
+#include "io/scene_write.h"
+
+#include "io/scene_import.h"
+#include "io/scene_toml.h"
+#include "raster/rasterizer.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,11 +15,6 @@
 #include <iterator>
 #include <string>
 #include <vector>
-
-#include "io/scene_import.h"
-#include "io/scene_toml.h"
-#include "raster/rasterizer.h"
-#include "io/scene_write.h"
 
 namespace illum::io {
 namespace {
@@ -27,7 +28,8 @@ scene::Scene reload(const scene::Scene& s) {
 /// Every example scene file, and the test scene that sets every key.
 std::vector<std::string> scene_files() {
     std::vector<std::string> out;
-    for (const auto& entry : fs::recursive_directory_iterator(fs::path(ILLUM_SOURCE_DIR) / "examples")) {
+    for (const auto& entry :
+         fs::recursive_directory_iterator(fs::path(ILLUM_SOURCE_DIR) / "examples")) {
         if (entry.path().extension() == ".toml") {
             out.push_back(fs::relative(entry.path(), ILLUM_SOURCE_DIR).string());
         }

@@ -1,27 +1,27 @@
 #include "io/texture_io.h"
 
+#include "core/error.h"
+#include "support/test_png.h"
+
 #include <gtest/gtest.h>
-#include <stdlib.h>
 
 #include <array>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <stdlib.h>
 #include <string>
 #include <vector>
-
-#include "core/error.h"
-#include "support/test_png.h"
 
 namespace illum::io {
 namespace {
 
 namespace fs = std::filesystem;
-using test::Bytes;
-using test::make_png;
 using scene::ColorSpace;
 using scene::Texture;
+using test::Bytes;
+using test::make_png;
 
 Bytes concat(const std::string& header, const Bytes& data) {
     Bytes out(header.begin(), header.end());
@@ -108,14 +108,14 @@ TEST_F(TextureIo, EightBitValuesAreSrgbDecodedOrDividedBy255) {
 
 TEST_F(TextureIo, GreyAlphaExpandsToRgbAndDropsAlpha) {
     // Grey + alpha: (200, 0) and (10, 255).
-    Texture tex = load_texture(write("ga.png", make_png(2, 1, 8, 4, {200, 0, 10, 255})),
-                               ColorSpace::Linear);
+    Texture tex =
+        load_texture(write("ga.png", make_png(2, 1, 8, 4, {200, 0, 10, 255})), ColorSpace::Linear);
     // 200 / 255 = 0.784314, 10 / 255 = 0.039216.
     expect_color_near(tex.levels[0].at(0, 0), Color(0.784314f), 1e-6f, "grey 200");
     expect_color_near(tex.levels[0].at(1, 0), Color(0.039216f), 1e-6f, "grey 10");
     // RGBA: alpha dropped.
-    Texture rgba = load_texture(write("rgba.png", make_png(1, 1, 8, 6, {255, 0, 255, 7})),
-                                ColorSpace::Linear);
+    Texture rgba =
+        load_texture(write("rgba.png", make_png(1, 1, 8, 6, {255, 0, 255, 7})), ColorSpace::Linear);
     EXPECT_EQ(rgba.levels[0].at(0, 0), Color(1, 0, 1));
 }
 
@@ -145,9 +145,9 @@ TEST_F(TextureIo, SixteenBitGreyPgmAndGreyAlphaPng) {
     // stb_image 2.27 converts a 16-bit PNM to 3 channels with its 8-bit routine (half the
     // buffer: a heap overflow, found by fuzz_texture); illum expands the channels itself.
     // 16-bit binary PGM, big-endian, 3x1: 65535, 32768, 0.
-    Texture pgm = load_texture(write("deep.pgm", concat("P5\n3 1\n65535\n",
-                                                        {0xff, 0xff, 0x80, 0x00, 0x00, 0x00})),
-                               ColorSpace::Linear);
+    Texture pgm = load_texture(
+        write("deep.pgm", concat("P5\n3 1\n65535\n", {0xff, 0xff, 0x80, 0x00, 0x00, 0x00})),
+        ColorSpace::Linear);
     EXPECT_EQ(pgm.levels[0].at(0, 0), Color(1));
     expect_color_near(pgm.levels[0].at(1, 0), Color(0.5000076f), 1e-7f, "pgm16 32768");
     EXPECT_EQ(pgm.levels[0].at(2, 0), Color(0));
@@ -155,23 +155,22 @@ TEST_F(TextureIo, SixteenBitGreyPgmAndGreyAlphaPng) {
     Texture ga = load_texture(write("ga16.png", make_png(1, 1, 16, 4, {0x80, 0x00, 0x12, 0x34})),
                               ColorSpace::Linear);
     expect_color_near(ga.levels[0].at(0, 0), Color(0.5000076f), 1e-7f, "ga16");
-    Texture rgba = load_texture(
-        write("rgba16.png",
-              make_png(1, 1, 16, 6, {0x00, 0x00, 0xff, 0xff, 0x80, 0x00, 0x12, 0x34})),
-        ColorSpace::Linear);
+    Texture rgba =
+        load_texture(write("rgba16.png",
+                           make_png(1, 1, 16, 6, {0x00, 0x00, 0xff, 0xff, 0x80, 0x00, 0x12, 0x34})),
+                     ColorSpace::Linear);
     expect_color_near(rgba.levels[0].at(0, 0), Color(0, 1, 0.5000076f), 1e-7f, "rgba16");
     // The fuzzer's input (3x2, 12 of the 12 bytes): decodes without reading past the buffer.
-    Texture found = load_texture(fs::path(ILLUM_SOURCE_DIR) /
-                                     "tests/data/fuzz-regressions/texture-pgm16-grey.pgm",
-                                 ColorSpace::Srgb);
+    Texture found = load_texture(
+        fs::path(ILLUM_SOURCE_DIR) / "tests/data/fuzz-regressions/texture-pgm16-grey.pgm",
+        ColorSpace::Srgb);
     EXPECT_EQ(found.levels[0].width, 3);
 }
 
 TEST_F(TextureIo, TruncatedTgaIsRefusedBeforeDecoding) {
     // A run-length coded TGA header claiming 4112x4112 followed by one packet: stb_image would
     // decode it (the missing pixels as zeros) into 200 MB of texels; found by fuzz_texture.
-    Bytes tga = {0, 0, 10, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0x10, 0x10, 0x10, 0x10, 24, 0,
-                 0x83, 1, 2, 3};
+    Bytes tga = {0, 0, 10, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0x10, 0x10, 0x10, 0x10, 24, 0, 0x83, 1, 2, 3};
     std::string msg = error_of([&] { load_texture(write("big.tga", tga), ColorSpace::Srgb); });
     EXPECT_NE(msg.find("truncated: the 4112x4112 TGA image needs at least"), std::string::npos)
         << msg;
@@ -205,9 +204,9 @@ TEST_F(TextureIo, PpmPgmAndTga) {
     Texture pgm = load_texture(write("a.pgm", concat("P5\n1 1\n255\n", {51})), ColorSpace::Linear);
     expect_color_near(pgm.levels[0].at(0, 0), Color(0.2f), 1e-6f, "pgm");
     // Uncompressed 24-bit TGA, stored bottom row first (descriptor 0), BGR: bottom blue, top red.
-    Bytes tga = {0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 2, 0, 24, 0,
-                 255, 0, 0,   // bottom row, BGR = blue
-                 0, 0, 255};  // top row, red
+    Bytes tga = {0, 0, 2,  0, 0, 0,  0, 0,   0, 0, 0,
+                 0, 1, 0,  2, 0, 24, 0, 255, 0, 0,  // bottom row, BGR = blue
+                 0, 0, 255};                        // top row, red
     Texture t = load_texture(write("a.tga", tga), ColorSpace::Linear);
     EXPECT_EQ(t.levels[0].at(0, 0), Color(0, 0, 1));
     EXPECT_EQ(t.levels[0].at(0, 1), Color(1, 0, 0));
@@ -217,8 +216,8 @@ TEST_F(TextureIo, RadianceHdrIsLinearAndUnclamped) {
     // Flat (not run-length encoded) RGBE texels: value = mantissa * 2^(exponent - 136).
     // Exponent 130: 128 -> 2, 192 -> 3, 64 -> 1. Exponent 129: 128 -> 1, 64 -> 0.5.
     std::string header = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 1\n";
-    Bytes hdr = concat(header, {128, 192, 64, 130,    // top: (2, 3, 1)
-                                64, 128, 0, 129});    // bottom: (0.5, 1, 0)
+    Bytes hdr = concat(header, {128, 192, 64, 130,  // top: (2, 3, 1)
+                                64, 128, 0, 129});  // bottom: (0.5, 1, 0)
     fs::path path = write("a.hdr", hdr);
     for (ColorSpace cs : {ColorSpace::Linear, ColorSpace::Srgb}) {  // cs is ignored
         Texture tex = load_texture(path, cs);
@@ -298,7 +297,8 @@ TEST_F(TextureIo, TextureFromRgba8) {
     Texture srgb = texture_from_rgba8("*1", 2, 2, rgba, ColorSpace::Srgb);
     expect_color_near(srgb.levels[0].at(1, 1), Color(0, 0.215861f, 0), 1e-5f, "top-right");
 
-    std::string msg = error_of([&] { texture_from_rgba8("*2", 2, 2, Bytes(15), ColorSpace::Srgb); });
+    std::string msg =
+        error_of([&] { texture_from_rgba8("*2", 2, 2, Bytes(15), ColorSpace::Srgb); });
     EXPECT_NE(msg.find("'*2'"), std::string::npos) << msg;
     EXPECT_NE(msg.find("expected 16"), std::string::npos) << msg;
     msg = error_of([&] { texture_from_rgba8("*2", 0, 2, {}, ColorSpace::Srgb); });

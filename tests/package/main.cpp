@@ -33,8 +33,8 @@ int main(int argc, char** argv) {
         s.image.height = 48;
         // An edit through the scene file's own checks, and one that they refuse.
         std::string text = io::read_scene_text(argv[1]);
-        scene::Scene varied = io::parse_scene_with(
-            text, argv[1], fs::path(argv[1]).parent_path(), {{"shininess", "50", "consumer"}});
+        scene::Scene varied = io::parse_scene_with(text, argv[1], fs::path(argv[1]).parent_path(),
+                                                   {{"shininess", "50", "consumer"}});
         bool refused = false;
         try {
             io::parse_scene_with(text, argv[1], fs::path(argv[1]).parent_path(),
@@ -46,8 +46,8 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "consumer: key overrides did not behave\n");
             return 1;
         }
-        for (render::Renderer r : {render::Renderer::Raster, render::Renderer::Whitted,
-                                   render::Renderer::Path}) {
+        for (render::Renderer r :
+             {render::Renderer::Raster, render::Renderer::Whitted, render::Renderer::Path}) {
             render::RenderOptions options;
             options.spp = 4;
             render::RenderResult result = render::render(s, r, options);

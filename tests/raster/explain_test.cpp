@@ -1,15 +1,16 @@
 // raster::explain_pixel must reconstruct exactly what the rasterizer computes: for every
 // shading mode, flat rule, model, viewer and two-sided setting, its final colour equals the
 // rendered pixel.
+#include "raster/explain.h"
+
+#include "raster/rasterizer.h"
+#include "raster_test_util.h"
+#include "scene/primitives.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
-
-#include "raster/explain.h"
-#include "raster/rasterizer.h"
-#include "raster_test_util.h"
-#include "scene/primitives.h"
 
 namespace illum::raster {
 namespace {
@@ -187,8 +188,8 @@ TEST(Explain, FlatFaceRuleUsesTheCentroidAndFaceNormal) {
     ASSERT_TRUE(e.hit);
     const auto& t = e.triangle_vertices;
     Vec3 centroid = (t[0].position + t[1].position + t[2].position) / 3.0f;
-    Vec3 n = glm::normalize(
-        glm::cross(t[1].position - t[0].position, t[2].position - t[0].position));
+    Vec3 n =
+        glm::normalize(glm::cross(t[1].position - t[0].position, t[2].position - t[0].position));
     EXPECT_NEAR(glm::length(e.evaluations[0].point.position - centroid), 0.0f, 1e-6f);
     EXPECT_NEAR(glm::length(e.evaluations[0].point.normal - n), 0.0f, 1e-6f);
 

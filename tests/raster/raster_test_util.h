@@ -3,15 +3,15 @@
 // analytic checks.
 #pragma once
 
-#include <cmath>
-#include <cstdint>
-#include <string>
-#include <vector>
-
 #include "core/math.h"
 #include "image/image.h"
 #include "scene/primitives.h"
 #include "scene/scene.h"
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
 
 namespace illum::test {
 
@@ -109,7 +109,7 @@ struct CameraBasis {
 
 inline Ray pixel_ray(const scene::Scene& s, double x, double y) {
     CameraBasis b(s);
-    double ndc_x = 2.0 * x / s.image.width - 1.0;   // x, y: window coordinates, y down
+    double ndc_x = 2.0 * x / s.image.width - 1.0;  // x, y: window coordinates, y down
     double ndc_y = 1.0 - 2.0 * y / s.image.height;
     return {b.eye, glm::normalize(b.forward + ndc_x * b.tan_half * b.aspect * b.side +
                                   ndc_y * b.tan_half * b.up)};

@@ -2,6 +2,11 @@
 // fill rule in exact integer arithmetic, depth order, near-plane clipping and perspective-correct
 // interpolation against ray casting in double precision, thread-count independence and the
 // anti-aliasing box filter.
+#include "raster/rasterizer.h"
+
+#include "raster_test_util.h"
+#include "scene/primitives.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,10 +18,6 @@
 #include <random>
 #include <string>
 #include <vector>
-
-#include "raster/rasterizer.h"
-#include "raster_test_util.h"
-#include "scene/primitives.h"
 
 namespace illum::raster {
 namespace {
@@ -203,8 +204,8 @@ TEST(FillRule, PixelCentreOnAVertexSharedBySixTriangles) {
     constexpr int size = 32;
     Fan fan;
     fan.centre = {16 * sub + sub / 2, 16 * sub + sub / 2};
-    for (auto [dx, dy] : std::vector<std::pair<int, int>>{
-             {8, 0}, {4, -7}, {-4, -7}, {-8, 0}, {-4, 7}, {4, 7}}) {
+    for (auto [dx, dy] :
+         std::vector<std::pair<int, int>>{{8, 0}, {4, -7}, {-4, -7}, {-8, 0}, {-4, 7}, {4, 7}}) {
         fan.rim.push_back({fan.centre.x + dx * sub, fan.centre.y + dy * sub});
         fan.flipped.push_back(false);
     }
@@ -253,8 +254,10 @@ TEST(FillRule, ZeroAreaTriangleDrawsNothing) {
 /// A square facing +z, side 2 * half, centred at (cx, cy, z).
 scene::Mesh square(float cx, float cy, float z, float half) {
     scene::Mesh m;
-    m.positions = {{cx - half, cy - half, z}, {cx + half, cy - half, z},
-                   {cx + half, cy + half, z}, {cx - half, cy + half, z}};
+    m.positions = {{cx - half, cy - half, z},
+                   {cx + half, cy - half, z},
+                   {cx + half, cy + half, z},
+                   {cx - half, cy + half, z}};
     m.normals.assign(4, Vec3(0, 0, 1));
     m.indices = {0, 1, 2, 0, 2, 3};
     return m;
@@ -392,8 +395,8 @@ TEST(NearPlane, TriangleWithOneVertexBehindTheEye) {
 TEST(NearPlane, ShadedTriangleCrossingTheNearPlaneStaysFinite) {
     // The same floor lit and Phong/Gouraud shaded: clipping must not feed NaN or huge weights
     // into the interpolation.
-    for (auto mode : {scene::ShadingMode::Gouraud, scene::ShadingMode::Phong,
-                      scene::ShadingMode::Flat}) {
+    for (auto mode :
+         {scene::ShadingMode::Gouraud, scene::ShadingMode::Phong, scene::ShadingMode::Flat}) {
         scene::Scene s = unlit_scene(64, 48);
         s.camera.eye = Vec3(0, 0, 0);
         s.camera.target = Vec3(0, 0, -1);
@@ -530,8 +533,8 @@ scene::Scene lit_spheres(scene::ShadingMode mode) {
 }
 
 TEST(Threads, SameImageWithOneAndTwoThreads) {
-    for (auto mode : {scene::ShadingMode::Flat, scene::ShadingMode::Gouraud,
-                      scene::ShadingMode::Phong}) {
+    for (auto mode :
+         {scene::ShadingMode::Flat, scene::ShadingMode::Gouraud, scene::ShadingMode::Phong}) {
         scene::Scene s = lit_spheres(mode);
         for (int aa : {1, 2}) {
             image::Image one = render(s, {1, aa});

@@ -1,16 +1,16 @@
 // Textures in the rasterizer: texel lookup against hand-computed positions, GL_MODULATE's
 // identity (a white texture changes nothing), the texture-coordinate derivatives against
 // finite differences of ray-cast coordinates, thread-count independence, and `explain`.
-#include <gtest/gtest.h>
-
-#include <cmath>
-#include <vector>
-
 #include "raster/explain.h"
 #include "raster/rasterizer.h"
 #include "raster_test_util.h"
 #include "scene/primitives.h"
 #include "scene/texture.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
 
 namespace illum::raster {
 namespace {
@@ -32,7 +32,8 @@ scene::Texture index_texture(int width, int height) {
 /// make_plane() turned to face the camera (+z): s along +x, t along +y, scaled to
 /// half_size, textured with `texture` through an emission-only material, so that every pixel
 /// is emission * texel.
-scene::Scene textured_square(scene::Texture texture, float half_size, scene::TextureSampler sampler) {
+scene::Scene textured_square(scene::Texture texture, float half_size,
+                             scene::TextureSampler sampler) {
     scene::Scene s = unlit_scene(64, 64);
     pixel_exact_ortho_camera(s);
     s.textures.push_back(std::move(texture));
@@ -66,9 +67,10 @@ TEST(Texture, NearestTexelPerPixelMatchesTheHandComputedMapping) {
             double wx = x + 0.5 - 32.0, wy = 32.0 - (y + 0.5);
             Color expected(0.0f);
             if (std::abs(wx) < 16.0 && std::abs(wy) < 16.0) {
-                int i = static_cast<int>((wx + 16.0) / 8.0), j = static_cast<int>((wy + 16.0) / 8.0);
-                expected = Color(static_cast<float>(i + 1) / 8.0f, static_cast<float>(j + 1) / 8.0f,
-                                 0.5f);
+                int i = static_cast<int>((wx + 16.0) / 8.0),
+                    j = static_cast<int>((wy + 16.0) / 8.0);
+                expected =
+                    Color(static_cast<float>(i + 1) / 8.0f, static_cast<float>(j + 1) / 8.0f, 0.5f);
             }
             ASSERT_EQ(img.at(x, y), expected) << "pixel " << x << "," << y;
         }
@@ -78,8 +80,8 @@ TEST(Texture, NearestTexelPerPixelMatchesTheHandComputedMapping) {
 TEST(Texture, WhiteTextureLeavesEveryShadingModelUnchanged) {
     // GL_MODULATE by 1 is the identity; Gouraud then interpolates primary and secondary apart,
     // which for the unclamped phong model is the same sum.
-    for (auto mode : {scene::ShadingMode::Flat, scene::ShadingMode::Gouraud,
-                      scene::ShadingMode::Phong}) {
+    for (auto mode :
+         {scene::ShadingMode::Flat, scene::ShadingMode::Gouraud, scene::ShadingMode::Phong}) {
         scene::Scene s;
         s.image.width = 96;
         s.image.height = 72;
@@ -98,7 +100,8 @@ TEST(Texture, WhiteTextureLeavesEveryShadingModelUnchanged) {
         s.objects = {o};
         s.camera.eye = Vec3(0, 0, 4);
         image::Image plain = render(s);
-        s.textures.push_back(scene::Texture::from_texels("white", 2, 2, std::vector<Color>(4, Color(1.0f))));
+        s.textures.push_back(
+            scene::Texture::from_texels("white", 2, 2, std::vector<Color>(4, Color(1.0f))));
         s.materials[0].texture.file = "white";
         s.materials[0].texture.index = 0;
         image::Image textured = render(s);
@@ -130,7 +133,8 @@ TEST(Texture, DerivativesMatchFiniteDifferencesOfRayCastCoordinates) {
     o.mesh = scene::make_plane();
     o.scale = Vec3(10.0f);
     s.objects = {o};
-    auto uv_at = [&](double x, double y) {  // ray-cast onto y = 0: uv = ((X + 10) / 20, (10 - Z) / 20)
+    auto uv_at = [&](double x,
+                     double y) {  // ray-cast onto y = 0: uv = ((X + 10) / 20, (10 - Z) / 20)
         Ray r = pixel_ray(s, x, y);
         double t = -r.origin.y / r.direction.y;
         DVec3 p = r.origin + t * r.direction;
@@ -171,8 +175,8 @@ TEST(Texture, SameImageWithOneAndTwoThreads) {
 }
 
 TEST(Texture, ExplainGivesTheTexelAndTheRenderedColour) {
-    for (auto mode : {scene::ShadingMode::Flat, scene::ShadingMode::Gouraud,
-                      scene::ShadingMode::Phong}) {
+    for (auto mode :
+         {scene::ShadingMode::Flat, scene::ShadingMode::Gouraud, scene::ShadingMode::Phong}) {
         scene::TextureSampler linear;
         scene::Scene s = textured_square(index_texture(4, 4), 16.0f, linear);
         s.render.shading = mode;
@@ -190,8 +194,9 @@ TEST(Texture, ExplainGivesTheTexelAndTheRenderedColour) {
         ASSERT_TRUE(e.textured);
         for (int k = 0; k < 3; ++k) {
             EXPECT_NEAR(e.color[k], img.at(30, 20)[k], 1e-6f) << scene::to_string(mode);
-            EXPECT_NEAR(e.color[k], std::min(1.0f, e.split.primary[k] * e.texel[k] +
-                                                       e.split.secondary[k]), 1e-6f);
+            EXPECT_NEAR(e.color[k],
+                        std::min(1.0f, e.split.primary[k] * e.texel[k] + e.split.secondary[k]),
+                        1e-6f);
         }
     }
 }

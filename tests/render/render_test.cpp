@@ -1,18 +1,19 @@
 // render::render, the one entry point: each renderer gives exactly the image its own function
 // gives, the path tracer's film continues from a resumed one, and a stop or bad options are
 // reported.
+#include "render/render.h"
+
+#include "io/scene_toml.h"
+#include "raster/rasterizer.h"
+#include "trace/path.h"
+#include "trace/trace_scene.h"
+#include "trace/whitted.h"
+
 #include <gtest/gtest.h>
 
 #include <csignal>
 #include <filesystem>
 #include <stdexcept>
-
-#include "io/scene_toml.h"
-#include "raster/rasterizer.h"
-#include "render/render.h"
-#include "trace/path.h"
-#include "trace/trace_scene.h"
-#include "trace/whitted.h"
 
 namespace illum::render {
 namespace {

@@ -1,6 +1,6 @@
-#include <gtest/gtest.h>
-
 #include "scene/camera.h"
+
+#include <gtest/gtest.h>
 
 using namespace illum;
 using namespace illum::scene;

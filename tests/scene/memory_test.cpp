@@ -1,13 +1,14 @@
 // The memory estimate and budget (scene/memory.h) and the image-size rule (scene/limits.h).
-#include <gtest/gtest.h>
-
-#include <string>
+#include "scene/memory.h"
 
 #include "scene/limits.h"
-#include "scene/memory.h"
 #include "scene/primitives.h"
 #include "scene/scene.h"
 #include "scene/subdivision.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
 
 namespace illum::scene {
 namespace {

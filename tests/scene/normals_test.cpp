@@ -1,13 +1,13 @@
 #include "scene/normals.h"
 
+#include "scene/primitives.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 #include <random>
 #include <stdexcept>
-
-#include "scene/primitives.h"
 
 using namespace illum;
 using namespace illum::scene;
@@ -18,12 +18,12 @@ constexpr NormalWeighting all_weightings[] = {NormalWeighting::Average, NormalWe
                                               NormalWeighting::Angle};
 
 void expect_vec_near(const Vec3& got, const Vec3& want, float tol, const std::string& what = "") {
-    EXPECT_NEAR(got.x, want.x, tol) << what << " got " << to_string(got) << " want "
-                                    << to_string(want);
-    EXPECT_NEAR(got.y, want.y, tol) << what << " got " << to_string(got) << " want "
-                                    << to_string(want);
-    EXPECT_NEAR(got.z, want.z, tol) << what << " got " << to_string(got) << " want "
-                                    << to_string(want);
+    EXPECT_NEAR(got.x, want.x, tol)
+        << what << " got " << to_string(got) << " want " << to_string(want);
+    EXPECT_NEAR(got.y, want.y, tol)
+        << what << " got " << to_string(got) << " want " << to_string(want);
+    EXPECT_NEAR(got.z, want.z, tol)
+        << what << " got " << to_string(got) << " want " << to_string(want);
 }
 
 void expect_unit_normals(const Mesh& m) {
@@ -183,8 +183,8 @@ TEST(Normals, TheThreeWeightingsDifferOnASkewedFan) {
     // At (0,1,0): angle 45 degrees in A, atan(2/3) in B (edges (0,-1,0) and (0,-3,2)).
     expect_vec_near(average.normals[2], Vec3(1, 0, 1) / std::sqrt(2.0f), 1e-6f, "average");
     expect_vec_near(area.normals[2], Vec3(2, 0, 1) / std::sqrt(5.0f), 1e-6f, "area");
-    expect_vec_near(angle.normals[2],
-                    glm::normalize(Vec3(std::atan(2.0f / 3.0f), 0.0f, pi / 4.0f)), 1e-6f, "angle");
+    expect_vec_near(angle.normals[2], glm::normalize(Vec3(std::atan(2.0f / 3.0f), 0.0f, pi / 4.0f)),
+                    1e-6f, "angle");
     // Vertices of one face only get that face's normal.
     for (const Mesh* m : {&average, &area, &angle}) {
         EXPECT_EQ(m->normals[1], Vec3(0, 0, 1));
@@ -214,16 +214,16 @@ TEST(Normals, DegenerateTrianglesAndIsolatedVerticesGiveFiniteUnitNormals) {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     Mesh m;
     m.positions = {
-        {0, 0, 0}, {1, 0, 0}, {0, 1, 0},  // 0-2: a proper triangle facing +z
-        {2, 0, 0}, {3, 0, 0},             // 3, 4: only in a collinear (zero-area) triangle
-        {5, 5, 5},                        // 5: isolated, old normal (0, 2, 0)
-        {6, 6, 6},                        // 6: isolated, no usable old normal
-        {nan, 0, 0},                      // 7: not a number, in a triangle with 0 and 1
-        {0, 0, 0},                        // 8: a copy of 0 used only by a degenerate triangle
+        {0, 0, 0},   {1, 0, 0}, {0, 1, 0},  // 0-2: a proper triangle facing +z
+        {2, 0, 0},   {3, 0, 0},             // 3, 4: only in a collinear (zero-area) triangle
+        {5, 5, 5},                          // 5: isolated, old normal (0, 2, 0)
+        {6, 6, 6},                          // 6: isolated, no usable old normal
+        {nan, 0, 0},                        // 7: not a number, in a triangle with 0 and 1
+        {0, 0, 0},                          // 8: a copy of 0 used only by a degenerate triangle
     };
     m.normals = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}, {0, 0, 0},
                  {0, 2, 0}, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
-    m.indices = {0, 1, 2,  3, 4, 1,  2, 2, 4,  0, 1, 7,  8, 8, 3};
+    m.indices = {0, 1, 2, 3, 4, 1, 2, 2, 4, 0, 1, 7, 8, 8, 3};
     EXPECT_TRUE(compute_normals(m, NormalWeighting::Angle).empty());
     expect_unit_normals(m);
     for (uint32_t v : {0u, 1u, 2u, 8u}) EXPECT_EQ(m.normals[v], Vec3(0, 0, 1)) << v;
@@ -286,8 +286,8 @@ TEST(Normals, NamesRoundTrip) {
 TEST(Weld, JoinsPositionsWithinTheToleranceOnly) {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     // Bounding-box diagonal 10: tolerance 1e-5.
-    std::vector<Vec3> p = {{0, 0, 0},        {10, 0, 0},  {0, 0, 4e-6f}, {0, 0, 5e-5f},
-                           {10, 0, -3e-6f},  {nan, 0, 0}, {nan, 0, 0},   {0, 0, 0}};
+    std::vector<Vec3> p = {{0, 0, 0},       {10, 0, 0},  {0, 0, 4e-6f}, {0, 0, 5e-5f},
+                           {10, 0, -3e-6f}, {nan, 0, 0}, {nan, 0, 0},   {0, 0, 0}};
     std::vector<uint32_t> weld = weld_positions(p);
     EXPECT_EQ(weld, (std::vector<uint32_t>{0, 1, 0, 3, 1, 5, 6, 0}));
     // Near-duplicates in random places (so many straddle the welding grid's cells) still weld;
@@ -313,8 +313,8 @@ TEST(Weld, ABoxTooLargeForFloatWeldsExactDuplicatesOnly) {
     // welding grid's cells with it; exact duplicates still weld, nothing else does, and no
     // NaN reaches an integer conversion (UBSan reported it).
     const float big = 3e38f;
-    std::vector<Vec3> p = {{-big, 0, 0}, {big, 0, 0}, {1, 2, 3}, {-big, 0, 0}, {1, 2, 3.5f},
-                           {1, 2, 3}};
+    std::vector<Vec3> p = {{-big, 0, 0}, {big, 0, 0},  {1, 2, 3},
+                           {-big, 0, 0}, {1, 2, 3.5f}, {1, 2, 3}};
     EXPECT_EQ(weld_positions(p), (std::vector<uint32_t>{0, 1, 2, 0, 4, 2}));
 }
 

@@ -1,9 +1,10 @@
+#include "scene/primitives.h"
+
+#include "scene/scene.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "scene/primitives.h"
-#include "scene/scene.h"
 
 using namespace illum;
 using namespace illum::scene;
@@ -68,7 +69,8 @@ TEST(Plane, TextureCoversItOnceWithTTowardsMinusZ) {
     Mesh m = make_plane();
     ASSERT_EQ(m.uvs.size(), 4u);
     for (size_t i = 0; i < 4; ++i) {
-        EXPECT_EQ(m.uvs[i], Vec2((m.positions[i].x + 1.0f) / 2.0f, (1.0f - m.positions[i].z) / 2.0f));
+        EXPECT_EQ(m.uvs[i],
+                  Vec2((m.positions[i].x + 1.0f) / 2.0f, (1.0f - m.positions[i].z) / 2.0f));
     }
 }
 

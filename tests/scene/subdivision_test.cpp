@@ -1,5 +1,8 @@
 #include "scene/subdivision.h"
 
+#include "scene/normals.h"
+#include "scene/primitives.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,16 +11,12 @@
 #include <stdexcept>
 #include <utility>
 
-#include "scene/normals.h"
-#include "scene/primitives.h"
-
 using namespace illum;
 using namespace illum::scene;
 
 namespace {
 
-constexpr SubdivisionScheme both_schemes[] = {SubdivisionScheme::Midpoint,
-                                              SubdivisionScheme::Loop};
+constexpr SubdivisionScheme both_schemes[] = {SubdivisionScheme::Midpoint, SubdivisionScheme::Loop};
 
 void expect_vec_near(const Vec3& got, const Vec3& want, float tol) {
     EXPECT_NEAR(got.x, want.x, tol) << to_string(got) << " want " << to_string(want);
@@ -296,16 +295,16 @@ TEST(Subdivision, ClosedMeshesStayWatertightAndKeepTheirWinding) {
     for (SubdivisionScheme s : both_schemes) {
         SCOPED_TRACE(to_string(s));
         for (int levels = 1; levels <= 3; ++levels) {
-            for (const Mesh& input : {octahedron(), tetrahedron(), make_cube(),
-                                      make_sphere(1.0f, 6, 12)}) {
+            for (const Mesh& input :
+                 {octahedron(), tetrahedron(), make_cube(), make_sphere(1.0f, 6, 12)}) {
                 Mesh m = subdivide(input, s, levels);
                 expect_watertight(m);
                 // All four are convex around the origin: every face and vertex normal points out.
                 for (size_t t = 0; t < m.triangle_count(); ++t) {
-                    Vec3 centroid = (m.positions[m.indices[3 * t]] +
-                                     m.positions[m.indices[3 * t + 1]] +
-                                     m.positions[m.indices[3 * t + 2]]) /
-                                    3.0f;
+                    Vec3 centroid =
+                        (m.positions[m.indices[3 * t]] + m.positions[m.indices[3 * t + 1]] +
+                         m.positions[m.indices[3 * t + 2]]) /
+                        3.0f;
                     EXPECT_GT(glm::dot(m.face_normal(t), centroid), 0.0f) << "triangle " << t;
                 }
                 ASSERT_EQ(m.normals.size(), m.positions.size());

@@ -31,10 +31,11 @@ Texture level_index_texture(int size) {
     tex.name = "levels";
     int w = size, h = size;
     for (int k = 0;; ++k) {
-        tex.levels.push_back(TextureLevel{
-            w, h, std::vector<Color>(static_cast<size_t>(w) * static_cast<size_t>(h), Color(static_cast<float>(k)))});
-        if (w == 1 && h == 1)
-            break;
+        tex.levels.push_back(
+            TextureLevel{w, h,
+                         std::vector<Color>(static_cast<size_t>(w) * static_cast<size_t>(h),
+                                            Color(static_cast<float>(k)))});
+        if (w == 1 && h == 1) break;
         w = std::max(1, w / 2);
         h = std::max(1, h / 2);
     }
@@ -84,7 +85,8 @@ TEST(Texture, NamesRoundTrip) {
         EXPECT_EQ(to_string(*parse_enum<ColorSpace>(name)), name);
     }
     EXPECT_EQ(parse_enum<TextureWrap>("clamp"), TextureWrap::ClampToEdge);
-    EXPECT_EQ(parse_enum<TextureFilter>("linear_mipmap_nearest"), TextureFilter::LinearMipmapNearest);
+    EXPECT_EQ(parse_enum<TextureFilter>("linear_mipmap_nearest"),
+              TextureFilter::LinearMipmapNearest);
     EXPECT_EQ(parse_enum<ColorSpace>("srgb"), ColorSpace::Srgb);
     EXPECT_FALSE(parse_enum<TextureWrap>("Repeat"));
     EXPECT_FALSE(parse_enum<TextureWrap>("clamp_to_edge"));
@@ -113,7 +115,8 @@ TEST(Texture, SrgbToLinear) {
 TEST(Texture, MipChainHasOpenGLsLevelSizes) {
     auto sizes = [](int w, int h) {
         std::vector<std::pair<int, int>> out;
-        Texture tex = Texture::from_texels("t", w, h, std::vector<Color>(size_t(w) * h, Color(0.5f)));
+        Texture tex =
+            Texture::from_texels("t", w, h, std::vector<Color>(size_t(w) * h, Color(0.5f)));
         for (const TextureLevel& l : tex.levels) {
             EXPECT_EQ(l.texels.size(), size_t(l.width) * size_t(l.height));
             out.emplace_back(l.width, l.height);
@@ -213,8 +216,8 @@ TEST(Texture, LinearBetweenTwoTexelCentresIsTheirMean) {
     EXPECT_EQ(grey_at(tex, linear, 0.4375f, 0.5f), 1.25f);
     // In t on a 1x2: t = 0.5 -> v - 0.5 = 0.5, rows 0 and 1.
     Texture column = grey_texture(1, 2, {10, 20});
-    TextureSampler clamp = sampler(TextureFilter::Linear, TextureFilter::Linear,
-                                   TextureWrap::ClampToEdge);
+    TextureSampler clamp =
+        sampler(TextureFilter::Linear, TextureFilter::Linear, TextureWrap::ClampToEdge);
     EXPECT_EQ(grey_at(column, clamp, 0.5f, 0.5f), 15.0f);
     // Bilinear in both: the centre of a 2x2 is the mean of all four.
     Texture square = grey_texture(2, 2, {1, 2, 3, 6});
@@ -239,16 +242,28 @@ TEST(Texture, NearestWrapModes) {
     };
     for (const Case& c : cases) {
         SCOPED_TRACE("s = " + std::to_string(c.s));
-        EXPECT_EQ(grey_at(tex, sampler(TextureFilter::Nearest, TextureFilter::Nearest,
-                                       TextureWrap::Repeat), c.s, 0.5f), c.repeat);
-        EXPECT_EQ(grey_at(tex, sampler(TextureFilter::Nearest, TextureFilter::Nearest,
-                                       TextureWrap::ClampToEdge), c.s, 0.5f), c.clamp);
-        EXPECT_EQ(grey_at(tex, sampler(TextureFilter::Nearest, TextureFilter::Nearest,
-                                       TextureWrap::MirroredRepeat), c.s, 0.5f), c.mirrored);
+        EXPECT_EQ(
+            grey_at(tex,
+                    sampler(TextureFilter::Nearest, TextureFilter::Nearest, TextureWrap::Repeat),
+                    c.s, 0.5f),
+            c.repeat);
+        EXPECT_EQ(grey_at(tex,
+                          sampler(TextureFilter::Nearest, TextureFilter::Nearest,
+                                  TextureWrap::ClampToEdge),
+                          c.s, 0.5f),
+                  c.clamp);
+        EXPECT_EQ(grey_at(tex,
+                          sampler(TextureFilter::Nearest, TextureFilter::Nearest,
+                                  TextureWrap::MirroredRepeat),
+                          c.s, 0.5f),
+                  c.mirrored);
     }
     // s = 1 is the last texel when clamped (GL 2.1's i = 2^n - 1 at s = 1), the first repeated.
-    EXPECT_EQ(grey_at(tex, sampler(TextureFilter::Nearest, TextureFilter::Nearest,
-                                   TextureWrap::ClampToEdge), 1.0f, 0.5f), 2.0f);
+    EXPECT_EQ(
+        grey_at(tex,
+                sampler(TextureFilter::Nearest, TextureFilter::Nearest, TextureWrap::ClampToEdge),
+                1.0f, 0.5f),
+        2.0f);
     EXPECT_EQ(grey_at(tex, nearest, 1.0f, 0.5f), 0.0f);
 }
 
@@ -269,10 +284,10 @@ TEST(Texture, WrapSAndWrapTAreIndependent) {
 TEST(Texture, BilinearBlendsAcrossTheRepeatSeamButNotWhenClamped) {
     Texture tex = grey_texture(4, 1, {0, 1, 2, 3});
     TextureSampler repeat = linear;
-    TextureSampler clamp = sampler(TextureFilter::Linear, TextureFilter::Linear,
-                                   TextureWrap::ClampToEdge);
-    TextureSampler mirrored = sampler(TextureFilter::Linear, TextureFilter::Linear,
-                                      TextureWrap::MirroredRepeat);
+    TextureSampler clamp =
+        sampler(TextureFilter::Linear, TextureFilter::Linear, TextureWrap::ClampToEdge);
+    TextureSampler mirrored =
+        sampler(TextureFilter::Linear, TextureFilter::Linear, TextureWrap::MirroredRepeat);
     // s = 0: u - 0.5 = -0.5, i0 = -1 (texel 3 repeated, 0 clamped or mirrored), i1 = 0, alpha 0.5.
     EXPECT_EQ(grey_at(tex, repeat, 0.0f, 0.5f), 1.5f);
     EXPECT_EQ(grey_at(tex, clamp, 0.0f, 0.5f), 0.0f);
@@ -319,7 +334,7 @@ TEST(Texture, NearestMipmapNearestPicksTheNearestLevel) {
     EXPECT_EQ(grey_at(tex, s, 0.3f, 0.3f, 1.49f), 1.0f);  // ceil(1.99) - 1 = 1
     EXPECT_EQ(grey_at(tex, s, 0.3f, 0.3f, 1.51f), 2.0f);  // ceil(2.01) - 1 = 2
     EXPECT_EQ(grey_at(tex, s, 0.3f, 0.3f, 3.4f), 3.0f);
-    EXPECT_EQ(grey_at(tex, s, 0.3f, 0.3f, 3.6f), 3.0f);   // clamped to q = 3
+    EXPECT_EQ(grey_at(tex, s, 0.3f, 0.3f, 3.6f), 3.0f);  // clamped to q = 3
     EXPECT_EQ(grey_at(tex, s, 0.3f, 0.3f, 1000.0f), 3.0f);
     EXPECT_EQ(grey_at(tex, s, 0.3f, 0.3f, inf), 3.0f);
     EXPECT_EQ(grey_at(tex, s, 0.3f, 0.3f, -inf), 0.0f);  // magnification
@@ -329,7 +344,8 @@ TEST(Texture, NearestMipmapNearestPicksTheNearestLevel) {
 
 TEST(Texture, MipmapLinearBlendsTheTwoNearestLevels) {
     Texture tex = level_index_texture(8);
-    for (TextureFilter min : {TextureFilter::NearestMipmapLinear, TextureFilter::LinearMipmapLinear}) {
+    for (TextureFilter min :
+         {TextureFilter::NearestMipmapLinear, TextureFilter::LinearMipmapLinear}) {
         TextureSampler s = sampler(min, TextureFilter::Nearest);
         SCOPED_TRACE(to_string(min));
         // (1 - frac) * level floor(lambda) + frac * level floor(lambda) + 1.
@@ -350,8 +366,8 @@ TEST(Texture, MipmapLinearBlendsTheTwoNearestLevels) {
 TEST(Texture, TrilinearAtOneAndAHalfIsTheMeanOfLevelOneAndTwo) {
     // 4x4: left half 0, right half 1. Level 1 (2x2): left column 0, right 1. Level 2: 0.5.
     Texture tex = grey_texture(4, 4, {0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 1});
-    TextureSampler s = sampler(TextureFilter::LinearMipmapLinear, TextureFilter::Linear,
-                               TextureWrap::ClampToEdge);
+    TextureSampler s =
+        sampler(TextureFilter::LinearMipmapLinear, TextureFilter::Linear, TextureWrap::ClampToEdge);
     // (0.25, 0.25) is the centre of level 1's texel (0, 0): 0; level 2: 0.5.
     EXPECT_FLOAT_EQ(grey_at(tex, s, 0.25f, 0.25f, 1.5f), 0.5f * 0.0f + 0.5f * 0.5f);
     // (0.5, 0.5): level 1 bilinear between the columns, 0.5; level 2: 0.5.
@@ -367,24 +383,30 @@ TEST(Texture, TrilinearAtOneAndAHalfIsTheMeanOfLevelOneAndTwo) {
 TEST(Texture, MagnificationThresholdIsOneHalfOnlyForLinearMagWithNearestMipmaps) {
     Texture tex = level_index_texture(8);
     // c = 0.5: at lambda 0.4 this is magnification, level 0.
-    EXPECT_EQ(grey_at(tex, sampler(TextureFilter::NearestMipmapLinear, TextureFilter::Linear),
-                      0.3f, 0.3f, 0.4f), 0.0f);
+    EXPECT_EQ(grey_at(tex, sampler(TextureFilter::NearestMipmapLinear, TextureFilter::Linear), 0.3f,
+                      0.3f, 0.4f),
+              0.0f);
     EXPECT_EQ(grey_at(tex, sampler(TextureFilter::NearestMipmapNearest, TextureFilter::Linear),
-                      0.3f, 0.3f, 0.5f), 0.0f);
+                      0.3f, 0.3f, 0.5f),
+              0.0f);
     // Above c it is minification: 0.6 -> 0.4 * level 0 + 0.6 * level 1.
     EXPECT_FLOAT_EQ(grey_at(tex, sampler(TextureFilter::NearestMipmapLinear, TextureFilter::Linear),
-                            0.3f, 0.3f, 0.6f), 0.6f);
+                            0.3f, 0.3f, 0.6f),
+                    0.6f);
     // c = 0 otherwise: 0.4 is minification, 0.6 * level 0 + 0.4 * level 1.
     EXPECT_FLOAT_EQ(grey_at(tex, sampler(TextureFilter::LinearMipmapLinear, TextureFilter::Linear),
-                            0.3f, 0.3f, 0.4f), 0.4f);
-    EXPECT_FLOAT_EQ(grey_at(tex, sampler(TextureFilter::NearestMipmapLinear, TextureFilter::Nearest),
-                            0.3f, 0.3f, 0.4f), 0.4f);
+                            0.3f, 0.3f, 0.4f),
+                    0.4f);
+    EXPECT_FLOAT_EQ(
+        grey_at(tex, sampler(TextureFilter::NearestMipmapLinear, TextureFilter::Nearest), 0.3f,
+                0.3f, 0.4f),
+        0.4f);
 
     // Which filter applies on each side: a 2x1 level 0 of 0 and 1, sampled at s = 0.375
     // (u - 0.5 = 0.25): nearest gives 0, linear 0.25.
     Texture two = grey_texture(2, 1, {0, 1});
-    TextureSampler s = sampler(TextureFilter::Linear, TextureFilter::Nearest,
-                               TextureWrap::ClampToEdge);
+    TextureSampler s =
+        sampler(TextureFilter::Linear, TextureFilter::Nearest, TextureWrap::ClampToEdge);
     EXPECT_EQ(grey_at(two, s, 0.375f, 0.5f, 0.0f), 0.0f);   // lambda <= 0: mag, nearest
     EXPECT_EQ(grey_at(two, s, 0.375f, 0.5f, 0.1f), 0.25f);  // lambda > 0: min, linear
 }
@@ -393,7 +415,8 @@ TEST(Texture, SampleWithDerivativesUsesTheLod) {
     Texture tex = level_index_texture(16);  // levels 0..4
     TextureSampler s = sampler(TextureFilter::NearestMipmapNearest, TextureFilter::Nearest);
     // 4 texels per pixel: lambda 2.
-    EXPECT_EQ(tex.sample(s, Vec2(0.3f, 0.3f), Vec2(4.0f / 16.0f, 0), Vec2(0, 1.0f / 16.0f)).x, 2.0f);
+    EXPECT_EQ(tex.sample(s, Vec2(0.3f, 0.3f), Vec2(4.0f / 16.0f, 0), Vec2(0, 1.0f / 16.0f)).x,
+              2.0f);
     // Constant uv: magnification, level 0.
     EXPECT_EQ(tex.sample(s, Vec2(0.3f, 0.3f), Vec2(0, 0), Vec2(0, 0)).x, 0.0f);
 }
@@ -402,10 +425,10 @@ TEST(Texture, NonFiniteAndHugeInputsAreSafe) {
     Texture tex = grey_texture(3, 2, {1, 2, 3, 4, 5, 6});
     // NaN coordinates count as 0: nearest reads texel (0, 0).
     EXPECT_EQ(grey_at(tex, nearest, not_a_number, not_a_number), 1.0f);
-    for (TextureWrap wrap : {TextureWrap::Repeat, TextureWrap::ClampToEdge,
-                             TextureWrap::MirroredRepeat}) {
-        for (TextureFilter f : {TextureFilter::Nearest, TextureFilter::Linear,
-                                TextureFilter::LinearMipmapLinear}) {
+    for (TextureWrap wrap :
+         {TextureWrap::Repeat, TextureWrap::ClampToEdge, TextureWrap::MirroredRepeat}) {
+        for (TextureFilter f :
+             {TextureFilter::Nearest, TextureFilter::Linear, TextureFilter::LinearMipmapLinear}) {
             TextureSampler s = sampler(f, TextureFilter::Linear, wrap);
             for (float u : {not_a_number, inf, -inf, 1e30f, -1e30f, 3e9f, -16777217.0f}) {
                 for (float lambda : {not_a_number, inf, -inf, 0.7f}) {

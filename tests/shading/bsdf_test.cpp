@@ -4,14 +4,14 @@
 // frequencies, Snell's law, total internal reflection, 1/eta^2) and the material mapping.
 #include "shading/bsdf.h"
 
+#include "chi2.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 #include <string>
 #include <vector>
-
-#include "chi2.h"
 
 namespace illum::shading {
 namespace {
@@ -82,10 +82,9 @@ TEST_P(BsdfChi2, SamplingMatchesPdf) {
             },
             [&](const Vec3& wi) { return static_cast<double>(c.bsdf.pdf(wo, wi)); }, o);
         ++run;
-        EXPECT_GT(result.p_value, alpha)
-            << c.name << ", theta_o " << theta << ": chi2 " << result.statistic << ", dof "
-            << result.dof << "\n"
-            << result.table;
+        EXPECT_GT(result.p_value, alpha) << c.name << ", theta_o " << theta << ": chi2 "
+                                         << result.statistic << ", dof " << result.dof << "\n"
+                                         << result.table;
         EXPECT_LE(result.pdf_integral, 1.0 + 2e-3) << c.name << ", theta_o " << theta;
     }
 }
@@ -202,8 +201,7 @@ TEST(BsdfPdf, IntegratesToOne) {
     EXPECT_NEAR(pdf_integral(Bsdf::lambert(Color(0.5f)), direction(120.0f)), 1.0, 1e-4);
     for (float s : {1.0f, 10.0f, 50.0f}) {
         // Phong's lobe around the mirror direction of the normal lies above the surface.
-        EXPECT_NEAR(pdf_integral(Bsdf::phong_model(Color(0.0f), Color(1.0f), s), normal), 1.0,
-                    2e-3)
+        EXPECT_NEAR(pdf_integral(Bsdf::phong_model(Color(0.0f), Color(1.0f), s), normal), 1.0, 2e-3)
             << s;
         // Blinn-Phong at normal incidence: half vectors beyond 45 degrees reflect under the
         // surface, so the pdf integrates to 1 - P(theta_h > 45) = 1 - 2^(-(s + 1) / 2).

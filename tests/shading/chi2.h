@@ -6,6 +6,8 @@
 // lobe) fall into one extra cell that expects N (1 - integral of the pdf).
 #pragma once
 
+#include "core/math.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -14,8 +16,6 @@
 #include <random>
 #include <string>
 #include <vector>
-
-#include "core/math.h"
 
 namespace illum::test {
 

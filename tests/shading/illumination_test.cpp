@@ -4,12 +4,12 @@
 // shading/illumination.h; none is obtained by calling the function under test a second time.
 // Geometry is chosen so the numbers are short: n = +z at the origin, lights along simple axes,
 // angles of 45, 22.5 and 60 degrees.
+#include "shading/illumination.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
-
-#include "shading/illumination.h"
 
 namespace illum::shading {
 namespace {
@@ -97,8 +97,8 @@ TEST(Emission, AddedUnlitInEveryModel) {
     scene::Material m = black();
     m.emission = Color(0.1f, 0.2f, 0.3f);
     for (IlluminationModel model : all_models) {
-        Breakdown b = shade_explained({model, Color(0.0f)}, Vec3(0), Vec3(0, 0, 1), Vec3(0, 0, 1),
-                                      m, {});
+        Breakdown b =
+            shade_explained({model, Color(0.0f)}, Vec3(0), Vec3(0, 0, 1), Vec3(0, 0, 1), m, {});
         expect_color_near(b.emission, Color(0.1f, 0.2f, 0.3f));
         expect_color_near(b.total, Color(0.1f, 0.2f, 0.3f));
         EXPECT_TRUE(b.lights.empty());
@@ -110,8 +110,8 @@ TEST(GlobalAmbient, ScalesKa) {
     scene::Material m = black();
     m.ambient = Color(0.5f, 0.25f, 1.0f);
     for (IlluminationModel model : all_models) {
-        Breakdown b = shade_explained({model, Color(0.2f)}, Vec3(0), Vec3(0, 0, -1),
-                                      Vec3(1, 0, 0), m, {});
+        Breakdown b =
+            shade_explained({model, Color(0.2f)}, Vec3(0), Vec3(0, 0, -1), Vec3(1, 0, 0), m, {});
         expect_color_near(b.global_ambient, Color(0.1f, 0.05f, 0.2f));
         expect_color_near(b.total, Color(0.1f, 0.05f, 0.2f));
     }
@@ -277,8 +277,8 @@ TEST(Attenuation, AtDistanceTwo) {
     m.diffuse = Color(0.9f);
     m.specular = Color(0.3f);
     m.shininess = 5.0f;
-    for (IlluminationModel model : {IlluminationModel::Phong, IlluminationModel::BlinnPhong,
-                                    IlluminationModel::OpenGL}) {
+    for (IlluminationModel model :
+         {IlluminationModel::Phong, IlluminationModel::BlinnPhong, IlluminationModel::OpenGL}) {
         LightTerm t = term(model, light, m);
         EXPECT_NEAR(t.distance, 2.0f, tol);
         EXPECT_NEAR(t.attenuation, 1.0f / 3.0f, tol);
@@ -457,8 +457,8 @@ TEST(Viewer, LocalViewerChangesTheHighlight) {
     Vec3 p(3, 0, 1);
     for (bool is_local : {false, true}) {
         Viewer viewer{Vec3(0, 0, 5), Vec3(0, 0, 1), is_local};
-        LightTerm t = term(IlluminationModel::OpenGL, light, m, p, Vec3(0, 0, 1),
-                           viewer.view_vector(p));
+        LightTerm t =
+            term(IlluminationModel::OpenGL, light, m, p, Vec3(0, 0, 1), viewer.view_vector(p));
         expect_color_near(t.specular, Color(is_local ? 0.9f : 1.0f));
     }
 }
@@ -474,8 +474,8 @@ TEST(Shininess, ZeroGivesConstantSpecular) {
     scene::Material m = black();
     m.specular = Color(0.4f);
     m.shininess = 0.0f;
-    LightTerm phong = term(IlluminationModel::Phong, light, m, Vec3(0), Vec3(0, 0, 1),
-                           Vec3(1, 0, 0));
+    LightTerm phong =
+        term(IlluminationModel::Phong, light, m, Vec3(0), Vec3(0, 0, 1), Vec3(1, 0, 0));
     EXPECT_EQ(phong.spec_cos, 0.0f);
     expect_color_near(phong.specular, Color(0.4f));
     LightTerm gl = term(IlluminationModel::OpenGL, light, m, Vec3(0), Vec3(0, 0, 1),
@@ -511,8 +511,8 @@ TEST(Clamping, OpenGLClampsTheSumPerChannel) {
     expect_color_near(gl.total, Color(1.0f, 0.6f, 0.0f));
     expect_color_near(shade({IlluminationModel::OpenGL, Color(0)}, p, n, v, m, lights),
                       Color(1.0f, 0.6f, 0.0f));
-    for (IlluminationModel model : {IlluminationModel::Phong, IlluminationModel::BlinnPhong,
-                                    IlluminationModel::Lambert}) {
+    for (IlluminationModel model :
+         {IlluminationModel::Phong, IlluminationModel::BlinnPhong, IlluminationModel::Lambert}) {
         expect_color_near(shade({model, Color(0)}, p, n, v, m, lights), Color(1.2f, 0.6f, 0.0f));
     }
 }
@@ -602,8 +602,8 @@ TEST(ShadeExplained, TermsSumToTheTotalOfShade) {
 // The split for texturing: primary (emission, ambient, diffuse) plus secondary (specular) is
 // the colour `shade` gives, and modulate multiplies the primary part only.
 TEST(SplitColor, PartsSumToShadeAndTheTextureScalesThePrimaryOnly) {
-    std::vector<PreparedLight> lights =
-        prepare_lights(std::vector<scene::Light>{point(Vec3(1, 2, 3)), directional(Vec3(-1, 1, 2))});
+    std::vector<PreparedLight> lights = prepare_lights(
+        std::vector<scene::Light>{point(Vec3(1, 2, 3)), directional(Vec3(-1, 1, 2))});
     scene::Material m;
     m.emission = Color(0.1f, 0.0f, 0.05f);
     m.specular = Color(0.9f);
@@ -637,9 +637,9 @@ TEST(SplitColor, PartsSumToShadeAndTheTextureScalesThePrimaryOnly) {
     // A black texel leaves the highlight: the specular colour is added after texturing.
     SplitColor c{Color(0.4f), Color(0.3f)};
     expect_color_near(modulate(IlluminationModel::Phong, c, Color(0.0f)), Color(0.3f));
-    expect_color_near(modulate(IlluminationModel::OpenGL, SplitColor{Color(0.9f), Color(0.8f)},
-                               Color(1.0f)),
-                      Color(1.0f));
+    expect_color_near(
+        modulate(IlluminationModel::OpenGL, SplitColor{Color(0.9f), Color(0.8f)}, Color(1.0f)),
+        Color(1.0f));
 }
 
 }  // namespace

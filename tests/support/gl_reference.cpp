@@ -3,10 +3,9 @@
 // libOSMesa exports every GL entry point (it carries Mesa's glapi), so GL 2.0+ functions can
 // be called directly instead of through OSMesaGetProcAddress.
 #define GL_GLEXT_PROTOTYPES
-#include <GL/osmesa.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
-
+#include <GL/osmesa.h>
 #include <glm/gtc/type_ptr.hpp>
 
 #include <algorithm>
@@ -186,28 +185,20 @@ void main() {
 
 const char* gl_error_name(GLenum e) {
     switch (e) {
-        case GL_INVALID_ENUM:
-            return "GL_INVALID_ENUM";
-        case GL_INVALID_VALUE:
-            return "GL_INVALID_VALUE";
-        case GL_INVALID_OPERATION:
-            return "GL_INVALID_OPERATION";
-        case GL_STACK_OVERFLOW:
-            return "GL_STACK_OVERFLOW";
-        case GL_STACK_UNDERFLOW:
-            return "GL_STACK_UNDERFLOW";
-        case GL_OUT_OF_MEMORY:
-            return "GL_OUT_OF_MEMORY";
-        default:
-            return "unknown GL error";
+        case GL_INVALID_ENUM: return "GL_INVALID_ENUM";
+        case GL_INVALID_VALUE: return "GL_INVALID_VALUE";
+        case GL_INVALID_OPERATION: return "GL_INVALID_OPERATION";
+        case GL_STACK_OVERFLOW: return "GL_STACK_OVERFLOW";
+        case GL_STACK_UNDERFLOW: return "GL_STACK_UNDERFLOW";
+        case GL_OUT_OF_MEMORY: return "GL_OUT_OF_MEMORY";
+        default: return "unknown GL error";
     }
 }
 
 void check_gl(const char* where) {
     std::string errors;
     for (GLenum e = glGetError(); e != GL_NO_ERROR; e = glGetError()) {
-        if (!errors.empty())
-            errors += ", ";
+        if (!errors.empty()) errors += ", ";
         errors += gl_error_name(e);
     }
     if (!errors.empty())
@@ -282,30 +273,21 @@ struct GpuMesh {
 
 GLint gl_wrap(scene::TextureWrap w) {
     switch (w) {
-        case scene::TextureWrap::Repeat:
-            return GL_REPEAT;
-        case scene::TextureWrap::ClampToEdge:
-            return GL_CLAMP_TO_EDGE;
-        case scene::TextureWrap::MirroredRepeat:
-            return GL_MIRRORED_REPEAT;
+        case scene::TextureWrap::Repeat: return GL_REPEAT;
+        case scene::TextureWrap::ClampToEdge: return GL_CLAMP_TO_EDGE;
+        case scene::TextureWrap::MirroredRepeat: return GL_MIRRORED_REPEAT;
     }
     return GL_REPEAT;
 }
 
 GLint gl_filter(scene::TextureFilter f) {
     switch (f) {
-        case scene::TextureFilter::Nearest:
-            return GL_NEAREST;
-        case scene::TextureFilter::Linear:
-            return GL_LINEAR;
-        case scene::TextureFilter::NearestMipmapNearest:
-            return GL_NEAREST_MIPMAP_NEAREST;
-        case scene::TextureFilter::LinearMipmapNearest:
-            return GL_LINEAR_MIPMAP_NEAREST;
-        case scene::TextureFilter::NearestMipmapLinear:
-            return GL_NEAREST_MIPMAP_LINEAR;
-        case scene::TextureFilter::LinearMipmapLinear:
-            return GL_LINEAR_MIPMAP_LINEAR;
+        case scene::TextureFilter::Nearest: return GL_NEAREST;
+        case scene::TextureFilter::Linear: return GL_LINEAR;
+        case scene::TextureFilter::NearestMipmapNearest: return GL_NEAREST_MIPMAP_NEAREST;
+        case scene::TextureFilter::LinearMipmapNearest: return GL_LINEAR_MIPMAP_NEAREST;
+        case scene::TextureFilter::NearestMipmapLinear: return GL_NEAREST_MIPMAP_LINEAR;
+        case scene::TextureFilter::LinearMipmapLinear: return GL_LINEAR_MIPMAP_LINEAR;
     }
     return GL_LINEAR;
 }
@@ -346,10 +328,8 @@ struct GlReference::Impl {
     }
 
     void resize(int w, int h) {
-        if (w <= 0 || h <= 0)
-            throw std::invalid_argument("GlReference: image size must be >= 1");
-        if (w == width && h == height)
-            return;
+        if (w <= 0 || h <= 0) throw std::invalid_argument("GlReference: image size must be >= 1");
+        if (w == width && h == height) return;
         width = w;
         height = h;
         color.assign(static_cast<size_t>(w) * static_cast<size_t>(h) * 4, 0);
@@ -373,8 +353,7 @@ GlReference::GlReference(int width, int height, GlReferenceOptions options)
     // RGBA colour, 24-bit depth, no stencil or accumulation buffer; compatibility profile, so
     // the fixed-function pipeline and GLSL 1.20 are both there.
     d.context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
-    if (d.context == nullptr)
-        throw std::runtime_error("OSMesaCreateContextExt failed");
+    if (d.context == nullptr) throw std::runtime_error("OSMesaCreateContextExt failed");
     try {
         d.resize(width, height);
         glGetIntegerv(GL_MAX_LIGHTS, &d.max_lights);
@@ -402,12 +381,8 @@ GlReference::~GlReference() {
     OSMesaDestroyContext(d.context);
 }
 
-int GlReference::width() const {
-    return m_impl->width;
-}
-int GlReference::height() const {
-    return m_impl->height;
-}
+int GlReference::width() const { return m_impl->width; }
+int GlReference::height() const { return m_impl->height; }
 
 std::string GlReference::renderer() const {
     m_impl->make_current();
@@ -497,8 +472,10 @@ void GlReference::upload(const scene::Scene& scene, std::span<const TextureImage
             glTexParameteri(GL_TEXTURE_2D, GL_GENERATE_MIPMAP, GL_TRUE);
             glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, gl_wrap(map.sampler.wrap_s));
             glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, gl_wrap(map.sampler.wrap_t));
-            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, gl_filter(map.sampler.min_filter));
-            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, gl_filter(map.sampler.mag_filter));
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
+                            gl_filter(map.sampler.min_filter));
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER,
+                            gl_filter(map.sampler.mag_filter));
             glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
             // Rows go bottom first (t = 0), as glTexImage2D reads them.
             std::vector<unsigned char> bottom_up(image.rgba.size());
@@ -535,8 +512,7 @@ void GlReference::upload(const scene::Scene& scene, std::span<const TextureImage
 
 void GlReference::draw() {
     Impl& d = *m_impl;
-    if (!d.uploaded)
-        throw std::logic_error("GlReference::draw before upload");
+    if (!d.uploaded) throw std::logic_error("GlReference::draw before upload");
     d.make_current();
     const scene::RenderSettings& r = d.render;
 
@@ -597,25 +573,16 @@ void GlReference::draw() {
     if (program != nullptr) {
         int model = 0;
         switch (r.model) {
-            case scene::IlluminationModel::OpenGL:
-                model = 0;
-                break;
-            case scene::IlluminationModel::Phong:
-                model = 1;
-                break;
-            case scene::IlluminationModel::BlinnPhong:
-                model = 2;
-                break;
-            case scene::IlluminationModel::Lambert:
-                model = 3;
-                break;
+            case scene::IlluminationModel::OpenGL: model = 0; break;
+            case scene::IlluminationModel::Phong: model = 1; break;
+            case scene::IlluminationModel::BlinnPhong: model = 2; break;
+            case scene::IlluminationModel::Lambert: model = 3; break;
         }
         glUseProgram(program->id);
         glUniform1i(program->light_count, static_cast<GLint>(d.lights.size()));
         glUniform1i(program->model, model);
         glUniform1i(program->local_viewer, r.local_viewer ? 1 : 0);
-        if (program->two_sided >= 0)
-            glUniform1i(program->two_sided, r.two_sided ? 1 : 0);
+        if (program->two_sided >= 0) glUniform1i(program->two_sided, r.two_sided ? 1 : 0);
         glUniform1i(program->texture, 0);  // texture unit 0
         if (r.two_sided) {
             glEnable(GL_VERTEX_PROGRAM_TWO_SIDE);
@@ -635,8 +602,7 @@ void GlReference::draw() {
     glEnableClientState(GL_NORMAL_ARRAY);
     glEnableClientState(GL_TEXTURE_COORD_ARRAY);
     for (const GpuMesh& m : d.meshes) {
-        if (m.index_count == 0)
-            continue;
+        if (m.index_count == 0) continue;
         // The material's scale and offset as the texture matrix: st' = offset + scale st.
         glMatrixMode(GL_TEXTURE);
         glLoadIdentity();

@@ -17,14 +17,14 @@
 // LP_NUM_THREADS (default: all cores) and GALLIUM_DRIVER (llvmpipe or softpipe).
 #pragma once
 
+#include "image/image.h"
+#include "scene/scene.h"
+
 #include <cstdint>
 #include <memory>
 #include <span>
 #include <string>
 #include <vector>
-
-#include "image/image.h"
-#include "scene/scene.h"
 
 namespace illum::test {
 

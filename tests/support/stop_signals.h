@@ -3,13 +3,12 @@
 // default action, which is not what those tests are about.
 #pragma once
 
-#include <sys/types.h>
-#include <sys/wait.h>
-
 #include <chrono>
 #include <csignal>
 #include <fstream>
 #include <string>
+#include <sys/types.h>
+#include <sys/wait.h>
 #include <thread>
 
 namespace illum::test {

@@ -60,8 +60,8 @@ inline Bytes make_png(int width, int height, int bit_depth, int colour_type, con
     Bytes ihdr;
     put_be32(ihdr, static_cast<uint32_t>(width));
     put_be32(ihdr, static_cast<uint32_t>(height));
-    ihdr.insert(ihdr.end(), {static_cast<uint8_t>(bit_depth), static_cast<uint8_t>(colour_type),
-                             0, 0, 0});
+    ihdr.insert(ihdr.end(),
+                {static_cast<uint8_t>(bit_depth), static_cast<uint8_t>(colour_type), 0, 0, 0});
     put_png_chunk(png, "IHDR", ihdr);
     put_png_chunk(png, "IDAT", z);
     put_png_chunk(png, "IEND", {});

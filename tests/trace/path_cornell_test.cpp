@@ -8,13 +8,6 @@
 // resolution compare with the reference box-downsampled, which is the same integral (one pixel
 // of the low-resolution box filter = the mean of the k x k reference pixels it covers).
 // Mismatched conventions (light side, mirrored image, field of view) must fail it, and do.
-#include <gtest/gtest.h>
-
-#include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <string>
-
 #include "image/image.h"
 #include "image/metrics.h"
 #include "io/exr.h"
@@ -22,6 +15,13 @@
 #include "io/scene_toml.h"
 #include "trace/path.h"
 #include "trace/trace_scene.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
 
 namespace illum::trace {
 namespace {
@@ -110,8 +110,8 @@ TEST(CornellBox, MatchesCyclesWithinItsNoise) {
     ASSERT_EQ(ref.width, 256);
     ASSERT_EQ(ref.height, 256);
     Check c = check(cornell(resolution), ref, "cornell");
-    EXPECT_TRUE(c.passes()) << "MSE " << c.mse << " > " << margin << " x predicted "
-                            << c.predicted << " (images in build/test-output/cornell/)";
+    EXPECT_TRUE(c.passes()) << "MSE " << c.mse << " > " << margin << " x predicted " << c.predicted
+                            << " (images in build/test-output/cornell/)";
 }
 
 // Fewer samples: the wrong conventions miss by factors of hundreds, not by noise.

@@ -1,5 +1,11 @@
 // The path tracer's outputs: OpenEXR round trips (io/exr.h, also through write_image), tone
 // mapping (image/tonemap.h) and the pixel filters' offset distributions (trace/film.h).
+#include "core/error.h"
+#include "image/tonemap.h"
+#include "io/exr.h"
+#include "io/image_io.h"
+#include "trace/film.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,19 +18,14 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
-#include "image/tonemap.h"
-#include "io/exr.h"
-#include "io/image_io.h"
-#include "trace/film.h"
-
 namespace illum {
 namespace {
 
 image::Image hdr_image() {
     image::Image img(5, 3);
     for (int y = 0; y < 3; ++y)
-        for (int x = 0; x < 5; ++x) img.at(x, y) = Color(0.1f * static_cast<float>(x), 17.0f * static_cast<float>(y),
+        for (int x = 0; x < 5; ++x)
+            img.at(x, y) = Color(0.1f * static_cast<float>(x), 17.0f * static_cast<float>(y),
                                  1e-3f + static_cast<float>(x * y));
     img.at(4, 2) = Color(1e4f, -0.5f, 0.0f);  // unclamped, negative kept
     return img;
@@ -144,20 +145,22 @@ TEST(Exr, AnAttributeLargerThanTheFileIsRefusedBeforeOpenExrAllocatesIt) {
     // bytes whatever the size says, and goes on reading the header out of step.
     auto zero_window = good;
     const std::string window_key("dataWindow\0box2i\0", 17);
-    auto key_at = std::search(zero_window.begin(), zero_window.end(), window_key.begin(),
-                              window_key.end());
+    auto key_at =
+        std::search(zero_window.begin(), zero_window.end(), window_key.begin(), window_key.end());
     ASSERT_NE(key_at, zero_window.end());
     std::fill(key_at + 17, key_at + 21, 0);  // the declared size
     expect_exr_refused(zero_window, "of type box2i is 0 bytes long; that type has 16");
     // The two types that OpenEXR reads by their structure must fill their declared size: a
     // preview's width x height x 4 bytes (OpenEXR allocates that much first) and a channel list.
-    expect_exr_refused(exr_with_attribute("p", "preview", {0xff, 0xff, 0, 0, 0xff, 0xff, 0, 0,
-                                                           1, 2, 3, 4}),  // 65535^2 pixels
-                       "preview 'p' of 65535x65535 pixels is 12 bytes long");
+    expect_exr_refused(
+        exr_with_attribute("p", "preview",
+                           {0xff, 0xff, 0, 0, 0xff, 0xff, 0, 0, 1, 2, 3, 4}),  // 65535^2 pixels
+        "preview 'p' of 65535x65535 pixels is 12 bytes long");
     expect_exr_refused(exr_with_attribute("p", "chlist", {'R', 0, 1, 0, 0, 0}),  // cut short
                        "channel list 'p' has a malformed channel");
-    expect_exr_refused(exr_with_attribute("p", "chlist", {'R', 0, 1, 0, 0, 0, 0, 0, 0, 0, 1, 0,
-                                                          0, 0, 1, 0, 0, 0}),  // no end mark
+    expect_exr_refused(exr_with_attribute("p", "chlist",
+                                          {'R', 0, 1, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0,
+                                           0}),  // no end mark
                        "channel list 'p' ends without its end mark");
     // A file cut inside its header is refused by the walk too.
     good.resize(40);
@@ -174,8 +177,8 @@ TEST(ToneMap, Operators) {
     EXPECT_FLOAT_EQ(image::tone_map_value(ToneMap::Aces, 1e6f), 1.0f);
     EXPECT_EQ(image::tone_map_value(ToneMap::Aces, 0.0f), 0.0f);
     EXPECT_EQ(image::tone_map_value(ToneMap::Reinhard, std::nanf("")), 0.0f);
-    EXPECT_EQ(image::tone_map_value(ToneMap::Reinhard,
-                                    std::numeric_limits<float>::infinity()), 1.0f);
+    EXPECT_EQ(image::tone_map_value(ToneMap::Reinhard, std::numeric_limits<float>::infinity()),
+              1.0f);
     // Exposure in stops, before the operator.
     image::Image img(1, 1, Color(0.5f));
     EXPECT_FLOAT_EQ(image::tone_mapped(img, ToneMap::Reinhard, 1.0f).pixels[0].x, 0.5f);
@@ -186,7 +189,8 @@ TEST(ToneMap, Operators) {
 TEST(PixelFilter, OffsetsFollowTheFilter) {
     using trace::PixelFilter;
     // Moments from a fine stratified grid: box and tent E[x^2] = 1/12 and 1/6; Gaussian
-    // truncated at 1.5 = 3 sigma, E[r^2] = 2 sigma^2 (1 - (1 + R^2/2s^2) e^(-R^2/2s^2)) / (1 - e^(-R^2/2s^2)).
+    // truncated at 1.5 = 3 sigma, E[r^2] = 2 sigma^2 (1 - (1 + R^2/2s^2) e^(-R^2/2s^2)) / (1 -
+    // e^(-R^2/2s^2)).
     const int n = 400;
     double box2 = 0, tent2 = 0, gauss_r2 = 0, box_max = 0, tent_max = 0, gauss_max = 0;
     for (int i = 0; i < n; ++i) {

@@ -3,13 +3,12 @@
 // composition of Burley's scrambles, and every value is in [0, 1). The warps' polynomial sin
 // and cos (core/warp.h) match libm's.
 #include "core/sampler.h"
+#include "core/warp.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
-
-#include "core/warp.h"
 
 namespace illum {
 namespace {
@@ -106,7 +105,8 @@ TEST(Warp, ConcentricDiskIsShirleyAndChiusMap) {
         Vec2 u = sample_2d(SampleSequence::Independent, 1, i, 0, 0);
         double x = 2.0 * u.x - 1.0, y = 2.0 * u.y - 1.0;
         double r = std::abs(x) > std::abs(y) ? x : y;
-        double phi = std::abs(x) > std::abs(y) ? 0.25 * M_PI * y / x : 0.5 * M_PI - 0.25 * M_PI * x / y;
+        double phi =
+            std::abs(x) > std::abs(y) ? 0.25 * M_PI * y / x : 0.5 * M_PI - 0.25 * M_PI * x / y;
         Vec2 d = square_to_concentric_disk(u);
         ASSERT_NEAR(d.x, r * std::cos(phi), 3e-7) << u.x << " " << u.y;
         ASSERT_NEAR(d.y, r * std::sin(phi), 3e-7) << u.x << " " << u.y;

@@ -1,5 +1,12 @@
 // The path tracer against closed forms and against itself: white furnace, MIS / BSDF-only /
 // light-only agreement, 1/sqrt(spp) convergence, determinism, non-finite samples.
+#include "trace/path.h"
+
+#include "image/metrics.h"
+#include "path_test_util.h"
+#include "scene/primitives.h"
+#include "trace/trace_scene.h"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -11,13 +18,6 @@
 #include <thread>
 #include <utility>
 #include <vector>
-
-#include "image/metrics.h"
-#include "scene/primitives.h"
-
-#include "path_test_util.h"
-#include "trace/path.h"
-#include "trace/trace_scene.h"
 
 namespace illum::trace {
 namespace {
@@ -56,7 +56,8 @@ TEST(PathTracer, StrategiesAgreeInExpectation) {
     o.sequence = SampleSequence::Independent;  // honest standard errors
     o.max_depth = 4;
     MeanEstimate m[3];
-    PathStrategy strategies[3] = {PathStrategy::Mis, PathStrategy::BsdfOnly, PathStrategy::LightOnly};
+    PathStrategy strategies[3] = {PathStrategy::Mis, PathStrategy::BsdfOnly,
+                                  PathStrategy::LightOnly};
     for (int i = 0; i < 3; ++i) {
         o.strategy = strategies[i];
         o.seed = static_cast<uint32_t>(10 + i);
@@ -147,7 +148,7 @@ TEST(PathTracer, DeltaLightsHaveTheDocumentedRadiometry) {
     scene::Light sun;
     sun.position = {std::sin(radians(60.0f)), std::cos(radians(60.0f)), 0.0f, 0.0f};
     sun.diffuse = Color(0.8f, 0.4f, 0.2f);
-    sun.ambient = Color(1.0f);  // ignored
+    sun.ambient = Color(1.0f);   // ignored
     sun.specular = Color(5.0f);  // ignored
     Color l = render_one_pixel(floor_under(sun));
     EXPECT_NEAR(l.x, 0.5f * 0.8f * 0.5f, 1e-5f);
@@ -301,8 +302,8 @@ TEST(PathTracer, NonFiniteSamplesAreCountedNotWritten) {
     scene::Scene s = test::floor_and_area_light(16, 16);
     // A small patch on the floor that emits NaN upwards (towards the camera), and one infinity.
     s.materials.push_back(test::lambert_material("nan", Color(0.5f), Color(std::nanf(""))));
-    s.materials.push_back(test::lambert_material(
-        "inf", Color(0.5f), Color(std::numeric_limits<float>::infinity())));
+    s.materials.push_back(
+        test::lambert_material("inf", Color(0.5f), Color(std::numeric_limits<float>::infinity())));
     s.objects.push_back(test::quad_object("nan", {-0.3f, 0.01f, -0.3f}, {-0.3f, 0.01f, 0.0f},
                                           {0.0f, 0.01f, 0.0f}, {0.0f, 0.01f, -0.3f}, 2));
     s.objects.push_back(test::quad_object("inf", {0.1f, 0.01f, 0.1f}, {0.1f, 0.01f, 0.3f},

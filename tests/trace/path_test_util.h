@@ -1,12 +1,12 @@
 // Small scenes built in code for the path tracer's tests.
 #pragma once
 
+#include "scene/primitives.h"
+#include "scene/scene.h"
+
 #include <cstdint>
 #include <utility>
 #include <vector>
-
-#include "scene/primitives.h"
-#include "scene/scene.h"
 
 namespace illum::test {
 

@@ -2,14 +2,14 @@
 // are closed forms: ray-sphere distances, make_sphere's (s, t), the rasterizer's own probe.
 #include "trace/trace_scene.h"
 
+#include "core/frame.h"
+#include "raster/rasterizer.h"
+#include "scene/primitives.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
-
-#include "core/frame.h"
-#include "raster/rasterizer.h"
-#include "scene/primitives.h"
 
 namespace illum::trace {
 namespace {
@@ -350,8 +350,8 @@ TEST(TraceScene, PacketsGiveTheOneRayResults) {
     glass.transmission = Color(1.0f);
     s.materials.push_back(glass);
     s.objects.push_back(sphere_object(1.0f, {0, 0, 0}));
-    s.objects.push_back(sphere_object(0.7f, {2.5f, 0.5f, 0}, Vec3(1.0f, 2.0f, 0.5f),
-                                      Vec3(20.0f, 40.0f, 0.0f), 1));
+    s.objects.push_back(
+        sphere_object(0.7f, {2.5f, 0.5f, 0}, Vec3(1.0f, 2.0f, 0.5f), Vec3(20.0f, 40.0f, 0.0f), 1));
     s.objects.push_back(cube_object({-2.5f, 0, 0}, Vec3(1.0f)));
     s.objects.push_back(plane_object({0, -1.5f, 0}, Vec3(10.0f), Vec3(0.0f), 1));
     TraceScene ts(s);
@@ -521,8 +521,8 @@ TEST(CameraRays, CentreRayIsTheViewDirection) {
     straight.target = {0, 0, -1};
     Ray s = primary_ray(straight, 100, 50, {0.5f, 0.5f});
     float t = std::tan(radians(straight.fov) / 2.0f);
-    Vec3 expected = glm::normalize(Vec3((-1.0f + 1.0f / 100.0f) * t * 2.0f,
-                                        (1.0f - 1.0f / 50.0f) * t, -1.0f));
+    Vec3 expected =
+        glm::normalize(Vec3((-1.0f + 1.0f / 100.0f) * t * 2.0f, (1.0f - 1.0f / 50.0f) * t, -1.0f));
     EXPECT_NEAR(glm::dot(s.direction, expected), 1.0f, 1e-6f);
     EXPECT_GT(glm::length(corner.direction), 0.99f);
 }

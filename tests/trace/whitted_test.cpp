@@ -1,18 +1,18 @@
 // The Whitted ray tracer and the optics it uses. Expected values are hand calculations and
 // closed forms (Snell's law, Fresnel's equations, the lateral shift through a slab).
-#include "report/whitted_report.h"
 #include "trace/whitted.h"
+
+#include "image/metrics.h"
+#include "io/scene_toml.h"
+#include "report/whitted_report.h"
+#include "scene/primitives.h"
+#include "shading/optics.h"
 
 #include <gtest/gtest.h>
 
 #include <climits>
 #include <cmath>
 #include <csignal>
-
-#include "image/metrics.h"
-#include "io/scene_toml.h"
-#include "scene/primitives.h"
-#include "shading/optics.h"
 
 namespace illum::trace {
 namespace {
@@ -206,8 +206,8 @@ scene::Scene shadow_scene(bool blocker, Color blocker_transmission = Color(0.0f)
     floor.diffuse = Color(0.8f);
     floor.specular = Color(0.0f);
     floor.emission = Color(0.01f, 0.02f, 0.03f);
-    s.objects.push_back(object(scene::ShapeKind::Plane, add_material(s, floor), {0, 0, 0},
-                               Vec3(20.0f)));
+    s.objects.push_back(
+        object(scene::ShapeKind::Plane, add_material(s, floor), {0, 0, 0}, Vec3(20.0f)));
     if (blocker) {
         scene::Material box = black();
         box.transmission = blocker_transmission;
@@ -336,7 +336,8 @@ TEST(WhittedScene, CheckerFloorFollowsTheJsonRule) {
             ASSERT_TRUE(m.texture.loaded());
             Color texel = s.textures[static_cast<size_t>(m.texture.index)].sample(
                 m.texture.sampler, h->uv * m.texture.scale + m.texture.offset, 0.0f);
-            bool even = (static_cast<int>(std::floor(x)) + static_cast<int>(std::floor(z))) % 2 == 0;
+            bool even =
+                (static_cast<int>(std::floor(x)) + static_cast<int>(std::floor(z))) % 2 == 0;
             expect_color_near(texel, even ? color_a : color_b, 1e-4f);
             ++checked;
         }
@@ -360,8 +361,7 @@ TEST(Whitted, ExplainJsonAndTextNameTheTerms) {
 /// ior 2.5, max_depth 64. No branch's weight ever falls below min_weight (a hit's two weights
 /// sum to 2), so only the ray budget bounds the tree.
 scene::Scene worst_case(int width, int height) {
-    scene::Scene s =
-        io::load_scene(ILLUM_SOURCE_DIR "/tests/data/scenes/whitted_worst_case.toml");
+    scene::Scene s = io::load_scene(ILLUM_SOURCE_DIR "/tests/data/scenes/whitted_worst_case.toml");
     s.image.width = width;
     s.image.height = height;
     return s;

@@ -1,13 +1,14 @@
 // illum-view's RenderJobs: a render on a worker thread while the UI thread polls, cancels and
 // restarts it. Run by the ThreadSanitizer build too (ILLUM_TSAN: tests/CMakeLists.txt), which
 // is what finds a data race between the two threads.
-#include <gtest/gtest.h>
-
-#include <thread>
+#include "view_jobs.h"
 
 #include "scene/normals.h"
 #include "trace/path_test_util.h"
-#include "view_jobs.h"
+
+#include <gtest/gtest.h>
+
+#include <thread>
 
 namespace illum::view {
 namespace {

@@ -2,8 +2,10 @@
 // `illum render SCENE -o ref.png` on the example scene files, once with no display at all (EGL
 // surfaceless) and once under `xvfb-run -a` (a hidden GLFW window on Xvfb), where xvfb-run is
 // installed. Same criterion as viewer_gl_test: every channel within 1/255 on 99.9 % of pixels.
+#include "conformance/compare.h"
+#include "io/image_io.h"
+
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -11,9 +13,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-
-#include "conformance/compare.h"
-#include "io/image_io.h"
+#include <unistd.h>
 
 namespace illum::test {
 namespace {
@@ -29,9 +29,8 @@ RunResult run(const std::string& command) {
     RunResult r;
     // One log per process and call: ctest runs the tests of this file in parallel processes.
     static int calls = 0;
-    fs::path log = fs::path(ILLUM_TEST_OUTPUT_DIR) /
-                   ("viewer_cli_" + std::to_string(::getpid()) + "_" + std::to_string(++calls) +
-                    ".log");
+    fs::path log = fs::path(ILLUM_TEST_OUTPUT_DIR) / ("viewer_cli_" + std::to_string(::getpid()) +
+                                                      "_" + std::to_string(++calls) + ".log");
     int status = std::system((command + " > '" + log.string() + "' 2>&1").c_str());
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     std::ifstream in(log);
@@ -61,8 +60,8 @@ void expect_matches_illum_render(const std::string& prefix, const std::string& s
                                  const std::string& name, const std::string& size_flags = "") {
     fs::path dir = out_dir(name);
     fs::path ref = dir / "illum.png", shot = dir / "view.png";
-    RunResult r = run(std::string(ILLUM_EXE) + " render '" + scene + "' -o '" + ref.string() + "' " +
-                size_flags);
+    RunResult r = run(std::string(ILLUM_EXE) + " render '" + scene + "' -o '" + ref.string() +
+                      "' " + size_flags);
     ASSERT_EQ(r.code, 0) << r.output;
     r = run(prefix + ILLUM_VIEW_EXE + " '" + scene + "' --screenshot '" + shot.string() + "' " +
             size_flags);
@@ -102,7 +101,7 @@ TEST(ViewerCli, BadSceneIsReportedWithItsPosition) {
     fs::path scene = dir / "bad.toml";
     std::ofstream(scene) << "[render]\nshading = \"flaat\"\n";
     RunResult r = run(no_display() + ILLUM_VIEW_EXE + " '" + scene.string() + "' --screenshot '" +
-                (dir / "x.png").string() + "'");
+                      (dir / "x.png").string() + "'");
     EXPECT_EQ(r.code, 1) << r.output;
     EXPECT_NE(r.output.find("bad.toml:2:"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(dir / "x.png"));
@@ -110,12 +109,13 @@ TEST(ViewerCli, BadSceneIsReportedWithItsPosition) {
 
 TEST(ViewerCli, BrokenShaderIsReported) {
     fs::path dir = out_dir("bad_shader");
-    for (const auto& e : fs::directory_iterator(fs::path(ILLUM_SOURCE_DIR) / "apps/illum-view/shaders")) {
+    for (const auto& e :
+         fs::directory_iterator(fs::path(ILLUM_SOURCE_DIR) / "apps/illum-view/shaders")) {
         fs::copy_file(e.path(), dir / e.path().filename(), fs::copy_options::overwrite_existing);
     }
     std::ofstream(dir / "scene.frag", std::ios::app) << "\nnot glsl\n";
     RunResult r = run(no_display() + ILLUM_VIEW_EXE + " '" + example("phong") + "' --shaders '" +
-                dir.string() + "' --screenshot '" + (dir / "x.png").string() + "'");
+                      dir.string() + "' --screenshot '" + (dir / "x.png").string() + "'");
     EXPECT_EQ(r.code, 1) << r.output;
     EXPECT_NE(r.output.find("cannot compile"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("scene.frag"), std::string::npos) << r.output;

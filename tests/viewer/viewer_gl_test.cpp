@@ -3,6 +3,13 @@
 // raster::render, compared in 8-bit: every channel within 1/255 on at least 99.9 % of the
 // pixels. This is the test that keeps the viewer's shaders/lighting.glsl and
 // src/shading/illumination.h one definition (issue 5, item 2).
+#include "conformance/compare.h"
+#include "conformance/scenes.h"
+#include "gl_context.h"
+#include "gl_renderer.h"
+#include "image/encode.h"
+#include "raster/rasterizer.h"
+
 #include <epoxy/gl.h>
 #include <gtest/gtest.h>
 
@@ -12,13 +19,6 @@
 #include <memory>
 #include <string>
 #include <vector>
-
-#include "conformance/compare.h"
-#include "conformance/scenes.h"
-#include "gl_context.h"
-#include "gl_renderer.h"
-#include "image/encode.h"
-#include "raster/rasterizer.h"
 
 #if defined(__SANITIZE_ADDRESS__)
 // Mesa keeps a few allocations (glapi, LLVM's JIT) until the process ends; not ours.
@@ -70,16 +70,16 @@ std::vector<ConformanceScene> cases() {
     std::vector<ConformanceScene> out = conformance_scenes();
     for (ConformanceScene& c : textured_conformance_scenes()) out.push_back(std::move(c));
     // The lecture's models (unclamped), on scenes that exercise each rule.
-    for (const char* name : {"sphere_s10", "lowpoly_flat", "lowpoly_gouraud", "lecture_both",
-                             "spot_plane", "local_viewer", "two_sided_gouraud", "attenuation",
-                             "emission_ambient", "textured_linear_gouraud",
-                             "textured_linear_phong"}) {
-        out.push_back(with_model(conformance_scene(name), scene::IlluminationModel::Phong,
-                                 "_phong"));
+    for (const char* name :
+         {"sphere_s10", "lowpoly_flat", "lowpoly_gouraud", "lecture_both", "spot_plane",
+          "local_viewer", "two_sided_gouraud", "attenuation", "emission_ambient",
+          "textured_linear_gouraud", "textured_linear_phong"}) {
+        out.push_back(
+            with_model(conformance_scene(name), scene::IlluminationModel::Phong, "_phong"));
         out.push_back(with_model(conformance_scene(name), scene::IlluminationModel::BlinnPhong,
                                  "_blinn_phong"));
-        out.push_back(with_model(conformance_scene(name), scene::IlluminationModel::Lambert,
-                                 "_lambert"));
+        out.push_back(
+            with_model(conformance_scene(name), scene::IlluminationModel::Lambert, "_lambert"));
     }
     // The viewer culls the back faces of closed surfaces seen from outside; from inside a
     // sphere, and with the near plane cutting into one, they are what is seen.
@@ -101,8 +101,8 @@ std::vector<ConformanceScene> cases() {
         out.push_back(std::move(cut));
     }
     // illum's own flat rule (OpenGL has none): the face normal at the centroid.
-    for (const char* name : {"lowpoly_flat", "depth_flat", "two_sided_gouraud",
-                             "textured_linear_flat", "ellipsoid"}) {
+    for (const char* name :
+         {"lowpoly_flat", "depth_flat", "two_sided_gouraud", "textured_linear_flat", "ellipsoid"}) {
         ConformanceScene c = conformance_scene(name);
         c.name += "_face";
         c.scene.render.shading = scene::ShadingMode::Flat;
@@ -212,7 +212,8 @@ TEST(ViewerPresent, SrgbEncodingMatchesTheImageWriter) {
     glGenFramebuffers(1, &fbo);
     glBindFramebuffer(GL_FRAMEBUFFER, fbo);
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, target, 0);
-    ASSERT_EQ(glCheckFramebufferStatus(GL_FRAMEBUFFER), static_cast<GLenum>(GL_FRAMEBUFFER_COMPLETE));
+    ASSERT_EQ(glCheckFramebufferStatus(GL_FRAMEBUFFER),
+              static_cast<GLenum>(GL_FRAMEBUFFER_COMPLETE));
     g.renderer->present(scene::Encoding::Srgb, 0, 0, w, h);
     std::vector<unsigned char> shown(4 * w * h);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
