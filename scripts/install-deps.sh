@@ -15,6 +15,7 @@ packages=(
   glmark2-data  # the Stanford bunny (bunny.obj): examples/bunny/, bench/raster_bench.cpp
   # the fuzzers (fuzz/, scripts/fuzz.sh): clang 14 with libFuzzer and the sanitizer runtimes
   clang libclang-rt-14-dev
+  clang-format  # scripts/check-format.sh (.clang-format, STYLE.md)
   # illum-view: window and context (GLFW), GL loading (libepoxy), UI (Dear ImGui: the library,
   # and its GLFW / OpenGL 3 backends as sources), Mesa's EGL (surfaceless, no display) and
   # llvmpipe, and Xvfb for the headless screenshot tests (tests/viewer/)

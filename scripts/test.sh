@@ -8,6 +8,9 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 jobs="$(nproc)"
 bash "$root/scripts/install-deps.sh"
 
+echo "== Formatting (.clang-format)"
+bash "$root/scripts/check-format.sh"
+
 echo "== Release build and tests"
 bash "$root/scripts/build.sh" "$root/build"
 ctest --test-dir "$root/build" --output-on-failure -j "$jobs"
