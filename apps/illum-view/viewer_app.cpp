@@ -51,11 +51,6 @@ bool color_edit(const char* label, Color& c) {
     return ImGui::ColorEdit3(label, &c.x, ImGuiColorEditFlags_Float | ImGuiColorEditFlags_HDR);
 }
 
-template <size_t N>
-bool combo(const char* label, int& index, const char* const (&items)[N]) {
-    return ImGui::Combo(label, &index, items, static_cast<int>(N));
-}
-
 /// A combo box of E's names (core/enum_names.h); true when the user picked another value.
 template <NamedEnum E>
 bool enum_combo(const char* label, E& value) {

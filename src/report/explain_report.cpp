@@ -267,15 +267,6 @@ std::string stored_values(const Color& c, scene::Encoding encoding) {
 
 // ---- JSON --------------------------------------------------------------------------------------
 
-std::string jnum(float x) { return json_number(x); }
-std::string jvec(const Vec3& v) { return json_vec(v); }
-std::string jbool(bool b) { return json_bool(b); }
-std::string jstr(const std::string& s) { return json_string(s); }
-std::string jobject(const JsonFields& fields, const std::string& indent = "",
-                    bool multiline = false) {
-    return json_object(fields, indent, multiline);
-}
-
 std::string jlights(const std::vector<shading::LightTerm>& terms, const scene::Scene& scene,
                     IlluminationModel model, const std::string& indent) {
     if (terms.empty()) return "[]";
@@ -285,27 +276,27 @@ std::string jlights(const std::vector<shading::LightTerm>& terms, const scene::S
         const scene::Light& light = scene.lights[i];
         std::vector<std::pair<std::string, std::string>> f = {
             {"index", fmt::format("{}", i)},
-            {"name", jstr(light.name)},
-            {"kind", jstr(scene::to_string(light.kind()))},
-            {"l", jvec(t.l)},
+            {"name", json_string(light.name)},
+            {"kind", json_string(scene::to_string(light.kind()))},
+            {"l", json_vec(t.l)},
         };
         if (model == IlluminationModel::Phong) {
-            f.push_back({"r", jvec(t.r_or_h)});
-            f.push_back({"r_dot_v", jnum(t.spec_cos)});
+            f.push_back({"r", json_vec(t.r_or_h)});
+            f.push_back({"r_dot_v", json_number(t.spec_cos)});
         } else if (model != IlluminationModel::Lambert) {
-            f.push_back({"h", jvec(t.r_or_h)});
-            f.push_back({"n_dot_h", jnum(t.spec_cos)});
+            f.push_back({"h", json_vec(t.r_or_h)});
+            f.push_back({"n_dot_h", json_number(t.spec_cos)});
         }
-        f.insert(f.end(), {{"n_dot_l", jnum(t.n_dot_l)},
-                           {"distance", jnum(t.distance)},
-                           {"attenuation", jnum(t.attenuation)},
-                           {"spot", jnum(t.spot)},
-                           {"highlight", jbool(t.highlight)},
-                           {"ambient", jvec(t.ambient)},
-                           {"diffuse", jvec(t.diffuse)},
-                           {"specular", jvec(t.specular)},
-                           {"sum", jvec(t.sum())}});
-        out += (i > 0 ? ",\n" : "\n") + indent + "  " + jobject(f);
+        f.insert(f.end(), {{"n_dot_l", json_number(t.n_dot_l)},
+                           {"distance", json_number(t.distance)},
+                           {"attenuation", json_number(t.attenuation)},
+                           {"spot", json_number(t.spot)},
+                           {"highlight", json_bool(t.highlight)},
+                           {"ambient", json_vec(t.ambient)},
+                           {"diffuse", json_vec(t.diffuse)},
+                           {"specular", json_vec(t.specular)},
+                           {"sum", json_vec(t.sum())}});
+        out += (i > 0 ? ",\n" : "\n") + indent + "  " + json_object(f);
     }
     return out + "\n" + indent + "]";
 }
@@ -398,12 +389,12 @@ std::string explain_text(const raster::ExplainResult& r, const scene::Scene& sce
 
 std::string explain_json(const raster::ExplainResult& r, const scene::Scene& scene) {
     using Fields = std::vector<std::pair<std::string, std::string>>;
-    Fields top = {{"pixel", fmt::format("[{}, {}]", r.x, r.y)}, {"hit", jbool(r.hit)}};
+    Fields top = {{"pixel", fmt::format("[{}, {}]", r.x, r.y)}, {"hit", json_bool(r.hit)}};
     if (!r.hit) {
-        top.insert(top.end(), {{"background", jvec(scene.image.background)},
-                               {"total", jvec(r.color)},
-                               {"color", jvec(r.color)}});
-        return jobject(top, "", true) + "\n";
+        top.insert(top.end(), {{"background", json_vec(scene.image.background)},
+                               {"total", json_vec(r.color)},
+                               {"color", json_vec(r.color)}});
+        return json_object(top, "", true) + "\n";
     }
     const scene::Object& object = scene.objects[r.object];
     const scene::Material& m = r.material;
@@ -417,65 +408,67 @@ std::string explain_json(const raster::ExplainResult& r, const scene::Scene& sce
         const raster::Evaluation& e = r.evaluations[k];
         float weight =
             r.shading == ShadingMode::Gouraud ? r.barycentric[static_cast<int>(k)] : 1.0f;
-        Fields f = {{"weight", jnum(weight)},
-                    {"position", jvec(e.point.position)},
-                    {"normal", jvec(e.point.normal)},
-                    {"view", jvec(e.view)},
+        Fields f = {{"weight", json_number(weight)},
+                    {"position", json_vec(e.point.position)},
+                    {"normal", json_vec(e.point.normal)},
+                    {"view", json_vec(e.view)},
                     {"lights", jlights(e.breakdown.lights, scene, r.model, "      ")},
-                    {"emission", jvec(e.breakdown.emission)},
-                    {"global_ambient", jvec(e.breakdown.global_ambient)},
-                    {"unclamped", jvec(e.breakdown.unclamped)},
-                    {"total", jvec(e.breakdown.total)}};
-        evaluations += (k > 0 ? ", " : "") + jobject(f, "    ", true);
+                    {"emission", json_vec(e.breakdown.emission)},
+                    {"global_ambient", json_vec(e.breakdown.global_ambient)},
+                    {"unclamped", json_vec(e.breakdown.unclamped)},
+                    {"total", json_vec(e.breakdown.total)}};
+        evaluations += (k > 0 ? ", " : "") + json_object(f, "    ", true);
     }
     evaluations += "]";
 
     top.insert(
         top.end(),
-        {{"object", jobject({{"index", fmt::format("{}", r.object)},
-                             {"name", jstr(r.object_name)},
-                             {"shape", jstr(scene::to_string(object.shape))}})},
+        {{"object", json_object({{"index", fmt::format("{}", r.object)},
+                                 {"name", json_string(r.object_name)},
+                                 {"shape", json_string(scene::to_string(object.shape))}})},
          {"triangle", fmt::format("{}", r.triangle)},
          {"vertices", fmt::format("[{}, {}, {}]", r.vertices[0], r.vertices[1], r.vertices[2])},
-         {"barycentric", jvec(r.barycentric)},
-         {"back_facing", jbool(r.back_facing)},
-         {"depth", jnum(r.depth)},
-         {"shading", jstr(scene::to_string(r.shading))},
-         {"model", jstr(scene::to_string(r.model))},
-         {"flat_rule", jstr(scene::to_string(r.flat_rule))},
-         {"local_viewer", jbool(r.local_viewer)},
-         {"two_sided", jbool(r.two_sided)},
-         {"material", jobject({{"index", fmt::format("{}", r.material_index)},
-                               {"name", jstr(m.name)},
-                               {"ambient", jvec(m.ambient)},
-                               {"diffuse", jvec(m.diffuse)},
-                               {"specular", jvec(m.specular)},
-                               {"emission", jvec(m.emission)},
-                               {"shininess", jnum(m.shininess)}})},
-         {"position", jvec(at.point.position)},
-         {"normal", jvec(at.point.normal)},
-         {"view", jvec(at.view)},
+         {"barycentric", json_vec(r.barycentric)},
+         {"back_facing", json_bool(r.back_facing)},
+         {"depth", json_number(r.depth)},
+         {"shading", json_string(scene::to_string(r.shading))},
+         {"model", json_string(scene::to_string(r.model))},
+         {"flat_rule", json_string(scene::to_string(r.flat_rule))},
+         {"local_viewer", json_bool(r.local_viewer)},
+         {"two_sided", json_bool(r.two_sided)},
+         {"material", json_object({{"index", fmt::format("{}", r.material_index)},
+                                   {"name", json_string(m.name)},
+                                   {"ambient", json_vec(m.ambient)},
+                                   {"diffuse", json_vec(m.diffuse)},
+                                   {"specular", json_vec(m.specular)},
+                                   {"emission", json_vec(m.emission)},
+                                   {"shininess", json_number(m.shininess)}})},
+         {"position", json_vec(at.point.position)},
+         {"normal", json_vec(at.point.normal)},
+         {"view", json_vec(at.view)},
          {"lights", jlights(r.terms.lights, scene, r.model, "  ")},
-         {"emission", jvec(r.terms.emission)},
-         {"global_ambient", jvec(r.terms.global_ambient)},
-         {"unclamped", jvec(r.terms.unclamped)},
-         {"total", jvec(r.terms.total)},
-         {"color", jvec(r.color)},
+         {"emission", json_vec(r.terms.emission)},
+         {"global_ambient", json_vec(r.terms.global_ambient)},
+         {"unclamped", json_vec(r.terms.unclamped)},
+         {"total", json_vec(r.terms.total)},
+         {"color", json_vec(r.color)},
          {"evaluations", evaluations}});
     if (r.textured) {
         top.push_back(
             {"texture",
-             jobject({{"name", jstr(r.texture_name)},
-                      {"uv", fmt::format("[{}, {}]", jnum(r.uv.x), jnum(r.uv.y))},
-                      {"duv_dx", fmt::format("[{}, {}]", jnum(r.duv_dx.x), jnum(r.duv_dx.y))},
-                      {"duv_dy", fmt::format("[{}, {}]", jnum(r.duv_dy.x), jnum(r.duv_dy.y))},
-                      {"lod", jnum(r.lod)},
-                      {"texel", jvec(r.texel)},
-                      {"primary", jvec(r.split.primary)},
-                      {"secondary", jvec(r.split.secondary)}},
-                     "  ", true)});
+             json_object({{"name", json_string(r.texture_name)},
+                          {"uv", fmt::format("[{}, {}]", json_number(r.uv.x), json_number(r.uv.y))},
+                          {"duv_dx", fmt::format("[{}, {}]", json_number(r.duv_dx.x),
+                                                 json_number(r.duv_dx.y))},
+                          {"duv_dy", fmt::format("[{}, {}]", json_number(r.duv_dy.x),
+                                                 json_number(r.duv_dy.y))},
+                          {"lod", json_number(r.lod)},
+                          {"texel", json_vec(r.texel)},
+                          {"primary", json_vec(r.split.primary)},
+                          {"secondary", json_vec(r.split.secondary)}},
+                         "  ", true)});
     }
-    return jobject(top, "", true) + "\n";
+    return json_object(top, "", true) + "\n";
 }
 
 }  // namespace illum::report

@@ -18,11 +18,6 @@ namespace {
 std::string vec(const Vec3& v) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", v.x, v.y, v.z); }
 std::string vec2(const Vec2& v) { return fmt::format("({:.6g}, {:.6g})", v.x, v.y); }
 
-std::string jnum(float f) { return json_number(f); }
-std::string jvec(const Vec3& v) { return json_vec(v); }
-std::string jvec2(const Vec2& v) { return json_vec(v); }
-std::string jstr(const std::string& s) { return json_string(s); }
-
 std::string light_name(const scene::Scene& scene, size_t i) {
     const std::string& name = scene.lights[i].name;
     return name.empty() ? fmt::format("light[{}]", i) : name;
@@ -149,17 +144,17 @@ std::string whitted_explain_json(const WhittedExplanation& e, const scene::Scene
         "{{\"renderer\": \"whitted\", \"pixel\": [{}, {}], \"color\": {}, \"max_depth\": {}, "
         "\"model\": {}, \"min_weight\": {}, \"ray_budget\": {}, \"rays\": {}, "
         "\"pruned_by_weight\": {}, \"pruned_by_budget\": {}, \"nodes\": [",
-        e.x, e.y, jvec(e.color), scene.render.max_depth, jstr(scene::to_string(scene.render.model)),
-        jnum(e.limits.min_weight), e.limits.ray_budget, e.rays, e.pruned_by_weight,
-        e.pruned_by_budget);
+        e.x, e.y, json_vec(e.color), scene.render.max_depth,
+        json_string(scene::to_string(scene.render.model)), json_number(e.limits.min_weight),
+        e.limits.ray_budget, e.rays, e.pruned_by_weight, e.pruned_by_budget);
     for (size_t k = 0; k < e.nodes.size(); ++k) {
         const WhittedNode& n = e.nodes[k];
         if (k > 0) s += ", ";
         s += fmt::format(
             "{{\"segment\": {}, \"kind\": {}, \"weight\": {}, \"origin\": {}, \"direction\": {}, "
             "\"beyond_max_depth\": {}, \"pruned\": {}, \"hit\": {}",
-            n.segment, jstr(n.kind), jvec(n.weight), jvec(n.ray.origin), jvec(n.ray.direction),
-            n.beyond_max_depth, prune_json(n.pruned), n.hit.has_value());
+            n.segment, json_string(n.kind), json_vec(n.weight), json_vec(n.ray.origin),
+            json_vec(n.ray.direction), n.beyond_max_depth, prune_json(n.pruned), n.hit.has_value());
         if (n.hit) {
             const SurfaceHit& h = *n.hit;
             const scene::Object& obj = scene.objects[h.object];
@@ -169,19 +164,20 @@ std::string whitted_explain_json(const WhittedExplanation& e, const scene::Scene
                 "\"material\": {{\"index\": {}, \"name\": {}}}, \"t\": {}, \"position\": {}, "
                 "\"normal\": {}, \"view\": {}, \"front_face\": {}, \"uv\": {}, \"textured\": {}, "
                 "\"texel\": {}, \"emission\": {}, \"global_ambient\": {}, \"lights\": [",
-                h.object, jstr(obj.name), jstr(scene::to_string(obj.shape)), h.primitive,
-                h.material, jstr(m.name), jnum(h.t), jvec(h.position), jvec(n.normal), jvec(n.view),
-                h.front_face, jvec2(h.uv), n.textured, jvec(n.texel), jvec(n.emission),
-                jvec(n.global_ambient));
+                h.object, json_string(obj.name), json_string(scene::to_string(obj.shape)),
+                h.primitive, h.material, json_string(m.name), json_number(h.t),
+                json_vec(h.position), json_vec(n.normal), json_vec(n.view), h.front_face,
+                json_vec(h.uv), n.textured, json_vec(n.texel), json_vec(n.emission),
+                json_vec(n.global_ambient));
             for (size_t i = 0; i < n.lights.size(); ++i) {
                 const WhittedLight& l = n.lights[i];
                 if (i > 0) s += ", ";
                 s += fmt::format(
                     "{{\"index\": {}, \"name\": {}, \"l\": {}, \"n_dot_l\": {}, \"ambient\": {}, "
                     "\"diffuse\": {}, \"specular\": {}, \"shadow_ray\": {}, \"visible\": {}}}",
-                    l.index, jstr(light_name(scene, l.index)), jvec(l.term.l), jnum(l.term.n_dot_l),
-                    jvec(l.term.ambient), jvec(l.term.diffuse), jvec(l.term.specular), l.shadow_ray,
-                    l.visible);
+                    l.index, json_string(light_name(scene, l.index)), json_vec(l.term.l),
+                    json_number(l.term.n_dot_l), json_vec(l.term.ambient), json_vec(l.term.diffuse),
+                    json_vec(l.term.specular), l.shadow_ray, l.visible);
             }
             s += fmt::format(
                 "], \"local\": {}, \"reflectivity\": {}, \"transmission\": {}, \"cos_i\": {}, "
@@ -189,13 +185,14 @@ std::string whitted_explain_json(const WhittedExplanation& e, const scene::Scene
                 "\"reflected_weight\": {}, \"refracted_weight\": {}, \"reflected_child\": {}, "
                 "\"refracted_child\": {}, \"reflected_pruned\": {}, \"refracted_pruned\": {}, "
                 "\"reflected\": {}, \"refracted\": {}",
-                jvec(n.local), jvec(n.reflectivity), jvec(n.transmission), jnum(n.cos_i),
-                jnum(n.eta), jnum(n.fresnel), n.total_internal_reflection, jvec(n.reflected_weight),
-                jvec(n.refracted_weight), n.reflected_child, n.refracted_child,
-                prune_json(n.reflected_pruned), prune_json(n.refracted_pruned), jvec(n.reflected),
-                jvec(n.refracted));
+                json_vec(n.local), json_vec(n.reflectivity), json_vec(n.transmission),
+                json_number(n.cos_i), json_number(n.eta), json_number(n.fresnel),
+                n.total_internal_reflection, json_vec(n.reflected_weight),
+                json_vec(n.refracted_weight), n.reflected_child, n.refracted_child,
+                prune_json(n.reflected_pruned), prune_json(n.refracted_pruned),
+                json_vec(n.reflected), json_vec(n.refracted));
         }
-        s += fmt::format(", \"radiance\": {}}}", jvec(n.radiance));
+        s += fmt::format(", \"radiance\": {}}}", json_vec(n.radiance));
     }
     s += "]}\n";
     return s;
