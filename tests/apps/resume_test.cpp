@@ -19,6 +19,7 @@
 #include <iterator>
 #include <optional>
 #include <random>
+#include <regex>
 #include <signal.h>
 #include <sstream>
 #include <string>
@@ -126,8 +127,15 @@ protected:
         EXPECT_EQ(entries(), want);
     }
 
-    /// An uninterrupted render: its image bytes and how long it took.
-    std::pair<std::string, double> reference() const;
+    /// An uninterrupted render: its image bytes, how long the process took, and how long its
+    /// render took (its summary line's seconds: without the start and the scene's load, which
+    /// come before the handlers that the signal tests wait for).
+    struct Reference {
+        std::string bytes;
+        double process_seconds = 0.0;
+        double render_seconds = 0.0;
+    };
+    Reference reference() const;
 
 private:
     fs::path m_dir;
@@ -157,18 +165,22 @@ bool image_matches_state(const image::Image& img, const io::RenderState& st) {
     return true;
 }
 
-std::pair<std::string, double> Resume::reference() const {
+Resume::Reference Resume::reference() const {
     auto start = clock_type::now();
     Exit e = run(render_args("reference.pfm", spp));
     double seconds = std::chrono::duration<double>(clock_type::now() - start).count();
     EXPECT_EQ(e.code, 0) << e.err;
+    double render_seconds = seconds;
+    std::smatch m;  // "illum: path tracer: 64 spp, …, 0.266 s, seed 0, …"
+    if (std::regex_search(e.err, m, std::regex(R"(, ([0-9.]+) s, seed )")))
+        render_seconds = std::stod(m[1].str());
     std::string bytes = read_file(dir() / "reference.pfm");
     fs::remove(dir() / "reference.pfm");
-    return {bytes, seconds};
+    return {bytes, seconds, render_seconds};
 }
 
 TEST_F(Resume, StoppedBySigintOrSigtermThenResumedIsBitIdentical) {
-    auto [ref, seconds] = reference();
+    auto [ref, process_seconds, seconds] = reference();
     ASSERT_FALSE(ref.empty());
     int stopped_runs = 0;
     for (int sig : {SIGINT, SIGTERM}) {
@@ -184,8 +196,14 @@ TEST_F(Resume, StoppedBySigintOrSigtermThenResumedIsBitIdentical) {
             std::this_thread::sleep_for(std::chrono::duration<double>(delay));
             ::kill(pid, sig);
             Exit e = wait_for(pid);
-            if (e.code == 0) {  // it finished first: nothing to resume
+            // It finished first: nothing to resume. A signal that comes after the render and
+            // its handlers are done ends the process by the default action, as for any program;
+            // the image was whole by then.
+            const bool finished = e.err.find("path tracer: " + std::to_string(spp) + " spp,") !=
+                                  std::string::npos;
+            if (e.code == 0 || (e.signal == sig && finished)) {
                 EXPECT_EQ(read_file(dir() / "out.pfm"), ref);
+                expect_only({"out.pfm"});
                 continue;
             }
             ++stopped_runs;
@@ -231,7 +249,7 @@ TEST_F(Resume, StoppedBySigintOrSigtermThenResumedIsBitIdentical) {
 }
 
 TEST_F(Resume, KilledWhileCheckpointingLeavesWholeFilesThatResume) {
-    auto [ref, seconds] = reference();
+    auto [ref, seconds, render_seconds] = reference();
     for (unsigned seed : {11u, 12u, 13u, 14u, 15u}) {
         SCOPED_TRACE("seed " + std::to_string(seed));
         for (const char* f : {"out.pfm", "out.pfm.illum-state"}) fs::remove(dir() / f);
