@@ -12,6 +12,7 @@
 #include "io/mesh_import.h"
 #include "io/nesting_guard.h"
 #include "io/texture_io.h"
+#include "io/toml_reader.h"
 #include "scene/limits.h"
 #include "scene/primitives.h"
 
@@ -29,7 +30,6 @@
 #include <map>
 #include <optional>
 #include <span>
-#include <sstream>
 #include <utility>
 #include <variant>
 
@@ -46,29 +46,6 @@ using scene::max_image_side;
 using scene::max_sphere_divisions;
 using scene::max_subdivide;
 using scene::max_subdivided_triangles;
-
-using Names = std::span<const std::string_view>;
-
-constexpr std::string_view top_keys[] = {"camera", "image",    "render",
-                                         "light",  "material", "object"};
-constexpr std::string_view camera_keys[] = {"eye",  "target", "up",         "fov",
-                                            "near", "far",    "projection", "ortho_height"};
-constexpr std::string_view image_keys[] = {"width", "height", "background", "encoding"};
-constexpr std::string_view render_keys[] = {
-    "shading", "model", "global_ambient", "local_viewer", "two_sided", "flat_rule", "max_depth",
-    "spp",     "seed",  "filter",         "sampler",      "tonemap",   "exposure"};
-constexpr std::string_view light_keys[] = {"name",           "position",      "ambient",
-                                           "diffuse",        "specular",      "attenuation",
-                                           "spot_direction", "spot_exponent", "spot_cutoff"};
-constexpr std::string_view material_keys[] = {"ambient",      "diffuse",      "specular",
-                                              "emission",     "shininess",    "texture",
-                                              "reflectivity", "transmission", "ior"};
-constexpr std::string_view texture_keys[] = {"file",        "wrap",       "wrap_s",
-                                             "wrap_t",      "min_filter", "mag_filter",
-                                             "color_space", "scale",      "offset"};
-constexpr std::string_view object_keys[] = {
-    "name",  "shape",    "radius",  "stacks",       "slices",    "file",   "translate", "rotate",
-    "scale", "material", "normals", "crease_angle", "subdivide", "scheme", "part"};
 
 /// `normals`: "file" keeps the shape's or file's own normals (no weighting); the others are
 /// NormalWeighting's names.
@@ -93,135 +70,6 @@ constexpr auto mag_filter_names = [] {
     }
     return out;
 }();
-
-/// Optimal-string-alignment distance: Levenshtein plus adjacent transpositions, so that the
-/// common typo "raidus" is one edit from "radius".
-size_t edit_distance(std::string_view a, std::string_view b) {
-    std::vector<std::vector<size_t>> d(a.size() + 1, std::vector<size_t>(b.size() + 1));
-    for (size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
-    for (size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
-    for (size_t i = 1; i <= a.size(); ++i) {
-        for (size_t j = 1; j <= b.size(); ++j) {
-            size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
-            d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-            if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
-                d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-            }
-        }
-    }
-    return d[a.size()][b.size()];
-}
-
-/// Longest word for which a typo is looked for: names are short, and the distance takes time
-/// and memory in the product of the two lengths (a 10 MB key would need gigabytes).
-constexpr size_t max_typo_length = 64;
-
-/// The candidate closest to `word`, if it is close enough to be a plausible typo.
-std::optional<std::string_view> closest_name(std::string_view word, Names candidates) {
-    std::optional<std::string_view> best;
-    size_t best_distance = 0;
-    if (word.size() > max_typo_length) return best;
-    for (std::string_view c : candidates) {
-        if (c.size() > max_typo_length) continue;
-        size_t dist = edit_distance(word, c);
-        if (!best || dist < best_distance) {
-            best = c;
-            best_distance = dist;
-        }
-    }
-    // Up to a third of the word may be wrong (at least 2 edits), but never all of it.
-    size_t allowed = std::max<size_t>(2, word.size() / 3);
-    if (best && best_distance <= allowed && best_distance < word.size()) return best;
-    return std::nullopt;
-}
-
-std::string did_you_mean(std::string_view word, Names candidates) {
-    auto best = closest_name(word, candidates);
-    return best ? fmt::format(" (did you mean \"{}\"?)", cut(*best)) : std::string();
-}
-
-std::string join_names(Names names) {
-    std::string s;
-    for (std::string_view n : names) {
-        if (!s.empty()) s += ", ";
-        s += n;
-    }
-    return s;
-}
-
-template <class E>
-std::vector<std::string_view> names_in(std::span<const EnumName<E>> names) {
-    std::vector<std::string_view> out;
-    for (const auto& n : names) out.push_back(n.name);
-    return out;
-}
-
-std::string type_name(const toml::node& n) {
-    switch (n.type()) {
-        case toml::node_type::table: return "a table";
-        case toml::node_type::array: return "an array";
-        case toml::node_type::string: return "a string";
-        case toml::node_type::integer: return "an integer";
-        case toml::node_type::floating_point: return "a floating-point number";
-        case toml::node_type::boolean: return "a boolean";
-        case toml::node_type::date: return "a date";
-        case toml::node_type::time: return "a time";
-        case toml::node_type::date_time: return "a date-time";
-        case toml::node_type::none: break;
-    }
-    return "nothing";
-}
-
-/// A number as the user would have written it: "120", "0.5", "nan", "-inf".
-std::string format_number(const toml::node& n) {
-    if (const auto* i = n.as_integer()) return fmt::format("{}", i->get());
-    if (const auto* f = n.as_floating_point()) return fmt::format("{}", f->get());
-    return "?";
-}
-
-/// A TOML key as it would be written in a dotted path: bare when it can be, quoted otherwise.
-std::string key_text(std::string_view key) {
-    bool bare = !key.empty() && std::all_of(key.begin(), key.end(), [](char c) {
-        return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
-    });
-    return bare ? cut(key) : fmt::format("\"{}\"", cut(key));
-}
-
-/// An allowed interval for a number; either end may be open or absent (infinite).
-struct Range {
-    double lo = -std::numeric_limits<double>::infinity();
-    double hi = std::numeric_limits<double>::infinity();
-    bool lo_open = false;
-    bool hi_open = false;
-
-    static Range closed(double lo, double hi) { return {lo, hi, false, false}; }
-    static Range open(double lo, double hi) { return {lo, hi, true, true}; }
-    static Range at_least(double lo) { return {lo, std::numeric_limits<double>::infinity()}; }
-    static Range above(double lo) {
-        return {lo, std::numeric_limits<double>::infinity(), true, true};
-    }
-    static Range any() { return {}; }
-
-    bool contains(double x) const {
-        bool lo_ok = lo_open ? x > lo : x >= lo;
-        bool hi_ok = hi_open ? x < hi : x <= hi;
-        return lo_ok && hi_ok;
-    }
-    /// "[0, 128]", "(0, 180)", "> 0", ">= 1".
-    std::string to_string() const {
-        if (std::isinf(hi)) return fmt::format("{} {}", lo_open ? ">" : ">=", lo);
-        return fmt::format("{}{}, {}{}", lo_open ? '(' : '[', lo, hi, hi_open ? ')' : ']');
-    }
-};
-
-/// Which vectors a key accepts beyond "finite".
-enum class VecRule { Any, NonZero, NoZeroComponent };
-
-/// Position of a TOML node in file order, for keeping tables in the order they were written
-/// (toml++ keeps a table's keys sorted by name).
-std::pair<uint32_t, uint32_t> file_order(const toml::node& n) {
-    return {n.source().begin.line, n.source().begin.column};
-}
 
 // ---- overrides (KeyOverride) ----------------------------------------------------------------
 
@@ -271,15 +119,17 @@ std::variant<std::vector<PathSegment>, std::string> split_override_path(std::str
     return out;
 }
 
-/// Where each bare key goes; material keys go to every material.
-constexpr std::pair<Names, std::string_view> bare_key_sections[] = {{render_keys, "render"},
-                                                                    {material_keys, "material"},
-                                                                    {image_keys, "image"},
-                                                                    {camera_keys, "camera"}};
+/// The keys of one kind of table ("camera", "material.texture", ...), in the order its parser
+/// asks for them (scene_vocabulary, below).
+std::vector<std::string_view> keys_of(std::string_view kind);
+
+/// The tables a bare key may address, tried in this order; material keys go to every material.
+constexpr std::string_view bare_key_tables[] = {"render", "material", "image", "camera"};
 
 std::optional<std::string_view> bare_key_section(std::string_view key) {
-    for (const auto& [keys, section] : bare_key_sections) {
-        if (std::find(keys.begin(), keys.end(), key) != keys.end()) return section;
+    for (std::string_view table : bare_key_tables) {
+        std::vector<std::string_view> keys = keys_of(table);
+        if (std::find(keys.begin(), keys.end(), key) != keys.end()) return table;
     }
     return std::nullopt;
 }
@@ -294,45 +144,27 @@ std::string toml_quoted(std::string_view text) {
     return out + '"';
 }
 
-class SceneParser {
+class SceneParser : public TomlReader {
 public:
     SceneParser(std::string_view text, std::string source_name, fs::path base_dir,
                 std::vector<KeyOverride> overrides = {}, SceneLoadOptions options = {})
-        : m_text(text),
-          m_file(std::move(source_name)),
+        : TomlReader(text, std::move(source_name)),
+          m_text(text),
           m_base_dir(std::move(base_dir)),
           m_overrides(std::move(overrides)),
-          m_options(std::move(options)) {
-        std::string line;
-        std::istringstream in{std::string(text)};
-        while (std::getline(in, line)) {
-            if (!line.empty() && line.back() == '\r') line.pop_back();
-            m_lines.push_back(line);
-        }
-    }
+          m_options(std::move(options)) {}
 
     Scene parse(std::vector<Diagnostic>* warnings) {
         Scene scene;
-        scene.source_file = m_file;
+        scene.source_file = file();
         parse_into(scene);
-        // Sections are read in a fixed order; report in the file's order, as a compiler does.
-        auto by_position = [](const Diagnostic& a, const Diagnostic& b) {
-            return std::pair(a.loc.line, a.loc.column) < std::pair(b.loc.line, b.loc.column);
-        };
-        std::stable_sort(m_errors.begin(), m_errors.end(), by_position);
-        std::stable_sort(m_warnings.begin(), m_warnings.end(), by_position);
-        if (warnings) warnings->insert(warnings->end(), m_warnings.begin(), m_warnings.end());
-        if (!m_errors.empty()) throw InputError(std::move(m_errors));
+        finish(warnings);
         return scene;
     }
 
 private:
     std::string_view m_text;
-    std::string m_file;
     fs::path m_base_dir;
-    std::vector<std::string> m_lines;
-    std::vector<Diagnostic> m_errors;
-    std::vector<Diagnostic> m_warnings;
     /// Imports by resolved path, so that a mesh used by several objects is read once.
     std::map<fs::path, ImportedMesh> m_imports;
     /// Index of the material added for a mesh file's own material, by resolved path and the
@@ -358,266 +190,6 @@ private:
     Scene* m_scene = nullptr;
     std::vector<KeyOverride> m_overrides;
     SceneLoadOptions m_options;
-    /// Each override target parsed as its own TOML "file", by that file's internal name: what
-    /// messages show instead (the override's origin, and "path = value" as the source line).
-    struct OverrideSource {
-        std::string origin;
-        std::string line;
-    };
-    std::map<std::string, OverrideSource, std::less<>> m_override_sources;
-
-    // ---- diagnostics ----------------------------------------------------------------------
-
-    Diagnostic make_diagnostic(Severity severity, const toml::source_region& where,
-                               std::string message) const {
-        Diagnostic d;
-        d.severity = severity;
-        d.loc.file = m_file;
-        d.loc.line = static_cast<int>(where.begin.line);
-        d.loc.column = static_cast<int>(where.begin.column);
-        d.message = std::move(message);
-        if (where.path && *where.path != m_file) {
-            // From an override: name its origin; a line number would mean nothing there.
-            if (auto it = m_override_sources.find(*where.path); it != m_override_sources.end()) {
-                d.loc.file = it->second.origin;
-                d.loc.line = 0;
-                d.set_source_line(it->second.line);
-            }
-            return d;
-        }
-        if (d.loc.line >= 1 && static_cast<size_t>(d.loc.line) <= m_lines.size()) {
-            d.set_source_line(m_lines[static_cast<size_t>(d.loc.line - 1)]);
-        }
-        return d;
-    }
-    void error(const toml::source_region& where, std::string message) {
-        m_errors.push_back(make_diagnostic(Severity::Error, where, std::move(message)));
-    }
-    void warning(const toml::source_region& where, std::string message) {
-        m_warnings.push_back(make_diagnostic(Severity::Warning, where, std::move(message)));
-    }
-    SourceLoc loc_of(const toml::node& n) const {
-        return make_diagnostic(Severity::Error, n.source(), {}).loc;
-    }
-
-    static std::string path_of(std::string_view prefix, std::string_view key) {
-        return fmt::format("{}.{}", prefix, key_text(key));
-    }
-
-    /// Reports every key of `t` that is not in `known`, with a did-you-mean or the valid list.
-    void check_keys(const toml::table& t, std::string_view prefix, Names known) {
-        for (auto&& [key, value] : t) {
-            std::string_view k = key.str();
-            if (std::find(known.begin(), known.end(), k) != known.end()) continue;
-            std::string hint = did_you_mean(k, known);
-            if (hint.empty()) hint = fmt::format("; expected one of: {}", join_names(known));
-            error(key.source(), fmt::format("unknown key \"{}\" in {}{}", cut(k), prefix, hint));
-        }
-    }
-
-    // ---- values ---------------------------------------------------------------------------
-
-    /// A finite number that fits a float, from an integer or a float node.
-    std::optional<double> number(const toml::node& n, const std::string& path) {
-        double x = 0.0;
-        if (const auto* i = n.as_integer()) {
-            x = static_cast<double>(i->get());
-        } else if (const auto* f = n.as_floating_point()) {
-            x = f->get();
-        } else {
-            error(n.source(), fmt::format("{}: expected a number, got {}", path, type_name(n)));
-            return std::nullopt;
-        }
-        if (!std::isfinite(x)) {
-            error(n.source(), fmt::format("{}: {} is not a finite number", path, format_number(n)));
-            return std::nullopt;
-        }
-        if (std::abs(x) > static_cast<double>(std::numeric_limits<float>::max())) {
-            error(n.source(), fmt::format("{}: {} is too large", path, format_number(n)));
-            return std::nullopt;
-        }
-        return x;
-    }
-
-    std::optional<double> number_in(const toml::node& n, const std::string& path,
-                                    const Range& range) {
-        auto x = number(n, path);
-        if (x && !range.contains(*x)) {
-            error(n.source(), fmt::format("{}: {} is out of range; allowed {}", path,
-                                          format_number(n), range.to_string()));
-            return std::nullopt;
-        }
-        return x;
-    }
-
-    /// Reads `key` into `out` when present. Returns false (and leaves `out`) on an error.
-    bool read_float(const toml::table& t, std::string_view prefix, std::string_view key, float& out,
-                    const Range& range) {
-        const toml::node* n = t.get(key);
-        if (!n) return true;
-        auto x = number_in(*n, path_of(prefix, key), range);
-        if (x) out = static_cast<float>(*x);
-        return x.has_value();
-    }
-
-    bool read_int(const toml::table& t, std::string_view prefix, std::string_view key, int& out,
-                  int64_t lo, int64_t hi) {
-        int64_t x = out;
-        if (!read_int64(t, prefix, key, x, lo, hi)) return false;
-        out = static_cast<int>(x);
-        return true;
-    }
-
-    bool read_int64(const toml::table& t, std::string_view prefix, std::string_view key,
-                    int64_t& out, int64_t lo, int64_t hi) {
-        const toml::node* n = t.get(key);
-        if (!n) return true;
-        std::string path = path_of(prefix, key);
-        const auto* i = n->as_integer();
-        if (!i) {
-            error(n->source(), fmt::format("{}: expected an integer, got {}", path, type_name(*n)));
-            return false;
-        }
-        if (i->get() < lo || i->get() > hi) {
-            error(n->source(),
-                  fmt::format("{}: {} is out of range; allowed [{}, {}]", path, i->get(), lo, hi));
-            return false;
-        }
-        out = i->get();
-        return true;
-    }
-
-    bool read_bool(const toml::table& t, std::string_view prefix, std::string_view key, bool& out) {
-        const toml::node* n = t.get(key);
-        if (!n) return true;
-        if (const auto* b = n->as_boolean()) {
-            out = b->get();
-            return true;
-        }
-        error(n->source(), fmt::format("{}: expected a boolean (true or false), got {}",
-                                       path_of(prefix, key), type_name(*n)));
-        return false;
-    }
-
-    bool read_string(const toml::table& t, std::string_view prefix, std::string_view key,
-                     std::string& out) {
-        const toml::node* n = t.get(key);
-        if (!n) return true;
-        if (const auto* s = n->as_string()) {
-            out = s->get();
-            return true;
-        }
-        error(n->source(),
-              fmt::format("{}: expected a string, got {}", path_of(prefix, key), type_name(*n)));
-        return false;
-    }
-
-    template <class E>
-    bool read_enum(const toml::table& t, std::string_view prefix, std::string_view key, E& out,
-                   std::span<const EnumName<E>> names) {
-        const toml::node* n = t.get(key);
-        if (!n) return true;
-        std::string path = path_of(prefix, key);
-        std::vector<std::string_view> valid = names_in(names);
-        const auto* s = n->as_string();
-        if (!s) {
-            error(n->source(), fmt::format("{}: expected a string (one of: {}), got {}", path,
-                                           join_names(valid), type_name(*n)));
-            return false;
-        }
-        for (const auto& entry : names) {
-            if (entry.name == s->get()) {
-                out = entry.value;
-                return true;
-            }
-        }
-        error(n->source(),
-              fmt::format("{}: unknown value \"{}\"{}; expected one of: {}", path, cut(s->get()),
-                          did_you_mean(s->get(), valid), join_names(valid)));
-        return false;
-    }
-
-    /// The same with E's own name table.
-    template <NamedEnum E>
-    bool read_enum(const toml::table& t, std::string_view prefix, std::string_view key, E& out) {
-        return read_enum<E>(t, prefix, key, out, enum_table<E>());
-    }
-
-    /// Reads exactly `count` numbers, or with `allow_scalar` one number for all of them.
-    bool read_numbers(const toml::node& n, const std::string& path, size_t count, bool allow_scalar,
-                      float* out, const Range& range = Range::any()) {
-        std::string expected = allow_scalar
-                                   ? fmt::format("a number or an array of {} numbers", count)
-                                   : fmt::format("an array of {} numbers", count);
-        if (allow_scalar && n.is_number()) {
-            auto x = number_in(n, path, range);
-            if (!x) return false;
-            std::fill(out, out + count, static_cast<float>(*x));
-            return true;
-        }
-        const auto* a = n.as_array();
-        if (!a) {
-            error(n.source(), fmt::format("{}: expected {}, got {}", path, expected, type_name(n)));
-            return false;
-        }
-        if (a->size() != count) {
-            error(n.source(), fmt::format("{}: expected {}, got {} value{}", path, expected,
-                                          a->size(), a->size() == 1 ? "" : "s"));
-            return false;
-        }
-        bool ok = true;
-        for (size_t i = 0; i < count; ++i) {
-            auto x = number_in(*a->get(i), fmt::format("{}[{}]", path, i), range);
-            if (x) {
-                out[i] = static_cast<float>(*x);
-            } else {
-                ok = false;
-            }
-        }
-        return ok;
-    }
-
-    bool read_vec3(const toml::table& t, std::string_view prefix, std::string_view key, Vec3& out,
-                   VecRule rule = VecRule::Any, bool allow_scalar = false) {
-        const toml::node* n = t.get(key);
-        if (!n) return true;
-        std::string path = path_of(prefix, key);
-        Vec3 v;
-        if (!read_numbers(*n, path, 3, allow_scalar, &v.x)) return false;
-        if (rule == VecRule::NonZero && v == Vec3(0.0f)) {
-            error(n->source(), fmt::format("{}: {} has zero length", path, to_string(v)));
-            return false;
-        }
-        if (rule == VecRule::NoZeroComponent && (v.x == 0.0f || v.y == 0.0f || v.z == 0.0f)) {
-            error(n->source(), fmt::format("{}: {} has a zero component", path, to_string(v)));
-            return false;
-        }
-        out = v;
-        return true;
-    }
-
-    /// A colour: three numbers, or one number meaning grey. Any finite values, as in OpenGL.
-    bool read_color(const toml::table& t, std::string_view prefix, std::string_view key,
-                    Color& out) {
-        return read_vec3(t, prefix, key, out, VecRule::Any, /*allow_scalar=*/true);
-    }
-
-    /// A colour whose every channel is a fraction in [0, 1] (reflectivity, transmission).
-    bool read_unit_color(const toml::table& t, std::string_view prefix, std::string_view key,
-                         Color& out) {
-        Color c = out;
-        if (!read_color(t, prefix, key, c)) return false;
-        for (int i = 0; i < 3; ++i) {
-            if (!(c[i] >= 0.0f && c[i] <= 1.0f)) {
-                error(t.get(key)->source(),
-                      fmt::format("{}: {} is out of range; allowed [0, 1] in each channel",
-                                  path_of(prefix, key), to_string(c)));
-                return false;
-            }
-        }
-        out = c;
-        return true;
-    }
 
     // ---- sections -------------------------------------------------------------------------
 
@@ -625,13 +197,13 @@ private:
         // toml++'s tree is the first big allocation: refuse a file whose tree alone is over.
         scene::MemoryEstimate text;
         text.add("the parsed scene file (toml++)", m_text.size() * scene::toml_bytes_per_byte);
-        scene::check_memory(text, m_options.memory, "parsing " + m_file);
+        scene::check_memory(text, m_options.memory, "parsing " + file());
         toml::table root;
         // toml++ builds and frees its tree recursively: a header nested 50,000 deep would
         // overflow the stack. Refused first (an InputError at the too-deep key).
-        check_toml_nesting(m_text, m_file);
+        check_toml_nesting(m_text, file());
         try {
-            root = toml::parse(m_text, m_file);
+            root = toml::parse(m_text, file());
         } catch (const toml::parse_error& e) {
             // toml++ quotes whole keys in some messages: cut them to a line.
             error(e.source(),
@@ -639,32 +211,27 @@ private:
             return;
         }
         for (size_t i = 0; i < m_overrides.size(); ++i) apply_override(root, m_overrides[i], i);
-        for (auto&& [key, value] : root) {
-            std::string_view k = key.str();
-            if (std::find(std::begin(top_keys), std::end(top_keys), k) != std::end(top_keys)) {
-                continue;
-            }
-            std::string hint = did_you_mean(k, top_keys);
-            if (hint.empty()) hint = fmt::format("; expected one of: {}", join_names(top_keys));
-            error(key.source(),
-                  fmt::format("unknown {} \"{}\"{}",
-                              value.is_table() || value.is_array_of_tables() ? "table" : "key",
-                              cut(k), hint));
-        }
-        if (const toml::table* t = section(root, "camera")) parse_camera(*t, scene.camera);
-        if (const toml::table* t = section(root, "image")) parse_image(*t, scene.image);
-        if (const toml::table* t = section(root, "render")) parse_render(*t, scene.render);
-        std::vector<const toml::table*> lights = array_of_tables(root, "light");
+        // Every section is looked up first, so that the file's unknown top-level keys are
+        // known (and reported) before anything is built.
+        Table top(*this, root, "", "");
+        const toml::table* camera = section(top, "camera");
+        const toml::table* image = section(top, "image");
+        const toml::table* render = section(top, "render");
+        std::vector<const toml::table*> lights = array_of_tables(top, "light");
+        const toml::table* materials = section(top, "material");
+        std::vector<const toml::table*> objects = array_of_tables(top, "object");
+        top.finish();
+        if (camera) parse_camera(*camera, scene.camera);
+        if (image) parse_image(*image, scene.image);
+        if (render) parse_render(*render, scene.render);
         if (!within_count(root, "light", lights.size(), scene::max_lights)) return;
         for (const toml::table* t : lights) {
             scene.lights.push_back(parse_light(*t, scene.lights.size()));
         }
-        if (const toml::table* all = root["material"].as_table()) {
-            if (!within_count(root, "material", all->size(), scene::max_materials)) return;
-        }
-        parse_materials(root, scene.materials);
+        if (materials && !within_count(root, "material", materials->size(), scene::max_materials))
+            return;
+        parse_materials(materials, scene.materials);
         m_scene = &scene;
-        std::vector<const toml::table*> objects = array_of_tables(root, "object");
         if (!within_count(root, "object", objects.size(), scene::max_objects)) return;
         if (!check_memory_before_loading(objects, scene)) return;
         for (const toml::table* t : objects) {
@@ -781,12 +348,12 @@ private:
         int height = m_options.height.value_or(scene.image.height);
         scene::add_render_items(estimate, m_options.render, all, spheres, objects.size(), width,
                                 height, m_options.aa);
-        if (estimate.total > m_options.memory.limit && !m_errors.empty()) return false;
+        if (estimate.total > m_options.memory.limit && has_errors()) return false;
         scene::check_memory(
             estimate, m_options.memory,
             fmt::format("{} {}",
                         m_options.render == scene::RenderKind::None ? "loading" : "rendering",
-                        m_file));
+                        file()));
         return true;
     }
 
@@ -807,34 +374,30 @@ private:
     /// Returns the node that named the file (for messages about it), or null.
     const toml::node* parse_texture(const toml::node& n, const std::string& path,
                                     scene::TextureMap& tex) {
-        std::string file;
+        std::string name;
         const toml::node* file_node = &n;
         if (const auto* s = n.as_string()) {
-            file = s->get();
-        } else if (const toml::table* t = n.as_table()) {
-            file_node = t->get("file");
-            check_keys(*t, path, texture_keys);
-            if (!t->get("file")) {
-                error(t->source(), fmt::format("{}: missing key \"file\"", path));
-            }
-            read_string(*t, path, "file", file);
+            name = s->get();
+        } else if (const toml::table* table = n.as_table()) {
+            Table t(*this, *table, path, "material.texture");
+            file_node = t.get("file");
+            if (!file_node) error(table->source(), fmt::format("{}: missing key \"file\"", path));
+            read_string(t, "file", name);
             scene::TextureWrap wrap = tex.sampler.wrap_s;
-            if (read_enum(*t, path, "wrap", wrap)) {
-                tex.sampler.wrap_s = tex.sampler.wrap_t = wrap;
-            }
-            read_enum(*t, path, "wrap_s", tex.sampler.wrap_s);
-            read_enum(*t, path, "wrap_t", tex.sampler.wrap_t);
-            read_enum(*t, path, "min_filter", tex.sampler.min_filter);
-            read_enum<scene::TextureFilter>(*t, path, "mag_filter", tex.sampler.mag_filter,
+            if (read_enum(t, "wrap", wrap)) tex.sampler.wrap_s = tex.sampler.wrap_t = wrap;
+            read_enum(t, "wrap_s", tex.sampler.wrap_s);
+            read_enum(t, "wrap_t", tex.sampler.wrap_t);
+            read_enum(t, "min_filter", tex.sampler.min_filter);
+            read_enum<scene::TextureFilter>(t, "mag_filter", tex.sampler.mag_filter,
                                             mag_filter_names);
-            read_enum(*t, path, "color_space", tex.color_space);
-            if (const toml::node* scale = t->get("scale")) {
+            read_enum(t, "color_space", tex.color_space);
+            if (const toml::node* scale = t.get("scale")) {
                 Vec2 v = tex.scale;
-                if (read_numbers(*scale, path_of(path, "scale"), 2, true, &v.x)) tex.scale = v;
+                if (read_numbers(*scale, t.path("scale"), 2, true, &v.x)) tex.scale = v;
             }
-            if (const toml::node* offset = t->get("offset")) {
+            if (const toml::node* offset = t.get("offset")) {
                 Vec2 v = tex.offset;
-                if (read_numbers(*offset, path_of(path, "offset"), 2, false, &v.x)) tex.offset = v;
+                if (read_numbers(*offset, t.path("offset"), 2, false, &v.x)) tex.offset = v;
             }
         } else {
             error(n.source(), fmt::format("{}: expected a file name or a table ({{ file = ... }}), "
@@ -843,13 +406,13 @@ private:
             return nullptr;
         }
         if (!file_node || !file_node->is_string()) return nullptr;  // reported above
-        if (file.empty()) {
+        if (name.empty()) {
             error(file_node->source(), fmt::format("{}: empty file name", path));
             return nullptr;
         }
-        tex.file = resolve_path(file).string();
+        tex.file = resolve_path(name).string();
         try {
-            rules::check_confined(tex.file, "texture", m_file, m_options.confine);
+            rules::check_confined(tex.file, "texture", file(), m_options.confine);
         } catch (const IoError& e) {
             error(file_node->source(), fmt::format("{}: {}", path, e.what()));
             tex.file.clear();  // never read
@@ -867,7 +430,7 @@ private:
             const std::string& name = scene.materials[material].name;
             auto origin = m_texture_origins.find(material);
             if (origin == m_texture_origins.end()) {  // cannot happen: every texture has one
-                m_warnings.push_back(
+                warning(
                     Diagnostic{Severity::Warning, scene.materials[material].loc, e.what(), {}});
             } else if (origin->second.from_model) {
                 warning(origin->second.where,
@@ -886,7 +449,7 @@ private:
         d.loc.file = o.origin;
         d.message = std::move(message);
         d.source_line = fmt::format("{}={}", o.key, o.value);
-        m_errors.push_back(std::move(d));
+        error(std::move(d));
     }
 
     /// Sets `o` in `root`: at its path, or for a bare key at every place it applies.
@@ -975,7 +538,7 @@ private:
         // message's caret points into the line it shows.
         std::string line = fmt::format("{} = {}", shown, o.value);
         std::string padding(shown.size() - 1, ' ');
-        m_override_sources[source_id] = {o.origin, line};
+        add_source(source_id, o.origin, line);
         toml::table parsed;
         try {
             parsed = toml::parse(padding + "v = " + o.value, std::string_view(source_id));
@@ -1007,8 +570,8 @@ private:
         table->insert_or_assign(toml::key(key, std::move(key_region)), std::move(*parsed.get("v")));
     }
 
-    const toml::table* section(const toml::table& root, std::string_view key) {
-        const toml::node* n = root.get(key);
+    const toml::table* section(Table& top, std::string_view key) {
+        const toml::node* n = top.get(key);
         if (!n) return nullptr;
         if (const auto* t = n->as_table()) return t;
         error(n->source(),
@@ -1016,9 +579,9 @@ private:
         return nullptr;
     }
 
-    std::vector<const toml::table*> array_of_tables(const toml::table& root, std::string_view key) {
+    std::vector<const toml::table*> array_of_tables(Table& top, std::string_view key) {
         std::vector<const toml::table*> out;
-        const toml::node* n = root.get(key);
+        const toml::node* n = top.get(key);
         if (!n) return out;
         const auto* a = n->as_array();
         if (!a) {
@@ -1038,19 +601,18 @@ private:
         return out;
     }
 
-    void parse_camera(const toml::table& t, scene::Camera& cam) {
-        constexpr std::string_view p = "camera";
-        check_keys(t, p, camera_keys);
-        cam.loc = loc_of(t);
+    void parse_camera(const toml::table& table, scene::Camera& cam) {
+        Table t(*this, table, "camera", "camera");
+        cam.loc = loc_of(table);
         bool ok = true;
-        ok &= read_vec3(t, p, "eye", cam.eye);
-        ok &= read_vec3(t, p, "target", cam.target);
-        ok &= read_vec3(t, p, "up", cam.up, VecRule::NonZero);
-        ok &= read_float(t, p, "fov", cam.fov, Range::open(0.0, 180.0));
-        ok &= read_float(t, p, "near", cam.near, Range::above(0.0));
-        ok &= read_float(t, p, "far", cam.far, Range::above(0.0));
-        ok &= read_enum(t, p, "projection", cam.projection);
-        ok &= read_float(t, p, "ortho_height", cam.ortho_height, Range::above(0.0));
+        ok &= read_vec3(t, "eye", cam.eye);
+        ok &= read_vec3(t, "target", cam.target);
+        ok &= read_vec3(t, "up", cam.up, VecRule::NonZero);
+        ok &= read_float(t, "fov", cam.fov, Range::open(0.0, 180.0));
+        ok &= read_float(t, "near", cam.near, Range::above(0.0));
+        ok &= read_float(t, "far", cam.far, Range::above(0.0));
+        ok &= read_enum(t, "projection", cam.projection);
+        ok &= read_float(t, "ortho_height", cam.ortho_height, Range::above(0.0));
         // The checks between keys only make sense once each key is valid on its own.
         if (!ok) return;
         if (cam.far <= cam.near) {
@@ -1083,12 +645,11 @@ private:
         }
     }
 
-    void parse_image(const toml::table& t, scene::ImageSettings& image) {
-        constexpr std::string_view p = "image";
-        check_keys(t, p, image_keys);
-        image.loc = loc_of(t);
-        bool ok = read_int(t, p, "width", image.width, 1, max_image_side);
-        ok &= read_int(t, p, "height", image.height, 1, max_image_side);
+    void parse_image(const toml::table& table, scene::ImageSettings& image) {
+        Table t(*this, table, "image", "image");
+        image.loc = loc_of(table);
+        bool ok = read_int(t, "width", image.width, 1, max_image_side);
+        ok &= read_int(t, "height", image.height, 1, max_image_side);
         int64_t pixels = int64_t{image.width} * int64_t{image.height};
         if (ok && pixels > max_image_pixels) {
             const toml::node* n = t.get("height") ? t.get("height") : t.get("width");
@@ -1096,41 +657,39 @@ private:
                                            "(2^28) pixels are allowed",
                                            image.width, image.height, pixels, max_image_pixels));
         }
-        read_color(t, p, "background", image.background);
-        read_enum(t, p, "encoding", image.encoding);
+        read_color(t, "background", image.background);
+        read_enum(t, "encoding", image.encoding);
     }
 
-    void parse_render(const toml::table& t, scene::RenderSettings& render) {
-        constexpr std::string_view p = "render";
-        check_keys(t, p, render_keys);
-        render.loc = loc_of(t);
-        read_enum(t, p, "shading", render.shading);
-        read_enum(t, p, "model", render.model);
-        read_color(t, p, "global_ambient", render.global_ambient);
-        read_bool(t, p, "local_viewer", render.local_viewer);
-        read_bool(t, p, "two_sided", render.two_sided);
-        read_enum(t, p, "flat_rule", render.flat_rule);
-        read_int(t, p, "max_depth", render.max_depth, 1, 64);  // ray tracers only
+    void parse_render(const toml::table& table, scene::RenderSettings& render) {
+        Table t(*this, table, "render", "render");
+        render.loc = loc_of(table);
+        read_enum(t, "shading", render.shading);
+        read_enum(t, "model", render.model);
+        read_color(t, "global_ambient", render.global_ambient);
+        read_bool(t, "local_viewer", render.local_viewer);
+        read_bool(t, "two_sided", render.two_sided);
+        read_enum(t, "flat_rule", render.flat_rule);
+        read_int(t, "max_depth", render.max_depth, 1, 64);  // ray tracers only
         // The path tracer's.
-        read_int(t, p, "spp", render.spp, 1, scene::max_spp);
+        read_int(t, "spp", render.spp, 1, scene::max_spp);
         int64_t seed = render.seed;
-        if (read_int64(t, p, "seed", seed, 0, std::numeric_limits<uint32_t>::max())) {
+        if (read_int64(t, "seed", seed, 0, std::numeric_limits<uint32_t>::max())) {
             render.seed = static_cast<uint32_t>(seed);
         }
-        read_enum(t, p, "filter", render.filter);
-        read_enum(t, p, "sampler", render.sampler);
-        read_enum(t, p, "tonemap", render.tonemap);
-        read_float(t, p, "exposure", render.exposure, Range::any());
+        read_enum(t, "filter", render.filter);
+        read_enum(t, "sampler", render.sampler);
+        read_enum(t, "tonemap", render.tonemap);
+        read_float(t, "exposure", render.exposure, Range::any());
     }
 
-    scene::Light parse_light(const toml::table& t, size_t index) {
-        std::string p = fmt::format("light[{}]", index);
-        check_keys(t, p, light_keys);
+    scene::Light parse_light(const toml::table& table, size_t index) {
+        Table t(*this, table, fmt::format("light[{}]", index), "light");
         scene::Light light;
-        light.loc = loc_of(t);
-        read_string(t, p, "name", light.name);
+        light.loc = loc_of(table);
+        read_string(t, "name", light.name);
         if (const toml::node* n = t.get("position")) {
-            std::string path = path_of(p, "position");
+            std::string path = t.path("position");
             Vec4 pos;
             if (read_numbers(*n, path, 4, false, &pos.x)) {
                 if (pos.w == 0.0f && Vec3(pos) == Vec3(0.0f)) {
@@ -1142,11 +701,11 @@ private:
                 }
             }
         }
-        read_color(t, p, "ambient", light.ambient);
-        read_color(t, p, "diffuse", light.diffuse);
-        read_color(t, p, "specular", light.specular);
+        read_color(t, "ambient", light.ambient);
+        read_color(t, "diffuse", light.diffuse);
+        read_color(t, "specular", light.specular);
         if (const toml::node* n = t.get("attenuation")) {
-            std::string path = path_of(p, "attenuation");
+            std::string path = t.path("attenuation");
             Vec3 att;
             if (read_numbers(*n, path, 3, false, &att.x, Range::at_least(0.0))) {
                 if (att == Vec3(0.0f)) {
@@ -1158,10 +717,10 @@ private:
                 }
             }
         }
-        read_vec3(t, p, "spot_direction", light.spot_direction, VecRule::NonZero);
-        read_float(t, p, "spot_exponent", light.spot_exponent, Range::closed(0.0, 128.0));
+        read_vec3(t, "spot_direction", light.spot_direction, VecRule::NonZero);
+        read_float(t, "spot_exponent", light.spot_exponent, Range::closed(0.0, 128.0));
         if (const toml::node* n = t.get("spot_cutoff")) {
-            std::string path = path_of(p, "spot_cutoff");
+            std::string path = t.path("spot_cutoff");
             auto x = number(*n, path);
             if (x && !((*x >= 0.0 && *x <= 90.0) || *x == 180.0)) {
                 error(n->source(), fmt::format("{}: {} is out of range; allowed [0, 90] or 180",
@@ -1173,9 +732,8 @@ private:
         return light;
     }
 
-    void parse_materials(const toml::table& root, std::vector<scene::Material>& materials) {
+    void parse_materials(const toml::table* all, std::vector<scene::Material>& materials) {
         materials.assign(1, scene::Material{});  // "default" with OpenGL's values
-        const toml::table* all = section(root, "material");
         if (!all) return;
         // toml++ sorts keys by name; keep the file's order so indices follow the file.
         std::vector<std::pair<std::string_view, const toml::node*>> entries;
@@ -1185,31 +743,31 @@ private:
         });
         for (const auto& [name, node] : entries) {
             std::string p = path_of("material", name);
-            const toml::table* t = node->as_table();
-            if (!t) {
+            const toml::table* table = node->as_table();
+            if (!table) {
                 error(node->source(),
                       fmt::format("{}: expected a table ([{}]), got {}", p, p, type_name(*node)));
                 continue;
             }
-            check_keys(*t, p, material_keys);
+            Table t(*this, *table, p, "material");
             scene::Material m;
             m.name = std::string(name);
-            m.loc = loc_of(*t);
-            read_color(*t, p, "ambient", m.ambient);
-            read_color(*t, p, "diffuse", m.diffuse);
-            read_color(*t, p, "specular", m.specular);
-            read_color(*t, p, "emission", m.emission);
-            read_float(*t, p, "shininess", m.shininess, Range::at_least(0.0));
+            m.loc = loc_of(*table);
+            read_color(t, "ambient", m.ambient);
+            read_color(t, "diffuse", m.diffuse);
+            read_color(t, "specular", m.specular);
+            read_color(t, "emission", m.emission);
+            read_float(t, "shininess", m.shininess, Range::at_least(0.0));
+            const toml::node* texture = t.get("texture");
             // Read by the ray tracers only (the OpenGL equation has no such terms).
-            read_unit_color(*t, p, "reflectivity", m.reflectivity);
-            read_unit_color(*t, p, "transmission", m.transmission);
-            read_float(*t, p, "ior", m.ior, Range::above(0.0));
-            const toml::node* texture = t->get("texture");
+            read_unit_color(t, "reflectivity", m.reflectivity);
+            read_unit_color(t, "transmission", m.transmission);
+            read_float(t, "ior", m.ior, Range::above(0.0));
             const toml::node* file =
-                texture ? parse_texture(*texture, path_of(p, "texture"), m.texture) : nullptr;
+                texture ? parse_texture(*texture, t.path("texture"), m.texture) : nullptr;
             size_t index = name == "default" ? 0 : materials.size();
             // Messages about the file point at the value that named it (an override's, too).
-            if (file) m_texture_origins[index] = {file->source(), path_of(p, "texture")};
+            if (file) m_texture_origins[index] = {file->source(), t.path("texture")};
             if (name == "default") {
                 materials[0] = std::move(m);
             } else {
@@ -1227,46 +785,38 @@ private:
     }
 
     /// Warns about a key that the object's shape does not use.
-    void warn_unused(const toml::table& t, std::string_view prefix, std::string_view key,
-                     std::string_view shape) {
+    void warn_unused(Table& t, std::string_view key, std::string_view shape) {
         if (const toml::node* n = t.get(key)) {
-            warning(n->source(),
-                    fmt::format("{}: ignored for shape \"{}\"", path_of(prefix, key), shape));
+            warning(n->source(), fmt::format("{}: ignored for shape \"{}\"", t.path(key), shape));
         }
     }
 
-    scene::Object parse_object(const toml::table& t, size_t index,
+    scene::Object parse_object(const toml::table& table, size_t index,
                                std::vector<scene::Material>& materials) {
-        std::string p = fmt::format("object[{}]", index);
-        check_keys(t, p, object_keys);
+        Table t(*this, table, fmt::format("object[{}]", index), "object");
+        const std::string& p = t.prefix();
         scene::Object obj;
-        obj.loc = loc_of(t);
-        read_string(t, p, "name", obj.name);
+        obj.loc = loc_of(table);
+        read_string(t, "name", obj.name);
         bool shape_ok = false;
         if (!t.get("shape")) {
-            error(t.source(), fmt::format("{}: missing key \"shape\"; expected one of: {}", p,
-                                          enum_choices<scene::ShapeKind>()));
+            error(table.source(), fmt::format("{}: missing key \"shape\"; expected one of: {}", p,
+                                              enum_choices<scene::ShapeKind>()));
         } else {
-            shape_ok = read_enum(t, p, "shape", obj.shape);
+            shape_ok = read_enum(t, "shape", obj.shape);
         }
         std::string_view shape_name = shape_ok ? enum_name(obj.shape) : std::string_view();
-        bool sphere_ok = read_float(t, p, "radius", obj.radius, Range::above(0.0));
-        sphere_ok &= read_int(t, p, "stacks", obj.stacks, 2, max_sphere_divisions);
-        sphere_ok &= read_int(t, p, "slices", obj.slices, 3, max_sphere_divisions);
-        bool file_ok = read_string(t, p, "file", obj.file);
-        file_ok &= read_int(t, p, "part", obj.part, 0, std::numeric_limits<int>::max());
-        read_vec3(t, p, "translate", obj.translate);
-        read_vec3(t, p, "rotate", obj.rotate);
-        read_vec3(t, p, "scale", obj.scale, VecRule::NoZeroComponent, /*allow_scalar=*/true);
-        read_enum<std::optional<scene::NormalWeighting>>(t, p, "normals", obj.normals,
-                                                         normals_names);
-        read_float(t, p, "crease_angle", obj.crease_angle, Range::closed(0.0, 180.0));
-        read_int(t, p, "subdivide", obj.subdivide, 0, max_subdivide);
-        read_enum(t, p, "scheme", obj.scheme);
+        bool sphere_ok = read_float(t, "radius", obj.radius, Range::above(0.0));
+        sphere_ok &= read_int(t, "stacks", obj.stacks, 2, max_sphere_divisions);
+        sphere_ok &= read_int(t, "slices", obj.slices, 3, max_sphere_divisions);
+        bool file_ok = read_string(t, "file", obj.file);
+        read_vec3(t, "translate", obj.translate);
+        read_vec3(t, "rotate", obj.rotate);
+        read_vec3(t, "scale", obj.scale, VecRule::NoZeroComponent, /*allow_scalar=*/true);
 
         std::string material_name = "default";
         bool material_given = t.get("material") != nullptr;
-        if (read_string(t, p, "material", material_name) && material_given) {
+        if (read_string(t, "material", material_name) && material_given) {
             if (auto i = find_material(materials, material_name)) {
                 obj.material = *i;
             } else {
@@ -1274,21 +824,26 @@ private:
                 for (const auto& m : materials) defined.push_back(m.name);
                 error(t.get("material")->source(),
                       fmt::format("{}: unknown material \"{}\"{}; defined materials: {}",
-                                  path_of(p, "material"), cut(material_name),
+                                  t.path("material"), cut(material_name),
                                   did_you_mean(material_name, defined),
                                   cut(join_names(defined), 2 * max_quoted_chars)));
             }
         }
+        read_enum<std::optional<scene::NormalWeighting>>(t, "normals", obj.normals, normals_names);
+        read_float(t, "crease_angle", obj.crease_angle, Range::closed(0.0, 180.0));
+        read_int(t, "subdivide", obj.subdivide, 0, max_subdivide);
+        read_enum(t, "scheme", obj.scheme);
+        file_ok &= read_int(t, "part", obj.part, 0, std::numeric_limits<int>::max());
         if (!shape_ok) return obj;
 
         if (obj.shape != scene::ShapeKind::Sphere) {
             for (std::string_view key : {"radius", "stacks", "slices"}) {
-                warn_unused(t, p, key, shape_name);
+                warn_unused(t, key, shape_name);
             }
         }
         if (obj.shape != scene::ShapeKind::Mesh) {
-            warn_unused(t, p, "file", shape_name);
-            warn_unused(t, p, "part", shape_name);
+            warn_unused(t, "file", shape_name);
+            warn_unused(t, "part", shape_name);
             obj.part = -1;
         }
 
@@ -1303,16 +858,17 @@ private:
                     error(t.get("shape")->source(),
                           fmt::format("{}: shape \"mesh\" needs a \"file\" key", p));
                 } else if (file_ok) {
-                    load_mesh(t, p, obj, material_given, materials);
+                    load_mesh(table, p, obj, material_given, materials);
                 }
                 break;
         }
-        apply_geometry_options(t, p, obj);
+        apply_geometry_options(table, p, obj);
         if (!obj.mesh.indices.empty() && !obj.mesh.has_uvs() &&
             materials[obj.material].texture.has_file()) {
-            warning(t.source(), fmt::format("{}: material \"{}\" has a texture, but this {} has no "
-                                            "texture coordinates; it is drawn untextured",
-                                            p, cut(materials[obj.material].name), shape_name));
+            warning(table.source(),
+                    fmt::format("{}: material \"{}\" has a texture, but this {} has no "
+                                "texture coordinates; it is drawn untextured",
+                                p, cut(materials[obj.material].name), shape_name));
         }
         return obj;
     }
@@ -1365,7 +921,7 @@ private:
             options.parts = uses.parts;
             options.confine = m_options.confine;
             try {
-                rules::check_confined(resolved, "mesh file", m_file, m_options.confine);
+                rules::check_confined(resolved, "mesh file", file(), m_options.confine);
                 cached = m_imports.emplace(resolved, import_mesh(resolved, options)).first;
             } catch (const IoError& e) {
                 error(file_node.source(), fmt::format("{}: {}", path_of(prefix, "file"), e.what()));
@@ -1443,7 +999,42 @@ private:
     }
 };
 
+/// A scene with each kind of table once, read only for the keys its parsers ask for.
+constexpr std::string_view vocabulary_skeleton = R"([camera]
+[image]
+[render]
+[[light]]
+[material.m]
+texture = { file = "" }
+[[object]]
+shape = "plane"
+)";
+
+std::vector<std::string_view> keys_of(std::string_view kind) {
+    std::vector<std::string_view> out;
+    for (const auto& [k, keys] : scene_vocabulary()) {
+        if (k == kind) out.assign(keys.begin(), keys.end());
+    }
+    return out;
+}
+
 }  // namespace
+
+const TableKeys& scene_vocabulary() {
+    static const TableKeys log = [] {
+        KeyLog recorded;
+        SceneLoadOptions options;
+        options.memory.limit = 0;
+        SceneParser parser(vocabulary_skeleton, "(vocabulary)", {}, {}, options);
+        parser.record_keys(&recorded);
+        try {
+            parser.parse(nullptr);
+        } catch (const InputError&) {  // the skeleton's empty texture file: only keys matter
+        }
+        return recorded;
+    }();
+    return log;
+}
 
 std::string read_scene_text(const fs::path& path) {
     std::error_code ec;
@@ -1493,12 +1084,9 @@ std::string read_scene_text(const fs::path& path) {
 
 std::vector<std::string> scene_format_keys() {
     std::vector<std::string> out;
-    const std::pair<std::string_view, Names> tables[] = {
-        {"camera", camera_keys}, {"image", image_keys},       {"render", render_keys},
-        {"light", light_keys},   {"material", material_keys}, {"material.texture", texture_keys},
-        {"object", object_keys}};
-    for (const auto& [table, keys] : tables) {
-        for (std::string_view key : keys) out.push_back(fmt::format("{}.{}", table, key));
+    for (const auto& [kind, keys] : scene_vocabulary()) {
+        if (kind.empty()) continue;  // the top level's keys are the tables
+        for (const std::string& key : keys) out.push_back(fmt::format("{}.{}", kind, key));
     }
     return out;
 }
@@ -1513,9 +1101,10 @@ std::string check_override_key(std::string_view key) {
     if (bare_key_section(key)) return {};
     std::vector<std::string_view> all;
     std::string list;
-    for (const auto& [keys, section] : bare_key_sections) {
+    for (std::string_view table : bare_key_tables) {
+        std::vector<std::string_view> keys = keys_of(table);
         all.insert(all.end(), keys.begin(), keys.end());
-        list += fmt::format("{}{} ([{}])", list.empty() ? "" : "; ", join_names(keys), section);
+        list += fmt::format("{}{} ([{}])", list.empty() ? "" : "; ", join_names(keys), table);
     }
     return fmt::format(
         "unknown key \"{}\"{}; a key without a table is one of: {}; or give a "

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace illum::io {
@@ -87,6 +88,14 @@ scene::Scene load_scene_with(const std::filesystem::path& path,
                              const std::vector<KeyOverride>& overrides,
                              std::vector<Diagnostic>* warnings = nullptr,
                              const SceneLoadOptions& options = {});
+
+/// Each kind of table of a scene file with its keys, in the order the reader asks for them:
+/// "" (the top level, whose keys are the tables), "camera", "image", "render", "light",
+/// "material.texture", "material", "object". Found by reading, not kept as a list: each table's
+/// parser records the keys it asks for (io/toml_reader.h), and a scene with every kind of table
+/// is read once to collect them.
+using TableKeys = std::vector<std::pair<std::string, std::vector<std::string>>>;
+const TableKeys& scene_vocabulary();
 
 /// Every key of the scene format, as "table.key": "camera.eye", "light.spot_cutoff",
 /// "material.texture.wrap", "object.part" (docs/scene-format.md documents each).

@@ -25,3 +25,4 @@ illum_test(io_fuzz_regressions_test SOURCES fuzz_regressions_test.cpp LIBS illum
 illum_test(io_isolated_test SOURCES isolated_test.cpp LIBS illum_io LABEL unit)
 # io::to_toml, the scene writer: read -> write -> read is the identity for every example.
 illum_test(io_scene_write_test SOURCES scene_write_test.cpp LIBS illum_io illum_raster LABEL unit)
+illum_test(io_toml_reader_test SOURCES toml_reader_test.cpp LIBS illum_io tomlplusplus::tomlplusplus LABEL unit)
