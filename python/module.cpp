@@ -102,9 +102,9 @@ public:
         io::LoadedScene loaded = io::load_any_scene(path);
         s.m_scene = std::move(loaded.scene);
         for (const Diagnostic& w : loaded.warnings) s.m_warnings.push_back(w.to_string());
+        s.m_name = path.string();
         if (loaded.from_scene_file) {
             s.m_text = io::read_scene_text(path);
-            s.m_name = path.string();
             s.m_base_dir = path.parent_path();
         }
         return s;
@@ -120,15 +120,16 @@ public:
     }
 
     /// Sets `key` as `illum compare --vary` and a line of the file would: the same checks and
-    /// messages. The scene is read again with every key set so far.
+    /// messages. The scene is read again with every key set so far. A model file's scene takes
+    /// [image] and [render] keys (io::apply_setting_overrides).
     void set(const std::string& key, const py::handle& value) {
+        io::KeyOverride o{key, toml_value(value), "set(\"" + key + "\")"};
         if (!m_text) {
-            throw py::value_error(
-                "illum: set() needs a scene read from a scene file or TOML "
-                "text; this one was imported from a model file (edit it in "
-                "a scene file that names the model instead)");
+            // A model file: its [image] and [render] settings are what can be set.
+            io::apply_setting_overrides(m_scene.image, m_scene.render, {o}, m_name);
+            return;
         }
-        m_overrides.push_back({key, toml_value(value), "set(\"" + key + "\")"});
+        m_overrides.push_back(std::move(o));
         try {
             reload();
         } catch (...) {

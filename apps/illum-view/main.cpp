@@ -3,6 +3,7 @@
 #include "gl_context.h"
 #include "gl_renderer.h"
 #include "io/image_io.h"
+#include "io/load_any.h"
 #include "render/render.h"
 #include "scene/limits.h"
 #include "scene/memory.h"
@@ -49,10 +50,9 @@ int main(int argc, char** argv) {
     app.add_option("--screenshot", screenshot,
                    "Render one frame offscreen, write it (PNG or PFM, the scene's encoding) and "
                    "exit");
-    app.add_option("--width", width, "Image width (default: the scene's)")
-        ->check(CLI::Range(1, scene::max_image_side));
-    app.add_option("--height", height, "Image height (default: the scene's)")
-        ->check(CLI::Range(1, scene::max_image_side));
+    // Their ranges are the scene file's: the scene reader checks them (below).
+    app.add_option("--width", width, "Image width (default: the scene's)");
+    app.add_option("--height", height, "Image height (default: the scene's)");
     std::optional<uint64_t> memory_limit;
     app.add_option_function<std::string>(
            "--memory-limit",
@@ -98,22 +98,21 @@ int main(int argc, char** argv) {
         return exit_usage;
     }
 
+    // The size flags are key overrides, checked by the scene reader as `illum render`'s are.
+    std::vector<io::KeyOverride> flags;
+    if (width) flags.push_back({"image.width", std::to_string(*width), "--width"});
+    if (height) flags.push_back({"image.height", std::to_string(*height), "--height"});
+    if (std::string problem = io::check_setting_overrides(flags); !problem.empty()) {
+        fmt::print(stderr, "illum-view: usage error: {}\n", problem);
+        return exit_usage;
+    }
+
     try {
         if (!screenshot.empty()) {
-            if (width || height) {
-                std::string problem =
-                    scene::check_image_size(width.value_or(1), height.value_or(1));
-                if (!problem.empty()) {
-                    fmt::print(stderr, "illum-view: usage error: --width/--height: {}\n", problem);
-                    return exit_usage;
-                }
-            }
             const scene::MemoryBudget budget = scene::memory_budget(memory_limit);
-            view::LoadedScene loaded = view::load_any(scene_path, budget);
+            view::LoadedScene loaded = view::load_any(scene_path, budget, flags);
             for (const std::string& w : loaded.warnings) fmt::print(stderr, "{}\n", w);
             scene::Scene scene = std::move(loaded.scene);
-            if (width) scene.image.width = *width;
-            if (height) scene.image.height = *height;
             scene::check_memory(scene::estimate_render(scene, scene::RenderKind::Viewer), budget,
                                 "drawing " + scene_path);
             auto context = view::GlContext::headless();

@@ -5,11 +5,12 @@
 
 namespace illum::view {
 
-LoadedScene load_any(const std::string& path, const scene::MemoryBudget& budget) {
+LoadedScene load_any(const std::string& path, const scene::MemoryBudget& budget,
+                     const std::vector<io::KeyOverride>& overrides) {
     io::SceneLoadOptions options;
     options.memory = budget;
     options.render = scene::RenderKind::Viewer;
-    io::LoadedScene loaded = io::load_any_scene(path, options);
+    io::LoadedScene loaded = io::load_any_scene(path, options, overrides);
     LoadedScene out;
     out.scene = std::move(loaded.scene);
     out.from_scene_file = loaded.from_scene_file;

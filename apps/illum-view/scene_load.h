@@ -1,6 +1,7 @@
 // Opening a file in the viewer: a scene file, or a model file as a whole scene.
 #pragma once
 
+#include "io/scene_toml.h"
 #include "scene/memory.h"
 #include "scene/scene.h"
 
@@ -17,8 +18,9 @@ struct LoadedScene {
 
 /// Throws InputError or IoError (as illum render reports them), and scene::MemoryLimitError,
 /// before the meshes are built, when drawing the scene would exceed `budget` (the same estimate
-/// and limits as `illum render`).
+/// and limits as `illum render`). `overrides` are set as io::load_any_scene sets them.
 LoadedScene load_any(const std::string& path,
-                     const scene::MemoryBudget& budget = scene::memory_budget(std::nullopt));
+                     const scene::MemoryBudget& budget = scene::memory_budget(std::nullopt),
+                     const std::vector<io::KeyOverride>& overrides = {});
 
 }  // namespace illum::view

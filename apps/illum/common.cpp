@@ -80,11 +80,10 @@ CLI::Validator file_name() {
 
 void add_override_options(CLI::App& cmd, SceneOverrides& o) {
     // CLI11 checks each value and names the flag in its message.
+    // The scene flags' ranges are the scene file's: the reader checks them.
     cmd.add_option("--width", o.width, "Image width in pixels (overrides [image] width)")
-        ->check(CLI::Range(1, scene::max_image_side))
         ->group("Scene overrides");
     cmd.add_option("--height", o.height, "Image height in pixels (overrides [image] height)")
-        ->check(CLI::Range(1, scene::max_image_side))
         ->group("Scene overrides");
     add_enum_option(
         cmd, "--shading", o.shading,
@@ -164,11 +163,26 @@ void check_flags_for_renderer(const CLI::App& cmd, render::Renderer renderer) {
     }
 }
 
+std::vector<io::KeyOverride> SceneOverrides::key_overrides() const {
+    std::vector<io::KeyOverride> out;
+    auto flag = [&](const char* key, std::string value, const char* name) {
+        out.push_back({key, std::move(value), name});
+    };
+    if (width) flag("image.width", std::to_string(*width), "--width");
+    if (height) flag("image.height", std::to_string(*height), "--height");
+    if (shading) flag("render.shading", std::string(enum_name(*shading)), "--shading");
+    if (model) flag("render.model", std::string(enum_name(*model)), "--model");
+    if (encoding) flag("image.encoding", std::string(enum_name(*encoding)), "--encoding");
+    return out;
+}
+
 scene::Scene load_scene_with_overrides(const std::filesystem::path& path, const SceneOverrides& o,
                                        scene::RenderKind kind) {
-    scene::Scene scene;
     const scene::MemoryBudget budget = o.budget();
-    // The flags' image size first (exit code 2), before any memory goes into the scene.
+    const std::vector<io::KeyOverride> flags = o.key_overrides();
+    // The flags' values first (exit code 2), before any memory goes into the scene.
+    if (std::string problem = io::check_setting_overrides(flags); !problem.empty())
+        throw UsageError(problem);
     if (o.width || o.height) {
         std::string problem =
             scene::check_image_size(o.width.value_or(1), o.height.value_or(1), o.aa);
@@ -179,13 +193,11 @@ scene::Scene load_scene_with_overrides(const std::filesystem::path& path, const 
     options.memory = budget;
     options.render = kind;
     options.aa = o.aa;
-    options.width = o.width;
-    options.height = o.height;
-    io::LoadedScene loaded = while_building("loading " + path.string(),
-                                            [&] { return io::load_any_scene(path, options); });
+    io::LoadedScene loaded = while_building(
+        "loading " + path.string(), [&] { return io::load_any_scene(path, options, flags); });
     // At most max_listed_diagnostics of them, then "… and N more warnings".
     if (!loaded.warnings.empty()) fmt::print(stderr, "{}\n", format_diagnostics(loaded.warnings));
-    scene = std::move(loaded.scene);
+    scene::Scene scene = std::move(loaded.scene);
     if (!loaded.from_scene_file) {
         // A model file as a whole scene: say what was made up for it, in TOML that can be
         // pasted into a scene file.
@@ -198,13 +210,6 @@ scene::Scene load_scene_with_overrides(const std::filesystem::path& path, const 
                    loaded.default_light ? "default light" : "the file's lights", path.string(),
                    toml);
     }
-
-    if (o.width) scene.image.width = *o.width;
-    if (o.height) scene.image.height = *o.height;
-    if (o.shading) scene.render.shading = *o.shading;
-    if (o.model) scene.render.model = *o.model;
-    if (o.encoding) scene.image.encoding = *o.encoding;
-
     std::string problem = scene::check_image_size(scene.image.width, scene.image.height, o.aa);
     if (!problem.empty()) throw UsageError(fmt::format("--aa {}: {}", o.aa, problem));
     // Now with the meshes and textures as loaded: mesh files may hold more than estimated.

@@ -5,6 +5,7 @@
 #include "core/enum_names.h"
 #include "core/error.h"
 #include "core/text.h"
+#include "io/scene_toml.h"
 #include "raster/rasterizer.h"
 #include "render/render.h"
 #include "scene/memory.h"
@@ -53,6 +54,9 @@ struct SceneOverrides {
     std::string confine;
 
     scene::MemoryBudget budget() const { return scene::memory_budget(memory_limit); }
+    /// The scene flags as key overrides ("image.width", ...) named after their flags: the
+    /// values then go through the scene-file reader's checks, as `--vary`'s and a file's do.
+    std::vector<io::KeyOverride> key_overrides() const;
 };
 
 /// CLI11 checks of a number (before it is converted) whose messages quote the value: ">= 0"
@@ -88,8 +92,9 @@ CLI::Option* add_enum_option(CLI::App& cmd, const std::string& flag, std::option
 }
 
 /// Adds --width --height --shading --model --aa --threads --encoding --confine --memory-limit
-/// to `cmd`, with their ranges checked by CLI11 (width, height in [1, scene::max_image_side]; aa
-/// in [1, 16]; threads >= 0; --confine an existing folder; a memory size).
+/// to `cmd`. The scene flags' values are checked by the scene reader (load_scene_with_overrides);
+/// the others' by CLI11 (aa in [1, 16]; threads >= 0; --confine an existing folder; a memory
+/// size).
 void add_override_options(CLI::App& cmd, SceneOverrides& overrides);
 
 /// Refuses (UsageError) a flag on `cmd`'s command line that `renderer` does not read, naming
@@ -97,8 +102,10 @@ void add_override_options(CLI::App& cmd, SceneOverrides& overrides);
 /// image as without it. (Scene keys are not checked: one scene file serves every renderer.)
 void check_flags_for_renderer(const CLI::App& cmd, render::Renderer renderer);
 
-/// Loads the scene (warnings to stderr) and applies the overrides. Throws InputError or
-/// IoError from the loader, UsageError when the image would be too large to render, and
+/// Loads the scene (warnings to stderr) with the scene flags set as key overrides. Throws
+/// UsageError, before any file is read, when a flag's value is one no scene may have (the
+/// reader's message), InputError or IoError from the loader, UsageError when the image would
+/// be too large to render with --aa, and
 /// scene::MemoryLimitError, before the scene's meshes and textures are built, when rendering it
 /// with `kind` would exceed the memory budget.
 scene::Scene load_scene_with_overrides(const std::filesystem::path& path,

@@ -12,6 +12,7 @@
 #include "interrupt.h"
 #include "io/font.h"
 #include "io/image_io.h"
+#include "io/load_any.h"
 #include "io/scene_toml.h"
 #include "raster/rasterizer.h"
 #include "scene/limits.h"
@@ -150,15 +151,9 @@ void run_compare(const CompareArgs& args) {
 
     // The render flags become overrides too, applied before --vary so that --vary wins.
     const SceneOverrides& o = args.overrides;
-    std::vector<io::KeyOverride> base;
-    auto flag = [&](const char* key, const std::string& value) {
-        base.push_back({key, value, "command line"});
-    };
-    if (o.width) flag("image.width", std::to_string(*o.width));
-    if (o.height) flag("image.height", std::to_string(*o.height));
-    if (o.shading) flag("render.shading", scene::to_string(*o.shading));
-    if (o.model) flag("render.model", scene::to_string(*o.model));
-    if (o.encoding) flag("image.encoding", scene::to_string(*o.encoding));
+    const std::vector<io::KeyOverride> base = o.key_overrides();
+    if (std::string problem = io::check_setting_overrides(base); !problem.empty())
+        throw UsageError(problem);
 
     const std::string text = io::read_scene_text(scene_path);
     // One key: one row. Two keys: rows = the first, columns = the second.

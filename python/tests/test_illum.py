@@ -136,11 +136,16 @@ def test_to_toml_reads_back_to_the_same_render():
     assert np.array_equal(again.render(), s.render())
 
 
-def test_a_model_file_is_a_scene_but_has_no_keys():
+def test_a_model_file_takes_image_and_render_keys_only():
     s = illum.load(SOURCE / "examples/meshes/torus.obj")
     assert s.triangle_count > 0
-    with pytest.raises(ValueError, match="model file"):
-        s.set("shading", "flat")
+    s.set("image.width", 40)
+    s.set("shading", "flat")
+    assert s.render().shape[1] == 40
+    with pytest.raises(illum.InputError, match="out of range"):
+        s.set("width", 0)
+    with pytest.raises(illum.InputError, match=r"only \[image\] and \[render\] keys"):
+        s.set("shininess", 5)
 
 
 def test_the_worked_example_runs_and_shows_the_lecture_result():

@@ -2,6 +2,7 @@
 
 #include "core/text.h"
 #include "io/scene_import.h"
+#include "io/scene_write.h"
 #include "scene/memory.h"
 
 #include <fmt/format.h>
@@ -10,13 +11,59 @@
 
 namespace illum::io {
 
-LoadedScene load_any_scene(const std::filesystem::path& path, const SceneLoadOptions& options) {
+void apply_setting_overrides(scene::ImageSettings& image, scene::RenderSettings& render,
+                             const std::vector<KeyOverride>& overrides,
+                             const std::string& source_name) {
+    if (overrides.empty()) return;
+    std::vector<Diagnostic> refused;
+    for (const KeyOverride& o : overrides) {
+        std::string table = override_table(o.key);
+        if (table.empty() || table == "image" || table == "render") continue;  // "": the reader's
+        Diagnostic d;
+        d.loc.file = o.origin;
+        d.message = fmt::format("{}: only [image] and [render] keys can be set on {}, not [{}]",
+                                o.key, source_name, table);
+        d.source_line = fmt::format("{}={}", o.key, o.value);
+        refused.push_back(std::move(d));
+    }
+    if (!refused.empty()) throw InputError(std::move(refused));
+    SceneLoadOptions options;
+    options.memory.limit = 0;  // two small tables
+    scene::Scene s = parse_scene_with(to_toml(image) + to_toml(render), source_name, {}, overrides,
+                                      nullptr, options);
+    s.image.loc = image.loc;
+    s.render.loc = render.loc;
+    image = s.image;
+    render = s.render;
+}
+
+std::string check_setting_overrides(const std::vector<KeyOverride>& overrides) {
+    scene::ImageSettings image;
+    scene::RenderSettings render;
+    try {
+        apply_setting_overrides(image, render, overrides, "a model file");
+    } catch (const InputError& e) {
+        std::string problems;
+        for (const Diagnostic& d : e.diagnostics()) {
+            problems += fmt::format("{}{}: {}", problems.empty() ? "" : "\n", d.loc.file, d.message);
+        }
+        return problems;
+    }
+    return {};
+}
+
+LoadedScene load_any_scene(const std::filesystem::path& path, const SceneLoadOptions& options,
+                           const std::vector<KeyOverride>& overrides) {
     LoadedScene out;
     if (ascii_lower(path.extension().string()) == ".toml") {
-        out.scene = load_scene(path, &out.warnings, options);
+        out.scene = load_scene_with(path, overrides, &out.warnings, options);
         out.from_scene_file = true;
         return out;
     }
+    // A model file has no scene file to set keys in: its settings are what can be set, checked
+    // (on the defaults) before the file is read.
+    scene::Scene settings;
+    apply_setting_overrides(settings.image, settings.render, overrides, path.string());
     const std::string doing = options.render == scene::RenderKind::None     ? "loading"
                               : options.render == scene::RenderKind::Viewer ? "opening"
                                                                             : "rendering";
@@ -29,8 +76,7 @@ LoadedScene load_any_scene(const std::filesystem::path& path, const SceneLoadOpt
                      file_bytes * scene::mesh_file_bytes_per_byte);
         uint64_t triangles = file_bytes / scene::mesh_file_bytes_per_triangle;
         scene::add_render_items(estimate, options.render, {triangles / 2, triangles}, {}, 1,
-                                options.width.value_or(640), options.height.value_or(480),
-                                options.aa);
+                                settings.image.width, settings.image.height, options.aa);
         scene::check_memory(estimate, options.memory, doing + " " + path.string());
     }
     ImportedScene imported = import_scene(path, options.confine);
@@ -50,6 +96,7 @@ LoadedScene load_any_scene(const std::filesystem::path& path, const SceneLoadOpt
     out.default_camera = imported.default_camera;
     out.default_light = imported.default_light;
     out.image_from_file = imported.image_from_file;
+    apply_setting_overrides(out.scene.image, out.scene.render, overrides, path.string());
     return out;
 }
 

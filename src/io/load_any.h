@@ -33,6 +33,25 @@ struct LoadedScene {
 /// InputError, IoError and scene::MemoryLimitError as load_scene and import_scene do. The
 /// caller checks the loaded scene's estimate again (scene::estimate_render) once it has applied
 /// its own changes (an image size, an anti-aliasing factor).
-LoadedScene load_any_scene(const std::filesystem::path& path, const SceneLoadOptions& options = {});
+///
+/// `overrides` are set as load_scene_with sets them: on a scene file's TOML, and on a model
+/// file's [image] and [render] settings (apply_setting_overrides; a key of another table is an
+/// InputError there).
+LoadedScene load_any_scene(const std::filesystem::path& path, const SceneLoadOptions& options = {},
+                           const std::vector<KeyOverride>& overrides = {});
+
+/// Sets `overrides` on `image` and `render` through the scene-file reader, so that each value
+/// gets the checks and messages it gets in a file: the settings of a model file, which has no
+/// scene file. Throws InputError for a bad value, or a key of a table other than [image] and
+/// [render] (`source_name` names what the settings belong to).
+void apply_setting_overrides(scene::ImageSettings& image, scene::RenderSettings& render,
+                             const std::vector<KeyOverride>& overrides,
+                             const std::string& source_name);
+
+/// What is wrong with `overrides` as the settings of any scene (a value out of range or of the
+/// wrong type, an unknown key, a key of a table other than [image] and [render]): one
+/// "ORIGIN: message" line each; empty when nothing is. Command-line flags are checked so
+/// before any file is read.
+std::string check_setting_overrides(const std::vector<KeyOverride>& overrides);
 
 }  // namespace illum::io

@@ -344,10 +344,8 @@ private:
                              uint64_t(w) * uint64_t(h) * scene::texture_bytes_per_texel);
             }
         }
-        int width = m_options.width.value_or(scene.image.width);
-        int height = m_options.height.value_or(scene.image.height);
-        scene::add_render_items(estimate, m_options.render, all, spheres, objects.size(), width,
-                                height, m_options.aa);
+        scene::add_render_items(estimate, m_options.render, all, spheres, objects.size(),
+                                scene.image.width, scene.image.height, m_options.aa);
         if (estimate.total > m_options.memory.limit && has_errors()) return false;
         scene::check_memory(
             estimate, m_options.memory,
@@ -1110,6 +1108,12 @@ std::string check_override_key(std::string_view key) {
         "unknown key \"{}\"{}; a key without a table is one of: {}; or give a "
         "dotted path such as material.NAME.shininess or light[0].position",
         key, did_you_mean(key, all), list);
+}
+
+std::string override_table(std::string_view key) {
+    size_t end = key.find_first_of(".[");
+    if (end != std::string_view::npos) return std::string(key.substr(0, end));
+    return std::string(bare_key_section(key).value_or(""));
 }
 
 scene::Scene parse_scene(std::string_view text, const std::string& source_name,

@@ -29,8 +29,6 @@ struct SceneLoadOptions {
     /// None: only what loading itself allocates.
     scene::RenderKind render = scene::RenderKind::None;
     int aa = 1;
-    /// The image size the render will use, when a flag overrides the file's.
-    std::optional<int> width, height;
 };
 
 /// Reads and validates a scene file. Mesh paths are relative to the file's folder.
@@ -72,6 +70,10 @@ struct KeyOverride {
 /// Empty when `key` is a well-formed KeyOverride::key; otherwise what is wrong with it (an
 /// unknown bare key lists the bare keys). Whether the path exists is only known with the file.
 std::string check_override_key(std::string_view key);
+
+/// The top-level table that a well-formed KeyOverride::key sets: "render" for "shading" and
+/// for "render.shading", "material" for "shininess", "light" for "light[0].position".
+std::string override_table(std::string_view key);
 
 /// parse_scene with `overrides` applied, in order, to the parsed TOML first. Errors in an
 /// override (a path that does not exist, such as a material or light the file lacks, a value

@@ -80,20 +80,8 @@ std::vector<std::string> unique_names(const std::vector<scene::Material>& materi
 std::string to_toml(const scene::Scene& s, std::string_view comment) {
     std::string out = fmt::format("# {}\n\n", comment);
     out += to_toml(s.camera) + "\n";
-    out += fmt::format("[image]\nwidth = {}\nheight = {}\nbackground = {}\nencoding = \"{}\"\n\n",
-                       s.image.width, s.image.height, array(s.image.background),
-                       scene::to_string(s.image.encoding));
-    const scene::RenderSettings& r = s.render;
-    out += fmt::format(
-        "[render]\nshading = \"{}\"\nmodel = \"{}\"\nglobal_ambient = {}\nlocal_viewer = {}\n"
-        "two_sided = {}\nflat_rule = \"{}\"\nmax_depth = {}\n",
-        scene::to_string(r.shading), scene::to_string(r.model), array(r.global_ambient),
-        r.local_viewer, r.two_sided, scene::to_string(r.flat_rule), r.max_depth);
-    out += fmt::format(
-        "spp = {}\nseed = {}\nfilter = \"{}\"\nsampler = \"{}\"\ntonemap = \"{}\"\nexposure = "
-        "{}\n\n",
-        r.spp, r.seed, to_string(r.filter), to_string(r.sampler), to_string(r.tonemap),
-        number(r.exposure));
+    out += to_toml(s.image) + "\n";
+    out += to_toml(s.render) + "\n";
     for (const scene::Light& l : s.lights) out += to_toml(l) + "\n";
     const std::vector<std::string> names = unique_names(s.materials);
     for (size_t i = 0; i < s.materials.size(); ++i) {
@@ -199,7 +187,19 @@ std::string to_toml(const scene::Light& l) {
 }
 
 std::string to_toml(const scene::ImageSettings& image) {
-    return fmt::format("[image]\nwidth = {}\nheight = {}\n", image.width, image.height);
+    return fmt::format("[image]\nwidth = {}\nheight = {}\nbackground = {}\nencoding = \"{}\"\n",
+                       image.width, image.height, array(image.background),
+                       scene::to_string(image.encoding));
+}
+
+std::string to_toml(const scene::RenderSettings& r) {
+    return fmt::format(
+        "[render]\nshading = \"{}\"\nmodel = \"{}\"\nglobal_ambient = {}\nlocal_viewer = {}\n"
+        "two_sided = {}\nflat_rule = \"{}\"\nmax_depth = {}\nspp = {}\nseed = {}\nfilter = "
+        "\"{}\"\nsampler = \"{}\"\ntonemap = \"{}\"\nexposure = {}\n",
+        scene::to_string(r.shading), scene::to_string(r.model), array(r.global_ambient),
+        r.local_viewer, r.two_sided, scene::to_string(r.flat_rule), r.max_depth, r.spp, r.seed,
+        to_string(r.filter), to_string(r.sampler), to_string(r.tonemap), number(r.exposure));
 }
 
 }  // namespace illum::io

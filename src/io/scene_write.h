@@ -33,7 +33,9 @@ void save_scene(const scene::Scene& scene, const std::filesystem::path& path,
 std::string to_toml(const scene::Camera& camera);
 /// The light as a scene file's [[light]] table.
 std::string to_toml(const scene::Light& light);
-/// The image size as a scene file's [image] table (width and height only).
+/// The image settings as a scene file's [image] table.
 std::string to_toml(const scene::ImageSettings& image);
+/// The render settings as a scene file's [render] table.
+std::string to_toml(const scene::RenderSettings& render);
 
 }  // namespace illum::io

@@ -152,14 +152,19 @@ TEST_F(MemoryLimitCli, SeventyGigabytesOfSpheresAreRefusedByDefault) {
 
 TEST_F(MemoryLimitCli, ImageSizeLimitIsTheSameForFlagsAndFile) {
     scene("ball.toml", ball);
+    // The flags are key overrides through the scene reader: its message, named after the flag,
+    // and exit code 2 (bad usage, found before the file is read).
     RunResult r = run("render ball.toml --width 32768 --height 32768");
     EXPECT_EQ(r.code, 2) << r.err;
-    EXPECT_NE(r.err.find("--width/--height: 32768 x 32768 = 1073741824 pixels is too large; at "
+    EXPECT_NE(r.err.find("--height: image: 32768 x 32768 = 1073741824 pixels is too large; at "
                          "most 268435456 (2^28) pixels are allowed"),
               std::string::npos)
         << r.err;
     r = run("render ball.toml --width 32769");
     EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("--width: image.width: 32769 is out of range; allowed [1, 32768]"),
+              std::string::npos)
+        << r.err;
     scene("wide.toml", "[image]\nwidth = 32769\nheight = 1\n");
     r = run("render wide.toml");
     EXPECT_EQ(r.code, 1) << r.err;

@@ -88,10 +88,11 @@ TEST(SceneLimits, RenderBuffersCountWhenTheRendererIsKnown) {
     std::string m = refusal("[image]\nwidth = 4000\nheight = 4000\n", o);
     EXPECT_EQ(m.find("rendering test.toml needs ~"), 0u) << m;
     EXPECT_NE(m.find("frame buffers (4000 x 4000): 1.3 GB"), std::string::npos) << m;
-    o.width = 100;  // a flag's size replaces the file's
-    o.height = 100;
-    EXPECT_NO_THROW(
-        parse_scene("[image]\nwidth = 4000\nheight = 4000\n", "t.toml", ".", nullptr, o));
+    // A flag's size replaces the file's before the estimate: it is a key override.
+    const std::vector<KeyOverride> flags = {{"image.width", "100", "--width"},
+                                            {"image.height", "100", "--height"}};
+    EXPECT_NO_THROW(parse_scene_with("[image]\nwidth = 4000\nheight = 4000\n", "t.toml", ".",
+                                     flags, nullptr, o));
 }
 
 // The 2.3 KB file of issue 11: 40 spheres of 4096 x 4096 want ~70 GB. The default budget (75 %
