@@ -21,6 +21,7 @@ option(ILLUM_TSAN "Build the multi-threaded tests with ThreadSanitizer instead o
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(IllumWarnings)
+include(IllumLayers)
 
 find_package(PkgConfig REQUIRED)
 find_package(TBB REQUIRED)

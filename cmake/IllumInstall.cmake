@@ -21,11 +21,16 @@ add_library(illum_all INTERFACE)
 target_link_libraries(illum_all INTERFACE ${illum_libraries})
 set_target_properties(illum_all PROPERTIES EXPORT_NAME illum)
 add_library(illum::illum ALIAS illum_all)
-target_include_directories(illum_core PUBLIC
+# The public entry point is illum::illum's alone: no layer sees <illum/illum.h>, which
+# includes them all. Installed, the layers' headers share one folder.
+target_include_directories(illum_all INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/illum>)
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+foreach(library ${illum_libraries})
+  target_include_directories(${library} INTERFACE
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/illum>)
+endforeach()
 
 install(TARGETS ${illum_libraries} illum_all EXPORT illumTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

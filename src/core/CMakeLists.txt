@@ -1,4 +1,4 @@
 add_library(illum_core core.cpp text.cpp)
-target_include_directories(illum_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
+illum_layer(illum_core core)
 # illum_options (warnings, sanitizers) is how illum itself is built, not part of the package.
 target_link_libraries(illum_core PUBLIC glm::glm fmt::fmt $<BUILD_INTERFACE:illum_options>)

@@ -5,3 +5,4 @@ target_link_libraries(illum_io
   PUBLIC illum_scene illum_image
   PRIVATE tomlplusplus::tomlplusplus assimp::assimp
     $<BUILD_INTERFACE:PkgConfig::STB> OpenEXR::OpenEXR ZLIB::ZLIB)
+illum_layer(illum_io io)

@@ -6,3 +6,4 @@ target_link_libraries(illum_trace PUBLIC illum_scene illum_shading illum_image
   PRIVATE embree TBB::tbb fmt::fmt)
 # No errno from math functions: lets sqrt compile to a single instruction.
 target_compile_options(illum_trace PRIVATE -fno-math-errno)
+illum_layer(illum_trace trace)
