@@ -55,7 +55,7 @@ scene::Scene make_scene(const SceneSpec& spec, scene::ShadingMode shading) {
     scene::Scene s;
     s.image.width = spec.width;
     s.image.height = spec.height;
-    s.image.encoding = scene::Encoding::Raw;
+    s.image.encoding = Encoding::Raw;
     s.camera.eye = {0.0f, 0.0f, 3.0f};
     s.camera.fov = 45.0f;
     s.camera.near = 0.5f;
@@ -160,7 +160,7 @@ const scene::Scene* bunny_1080p(benchmark::State& state, scene::ShadingMode shad
     out = b.scene;
     out.image.width = 1920;
     out.image.height = 1080;
-    out.image.encoding = scene::Encoding::Raw;
+    out.image.encoding = Encoding::Raw;
     out.render.shading = shading;
     out.render.model = scene::IlluminationModel::OpenGL;  // llvmpipe's fixed-function lighting
     out.render.flat_rule = scene::FlatRule::Provoking;    // what GL_FLAT does

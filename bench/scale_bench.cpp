@@ -166,7 +166,7 @@ scene::Scene make_scene(scene::Mesh mesh, scene::ShadingMode shading) {
     scene::Scene s;
     s.image.width = 1920;
     s.image.height = 1080;
-    s.image.encoding = scene::Encoding::Raw;
+    s.image.encoding = Encoding::Raw;
     s.camera.eye = {0.0f, -2.3f, 1.5f};
     s.camera.target = {0.0f, 0.05f, 0.0f};
     s.camera.up = {0.0f, 0.0f, 1.0f};

@@ -134,13 +134,13 @@ int main(int argc, char** argv) {
     fmt::print("max error (all):              {:.4f}\n", illum::image::max_error(a, b));
     if (argc > 3) {
         Image diff = illum::image::difference_image(a, b, 0.25f);
-        illum::io::write_image(diff, argv[3], illum::scene::Encoding::Raw);
+        illum::io::write_image(diff, argv[3], illum::Encoding::Raw);
         fmt::print("wrote {} (|illum - povray|, 0.25 = white)\n", argv[3]);
     }
     if (argc > 4) {
         Image mask(w, h);
         for (size_t i = 0; i < keep.size(); ++i) mask.pixels[i] = Color(keep[i] ? 0.0f : 1.0f);
-        illum::io::write_image(mask, argv[4], illum::scene::Encoding::Raw);
+        illum::io::write_image(mask, argv[4], illum::Encoding::Raw);
         fmt::print("wrote {} (white = excluded)\n", argv[4]);
     }
     return 0;

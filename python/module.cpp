@@ -199,8 +199,8 @@ public:
         spec.columns = static_cast<int>(std::max<size_t>(1, spec.cells.size()));
         if (spec.cells.empty()) throw py::value_error("illum: compare needs at least one value");
         image::SheetStyle style;
-        style.transfer = m_scene.image.encoding == scene::Encoding::Srgb ? image::Transfer::Srgb
-                                                                         : image::Transfer::Linear;
+        style.transfer = m_scene.image.encoding == Encoding::Srgb ? image::Transfer::Srgb
+                                                                  : image::Transfer::Linear;
         image::Font font(io::load_font());
         return to_numpy(image::compose_sheet(spec, font, style));
     }
@@ -313,8 +313,7 @@ PYBIND11_MODULE(illum, m) {
         "write_image",
         [](const py::array_t<float, py::array::c_style | py::array::forcecast>& a,
            const fs::path& path, const std::string& encoding) {
-            io::write_image(from_numpy(a), path,
-                            enum_argument<scene::Encoding>(encoding, "encoding"));
+            io::write_image(from_numpy(a), path, enum_argument<Encoding>(encoding, "encoding"));
         },
         py::arg("image"), py::arg("path"), py::arg("encoding") = "srgb",
         "Write a (height, width, 3) array of linear values: .png (8-bit, encoded), .pfm, .exr");

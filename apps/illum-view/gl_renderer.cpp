@@ -678,7 +678,7 @@ uint32_t GlRenderer::color_texture() const { return m_impl->color; }
 int GlRenderer::width() const { return m_impl->width; }
 int GlRenderer::height() const { return m_impl->height; }
 
-void GlRenderer::present(scene::Encoding encoding, int x, int y, int w, int h) {
+void GlRenderer::present(Encoding encoding, int x, int y, int w, int h) {
     Impl& d = *m_impl;
     glViewport(x, y, w, h);
     glDisable(GL_DEPTH_TEST);
@@ -687,7 +687,7 @@ void GlRenderer::present(scene::Encoding encoding, int x, int y, int w, int h) {
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, d.color);
     glUniform1i(d.programs.present_frame, 0);
-    glUniform1i(d.programs.present_srgb, encoding == scene::Encoding::Srgb ? 1 : 0);
+    glUniform1i(d.programs.present_srgb, encoding == Encoding::Srgb ? 1 : 0);
     glBindVertexArray(d.empty_vao);
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glBindVertexArray(0);

@@ -67,7 +67,7 @@ public:
     int height() const;
     /// Copies the last frame onto the currently bound draw framebuffer (the window), encoded
     /// as `encoding` (raw or sRGB), over the viewport (x, y, w, h).
-    void present(scene::Encoding encoding, int x, int y, int w, int h);
+    void present(Encoding encoding, int x, int y, int w, int h);
 
     static constexpr int max_lights = 16;
 

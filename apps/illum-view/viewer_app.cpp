@@ -242,7 +242,7 @@ private:
                 img.at(x, y) = Color(p[0], p[1], p[2]) / 255.0f;
             }
         }
-        io::write_image(img, path, scene::Encoding::Raw);  // already encoded for the screen
+        io::write_image(img, path, Encoding::Raw);  // already encoded for the screen
     }
 
     // ---- camera ----------------------------------------------------------------------------
@@ -539,7 +539,7 @@ private:
             for (int y = 0; y < img.height; ++y) {
                 for (int x = 0; x < img.width; ++x) {
                     Color c = glm::clamp(img.at(x, y), Color(0.0f), Color(1.0f));
-                    if (m_scene.image.encoding == scene::Encoding::Srgb) {
+                    if (m_scene.image.encoding == Encoding::Srgb) {
                         for (int k = 0; k < 3; ++k) {
                             float v = c[k];
                             c[k] = v <= 0.0031308f ? 12.92f * v

@@ -93,9 +93,9 @@ void add_override_options(CLI::App& cmd, SceneOverrides& o) {
                     fmt::format("Illumination model: {} (overrides [render])",
                                 enum_choices<scene::IlluminationModel>()))
         ->group("Scene overrides");
-    add_enum_option(cmd, "--encoding", o.encoding,
-                    fmt::format("PNG encoding: {} (overrides [image] encoding)",
-                                enum_choices<scene::Encoding>()))
+    add_enum_option(
+        cmd, "--encoding", o.encoding,
+        fmt::format("PNG encoding: {} (overrides [image] encoding)", enum_choices<Encoding>()))
         ->group("Scene overrides");
     cmd.add_option("--aa", o.aa, "Anti-aliasing: N x N samples per pixel, box-filtered")
         ->check(CLI::Range(1, scene::max_aa))

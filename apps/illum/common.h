@@ -45,7 +45,7 @@ struct SceneOverrides {
     std::optional<int> height;
     std::optional<scene::ShadingMode> shading;
     std::optional<scene::IlluminationModel> model;
-    std::optional<scene::Encoding> encoding;
+    std::optional<Encoding> encoding;
     int aa = 1;
     int threads = 0;
     /// --memory-limit, in bytes (0: none); unset: the default budget (scene::memory_budget).

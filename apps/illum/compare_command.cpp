@@ -106,8 +106,8 @@ Variation parse_vary(const std::string& arg) {
     return v;
 }
 
-image::Transfer transfer_of(scene::Encoding e) {
-    return e == scene::Encoding::Srgb ? image::Transfer::Srgb : image::Transfer::Linear;
+image::Transfer transfer_of(Encoding e) {
+    return e == Encoding::Srgb ? image::Transfer::Srgb : image::Transfer::Linear;
 }
 
 /// The same file as `from` would show it, as a linear value for a sheet encoded with `to`.
@@ -259,7 +259,7 @@ void run_compare(const CompareArgs& args) {
 
     // The sheet is encoded as the first render would be; a cell encoded otherwise (--vary
     // encoding=...) is converted so that it shows as its own file would.
-    const scene::Encoding encoding = cells[0].scene.image.encoding;
+    const Encoding encoding = cells[0].scene.image.encoding;
     const image::Transfer transfer = transfer_of(encoding);
     raster::Rasterizer rasterizer;
     auto render_start = clock::now();

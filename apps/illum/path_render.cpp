@@ -4,6 +4,7 @@
 #include "core/error.h"
 #include "image/tonemap.h"
 #include "interrupt.h"
+#include "io/file_write.h"
 #include "io/image_io.h"
 #include "io/render_state.h"
 #include "render/render.h"

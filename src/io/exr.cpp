@@ -1,7 +1,7 @@
 #include "io/exr.h"
 
 #include "core/error.h"
-#include "io/image_io.h"
+#include "io/file_write.h"
 
 #include <fmt/format.h>
 

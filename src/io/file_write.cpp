@@ -12,8 +12,9 @@
 //   written straight into, appending, as a shell redirection does: renaming over it would
 //   replace the node with a regular file. So is any path that leads through /proc or /dev/fd
 //   (/dev/stdout when stdout is a file): only the kernel can follow those links.
+#include "io/file_write.h"
+
 #include "core/error.h"
-#include "io/image_io.h"
 
 #include <cerrno>
 #include <climits>

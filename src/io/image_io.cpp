@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "image/encode.h"
 #include "io/exr.h"
+#include "io/file_write.h"
 
 #include <algorithm>
 #include <bit>
@@ -93,11 +94,11 @@ private:
     uint8_t m_start[buckets];
 };
 
-const Unorm8Table& unorm8_table(scene::Encoding encoding) {
+const Unorm8Table& unorm8_table(Encoding encoding) {
     static const Unorm8Table linear([](float v) { return image::unorm8_from_float(v); });
     static const Unorm8Table srgb(
         [](float v) { return image::unorm8_from_float(image::srgb_from_linear(v)); });
-    return encoding == scene::Encoding::Srgb ? srgb : linear;
+    return encoding == Encoding::Srgb ? srgb : linear;
 }
 
 void put_be32(unsigned char* p, uint32_t v) {
@@ -143,7 +144,7 @@ bool deflate_part(const unsigned char* data, size_t size, bool last,
 /// 8-bit RGB PNG: rows with filter Up (each byte minus the one above: the sky and the floor of
 /// a render are mostly vertical runs), deflated at zlib's fastest level in parts compressed
 /// in parallel. Any PNG decoder reads the same pixels as from stb_image_write's files.
-std::vector<unsigned char> encode_png(const image::Image& img, scene::Encoding encoding,
+std::vector<unsigned char> encode_png(const image::Image& img, Encoding encoding,
                                       const fs::path& path) {
     const size_t w = static_cast<size_t>(img.width), h = static_cast<size_t>(img.height);
     const size_t stride = 3 * w + 1;
@@ -359,7 +360,7 @@ std::string image_extension(const fs::path& path) {
     return ext;
 }
 
-void write_image(const image::Image& img, const fs::path& path, scene::Encoding encoding) {
+void write_image(const image::Image& img, const fs::path& path, Encoding encoding) {
     std::string ext = image_extension(path);
     Format format;
     if (ext == ".png") {

@@ -45,7 +45,8 @@ std::string check_setting_overrides(const std::vector<KeyOverride>& overrides) {
     } catch (const InputError& e) {
         std::string problems;
         for (const Diagnostic& d : e.diagnostics()) {
-            problems += fmt::format("{}{}: {}", problems.empty() ? "" : "\n", d.loc.file, d.message);
+            problems +=
+                fmt::format("{}{}: {}", problems.empty() ? "" : "\n", d.loc.file, d.message);
         }
         return problems;
     }

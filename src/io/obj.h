@@ -4,7 +4,7 @@
 // final arrays. What is read, and how, is in docs/import.md ("OBJ / MTL").
 #pragma once
 
-#include "io/mesh_import.h"
+#include "io/imported_mesh.h"
 
 #include <filesystem>
 

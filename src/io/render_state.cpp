@@ -1,6 +1,7 @@
 #include "io/render_state.h"
 
 #include "core/error.h"
+#include "io/file_write.h"
 #include "io/image_io.h"
 
 #include <bit>

@@ -428,8 +428,7 @@ private:
             const std::string& name = scene.materials[material].name;
             auto origin = m_texture_origins.find(material);
             if (origin == m_texture_origins.end()) {  // cannot happen: every texture has one
-                warning(
-                    Diagnostic{Severity::Warning, scene.materials[material].loc, e.what(), {}});
+                warning(Diagnostic{Severity::Warning, scene.materials[material].loc, e.what(), {}});
             } else if (origin->second.from_model) {
                 warning(origin->second.where,
                         fmt::format("{}: material \"{}\": {}; drawn without its texture",

@@ -1,6 +1,6 @@
 #include "io/scene_write.h"
 
-#include "io/image_io.h"
+#include "io/file_write.h"
 
 #include <fmt/format.h>
 

@@ -206,7 +206,8 @@ void TomlReader::report_unasked(const Table& t) {
                               value.is_table() || value.is_array_of_tables() ? "table" : "key",
                               cut(k), hint));
         } else {
-            error(key.source(), fmt::format("unknown key \"{}\" in {}{}", cut(k), t.m_prefix, hint));
+            error(key.source(),
+                  fmt::format("unknown key \"{}\" in {}{}", cut(k), t.m_prefix, hint));
         }
     }
 }
@@ -292,8 +293,7 @@ bool TomlReader::read_int(Table& t, std::string_view key, int& out, int64_t lo, 
     return true;
 }
 
-bool TomlReader::read_int64(Table& t, std::string_view key, int64_t& out, int64_t lo,
-                            int64_t hi) {
+bool TomlReader::read_int64(Table& t, std::string_view key, int64_t& out, int64_t lo, int64_t hi) {
     const toml::node* n = t.get(key);
     if (!n) return true;
     std::string path = t.path(key);

@@ -7,9 +7,9 @@
 // parser reads, and no list of them is kept beside the code.
 #pragma once
 
+#include "core/color.h"
 #include "core/enum_names.h"
 #include "core/error.h"
-#include "core/color.h"
 #include "core/math.h"
 
 #include <toml++/toml.h>

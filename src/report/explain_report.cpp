@@ -255,11 +255,11 @@ std::string shading_heading(const raster::ExplainResult& r) {
     return "";
 }
 
-std::string stored_values(const Color& c, scene::Encoding encoding) {
+std::string stored_values(const Color& c, Encoding encoding) {
     auto encode = [encoding](float x) {
         float clamped = std::clamp(x, 0.0f, 1.0f);
         return image::unorm8_from_float(
-            encoding == scene::Encoding::Srgb ? image::srgb_from_linear(clamped) : clamped);
+            encoding == Encoding::Srgb ? image::srgb_from_linear(clamped) : clamped);
     };
     return fmt::format("({}, {}, {}) of 255 in a PNG ({} encoding)", encode(c.x), encode(c.y),
                        encode(c.z), scene::to_string(encoding));

@@ -21,19 +21,14 @@
 
 namespace illum::scene {
 
-enum class Encoding { Raw, Srgb };
+using illum::Encoding;  // core/color.h: how an image stores its colours
+using illum::to_string;
 enum class ShadingMode { Flat, Gouraud, Phong };
 enum class IlluminationModel { Phong, BlinnPhong, Lambert, OpenGL };
 enum class FlatRule { Face, Provoking };
 enum class ShapeKind { Sphere, Plane, Cube, Mesh };
 
 // The scene-file spellings.
-inline constexpr EnumName<Encoding> encoding_names[] = {
-    {"raw", Encoding::Raw},
-    {"srgb", Encoding::Srgb},
-};
-constexpr EnumTable<Encoding> names_of(Encoding) { return encoding_names; }
-inline std::string to_string(Encoding value) { return std::string(enum_name(value)); }
 inline constexpr EnumName<ShadingMode> shading_mode_names[] = {
     {"flat", ShadingMode::Flat},
     {"gouraud", ShadingMode::Gouraud},

@@ -199,8 +199,8 @@ TEST_F(Resume, StoppedBySigintOrSigtermThenResumedIsBitIdentical) {
             // It finished first: nothing to resume. A signal that comes after the render and
             // its handlers are done ends the process by the default action, as for any program;
             // the image was whole by then.
-            const bool finished = e.err.find("path tracer: " + std::to_string(spp) + " spp,") !=
-                                  std::string::npos;
+            const bool finished =
+                e.err.find("path tracer: " + std::to_string(spp) + " spp,") != std::string::npos;
             if (e.code == 0 || (e.signal == sig && finished)) {
                 EXPECT_EQ(read_file(dir() / "out.pfm"), ref);
                 expect_only({"out.pfm"});

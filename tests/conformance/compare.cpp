@@ -60,10 +60,10 @@ Comparison compare_unorm8(const image::Image& a, const image::Image& b) {
 void write_comparison_images(const std::filesystem::path& dir, const image::Image& illum,
                              const image::Image& gl) {
     std::filesystem::create_directories(dir);
-    io::write_image(illum, dir / "illum.png", scene::Encoding::Raw);
-    io::write_image(gl, dir / "gl.png", scene::Encoding::Raw);
+    io::write_image(illum, dir / "illum.png", Encoding::Raw);
+    io::write_image(gl, dir / "gl.png", Encoding::Raw);
     io::write_image(image::difference_image(illum, gl, 4.0f / 255.0f), dir / "diff.png",
-                    scene::Encoding::Raw);
+                    Encoding::Raw);
 }
 
 std::filesystem::path test_output_dir() {

@@ -145,7 +145,7 @@ TEST_P(GlReferenceScene, DrawsSomething) {
     EXPECT_GT(covered, 0.05);
     std::filesystem::path dir = std::filesystem::path(ILLUM_TEST_OUTPUT_DIR) / "gl_reference";
     std::filesystem::create_directories(dir);
-    io::write_image(img, dir / (c.name + ".png"), scene::Encoding::Raw);
+    io::write_image(img, dir / (c.name + ".png"), Encoding::Raw);
 }
 
 // The GLSL per-vertex program (the same equation as the Phong-shading fragment program) against

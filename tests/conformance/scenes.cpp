@@ -28,7 +28,7 @@ Scene base_scene(ShadingMode shading, int width = 256, int height = 256) {
     s.image.width = width;
     s.image.height = height;
     s.image.background = background;
-    s.image.encoding = scene::Encoding::Raw;
+    s.image.encoding = Encoding::Raw;
     s.render.shading = shading;
     s.render.model = IlluminationModel::OpenGL;
     s.render.flat_rule = scene::FlatRule::Provoking;

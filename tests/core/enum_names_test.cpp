@@ -60,7 +60,7 @@ void check_table(std::string_view what) {
 }
 
 TEST(EnumNames, EveryTableIsOneToOne) {
-    check_table<scene::Encoding>("Encoding");
+    check_table<Encoding>("Encoding");
     check_table<scene::ShadingMode>("ShadingMode");
     check_table<scene::IlluminationModel>("IlluminationModel");
     check_table<scene::FlatRule>("FlatRule");

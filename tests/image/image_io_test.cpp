@@ -1,6 +1,7 @@
 #include "io/image_io.h"
 
 #include "core/error.h"
+#include "io/file_write.h"
 
 #include <gtest/gtest.h>
 
@@ -68,7 +69,7 @@ Image random_image(int w, int h, float lo, float hi) {
 TEST_F(ImageIo, PfmRoundTripIsExact) {
     Image img = random_image(5, 3, -2.0f, 10.0f);
     fs::path p = m_dir / "a.pfm";
-    write_image(img, p, scene::Encoding::Srgb);  // encoding is ignored for PFM
+    write_image(img, p, Encoding::Srgb);  // encoding is ignored for PFM
     Image back = read_image(p);
     ASSERT_EQ(back.width, 5);
     ASSERT_EQ(back.height, 3);
@@ -79,7 +80,7 @@ TEST_F(ImageIo, PfmLayoutIsLittleEndianBottomRowFirst) {
     Image img(2, 2, Color(0.0f));
     img.at(0, 1) = Color(1.0f, 2.0f, 3.0f);  // bottom left: stored first
     fs::path p = m_dir / "b.pfm";
-    write_image(img, p, scene::Encoding::Raw);
+    write_image(img, p, Encoding::Raw);
     std::string bytes = read_bytes(p);
     const std::string header = "PF\n2 2\n-1.0\n";
     ASSERT_EQ(bytes.size(), header.size() + 2 * 2 * 3 * 4);
@@ -119,7 +120,7 @@ TEST_F(ImageIo, PngRawRoundTripIsExact) {
         img.pixels[i] = Color(k, 255.0f - k, static_cast<float>(i % 256)) / 255.0f;
     }
     fs::path p = m_dir / "a.png";
-    write_image(img, p, scene::Encoding::Raw);
+    write_image(img, p, Encoding::Raw);
     Image back = read_image(p);
     ASSERT_EQ(back.width, 7);
     ASSERT_EQ(back.height, 4);
@@ -132,7 +133,7 @@ TEST_F(ImageIo, PngRawRoundsAndClamps) {
     img.at(1, 0) = Color(-1.0f, 2.0f, 1.0f);                     // -> 0, 255, 255
     img.at(2, 0) = Color(0.5f);                                  // 127.5 -> 128
     fs::path p = m_dir / "r.png";
-    write_image(img, p, scene::Encoding::Raw);
+    write_image(img, p, Encoding::Raw);
     Image back = read_image(p);
     EXPECT_EQ(back.at(0, 0) * 255.0f, Color(1.0f, 0.0f, 51.0f));
     EXPECT_EQ(back.at(1, 0) * 255.0f, Color(0.0f, 255.0f, 255.0f));
@@ -142,7 +143,7 @@ TEST_F(ImageIo, PngRawRoundsAndClamps) {
 TEST_F(ImageIo, PngSrgbEncodes) {
     Image img(1, 1, Color(0.5f, 0.0f, 1.0f));
     fs::path p = m_dir / "s.PNG";  // the extension is matched without regard to case
-    write_image(img, p, scene::Encoding::Srgb);
+    write_image(img, p, Encoding::Srgb);
     EXPECT_EQ(read_image(p).pixels[0] * 255.0f, Color(188.0f, 0.0f, 255.0f));
 }
 
@@ -150,7 +151,7 @@ TEST_F(ImageIo, PngRowZeroIsTop) {
     Image img(1, 2, Color(0.0f));
     img.at(0, 0) = Color(1.0f);
     fs::path p = m_dir / "top.png";
-    write_image(img, p, scene::Encoding::Raw);
+    write_image(img, p, Encoding::Raw);
     Image back = read_image(p);
     EXPECT_EQ(back.at(0, 0), Color(1.0f));
     EXPECT_EQ(back.at(0, 1), Color(0.0f));
@@ -159,7 +160,7 @@ TEST_F(ImageIo, PngRowZeroIsTop) {
 TEST_F(ImageIo, OverwritesAndLeavesNoTemporary) {
     fs::path p = m_dir / "o.png";
     write_bytes(p, "old contents");
-    write_image(Image(3, 3, Color(1.0f)), p, scene::Encoding::Raw);
+    write_image(Image(3, 3, Color(1.0f)), p, Encoding::Raw);
     EXPECT_EQ(read_image(p).pixels[0], Color(1.0f));
     EXPECT_EQ(entries(), std::vector<std::string>{"o.png"});
     EXPECT_EQ(fs::status(p).permissions() & fs::perms::others_read, fs::perms::others_read);
@@ -169,7 +170,7 @@ TEST_F(ImageIo, UnknownExtensionListsSupportedAndTouchesNothing) {
     fs::path p = m_dir / "x.bmp";
     write_bytes(p, "old contents");
     try {
-        write_image(Image(2, 2), p, scene::Encoding::Raw);
+        write_image(Image(2, 2), p, Encoding::Raw);
         FAIL() << "no IoError";
     } catch (const IoError& e) {
         std::string msg = e.what();
@@ -178,14 +179,14 @@ TEST_F(ImageIo, UnknownExtensionListsSupportedAndTouchesNothing) {
     }
     EXPECT_EQ(read_bytes(p), "old contents");
     EXPECT_EQ(entries(), std::vector<std::string>{"x.bmp"});
-    EXPECT_THROW(write_image(Image(2, 2), m_dir / "noext", scene::Encoding::Raw), IoError);
+    EXPECT_THROW(write_image(Image(2, 2), m_dir / "noext", Encoding::Raw), IoError);
     EXPECT_EQ(entries(), std::vector<std::string>{"x.bmp"});
 }
 
 TEST_F(ImageIo, MissingFolderThrowsNamingPathAndReason) {
     fs::path p = m_dir / "no" / "such" / "dir" / "a.png";
     try {
-        write_image(Image(2, 2), p, scene::Encoding::Raw);
+        write_image(Image(2, 2), p, Encoding::Raw);
         FAIL() << "no IoError";
     } catch (const IoError& e) {
         EXPECT_EQ(std::string(e.what()),
@@ -199,7 +200,7 @@ TEST_F(ImageIo, FailedRenameRemovesTemporary) {
     fs::path p = m_dir / "d.png";
     fs::create_directory(p);
     write_bytes(p / "inside", "x");
-    EXPECT_THROW(write_image(Image(2, 2), p, scene::Encoding::Raw), IoError);
+    EXPECT_THROW(write_image(Image(2, 2), p, Encoding::Raw), IoError);
     EXPECT_TRUE(fs::is_directory(p));
     EXPECT_EQ(read_bytes(p / "inside"), "x");
     EXPECT_EQ(entries(), std::vector<std::string>{"d.png"});
@@ -210,7 +211,7 @@ TEST_F(ImageIo, UnwritableFolderThrows) {
     fs::path sub = m_dir / "ro";
     fs::create_directory(sub);
     fs::permissions(sub, fs::perms::owner_read | fs::perms::owner_exec);
-    EXPECT_THROW(write_image(Image(2, 2), sub / "a.png", scene::Encoding::Raw), IoError);
+    EXPECT_THROW(write_image(Image(2, 2), sub / "a.png", Encoding::Raw), IoError);
     fs::permissions(sub, fs::perms::owner_all);
     EXPECT_TRUE(fs::is_empty(sub));
 }
@@ -222,7 +223,7 @@ TEST_F(ImageIo, WritesThroughSymbolicLinks) {
     write_bytes(m_dir / "real" / "target.png", "old contents");
     fs::create_symlink("real/target.png", m_dir / "hop.png");
     fs::create_symlink(m_dir / "hop.png", m_dir / "link.png");
-    write_image(Image(3, 2, Color(1.0f)), m_dir / "link.png", scene::Encoding::Raw);
+    write_image(Image(3, 2, Color(1.0f)), m_dir / "link.png", Encoding::Raw);
     EXPECT_TRUE(fs::is_symlink(m_dir / "link.png"));
     EXPECT_TRUE(fs::is_symlink(m_dir / "hop.png"));
     EXPECT_EQ(read_image(m_dir / "real" / "target.png").width, 3);
@@ -234,20 +235,20 @@ TEST_F(ImageIo, WritesThroughSymbolicLinks) {
     }());
     // A dangling link: its target is created, as a shell redirection does.
     fs::create_symlink("new.pfm", m_dir / "dangling.pfm");
-    write_image(Image(2, 2), m_dir / "dangling.pfm", scene::Encoding::Raw);
+    write_image(Image(2, 2), m_dir / "dangling.pfm", Encoding::Raw);
     EXPECT_TRUE(fs::is_symlink(m_dir / "dangling.pfm"));
     EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(m_dir / "new.pfm")));
     // A loop of links is an error, not a hang.
     fs::create_symlink("loop2.png", m_dir / "loop1.png");
     fs::create_symlink("loop1.png", m_dir / "loop2.png");
-    EXPECT_THROW(write_image(Image(2, 2), m_dir / "loop1.png", scene::Encoding::Raw), IoError);
+    EXPECT_THROW(write_image(Image(2, 2), m_dir / "loop1.png", Encoding::Raw), IoError);
 }
 
 TEST_F(ImageIo, ReplacedFileKeepsItsPermissions) {
     fs::path p = m_dir / "private.pfm";
     write_bytes(p, "old");
     ::chmod(p.c_str(), 0600);
-    write_image(Image(2, 2), p, scene::Encoding::Raw);
+    write_image(Image(2, 2), p, Encoding::Raw);
     struct stat st {};
     ASSERT_EQ(::stat(p.c_str(), &st), 0);
     EXPECT_EQ(st.st_mode & 0777, 0600u);
@@ -261,7 +262,7 @@ TEST_F(ImageIo, WritesStraightIntoAFifo) {
     std::string received;
     std::thread reader([&] { received = read_bytes(fifo); });
     Image img = random_image(5, 4, -1.0f, 2.0f);
-    write_image(img, fifo, scene::Encoding::Raw);
+    write_image(img, fifo, Encoding::Raw);
     reader.join();
     struct stat st {};
     ASSERT_EQ(::lstat(fifo.c_str(), &st), 0);
@@ -271,13 +272,13 @@ TEST_F(ImageIo, WritesStraightIntoAFifo) {
     // A FIFO without an extension gets a PNG.
     ASSERT_EQ(::mkfifo((m_dir / "pipe").c_str(), 0644), 0);
     std::thread png_reader([&] { received = read_bytes(m_dir / "pipe"); });
-    write_image(Image(2, 2), m_dir / "pipe", scene::Encoding::Raw);
+    write_image(Image(2, 2), m_dir / "pipe", Encoding::Raw);
     png_reader.join();
     EXPECT_EQ(received.substr(1, 3), "PNG");
 }
 
 TEST_F(ImageIo, WritesToDevNullWithoutReplacingIt) {
-    write_image(Image(4, 4), "/dev/null", scene::Encoding::Raw);
+    write_image(Image(4, 4), "/dev/null", Encoding::Raw);
     struct stat st {};
     ASSERT_EQ(::lstat("/dev/null", &st), 0);
     EXPECT_TRUE(S_ISCHR(st.st_mode));
@@ -296,7 +297,7 @@ TEST_F(ImageIo, WritesThroughProcFdLinks) {
     write_file_atomically(self, std::vector<unsigned char>{'c'});
     EXPECT_EQ(read_bytes(p), "abc");
     ASSERT_EQ(::ftruncate(fd, 0), 0);
-    write_image(Image(2, 2), self, scene::Encoding::Raw);
+    write_image(Image(2, 2), self, Encoding::Raw);
     ::close(fd);
     EXPECT_EQ(read_bytes(p).substr(1, 3), "PNG");
     EXPECT_EQ(entries(), std::vector<std::string>{"stdout.txt"});
@@ -306,7 +307,7 @@ TEST_F(ImageIo, WritesThroughProcFdLinks) {
 TEST_F(ImageIo, LongFileNamesWork) {
     std::string name(246, 'n');
     name += ".pfm";  // 250 characters: the temporary's name must not exceed NAME_MAX (255)
-    write_image(Image(2, 2, Color(0.5f)), m_dir / name, scene::Encoding::Raw);
+    write_image(Image(2, 2, Color(0.5f)), m_dir / name, Encoding::Raw);
     EXPECT_EQ(read_image(m_dir / name).pixels[0], Color(0.5f));
     EXPECT_EQ(entries(), std::vector<std::string>{name});
 }
@@ -320,7 +321,7 @@ TEST_F(ImageIo, WritesInParts) {
 }
 
 TEST_F(ImageIo, EmptyImageThrows) {
-    EXPECT_THROW(write_image(Image(), m_dir / "e.png", scene::Encoding::Raw), IoError);
+    EXPECT_THROW(write_image(Image(), m_dir / "e.png", Encoding::Raw), IoError);
     EXPECT_TRUE(entries().empty());
 }
 

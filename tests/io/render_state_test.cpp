@@ -135,7 +135,7 @@ TEST(RenderState, DigestNamesThePartThatChanged) {
     t = s;
     t.objects[0].name = "renamed";
     t.materials[0].name = "renamed";
-    t.image.encoding = scene::Encoding::Raw;
+    t.image.encoding = Encoding::Raw;
     EXPECT_EQ(changed(t), "0 differences");
     b = sample_info();
     b.scene = base;

@@ -91,8 +91,8 @@ TEST(SceneLimits, RenderBuffersCountWhenTheRendererIsKnown) {
     // A flag's size replaces the file's before the estimate: it is a key override.
     const std::vector<KeyOverride> flags = {{"image.width", "100", "--width"},
                                             {"image.height", "100", "--height"}};
-    EXPECT_NO_THROW(parse_scene_with("[image]\nwidth = 4000\nheight = 4000\n", "t.toml", ".",
-                                     flags, nullptr, o));
+    EXPECT_NO_THROW(parse_scene_with("[image]\nwidth = 4000\nheight = 4000\n", "t.toml", ".", flags,
+                                     nullptr, o));
 }
 
 // The 2.3 KB file of issue 11: 40 spheres of 4096 x 4096 want ~70 GB. The default budget (75 %

@@ -58,7 +58,7 @@ TEST(SceneToml, EmptyFileGivesOpenGLDefaults) {
     EXPECT_EQ(s.image.width, 640);
     EXPECT_EQ(s.image.height, 480);
     EXPECT_EQ(s.image.background, Color(0.0f));
-    EXPECT_EQ(s.image.encoding, scene::Encoding::Srgb);
+    EXPECT_EQ(s.image.encoding, Encoding::Srgb);
     EXPECT_EQ(s.render.shading, scene::ShadingMode::Phong);
     EXPECT_EQ(s.render.model, scene::IlluminationModel::Phong);
     EXPECT_EQ(s.render.global_ambient, Color(0.2f));
@@ -188,7 +188,7 @@ material = "default"
     EXPECT_EQ(s.image.width, 200);
     EXPECT_EQ(s.image.height, 100);
     EXPECT_EQ(s.image.background, Color(0.1f, 0.2f, 0.3f));
-    EXPECT_EQ(s.image.encoding, scene::Encoding::Raw);
+    EXPECT_EQ(s.image.encoding, Encoding::Raw);
 
     EXPECT_EQ(s.render.shading, scene::ShadingMode::Flat);
     EXPECT_EQ(s.render.model, scene::IlluminationModel::BlinnPhong);

@@ -1,7 +1,8 @@
 // The typed TOML reader (io/toml_reader.h): a table's allowed keys are the keys its reader
 // asked for, and the scene format's vocabulary is what the scene parser's tables ask for.
-#include "io/scene_toml.h"
 #include "io/toml_reader.h"
+
+#include "io/scene_toml.h"
 
 #include <gtest/gtest.h>
 
@@ -97,8 +98,8 @@ TEST(SceneVocabulary, EveryKindOfTableWithTheKeysItsParserReads) {
             if (k == kind) return list;
         return std::vector<std::string>{};
     };
-    EXPECT_EQ(keys(""), (std::vector<std::string>{"camera", "image", "render", "light",
-                                                  "material", "object"}));
+    EXPECT_EQ(keys(""), (std::vector<std::string>{"camera", "image", "render", "light", "material",
+                                                  "object"}));
     EXPECT_EQ(keys("image"),
               (std::vector<std::string>{"width", "height", "background", "encoding"}));
     // Every key of every table is one a scene file may set: read without an unknown-key error.

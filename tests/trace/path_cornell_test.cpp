@@ -97,10 +97,10 @@ Check check(const scene::Scene& s, const image::Image& ref256, const char* label
     if (!c.passes()) {
         std::filesystem::path dir = std::filesystem::path(ILLUM_TEST_OUTPUT_DIR) / "cornell";
         std::filesystem::create_directories(dir);
-        io::write_image(a, dir / (std::string(label) + "_out.exr"), scene::Encoding::Srgb);
-        io::write_image(ref, dir / (std::string(label) + "_ref.exr"), scene::Encoding::Srgb);
+        io::write_image(a, dir / (std::string(label) + "_out.exr"), Encoding::Srgb);
+        io::write_image(ref, dir / (std::string(label) + "_ref.exr"), Encoding::Srgb);
         io::write_image(image::difference_image(a, ref, 0.1f),
-                        dir / (std::string(label) + "_diff.png"), scene::Encoding::Srgb);
+                        dir / (std::string(label) + "_diff.png"), Encoding::Srgb);
     }
     return c;
 }

@@ -41,7 +41,7 @@ TEST(Exr, FloatRoundTripIsExactAndRowZeroIsTheTop) {
     ASSERT_EQ(back.height, 3);
     for (size_t i = 0; i < img.pixels.size(); ++i) EXPECT_EQ(back.pixels[i], img.pixels[i]);
     // Through write_image / read_image by extension, too.
-    io::write_image(img, dir / "by_extension.exr", scene::Encoding::Srgb);
+    io::write_image(img, dir / "by_extension.exr", Encoding::Srgb);
     image::Image again = io::read_image(dir / "by_extension.exr");
     for (size_t i = 0; i < img.pixels.size(); ++i) EXPECT_EQ(again.pixels[i], img.pixels[i]);
     // No temporary file left behind.

@@ -214,7 +214,7 @@ TEST(ViewerPresent, SrgbEncodingMatchesTheImageWriter) {
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, target, 0);
     ASSERT_EQ(glCheckFramebufferStatus(GL_FRAMEBUFFER),
               static_cast<GLenum>(GL_FRAMEBUFFER_COMPLETE));
-    g.renderer->present(scene::Encoding::Srgb, 0, 0, w, h);
+    g.renderer->present(Encoding::Srgb, 0, 0, w, h);
     std::vector<unsigned char> shown(4 * w * h);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, shown.data());
