@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "io/file_write.h"
 #include "io/image_io.h"
+#include "io/scene_write.h"
 
 #include <bit>
 #include <cerrno>
@@ -54,6 +55,7 @@ public:
     }
     void value(float f) { value(std::bit_cast<uint32_t>(f)); }
     void value(bool b) { value(static_cast<uint32_t>(b)); }
+    void text(const std::string& s) { bytes(s.data(), s.size()); }
     template <class V>
     void vec(const V& v) {
         for (int i = 0; i < V::length(); ++i) value(v[i]);
@@ -179,15 +181,11 @@ SceneDigest scene_digest(const scene::Scene& s) {
     {
         Hasher h;
         h.value(s.lights.size());
-        for (const scene::Light& l : s.lights) {
-            h.vec(l.position);
-            h.vec(l.ambient);
-            h.vec(l.diffuse);
-            h.vec(l.specular);
-            h.vec(l.attenuation);
-            h.vec(l.spot_direction);
-            h.value(l.spot_exponent);
-            h.value(l.spot_cutoff);
+        for (scene::Light l : s.lights) {
+            // As the scene writer writes it: every key a light has, so that a new one counts
+            // without a line here; the values it leaves out are those that change nothing.
+            l.name.clear();
+            h.text(to_toml(l));
         }
         d.lights = h.get();
     }

@@ -41,7 +41,10 @@ struct Light {
 
     bool is_directional() const { return position.w == 0.0f; }
     bool is_spot() const { return spot_cutoff != 180.0f; }
-    LightKind kind() const;
+    LightKind kind() const {
+        if (is_spot()) return LightKind::Spot;
+        return is_directional() ? LightKind::Directional : LightKind::Point;
+    }
     std::string to_string() const;
 };
 

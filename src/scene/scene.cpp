@@ -4,11 +4,6 @@
 
 namespace illum::scene {
 
-LightKind Light::kind() const {
-    if (is_spot()) return LightKind::Spot;
-    return is_directional() ? LightKind::Directional : LightKind::Point;
-}
-
 std::string Light::to_string() const {
     return fmt::format(
         "Light{{{}name=\"{}\" position={} ambient={} diffuse={} specular={} attenuation={} "

@@ -28,12 +28,15 @@
 
 #include "core/color.h"
 #include "core/math.h"
+#include "core/warp.h"
 #include "scene/light.h"
 #include "scene/material.h"
 #include "scene/scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -55,7 +58,25 @@ struct PreparedLight {
     float cos_cutoff;
 };
 
-PreparedLight prepare_light(const scene::Light& light);
+/// Each kind of light is decided here, once: what follows (the equation, the path tracer's
+/// radiometry, the viewer's flags) reads the prepared record.
+inline PreparedLight prepare_light(const scene::Light& light) {
+    PreparedLight p;
+    p.directional = light.position.w == 0.0f;
+    Vec3 xyz(light.position);
+    // GL_POSITION is homogeneous: (x, y, z, w) with w != 0 is the point xyz / w.
+    p.position = p.directional ? glm::normalize(xyz) : xyz / light.position.w;
+    p.ambient = light.ambient;
+    p.diffuse = light.diffuse;
+    p.specular = light.specular;
+    p.attenuation = light.attenuation;
+    p.attenuated = light.attenuation != Vec3(1.0f, 0.0f, 0.0f);
+    p.spot = light.spot_cutoff != 180.0f;
+    p.spot_direction = glm::normalize(light.spot_direction);
+    p.spot_exponent = light.spot_exponent;
+    p.cos_cutoff = std::cos(radians(light.spot_cutoff));
+    return p;
+}
 std::vector<PreparedLight> prepare_lights(std::span<const scene::Light> lights);
 
 /// What a prepared light is, as bits: the viewer's shaders are specialised on them.
@@ -85,6 +106,64 @@ inline float spot_factor(const PreparedLight& light, const Vec3& l) {
 inline float distance_attenuation(const PreparedLight& light, float d) {
     if (light.directional || !light.attenuated) return 1.0f;
     return 1.0f / (light.attenuation.x + light.attenuation.y * d + light.attenuation.z * d * d);
+}
+
+// ---- The same lights as the path tracer sees them: delta lights with radiometric meaning ----
+//
+// Mapped so that a Lambertian surface lit head-on by a directional light has the radiance
+// kd * Ld of OpenGL's diffuse term:
+//   point (w != 0):   intensity I = pi * Ld [W/sr]; irradiance I cos / d^2 (inverse square)
+//   spot:             I = pi * Ld * spot factor (OpenGL's c^spot_exponent inside the cut-off)
+//   directional:      irradiance E = pi * Ld on a surface facing the light
+// La, Ls and the attenuation coefficients have no place in this model (docs/path-tracing.md).
+
+/// I (point, spot) or E (directional) of a light: pi * Ld, negative channels as 0.
+inline Color delta_light_intensity(const scene::Light& light) {
+    return pi * glm::max(light.diffuse, Color(0.0f));
+}
+
+/// The power by which the path tracer chooses among lights, for `mean` = the channel mean of
+/// delta_light_intensity: 4 pi I for points, 2 pi (1 - cos cutoff) I for spots, pi R^2 E for
+/// directional lights, R = the radius of the scene's bounding sphere.
+inline float delta_light_power(const PreparedLight& light, float mean, float scene_radius) {
+    return light.directional ? pi * scene_radius * scene_radius * mean
+           : light.spot      ? two_pi * (1.0f - light.cos_cutoff) * mean
+                             : 4.0f * pi * mean;
+}
+
+/// What a delta light gives at p: the unit direction towards it, its distance (infinity for
+/// directional lights), the point it is at, and the irradiance on a surface facing it.
+struct DeltaIncidence {
+    Vec3 wi{0.0f};
+    float distance = 0.0f;
+    Vec3 point{0.0f};
+    Color irradiance{0.0f};
+};
+
+/// False when the light gives nothing at p (p at the light, or outside a spot's cone).
+inline bool delta_incidence(const PreparedLight& light, const Color& intensity, const Vec3& p,
+                            DeltaIncidence& out) {
+    if (light.directional) {
+        out.wi = light.position;
+        out.distance = std::numeric_limits<float>::infinity();
+        out.irradiance = intensity;
+        out.point = Vec3(0.0f);
+        return true;
+    }
+    Vec3 to_light = light.position - p;
+    float dist2 = glm::dot(to_light, to_light);
+    if (!(dist2 > 0.0f)) return false;
+    out.distance = std::sqrt(dist2);
+    out.wi = to_light / out.distance;
+    out.point = light.position;
+    float spot = 1.0f;
+    if (light.spot) {
+        float c = std::max(0.0f, -glm::dot(out.wi, light.spot_direction));
+        if (c < light.cos_cutoff) return false;  // outside the cone: nothing to trace
+        spot = spot_factor_of_cosine(light, c);
+    }
+    out.irradiance = intensity * (spot / dist2);
+    return true;
 }
 
 /// Where the viewer is: OpenGL's local viewer (v = normalize(eye - p)) or infinite viewer

@@ -63,17 +63,14 @@ LightSampler::LightSampler(const TraceScene& ts) {
     }
     float radius = bounding_radius(ts);
     for (const scene::Light& light : scene.lights) {
-        Color intensity = pi * glm::max(light.diffuse, Color(0.0f));
+        Color intensity = shading::delta_light_intensity(light);
         if (!(shading::channel_mean(intensity) > 0.0f) || !is_finite(intensity)) continue;
         if (light.is_directional() && !(glm::length(Vec3(light.position)) > 0.0f)) continue;
         DeltaLight d{shading::prepare_light(light), intensity};
         if (!is_finite(d.light.position)) continue;
-        float mean = shading::channel_mean(intensity);
-        float p = d.light.directional ? pi * radius * radius * mean
-                  : d.light.spot      ? two_pi * (1.0f - d.light.cos_cutoff) * mean
-                                      : 4.0f * pi * mean;
         m_deltas.push_back(d);
-        power.push_back(p);
+        power.push_back(
+            shading::delta_light_power(d.light, shading::channel_mean(intensity), radius));
     }
     double total = 0.0;
     for (float p : power) total += p;

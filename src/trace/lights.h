@@ -8,17 +8,9 @@
 // triangle by its power pi * area * mean(Le). Emissive analytic spheres are not sampled (their
 // emission is found by BSDF sampling only, with full weight).
 //
-// Delta lights, from OpenGL's record (scene/light.h), mapped so that a Lambertian surface lit
-// head-on by a directional light has the radiance kd * Ld of OpenGL's diffuse term:
-//   point (w != 0):   intensity I = pi * Ld [W/sr]; irradiance I cos / d^2 (inverse square)
-//   spot:             I = pi * Ld * spot factor (OpenGL's c^spot_exponent inside the cut-off)
-//   directional:      irradiance E = pi * Ld on a surface facing the light
-// La (ambient) has no place in a physically based model and is ignored, as is the global
-// ambient; Ls is ignored (one light has one intensity; OpenGL's separate specular colour is a
-// shading trick); constant/linear/quadratic attenuation is ignored in favour of 1 / d^2.
-// Delta lights are chosen with probability proportional to their power: 4 pi mean(I) for
-// points, 2 pi (1 - cos cutoff) mean(I) for spots, pi R^2 mean(E) for directional lights (R =
-// the radius of the scene's bounding sphere).
+// Delta lights: the scene's OpenGL lights with the radiometric meaning that
+// shading/illumination.h gives them (delta_incidence), chosen with probability proportional
+// to their power (delta_light_power).
 #pragma once
 
 #include "core/color.h"
@@ -144,29 +136,15 @@ inline bool LightSampler::sample(const Vec3& p, Vec2 u, LightSample& s) const {
         return true;
     }
     const DeltaLight& d = m_deltas[i - m_triangle_count];
+    shading::DeltaIncidence in;
+    if (!shading::delta_incidence(d.light, d.intensity, p, in)) return false;
     s.delta = true;
     s.pdf = p_select;
     s.normal = Vec3(0.0f);
-    if (d.light.directional) {
-        s.wi = d.light.position;
-        s.distance = std::numeric_limits<float>::infinity();
-        s.li = d.intensity;
-        s.point = Vec3(0.0f);
-        return true;
-    }
-    Vec3 to_light = d.light.position - p;
-    float dist2 = glm::dot(to_light, to_light);
-    if (!(dist2 > 0.0f)) return false;
-    s.distance = std::sqrt(dist2);
-    s.wi = to_light / s.distance;
-    s.point = d.light.position;
-    float spot = 1.0f;
-    if (d.light.spot) {
-        float c = std::max(0.0f, -glm::dot(s.wi, d.light.spot_direction));
-        if (c < d.light.cos_cutoff) return false;  // outside the cone: nothing to trace
-        spot = shading::spot_factor_of_cosine(d.light, c);
-    }
-    s.li = d.intensity * (spot / dist2);
+    s.wi = in.wi;
+    s.distance = in.distance;
+    s.li = in.irradiance;
+    s.point = in.point;
     return true;
 }
 
