@@ -292,6 +292,11 @@ bool in_front_of_near_plane(const Mat4& view_from_object, const Vec3& lo, const 
 }  // namespace
 
 struct GlRenderer::Impl {
+    struct ScenePass;
+    void draw_object(ScenePass& pass, ProgramKey& key, size_t i, const Mat4& view_from_world);
+    void draw_overlays(const scene::Scene& scene, const DrawOptions& options,
+                       const Mat4& clip_from_world, size_t n);
+
     Programs programs;
     std::vector<GpuMesh> meshes;
     std::vector<GLuint> textures;  ///< per Scene::textures
@@ -479,16 +484,10 @@ void GlRenderer::upload(const scene::Scene& scene) {
     glBindBuffer(GL_ARRAY_BUFFER, 0);
 }
 
-void GlRenderer::draw(const scene::Scene& scene, int width, int height,
-                      const DrawOptions& options) {
-    if (scene.lights.size() > static_cast<size_t>(max_lights)) {
-        throw std::invalid_argument("the scene has " + std::to_string(scene.lights.size()) +
-                                    " lights; the viewer draws at most " +
-                                    std::to_string(max_lights));
-    }
-    Impl& d = *m_impl;
-    d.resize(width, height);
-    glBindFramebuffer(GL_FRAMEBUFFER, d.fbo);
+namespace {
+
+/// The fixed-function state of a scene pass, and the cleared frame.
+void begin_scene_pass(const scene::Scene& scene, int width, int height) {
     glViewport(0, 0, width, height);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
@@ -502,12 +501,11 @@ void GlRenderer::draw(const scene::Scene& scene, int width, int height,
     glClearColor(bg.x, bg.y, bg.z, 1.0f);
     glClearDepth(1.0);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+}
 
-    // The same matrix product as the rasterizer's (raster::Rasterizer::Impl::prepare).
-    float aspect = static_cast<float>(width) / static_cast<float>(height);
-    Mat4 clip_from_world = scene.camera.clip_from_view(aspect) * scene.camera.view_from_world();
-
-    const scene::RenderSettings& r = scene.render;
+/// Which program draws the scene: its shading, model and lights (textured is per object).
+ProgramKey scene_program_key(const scene::RenderSettings& r,
+                             const std::vector<shading::PreparedLight>& lights) {
     ProgramKey key;
     if (r.shading == scene::ShadingMode::Flat) {
         key.shading = r.flat_rule == scene::FlatRule::Face ? 0 : 1;
@@ -515,19 +513,31 @@ void GlRenderer::draw(const scene::Scene& scene, int width, int height,
         key.shading = 2;
     }
     key.model = static_cast<int>(r.model);
-    // The derived constants from shading::prepare_light, so that both renderers start from the
-    // same numbers.
-    const std::vector<shading::PreparedLight> lights = shading::prepare_lights(scene.lights);
     for (const shading::PreparedLight& l : lights)
         key.light_kinds.push_back(shading::light_flags(l));
     key.two_sided = r.two_sided;
     key.local_viewer = r.local_viewer;
+    return key;
+}
+
+}  // namespace
+
+/// One frame's scene pass: what is the same for every object, set once per program.
+struct GlRenderer::Impl::ScenePass {
+    const scene::Scene& scene;
+    const DrawOptions& options;
+    Mat4 clip_from_world;
+    /// The derived constants from shading::prepare_light, so that both renderers start from
+    /// the same numbers.
+    std::vector<shading::PreparedLight> lights;
     const SceneProgram* current = nullptr;
-    // Binds the program for `key` and, when it changes, sets what is the same for every object.
-    auto use = [&](const ProgramKey& k) -> const SceneProgram& {
-        const SceneProgram& p = d.programs.scene_program(k);
+
+    /// Binds the program for `key` and, when it changes, sets the frame's uniforms.
+    const SceneProgram& use(Programs& programs, const ProgramKey& key) {
+        const SceneProgram& p = programs.scene_program(key);
         if (&p == current) return p;
         current = &p;
+        const scene::RenderSettings& r = scene.render;
         glUseProgram(p.id);
         glUniformMatrix4fv(p.clip_from_world, 1, GL_FALSE, glm::value_ptr(clip_from_world));
         uniform3(p.global_ambient, r.global_ambient);
@@ -549,97 +559,123 @@ void GlRenderer::draw(const scene::Scene& scene, int width, int height,
             glUniform1f(u.cos_cutoff, l.cos_cutoff);
         }
         return p;
-    };
+    }
+};
+
+void GlRenderer::Impl::draw_object(ScenePass& pass, ProgramKey& key, size_t i,
+                                   const Mat4& view_from_world) {
+    const scene::Scene& scene = pass.scene;
+    const scene::Object& o = scene.objects[i];
+    const GpuMesh& g = meshes[i];
+    if (g.index_count == 0 || o.material >= scene.materials.size()) return;
+    const scene::Material& m = scene.materials[o.material];
+    Mat4 world_from_object = o.world_from_object();
+    // Back faces of a closed surface seen from outside are hidden by its front faces, and
+    // llvmpipe shades the ones drawn first: culling them changes no pixel and halves the
+    // Phong pass on a sphere. "Outside": the whole bounding box beyond the near plane (so
+    // neither the eye nor the near plane is inside the surface); not for mirroring
+    // transforms, which swap the faces' winding.
+    bool cull = g.closed && glm::determinant(Mat3(world_from_object)) > 0.0f &&
+                in_front_of_near_plane(view_from_world * world_from_object, g.lo, g.hi,
+                                       scene.camera.near);
+    if (cull) {
+        glEnable(GL_CULL_FACE);
+    } else {
+        glDisable(GL_CULL_FACE);
+    }
+    // Textured as raster::detail::ObjectTexture::of decides.
+    const scene::TextureMap& map = m.texture;
+    key.textured =
+        map.loaded() && o.mesh.has_uvs() && static_cast<size_t>(map.index) < textures.size();
+    const SceneProgram& p = pass.use(programs, key);
+    Mat3 normal_from_object = glm::transpose(glm::inverse(Mat3(world_from_object)));
+    glUniformMatrix4fv(p.world_from_object, 1, GL_FALSE, glm::value_ptr(world_from_object));
+    glUniformMatrix3fv(p.normal_from_object, 1, GL_FALSE, glm::value_ptr(normal_from_object));
+    uniform3(p.ka, m.ambient);
+    uniform3(p.kd, m.diffuse);
+    uniform3(p.ks, m.specular);
+    uniform3(p.ke, m.emission);
+    glUniform1f(p.shininess, m.shininess);
+    if (key.textured) {
+        const scene::Texture& t = scene.textures[static_cast<size_t>(map.index)];
+        glBindTexture(GL_TEXTURE_2D, textures[static_cast<size_t>(map.index)]);
+        glSamplerParameteri(sampler, GL_TEXTURE_WRAP_S, gl_wrap(map.sampler.wrap_s));
+        glSamplerParameteri(sampler, GL_TEXTURE_WRAP_T, gl_wrap(map.sampler.wrap_t));
+        glSamplerParameteri(sampler, GL_TEXTURE_MIN_FILTER, gl_filter(map.sampler.min_filter));
+        glSamplerParameteri(sampler, GL_TEXTURE_MAG_FILTER, gl_mag_filter(map.sampler.mag_filter));
+        glUniform2f(p.texture_size, static_cast<float>(t.width()), static_cast<float>(t.height()));
+        glUniform2f(p.texture_scale, map.scale.x, map.scale.y);
+        glUniform2f(p.texture_offset, map.offset.x, map.offset.y);
+    } else {
+        glBindTexture(GL_TEXTURE_2D, 0);
+    }
+    glBindVertexArray(g.vao);
+    glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
+}
+
+void GlRenderer::Impl::draw_overlays(const scene::Scene& scene, const DrawOptions& options,
+                                     const Mat4& clip_from_world, size_t n) {
+    glUseProgram(programs.solid);
+    glUniformMatrix4fv(programs.solid_clip_from_world, 1, GL_FALSE,
+                       glm::value_ptr(clip_from_world));
+    glDepthFunc(GL_LEQUAL);
+    for (size_t i = 0; i < n; ++i) {
+        const scene::Object& o = scene.objects[i];
+        GpuMesh& g = meshes[i];
+        Mat4 world_from_object = o.world_from_object();
+        glUniformMatrix4fv(programs.solid_world_from_object, 1, GL_FALSE,
+                           glm::value_ptr(world_from_object));
+        if (options.wireframe && g.index_count > 0) {
+            glUniform3f(programs.solid_color, 0.05f, 0.05f, 0.05f);
+            glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+            glEnable(GL_POLYGON_OFFSET_LINE);
+            glPolygonOffset(-1.0f, -1.0f);  // lines in front of their own faces
+            glBindVertexArray(g.vao);
+            glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
+            glDisable(GL_POLYGON_OFFSET_LINE);
+            glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+        }
+        if (options.normals) {
+            make_normals(g, o.mesh, options.normal_length);
+            glUniform3f(programs.solid_color, 0.1f, 0.6f, 1.0f);
+            glBindVertexArray(g.normals_vao);
+            glDrawArrays(GL_LINES, 0, g.normal_vertices);
+        }
+    }
+    glDepthFunc(GL_LESS);
+}
+
+void GlRenderer::draw(const scene::Scene& scene, int width, int height,
+                      const DrawOptions& options) {
+    if (scene.lights.size() > static_cast<size_t>(max_lights)) {
+        throw std::invalid_argument("the scene has " + std::to_string(scene.lights.size()) +
+                                    " lights; the viewer draws at most " +
+                                    std::to_string(max_lights));
+    }
+    Impl& d = *m_impl;
+    d.resize(width, height);
+    glBindFramebuffer(GL_FRAMEBUFFER, d.fbo);
+    begin_scene_pass(scene, width, height);
+
+    // The same matrix product as the rasterizer's (raster::Rasterizer::Impl::prepare).
+    float aspect = static_cast<float>(width) / static_cast<float>(height);
+    Impl::ScenePass pass{scene, options,
+                         scene.camera.clip_from_view(aspect) * scene.camera.view_from_world(),
+                         shading::prepare_lights(scene.lights)};
+    ProgramKey key = scene_program_key(scene.render, pass.lights);
 
     size_t n = std::min(scene.objects.size(), d.meshes.size());
     glActiveTexture(GL_TEXTURE0);
     glBindSampler(0, d.sampler);
     glCullFace(GL_BACK);
     const Mat4 view_from_world = scene.camera.view_from_world();
-    for (size_t i = 0; i < n; ++i) {
-        const scene::Object& o = scene.objects[i];
-        const GpuMesh& g = d.meshes[i];
-        if (g.index_count == 0 || o.material >= scene.materials.size()) continue;
-        const scene::Material& m = scene.materials[o.material];
-        Mat4 world_from_object = o.world_from_object();
-        // Back faces of a closed surface seen from outside are hidden by its front faces, and
-        // llvmpipe shades the ones drawn first: culling them changes no pixel and halves the
-        // Phong pass on a sphere. "Outside": the whole bounding box beyond the near plane (so
-        // neither the eye nor the near plane is inside the surface); not for mirroring
-        // transforms, which swap the faces' winding.
-        bool cull = g.closed && glm::determinant(Mat3(world_from_object)) > 0.0f &&
-                    in_front_of_near_plane(view_from_world * world_from_object, g.lo, g.hi,
-                                           scene.camera.near);
-        if (cull) {
-            glEnable(GL_CULL_FACE);
-        } else {
-            glDisable(GL_CULL_FACE);
-        }
-        // Textured as raster::detail::ObjectTexture::of decides.
-        const scene::TextureMap& map = m.texture;
-        key.textured =
-            map.loaded() && o.mesh.has_uvs() && static_cast<size_t>(map.index) < d.textures.size();
-        const SceneProgram& p = use(key);
-        Mat3 normal_from_object = glm::transpose(glm::inverse(Mat3(world_from_object)));
-        glUniformMatrix4fv(p.world_from_object, 1, GL_FALSE, glm::value_ptr(world_from_object));
-        glUniformMatrix3fv(p.normal_from_object, 1, GL_FALSE, glm::value_ptr(normal_from_object));
-        uniform3(p.ka, m.ambient);
-        uniform3(p.kd, m.diffuse);
-        uniform3(p.ks, m.specular);
-        uniform3(p.ke, m.emission);
-        glUniform1f(p.shininess, m.shininess);
-        if (key.textured) {
-            const scene::Texture& t = scene.textures[static_cast<size_t>(map.index)];
-            glBindTexture(GL_TEXTURE_2D, d.textures[static_cast<size_t>(map.index)]);
-            glSamplerParameteri(d.sampler, GL_TEXTURE_WRAP_S, gl_wrap(map.sampler.wrap_s));
-            glSamplerParameteri(d.sampler, GL_TEXTURE_WRAP_T, gl_wrap(map.sampler.wrap_t));
-            glSamplerParameteri(d.sampler, GL_TEXTURE_MIN_FILTER,
-                                gl_filter(map.sampler.min_filter));
-            glSamplerParameteri(d.sampler, GL_TEXTURE_MAG_FILTER,
-                                gl_mag_filter(map.sampler.mag_filter));
-            glUniform2f(p.texture_size, static_cast<float>(t.width()),
-                        static_cast<float>(t.height()));
-            glUniform2f(p.texture_scale, map.scale.x, map.scale.y);
-            glUniform2f(p.texture_offset, map.offset.x, map.offset.y);
-        } else {
-            glBindTexture(GL_TEXTURE_2D, 0);
-        }
-        glBindVertexArray(g.vao);
-        glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
-    }
+    for (size_t i = 0; i < n; ++i) d.draw_object(pass, key, i, view_from_world);
     glBindTexture(GL_TEXTURE_2D, 0);
     glBindSampler(0, 0);
     glDisable(GL_CULL_FACE);
 
     if (options.wireframe || options.normals) {
-        const Programs& pr = d.programs;
-        glUseProgram(pr.solid);
-        glUniformMatrix4fv(pr.solid_clip_from_world, 1, GL_FALSE, glm::value_ptr(clip_from_world));
-        glDepthFunc(GL_LEQUAL);
-        for (size_t i = 0; i < n; ++i) {
-            const scene::Object& o = scene.objects[i];
-            GpuMesh& g = d.meshes[i];
-            Mat4 world_from_object = o.world_from_object();
-            glUniformMatrix4fv(pr.solid_world_from_object, 1, GL_FALSE,
-                               glm::value_ptr(world_from_object));
-            if (options.wireframe && g.index_count > 0) {
-                glUniform3f(pr.solid_color, 0.05f, 0.05f, 0.05f);
-                glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
-                glEnable(GL_POLYGON_OFFSET_LINE);
-                glPolygonOffset(-1.0f, -1.0f);  // lines in front of their own faces
-                glBindVertexArray(g.vao);
-                glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
-                glDisable(GL_POLYGON_OFFSET_LINE);
-                glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
-            }
-            if (options.normals) {
-                d.make_normals(g, o.mesh, options.normal_length);
-                glUniform3f(pr.solid_color, 0.1f, 0.6f, 1.0f);
-                glBindVertexArray(g.normals_vao);
-                glDrawArrays(GL_LINES, 0, g.normal_vertices);
-            }
-        }
-        glDepthFunc(GL_LESS);
+        d.draw_overlays(scene, options, pass.clip_from_world, n);
     }
     glBindVertexArray(0);
     glUseProgram(0);

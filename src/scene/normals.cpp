@@ -228,9 +228,10 @@ std::vector<uint32_t> weld_positions(std::span<const Vec3> positions) {
     return weld;
 }
 
-std::vector<uint32_t> compute_normals(Mesh& mesh, NormalWeighting weighting,
-                                      float crease_angle_degrees,
-                                      std::span<const uint32_t> smoothing_groups) {
+namespace {
+
+void check_normals_arguments(const Mesh& mesh, float crease_angle_degrees,
+                             std::span<const uint32_t> smoothing_groups) {
     const size_t n = mesh.positions.size();
     if (mesh.indices.size() % 3 != 0) {
         throw std::invalid_argument(fmt::format(
@@ -239,7 +240,6 @@ std::vector<uint32_t> compute_normals(Mesh& mesh, NormalWeighting weighting,
     if (mesh.indices.size() >= none) {
         throw std::length_error("compute_normals: more than 2^32 - 1 indices");
     }
-    const size_t triangles = mesh.triangle_count();
     for (size_t c = 0; c < mesh.indices.size(); ++c) {
         if (mesh.indices[c] >= n) {
             throw std::invalid_argument(
@@ -247,80 +247,112 @@ std::vector<uint32_t> compute_normals(Mesh& mesh, NormalWeighting weighting,
                             c / 3, mesh.indices[c], n));
         }
     }
-    if (!smoothing_groups.empty() && smoothing_groups.size() != triangles) {
+    if (!smoothing_groups.empty() && smoothing_groups.size() != mesh.triangle_count()) {
         throw std::invalid_argument(
             fmt::format("compute_normals: {} smoothing groups for {} triangles",
-                        smoothing_groups.size(), triangles));
+                        smoothing_groups.size(), mesh.triangle_count()));
     }
     if (!(crease_angle_degrees >= 0.0f && crease_angle_degrees <= 180.0f)) {
         throw std::invalid_argument(
             fmt::format("compute_normals: crease angle {} is out of range; allowed [0, 180]",
                         crease_angle_degrees));
     }
-    const bool fully_smooth = crease_angle_degrees >= 180.0f;
-    const float cos_crease = std::cos(radians(crease_angle_degrees));
-    // Group 0 is flat; without groups every face is in group 1.
-    auto group = [&](size_t t) { return smoothing_groups.empty() ? 1u : smoothing_groups[t]; };
+}
 
-    const std::vector<uint32_t> weld = weld_positions(mesh.positions);
-    if (fully_smooth && smoothing_groups.empty()) {
-        compute_smooth_normals(mesh, weighting, weld);
-        return {};
-    }
+/// Face normals; a face is proper when it has three distinct welded corners and a finite,
+/// non-zero cross product.
+struct Faces {
+    std::vector<Vec3> normal;
+    std::vector<float> double_area;
+    std::vector<uint8_t> proper;
+};
+
+Faces face_normals(const Mesh& mesh, const std::vector<uint32_t>& weld) {
+    const size_t triangles = mesh.triangle_count();
     const auto& idx = mesh.indices;
     const auto& pos = mesh.positions;
-
-    // Face normals; a face is proper when it has three distinct welded corners and a finite,
-    // non-zero cross product.
-    std::vector<Vec3> face_normal(triangles);
-    std::vector<float> double_area(triangles, 0.0f);
-    std::vector<uint8_t> proper(triangles, 0);
+    Faces f;
+    f.normal.resize(triangles);
+    f.double_area.assign(triangles, 0.0f);
+    f.proper.assign(triangles, 0);
     for (size_t t = 0; t < triangles; ++t) {
         uint32_t a = weld[idx[3 * t]], b = weld[idx[3 * t + 1]], c = weld[idx[3 * t + 2]];
         if (a == b || b == c || c == a) continue;
         Vec3 cr = glm::cross(pos[b] - pos[a], pos[c] - pos[a]);
         float len = glm::length(cr);
         if (!(std::isfinite(len) && len > 0.0f)) continue;
-        face_normal[t] = cr / len;
-        double_area[t] = len;
-        proper[t] = 1;
+        f.normal[t] = cr / len;
+        f.double_area[t] = len;
+        f.proper[t] = 1;
     }
-    // Weight of corner (3t + k) of a proper face.
-    auto corner_weight = [&](size_t corner) -> float {
-        size_t t = corner / 3;
-        switch (weighting) {
-            case NormalWeighting::Average: return 1.0f;
-            case NormalWeighting::Area: return double_area[t];
-            case NormalWeighting::Angle: {
-                size_t k = corner % 3;
-                const Vec3& p = pos[weld[idx[corner]]];
-                Vec3 e1 = pos[weld[idx[3 * t + (k + 1) % 3]]] - p;
-                Vec3 e2 = pos[weld[idx[3 * t + (k + 2) % 3]]] - p;
-                // |e1 x e2| is twice the area at every corner; atan2 is accurate at all angles.
-                return std::atan2(double_area[t], glm::dot(e1, e2));
-            }
-        }
-        return 1.0f;
-    };
+    return f;
+}
 
-    // Corners of proper faces around each welded vertex (compressed rows, triangle order).
-    std::vector<uint32_t> offset(n + 1, 0);
+/// Weight of corner (3t + k) of a proper face.
+float corner_weight(const Mesh& mesh, const std::vector<uint32_t>& weld, const Faces& faces,
+                    NormalWeighting weighting, size_t corner) {
+    const auto& idx = mesh.indices;
+    const auto& pos = mesh.positions;
+    size_t t = corner / 3;
+    switch (weighting) {
+        case NormalWeighting::Average: return 1.0f;
+        case NormalWeighting::Area: return faces.double_area[t];
+        case NormalWeighting::Angle: {
+            size_t k = corner % 3;
+            const Vec3& p = pos[weld[idx[corner]]];
+            Vec3 e1 = pos[weld[idx[3 * t + (k + 1) % 3]]] - p;
+            Vec3 e2 = pos[weld[idx[3 * t + (k + 2) % 3]]] - p;
+            // |e1 x e2| is twice the area at every corner; atan2 is accurate at all angles.
+            return std::atan2(faces.double_area[t], glm::dot(e1, e2));
+        }
+    }
+    return 1.0f;
+}
+
+/// Corners of proper faces around each welded vertex (compressed rows, triangle order): those
+/// of vertex v are corners[offset[v] .. offset[v + 1]).
+struct CornerRows {
+    std::vector<uint32_t> offset;
+    std::vector<uint32_t> corners;
+};
+
+CornerRows corners_around(const Mesh& mesh, const std::vector<uint32_t>& weld,
+                          const Faces& faces) {
+    const size_t n = mesh.positions.size();
+    const auto& idx = mesh.indices;
+    CornerRows rows;
+    rows.offset.assign(n + 1, 0);
     for (size_t c = 0; c < idx.size(); ++c) {
-        if (proper[c / 3]) ++offset[weld[idx[c]] + 1];
+        if (faces.proper[c / 3]) ++rows.offset[weld[idx[c]] + 1];
     }
-    for (size_t v = 0; v < n; ++v) offset[v + 1] += offset[v];
-    std::vector<uint32_t> corners(offset[n]);
-    {
-        std::vector<uint32_t> fill(offset.begin(), offset.end() - 1);
-        for (size_t c = 0; c < idx.size(); ++c) {
-            if (proper[c / 3]) corners[fill[weld[idx[c]]]++] = static_cast<uint32_t>(c);
-        }
+    for (size_t v = 0; v < n; ++v) rows.offset[v + 1] += rows.offset[v];
+    rows.corners.resize(rows.offset[n]);
+    std::vector<uint32_t> fill(rows.offset.begin(), rows.offset.end() - 1);
+    for (size_t c = 0; c < idx.size(); ++c) {
+        if (faces.proper[c / 3]) rows.corners[fill[weld[idx[c]]]++] = static_cast<uint32_t>(c);
     }
+    return rows;
+}
 
-    // Smooth fans around each welded vertex, each with its normal.
-    std::vector<Vec3> fan_normals;
-    std::vector<uint32_t> corner_fan(idx.size(), none);
-    std::vector<uint32_t> first_fan(n, none);  // per welded vertex
+/// Smooth fans around each welded vertex, each with its normal.
+struct Fans {
+    std::vector<Vec3> normals;
+    std::vector<uint32_t> of_corner;  ///< per corner: its fan, or none (improper face)
+    std::vector<uint32_t> first;      ///< per welded vertex: its first fan, or none
+};
+
+Fans smooth_fans(const Mesh& mesh, const std::vector<uint32_t>& weld, const Faces& faces,
+                 const CornerRows& rows, NormalWeighting weighting, float crease_angle_degrees,
+                 std::span<const uint32_t> smoothing_groups) {
+    const size_t n = mesh.positions.size();
+    const auto& idx = mesh.indices;
+    const bool fully_smooth = crease_angle_degrees >= 180.0f;
+    const float cos_crease = std::cos(radians(crease_angle_degrees));
+    // Group 0 is flat; without groups every face is in group 1.
+    auto group = [&](size_t t) { return smoothing_groups.empty() ? 1u : smoothing_groups[t]; };
+    Fans fans;
+    fans.of_corner.assign(idx.size(), none);
+    fans.first.assign(n, none);
     LocalUnionFind uf;
     std::vector<std::pair<uint32_t, uint32_t>> across;  // (other welded vertex, local corner)
     std::vector<std::pair<uint32_t, uint32_t>> group_root;
@@ -328,9 +360,9 @@ std::vector<uint32_t> compute_normals(Mesh& mesh, NormalWeighting weighting,
     std::vector<float> weight_sum;
     std::vector<uint32_t> fan_of_root;
     for (size_t v = 0; v < n; ++v) {
-        const uint32_t begin = offset[v], k = offset[v + 1] - offset[v];
+        const uint32_t begin = rows.offset[v], k = rows.offset[v + 1] - rows.offset[v];
         if (k == 0) continue;
-        const uint32_t* local = corners.data() + begin;
+        const uint32_t* local = rows.corners.data() + begin;
         uf.reset(k);
         if (fully_smooth) {
             group_root.clear();
@@ -362,7 +394,7 @@ std::vector<uint32_t> compute_normals(Mesh& mesh, NormalWeighting weighting,
                         size_t ti = local[across[i].second] / 3, tj = local[across[j].second] / 3;
                         uint32_t g = group(ti);
                         if (g != 0 && g == group(tj) &&
-                            glm::dot(face_normal[ti], face_normal[tj]) >= cos_crease) {
+                            glm::dot(faces.normal[ti], faces.normal[tj]) >= cos_crease) {
                             uf.join(across[i].second, across[j].second);
                         }
                     }
@@ -373,29 +405,35 @@ std::vector<uint32_t> compute_normals(Mesh& mesh, NormalWeighting weighting,
         sum.assign(k, Vec3(0.0f));
         weight_sum.assign(k, 0.0f);
         for (uint32_t j = 0; j < k; ++j) {
-            float w = corner_weight(local[j]);
+            float w = corner_weight(mesh, weld, faces, weighting, local[j]);
             uint32_t root = uf.find(j);
-            sum[root] += w * face_normal[local[j] / 3];
+            sum[root] += w * faces.normal[local[j] / 3];
             weight_sum[root] += w;
         }
         fan_of_root.assign(k, none);
         for (uint32_t j = 0; j < k; ++j) {
             uint32_t root = uf.find(j);
             if (fan_of_root[root] == none) {
-                fan_of_root[root] = static_cast<uint32_t>(fan_normals.size());
+                fan_of_root[root] = static_cast<uint32_t>(fans.normals.size());
                 float len = glm::length(sum[root]);
                 // Opposite faces can cancel: fall back to the fan's first face.
-                fan_normals.push_back(std::isfinite(len) && len > 1e-6f * weight_sum[root]
-                                          ? sum[root] / len
-                                          : face_normal[local[root] / 3]);
+                fans.normals.push_back(std::isfinite(len) && len > 1e-6f * weight_sum[root]
+                                           ? sum[root] / len
+                                           : faces.normal[local[root] / 3]);
             }
-            corner_fan[local[j]] = fan_of_root[root];
+            fans.of_corner[local[j]] = fan_of_root[root];
         }
-        first_fan[v] = corner_fan[local[0]];
+        fans.first[v] = fans.of_corner[local[0]];
     }
+    return fans;
+}
 
-    // Give each corner its fan's vertex: the first fan that reaches an original vertex keeps its
-    // index, later different fans get a duplicate.
+/// Gives each corner its fan's vertex: the first fan that reaches an original vertex keeps its
+/// index, later different fans get a duplicate. Returns, per added vertex, the one it copies.
+std::vector<uint32_t> assign_fan_vertices(Mesh& mesh, const std::vector<uint32_t>& weld,
+                                          const Faces& faces, const Fans& fans) {
+    const size_t n = mesh.positions.size();
+    const auto& idx = mesh.indices;
     std::vector<Vec3> old_normals = std::move(mesh.normals);
     old_normals.resize(n, Vec3(0.0f));
     mesh.normals.assign(n, Vec3(0.0f, 0.0f, 1.0f));
@@ -403,11 +441,11 @@ std::vector<uint32_t> compute_normals(Mesh& mesh, NormalWeighting weighting,
     std::unordered_map<uint64_t, uint32_t> split;
     std::vector<uint32_t> duplicated_from;
     for (size_t c = 0; c < idx.size(); ++c) {
-        if (!proper[c / 3]) continue;
-        const uint32_t orig = idx[c], fan = corner_fan[c];
+        if (!faces.proper[c / 3]) continue;
+        const uint32_t orig = idx[c], fan = fans.of_corner[c];
         if (assigned[orig] == none) {
             assigned[orig] = fan;
-            mesh.normals[orig] = fan_normals[fan];
+            mesh.normals[orig] = fans.normals[fan];
         } else if (assigned[orig] != fan) {
             auto [it, inserted] = split.try_emplace((uint64_t{orig} << 32) | fan, 0u);
             if (inserted) {
@@ -417,7 +455,7 @@ std::vector<uint32_t> compute_normals(Mesh& mesh, NormalWeighting weighting,
                 it->second = static_cast<uint32_t>(mesh.positions.size());
                 Vec3 p = mesh.positions[orig];
                 mesh.positions.push_back(p);
-                mesh.normals.push_back(fan_normals[fan]);
+                mesh.normals.push_back(fans.normals[fan]);
                 duplicated_from.push_back(orig);
             }
             mesh.indices[c] = it->second;
@@ -426,13 +464,31 @@ std::vector<uint32_t> compute_normals(Mesh& mesh, NormalWeighting weighting,
     for (size_t v = 0; v < n; ++v) {
         if (assigned[v] != none) continue;
         // Unused by proper faces: take the welded vertex's normal, else keep the old one.
-        if (first_fan[weld[v]] != none) {
-            mesh.normals[v] = fan_normals[first_fan[weld[v]]];
+        if (fans.first[weld[v]] != none) {
+            mesh.normals[v] = fans.normals[fans.first[weld[v]]];
         } else if (usable_normal(old_normals[v])) {
             mesh.normals[v] = glm::normalize(old_normals[v]);
         }
     }
     return duplicated_from;
+}
+
+}  // namespace
+
+std::vector<uint32_t> compute_normals(Mesh& mesh, NormalWeighting weighting,
+                                      float crease_angle_degrees,
+                                      std::span<const uint32_t> smoothing_groups) {
+    check_normals_arguments(mesh, crease_angle_degrees, smoothing_groups);
+    const std::vector<uint32_t> weld = weld_positions(mesh.positions);
+    if (crease_angle_degrees >= 180.0f && smoothing_groups.empty()) {
+        compute_smooth_normals(mesh, weighting, weld);
+        return {};
+    }
+    const Faces faces = face_normals(mesh, weld);
+    const CornerRows rows = corners_around(mesh, weld, faces);
+    const Fans fans = smooth_fans(mesh, weld, faces, rows, weighting, crease_angle_degrees,
+                                  smoothing_groups);
+    return assign_fan_vertices(mesh, weld, faces, fans);
 }
 
 bool is_closed_surface(const Mesh& mesh) {

@@ -183,6 +183,10 @@ struct TraceScene::Impl {
     std::vector<std::vector<Vec3>> triangle_normals;
     std::vector<uint32_t> materials;
 
+    void add_sphere(size_t i, const scene::Object& obj, const Mat4& world_from_object,
+                    const Mat3& normal_from_object);
+    void add_triangles(size_t i);
+
     /// The SurfaceHit of Embree's hit (tfar, geomID, primID, u, v) of `ray`.
     SurfaceHit surface_hit(const Ray& ray, float tfar, unsigned geom_id, unsigned prim_id,
                            float hit_u, float hit_v, HitUv uv) const {
@@ -279,6 +283,142 @@ struct TraceScene::Impl {
     }
 };
 
+namespace {
+
+/// Refuses an object that would make Embree read out of bounds.
+void check_object(const scene::Scene& scene, size_t i) {
+    const scene::Object& obj = scene.objects[i];
+    const scene::Mesh& mesh = obj.mesh;
+    if (obj.material >= scene.materials.size()) {
+        throw std::invalid_argument(
+            fmt::format("object {} (\"{}\"): material index {} out of range ({} materials)", i,
+                        obj.name, obj.material, scene.materials.size()));
+    }
+    if (mesh.indices.size() % 3 != 0) {
+        throw std::invalid_argument(fmt::format("object {} (\"{}\"): {} indices, not a multiple of 3",
+                                                i, obj.name, mesh.indices.size()));
+    }
+    for (uint32_t idx : mesh.indices) {
+        if (idx >= mesh.positions.size()) {
+            throw std::invalid_argument(
+                fmt::format("object {} (\"{}\"): vertex index {} out of range ({} vertices)", i,
+                            obj.name, idx, mesh.positions.size()));
+        }
+    }
+}
+
+/// World-space mesh: positions by M, normals by M^-T and renormalised, as the rasterizer.
+WorldMesh world_mesh(const scene::Mesh& mesh, const Mat4& world_from_object,
+                     const Mat3& normal_from_object) {
+    WorldMesh wm;
+    wm.positions.reserve(mesh.positions.size());
+    for (const Vec3& p : mesh.positions) {
+        wm.positions.push_back(Vec3(world_from_object * Vec4(p, 1.0f)));
+    }
+    if (mesh.normals.size() == mesh.positions.size()) {
+        wm.normals.reserve(mesh.normals.size());
+        for (const Vec3& nn : mesh.normals) {
+            Vec3 w = normal_from_object * nn;
+            float len = glm::length(w);
+            wm.normals.push_back(len > 0.0f ? w / len : Vec3(0.0f));
+        }
+    }
+    if (mesh.uvs.size() == mesh.positions.size()) wm.uvs = mesh.uvs;
+    wm.indices = mesh.indices;
+    return wm;
+}
+
+/// Unit geometric normal of each triangle (the winding's front side).
+std::vector<Vec3> triangle_normals(const WorldMesh& wm) {
+    std::vector<Vec3> normals;
+    normals.reserve(wm.triangle_count());
+    for (size_t t = 0; t < wm.triangle_count(); ++t) {
+        const Vec3& p0 = wm.positions[wm.indices[3 * t]];
+        const Vec3& p1 = wm.positions[wm.indices[3 * t + 1]];
+        const Vec3& p2 = wm.positions[wm.indices[3 * t + 2]];
+        Vec3 ng = glm::cross(p1 - p0, p2 - p0);
+        float ng_len = glm::length(ng);
+        normals.push_back(ng_len > 0.0f ? ng / ng_len : Vec3(0.0f, 0.0f, 1.0f));
+    }
+    return normals;
+}
+
+}  // namespace
+
+/// Object i, an analytic sphere, as an Embree user geometry with its own intersection.
+void TraceScene::Impl::add_sphere(size_t i, const scene::Object& obj, const Mat4& world_from_object,
+                                  const Mat3& normal_from_object) {
+    if (!(obj.radius > 0.0f) || !std::isfinite(obj.radius)) {
+        throw std::invalid_argument(fmt::format("object {} (\"{}\"): sphere radius {} is not positive",
+                                                i, obj.name, obj.radius));
+    }
+    auto id = static_cast<unsigned>(i);
+    auto g = std::make_unique<SphereGeometry>();
+    g->sphere.world_from_object = world_from_object;
+    g->sphere.object_from_world = glm::inverse(world_from_object);
+    g->sphere.radius = obj.radius;
+    g->normal_from_object = normal_from_object;
+    g->object_from_world_linear = glm::inverse(glm::dmat3(Mat3(world_from_object)));
+    g->center = DVec3(Vec3(world_from_object[3]));
+    g->translation_only = Mat3(world_from_object) == Mat3(1.0f) &&
+                          Mat3(g->sphere.object_from_world) == Mat3(1.0f) &&
+                          g->object_from_world_linear == glm::dmat3(1.0) &&
+                          Vec3(g->sphere.object_from_world[3]) == -Vec3(world_from_object[3]);
+    g->transmissive = transmissive[i] != 0;
+    g->geom_id = id;
+    RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
+    check("rtcNewGeometry(user)");
+    rtcSetGeometryUserPrimitiveCount(geom, 1);
+    rtcSetGeometryUserData(geom, g.get());
+    rtcSetGeometryBoundsFunction(geom, sphere_bounds, nullptr);
+    rtcSetGeometryIntersectFunction(geom, sphere_intersect);
+    rtcSetGeometryOccludedFunction(geom, sphere_occluded);
+    rtcSetGeometryMask(geom, mask_all);
+    rtcCommitGeometry(geom);
+    rtcAttachGeometryByID(rtc_scene, geom, id);
+    rtcReleaseGeometry(geom);
+    check("sphere geometry");
+    spheres[i] = std::move(g);
+}
+
+/// Object i's world mesh as an Embree triangle geometry, three vertices per triangle: each
+/// triangle enlarged about its own centroid (the header's watertightness).
+void TraceScene::Impl::add_triangles(size_t i) {
+    const WorldMesh& wm = meshes[i];
+    RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    check("rtcNewGeometry(triangle)");
+    auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                           RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                           3 * wm.triangle_count()));
+    auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+        geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), wm.triangle_count()));
+    if (vb == nullptr || ib == nullptr) {
+        rtcReleaseGeometry(geom);
+        check("rtcSetNewGeometryBuffer");
+        throw EmbreeError("rtcSetNewGeometryBuffer: no buffer");
+    }
+    for (size_t t = 0; t < wm.triangle_count(); ++t) {
+        const Vec3 p[3] = {wm.positions[wm.indices[3 * t]], wm.positions[wm.indices[3 * t + 1]],
+                           wm.positions[wm.indices[3 * t + 2]]};
+        const Vec3 centroid = (p[0] + p[1] + p[2]) * (1.0f / 3.0f);
+        for (size_t k = 0; k < 3; ++k) {
+            Vec3 q = centroid + (1.0f + triangle_expansion) * (p[k] - centroid);
+            vb[9 * t + 3 * k] = q.x;
+            vb[9 * t + 3 * k + 1] = q.y;
+            vb[9 * t + 3 * k + 2] = q.z;
+            ib[3 * t + k] = static_cast<unsigned>(3 * t + k);
+        }
+    }
+    if (transmissive[i] != 0) {
+        rtcSetGeometryOccludedFilterFunction(geom, transmissive_occlusion_filter);
+    }
+    rtcSetGeometryMask(geom, mask_all);
+    rtcCommitGeometry(geom);
+    rtcAttachGeometryByID(rtc_scene, geom, static_cast<unsigned>(i));
+    rtcReleaseGeometry(geom);
+    check("triangle geometry");
+}
+
 TraceScene::TraceScene(const scene::Scene& scene, const TraceSceneOptions& options) try
     : m_impl(std::make_unique<Impl>()) {
     Impl& im = *m_impl;
@@ -306,128 +446,19 @@ TraceScene::TraceScene(const scene::Scene& scene, const TraceSceneOptions& optio
     im.materials.assign(n, 0);
     for (size_t i = 0; i < n; ++i) {
         const scene::Object& obj = scene.objects[i];
-        const scene::Mesh& mesh = obj.mesh;
-        if (obj.material >= scene.materials.size()) {
-            throw std::invalid_argument(
-                fmt::format("object {} (\"{}\"): material index {} out of range ({} materials)", i,
-                            obj.name, obj.material, scene.materials.size()));
-        }
-        if (mesh.indices.size() % 3 != 0) {
-            throw std::invalid_argument(
-                fmt::format("object {} (\"{}\"): {} indices, not a multiple of 3", i, obj.name,
-                            mesh.indices.size()));
-        }
-        for (uint32_t idx : mesh.indices) {
-            if (idx >= mesh.positions.size()) {
-                throw std::invalid_argument(
-                    fmt::format("object {} (\"{}\"): vertex index {} out of range ({} vertices)", i,
-                                obj.name, idx, mesh.positions.size()));
-            }
-        }
+        check_object(scene, i);
         im.materials[i] = obj.material;
         im.transmissive[i] = is_transmissive(scene.materials[obj.material]) ? 1 : 0;
         im.textured[i] = scene.materials[obj.material].texture.loaded() ? 1 : 0;
-
-        // World-space mesh: positions by M, normals by M^-T and renormalised, as the rasterizer.
         Mat4 world_from_object = obj.world_from_object();
         Mat3 normal_from_object = glm::transpose(glm::inverse(Mat3(world_from_object)));
-        WorldMesh& wm = im.meshes[i];
-        wm.positions.reserve(mesh.positions.size());
-        for (const Vec3& p : mesh.positions) {
-            wm.positions.push_back(Vec3(world_from_object * Vec4(p, 1.0f)));
-        }
-        if (mesh.normals.size() == mesh.positions.size()) {
-            wm.normals.reserve(mesh.normals.size());
-            for (const Vec3& nn : mesh.normals) {
-                Vec3 w = normal_from_object * nn;
-                float len = glm::length(w);
-                wm.normals.push_back(len > 0.0f ? w / len : Vec3(0.0f));
-            }
-        }
-        if (mesh.uvs.size() == mesh.positions.size()) wm.uvs = mesh.uvs;
-        wm.indices = mesh.indices;
-
-        auto id = static_cast<unsigned>(i);
+        im.meshes[i] = world_mesh(obj.mesh, world_from_object, normal_from_object);
         if (obj.shape == scene::ShapeKind::Sphere) {
-            if (!(obj.radius > 0.0f) || !std::isfinite(obj.radius)) {
-                throw std::invalid_argument(
-                    fmt::format("object {} (\"{}\"): sphere radius {} is not positive", i, obj.name,
-                                obj.radius));
-            }
-            auto g = std::make_unique<SphereGeometry>();
-            g->sphere.world_from_object = world_from_object;
-            g->sphere.object_from_world = glm::inverse(world_from_object);
-            g->sphere.radius = obj.radius;
-            g->normal_from_object = normal_from_object;
-            g->object_from_world_linear = glm::inverse(glm::dmat3(Mat3(world_from_object)));
-            g->center = DVec3(Vec3(world_from_object[3]));
-            g->translation_only =
-                Mat3(world_from_object) == Mat3(1.0f) &&
-                Mat3(g->sphere.object_from_world) == Mat3(1.0f) &&
-                g->object_from_world_linear == glm::dmat3(1.0) &&
-                Vec3(g->sphere.object_from_world[3]) == -Vec3(world_from_object[3]);
-            g->transmissive = im.transmissive[i] != 0;
-            g->geom_id = id;
-            RTCGeometry geom = rtcNewGeometry(im.device, RTC_GEOMETRY_TYPE_USER);
-            im.check("rtcNewGeometry(user)");
-            rtcSetGeometryUserPrimitiveCount(geom, 1);
-            rtcSetGeometryUserData(geom, g.get());
-            rtcSetGeometryBoundsFunction(geom, sphere_bounds, nullptr);
-            rtcSetGeometryIntersectFunction(geom, sphere_intersect);
-            rtcSetGeometryOccludedFunction(geom, sphere_occluded);
-            rtcSetGeometryMask(geom, mask_all);
-            rtcCommitGeometry(geom);
-            rtcAttachGeometryByID(im.rtc_scene, geom, id);
-            rtcReleaseGeometry(geom);
-            im.check("sphere geometry");
-            im.spheres[i] = std::move(g);
-            continue;
+            im.add_sphere(i, obj, world_from_object, normal_from_object);
+        } else if (!im.meshes[i].indices.empty()) {
+            im.triangle_normals[i] = triangle_normals(im.meshes[i]);
+            im.add_triangles(i);
         }
-        if (wm.indices.empty()) continue;
-        std::vector<Vec3>& normals = im.triangle_normals[i];
-        normals.reserve(wm.triangle_count());
-        for (size_t t = 0; t < wm.triangle_count(); ++t) {
-            const Vec3& p0 = wm.positions[wm.indices[3 * t]];
-            const Vec3& p1 = wm.positions[wm.indices[3 * t + 1]];
-            const Vec3& p2 = wm.positions[wm.indices[3 * t + 2]];
-            Vec3 ng = glm::cross(p1 - p0, p2 - p0);
-            float ng_len = glm::length(ng);
-            normals.push_back(ng_len > 0.0f ? ng / ng_len : Vec3(0.0f, 0.0f, 1.0f));
-        }
-        RTCGeometry geom = rtcNewGeometry(im.device, RTC_GEOMETRY_TYPE_TRIANGLE);
-        im.check("rtcNewGeometry(triangle)");
-        // Three vertices per triangle: each triangle enlarged about its own centroid.
-        auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
-                                                               RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-                                                               3 * wm.triangle_count()));
-        auto* ib = static_cast<unsigned*>(
-            rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                    3 * sizeof(unsigned), wm.triangle_count()));
-        if (vb == nullptr || ib == nullptr) {
-            rtcReleaseGeometry(geom);
-            im.check("rtcSetNewGeometryBuffer");
-            throw EmbreeError("rtcSetNewGeometryBuffer: no buffer");
-        }
-        for (size_t t = 0; t < wm.triangle_count(); ++t) {
-            const Vec3 p[3] = {wm.positions[wm.indices[3 * t]], wm.positions[wm.indices[3 * t + 1]],
-                               wm.positions[wm.indices[3 * t + 2]]};
-            const Vec3 centroid = (p[0] + p[1] + p[2]) * (1.0f / 3.0f);
-            for (size_t k = 0; k < 3; ++k) {
-                Vec3 q = centroid + (1.0f + triangle_expansion) * (p[k] - centroid);
-                vb[9 * t + 3 * k] = q.x;
-                vb[9 * t + 3 * k + 1] = q.y;
-                vb[9 * t + 3 * k + 2] = q.z;
-                ib[3 * t + k] = static_cast<unsigned>(3 * t + k);
-            }
-        }
-        if (im.transmissive[i] != 0) {
-            rtcSetGeometryOccludedFilterFunction(geom, transmissive_occlusion_filter);
-        }
-        rtcSetGeometryMask(geom, mask_all);
-        rtcCommitGeometry(geom);
-        rtcAttachGeometryByID(im.rtc_scene, geom, id);
-        rtcReleaseGeometry(geom);
-        im.check("triangle geometry");
     }
     rtcCommitScene(im.rtc_scene);
     im.check("rtcCommitScene");
