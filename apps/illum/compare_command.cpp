@@ -127,6 +127,194 @@ struct Cell {
     image::Image image;
 };
 
+/// The sheet's shape: `rows` x `cols` renders, one value of each --vary key per cell.
+struct Grid {
+    size_t rows = 1;
+    size_t cols = 1;
+    size_t size() const { return rows * cols; }
+};
+
+/// Reads every variant (the flags' overrides, then its --vary values) before any is rendered,
+/// so that all bad values are reported at once, each with the whole memory estimate checked:
+/// the cells so far, and the rest as the largest of them.
+std::vector<Cell> load_cells(const CompareArgs& args, const std::string& text,
+                             const std::vector<Variation>& vary, const Grid& grid,
+                             const std::vector<io::KeyOverride>& base) {
+    const SceneOverrides& o = args.overrides;
+    const std::filesystem::path scene_path = args.scene_file;
+    const scene::MemoryBudget budget = o.budget();
+    scene::MemoryEstimate held;
+    io::SceneLoadOptions load;
+    load.confine = o.confine;
+    load.memory = budget;
+    load.render = scene::RenderKind::Raster;
+    load.aa = o.aa;
+    std::vector<Cell> cells;
+    std::set<std::string> warned;
+    std::vector<Diagnostic> errors;
+    for (size_t r = 0; r < grid.rows; ++r) {
+        for (size_t c = 0; c < grid.cols; ++c) {
+            std::vector<io::KeyOverride> overrides = base;
+            std::string label, one_line;
+            for (size_t k = 0; k < vary.size(); ++k) {
+                const std::string& value = vary[k].values[k + 1 == vary.size() ? c : r];
+                overrides.push_back({vary[k].key, value, "--vary"});
+                label += fmt::format("{}{} = {}", label.empty() ? "" : "\n", vary[k].key, value);
+                one_line +=
+                    fmt::format("{}{} = {}", one_line.empty() ? "" : ", ", vary[k].key, value);
+            }
+            std::vector<Diagnostic> warnings;
+            try {
+                Cell cell;
+                cell.label = label;
+                cell.one_line = one_line;
+                cell.scene =
+                    io::parse_scene_with(text, scene_path.string(), scene_path.parent_path(),
+                                         overrides, &warnings, load);
+                // What this cell keeps (its meshes, textures and image, the image's copy in the
+                // sheet, with --diff its heat map) until the sheet is written.
+                uint64_t image = scene::frame_bytes(
+                    scene::RenderKind::Whitted, cell.scene.image.width, cell.scene.image.height, 1);
+                held.add(fmt::format("render {} ({}; {} x {})", cells.size() + 1, cut(one_line),
+                                     cell.scene.image.width, cell.scene.image.height),
+                         scene::estimate_render(cell.scene, scene::RenderKind::None).total +
+                             image * (args.diff ? 3 : 2));
+                const uint64_t later = grid.size() - cells.size() - 1;
+                const scene::Scene& first = cells.empty() ? cell.scene : cells.front().scene;
+                scene::MemoryEstimate all = held;
+                if (later > 0) {
+                    all.add(fmt::format("the {} renders not loaded yet", later),
+                            held.largest.front().bytes * later);
+                }
+                scene::add_render_items(all, scene::RenderKind::Raster, {}, {}, 0,
+                                        first.image.width, first.image.height, o.aa);
+                scene::check_memory(all, budget, "the comparison sheet");
+                cells.push_back(std::move(cell));
+            } catch (const InputError& e) {
+                for (const Diagnostic& d : e.diagnostics()) {
+                    // The same file error comes back for every variant; report it once.
+                    if (warned.insert(d.to_string()).second) errors.push_back(d);
+                }
+            }
+            for (const Diagnostic& w : warnings) {
+                if (warned.insert(w.to_string()).second) fmt::print(stderr, "{}\n", w.to_string());
+            }
+        }
+    }
+    if (!errors.empty()) throw InputError(std::move(errors));
+    return cells;
+}
+
+/// Refuses (UsageError), before anything is rendered, a cell too large for --aa or a sheet
+/// too large to be an image: its size comes from the layout of cells of these sizes.
+void check_sizes(const std::vector<Cell>& cells, const Grid& grid, bool diff, int aa) {
+    for (const Cell& cell : cells) {
+        std::string problem =
+            scene::check_image_size(cell.scene.image.width, cell.scene.image.height, aa);
+        if (!problem.empty()) throw UsageError(fmt::format("{}: {}", cell.one_line, problem));
+    }
+    image::SheetSpec shape;
+    shape.columns = static_cast<int>(grid.cols);
+    shape.rows = static_cast<int>(grid.rows * (diff ? 2 : 1));
+    for (size_t r = 0; r < grid.rows; ++r) {
+        for (int pass = 0; pass < (diff ? 2 : 1); ++pass) {
+            for (size_t c = 0; c < grid.cols; ++c) {
+                image::SheetCell cell;
+                cell.image.width = cells[r * grid.cols + c].scene.image.width;
+                cell.image.height = cells[r * grid.cols + c].scene.image.height;
+                cell.label = pass == 0 ? cells[r * grid.cols + c].label : "x";
+                shape.cells.push_back(std::move(cell));
+            }
+        }
+    }
+    image::SheetLayout layout = image::layout_sheet(shape);
+    std::string problem = scene::check_image_size(layout.width, layout.height);
+    if (!problem.empty()) {
+        throw UsageError(
+            fmt::format("--vary: the sheet of {} renders would be {}", cells.size(), problem));
+    }
+}
+
+/// Renders every cell with the rasterizer, converted to `transfer`. Ctrl-C or SIGTERM stops
+/// the renders; the sheet is not written.
+void render_cells(std::vector<Cell>& cells, const SceneOverrides& o, image::Transfer transfer) {
+    raster::Rasterizer rasterizer;
+    InterruptGuard interrupt;
+    raster::RasterOptions options = raster_options(o);
+    options.stop = InterruptGuard::flag();
+    for (Cell& cell : cells) {
+        cell.image = reencode(rasterizer.render(cell.scene, options),
+                              transfer_of(cell.scene.image.encoding), transfer);
+        if (InterruptGuard::signal_number() != 0) {
+            throw Interrupted(
+                fmt::format("interrupted by {} before the sheet was complete; "
+                            "nothing written",
+                            signal_name(InterruptGuard::signal_number())));
+        }
+    }
+}
+
+/// The sheet: the title, the renders (moved out of `cells`) with their labels, and with --diff
+/// a row of heat maps under each row against the first cell. `worst`: the largest difference.
+image::SheetSpec sheet_spec(std::vector<Cell>& cells, const std::vector<Variation>& vary,
+                            const CompareArgs& args, const Grid& grid, image::Transfer transfer,
+                            double& worst) {
+    image::SheetSpec spec;
+    spec.columns = static_cast<int>(grid.cols);
+    if (!args.title.empty()) {
+        spec.title = args.title;
+    } else {
+        spec.title = std::filesystem::path(args.scene_file).filename().string();
+        for (const Variation& v : vary) {
+            std::string list;
+            for (const std::string& value : v.values) list += (list.empty() ? "" : ", ") + value;
+            spec.title += fmt::format("{} {}: {}", &v == &vary[0] ? "   " : ";  ", v.key, list);
+        }
+    }
+    std::vector<double> errors_max(cells.size(), 0.0);
+    worst = 0.0;
+    bool any_heat_map = false;
+    if (args.diff) {
+        for (size_t i = 1; i < cells.size(); ++i) {
+            const image::Image& a = cells[i].image;
+            const image::Image& b = cells[0].image;
+            if (a.width != b.width || a.height != b.height) continue;
+            errors_max[i] = image::max_error(a, b);
+            any_heat_map = true;
+            worst = std::max(worst, errors_max[i]);
+        }
+    }
+    const float scale = image::nice_ceiling(static_cast<float>(worst));
+    for (size_t r = 0; r < grid.rows; ++r) {
+        for (size_t c = 0; c < grid.cols; ++c) {
+            Cell& cell = cells[r * grid.cols + c];
+            spec.cells.push_back({std::move(cell.image), cell.label});
+        }
+        if (!args.diff) continue;
+        for (size_t c = 0; c < grid.cols; ++c) {
+            size_t i = r * grid.cols + c;
+            image::SheetCell heat;
+            if (i > 0) {
+                const image::Image& img = spec.cells[(2 * r) * grid.cols + c].image;
+                const image::Image& first = spec.cells[0].image;
+                if (img.width == first.width && img.height == first.height) {
+                    heat.image = image::heat_map(img, first, scale, transfer);
+                    heat.label = fmt::format("difference: max {:.3g}", errors_max[i]);
+                } else {
+                    heat.label = "(size differs from the first)";
+                }
+            }
+            spec.cells.push_back(std::move(heat));
+        }
+    }
+    spec.rows = static_cast<int>(spec.cells.size() / grid.cols);
+    if (any_heat_map) {
+        spec.color_bar =
+            image::ColorBar{scale, "|cell \u2212 first cell|: largest channel difference (linear)"};
+    }
+    return spec;
+}
+
 void run_compare(const CompareArgs& args) {
     using clock = std::chrono::steady_clock;
     auto start = clock::now();
@@ -157,184 +345,27 @@ void run_compare(const CompareArgs& args) {
 
     const std::string text = io::read_scene_text(scene_path);
     // One key: one row. Two keys: rows = the first, columns = the second.
-    const size_t rows = vary.size() == 2 ? vary[0].values.size() : 1;
-    const size_t cols = vary.back().values.size();
-    if (rows * cols > static_cast<size_t>(scene::max_compare_renders)) {
-        throw UsageError(fmt::format("--vary: {} x {} = {} renders; a sheet holds at most {}", rows,
-                                     cols, rows * cols, scene::max_compare_renders));
+    Grid grid;
+    grid.rows = vary.size() == 2 ? vary[0].values.size() : 1;
+    grid.cols = vary.back().values.size();
+    if (grid.size() > static_cast<size_t>(scene::max_compare_renders)) {
+        throw UsageError(fmt::format("--vary: {} x {} = {} renders; a sheet holds at most {}",
+                                     grid.rows, grid.cols, grid.size(),
+                                     scene::max_compare_renders));
     }
-    // Every cell keeps its scene and image until the sheet is composed: each variant is loaded
-    // with the whole estimate checked (the cells so far, the rest as the largest of them).
-    const scene::MemoryBudget budget = o.budget();
-    scene::MemoryEstimate held;
-    io::SceneLoadOptions load;
-    load.confine = args.overrides.confine;
-    load.memory = budget;
-    load.render = scene::RenderKind::Raster;
-    load.aa = o.aa;
-    std::vector<Cell> cells;
-    std::set<std::string> warned;
-    std::vector<Diagnostic> errors;
-    // Every variant is read before any is rendered: all bad values are reported at once.
-    for (size_t r = 0; r < rows; ++r) {
-        for (size_t c = 0; c < cols; ++c) {
-            std::vector<io::KeyOverride> overrides = base;
-            std::string label, one_line;
-            for (size_t k = 0; k < vary.size(); ++k) {
-                const std::string& value = vary[k].values[k + 1 == vary.size() ? c : r];
-                overrides.push_back({vary[k].key, value, "--vary"});
-                label += fmt::format("{}{} = {}", label.empty() ? "" : "\n", vary[k].key, value);
-                one_line +=
-                    fmt::format("{}{} = {}", one_line.empty() ? "" : ", ", vary[k].key, value);
-            }
-            std::vector<Diagnostic> warnings;
-            try {
-                Cell cell;
-                cell.label = label;
-                cell.one_line = one_line;
-                cell.scene =
-                    io::parse_scene_with(text, scene_path.string(), scene_path.parent_path(),
-                                         overrides, &warnings, load);
-                // What this cell keeps (its meshes, textures and image, the image's copy in the
-                // sheet, with --diff its heat map) until the sheet is written.
-                uint64_t image = scene::frame_bytes(
-                    scene::RenderKind::Whitted, cell.scene.image.width, cell.scene.image.height, 1);
-                held.add(fmt::format("render {} ({}; {} x {})", cells.size() + 1, cut(one_line),
-                                     cell.scene.image.width, cell.scene.image.height),
-                         scene::estimate_render(cell.scene, scene::RenderKind::None).total +
-                             image * (args.diff ? 3 : 2));
-                const uint64_t later = rows * cols - cells.size() - 1;
-                const scene::Scene& first = cells.empty() ? cell.scene : cells.front().scene;
-                scene::MemoryEstimate all = held;
-                if (later > 0) {
-                    all.add(fmt::format("the {} renders not loaded yet", later),
-                            held.largest.front().bytes * later);
-                }
-                scene::add_render_items(all, scene::RenderKind::Raster, {}, {}, 0,
-                                        first.image.width, first.image.height, o.aa);
-                scene::check_memory(all, budget, "the comparison sheet");
-                cells.push_back(std::move(cell));
-            } catch (const InputError& e) {
-                for (const Diagnostic& d : e.diagnostics()) {
-                    // The same file error comes back for every variant; report it once.
-                    if (warned.insert(d.to_string()).second) errors.push_back(d);
-                }
-            }
-            for (const Diagnostic& w : warnings) {
-                if (warned.insert(w.to_string()).second) fmt::print(stderr, "{}\n", w.to_string());
-            }
-        }
-    }
-    if (!errors.empty()) throw InputError(std::move(errors));
-
-    for (const Cell& cell : cells) {
-        std::string problem =
-            scene::check_image_size(cell.scene.image.width, cell.scene.image.height, o.aa);
-        if (!problem.empty()) throw UsageError(fmt::format("{}: {}", cell.one_line, problem));
-    }
-    {
-        // The sheet is an image too: its size, from the layout of cells of these sizes (no
-        // pixels needed), must be within the same limits, before anything is rendered.
-        image::SheetSpec shape;
-        shape.columns = static_cast<int>(cols);
-        shape.rows = static_cast<int>(rows * (args.diff ? 2 : 1));
-        for (size_t r = 0; r < rows; ++r) {
-            for (int pass = 0; pass < (args.diff ? 2 : 1); ++pass) {
-                for (size_t c = 0; c < cols; ++c) {
-                    image::SheetCell cell;
-                    cell.image.width = cells[r * cols + c].scene.image.width;
-                    cell.image.height = cells[r * cols + c].scene.image.height;
-                    cell.label = pass == 0 ? cells[r * cols + c].label : "x";
-                    shape.cells.push_back(std::move(cell));
-                }
-            }
-        }
-        image::SheetLayout layout = image::layout_sheet(shape);
-        std::string problem = scene::check_image_size(layout.width, layout.height);
-        if (!problem.empty()) {
-            throw UsageError(
-                fmt::format("--vary: the sheet of {} renders would be {}", cells.size(), problem));
-        }
-    }
+    std::vector<Cell> cells = load_cells(args, text, vary, grid, base);
+    check_sizes(cells, grid, args.diff, o.aa);
 
     // The sheet is encoded as the first render would be; a cell encoded otherwise (--vary
     // encoding=...) is converted so that it shows as its own file would.
     const Encoding encoding = cells[0].scene.image.encoding;
     const image::Transfer transfer = transfer_of(encoding);
-    raster::Rasterizer rasterizer;
     auto render_start = clock::now();
-    // Ctrl-C or SIGTERM stops the renders; the sheet is not written.
-    InterruptGuard interrupt;
-    raster::RasterOptions options = raster_options(o);
-    options.stop = InterruptGuard::flag();
-    for (Cell& cell : cells) {
-        cell.image = reencode(rasterizer.render(cell.scene, options),
-                              transfer_of(cell.scene.image.encoding), transfer);
-        if (InterruptGuard::signal_number() != 0) {
-            throw Interrupted(
-                fmt::format("interrupted by {} before the sheet was complete; "
-                            "nothing written",
-                            signal_name(InterruptGuard::signal_number())));
-        }
-    }
+    render_cells(cells, o, transfer);
     auto render_end = clock::now();
 
-    image::SheetSpec spec;
-    spec.columns = static_cast<int>(cols);
-    if (!args.title.empty()) {
-        spec.title = args.title;
-    } else {
-        spec.title = scene_path.filename().string();
-        for (const Variation& v : vary) {
-            std::string list;
-            for (const std::string& value : v.values) list += (list.empty() ? "" : ", ") + value;
-            spec.title += fmt::format("{} {}: {}", &v == &vary[0] ? "   " : ";  ", v.key, list);
-        }
-    }
-
-    std::vector<double> errors_max(cells.size(), 0.0);
     double worst = 0.0;
-    bool any_heat_map = false;
-    if (args.diff) {
-        for (size_t i = 1; i < cells.size(); ++i) {
-            const image::Image& a = cells[i].image;
-            const image::Image& b = cells[0].image;
-            if (a.width != b.width || a.height != b.height) continue;
-            errors_max[i] = image::max_error(a, b);
-            any_heat_map = true;
-            worst = std::max(worst, errors_max[i]);
-        }
-    }
-    const float scale = image::nice_ceiling(static_cast<float>(worst));
-    for (size_t r = 0; r < rows; ++r) {
-        for (size_t c = 0; c < cols; ++c) {
-            Cell& cell = cells[r * cols + c];
-            spec.cells.push_back({std::move(cell.image), cell.label});
-        }
-        if (!args.diff) continue;
-        // A row of heat maps under each row of renders.
-        for (size_t c = 0; c < cols; ++c) {
-            size_t i = r * cols + c;
-            image::SheetCell heat;
-            if (i > 0) {
-                const image::Image& img = spec.cells[(2 * r) * cols + c].image;
-                const image::Image& first = spec.cells[0].image;
-                if (img.width == first.width && img.height == first.height) {
-                    heat.image = image::heat_map(img, first, scale, transfer);
-                    heat.label = fmt::format("difference: max {:.3g}", errors_max[i]);
-                } else {
-                    heat.label = "(size differs from the first)";
-                }
-            }
-            spec.cells.push_back(std::move(heat));
-        }
-    }
-    spec.rows = static_cast<int>(spec.cells.size() / cols);
-    if (any_heat_map) {
-        spec.color_bar =
-            image::ColorBar{scale, "|cell \u2212 first cell|: largest channel difference (linear)"};
-    }
-
+    image::SheetSpec spec = sheet_spec(cells, vary, args, grid, transfer, worst);
     image::SheetStyle style;
     style.transfer = transfer;
     image::Image sheet = image::compose_sheet(spec, font, style);
