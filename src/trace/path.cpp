@@ -331,6 +331,71 @@ private:
 
 }  // namespace
 
+namespace {
+
+/// The samples per pixel that `film`, a film to continue, holds: it must be the image's size,
+/// with the same count in every pixel, and at most `spp` (0: no target).
+int samples_of_start_film(const Film& film, int width, int height, int spp) {
+    if (film.width != width || film.height != height ||
+        film.pixel_count() != static_cast<size_t>(width) * static_cast<size_t>(height) ||
+        film.sum_sq.size() != film.pixel_count() || film.count.size() != film.pixel_count())
+        throw std::invalid_argument("the film to continue is not the scene's image size");
+    const uint32_t start_count = film.count.empty() ? 0 : film.count[0];
+    for (uint32_t c : film.count) {
+        if (c != start_count)
+            throw std::invalid_argument("the film to continue has unequal sample counts");
+    }
+    if (start_count > static_cast<uint32_t>(std::numeric_limits<int>::max()) ||
+        (spp > 0 && static_cast<int>(start_count) > spp))
+        throw std::invalid_argument("the film to continue has more samples than spp");
+    return static_cast<int>(start_count);
+}
+
+/// Pixels [x0, x1) x [y0, y1) of one 4 x 2 block (smaller at the image's edge).
+struct Block {
+    int x0, y0, x1, y1;
+};
+
+/// Samples [first, first + count) of every pixel of `block` into `pending` (pixel-major, then
+/// sample). The camera rays of one sample index in a block are one packet. A block's pixels,
+/// and so each packet's rays, are fixed by the image, whatever the thread count or passes.
+void render_block(const Integrator& integrator, const CameraRays& camera,
+                  const PathOptions& options, const Block& block, int width, uint32_t first,
+                  uint32_t count, std::vector<Color>& pending, Counters& counters) {
+    size_t pixels[block_size];
+    Vec2 corners[block_size];
+    int lanes = 0;
+    for (int y = block.y0; y < block.y1; ++y) {
+        for (int x = block.x0; x < block.x1; ++x) {
+            pixels[lanes] = static_cast<size_t>(y) * static_cast<size_t>(width) +
+                            static_cast<size_t>(x);
+            corners[lanes] = Vec2(static_cast<float>(x), static_cast<float>(y));
+            ++lanes;
+        }
+    }
+    // Each pixel's pair seeds, shared by its samples in this pass.
+    std::optional<PixelSeeds> seeds[block_size];
+    for (int k = 0; k < lanes; ++k) seeds[k].emplace(options.seed, static_cast<uint32_t>(pixels[k]));
+    for (uint32_t s = first; s < first + count; ++s) {
+        Ray camera_rays[block_size];
+        for (int k = 0; k < lanes; ++k) {
+            SampleStream rng(options.sequence, *seeds[k], s);
+            Vec2 offset = sample_pixel_filter(options.filter, rng.next_2d());
+            camera_rays[k] = camera.ray(corners[k] + Vec2(0.5f) + offset);
+        }
+        std::optional<SurfaceHit> hits[block_size];
+        integrator.intersect8(camera_rays, lanes, hits);
+        for (int k = 0; k < lanes; ++k) {
+            SampleStream rng(options.sequence, *seeds[k], s);
+            rng.seek(camera_pairs);
+            pending[pixels[k] * count + (s - first)] =
+                integrator.radiance(camera_rays[k], std::move(hits[k]), rng, counters);
+        }
+    }
+}
+
+}  // namespace
+
 PathResult render_path(const TraceScene& ts, const PathOptions& options) {
     const scene::Scene& scene = ts.scene();
     return render_path(ts, options, Film(scene.image.width, scene.image.height));
@@ -347,20 +412,7 @@ PathResult render_path(const TraceScene& ts, const PathOptions& options, Film st
     const int height = scene.image.height;
     const auto start = clock::now();
 
-    if (start_film.width != width || start_film.height != height ||
-        start_film.pixel_count() != static_cast<size_t>(width) * static_cast<size_t>(height) ||
-        start_film.sum_sq.size() != start_film.pixel_count() ||
-        start_film.count.size() != start_film.pixel_count())
-        throw std::invalid_argument("the film to continue is not the scene's image size");
-    const uint32_t start_count = start_film.count.empty() ? 0 : start_film.count[0];
-    for (uint32_t c : start_film.count) {
-        if (c != start_count)
-            throw std::invalid_argument("the film to continue has unequal sample counts");
-    }
-    if (start_count > static_cast<uint32_t>(std::numeric_limits<int>::max()) ||
-        (options.spp > 0 && static_cast<int>(start_count) > options.spp))
-        throw std::invalid_argument("the film to continue has more samples than spp");
-    const int start_spp = static_cast<int>(start_count);
+    const int start_spp = samples_of_start_film(start_film, width, height, options.spp);
 
     Integrator integrator(ts, options);
     const CameraRays camera(scene.camera, width, height);
@@ -399,38 +451,10 @@ PathResult render_path(const TraceScene& ts, const PathOptions& options, Film st
                 // packet's rays, are fixed by the image, whatever the thread count or passes.
                 for (int by = y0; by < y1; by += block_height) {
                     for (int bx = x0; bx < x1; bx += block_width) {
-                        size_t pixels[block_size];
-                        Vec2 corners[block_size];
-                        int lanes = 0;
-                        for (int y = by; y < std::min(by + block_height, y1); ++y) {
-                            for (int x = bx; x < std::min(bx + block_width, x1); ++x) {
-                                pixels[lanes] =
-                                    static_cast<size_t>(y) * static_cast<size_t>(width) +
-                                    static_cast<size_t>(x);
-                                corners[lanes] = Vec2(static_cast<float>(x), static_cast<float>(y));
-                                ++lanes;
-                            }
-                        }
-                        // Each pixel's pair seeds, shared by its samples in this pass.
-                        std::optional<PixelSeeds> seeds[block_size];
-                        for (int k = 0; k < lanes; ++k)
-                            seeds[k].emplace(options.seed, static_cast<uint32_t>(pixels[k]));
-                        for (uint32_t s = first; s < first + count; ++s) {
-                            Ray camera_rays[block_size];
-                            for (int k = 0; k < lanes; ++k) {
-                                SampleStream rng(options.sequence, *seeds[k], s);
-                                Vec2 offset = sample_pixel_filter(options.filter, rng.next_2d());
-                                camera_rays[k] = camera.ray(corners[k] + Vec2(0.5f) + offset);
-                            }
-                            std::optional<SurfaceHit> hits[block_size];
-                            integrator.intersect8(camera_rays, lanes, hits);
-                            for (int k = 0; k < lanes; ++k) {
-                                SampleStream rng(options.sequence, *seeds[k], s);
-                                rng.seek(camera_pairs);
-                                pending[pixels[k] * count + (s - first)] = integrator.radiance(
-                                    camera_rays[k], std::move(hits[k]), rng, counters);
-                            }
-                        }
+                        Block block{bx, by, std::min(bx + block_width, x1),
+                                    std::min(by + block_height, y1)};
+                        render_block(integrator, camera, options, block, width, first, count,
+                                     pending, counters);
                     }
                 }
             }
