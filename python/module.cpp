@@ -4,9 +4,9 @@
 // messages as the command line's. docs/python.md has the worked example.
 #include "core/text.h"
 #include "illum/illum.h"
-#include "image/sheet.h"
 #include "io/font.h"
 #include "report/explain_report.h"
+#include "report/sheet.h"
 #include "report/whitted_report.h"
 
 #include <fmt/format.h>
@@ -178,7 +178,7 @@ public:
     /// One render per value of `key`, side by side in a labelled sheet (as `illum compare`).
     py::array_t<float> compare(const std::string& key, const py::sequence& values,
                                const std::string& renderer, std::optional<int> spp) {
-        image::SheetSpec spec;
+        report::SheetSpec spec;
         spec.title =
             (m_name.empty() ? std::string("scene") : fs::path(m_name).filename().string()) + "   " +
             key;
@@ -198,11 +198,11 @@ public:
         }
         spec.columns = static_cast<int>(std::max<size_t>(1, spec.cells.size()));
         if (spec.cells.empty()) throw py::value_error("illum: compare needs at least one value");
-        image::SheetStyle style;
-        style.transfer = m_scene.image.encoding == Encoding::Srgb ? image::Transfer::Srgb
-                                                                  : image::Transfer::Linear;
-        image::Font font(io::load_font());
-        return to_numpy(image::compose_sheet(spec, font, style));
+        report::SheetStyle style;
+        style.transfer = m_scene.image.encoding == Encoding::Srgb ? report::Transfer::Srgb
+                                                                  : report::Transfer::Linear;
+        report::Font font(io::load_font());
+        return to_numpy(report::compose_sheet(spec, font, style));
     }
 
     const scene::Scene& scene() const { return m_scene; }

@@ -18,7 +18,8 @@ endfunction()
 
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/test-output)
 
-set(test_dirs support core scene shading image io raster trace render conformance apps viewer)
+set(test_dirs support core scene shading image io raster trace render report conformance apps
+  viewer)
 if(ILLUM_TSAN)
   # Only the tests that run threads: oneTBB's parallel loops (rasterizer, Whitted, path tracer)
   # and the viewer's render jobs (std::thread).

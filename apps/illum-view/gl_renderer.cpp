@@ -575,9 +575,9 @@ void GlRenderer::Impl::draw_object(ScenePass& pass, ProgramKey& key, size_t i,
     // Phong pass on a sphere. "Outside": the whole bounding box beyond the near plane (so
     // neither the eye nor the near plane is inside the surface); not for mirroring
     // transforms, which swap the faces' winding.
-    bool cull = g.closed && glm::determinant(Mat3(world_from_object)) > 0.0f &&
-                in_front_of_near_plane(view_from_world * world_from_object, g.lo, g.hi,
-                                       scene.camera.near);
+    bool cull =
+        g.closed && glm::determinant(Mat3(world_from_object)) > 0.0f &&
+        in_front_of_near_plane(view_from_world * world_from_object, g.lo, g.hi, scene.camera.near);
     if (cull) {
         glEnable(GL_CULL_FACE);
     } else {

@@ -1,20 +1,20 @@
 // `illum compare SCENE --vary KEY=V1,V2,... [--vary KEY2=...] [--diff] [-o OUT] [overrides]`
 //
 // Renders the scene once per value (the cartesian product of two --vary: rows = the first key,
-// columns = the second), lays the renders out in a labelled grid (image/sheet.h) and writes one
+// columns = the second), lays the renders out in a labelled grid (report/sheet.h) and writes one
 // image, atomically, with the scene's encoding. --diff adds under each render a heat map of its
 // difference from the first, with a colour bar.
 #include "commands.h"
 #include "core/error.h"
 #include "core/text.h"
 #include "image/metrics.h"
-#include "image/sheet.h"
 #include "interrupt.h"
 #include "io/font.h"
 #include "io/image_io.h"
 #include "io/load_any.h"
 #include "io/scene_toml.h"
 #include "raster/rasterizer.h"
+#include "report/sheet.h"
 #include "scene/limits.h"
 #include "scene/memory.h"
 
@@ -106,16 +106,16 @@ Variation parse_vary(const std::string& arg) {
     return v;
 }
 
-image::Transfer transfer_of(Encoding e) {
-    return e == Encoding::Srgb ? image::Transfer::Srgb : image::Transfer::Linear;
+report::Transfer transfer_of(Encoding e) {
+    return e == Encoding::Srgb ? report::Transfer::Srgb : report::Transfer::Linear;
 }
 
 /// The same file as `from` would show it, as a linear value for a sheet encoded with `to`.
-image::Image reencode(const image::Image& img, image::Transfer from, image::Transfer to) {
+image::Image reencode(const image::Image& img, report::Transfer from, report::Transfer to) {
     if (from == to) return img;
     image::Image out = img;
     for (Color& c : out.pixels) {
-        c = image::linear_from_display(image::display_from_linear(c, from), to);
+        c = report::linear_from_display(report::display_from_linear(c, from), to);
     }
     return out;
 }
@@ -213,13 +213,13 @@ void check_sizes(const std::vector<Cell>& cells, const Grid& grid, bool diff, in
             scene::check_image_size(cell.scene.image.width, cell.scene.image.height, aa);
         if (!problem.empty()) throw UsageError(fmt::format("{}: {}", cell.one_line, problem));
     }
-    image::SheetSpec shape;
+    report::SheetSpec shape;
     shape.columns = static_cast<int>(grid.cols);
     shape.rows = static_cast<int>(grid.rows * (diff ? 2 : 1));
     for (size_t r = 0; r < grid.rows; ++r) {
         for (int pass = 0; pass < (diff ? 2 : 1); ++pass) {
             for (size_t c = 0; c < grid.cols; ++c) {
-                image::SheetCell cell;
+                report::SheetCell cell;
                 cell.image.width = cells[r * grid.cols + c].scene.image.width;
                 cell.image.height = cells[r * grid.cols + c].scene.image.height;
                 cell.label = pass == 0 ? cells[r * grid.cols + c].label : "x";
@@ -227,7 +227,7 @@ void check_sizes(const std::vector<Cell>& cells, const Grid& grid, bool diff, in
             }
         }
     }
-    image::SheetLayout layout = image::layout_sheet(shape);
+    report::SheetLayout layout = report::layout_sheet(shape);
     std::string problem = scene::check_image_size(layout.width, layout.height);
     if (!problem.empty()) {
         throw UsageError(
@@ -237,7 +237,7 @@ void check_sizes(const std::vector<Cell>& cells, const Grid& grid, bool diff, in
 
 /// Renders every cell with the rasterizer, converted to `transfer`. Ctrl-C or SIGTERM stops
 /// the renders; the sheet is not written.
-void render_cells(std::vector<Cell>& cells, const SceneOverrides& o, image::Transfer transfer) {
+void render_cells(std::vector<Cell>& cells, const SceneOverrides& o, report::Transfer transfer) {
     raster::Rasterizer rasterizer;
     InterruptGuard interrupt;
     raster::RasterOptions options = raster_options(o);
@@ -256,10 +256,10 @@ void render_cells(std::vector<Cell>& cells, const SceneOverrides& o, image::Tran
 
 /// The sheet: the title, the renders (moved out of `cells`) with their labels, and with --diff
 /// a row of heat maps under each row against the first cell. `worst`: the largest difference.
-image::SheetSpec sheet_spec(std::vector<Cell>& cells, const std::vector<Variation>& vary,
-                            const CompareArgs& args, const Grid& grid, image::Transfer transfer,
-                            double& worst) {
-    image::SheetSpec spec;
+report::SheetSpec sheet_spec(std::vector<Cell>& cells, const std::vector<Variation>& vary,
+                             const CompareArgs& args, const Grid& grid, report::Transfer transfer,
+                             double& worst) {
+    report::SheetSpec spec;
     spec.columns = static_cast<int>(grid.cols);
     if (!args.title.empty()) {
         spec.title = args.title;
@@ -284,7 +284,7 @@ image::SheetSpec sheet_spec(std::vector<Cell>& cells, const std::vector<Variatio
             worst = std::max(worst, errors_max[i]);
         }
     }
-    const float scale = image::nice_ceiling(static_cast<float>(worst));
+    const float scale = report::nice_ceiling(static_cast<float>(worst));
     for (size_t r = 0; r < grid.rows; ++r) {
         for (size_t c = 0; c < grid.cols; ++c) {
             Cell& cell = cells[r * grid.cols + c];
@@ -293,12 +293,12 @@ image::SheetSpec sheet_spec(std::vector<Cell>& cells, const std::vector<Variatio
         if (!args.diff) continue;
         for (size_t c = 0; c < grid.cols; ++c) {
             size_t i = r * grid.cols + c;
-            image::SheetCell heat;
+            report::SheetCell heat;
             if (i > 0) {
                 const image::Image& img = spec.cells[(2 * r) * grid.cols + c].image;
                 const image::Image& first = spec.cells[0].image;
                 if (img.width == first.width && img.height == first.height) {
-                    heat.image = image::heat_map(img, first, scale, transfer);
+                    heat.image = report::heat_map(img, first, scale, transfer);
                     heat.label = fmt::format("difference: max {:.3g}", errors_max[i]);
                 } else {
                     heat.label = "(size differs from the first)";
@@ -309,8 +309,8 @@ image::SheetSpec sheet_spec(std::vector<Cell>& cells, const std::vector<Variatio
     }
     spec.rows = static_cast<int>(spec.cells.size() / grid.cols);
     if (any_heat_map) {
-        spec.color_bar =
-            image::ColorBar{scale, "|cell \u2212 first cell|: largest channel difference (linear)"};
+        spec.color_bar = report::ColorBar{
+            scale, "|cell \u2212 first cell|: largest channel difference (linear)"};
     }
     return spec;
 }
@@ -335,7 +335,7 @@ void run_compare(const CompareArgs& args) {
                             : std::filesystem::path(args.output);
     prepare_output_folder(out);
     // Before rendering, so that a missing or broken font fails fast.
-    image::Font font(io::load_font(args.font));
+    report::Font font(io::load_font(args.font));
 
     // The render flags become overrides too, applied before --vary so that --vary wins.
     const SceneOverrides& o = args.overrides;
@@ -359,16 +359,16 @@ void run_compare(const CompareArgs& args) {
     // The sheet is encoded as the first render would be; a cell encoded otherwise (--vary
     // encoding=...) is converted so that it shows as its own file would.
     const Encoding encoding = cells[0].scene.image.encoding;
-    const image::Transfer transfer = transfer_of(encoding);
+    const report::Transfer transfer = transfer_of(encoding);
     auto render_start = clock::now();
     render_cells(cells, o, transfer);
     auto render_end = clock::now();
 
     double worst = 0.0;
-    image::SheetSpec spec = sheet_spec(cells, vary, args, grid, transfer, worst);
-    image::SheetStyle style;
+    report::SheetSpec spec = sheet_spec(cells, vary, args, grid, transfer, worst);
+    report::SheetStyle style;
     style.transfer = transfer;
-    image::Image sheet = image::compose_sheet(spec, font, style);
+    image::Image sheet = report::compose_sheet(spec, font, style);
     io::write_image(sheet, out, encoding);
     auto end = clock::now();
 

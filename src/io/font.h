@@ -1,4 +1,4 @@
-// Font files for the labels of comparison sheets (image/sheet.h draws with the bytes).
+// Font files for the labels of comparison sheets (report/sheet.h draws with the bytes).
 #pragma once
 
 #include <filesystem>

@@ -316,8 +316,7 @@ struct CornerRows {
     std::vector<uint32_t> corners;
 };
 
-CornerRows corners_around(const Mesh& mesh, const std::vector<uint32_t>& weld,
-                          const Faces& faces) {
+CornerRows corners_around(const Mesh& mesh, const std::vector<uint32_t>& weld, const Faces& faces) {
     const size_t n = mesh.positions.size();
     const auto& idx = mesh.indices;
     CornerRows rows;
@@ -486,8 +485,8 @@ std::vector<uint32_t> compute_normals(Mesh& mesh, NormalWeighting weighting,
     }
     const Faces faces = face_normals(mesh, weld);
     const CornerRows rows = corners_around(mesh, weld, faces);
-    const Fans fans = smooth_fans(mesh, weld, faces, rows, weighting, crease_angle_degrees,
-                                  smoothing_groups);
+    const Fans fans =
+        smooth_fans(mesh, weld, faces, rows, weighting, crease_angle_degrees, smoothing_groups);
     return assign_fan_vertices(mesh, weld, faces, fans);
 }
 

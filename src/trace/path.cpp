@@ -367,15 +367,16 @@ void render_block(const Integrator& integrator, const CameraRays& camera,
     int lanes = 0;
     for (int y = block.y0; y < block.y1; ++y) {
         for (int x = block.x0; x < block.x1; ++x) {
-            pixels[lanes] = static_cast<size_t>(y) * static_cast<size_t>(width) +
-                            static_cast<size_t>(x);
+            pixels[lanes] =
+                static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x);
             corners[lanes] = Vec2(static_cast<float>(x), static_cast<float>(y));
             ++lanes;
         }
     }
     // Each pixel's pair seeds, shared by its samples in this pass.
     std::optional<PixelSeeds> seeds[block_size];
-    for (int k = 0; k < lanes; ++k) seeds[k].emplace(options.seed, static_cast<uint32_t>(pixels[k]));
+    for (int k = 0; k < lanes; ++k)
+        seeds[k].emplace(options.seed, static_cast<uint32_t>(pixels[k]));
     for (uint32_t s = first; s < first + count; ++s) {
         Ray camera_rays[block_size];
         for (int k = 0; k < lanes; ++k) {

@@ -295,8 +295,9 @@ void check_object(const scene::Scene& scene, size_t i) {
                         obj.name, obj.material, scene.materials.size()));
     }
     if (mesh.indices.size() % 3 != 0) {
-        throw std::invalid_argument(fmt::format("object {} (\"{}\"): {} indices, not a multiple of 3",
-                                                i, obj.name, mesh.indices.size()));
+        throw std::invalid_argument(
+            fmt::format("object {} (\"{}\"): {} indices, not a multiple of 3", i, obj.name,
+                        mesh.indices.size()));
     }
     for (uint32_t idx : mesh.indices) {
         if (idx >= mesh.positions.size()) {
@@ -349,8 +350,8 @@ std::vector<Vec3> triangle_normals(const WorldMesh& wm) {
 void TraceScene::Impl::add_sphere(size_t i, const scene::Object& obj, const Mat4& world_from_object,
                                   const Mat3& normal_from_object) {
     if (!(obj.radius > 0.0f) || !std::isfinite(obj.radius)) {
-        throw std::invalid_argument(fmt::format("object {} (\"{}\"): sphere radius {} is not positive",
-                                                i, obj.name, obj.radius));
+        throw std::invalid_argument(fmt::format(
+            "object {} (\"{}\"): sphere radius {} is not positive", i, obj.name, obj.radius));
     }
     auto id = static_cast<unsigned>(i);
     auto g = std::make_unique<SphereGeometry>();
@@ -390,8 +391,9 @@ void TraceScene::Impl::add_triangles(size_t i) {
     auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
                                                            RTC_FORMAT_FLOAT3, 3 * sizeof(float),
                                                            3 * wm.triangle_count()));
-    auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-        geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), wm.triangle_count()));
+    auto* ib = static_cast<unsigned*>(
+        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                3 * sizeof(unsigned), wm.triangle_count()));
     if (vb == nullptr || ib == nullptr) {
         rtcReleaseGeometry(geom);
         check("rtcSetNewGeometryBuffer");

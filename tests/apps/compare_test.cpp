@@ -3,10 +3,10 @@
 // compared, in linear float and before any encoding, with a single render of the same scene.
 #include "core/error.h"
 #include "image/metrics.h"
-#include "image/sheet.h"
 #include "io/image_io.h"
 #include "io/scene_toml.h"
 #include "raster/rasterizer.h"
+#include "report/sheet.h"
 
 #include <gtest/gtest.h>
 
@@ -110,18 +110,18 @@ protected:
 
 /// The spec compare builds, with images of the right sizes: layout_sheet needs nothing else.
 /// Two --vary keys give two-line labels.
-image::SheetSpec spec_of(int rows, int columns, int w, int h, bool bar = false,
-                         const std::string& label = "") {
-    image::SheetSpec spec;
+report::SheetSpec spec_of(int rows, int columns, int w, int h, bool bar = false,
+                          const std::string& label = "") {
+    report::SheetSpec spec;
     spec.rows = rows;
     spec.columns = columns;
     spec.cells.assign(static_cast<size_t>(rows * columns),
-                      image::SheetCell{image::Image(w, h), label});
-    if (bar) spec.color_bar = image::ColorBar{};
+                      report::SheetCell{image::Image(w, h), label});
+    if (bar) spec.color_bar = report::ColorBar{};
     return spec;
 }
 
-void expect_region_equals(const image::Image& sheet, const image::Rect& r,
+void expect_region_equals(const image::Image& sheet, const report::Rect& r,
                           const image::Image& render, const std::string& what) {
     ASSERT_EQ(r.width, render.width) << what;
     ASSERT_EQ(r.height, render.height) << what;
@@ -137,7 +137,7 @@ TEST_F(Compare, OneKeyIsOneRowOfExactRenders) {
     RunResult r = run("--vary shading=flat,gouraud,phong -o sheet.pfm");
     ASSERT_EQ(r.code, 0) << r.err;
     image::Image sheet = io::read_image(m_dir / "sheet.pfm");
-    image::SheetLayout L = image::layout_sheet(spec_of(1, 3, 48, 36));
+    report::SheetLayout L = report::layout_sheet(spec_of(1, 3, 48, 36));
     ASSERT_EQ(sheet.width, L.width);
     ASSERT_EQ(sheet.height, L.height);
     raster::Rasterizer rasterizer;
@@ -154,7 +154,7 @@ TEST_F(Compare, TwoKeysAreRowsByColumns) {
             "--threads 2 -o sheet.pfm");
     ASSERT_EQ(r.code, 0) << r.err;
     image::Image sheet = io::read_image(m_dir / "sheet.pfm");
-    image::SheetLayout L = image::layout_sheet(spec_of(2, 3, 48, 36, false, "a\nb"));
+    report::SheetLayout L = report::layout_sheet(spec_of(2, 3, 48, 36, false, "a\nb"));
     ASSERT_EQ(sheet.width, L.width);
     ASSERT_EQ(sheet.height, L.height);
     raster::Rasterizer rasterizer;
@@ -174,7 +174,7 @@ TEST_F(Compare, DiffAddsHeatMapsAndAColourBar) {
     RunResult r = run("--vary shininess=5,50 --diff -o sheet.pfm");
     ASSERT_EQ(r.code, 0) << r.err;
     image::Image sheet = io::read_image(m_dir / "sheet.pfm");
-    image::SheetLayout L = image::layout_sheet(spec_of(2, 2, 48, 36, /*bar=*/true));
+    report::SheetLayout L = report::layout_sheet(spec_of(2, 2, 48, 36, /*bar=*/true));
     ASSERT_EQ(sheet.width, L.width);
     ASSERT_EQ(sheet.height, L.height);
     raster::Rasterizer rasterizer;
@@ -182,9 +182,10 @@ TEST_F(Compare, DiffAddsHeatMapsAndAColourBar) {
     image::Image second = rasterizer.render(variant({{"shininess", "50"}}));
     expect_region_equals(sheet, L.images[0], first, "first");
     expect_region_equals(sheet, L.images[1], second, "second");
-    float scale = image::nice_ceiling(static_cast<float>(image::max_error(first, second)));
+    float scale = report::nice_ceiling(static_cast<float>(image::max_error(first, second)));
     expect_region_equals(sheet, L.images[3],
-                         image::heat_map(second, first, scale, image::Transfer::Srgb), "heat map");
+                         report::heat_map(second, first, scale, report::Transfer::Srgb),
+                         "heat map");
     EXPECT_NE(r.err.find("largest difference"), std::string::npos) << r.err;
 }
 
@@ -192,7 +193,7 @@ TEST_F(Compare, WritesAPngWithTheScenesEncoding) {
     RunResult r = run("--vary shading=flat,phong --width 32 --height 24 --aa 2 -o sheet.png");
     ASSERT_EQ(r.code, 0) << r.err;
     image::Image png = io::read_image(m_dir / "sheet.png");
-    image::SheetLayout L = image::layout_sheet(spec_of(1, 2, 32, 24));
+    report::SheetLayout L = report::layout_sheet(spec_of(1, 2, 32, 24));
     EXPECT_EQ(png.width, L.width);
     EXPECT_EQ(png.height, L.height);
     // The margin holds the background's display value 0.14, stored as 36/255 after sRGB.

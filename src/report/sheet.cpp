@@ -1,4 +1,4 @@
-#include "image/sheet.h"
+#include "report/sheet.h"
 
 #include "image/encode.h"
 
@@ -11,7 +11,7 @@
 #include <stb_truetype.h>
 #include <stdexcept>
 
-namespace illum::image {
+namespace illum::report {
 
 namespace {
 
@@ -100,13 +100,15 @@ void draw_text_in(Image& img, const Font& font, std::string_view text, float px,
 
 Color linear_from_display(Color display, Transfer transfer) {
     if (transfer == Transfer::Linear) return display;
-    return {linear_from_srgb(display.x), linear_from_srgb(display.y), linear_from_srgb(display.z)};
+    return {image::linear_from_srgb(display.x), image::linear_from_srgb(display.y),
+            image::linear_from_srgb(display.z)};
 }
 
 Color display_from_linear(Color linear, Transfer transfer) {
     Color c = clamp01(linear);
     if (transfer == Transfer::Linear) return c;
-    return {srgb_from_linear(c.x), srgb_from_linear(c.y), srgb_from_linear(c.z)};
+    return {image::srgb_from_linear(c.x), image::srgb_from_linear(c.y),
+            image::srgb_from_linear(c.z)};
 }
 
 // ---- Font ---------------------------------------------------------------------------------
@@ -376,4 +378,4 @@ Image compose_sheet(const SheetSpec& spec, const Font& font, const SheetStyle& s
     return sheet;
 }
 
-}  // namespace illum::image
+}  // namespace illum::report

@@ -1,5 +1,5 @@
 // Comparison sheets: layout, cells copied exactly, labels drawn, heat maps and the colour map.
-#include "image/sheet.h"
+#include "report/sheet.h"
 
 #include "image/encode.h"
 #include "io/font.h"
@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace illum::image {
+namespace illum::report {
 namespace {
 
 const Font& dejavu() {
@@ -135,8 +135,8 @@ TEST(Sheet, BackgroundIsTheDisplayColourStoredLinear) {
     Image sheet = compose_sheet(spec, dejavu(), style);
     // The top-left corner is margin: the background, which sRGB-encodes back to 0.14.
     Color c = sheet.at(0, 0);
-    EXPECT_NEAR(srgb_from_linear(c.x), style.background.x, 1e-5f);
-    EXPECT_NEAR(c.x, linear_from_srgb(style.background.x), 1e-6f);
+    EXPECT_NEAR(image::srgb_from_linear(c.x), style.background.x, 1e-5f);
+    EXPECT_NEAR(c.x, image::linear_from_srgb(style.background.x), 1e-6f);
 }
 
 TEST(Sheet, LabelsAreDrawnAndBlankLabelsAreNot) {
@@ -260,4 +260,4 @@ TEST(HeatMap, NiceCeiling) {
 }
 
 }  // namespace
-}  // namespace illum::image
+}  // namespace illum::report

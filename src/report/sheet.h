@@ -16,7 +16,9 @@
 #include <string_view>
 #include <vector>
 
-namespace illum::image {
+namespace illum::report {
+
+using image::Image;
 
 /// How the composed image will be encoded when written: Linear for raw, Srgb for sRGB.
 enum class Transfer { Linear, Srgb };
@@ -139,4 +141,4 @@ SheetLayout layout_sheet(const SheetSpec& spec, const SheetStyle& style = {});
 /// layout_sheet's rectangles, and the colour bar.
 Image compose_sheet(const SheetSpec& spec, const Font& font, const SheetStyle& style = {});
 
-}  // namespace illum::image
+}  // namespace illum::report
