@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/text.h"
+#include "io/file_buffer.h"
 #include "io/import_rules.h"
 #include "scene/normals.h"
 
@@ -29,7 +30,6 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
-#include <sys/stat.h>
 #include <unordered_map>
 #include <unordered_set>
 #include <utility>
@@ -44,30 +44,24 @@ namespace fs = std::filesystem;
 constexpr uint32_t none = UINT32_MAX;
 /// Longer lines (joined continuation lines included) are taken as a broken file.
 constexpr size_t max_line_bytes = size_t{64} << 20;
-constexpr size_t block_bytes = size_t{1} << 20;
 
 // ---- Lines ------------------------------------------------------------------------------
 
-/// The logical lines of a text file, read through one buffer of up to about a MiB (or from
-/// memory): without their "\n" or "\r\n", and with lines that end in a backslash joined to the
-/// next (the backslash read as a space), as the OBJ and MTL specifications continue lines.
+/// The logical lines of a text file (io/file_buffer.h): without their "\n" or "\r\n", and with
+/// lines that end in a backslash joined to the next (the backslash read as a space), as the OBJ
+/// and MTL specifications continue lines.
 class LineReader {
 public:
     /// `kind` names the file in errors: "OBJ", "MTL".
     LineReader(std::FILE* file, std::string_view kind, const std::string& shown)
-        : m_file(file), m_kind(kind), m_shown(shown), m_buffer(first_buffer_bytes(file)) {
-        m_pos = m_end = m_buffer.data();
-    }
+        : m_in(file, kind, shown, max_line_bytes), m_kind(kind), m_shown(shown) {}
     /// All of the text at once (an OBJ file converted from UTF-16).
     LineReader(std::string text, std::string_view kind, const std::string& shown)
-        : m_kind(kind), m_shown(shown), m_buffer(text.begin(), text.end()), m_eof(true) {
-        m_pos = m_buffer.data();
-        m_end = m_pos + m_buffer.size();
-    }
+        : m_in(std::move(text), kind, shown, max_line_bytes), m_kind(kind), m_shown(shown) {}
 
     bool next(std::string_view& line) {
         std::string_view part;
-        if (!next_physical(part)) return false;
+        if (!m_in.next_line(part)) return false;
         m_first_line = ++m_line;
         if (!continues(part)) {
             line = part;
@@ -77,7 +71,7 @@ public:
         m_joined.assign(part);
         for (;;) {
             m_joined[m_joined.find_last_not_of(" \t")] = ' ';  // the backslash
-            if (!next_physical(part)) break;
+            if (!m_in.next_line(part)) break;
             ++m_line;
             if (m_joined.size() + part.size() > max_line_bytes) too_long();
             m_joined += part;
@@ -91,74 +85,16 @@ public:
     size_t line_number() const { return m_first_line; }
 
 private:
-    std::FILE* m_file = nullptr;
+    FileBuffer m_in;
     std::string_view m_kind;
     const std::string& m_shown;
-    std::vector<char> m_buffer;
-    const char* m_pos = nullptr;
-    const char* m_end = nullptr;
-    bool m_eof = false;
     size_t m_line = 0, m_first_line = 0;
     std::string m_joined;
-
-    size_t available() const { return static_cast<size_t>(m_end - m_pos); }
-
-    /// A small file gets a buffer of its own size (a MiB of zeroed memory per file is most of
-    /// the cost of reading thousands of small MTL or OBJ files); others, or when the size is
-    /// unknown (a pipe), block_bytes.
-    static size_t first_buffer_bytes(std::FILE* file) {
-        struct stat info {};
-        if (fstat(fileno(file), &info) != 0 || !S_ISREG(info.st_mode)) return block_bytes;
-        return std::clamp<size_t>(static_cast<size_t>(info.st_size) + 1, 4096, block_bytes);
-    }
 
     /// Ends in a backslash, spaces and tabs after it allowed.
     static bool continues(std::string_view s) {
         size_t last = s.find_last_not_of(" \t");
         return last != std::string_view::npos && s[last] == '\\';
-    }
-
-    bool next_physical(std::string_view& line) {
-        size_t scanned = 0;
-        for (;;) {
-            const void* nl = available() > scanned
-                                 ? std::memchr(m_pos + scanned, '\n', available() - scanned)
-                                 : nullptr;
-            if (nl) {
-                const char* end = static_cast<const char*>(nl);
-                line = std::string_view(m_pos, static_cast<size_t>(end - m_pos));
-                m_pos = end + 1;
-                break;
-            }
-            scanned = available();
-            if (m_eof || !refill()) {
-                if (available() == 0) return false;
-                line = std::string_view(m_pos, available());  // the last line, without "\n"
-                m_pos = m_end;
-                break;
-            }
-        }
-        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-        return true;
-    }
-
-    /// Reads more after what is left of the buffer; false at the end of the file.
-    bool refill() {
-        size_t have = available();
-        if (have >= max_line_bytes) too_long();
-        if (have > 0 && m_pos != m_buffer.data()) std::memmove(m_buffer.data(), m_pos, have);
-        if (2 * have > m_buffer.size()) m_buffer.resize(2 * m_buffer.size());  // a long line
-        m_pos = m_buffer.data();
-        size_t got = std::fread(m_buffer.data() + have, 1, m_buffer.size() - have, m_file);
-        if (got < m_buffer.size() - have) {
-            if (std::ferror(m_file)) {
-                throw IoError(fmt::format("cannot read {} file \"{}\": {}", m_kind, m_shown,
-                                          std::strerror(errno)));
-            }
-            m_eof = true;
-        }
-        m_end = m_pos + have + got;
-        return got > 0;
     }
 
     [[noreturn]] void too_long() const {

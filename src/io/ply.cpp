@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/text.h"
+#include "io/file_buffer.h"
 #include "io/import_rules.h"
 
 #include <fmt/format.h>
@@ -195,117 +196,10 @@ struct Element {
     }
 };
 
-constexpr size_t block_size = size_t{1} << 20;
-/// Longer lines (ascii data or header) are taken as a broken file, not buffered.
+/// Longer lines (ascii data or header) and elements are taken as a broken file, not buffered.
 constexpr size_t max_line_bytes = size_t{16} << 20;
-
-/// The file, read front to back in large blocks through one buffer, which grows beyond
-/// block_size only for a longer line or instance (up to max_line_bytes).
-class BlockReader {
-public:
-    BlockReader(std::FILE* file, uint64_t file_size, const std::string& shown)
-        : m_file(file),
-          m_file_size(file_size),
-          m_shown(shown),
-          // A small file gets a buffer of its own size, not a MiB of zeroed memory.
-          m_buffer(static_cast<size_t>(std::clamp<uint64_t>(file_size + 1, 4096, block_size))) {
-        m_pos = m_end = m_buffer.data();
-    }
-
-    const char* pos() const { return m_pos; }
-    size_t available() const { return static_cast<size_t>(m_end - m_pos); }
-    /// The offset in the file of pos().
-    uint64_t offset() const {
-        return m_buffer_offset + static_cast<uint64_t>(m_pos - m_buffer.data());
-    }
-    uint64_t file_size() const { return m_file_size; }
-    uint64_t remaining() const { return m_file_size - std::min(m_file_size, offset()); }
-
-    /// At least n contiguous bytes at pos(); false when the file ends first.
-    bool ensure(size_t n) { return available() >= n || refill(n); }
-    void advance(size_t n) { m_pos += n; }
-
-    /// Skips n bytes; false when the file ends first.
-    bool skip(uint64_t n) {
-        if (n <= available()) {
-            m_pos += n;
-            return true;
-        }
-        uint64_t target = offset() + n;
-        if (target > m_file_size) return false;
-        if (fseeko(m_file, static_cast<off_t>(target), SEEK_SET) != 0) read_failed();
-        m_buffer_offset = target;
-        m_pos = m_end = m_buffer.data();
-        m_eof = false;
-        return true;
-    }
-
-    /// The next line without its "\n" or "\r\n"; false at the end of the file. The last line
-    /// may lack its "\n".
-    bool next_line(std::string_view& line) {
-        size_t scanned = 0;
-        for (;;) {
-            const void* nl = std::memchr(m_pos + scanned, '\n', available() - scanned);
-            if (nl) {
-                const char* end = static_cast<const char*>(nl);
-                line = std::string_view(m_pos, static_cast<size_t>(end - m_pos));
-                m_pos = end + 1;
-                break;
-            }
-            scanned = available();
-            if (m_eof || !refill(available() + 1)) {
-                if (available() == 0) return false;
-                line = std::string_view(m_pos, available());
-                m_pos = m_end;
-                break;
-            }
-        }
-        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-        return true;
-    }
-
-private:
-    std::FILE* m_file;
-    uint64_t m_file_size;
-    const std::string& m_shown;
-    std::vector<char> m_buffer;
-    const char* m_pos;
-    const char* m_end;
-    uint64_t m_buffer_offset = 0;  // file offset of m_buffer[0]
-    bool m_eof = false;
-
-    bool refill(size_t n) {
-        if (m_eof) return false;
-        if (n > max_line_bytes) {
-            throw IoError(
-                fmt::format("PLY file \"{}\": a line or element at byte {} is longer than {} MiB",
-                            m_shown, offset(), max_line_bytes >> 20));
-        }
-        size_t have = available();
-        m_buffer_offset = offset();
-        if (have > 0 && m_pos != m_buffer.data()) std::memmove(m_buffer.data(), m_pos, have);
-        if (n > m_buffer.size())
-            m_buffer.resize(std::min(max_line_bytes, std::max(n, 2 * m_buffer.size())));
-        m_pos = m_buffer.data();
-        m_end = m_pos + have;
-        while (!m_eof && available() < n) {
-            size_t space = m_buffer.size() - have;
-            size_t got = std::fread(m_buffer.data() + have, 1, space, m_file);
-            if (got < space) {
-                if (std::ferror(m_file)) read_failed();
-                m_eof = true;
-            }
-            have += got;
-            m_end = m_pos + have;
-        }
-        return available() >= n;
-    }
-
-    [[noreturn]] void read_failed() {
-        throw IoError(
-            fmt::format("cannot read PLY file \"{}\": {}", m_shown, std::strerror(errno)));
-    }
-};
+/// Binary vertices are read in batches of about this many bytes.
+constexpr size_t block_size = size_t{1} << 20;
 
 /// Splits a line at spaces and tabs.
 class Words {
@@ -363,7 +257,7 @@ constexpr std::pair<std::string_view, std::string_view> uv_names[] = {
 class PlyReader {
 public:
     PlyReader(std::FILE* file, uint64_t file_size, const std::string& shown)
-        : m_shown(shown), m_in(file, file_size, shown) {}
+        : m_shown(shown), m_in(file, "PLY", shown, max_line_bytes, file_size) {}
 
     PlyMesh read() {
         read_header();
@@ -384,7 +278,7 @@ public:
 
 private:
     const std::string& m_shown;
-    BlockReader m_in;
+    FileBuffer m_in;
     size_t m_line = 0;  // of the last line read (ascii and header)
     Encoding m_encoding = Encoding::Ascii;
     std::vector<Element> m_elements;
