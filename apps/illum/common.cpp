@@ -177,9 +177,11 @@ std::vector<io::KeyOverride> SceneOverrides::key_overrides() const {
 }
 
 scene::Scene load_scene_with_overrides(const std::filesystem::path& path, const SceneOverrides& o,
-                                       scene::RenderKind kind) {
+                                       scene::RenderKind kind,
+                                       const std::vector<io::KeyOverride>& more) {
     const scene::MemoryBudget budget = o.budget();
-    const std::vector<io::KeyOverride> flags = o.key_overrides();
+    std::vector<io::KeyOverride> flags = o.key_overrides();
+    flags.insert(flags.end(), more.begin(), more.end());
     // The flags' values first (exit code 2), before any memory goes into the scene.
     if (std::string problem = io::check_setting_overrides(flags); !problem.empty())
         throw UsageError(problem);

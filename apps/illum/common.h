@@ -108,9 +108,11 @@ void check_flags_for_renderer(const CLI::App& cmd, render::Renderer renderer);
 /// be too large to render with --aa, and
 /// scene::MemoryLimitError, before the scene's meshes and textures are built, when rendering it
 /// with `kind` would exceed the memory budget.
+/// `more`: further flags as key overrides (the path tracer's), set after the scene flags.
 scene::Scene load_scene_with_overrides(const std::filesystem::path& path,
                                        const SceneOverrides& overrides,
-                                       scene::RenderKind kind = scene::RenderKind::Raster);
+                                       scene::RenderKind kind = scene::RenderKind::Raster,
+                                       const std::vector<io::KeyOverride>& more = {});
 
 /// Runs `f`, turning a std::bad_alloc into illum::OutOfMemory("out of memory while WHAT"), so that
 /// the user learns which stage ran out (main() prints it, exit code 1).

@@ -32,10 +32,9 @@ struct PathSettings {
     SampleSequence sampler;
 };
 
+/// The flags are in the scene's keys already (key_overrides); `--spp 0` is the flag's own.
 PathSettings resolve(const PathCliOptions& o, const scene::RenderSettings& r) {
-    return {o.spp.value_or(r.spp),         o.seed.value_or(r.seed),
-            o.filter.value_or(r.filter),   o.exposure.value_or(r.exposure),
-            o.tonemap.value_or(r.tonemap), o.sampler.value_or(r.sampler)};
+    return {o.spp == 0 ? 0 : r.spp, r.seed, r.filter, r.exposure, r.tonemap, r.sampler};
 }
 
 void write_output(const image::Image& linear, const std::filesystem::path& out,
@@ -58,13 +57,26 @@ std::string format_count(double n) {
 
 }  // namespace
 
+std::vector<io::KeyOverride> PathCliOptions::key_overrides() const {
+    std::vector<io::KeyOverride> out;
+    auto flag = [&](const char* key, std::string value, const char* name) {
+        out.push_back({key, std::move(value), name});
+    };
+    if (spp && *spp > 0) flag("render.spp", std::to_string(*spp), "--spp");
+    if (seed) flag("render.seed", std::to_string(*seed), "--seed");
+    if (filter) flag("render.filter", std::string(enum_name(*filter)), "--filter");
+    if (exposure) flag("render.exposure", fmt::format("{}", *exposure), "--exposure");
+    if (tonemap) flag("render.tonemap", std::string(enum_name(*tonemap)), "--tonemap");
+    if (sampler) flag("render.sampler", std::string(enum_name(*sampler)), "--sampler");
+    return out;
+}
+
 void add_path_options(CLI::App& cmd, PathCliOptions& o) {
     const char* group = "Path tracer (--renderer path)";
     cmd.add_option("--spp", o.spp,
                    "Samples per pixel; 0 = as many as --time-limit allows (default: [render] spp, "
                    "64)")
-        ->check(non_negative_number())
-        ->check(CLI::Range(0, scene::max_spp))
+        ->check(non_negative_number())  // the upper bound is [render] spp's (the reader's)
         ->group(group);
     cmd.add_option("--seed", o.seed, "Seed of the sample sequence (default: [render] seed, 0)")
         ->group(group);

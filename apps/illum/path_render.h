@@ -2,6 +2,8 @@
 // (progress on stderr, checkpoints, Ctrl-C), kept apart from render_command.cpp.
 #pragma once
 
+#include "io/scene_toml.h"
+
 #include "core/sampler.h"
 #include "image/tonemap.h"
 #include "scene/scene.h"
@@ -26,6 +28,11 @@ struct PathCliOptions {
     std::optional<ToneMap> tonemap;
     std::optional<SampleSequence> sampler;
     std::string resume;  ///< a render state to continue (--resume); empty = none
+
+    /// The flags that are [render] keys (spp, seed, filter, exposure, tonemap, sampler) as key
+    /// overrides named after their flags, for the scene reader to check and set. `--spp 0`
+    /// (as many as --time-limit allows) is the flag's own mode, not a key.
+    std::vector<io::KeyOverride> key_overrides() const;
 };
 
 /// Adds --spp --seed --time-limit --checkpoint --filter --exposure --tonemap --sampler --resume.

@@ -41,8 +41,11 @@ void run_render(const RenderArgs& args) {
     auto start = clock::now();
     if (!args.path.resume.empty() && args.renderer != render::Renderer::Path)
         throw UsageError("--resume continues a path tracer's render state: add --renderer path");
-    scene::Scene scene = load_scene_with_overrides(args.scene_file, args.overrides,
-                                                   render::render_kind(args.renderer));
+    const bool path = args.renderer == render::Renderer::Path;
+    scene::Scene scene =
+        load_scene_with_overrides(args.scene_file, args.overrides,
+                                  render::render_kind(args.renderer),
+                                  path ? args.path.key_overrides() : std::vector<io::KeyOverride>{});
     std::filesystem::path out = args.output.empty()
                                     ? std::filesystem::path(args.scene_file).stem().concat(".png")
                                     : std::filesystem::path(args.output);
