@@ -2,10 +2,9 @@
 // (progress on stderr, checkpoints, Ctrl-C), kept apart from render_command.cpp.
 #pragma once
 
-#include "io/scene_toml.h"
-
 #include "core/sampler.h"
 #include "image/tonemap.h"
+#include "io/scene_toml.h"
 #include "scene/scene.h"
 #include "trace/film.h"
 

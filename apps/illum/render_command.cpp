@@ -42,10 +42,9 @@ void run_render(const RenderArgs& args) {
     if (!args.path.resume.empty() && args.renderer != render::Renderer::Path)
         throw UsageError("--resume continues a path tracer's render state: add --renderer path");
     const bool path = args.renderer == render::Renderer::Path;
-    scene::Scene scene =
-        load_scene_with_overrides(args.scene_file, args.overrides,
-                                  render::render_kind(args.renderer),
-                                  path ? args.path.key_overrides() : std::vector<io::KeyOverride>{});
+    scene::Scene scene = load_scene_with_overrides(
+        args.scene_file, args.overrides, render::render_kind(args.renderer),
+        path ? args.path.key_overrides() : std::vector<io::KeyOverride>{});
     std::filesystem::path out = args.output.empty()
                                     ? std::filesystem::path(args.scene_file).stem().concat(".png")
                                     : std::filesystem::path(args.output);

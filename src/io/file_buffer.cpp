@@ -29,9 +29,9 @@ FileBuffer::FileBuffer(std::FILE* file, std::string_view kind, const std::string
     : m_file(file), m_kind(kind), m_shown(shown), m_max_line_bytes(max_line_bytes) {
     if (!file_size) file_size = size_of(file);
     m_file_size = file_size.value_or(0);
-    m_buffer.resize(file_size ? static_cast<size_t>(std::clamp<uint64_t>(*file_size + 1, 4096,
-                                                                         block_bytes))
-                              : block_bytes);
+    m_buffer.resize(
+        file_size ? static_cast<size_t>(std::clamp<uint64_t>(*file_size + 1, 4096, block_bytes))
+                  : block_bytes);
     m_pos = m_end = m_buffer.data();
 }
 
