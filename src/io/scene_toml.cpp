@@ -1,9 +1,10 @@
 // Scene files in TOML. Every key is documented in docs/scene-format.md; keep the two in step.
 //
 // The parser reads each section into the plain scene types, checking every value where it is
-// read. Errors do not stop the parse: each becomes a Diagnostic with the offending value's
-// file:line:column and source line, and all of them are thrown together at the end as one
-// InputError (pbrt's deferred errors), so a user fixes a file in one round.
+// read, through the typed reader of io/toml_reader.h: the keys a section's parser asks for are
+// the keys its table allows. Errors do not stop the parse: each becomes a Diagnostic with the
+// offending value's file:line:column and source line, and all of them are thrown together at
+// the end as one InputError (pbrt's deferred errors), so a user fixes a file in one round.
 #include "io/scene_toml.h"
 
 #include "core/text.h"
