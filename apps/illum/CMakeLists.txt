@@ -5,6 +5,7 @@ add_executable(illum
   render_command.cpp
   explain_command.cpp
   compare_command.cpp
+  metrics_command.cpp
   path_render.cpp
   interrupt.cpp)
 target_link_libraries(illum PRIVATE illum_io illum_render illum_report illum_image CLI11::CLI11 fmt::fmt

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     std::vector<Command> commands = {add_render_command(app), add_explain_command(app)};
     commands.push_back(add_compare_command(app));
+    commands.push_back(add_metrics_command(app));
 
     // CLI11 would report an unknown subcommand as a missing one; name it and the valid ones.
     if (argc > 1 && argv[1][0] != '-') {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 namespace illum::image {
 
@@ -37,6 +38,106 @@ double psnr(const Image& a, const Image& b) {
     double e = rmse(a, b);
     if (e == 0.0) return std::numeric_limits<double>::infinity();
     return -20.0 * std::log10(e);  // 10 log10(1 / mse) for a peak of 1
+}
+
+double rel_mse(const Image& a, const Image& reference, double epsilon) {
+    require_same_size(a, reference);
+    if (a.pixels.empty()) return 0.0;
+    double sum = 0.0;
+    for (size_t i = 0; i < a.pixels.size(); ++i) {
+        for (int c = 0; c < 3; ++c) {
+            double r = static_cast<double>(reference.pixels[i][c]);
+            double d = static_cast<double>(a.pixels[i][c]) - r;
+            sum += d * d / (r * r + epsilon);
+        }
+    }
+    return sum / static_cast<double>(3 * a.pixels.size());
+}
+
+namespace {
+
+/// One channel, clamped to [0, 1], as doubles.
+std::vector<double> channel(const Image& img, int c) {
+    std::vector<double> out(img.pixels.size());
+    for (size_t i = 0; i < out.size(); ++i) {
+        out[i] = std::clamp(static_cast<double>(img.pixels[i][c]), 0.0, 1.0);
+    }
+    return out;
+}
+
+/// `x` filtered by the normalised Gaussian `kernel` (odd length), separably; near the edges
+/// the kernel is cut to the image and renormalised.
+std::vector<double> gaussian_filter(const std::vector<double>& x, int w, int h,
+                                    const std::vector<double>& kernel) {
+    const int r = static_cast<int>(kernel.size() / 2);
+    std::vector<double> tmp(x.size()), out(x.size());
+    auto pass = [&](const std::vector<double>& in, std::vector<double>& to, bool along_x) {
+        for (int y = 0; y < h; ++y) {
+            for (int xx = 0; xx < w; ++xx) {
+                double sum = 0.0, weight = 0.0;
+                for (int k = -r; k <= r; ++k) {
+                    int sx = along_x ? xx + k : xx, sy = along_x ? y : y + k;
+                    if (sx < 0 || sy < 0 || sx >= w || sy >= h) continue;
+                    double g = kernel[static_cast<size_t>(k + r)];
+                    sum += g * in[static_cast<size_t>(sy) * static_cast<size_t>(w) +
+                                  static_cast<size_t>(sx)];
+                    weight += g;
+                }
+                to[static_cast<size_t>(y) * static_cast<size_t>(w) + static_cast<size_t>(xx)] =
+                    sum / weight;
+            }
+        }
+    };
+    pass(x, tmp, true);
+    pass(tmp, out, false);
+    return out;
+}
+
+}  // namespace
+
+double ssim(const Image& a, const Image& b) {
+    require_same_size(a, b);
+    if (a.pixels.empty()) return 1.0;
+    constexpr int radius = 5;  // 11 x 11
+    constexpr double sigma = 1.5;
+    constexpr double c1 = (0.01 * 1.0) * (0.01 * 1.0);
+    constexpr double c2 = (0.03 * 1.0) * (0.03 * 1.0);
+    std::vector<double> kernel(2 * radius + 1);
+    for (int k = -radius; k <= radius; ++k) {
+        kernel[static_cast<size_t>(k + radius)] = std::exp(-(k * k) / (2.0 * sigma * sigma));
+    }
+    const int w = a.width, h = a.height;
+    // The pixels whose whole window is inside; all of them when the image is smaller.
+    const int x0 = w > 2 * radius ? radius : 0, x1 = w > 2 * radius ? w - radius : w;
+    const int y0 = h > 2 * radius ? radius : 0, y1 = h > 2 * radius ? h - radius : h;
+    double total = 0.0;
+    for (int c = 0; c < 3; ++c) {
+        std::vector<double> x = channel(a, c), y = channel(b, c);
+        std::vector<double> xx(x.size()), yy(x.size()), xy(x.size());
+        for (size_t i = 0; i < x.size(); ++i) {
+            xx[i] = x[i] * x[i];
+            yy[i] = y[i] * y[i];
+            xy[i] = x[i] * y[i];
+        }
+        std::vector<double> mx = gaussian_filter(x, w, h, kernel);
+        std::vector<double> my = gaussian_filter(y, w, h, kernel);
+        std::vector<double> sxx = gaussian_filter(xx, w, h, kernel);
+        std::vector<double> syy = gaussian_filter(yy, w, h, kernel);
+        std::vector<double> sxy = gaussian_filter(xy, w, h, kernel);
+        double sum = 0.0;
+        for (int py = y0; py < y1; ++py) {
+            for (int px = x0; px < x1; ++px) {
+                size_t i =
+                    static_cast<size_t>(py) * static_cast<size_t>(w) + static_cast<size_t>(px);
+                double vx = sxx[i] - mx[i] * mx[i], vy = syy[i] - my[i] * my[i];
+                double cov = sxy[i] - mx[i] * my[i];
+                sum += ((2.0 * mx[i] * my[i] + c1) * (2.0 * cov + c2)) /
+                       ((mx[i] * mx[i] + my[i] * my[i] + c1) * (vx + vy + c2));
+            }
+        }
+        total += sum / (static_cast<double>(x1 - x0) * static_cast<double>(y1 - y0));
+    }
+    return total / 3.0;
 }
 
 double max_error(const Image& a, const Image& b) {

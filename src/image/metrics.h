@@ -1,4 +1,5 @@
-// Comparing images: error metrics, and what the conformance tests count.
+// Comparing images: error metrics (those rendering papers report, for `illum metrics`), and
+// what the conformance tests count.
 #pragma once
 
 #include "image/image.h"
@@ -9,6 +10,17 @@ namespace illum::image {
 double rmse(const Image& a, const Image& b);
 /// Peak signal-to-noise ratio in dB for a peak of 1.
 double psnr(const Image& a, const Image& b);
+/// relMSE as the denoising literature reports it (Rousselle et al. 2011; Moon et al. 2014,
+/// 2016): the mean over pixels and channels of (a - ref)^2 / (ref^2 + epsilon), so that an
+/// error counts relative to the reference's brightness; epsilon keeps black pixels finite.
+inline constexpr double rel_mse_epsilon = 0.01;
+double rel_mse(const Image& a, const Image& reference, double epsilon = rel_mse_epsilon);
+/// The structural similarity index (Wang, Bovik, Sheikh and Simoncelli 2004) with its usual
+/// constants: an 11 x 11 Gaussian window of sigma 1.5, K1 = 0.01, K2 = 0.03 and dynamic range
+/// L = 1, on each channel clamped to [0, 1] (what a display shows), averaged over the pixels
+/// whose window lies inside the image and over the three channels. 1 for identical images.
+/// Images smaller than the window: over the pixels there are, the window cut to the image.
+double ssim(const Image& a, const Image& b);
 /// The largest absolute channel difference.
 double max_error(const Image& a, const Image& b);
 /// The fraction of pixels where every channel differs by at most `tolerance`.

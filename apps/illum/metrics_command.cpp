@@ -1,0 +1,129 @@
+// `illum metrics TEST REF [--json] [--epsilon E]`
+//
+// How far an image is from a reference, in the numbers that rendering papers report: RMSE,
+// relMSE (Rousselle et al. 2011, Moon et al. 2016: mean of (test - ref)^2 / (ref^2 + epsilon)),
+// SSIM (Wang et al. 2004) and PSNR; and both images' means, so that energy lost or gained
+// shows beside the error. The images are read as linear floats (PFM, EXR; PNG as stored / 255).
+#include "commands.h"
+#include "image/metrics.h"
+#include "io/image_io.h"
+#include "report/json.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <memory>
+#include <string>
+
+namespace illum::cli {
+
+namespace {
+
+struct MetricsArgs {
+    std::string test;
+    std::string reference;
+    bool json = false;
+    double epsilon = image::rel_mse_epsilon;
+};
+
+/// The mean of every channel of every pixel, and how many values are NaN or infinite.
+struct Summary {
+    double mean = 0.0;
+    size_t nonfinite = 0;
+};
+
+Summary summarise(const image::Image& img) {
+    Summary s;
+    double sum = 0.0;
+    for (const Color& c : img.pixels) {
+        for (int k = 0; k < 3; ++k) {
+            if (std::isfinite(c[k])) {
+                sum += c[k];
+            } else {
+                ++s.nonfinite;
+            }
+        }
+    }
+    if (!img.pixels.empty()) sum /= static_cast<double>(3 * img.pixels.size());
+    s.mean = sum;
+    return s;
+}
+
+std::string number(double x) {
+    return std::isfinite(x) ? fmt::format("{:.6g}", x) : fmt::format("{}", x);
+}
+std::string json_double(double x) { return std::isfinite(x) ? fmt::format("{}", x) : "null"; }
+
+void run_metrics(const MetricsArgs& args) {
+    const image::Image test = io::read_image(args.test);
+    const image::Image ref = io::read_image(args.reference);
+    if (test.width != ref.width || test.height != ref.height) {
+        Diagnostic d;
+        d.loc.file = args.test;
+        d.message = fmt::format(
+            "{}x{}, but the reference {} is {}x{}: the images must be the "
+            "same size",
+            test.width, test.height, args.reference, ref.width, ref.height);
+        throw InputError(std::move(d));
+    }
+    const Summary ts = summarise(test), rs = summarise(ref);
+    const double rmse = image::rmse(test, ref);
+    const double rel = image::rel_mse(test, ref, args.epsilon);
+    const double ssim = image::ssim(test, ref);
+    const double psnr = image::psnr(test, ref);
+    if (args.json) {
+        using report::json_string;
+        fmt::print("{}\n",
+                   report::json_object({{"test", json_string(args.test)},
+                                        {"reference", json_string(args.reference)},
+                                        {"width", std::to_string(test.width)},
+                                        {"height", std::to_string(test.height)},
+                                        {"rmse", json_double(rmse)},
+                                        {"relmse", json_double(rel)},
+                                        {"relmse_epsilon", json_double(args.epsilon)},
+                                        {"ssim", json_double(ssim)},
+                                        {"psnr", json_double(psnr)},
+                                        {"mean", json_double(ts.mean)},
+                                        {"reference_mean", json_double(rs.mean)},
+                                        {"nonfinite", std::to_string(ts.nonfinite)},
+                                        {"reference_nonfinite", std::to_string(rs.nonfinite)}},
+                                       "", true));
+        return;
+    }
+    fmt::print("{} against {} ({}x{}):\n", args.test, args.reference, test.width, test.height);
+    fmt::print("  RMSE    {}\n", number(rmse));
+    fmt::print("  relMSE  {}   (mean of (test - ref)^2 / (ref^2 + {}))\n", number(rel),
+               args.epsilon);
+    fmt::print("  SSIM    {}   (11 x 11 Gaussian window, sigma 1.5; channels clamped to [0, 1])\n",
+               number(ssim));
+    fmt::print("  PSNR    {} dB   (peak 1)\n", number(psnr));
+    fmt::print("  mean    {} (reference {})\n", number(ts.mean), number(rs.mean));
+    if (ts.nonfinite > 0 || rs.nonfinite > 0) {
+        fmt::print(stderr,
+                   "illum: warning: NaN or infinite values: {} in {}, {} in {}; the metrics "
+                   "that include them are not finite\n",
+                   ts.nonfinite, args.test, rs.nonfinite, args.reference);
+    }
+}
+
+}  // namespace
+
+Command add_metrics_command(CLI::App& parent) {
+    auto args = std::make_shared<MetricsArgs>();
+    CLI::App* cmd = parent.add_subcommand(
+        "metrics", "Compare an image with a reference: RMSE, relMSE, SSIM, PSNR and the means");
+    cmd->add_option("test", args->test, "The image to measure (.pfm, .exr or .png)")->required();
+    cmd->add_option("reference", args->reference, "The reference image, the same size")->required();
+    cmd->add_flag("--json", args->json, "Print one JSON object instead of the text");
+    cmd->add_option("--epsilon", args->epsilon,
+                    "relMSE's epsilon in (test - ref)^2 / (ref^2 + epsilon)")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    cmd->footer(
+        "PFM and EXR are linear floats; a PNG is read as its stored values / 255 (no sRGB "
+        "decoding). Exit codes: 0 success, 1 an unreadable file or images of different sizes, "
+        "2 bad usage.");
+    return {cmd, [args] { run_metrics(*args); }};
+}
+
+}  // namespace illum::cli
