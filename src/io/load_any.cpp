@@ -63,8 +63,9 @@ LoadedScene load_any_scene(const std::filesystem::path& path, const SceneLoadOpt
     }
     // A model file has no scene file to set keys in: its settings are what can be set, checked
     // (on the defaults) before the file is read.
-    scene::Scene settings;
-    apply_setting_overrides(settings.image, settings.render, overrides, path.string());
+    scene::ImageSettings image;
+    scene::RenderSettings render;
+    apply_setting_overrides(image, render, overrides, path.string());
     const std::string doing = options.render == scene::RenderKind::None     ? "loading"
                               : options.render == scene::RenderKind::Viewer ? "opening"
                                                                             : "rendering";
@@ -77,7 +78,7 @@ LoadedScene load_any_scene(const std::filesystem::path& path, const SceneLoadOpt
                      file_bytes * scene::mesh_file_bytes_per_byte);
         uint64_t triangles = file_bytes / scene::mesh_file_bytes_per_triangle;
         scene::add_render_items(estimate, options.render, {triangles / 2, triangles}, {}, 1,
-                                settings.image.width, settings.image.height, options.aa);
+                                image.width, image.height, options.aa);
         scene::check_memory(estimate, options.memory, doing + " " + path.string());
     }
     ImportedScene imported = import_scene(path, options.confine);

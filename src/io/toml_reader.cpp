@@ -173,12 +173,12 @@ void TomlReader::finish(std::vector<Diagnostic>* warnings) {
 
 TomlReader::Table::Table(TomlReader& reader, const toml::table& table, std::string prefix,
                          std::string kind)
-    : m_reader(reader), m_table(table), m_prefix(std::move(prefix)), m_kind(std::move(kind)) {}
+    : m_reader(reader), m_table(table), m_prefix(std::move(prefix)), m_kind(std::move(kind)) {
+    m_asked.reserve(16);  // the most keys a scene table has
+}
 
 const toml::node* TomlReader::Table::get(std::string_view key) {
-    if (std::find(m_asked.begin(), m_asked.end(), key) == m_asked.end()) {
-        m_asked.emplace_back(key);
-    }
+    if (std::find(m_asked.begin(), m_asked.end(), key) == m_asked.end()) m_asked.push_back(key);
     return m_table.get(key);
 }
 
@@ -192,9 +192,12 @@ void TomlReader::report_unasked(const Table& t) {
     if (m_key_log) {
         auto kind = std::find_if(m_key_log->begin(), m_key_log->end(),
                                  [&](const auto& entry) { return entry.first == t.m_kind; });
-        if (kind == m_key_log->end()) m_key_log->emplace_back(t.m_kind, t.m_asked);
+        if (kind == m_key_log->end()) {
+            m_key_log->emplace_back(t.m_kind,
+                                    std::vector<std::string>(t.m_asked.begin(), t.m_asked.end()));
+        }
     }
-    std::vector<std::string_view> known(t.m_asked.begin(), t.m_asked.end());
+    const std::vector<std::string_view>& known = t.m_asked;
     for (auto&& [key, value] : t.m_table) {
         std::string_view k = key.str();
         if (std::find(known.begin(), known.end(), k) != known.end()) continue;

@@ -172,11 +172,19 @@ public:
     /// kind of table it is ("light", "material"; "" for the top level, whose unknown keys are
     /// "unknown table" or "unknown key" without a prefix).
     Table(TomlReader& reader, const toml::table& table, std::string prefix, std::string kind);
-    ~Table() { finish(); }
+    /// Normally the end of the parser's scope: the report is made there. A destructor may not
+    /// throw, so a failure to allocate a message is dropped (the parse fails elsewhere then).
+    ~Table() {
+        try {
+            finish();
+        } catch (...) {
+        }
+    }
     Table(const Table&) = delete;
     Table& operator=(const Table&) = delete;
 
-    /// The value of `key`, or null; either way `key` is a key this table may have.
+    /// The value of `key`, or null; either way `key` is a key this table may have. `key` must
+    /// outlive the table (the parsers pass literals): it is recorded as a view.
     const toml::node* get(std::string_view key);
     const toml::table& toml() const { return m_table; }
     const std::string& prefix() const { return m_prefix; }
@@ -191,7 +199,7 @@ private:
     const toml::table& m_table;
     std::string m_prefix;
     std::string m_kind;
-    std::vector<std::string> m_asked;  ///< in the order first asked
+    std::vector<std::string_view> m_asked;  ///< in the order first asked
     bool m_finished = false;
 };
 
