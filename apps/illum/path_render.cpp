@@ -499,6 +499,12 @@ void run_path_render(const scene::Scene& scene, const std::filesystem::path& out
                format_count(static_cast<double>(s.paths) / std::max(s.seconds, 1e-9)),
                format_count(static_cast<double>(s.rays) / std::max(s.seconds, 1e-9)), s.seconds,
                ps.seed, to_string(ps.filter), scene.render.max_depth);
+    if (s.emission_rays > 0) {
+        fmt::print(stderr,
+                   "illum: emission edges: {} emission-only camera rays at {} pixels (a light's or "
+                   "the background's outline)\n",
+                   s.emission_rays, s.emission_pixels);
+    }
     if (adaptive) {
         fmt::print(stderr,
                    "illum: adaptive sampling: target error {}, mean {:.1f} spp (min {}, max {}), "

@@ -66,6 +66,7 @@ RenderResult render(const scene::Scene& scene, Renderer renderer, RenderOptions 
             o.adaptive.min_spp = options.min_spp;
             o.keep_features = options.features || denoiser != scene::Denoiser::None;
             o.keep_halves = options.features;
+            if (denoiser != scene::Denoiser::None) o.emission_spp = trace::denoiser_emission_spp;
             if (o.adaptive.target_error > 0.0f && denoiser != scene::Denoiser::None)
                 o.adaptive.estimate_error = trace::denoiser_error(denoiser, options.threads);
             trace::PathResult r = options.resume

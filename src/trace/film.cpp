@@ -62,7 +62,10 @@ FeatureFilm::FeatureFilm(size_t pixels)
       object(pixels, 0),
       emission(pixels, Vec3(0.0f)),
       emission_sq(pixels, Vec3(0.0f)),
-      residual_sq(pixels, Vec3(0.0f)) {}
+      residual_sq(pixels, Vec3(0.0f)),
+      seen_emission(pixels, Vec3(0.0f)),
+      seen_emission_sq(pixels, Vec3(0.0f)),
+      seen_count(pixels, 0) {}
 
 void FeatureFilm::add(size_t i, const SampleFeatures& f, const Color& c, bool first_sample) {
     // Features are finite by construction (unit normals, bounded albedo); a NaN albedo from a
@@ -85,6 +88,13 @@ void FeatureFilm::add(size_t i, const SampleFeatures& f, const Color& c, bool fi
     emission[i] += e;
     emission_sq[i] += e * e;
     residual_sq[i] += r * r;
+}
+
+void FeatureFilm::add_seen_emission(size_t i, const Color& e) {
+    const Color v = is_finite(e) ? e : Color(0.0f);
+    seen_emission[i] += v;
+    seen_emission_sq[i] += v * v;
+    seen_count[i] += 1;
 }
 
 void Film::keep_halves() {
@@ -189,17 +199,29 @@ image::Image Film::feature_depth_variance() const {
 image::Image Film::feature_emission() const {
     image::Image img(width, height);
     if (!features) return img;
+    const FeatureFilm& f = *features;
     for (size_t i = 0; i < sum.size(); ++i)
-        if (count[i] > 0) img.pixels[i] = features->emission[i] / static_cast<float>(count[i]);
+        if (uint32_t n = count[i] + f.seen_count[i]; n > 0)
+            img.pixels[i] = (f.emission[i] + f.seen_emission[i]) / static_cast<float>(n);
     return img;
 }
 
 image::Image Film::feature_emission_variance() const {
     image::Image img(width, height);
     if (!features) return img;
+    const FeatureFilm& f = *features;
     for (size_t i = 0; i < sum.size(); ++i)
-        img.pixels[i] =
-            variance_of_mean_of(features->emission[i], features->emission_sq[i], count[i]);
+        img.pixels[i] = variance_of_mean_of(f.emission[i] + f.seen_emission[i],
+                                            f.emission_sq[i] + f.seen_emission_sq[i],
+                                            count[i] + f.seen_count[i]);
+    return img;
+}
+
+image::Image Film::path_emission() const {
+    image::Image img(width, height);
+    if (!features) return img;
+    for (size_t i = 0; i < sum.size(); ++i)
+        if (count[i] > 0) img.pixels[i] = features->emission[i] / static_cast<float>(count[i]);
     return img;
 }
 

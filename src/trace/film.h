@@ -59,10 +59,16 @@ struct FeatureFilm {
     std::vector<uint32_t> object;             ///< the object id of each pixel's sample 0
     std::vector<Vec3> emission, emission_sq;  ///< directly seen emission
     std::vector<Vec3> residual_sq;            ///< sums of (radiance - emission)^2
+    /// Camera rays traced for the directly seen emission alone (add_seen_emission), beside
+    /// the paths' own: the sums of what they saw and their count.
+    std::vector<Vec3> seen_emission, seen_emission_sq;
+    std::vector<uint32_t> seen_count;
 
     explicit FeatureFilm(size_t pixels = 0);
     /// Adds sample features f of a sample of radiance c (finite, as the film adds it).
     void add(size_t i, const SampleFeatures& f, const Color& c, bool first_sample);
+    /// Adds what one emission-only camera ray of pixel i saw emitted (a non-finite value as 0).
+    void add_seen_emission(size_t i, const Color& e);
 };
 
 struct Film {
@@ -114,9 +120,13 @@ struct Film {
     image::Image feature_albedo_variance() const;
     image::Image feature_normal_variance() const;
     image::Image feature_depth_variance() const;
-    /// The directly seen emission's mean and its variance of the mean.
+    /// The directly seen emission's mean and its variance of the mean, over the paths' camera
+    /// rays and the emission-only ones (FeatureFilm::seen_emission) together.
     image::Image feature_emission() const;
     image::Image feature_emission_variance() const;
+    /// The directly seen emission's mean over the paths' camera rays alone: what the mean of
+    /// the paths' radiance holds of it.
+    image::Image path_emission() const;
     /// The variance of the mean of radiance less directly seen emission.
     image::Image residual_variance() const;
 };

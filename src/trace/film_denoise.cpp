@@ -8,11 +8,13 @@ namespace illum::trace {
 namespace {
 constexpr int feedback_radius = 2;
 
-/// denoise_input with the film's directly seen emission, computed once by the caller.
-image::DenoiseInput input_without(const Film& film, const image::Image& emission) {
+/// The film's mean less its paths' directly seen emission, with the film's statistics and
+/// features: what the denoiser filters.
+image::DenoiseInput input_without_emission(const Film& film) {
     if (!film.features) throw std::invalid_argument("denoising needs the film's feature buffers");
     image::DenoiseInput in;
     // The directly seen emission is left out, and added back after (denoise_film).
+    const image::Image emission = film.path_emission();
     in.color = film.image();
     for (size_t i = 0; i < in.color.pixels.size(); ++i) in.color.pixels[i] -= emission.pixels[i];
     in.color_variance = film.residual_variance();
@@ -27,9 +29,7 @@ image::DenoiseInput input_without(const Film& film, const image::Image& emission
 
 }  // namespace
 
-image::DenoiseInput denoise_input(const Film& film) {
-    return input_without(film, film.feature_emission());
-}
+image::DenoiseInput denoise_input(const Film& film) { return input_without_emission(film); }
 
 image::AprOptions denoiser_options(scene::Denoiser denoiser, int threads) {
     if (denoiser == scene::Denoiser::None) throw std::invalid_argument("no denoiser chosen");
@@ -44,9 +44,10 @@ image::DenoiseResult denoise_film(const Film& film, scene::Denoiser denoiser, in
 }
 
 image::DenoiseResult denoise_film(const Film& film, const image::AprOptions& options) {
+    image::DenoiseResult r = image::denoise_apr(input_without_emission(film), options);
+    // Emission back in (with the emission-only camera rays' samples, where the render took
+    // them: path.h, PathOptions::emission_spp); its coverage noise joins the estimated error.
     const image::Image emission = film.feature_emission();
-    image::DenoiseResult r = image::denoise_apr(input_without(film, emission), options);
-    // Emission back in; its coverage noise joins the estimated error.
     const image::Image emission_variance = film.feature_emission_variance();
 
     for (size_t i = 0; i < r.image.pixels.size(); ++i) {

@@ -12,7 +12,14 @@
 
 namespace illum::trace {
 
-/// The film's mean, its variance of the mean, and its feature buffers. Throws
+/// Emission-only camera rays per pixel at an emission edge when a render is denoised
+/// (PathOptions::emission_spp): the denoiser adds the directly seen emission back as sampled,
+/// so a light's edge keeps its pixel-coverage noise unless it is sampled apart. 256 take a
+/// pixel's coverage error to 1/16 of 1 spp's.
+inline constexpr int denoiser_emission_spp = 256;
+
+/// The film's mean less the directly seen emission (denoise_film adds it back), its variance
+/// of the mean, and the feature buffers. Throws
 /// std::invalid_argument for a film without feature buffers (Film::keep_features).
 image::DenoiseInput denoise_input(const Film& film);
 

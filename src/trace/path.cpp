@@ -110,6 +110,14 @@ public:
         }
     }
 
+    /// What a camera ray whose closest hit is `hit` sees emitted there (radiance's first
+    /// segment, and SampleFeatures::emission): front faces only, the background on a miss.
+    Color seen_emission(const std::optional<SurfaceHit>& hit) const {
+        if (!hit) return m_background;
+        if (!hit->front_face || !m_emissive[hit->material]) return Color(0.0f);
+        return m_scene.materials[hit->material].emission;
+    }
+
     /// The radiance arriving along `ray` (one path), whose closest hit `first_hit` is already
     /// known (intersect8); the sample stream's pairs after the camera's are the path's.
     Color radiance(Ray ray, std::optional<SurfaceHit> first_hit, SampleStream& rng,
@@ -130,7 +138,7 @@ public:
             std::optional<SurfaceHit> hit = segment == 1 ? std::move(first_hit) : intersect(ray);
             if (!hit) {
                 l += beta * m_background;
-                if (segment == 1 && features != nullptr) features->emission = m_background;
+                if (segment == 1 && features != nullptr) features->emission = seen_emission(hit);
                 break;
             }
             if (segment == 1 && features != nullptr) {
@@ -143,7 +151,8 @@ public:
                 bool sampled = use_light && m_lights.is_sampled_emitter(hit->object);
                 if (prev_delta || !sampled) {
                     l += beta * material.emission;
-                    if (segment == 1 && features != nullptr) features->emission = material.emission;
+                    if (segment == 1 && features != nullptr)
+                        features->emission = seen_emission(hit);
                 } else if (use_bsdf_emission) {
                     float w = 1.0f;
                     if (mis) {
@@ -472,6 +481,69 @@ std::vector<float> dilate3(const std::vector<float>& v, int width, int height) {
     return out;
 }
 
+/// The pixels whose directly seen emission should be sampled apart (PathOptions::emission_spp)
+/// and has not been yet: where the paths' camera rays saw it vary, in the pixel or against a
+/// neighbour (so that a pixel whose few rays all missed a light's thin edge is found too).
+std::vector<size_t> emission_edges(const Film& film, int width, int height) {
+    const FeatureFilm& f = *film.features;
+    const image::Image mean = film.path_emission();
+    const image::Image variance = film.feature_emission_variance();
+    std::vector<size_t> out;
+    for (int y = 0; y < height; ++y) {
+        for (int x = 0; x < width; ++x) {
+            const size_t i =
+                static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x);
+            if (f.seen_count[i] > 0 || film.count[i] == 0) continue;
+            const Color& v = variance.pixels[i];
+            bool edge = v.x > 0.0f || v.y > 0.0f || v.z > 0.0f;
+            for (int dy = -1; dy <= 1 && !edge; ++dy) {
+                for (int dx = -1; dx <= 1 && !edge; ++dx) {
+                    const int xx = x + dx, yy = y + dy;
+                    if (xx < 0 || yy < 0 || xx >= width || yy >= height) continue;
+                    const size_t j = static_cast<size_t>(yy) * static_cast<size_t>(width) +
+                                     static_cast<size_t>(xx);
+                    edge = film.count[j] > 0 && mean.pixels[j] != mean.pixels[i];
+                }
+            }
+            if (edge) out.push_back(i);
+        }
+    }
+    return out;
+}
+
+/// Traces `per_pixel` emission-only camera rays for each of `pixels` into the film's
+/// FeatureFilm::seen_emission. Their sample indices start at 2^31, far above any path's
+/// (scene::max_spp), on an aligned block of the pixel's sequence. Returns the rays traced.
+uint64_t sample_seen_emission(const Integrator& integrator, const CameraRays& camera,
+                              const PathOptions& options, const std::vector<size_t>& pixels,
+                              uint32_t per_pixel, int width, Film& film) {
+    constexpr uint32_t first_index = 1u << 31;
+    static_assert(scene::max_spp < (1 << 30));
+    FeatureFilm& f = *film.features;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, pixels.size(), 16), [&](const auto& range) {
+        for (size_t p = range.begin(); p != range.end(); ++p) {
+            const size_t i = pixels[p];
+            const Vec2 corner(static_cast<float>(i % static_cast<size_t>(width)),
+                              static_cast<float>(i / static_cast<size_t>(width)));
+            PixelSeeds seeds(options.seed, static_cast<uint32_t>(i));
+            for (uint32_t s = 0; s < per_pixel; s += block_size) {
+                const int m = static_cast<int>(std::min<uint32_t>(block_size, per_pixel - s));
+                Ray rays[block_size];
+                for (int k = 0; k < m; ++k) {
+                    SampleStream rng(options.sequence, seeds, first_index + s + k);
+                    rays[k] = camera.ray(corner + Vec2(0.5f) +
+                                         sample_pixel_filter(options.filter, rng.next_2d()));
+                }
+                std::optional<SurfaceHit> hits[block_size];
+                integrator.intersect8(rays, m, hits);
+                for (int k = 0; k < m; ++k)
+                    f.add_seen_emission(i, integrator.seen_emission(hits[k]));
+            }
+        }
+    });
+    return static_cast<uint64_t>(pixels.size()) * per_pixel;
+}
+
 }  // namespace
 
 std::vector<float> relative_error(const Film& film) {
@@ -648,6 +720,24 @@ PathResult render_path(const TraceScene& ts, const PathOptions& options, Film st
 
     int done = start_spp;  // uniform: every pixel's count
     uint64_t samples_done = 0;
+    uint64_t emission_rays = 0;
+    size_t emission_pixels = 0;
+    // The emission-only camera rays of the pixels newly found at an emission edge; in all, at
+    // most as many as the paths traced.
+    auto sample_emission_edges = [&] {
+        if (options.emission_spp <= 0 || !film.features) return;
+        const std::vector<size_t> edges = emission_edges(film, width, height);
+        if (edges.empty() || emission_rays >= samples_done) return;
+        const uint64_t per_pixel =
+            std::min<uint64_t>(static_cast<uint64_t>(options.emission_spp),
+                               (samples_done - emission_rays) / edges.size());
+        if (per_pixel == 0) return;
+        arena.execute([&] {
+            emission_rays += sample_seen_emission(integrator, camera, options, edges,
+                                                  static_cast<uint32_t>(per_pixel), width, film);
+        });
+        emission_pixels += edges.size();
+    };
     int pass = options.pass_spp > 0 ? options.pass_spp : 1;
     PathStats& stats = result.stats;
     auto seconds_since_start = [&] {
@@ -662,6 +752,7 @@ PathResult render_path(const TraceScene& ts, const PathOptions& options, Film st
             plan.count = static_cast<uint32_t>(target > 0 ? std::min(pass, target - done) : pass);
         } else {
             if (std::all_of(todo.begin(), todo.end(), [](uint32_t t) { return t == 0; })) {
+                sample_emission_edges();
                 if (!plan_round()) {
                     converged = true;
                     break;
@@ -749,6 +840,7 @@ PathResult render_path(const TraceScene& ts, const PathOptions& options, Film st
             pass = std::clamp(left, 1, pass);
         }
     }
+    if (!stats.stopped) sample_emission_edges();
     uint32_t least = film.count.empty() ? 0 : film.count[0], most = least;
     for (uint32_t c : film.count) {
         least = std::min(least, c);
@@ -761,8 +853,10 @@ PathResult render_path(const TraceScene& ts, const PathOptions& options, Film st
     stats.estimate_seconds = estimate_seconds;
     stats.converged = converged;
     stats.paths = samples_done;
-    stats.rays = rays.load();
+    stats.rays = rays.load() + emission_rays;
     stats.shadow_rays = shadow_rays.load();
+    stats.emission_rays = emission_rays;
+    stats.emission_pixels = emission_pixels;
     stats.nonfinite_samples = nonfinite.load();
     stats.seconds = seconds_since_start();
     return result;

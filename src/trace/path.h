@@ -99,6 +99,12 @@ struct PathOptions {
     AdaptiveSampling adaptive;
     bool keep_halves = false;    ///< the film keeps its two half-buffers (Film::sum_even)
     bool keep_features = false;  ///< the film keeps the feature buffers (AOVs)
+    /// With the feature buffers: emission-only camera rays per pixel where the directly seen
+    /// emission varies (a light's or the background's edge, in the pixel or beside it), in
+    /// FeatureFilm::seen_emission. A light edge's coverage is the one part of a pixel a
+    /// denoiser cannot smooth, and a camera ray is far cheaper than a path. All of them
+    /// together are at most as many as the paths traced. 0 = none.
+    int emission_spp = 0;
 };
 
 struct PathStats {
@@ -111,6 +117,8 @@ struct PathStats {
     uint64_t paths = 0;             ///< camera samples traced by this call
     uint64_t rays = 0;              ///< intersect + occluded calls
     uint64_t shadow_rays = 0;       ///< occluded calls
+    uint64_t emission_rays = 0;     ///< emission-only camera rays (emission_spp; in `rays`)
+    size_t emission_pixels = 0;     ///< the pixels that took them
     uint64_t nonfinite_samples = 0;
     double seconds = 0.0;
     bool stopped = false;    ///< by `stop`

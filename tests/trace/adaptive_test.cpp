@@ -67,7 +67,10 @@ TEST(Features, AreTheFirstSurfacesValues) {
     PathOptions plain = o;
     plain.keep_features = false;
     plain.keep_halves = false;
-    EXPECT_TRUE(test::same_film(render_path(ts, plain).film, f));
+    Film without = render_path(ts, plain).film;
+    without.keep_features();
+    *without.features = *f.features;
+    EXPECT_TRUE(test::same_film(without, f));
 }
 
 TEST(Adaptive, SendsSamplesWhereTheNoiseIs) {
@@ -112,16 +115,21 @@ TEST(Adaptive, TheSameAtAnyThreadCountAndPassSplit) {
     o.pass_spp = 3;  // rounds split into passes of at most 3 samples a pixel
     PathResult two = render_path(ts, o);
     EXPECT_TRUE(test::same_film(one.film, two.film));
-    // And with the denoiser's feedback.
+    // And with the denoiser's feedback and the emission-only camera rays (a background to
+    // see: the floor's outline against it is an emission edge).
+    s.image.background = Color(0.2f);
+    TraceScene lit(s);
     o.keep_features = true;
+    o.emission_spp = 64;
     o.adaptive.estimate_error = denoiser_error(scene::Denoiser::Apr, 1);
     o.threads = 1;
     o.pass_spp = 0;
-    PathResult a = render_path(ts, o);
+    PathResult a = render_path(lit, o);
     o.adaptive.estimate_error = denoiser_error(scene::Denoiser::Apr, 2);
     o.threads = 2;
-    PathResult b = render_path(ts, o);
+    PathResult b = render_path(lit, o);
     EXPECT_TRUE(test::same_film(a.film, b.film));
+    EXPECT_GT(a.stats.emission_rays, 0u);
 }
 
 TEST(Adaptive, RefusesToContinueAFilm) {
@@ -177,6 +185,7 @@ TEST_F(DenoisedCornell, ErrorFallsAsSamplesGrowAndBeatsMonteCarlo) {
     PathOptions o;
     o.max_depth = scene_->render.max_depth;
     o.keep_features = true;
+    o.emission_spp = denoiser_emission_spp;  // as a denoised render takes them
     double previous = 1e9;
     const int counts[] = {16, 64, 256};
     for (int spp : counts) {
@@ -190,7 +199,7 @@ TEST_F(DenoisedCornell, ErrorFallsAsSamplesGrowAndBeatsMonteCarlo) {
         const double apr = image::rel_mse(d.image, *reference_);
         std::printf("%d spp: relMSE MC %.4g, APR %.4g (%.1fx)\n", spp, mc, apr, mc / apr);
         EXPECT_LT(apr, previous) << spp << " spp";  // consistent: the error keeps falling
-        EXPECT_LT(apr, mc / 4.0) << spp << " spp";
+        EXPECT_LT(apr, mc / 5.0) << spp << " spp";
         previous = apr;
         // No energy lost: the mean within 1 % of the reference's.
         double mean = 0.0, ref_mean = 0.0;
@@ -200,6 +209,46 @@ TEST_F(DenoisedCornell, ErrorFallsAsSamplesGrowAndBeatsMonteCarlo) {
         }
         EXPECT_NEAR(mean / ref_mean, 1.0, 0.01) << spp << " spp";
     }
+}
+
+TEST_F(DenoisedCornell, LightEdgesAreSampledApart) {
+    // The light's edge is the one part of a pixel APR cannot smooth: emitted light is added
+    // back as sampled. The emission-only camera rays sample it apart, at the edges alone; the
+    // paths stay as they were.
+    if (thread_sanitized) GTEST_SKIP() << "an image-quality test: too slow under TSan";
+    TraceScene ts(*scene_);
+    PathOptions o;
+    o.max_depth = scene_->render.max_depth;
+    o.keep_features = true;
+    o.spp = 16;
+    o.seed = 7;
+    PathResult plain = render_path(ts, o);
+    o.emission_spp = denoiser_emission_spp;
+    PathResult edges = render_path(ts, o);
+    EXPECT_EQ(plain.stats.emission_rays, 0u);
+    const FeatureFilm& f = *edges.film.features;
+    size_t sampled = 0;
+    for (uint32_t n : f.seen_count) {
+        EXPECT_TRUE(n == 0 || n == static_cast<uint32_t>(denoiser_emission_spp));
+        sampled += n > 0;
+    }
+    EXPECT_EQ(sampled, edges.stats.emission_pixels);
+    EXPECT_EQ(edges.stats.emission_rays, sampled * static_cast<size_t>(denoiser_emission_spp));
+    // The light's outline (about 55 x 10 pixels; two or three pixels deep) and nothing else:
+    // the walls around emit nothing, and no background is in view.
+    EXPECT_GT(sampled, 100u);
+    EXPECT_LT(sampled, 600u);
+    const image::Image before = plain.film.path_emission(), after = edges.film.path_emission();
+    EXPECT_EQ(std::memcmp(before.pixels.data(), after.pixels.data(),
+                          before.pixels.size() * sizeof(Color)),
+              0);
+    const double apr_plain =
+        image::rel_mse(denoise_film(plain.film, scene::Denoiser::Apr, 0).image, *reference_);
+    const double apr_edges =
+        image::rel_mse(denoise_film(edges.film, scene::Denoiser::Apr, 0).image, *reference_);
+    std::printf("16 spp: relMSE APR %.4g, with the light's edges sampled apart %.4g\n", apr_plain,
+                apr_edges);
+    EXPECT_LT(apr_edges, 0.5 * apr_plain);
 }
 
 /// The denoising scenes of examples/denoising at 128 x 128 against their 4096-spp references
@@ -230,6 +279,7 @@ TEST_P(DenoisedScenes, ErrorFallsAsSamplesGrowAndTheMeanStays) {
     PathOptions o;
     o.max_depth = s.render.max_depth;
     o.keep_features = true;
+    o.emission_spp = denoiser_emission_spp;
     o.seed = 3;
     double previous = 1e9;
     for (int spp : {16, 64, 256}) {

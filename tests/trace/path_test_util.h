@@ -14,6 +14,14 @@ namespace illum::test {
 
 /// Whether two films hold the same counts and bit-identical sums.
 inline bool same_film(const trace::Film& a, const trace::Film& b) {
+    if (a.features.has_value() != b.features.has_value()) return false;
+    if (a.features) {
+        const trace::FeatureFilm &fa = *a.features, &fb = *b.features;
+        if (fa.seen_count != fb.seen_count ||
+            std::memcmp(fa.seen_emission.data(), fb.seen_emission.data(),
+                        fa.seen_emission.size() * sizeof(Vec3)) != 0)
+            return false;
+    }
     return a.sum.size() == b.sum.size() && a.count == b.count &&
            std::memcmp(a.sum.data(), b.sum.data(), a.sum.size() * sizeof(DVec3)) == 0 &&
            std::memcmp(a.sum_sq.data(), b.sum_sq.data(), a.sum_sq.size() * sizeof(DVec3)) == 0;
