@@ -11,7 +11,7 @@
 //   2. Cycles with its own adaptive sampling (at most 1024 spp): the largest noise threshold of
 //      0.01, 0.009, 0.008, 0.007, 0.005, 0.0035 whose RMSE reaches the target.
 //   3. illum adaptive + APR (`--spp 1024 --target-error E --denoise apr`): the largest E of
-//      0.2 ... 0.02 whose mean squared error over seeds 1, 2, 3 reaches the target's square.
+//      0.5 ... 0.02 whose mean squared error over seeds 1, 2, 3 reaches the target's square.
 //   4. REPS interleaved whole-process timings of the three at their settings; ratios of the
 //      medians, and illum's split (render with its error estimates, denoise) from its summary.
 // Part 2, equal time, each of the Cornell box and examples/denoising/{glossy,glass,texture}
@@ -122,7 +122,7 @@ void cornell_against_cycles(int reps) {
     }
 
     double error = 0.0;
-    for (double e : {0.2, 0.15, 0.12, 0.1, 0.09, 0.08, 0.07, 0.06, 0.05, 0.04, 0.03, 0.02}) {
+    for (double e : {0.5, 0.4, 0.3, 0.25, 0.2, 0.15, 0.12, 0.1, 0.08, 0.06, 0.04, 0.02}) {
         double sum = 0.0;
         for (int seed = 1; seed <= 3; ++seed) {
             IllumRun r =

@@ -7,6 +7,9 @@ namespace illum::trace {
 
 namespace {
 constexpr int feedback_radius = 2;
+/// Below this albedo a channel's radiance is not light times albedo (emission, a black texel):
+/// its albedo's noise is not propagated.
+constexpr float min_albedo = 0.02f;
 
 /// The film's mean less its paths' directly seen emission, with the film's statistics and
 /// features: what the denoiser filters.
@@ -49,16 +52,29 @@ image::DenoiseResult denoise_film(const Film& film, const image::AprOptions& opt
     // them: path.h, PathOptions::emission_spp); its coverage noise joins the estimated error.
     const image::Image emission = film.feature_emission();
     const image::Image emission_variance = film.feature_emission_variance();
+    // The fit takes each pixel's albedo as given, so the albedo's own sampling error (a fine
+    // texture or an edge in the pixel, seen by few camera rays) passes into the result unseen
+    // by the fit's variance: to first order (y / albedo)^2 var(albedo) per channel. Without it
+    // adaptive sampling stops such pixels at the first round.
+    const image::Image albedo = film.feature_albedo();
+    const image::Image albedo_variance = film.feature_albedo_variance();
 
     for (size_t i = 0; i < r.image.pixels.size(); ++i) {
         const Color before = r.image.pixels[i];
         const Color after = before + emission.pixels[i];
         r.image.pixels[i] = after;
+        float albedo_mse = 0.0f;
+        for (int c = 0; c < 3; ++c) {
+            const float a = albedo.pixels[i][c];
+            if (a > min_albedo)
+                albedo_mse += before[c] * before[c] / (a * a) * albedo_variance.pixels[i][c];
+        }
         const float e = r.relative_error[i];
         const float b2 = image::error_scale(before);
         const float a2 = image::error_scale(after);
         const Color& ev = emission_variance.pixels[i];
-        r.relative_error[i] = std::sqrt((e * e * b2 + (ev.x + ev.y + ev.z) / 3.0f) / a2);
+        r.relative_error[i] =
+            std::sqrt((e * e * b2 + (ev.x + ev.y + ev.z + albedo_mse) / 3.0f) / a2);
     }
     return r;
 }

@@ -158,6 +158,39 @@ TEST(RelativeError, IsTheStandardErrorAgainstTheMean) {
     EXPECT_NEAR(relative_error(f)[1], std::sqrt(0.01 / 0.05), 1e-6);
 }
 
+TEST(DenoiserError, CountsTheAlbedosOwnSamplingNoise) {
+    // Pixels half black, half white texels (albedo 0 or 0.8 per sample, radiance = albedo):
+    // every pixel is alike, so the fit is exact and its variance small, but each pixel's mean
+    // albedo is itself an estimate, with variance 0.16 * 8 / 7 / 8 of its mean; that error
+    // passes into the result, (y / albedo)^2 var(albedo) = 0.0229, relative to 0.4^2 + 0.01.
+    // A second film, of constant albedo, has no such error.
+    auto film_of = [](bool texture) {
+        Film f(9, 9);
+        f.keep_features();
+        for (size_t i = 0; i < f.pixel_count(); ++i)
+            for (int k = 0; k < 8; ++k) {
+                SampleFeatures s;
+                const float a = texture ? (k % 2 == 0 ? 0.8f : 0.0f) : 0.4f;
+                s.albedo = Color(a);
+                s.normal = Vec3(0.0f, 1.0f, 0.0f);
+                s.position = Vec3(0.0f);
+                s.depth = 1.0f;
+                s.object = 1;
+                f.features->add(i, s, Color(a), k == 0);
+                f.add(i, Color(a));
+            }
+        return f;
+    };
+    const size_t centre = 4 * 9 + 4;
+    const image::DenoiseResult textured = denoise_film(film_of(true), scene::Denoiser::Apr, 1);
+    const float expected = std::sqrt(0.16f * 8.0f / 7.0f / 8.0f / (0.16f + 0.01f));
+    EXPECT_NEAR(textured.image.pixels[centre].x, 0.4f, 1e-4f);
+    EXPECT_GE(textured.relative_error[centre], expected);
+    EXPECT_LT(textured.relative_error[centre], 1.5f * expected);
+    const image::DenoiseResult plain = denoise_film(film_of(false), scene::Denoiser::Apr, 1);
+    EXPECT_LT(plain.relative_error[centre], 0.01f);
+}
+
 /// The Cornell box (examples/cornell, 256 x 256) against Cycles' 8192-spp reference.
 class DenoisedCornell : public ::testing::Test {
 protected:
