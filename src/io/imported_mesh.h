@@ -31,6 +31,9 @@ struct MeshPart {
 struct MeshImportOptions {
     bool merged = true;  ///< fill ImportedMesh::mesh and triangle_material
     bool parts = false;  ///< fill ImportedMesh::parts
+    /// False when the caller recomputes every normal (a scene's `normals` key): OBJ's smoothing
+    /// groups then split no vertices (faces without `vn` are read as one smooth surface).
+    bool file_normals = true;
     /// When set, every file that the model names (glTF buffers and images, OBJ mtllib, MTL
     /// and other texture maps, anything assimp opens besides the model itself) must resolve
     /// inside this folder, symlinks followed; one outside is refused with an IoError naming

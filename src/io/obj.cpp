@@ -374,9 +374,7 @@ constexpr std::string_view kind_plural[] = {"vertices", "texture coordinates", "
 class ObjReader {
 public:
     ObjReader(const fs::path& path, const std::string& shown, const MeshImportOptions& options)
-        : m_path(path), m_shown(shown), m_options(options) {
-        m_scope_implicit_group.push_back(1);  // the file's start: no `o` yet, no `s` yet
-    }
+        : m_path(path), m_shown(shown), m_options(options) {}
 
     ImportedMesh read(LineReader& in) {
         std::string_view line;
@@ -435,14 +433,14 @@ private:
     size_t m_material_line = 0;
     uint32_t m_part = none;  // none: the next face looks its part up
 
-    // Smoothing groups: ids for scene::compute_normals, one per (o object, s number), one per
-    // object for the faces before its first `s` line, and one per face under `s off` (flat).
+    // Smoothing groups: ids for scene::compute_normals, one per (o object, s number), and one
+    // per face under `s off` and before the first `s` line (flat, as Blender's importer and
+    // tinyobjloader read them: a box written as one object keeps its 90-degree edges).
     // Group numbers are scoped by `o`: separate objects never share a normal.
-    std::unordered_map<std::string, uint32_t> m_scope_of;  // o name -> scope
-    std::vector<uint32_t> m_scope_implicit_group;          // per scope
+    std::unordered_map<std::string, uint32_t> m_scope_of;  // o name -> scope (0: before any o)
     std::unordered_map<uint64_t, uint32_t> m_group_of;     // (scope, s number) -> group
     uint32_t m_scope = 0;
-    enum class Smoothing { Implicit, Numbered, Off } m_smoothing = Smoothing::Implicit;
+    enum class Smoothing { Numbered, Off } m_smoothing = Smoothing::Off;
     uint32_t m_group_number = 0;
     uint32_t m_group = 1;       // of the next face (when not Off)
     uint32_t m_next_group = 2;  // 0 stays unused: compute_normals makes group 0 flat per triangle
@@ -663,9 +661,8 @@ private:
         }
         if (!is_object) return;
         // A new smoothing scope: group numbers of different objects are different groups.
-        auto [it, inserted] = m_scope_of.try_emplace(
-            std::string(name), static_cast<uint32_t>(m_scope_implicit_group.size()));
-        if (inserted) m_scope_implicit_group.push_back(m_next_group++);
+        auto [it, inserted] =
+            m_scope_of.try_emplace(std::string(name), static_cast<uint32_t>(m_scope_of.size() + 1));
         m_scope = it->second;
         update_group();
     }
@@ -712,7 +709,6 @@ private:
 
     void update_group() {
         switch (m_smoothing) {
-            case Smoothing::Implicit: m_group = m_scope_implicit_group[m_scope]; break;
             case Smoothing::Numbered: {
                 auto [it, inserted] =
                     m_group_of.try_emplace(uint64_t{m_scope} << 32 | m_group_number, m_next_group);
@@ -938,6 +934,7 @@ void ObjReader::build(ImportedMesh& out, std::vector<Run>& runs, std::vector<uin
     m_uvs = {};
     vertex_of = {};
 
+    if (!m_options.file_normals) m_groups.clear();  // recomputed by the caller: no splits
     compute_missing_normals(mesh, has_normal, has_uv, m_groups);
     // Without any vt the mesh has no texture coordinates; vertices without one among vertices
     // with one get (0, 0), OpenGL's default texture coordinate.

@@ -19,7 +19,8 @@ namespace illum::io {
 /// fans (0, i, i + 1) in the file's order; `vn` and `vt` values are kept exactly. Faces without
 /// `vn` get the average of the unit normals of the faces around each position, honouring
 /// smoothing groups: faces in different groups, or in different `o` objects, never share a
-/// normal, and `s off` faces are flat. Degenerate triangles are dropped and counted.
+/// normal, and `s off` faces, and faces before the first `s` line, are flat (as Blender's OBJ
+/// importer and tinyobjloader read them). Degenerate triangles are dropped and counted.
 ///
 /// Throws IoError naming the path: a missing or unreadable file; a malformed line (with its
 /// line number: a bad number, a bad or out-of-range index); a non-finite position, normal or

@@ -178,6 +178,9 @@ private:
         int left = 0;
         bool merged = false;  ///< an object without `part`
         bool parts = false;   ///< an object with `part`
+        /// An object that keeps the file's normals (no `normals` key, or "file"); when none
+        /// does, the file's smoothing need not split its vertices.
+        bool file_normals = false;
     };
     std::map<fs::path, MeshUses> m_mesh_uses;
     /// Where each material's texture was named, for messages: the scene file's `texture` key,
@@ -242,6 +245,8 @@ private:
                 MeshUses& uses = m_mesh_uses[resolve_path(file->value<std::string>().value_or(""))];
                 ++uses.left;
                 (t->get("part") ? uses.parts : uses.merged) = true;
+                const toml::node* normals = t->get("normals");
+                if (!normals || normals->value<std::string>() == "file") uses.file_normals = true;
             }
         }
         for (const toml::table* t : objects) {
@@ -919,6 +924,7 @@ private:
             MeshImportOptions options;
             options.merged = uses.merged;
             options.parts = uses.parts;
+            options.file_normals = uses.file_normals;
             options.confine = m_options.confine;
             try {
                 rules::check_confined(resolved, "mesh file", file(), m_options.confine);

@@ -492,7 +492,7 @@ TEST_F(MeshImportFiles, ObjTexCoordsAreKeptExactly) {
     fs::path obj = write("quad.obj",
                          "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
                          "vt 0.125 0.25\nvt 0.75 0.25\nvt 0.75 0.875\nvt 0.125 0.875\n"
-                         "f 1/1 2/2 3/3\nf 1/1 3/3 4/4\n");
+                         "s 1\nf 1/1 2/2 3/3\nf 1/1 3/3 4/4\n");
     ImportedMesh m = import_mesh(obj);
     ASSERT_EQ(m.mesh.vertex_count(), 4u);
     ASSERT_EQ(m.mesh.uvs.size(), 4u);
@@ -556,11 +556,12 @@ Vec3 normal_at(const scene::Mesh& m, const Vec3& p) {
 }
 
 TEST_F(MeshImportFiles, ComputedNormalsAverageAcrossSharedTexCoords) {
-    // Two faces at 90° (normals +z and +x) sharing the edge (0,0,0)-(0,1,0); no vn lines.
+    // Two faces at 90° (normals +z and +x) sharing the edge (0,0,0)-(0,1,0); no vn lines, one
+    // smoothing group.
     ImportedMesh m = import_mesh(write("fold.obj",
                                        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
                                        "vt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\n"
-                                       "f 1/1 2/2 3/3\nf 1/1 3/3 4/4\n"));
+                                       "s 1\nf 1/1 2/2 3/3\nf 1/1 3/3 4/4\n"));
     const Vec3 mean = glm::normalize(Vec3(1, 0, 1));
     EXPECT_LT(glm::length(normal_at(m.mesh, {0, 0, 0}) - mean), 1e-6f);
     EXPECT_LT(glm::length(normal_at(m.mesh, {0, 1, 0}) - mean), 1e-6f);
@@ -573,7 +574,7 @@ TEST_F(MeshImportFiles, ObjComputedNormalsAverageAcrossTexCoordSeams) {
     ImportedMesh m = import_mesh(write("seam.obj",
                                        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
                                        "vt 0 0\nvt 1 0\nvt 0 1\nvt 0.5 0\nvt 0.5 1\nvt 1 1\n"
-                                       "f 1/1 2/2 3/3\nf 1/4 3/5 4/6\n"));
+                                       "s 1\nf 1/1 2/2 3/3\nf 1/4 3/5 4/6\n"));
     EXPECT_EQ(m.mesh.vertex_count(), 6u);  // the seam splits the shared corners
     const Vec3 mean = glm::normalize(Vec3(1, 0, 1));
     EXPECT_LT(glm::length(normal_at(m.mesh, {0, 0, 0}) - mean), 1e-6f);

@@ -143,6 +143,7 @@ TEST(Obj, VerticesAreJoinedByIndexTriple) {
     ImportedMesh m = load("seam.obj",
                           "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
                           "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvt 0 0\nvt 0 1\n"
+                          "s 1\n"
                           "f 1/1 2/2 3/3 4/4\n"
                           "f 2/5 5/2 6/3 3/6\n");
     ASSERT_EQ(m.mesh.triangle_count(), 4u);
@@ -156,7 +157,7 @@ TEST(Obj, VerticesAreJoinedByIndexTriple) {
     EXPECT_EQ(m.mesh.uvs[m.mesh.indices[1]], Vec2(1, 0));
     // Equal values under different indices are different vertices (joined by index only).
     ImportedMesh twice =
-        load("twice.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 0\nf 1 2 3\nf 4 2 3\n");
+        load("twice.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 0\ns 1\nf 1 2 3\nf 4 2 3\n");
     EXPECT_EQ(twice.mesh.vertex_count(), 4u);
     EXPECT_EQ(twice.degenerate_triangles, 0u);
 }
@@ -265,7 +266,7 @@ std::string cube(BeforeFace&& before_face) {
 }
 
 TEST(ObjSmoothing, OneGroupSmoothsTheCube) {
-    for (const char* s : {"s 1\n", ""}) {  // without s lines every face is smooth too
+    for (const char* s : {"s 1\n", "s 7\n"}) {
         SCOPED_TRACE(s);
         ImportedMesh m = load("cube_s1.obj", s + cube([](int) { return ""; }));
         ASSERT_EQ(m.mesh.triangle_count(), 12u);
@@ -278,7 +279,9 @@ TEST(ObjSmoothing, OneGroupSmoothsTheCube) {
 }
 
 TEST(ObjSmoothing, OffGivesFaceNormals) {
-    for (const char* s : {"s off\n", "s 0\n"}) {
+    // Without any s line the faces are flat too, as Blender's importer and tinyobjloader read
+    // them (a box written as one object keeps its edges).
+    for (const char* s : {"s off\n", "s 0\n", ""}) {
         SCOPED_TRACE(s);
         ImportedMesh m = load("cube_off.obj", s + cube([](int) { return ""; }));
         ASSERT_EQ(m.mesh.triangle_count(), 12u);
@@ -288,6 +291,30 @@ TEST(ObjSmoothing, OffGivesFaceNormals) {
                 EXPECT_TRUE(near(m.mesh.normals[m.mesh.indices[3 * t + k]], m.mesh.face_normal(t)))
                     << t;
             }
+        }
+    }
+}
+
+TEST(ObjSmoothing, ACornellBoxInOneObjectKeepsItsEdges) {
+    // examples/cornell/white.obj names each wall and box face with `o`; the same faces in one
+    // object, as a user's export often has them (no `s` lines, no `vn`), must shade the same:
+    // each face flat, as Blender (whose Cycles render is tests/data/cornell's reference) reads
+    // it. Smoothing the whole object had tilted the floor's normals by up to 18 degrees.
+    std::ifstream in(fs::path(ILLUM_SOURCE_DIR) / "examples/cornell/white.obj");
+    std::string line, one_object;
+    while (std::getline(in, line))
+        if (line.rfind("o ", 0) != 0) one_object += line + "\n";
+    const ImportedMesh per_object =
+        import_mesh(fs::path(ILLUM_SOURCE_DIR) / "examples/cornell/white.obj");
+    const ImportedMesh merged = load("white_one_object.obj", one_object);
+    ASSERT_EQ(merged.mesh.triangle_count(), per_object.mesh.triangle_count());
+    for (size_t t = 0; t < merged.mesh.triangle_count(); ++t) {
+        const Vec3 face = merged.mesh.face_normal(t);
+        for (size_t k = 0; k < 3; ++k) {
+            const Vec3 n = merged.mesh.normals[merged.mesh.indices[3 * t + k]];
+            EXPECT_TRUE(near(n, face, 1e-5f)) << "triangle " << t;
+            EXPECT_TRUE(near(n, per_object.mesh.normals[per_object.mesh.indices[3 * t + k]], 1e-5f))
+                << "triangle " << t;
         }
     }
 }

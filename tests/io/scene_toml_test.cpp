@@ -1235,7 +1235,7 @@ TEST_F(SceneTomlTextures, ObjectsSharingAMeshFileEachGetTheWholeMesh) {
     write_text(m_dir / "quad.obj",
                "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
                "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
-               "f 1/1 2/2 3/3\nf 1/1 3/3 4/4\n");
+               "s 1\nf 1/1 2/2 3/3\nf 1/1 3/3 4/4\n");
     Scene s = parse(R"([[object]]
 shape = "mesh"
 file = "quad.obj"
@@ -1263,6 +1263,37 @@ file = "sub/../quad.obj"
             EXPECT_EQ(m.positions[m.indices[k]], v[k]) << k;
             EXPECT_EQ(m.uvs[m.indices[k]], Vec2(v[k].x, v[k].y)) << k;
         }
+    }
+}
+
+TEST_F(SceneTomlTextures, ObjFacesWithoutSmoothingAreFlatUnlessNormalsAreRecomputed) {
+    // A cube without vn and s lines: flat, as Blender reads it (24 vertices, one normal per
+    // face); with a `normals` key the scene recomputes them and the file's faces are not split.
+    std::string cube =
+        "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+        "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 4 8 7 3\nf 1 5 8 4\nf 2 3 7 6\n";
+    write_text(m_dir / "cube.obj", cube);
+    write_text(m_dir / "cube2.obj", cube);
+    Scene s = parse(R"([[object]]
+shape = "mesh"
+file = "cube.obj"
+[[object]]
+shape = "mesh"
+file = "cube2.obj"
+normals = "angle"
+)");
+    const scene::Mesh& flat = s.objects[0].mesh;
+    ASSERT_EQ(flat.triangle_count(), 12u);
+    EXPECT_EQ(flat.vertex_count(), 24u);
+    for (size_t t = 0; t < 12; ++t)
+        for (size_t k = 0; k < 3; ++k)
+            EXPECT_LT(glm::length(flat.normals[flat.indices[3 * t + k]] - flat.face_normal(t)),
+                      1e-6f);
+    const scene::Mesh& smooth = s.objects[1].mesh;
+    EXPECT_EQ(smooth.vertex_count(), 8u);
+    for (size_t v = 0; v < 8; ++v) {
+        const Vec3 diagonal = glm::normalize(2.0f * smooth.positions[v] - Vec3(1.0f));
+        EXPECT_LT(glm::length(smooth.normals[v] - diagonal), 1e-5f);
     }
 }
 
