@@ -16,6 +16,7 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <type_traits>
 
 namespace illum::raster {
@@ -422,6 +423,16 @@ void Rasterizer::Impl::vertex_stage(const scene::Scene& scene, const Mat4& clip_
                                     const LightingContext& ctx) {
     object_vertex_base.assign(1, 0);
     object_triangle_base.assign(1, 0);
+    for (size_t k = 0; k < scene.objects.size(); ++k) {
+        // The scene loaders always give one normal per position; a scene built in code may not.
+        const scene::Mesh& m = scene.objects[k].mesh;
+        if (m.normals.size() != m.positions.size())
+            throw std::invalid_argument("rasterizer: object " + std::to_string(k) + " (\"" +
+                                        scene.objects[k].name + "\") has " +
+                                        std::to_string(m.normals.size()) + " normals for " +
+                                        std::to_string(m.positions.size()) +
+                                        " positions (scene::compute_normals makes them)");
+    }
     for (const scene::Object& o : scene.objects) {
         object_vertex_base.push_back(object_vertex_base.back() +
                                      static_cast<uint32_t>(o.mesh.vertex_count()));

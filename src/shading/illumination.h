@@ -110,12 +110,12 @@ inline float distance_attenuation(const PreparedLight& light, float d) {
 
 // ---- The same lights as the path tracer sees them: delta lights with radiometric meaning ----
 //
-// Mapped so that a Lambertian surface lit head-on by a directional light has the radiance
-// kd * Ld of OpenGL's diffuse term:
-//   point (w != 0):   intensity I = pi * Ld [W/sr]; irradiance I cos / d^2 (inverse square)
-//   spot:             I = pi * Ld * spot factor (OpenGL's c^spot_exponent inside the cut-off)
-//   directional:      irradiance E = pi * Ld on a surface facing the light
-// La, Ls and the attenuation coefficients have no place in this model (docs/path-tracing.md).
+// Mapped so that a Lambertian surface lit by any light has the radiance of OpenGL's diffuse
+// term kd * Ld * f_att * spot * cos, the same attenuation and spot factor as the local model:
+//   point (w != 0):   intensity I = pi * Ld; irradiance I * f_att(d) * spot * cos, f_att =
+//                     1 / (kc + kl d + kq d^2); the inverse-square law is attenuation [0, 0, 1]
+//   directional:      irradiance E = pi * Ld * spot on a surface facing the light
+// La and Ls have no place in this model (docs/path-tracing.md).
 
 /// I (point, spot) or E (directional) of a light: pi * Ld, negative channels as 0.
 inline Color delta_light_intensity(const scene::Light& light) {
@@ -146,7 +146,9 @@ inline bool delta_incidence(const PreparedLight& light, const Color& intensity, 
     if (light.directional) {
         out.wi = light.position;
         out.distance = std::numeric_limits<float>::infinity();
-        out.irradiance = intensity;
+        const float spot = spot_factor(light, out.wi);  // OpenGL applies it to w = 0 too
+        if (!(spot > 0.0f)) return false;
+        out.irradiance = intensity * spot;
         out.point = Vec3(0.0f);
         return true;
     }
@@ -162,7 +164,9 @@ inline bool delta_incidence(const PreparedLight& light, const Color& intensity, 
         if (c < light.cos_cutoff) return false;  // outside the cone: nothing to trace
         spot = spot_factor_of_cosine(light, c);
     }
-    out.irradiance = intensity * (spot / dist2);
+    const float attenuation = distance_attenuation(light, out.distance);
+    if (!(attenuation > 0.0f)) return false;  // kc + kl d + kq d^2 infinite
+    out.irradiance = intensity * (spot * attenuation);
     return true;
 }
 

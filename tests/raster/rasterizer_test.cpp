@@ -263,6 +263,15 @@ scene::Mesh square(float cx, float cy, float z, float half) {
     return m;
 }
 
+TEST(Input, AMeshWithoutNormalsIsRefusedNotCrashedOn) {
+    // A scene built in code may leave out the normals the loaders always make.
+    scene::Scene s = unlit_scene(8, 8);
+    scene::Mesh m = square(0.0f, 0.0f, 0.0f, 1.0f);
+    m.normals.clear();
+    add_object(s, m);
+    EXPECT_THROW(render(s), std::invalid_argument);
+}
+
 TEST(Depth, NearObjectHidesFarWhateverTheDrawOrder) {
     for (bool near_first : {false, true}) {
         scene::Scene s = unlit_scene(40, 40);

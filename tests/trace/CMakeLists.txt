@@ -1,6 +1,7 @@
 illum_test(trace_scene_test SOURCES trace_scene_test.cpp LIBS illum_trace illum_raster LABEL unit)
 illum_test(whitted_test SOURCES whitted_test.cpp LIBS illum_trace illum_report illum_io illum_image LABEL unit)
 illum_test(path_test SOURCES path_test.cpp LIBS illum_trace LABEL unit)
+illum_test(path_local_test SOURCES path_local_test.cpp LIBS illum_render LABEL unit)
 illum_test(path_cornell_test SOURCES path_cornell_test.cpp LIBS illum_trace illum_io LABEL unit)
 illum_test(path_output_test SOURCES path_output_test.cpp LIBS illum_trace illum_io LABEL unit)
 illum_test(path_sampler_test SOURCES path_sampler_test.cpp LIBS illum_core LABEL unit)

@@ -155,13 +155,21 @@ TEST(PathTracer, DeltaLightsHaveTheDocumentedRadiometry) {
     EXPECT_NEAR(l.y, 0.5f * 0.4f * 0.5f, 1e-5f);
     EXPECT_NEAR(l.z, 0.5f * 0.2f * 0.5f, 1e-5f);
 
-    // Point light 2 above the point seen: L = kd / pi * (pi Ld) / d^2; attenuation ignored.
+    // Point light 2 above the point seen: L = kd / pi * (pi Ld) * f_att, OpenGL's
+    // f_att = 1 / (kc + kl d + kq d^2): the inverse-square law with [0, 0, 1], none with
+    // OpenGL's default [1, 0, 0], and any other as OpenGL has it.
     scene::Light point;
     point.position = {0.0f, 2.0f, 0.0f, 1.0f};
     point.diffuse = Color(1.0f);
-    point.attenuation = {1.0f, 3.0f, 7.0f};
+    point.attenuation = {0.0f, 0.0f, 1.0f};
     l = render_one_pixel(floor_under(point));
     EXPECT_NEAR(l.x, 0.5f / 4.0f, 1e-4f);
+    point.attenuation = {1.0f, 0.0f, 0.0f};
+    EXPECT_NEAR(render_one_pixel(floor_under(point)).x, 0.5f, 1e-4f);
+    point.attenuation = {1.0f, 3.0f, 7.0f};
+    EXPECT_NEAR(render_one_pixel(floor_under(point)).x, 0.5f / (1.0f + 3.0f * 2.0f + 7.0f * 4.0f),
+                1e-5f);
+    point.attenuation = {0.0f, 0.0f, 1.0f};
 
     // The same through w = 2 (the point xyz / w), as a spot aimed at it (c = 1: factor 1), and
     // a spot whose cut-off excludes it.
@@ -175,6 +183,19 @@ TEST(PathTracer, DeltaLightsHaveTheDocumentedRadiometry) {
     spot.spot_direction = glm::normalize(Vec3(1.0f, -1.0f, 0.0f));  // 45 degrees off the axis
     l = render_one_pixel(floor_under(spot));
     EXPECT_EQ(l.x, 0.0f);
+    // 20 degrees off the axis, inside the cut-off: the factor cos(20)^10, as OpenGL's.
+    spot.spot_direction = Vec3(std::sin(radians(20.0f)), -std::cos(radians(20.0f)), 0.0f);
+    l = render_one_pixel(floor_under(spot));
+    EXPECT_NEAR(l.x, 0.5f / 4.0f * std::pow(std::cos(radians(20.0f)), 10.0f), 1e-4f);
+
+    // OpenGL applies a spot's factor to a directional light too (l is then constant).
+    scene::Light spot_sun = sun;
+    spot_sun.spot_direction = -Vec3(sun.position);
+    spot_sun.spot_cutoff = 45.0f;
+    spot_sun.spot_exponent = 2.0f;
+    EXPECT_NEAR(render_one_pixel(floor_under(spot_sun)).x, 0.5f * 0.8f * 0.5f, 1e-5f);  // c = 1
+    spot_sun.spot_direction = Vec3(0.0f, -1.0f, 0.0f);  // 60 degrees from -l: outside
+    EXPECT_EQ(render_one_pixel(floor_under(spot_sun)).x, 0.0f);
 
     // A light under the floor shines on its back: the floor is two-sided, but the camera sees
     // the top, which the light does not reach.

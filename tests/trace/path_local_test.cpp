@@ -1,0 +1,119 @@
+// One light for the local model and the path tracer: the path tracer's direct lighting
+// (max_depth 2, delta lights only, no ambient) of a Lambertian scene must equal the rasterizer's
+// diffuse term, kd Ld f_att spot max(n.l, 0) per pixel (Phong shading), for point, spot and
+// directional lights with OpenGL's attenuation (docs/path-tracing.md, "Lights").
+#include "path_test_util.h"
+#include "render/render.h"
+#include "scene/normals.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace illum::trace {
+namespace {
+
+/// A floor (kd 0.6, 0.5, 0.4) at 96 x 72, seen from above at an angle, filling the view; no
+/// ambient anywhere, one light, nothing to cast a shadow (the rasterizer has none).
+scene::Scene lit_scene(const scene::Light& light) {
+    scene::Scene s;
+    s.image.width = 96;
+    s.image.height = 72;
+    s.image.background = Color(0.0f);
+    s.camera.eye = {0.0f, 4.0f, 5.0f};
+    s.camera.target = {0.0f, 0.0f, 0.0f};
+    s.camera.up = {0.0f, 1.0f, 0.0f};
+    s.camera.fov = 45.0f;
+    s.render.model = scene::IlluminationModel::Lambert;
+    s.render.shading = scene::ShadingMode::Phong;
+    s.render.global_ambient = Color(0.0f);
+    s.render.max_depth = 2;  // the camera ray and one bounce: direct light only
+    s.materials = {test::lambert_material("floor", Color(0.6f, 0.5f, 0.4f))};
+    s.objects.push_back(
+        test::quad_object("floor", {-4, 0, -4}, {-4, 0, 4}, {4, 0, 4}, {4, 0, -4}, 0));
+    scene::compute_normals(s.objects[0].mesh, scene::NormalWeighting::Average);  // the rasterizer's
+    scene::Light l = light;
+    l.ambient = Color(0.0f);
+    s.lights = {l};
+    return s;
+}
+
+float max_channel(const Color& c) { return std::max({c.x, c.y, c.z}); }
+
+struct Comparison {
+    double mean_abs = 0.0;  ///< mean |path - raster| over the channels
+    double mean = 0.0;      ///< mean of the rasterizer's image
+    double within = 0.0;    ///< fraction of pixels within 0.004 + 2 % of each other
+};
+
+Comparison compare(const scene::Light& light) {
+    const scene::Scene s = lit_scene(light);
+    render::RenderOptions raster;
+    raster.aa = 8;  // 64 samples a pixel, box-filtered: the pixel's mean, as the path tracer's
+    const image::Image gl = render::render(s, render::Renderer::Raster, raster).image;
+    render::RenderOptions path;
+    path.spp = 64;
+    path.seed = 1;
+    const image::Image pt = render::render(s, render::Renderer::Path, path).image;
+    Comparison c;
+    size_t close = 0;
+    for (size_t i = 0; i < gl.pixels.size(); ++i) {
+        const Color d = glm::abs(pt.pixels[i] - gl.pixels[i]);
+        c.mean_abs += (d.x + d.y + d.z) / 3.0;
+        c.mean += (gl.pixels[i].x + gl.pixels[i].y + gl.pixels[i].z) / 3.0;
+        const float tolerance = 0.004f + 0.02f * max_channel(gl.pixels[i]);
+        close += max_channel(d) <= tolerance;
+    }
+    const double n = static_cast<double>(gl.pixels.size());
+    c.mean_abs /= n;
+    c.mean /= n;
+    c.within = static_cast<double>(close) / n;
+    return c;
+}
+
+void expect_equal_lighting(const scene::Light& light, const char* what) {
+    const Comparison c = compare(light);
+    std::printf("%s: raster mean %.4f, mean |path - raster| %.5f, %.2f %% of pixels within\n", what,
+                c.mean, c.mean_abs, 100.0 * c.within);
+    EXPECT_GT(c.mean, 0.02) << what;  // lit
+    EXPECT_LT(c.mean_abs, 0.01 * c.mean) << what;
+    EXPECT_GT(c.within, 0.98) << what;  // all but a spot's cone edge
+}
+
+TEST(PathLocal, PointLightWithAttenuation) {
+    scene::Light l;
+    l.position = {1.0f, 2.0f, 0.5f, 1.0f};
+    l.diffuse = Color(1.5f, 1.2f, 1.0f);
+    l.attenuation = {0.5f, 0.3f, 0.2f};
+    expect_equal_lighting(l, "point, attenuation [0.5, 0.3, 0.2]");
+    l.attenuation = {0.0f, 0.0f, 1.0f};  // the inverse-square law
+    l.diffuse = Color(4.0f);
+    expect_equal_lighting(l, "point, inverse square");
+    l.attenuation = {1.0f, 0.0f, 0.0f};  // OpenGL's default: no fall-off
+    l.diffuse = Color(0.8f);
+    expect_equal_lighting(l, "point, no attenuation");
+}
+
+TEST(PathLocal, SpotLightWithAttenuation) {
+    scene::Light l;
+    l.position = {-1.0f, 3.0f, 1.0f, 1.0f};
+    l.diffuse = Color(2.0f);
+    l.attenuation = {1.0f, 0.4f, 0.0f};
+    l.spot_direction = glm::normalize(Vec3(0.5f, -1.0f, -0.3f));
+    l.spot_cutoff = 35.0f;
+    l.spot_exponent = 6.0f;
+    expect_equal_lighting(l, "spot, attenuation [1, 0.4, 0]");
+}
+
+TEST(PathLocal, DirectionalLight) {
+    scene::Light l;
+    l.position = {0.4f, 1.0f, 0.7f, 0.0f};
+    l.diffuse = Color(0.9f, 0.8f, 0.6f);
+    l.attenuation = {0.5f, 0.3f, 0.2f};  // OpenGL ignores it for w = 0, and so does the tracer
+    expect_equal_lighting(l, "directional");
+}
+
+}  // namespace
+}  // namespace illum::trace
