@@ -7,8 +7,8 @@
 // Both PNGs are compared as stored (8-bit sRGB values / 255), peak 1. Two kinds of pixels are
 // reported separately and excluded from the "conventions match" PSNR:
 //   1. horizon: the camera ray points below the horizon but meets y = 0 outside the finite
-//      floor of SCENE (the object named "ground"; the json's plane is infinite, illum's is
-//      a scaled plane), so illum shows the background where POV-Ray shows (aliased) floor;
+//      floor of SCENE (the object named "ground", when it is not `infinite`: the json's plane
+//      is infinite), so illum shows the background where POV-Ray shows (aliased) floor;
 //   2. edges: pixels that differ by more than 8/255 in some channel and lie within 1 pixel of
 //      an abrupt change (> 0.1) in illum's own image: silhouettes, checker, shadow, reflected
 //      and refracted edges, where both renderers point-sample one ray per pixel and float
@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
     // The finite floor's half-extent in x and z.
     float floor_x = INFINITY, floor_z = INFINITY;
     for (const auto& o : scene.objects) {
-        if (o.name == "ground") floor_x = o.scale.x, floor_z = o.scale.z;
+        if (o.name == "ground" && !o.infinite) floor_x = o.scale.x, floor_z = o.scale.z;
     }
     std::vector<uint8_t> keep(a.pixels.size(), 1), keep_horizon(a.pixels.size(), 1);
     size_t excluded = 0, differing = 0, horizon = 0;

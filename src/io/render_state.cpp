@@ -226,6 +226,7 @@ SceneDigest scene_digest(const scene::Scene& s) {
             h.value(o.part);
             h.value(o.normals ? code(*o.normals) + 1 : 0u);
             h.value(o.crease_angle);
+            h.value(o.infinite);
             h.value(o.subdivide);
             h.value(code(o.scheme));
             h.array(o.mesh.positions);

@@ -183,6 +183,7 @@ private:
         bool file_normals = false;
     };
     std::map<fs::path, MeshUses> m_mesh_uses;
+    scene::Camera m_camera;  ///< the scene's, once read: an infinite plane's square reaches past it
     /// Where each material's texture was named, for messages: the scene file's `texture` key,
     /// or (textures a model file names) the object's `file` key.
     struct TextureOrigin {
@@ -226,6 +227,7 @@ private:
         std::vector<const toml::table*> objects = array_of_tables(top, "object");
         top.finish();
         if (camera) parse_camera(*camera, scene.camera);
+        m_camera = scene.camera;
         if (image) parse_image(*image, scene.image);
         if (render) parse_render(*render, scene.render);
         if (!within_count(root, "light", lights.size(), scene::max_lights)) return;
@@ -818,6 +820,13 @@ private:
         read_vec3(t, "translate", obj.translate);
         read_vec3(t, "rotate", obj.rotate);
         read_vec3(t, "scale", obj.scale, VecRule::NoZeroComponent, /*allow_scalar=*/true);
+        read_bool(t, "infinite", obj.infinite);
+        if (obj.infinite && shape_ok && obj.shape != scene::ShapeKind::Plane) {
+            error(t.get("infinite")->source(),
+                  fmt::format("{}: only a plane can be infinite; this object's shape is \"{}\"",
+                              t.path("infinite"), shape_name));
+            obj.infinite = false;
+        }
 
         std::string material_name = "default";
         bool material_given = t.get("material") != nullptr;
@@ -856,7 +865,10 @@ private:
             case scene::ShapeKind::Sphere:
                 if (sphere_ok) obj.mesh = scene::make_sphere(obj.radius, obj.stacks, obj.slices);
                 break;
-            case scene::ShapeKind::Plane: obj.mesh = scene::make_plane(); break;
+            case scene::ShapeKind::Plane:
+                obj.mesh = obj.infinite ? scene::infinite_plane_standin(obj, m_camera)
+                                        : scene::make_plane();
+                break;
             case scene::ShapeKind::Cube: obj.mesh = scene::make_cube(); break;
             case scene::ShapeKind::Mesh:
                 if (!t.get("file")) {

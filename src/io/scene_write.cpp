@@ -125,6 +125,7 @@ std::string to_toml(const scene::Scene& s, std::string_view comment) {
             out += fmt::format("radius = {}\nstacks = {}\nslices = {}\n", number(o.radius),
                                o.stacks, o.slices);
         }
+        if (o.infinite) out += "infinite = true\n";
         if (o.shape == scene::ShapeKind::Mesh) {
             out += "file = " + quoted(absolute(o.file, s)) + "\n";
             if (o.part >= 0) out += fmt::format("part = {}\n", o.part);

@@ -36,12 +36,43 @@ Mesh make_sphere(float radius, int stacks, int slices) {
     return mesh;
 }
 
-Mesh make_plane() {
+Mesh make_plane() { return make_plane(1.0f); }
+
+Mesh make_plane(float h) {
     Mesh mesh;
-    mesh.positions = {{-1, 0, 1}, {1, 0, 1}, {1, 0, -1}, {-1, 0, -1}};
+    mesh.positions = {{-h, 0, h}, {h, 0, h}, {h, 0, -h}, {-h, 0, -h}};
     mesh.normals.assign(4, Vec3(0, 1, 0));
-    mesh.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};  // (0, 0) at x = -1, z = +1; t grows towards -z
+    // (0, 0) at x = -1, z = +1; t grows towards -z.
+    for (const Vec3& p : mesh.positions)
+        mesh.uvs.push_back({(p.x + 1.0f) / 2.0f, (1.0f - p.z) / 2.0f});
     mesh.indices = {0, 1, 2, 0, 2, 3};
+    return mesh;
+}
+
+Mesh make_plane_grid(float cx, float cz, float r, float h) {
+    std::vector<float> offsets = {0.0f};
+    for (float d = r; d < h; d *= 2.0f) offsets.push_back(d);
+    offsets.push_back(h);
+    std::vector<float> xs, zs;
+    for (auto it = offsets.rbegin(); it != offsets.rend(); ++it) xs.push_back(cx - *it);
+    for (size_t k = 1; k < offsets.size(); ++k) xs.push_back(cx + offsets[k]);
+    for (float x : xs) zs.push_back(x - cx + cz);
+    Mesh mesh;
+    const auto n = static_cast<uint32_t>(xs.size());
+    for (float z : zs)
+        for (float x : xs) {
+            mesh.positions.push_back({x, 0.0f, z});
+            mesh.normals.push_back({0.0f, 1.0f, 0.0f});
+            mesh.uvs.push_back({(x + 1.0f) / 2.0f, (1.0f - z) / 2.0f});
+        }
+    // Counter-clockwise seen from +y: (x, z), (x, z + 1), (x + 1, z + 1), (x + 1, z) in grid
+    // steps, as make_plane's (-1, 1), (1, 1), (1, -1), (-1, -1) runs.
+    for (uint32_t j = 0; j + 1 < n; ++j)
+        for (uint32_t i = 0; i + 1 < n; ++i) {
+            const uint32_t a = j * n + i, b = (j + 1) * n + i, c = (j + 1) * n + i + 1,
+                           d = j * n + i + 1;
+            mesh.indices.insert(mesh.indices.end(), {a, b, c, a, c, d});
+        }
     return mesh;
 }
 

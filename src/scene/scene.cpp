@@ -1,6 +1,10 @@
 #include "scene/scene.h"
 
+#include "scene/primitives.h"
+
 #include <fmt/format.h>
+
+#include <algorithm>
 
 namespace illum::scene {
 
@@ -44,6 +48,20 @@ Mat4 Object::world_from_object() const {
     m = glm::rotate(m, radians(rotate.y), Vec3(0, 1, 0));
     m = glm::rotate(m, radians(rotate.x), Vec3(1, 0, 0));
     return glm::scale(m, scale);
+}
+
+Mesh infinite_plane_standin(const Object& plane, const Camera& camera) {
+    const Mat4 m = plane.world_from_object();
+    // World length of one object-space unit along the plane's x and z axes, and along y.
+    const float unit = std::min(glm::length(Vec3(m[0])), glm::length(Vec3(m[2])));
+    const float unit_y = glm::length(Vec3(m[1]));
+    const Vec3 eye = Vec3(glm::inverse(m) * Vec4(camera.eye, 1.0f));
+    const float reach = 2.0f * camera.far / unit;
+    const float height = std::abs(eye.y) * unit_y / unit;  // in x-z object units
+    const float cell = std::clamp(0.25f * height, reach * 1e-9f, reach);
+    if (!std::isfinite(reach) || !std::isfinite(cell) || !(cell > 0.0f) || !is_finite(eye))
+        return make_plane();
+    return make_plane_grid(eye.x, eye.z, cell, reach);
 }
 
 std::string Object::to_string() const {

@@ -125,6 +125,10 @@ struct Object {
     float crease_angle = 180.0f;  ///< degrees, [0, 180]
     int subdivide = 0;            ///< levels of subdivision applied after the normals
     SubdivisionScheme scheme = SubdivisionScheme::Midpoint;
+    /// Plane only: the plane y = 0 of object space without end. The ray tracers intersect it
+    /// exactly, at any distance; `mesh` is then a square that reaches past the camera's far
+    /// plane (infinite_plane_half_size), for the rasterizer.
+    bool infinite = false;
     Mesh mesh;  ///< object space, as rendered (normals and subdivision applied)
     Vec3 translate{0.0f};
     Vec3 rotate{0.0f};  ///< degrees about x, then y, then z (applied in that order)
@@ -136,6 +140,12 @@ struct Object {
     Mat4 world_from_object() const;
     std::string to_string() const;
 };
+
+/// The mesh that stands for an infinite plane in the rasterizer (object space): a
+/// make_plane_grid about the point under the camera's eye, fine near it (cells of a quarter
+/// of the eye's height) and reaching twice the far distance from the eye, so that the far
+/// plane clips it before it ends.
+Mesh infinite_plane_standin(const Object& plane, const Camera& camera);
 
 struct Scene {
     Camera camera;

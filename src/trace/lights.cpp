@@ -15,6 +15,7 @@ float bounding_radius(const TraceScene& ts) {
     Vec3 lo(std::numeric_limits<float>::infinity());
     Vec3 hi(-std::numeric_limits<float>::infinity());
     for (size_t o = 0; o < ts.object_count(); ++o) {
+        if (ts.plane(o) != nullptr) continue;  // infinite: its stand-in square is not the scene
         for (const Vec3& p : ts.mesh(o).positions) {
             if (!is_finite(p)) continue;
             lo = glm::min(lo, p);
@@ -36,7 +37,8 @@ LightSampler::LightSampler(const TraceScene& ts) {
         const scene::Material& m = scene.materials[object.material];
         Color le = glm::max(m.emission, Color(0.0f));
         if (!(shading::channel_mean(le) > 0.0f) || !is_finite(le)) continue;
-        if (ts.sphere(o) != nullptr) continue;  // analytic: found by BSDF sampling only
+        // Analytic spheres and infinite planes: found by BSDF sampling only.
+        if (ts.sphere(o) != nullptr || ts.plane(o) != nullptr) continue;
         const WorldMesh& mesh = ts.mesh(o);
         if (mesh.triangle_count() == 0) continue;
         m_first_triangle[o] = static_cast<int64_t>(m_triangles.size());

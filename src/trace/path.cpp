@@ -76,7 +76,7 @@ public:
             const WorldMesh& m = ts.mesh(o);
             m_meshes[o] = &m;
             m_object_material[o] = m_scene.objects[o].material;
-            if (ts.sphere(o) != nullptr) continue;
+            if (ts.sphere(o) != nullptr || ts.plane(o) != nullptr) continue;  // analytic
             std::vector<TriangleInfo>& info = m_triangles[o];
             info.resize(m.triangle_count());
             for (size_t t = 0; t < m.triangle_count(); ++t) {
@@ -102,8 +102,9 @@ public:
             const scene::Object& object = m_scene.objects[o];
             const scene::TextureMap& map = m_scene.materials[object.material].texture;
             bool has_uvs = o < ts.object_count() && !ts.mesh(o).uvs.empty();
-            bool sphere = o < ts.object_count() && ts.sphere(o) != nullptr;
-            if (map.loaded() && (has_uvs || sphere) &&
+            bool analytic =
+                o < ts.object_count() && (ts.sphere(o) != nullptr || ts.plane(o) != nullptr);
+            if (map.loaded() && (has_uvs || analytic) &&
                 static_cast<size_t>(map.index) < m_scene.textures.size()) {
                 m_textures[o] = {&m_scene.textures[static_cast<size_t>(map.index)], &map};
             }

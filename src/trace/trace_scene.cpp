@@ -52,6 +52,76 @@ struct SphereGeometry {
     unsigned geom_id = 0;
 };
 
+/// Per-plane data that Embree's callbacks read through the geometry's user pointer.
+struct PlaneGeometry {
+    WorldPlane plane;
+    bool transmissive = false;
+    unsigned geom_id = 0;
+};
+
+/// The t at which o + t d meets the plane (double precision), at any distance; NaN when the
+/// ray is parallel to it.
+float plane_t(const WorldPlane& p, const Vec3& o, const Vec3& d) {
+    const double denom = glm::dot(DVec3(d), DVec3(p.normal));
+    if (denom == 0.0) return std::numeric_limits<float>::quiet_NaN();
+    return static_cast<float>(glm::dot(DVec3(p.origin) - DVec3(o), DVec3(p.normal)) / denom);
+}
+
+/// Half the side of the box Embree is given for an infinite plane. Embree calls the plane's
+/// intersection for every ray that enters the box, and the hit may then be at any distance: a
+/// ray from within 10^12 units of the plane's origin finds it however close to the horizon.
+/// (Larger boxes risk overflowing the builder's surface-area sums.)
+constexpr float plane_box_half_size = 1e12f;
+
+void plane_bounds(const RTCBoundsFunctionArguments* args) {
+    const auto* g = static_cast<const PlaneGeometry*>(args->geometryUserPtr);
+    const Vec3 lo = g->plane.origin - Vec3(plane_box_half_size);
+    const Vec3 hi = g->plane.origin + Vec3(plane_box_half_size);
+    RTCBounds* b = args->bounds_o;
+    b->lower_x = lo.x, b->lower_y = lo.y, b->lower_z = lo.z;
+    b->upper_x = hi.x, b->upper_y = hi.y, b->upper_z = hi.z;
+}
+
+void plane_intersect(const RTCIntersectFunctionNArguments* args) {
+    const auto* g = static_cast<const PlaneGeometry*>(args->geometryUserPtr);
+    const unsigned n = args->N;
+    RTCRayN* rays = RTCRayHitN_RayN(args->rayhit, n);
+    RTCHitN* hits = RTCRayHitN_HitN(args->rayhit, n);
+    for (unsigned i = 0; i < n; ++i) {
+        if (args->valid[i] == 0) continue;
+        Vec3 o(RTCRayN_org_x(rays, n, i), RTCRayN_org_y(rays, n, i), RTCRayN_org_z(rays, n, i));
+        Vec3 d(RTCRayN_dir_x(rays, n, i), RTCRayN_dir_y(rays, n, i), RTCRayN_dir_z(rays, n, i));
+        const float t = plane_t(g->plane, o, d);
+        float& tfar = RTCRayN_tfar(rays, n, i);
+        if (!(t >= RTCRayN_tnear(rays, n, i) && t <= tfar)) continue;
+        tfar = t;
+        RTCHitN_geomID(hits, n, i) = g->geom_id;
+        RTCHitN_primID(hits, n, i) = args->primID;
+        RTCHitN_instID(hits, n, i, 0) = args->context->instID[0];
+        RTCHitN_u(hits, n, i) = 0.0f;
+        RTCHitN_v(hits, n, i) = 0.0f;
+        RTCHitN_Ng_x(hits, n, i) = g->plane.normal.x;
+        RTCHitN_Ng_y(hits, n, i) = g->plane.normal.y;
+        RTCHitN_Ng_z(hits, n, i) = g->plane.normal.z;
+    }
+}
+
+void plane_occluded(const RTCOccludedFunctionNArguments* args) {
+    const auto* g = static_cast<const PlaneGeometry*>(args->geometryUserPtr);
+    const unsigned n = args->N;
+    RTCRayN* rays = args->ray;
+    for (unsigned i = 0; i < n; ++i) {
+        if (args->valid[i] == 0) continue;
+        if (g->transmissive && RTCRayN_mask(rays, n, i) == mask_opaque) continue;
+        Vec3 o(RTCRayN_org_x(rays, n, i), RTCRayN_org_y(rays, n, i), RTCRayN_org_z(rays, n, i));
+        Vec3 d(RTCRayN_dir_x(rays, n, i), RTCRayN_dir_y(rays, n, i), RTCRayN_dir_z(rays, n, i));
+        const float t = plane_t(g->plane, o, d);
+        float& tfar = RTCRayN_tfar(rays, n, i);
+        if (t >= RTCRayN_tnear(rays, n, i) && t <= tfar)
+            tfar = -std::numeric_limits<float>::infinity();  // Embree's "occluded"
+    }
+}
+
 /// The two roots of |o + t d|^2 = r^2 in object space (double precision, the numerically stable
 /// quadratic form: q = -(b + sign(b) sqrt(disc)) / 2, t0 = q / a, t1 = c / q). False when the
 /// ray misses.
@@ -176,6 +246,7 @@ struct TraceScene::Impl {
     /// One per object; nullptr unless the object is an analytic sphere. unique_ptr: Embree
     /// keeps the address.
     std::vector<std::unique_ptr<SphereGeometry>> spheres;
+    std::vector<std::unique_ptr<PlaneGeometry>> planes;  ///< likewise, for infinite planes
     std::vector<uint8_t> transmissive;
     std::vector<uint8_t> textured;  ///< the object's material has a loaded texture map
     /// Per object in Embree as triangles: each triangle's unit geometric normal (empty for
@@ -186,6 +257,7 @@ struct TraceScene::Impl {
     void add_sphere(size_t i, const scene::Object& obj, const Mat4& world_from_object,
                     const Mat3& normal_from_object);
     void add_triangles(size_t i);
+    void add_plane(size_t i, const Mat4& world_from_object, const Mat3& normal_from_object);
 
     /// The SurfaceHit of Embree's hit (tfar, geomID, primID, u, v) of `ray`.
     SurfaceHit surface_hit(const Ray& ray, float tfar, unsigned geom_id, unsigned prim_id,
@@ -194,7 +266,21 @@ struct TraceScene::Impl {
         h.t = tfar;
         h.object = geom_id;
         h.material = materials[h.object];
-        if (const SphereGeometry* g = spheres[h.object].get()) {
+        if (const PlaneGeometry* g = planes[h.object].get()) {
+            // The hit projected onto the plane (origin + t d alone carries the error of t).
+            const WorldPlane& p = g->plane;
+            const Vec3 at = ray.at(h.t);
+            h.position = at - glm::dot(at - p.origin, p.normal) * p.normal;
+            h.geometric_normal = p.normal;
+            h.shading_normal = p.normal;
+            if (uv == HitUv::TexturedOnly && textured[h.object] == 0) {
+                h.front_face = glm::dot(ray.direction, h.geometric_normal) < 0.0f;
+                return h;
+            }
+            // make_plane's mapping, continued: s = (x + 1) / 2, t = (1 - z) / 2.
+            const Vec3 q = Vec3(p.object_from_world * Vec4(h.position, 1.0f));
+            h.uv = Vec2((q.x + 1.0f) / 2.0f, (1.0f - q.z) / 2.0f);
+        } else if (const SphereGeometry* g = spheres[h.object].get()) {
             // Reproject the hit onto the sphere in object space: accurate to a few ulps, as
             // offset_ray_origin needs (origin + t d alone carries the error of t).
             const WorldSphere& s = g->sphere;
@@ -382,6 +468,30 @@ void TraceScene::Impl::add_sphere(size_t i, const scene::Object& obj, const Mat4
     spheres[i] = std::move(g);
 }
 
+void TraceScene::Impl::add_plane(size_t i, const Mat4& world_from_object,
+                                 const Mat3& normal_from_object) {
+    const unsigned id = static_cast<unsigned>(i);
+    auto g = std::make_unique<PlaneGeometry>();
+    g->plane.origin = Vec3(world_from_object[3]);
+    g->plane.normal = glm::normalize(normal_from_object * Vec3(0.0f, 1.0f, 0.0f));
+    g->plane.object_from_world = glm::inverse(world_from_object);
+    g->transmissive = transmissive[i] != 0;
+    g->geom_id = id;
+    RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
+    check("rtcNewGeometry(user)");
+    rtcSetGeometryUserPrimitiveCount(geom, 1);
+    rtcSetGeometryUserData(geom, g.get());
+    rtcSetGeometryBoundsFunction(geom, plane_bounds, nullptr);
+    rtcSetGeometryIntersectFunction(geom, plane_intersect);
+    rtcSetGeometryOccludedFunction(geom, plane_occluded);
+    rtcSetGeometryMask(geom, mask_all);
+    rtcCommitGeometry(geom);
+    rtcAttachGeometryByID(rtc_scene, geom, id);
+    rtcReleaseGeometry(geom);
+    check("plane geometry");
+    planes[i] = std::move(g);
+}
+
 /// Object i's world mesh as an Embree triangle geometry, three vertices per triangle: each
 /// triangle enlarged about its own centroid (the header's watertightness).
 void TraceScene::Impl::add_triangles(size_t i) {
@@ -442,6 +552,7 @@ TraceScene::TraceScene(const scene::Scene& scene, const TraceSceneOptions& optio
     const size_t n = scene.objects.size();
     im.meshes.resize(n);
     im.spheres.resize(n);
+    im.planes.resize(n);
     im.transmissive.assign(n, 0);
     im.textured.assign(n, 0);
     im.triangle_normals.resize(n);
@@ -457,6 +568,8 @@ TraceScene::TraceScene(const scene::Scene& scene, const TraceSceneOptions& optio
         im.meshes[i] = world_mesh(obj.mesh, world_from_object, normal_from_object);
         if (obj.shape == scene::ShapeKind::Sphere) {
             im.add_sphere(i, obj, world_from_object, normal_from_object);
+        } else if (obj.shape == scene::ShapeKind::Plane && obj.infinite) {
+            im.add_plane(i, world_from_object, normal_from_object);
         } else if (!im.meshes[i].indices.empty()) {
             im.triangle_normals[i] = triangle_normals(im.meshes[i]);
             im.add_triangles(i);
@@ -481,6 +594,11 @@ TraceScene& TraceScene::operator=(TraceScene&&) noexcept = default;
 const scene::Scene& TraceScene::scene() const { return *m_impl->scene; }
 size_t TraceScene::object_count() const { return m_impl->meshes.size(); }
 const WorldMesh& TraceScene::mesh(size_t object) const { return m_impl->meshes.at(object); }
+const WorldPlane* TraceScene::plane(size_t object) const {
+    const auto& g = m_impl->planes.at(object);
+    return g ? &g->plane : nullptr;
+}
+
 const WorldSphere* TraceScene::sphere(size_t object) const {
     const auto& g = m_impl->spheres.at(object);
     return g ? &g->sphere : nullptr;

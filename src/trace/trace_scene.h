@@ -90,6 +90,14 @@ struct WorldMesh {
     size_t triangle_count() const { return indices.size() / 3; }
 };
 
+/// An infinite plane: object space's y = 0 placed by world_from_object, intersected exactly
+/// (Embree user geometry), at any distance.
+struct WorldPlane {
+    Vec3 origin{0.0f};              ///< world_from_object's translation: a point of the plane
+    Vec3 normal{0.0f, 1.0f, 0.0f};  ///< unit, world space: the +y side is the front
+    Mat4 object_from_world{1.0f};   ///< for the texture coordinates
+};
+
 /// An analytic sphere: the object's sphere of `radius` about its object-space origin, placed by
 /// world_from_object (which may scale it into an ellipsoid).
 struct WorldSphere {
@@ -179,6 +187,8 @@ public:
     const WorldMesh& mesh(size_t object) const;
     /// The analytic sphere of a Sphere object, or nullptr for other objects.
     const WorldSphere* sphere(size_t object) const;
+    /// The infinite plane of a Plane object with `infinite`, or nullptr for other objects.
+    const WorldPlane* plane(size_t object) const;
     /// Whether the object's material is transmissive (transmission > 0 in some channel).
     bool transmissive(size_t object) const;
 

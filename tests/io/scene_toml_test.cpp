@@ -525,6 +525,45 @@ TEST(SceneTomlErrors, ZeroScaleComponent) {
               "            ^");
 }
 
+TEST(SceneTomlErrors, OnlyAPlaneCanBeInfinite) {
+    EXPECT_EQ(error_of("[[object]]\nshape = \"cube\"\ninfinite = true\n"),
+              "test.toml:3:12: error: object[0].infinite: only a plane can be infinite; this "
+              "object's shape is \"cube\"\n"
+              "    infinite = true\n"
+              "               ^");
+}
+
+TEST(SceneToml, AnInfinitePlaneReachesPastTheFarPlane) {
+    // The rasterizer's stand-in: a grid about the point under the eye, reaching at least twice
+    // the far distance, fine near the eye; the ray tracers use the exact plane (trace tests).
+    Scene s = parse(
+        "[camera]\neye = [3, 2, 5]\ntarget = [0, 0, 0]\nfar = 5000\n"
+        "[[object]]\nshape = \"plane\"\ninfinite = true\nscale = [10, 1, 10]\n");
+    const scene::Object& o = s.objects[0];
+    EXPECT_TRUE(o.infinite);
+    float lo = 1e30f, hi = -1e30f, smallest = 1e30f;
+    for (const Vec3& p : o.mesh.positions) {
+        lo = std::min(lo, p.x);
+        hi = std::max(hi, p.x);
+        EXPECT_EQ(p.y, 0.0f);
+    }
+    // Object units are 10 world units: the far distance 5000 is 500 of them.
+    EXPECT_LE(lo, 0.3f - 1000.0f + 1e-3f);
+    EXPECT_GE(hi, 0.3f + 1000.0f - 1e-3f);
+    for (size_t t = 0; t < o.mesh.triangle_count(); ++t) {
+        EXPECT_GT(o.mesh.face_normal(t).y, 0.99f);  // facing +y, as make_plane
+        const Vec3 a = o.mesh.positions[o.mesh.indices[3 * t]];
+        const Vec3 b = o.mesh.positions[o.mesh.indices[3 * t + 1]];
+        smallest = std::min(smallest, glm::length(a - b));
+    }
+    EXPECT_LT(smallest, 0.1f);  // cells of a quarter of the eye's height (0.2) near it
+    // Texture coordinates continue make_plane's.
+    for (size_t v = 0; v < o.mesh.vertex_count(); ++v) {
+        EXPECT_FLOAT_EQ(o.mesh.uvs[v].x, (o.mesh.positions[v].x + 1.0f) / 2.0f);
+        EXPECT_FLOAT_EQ(o.mesh.uvs[v].y, (1.0f - o.mesh.positions[v].z) / 2.0f);
+    }
+}
+
 TEST(SceneTomlErrors, CameraEyeEqualsTarget) {
     EXPECT_EQ(error_of("[camera]\neye = [1, 2, 3]\ntarget = [1, 2, 3]\n"),
               "test.toml:3:10: error: camera: eye and target are the same point (1, 2, 3); "

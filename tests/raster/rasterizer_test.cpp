@@ -263,6 +263,42 @@ scene::Mesh square(float cx, float cy, float z, float half) {
     return m;
 }
 
+TEST(InfinitePlane, TheStandInCoversTheGroundUpToTheHorizon) {
+    // The Whitted scene's camera over an infinite floor, near 0.001 and far 10^6: every pixel
+    // whose centre ray points below the horizon shows the floor, and none above it. A single
+    // square of that size crossing the near plane loses the floor to float clipping; the
+    // stand-in's fine cells under the eye keep it.
+    scene::Scene s = unlit_scene(64, 36);
+    s.camera.eye = {0.0f, 1.8f, 7.0f};
+    s.camera.target = {0.0f, 0.9f, 0.0f};
+    s.camera.up = {0.0f, 1.0f, 0.0f};
+    s.camera.fov = 40.0f;
+    s.camera.near = 0.001f;
+    s.camera.far = 1e6f;
+    scene::Object plane;
+    plane.shape = scene::ShapeKind::Plane;
+    plane.infinite = true;
+    plane.scale = {2000.0f, 1.0f, 2000.0f};
+    add_object(s, scene::infinite_plane_standin(plane, s.camera));
+    s.objects[0].scale = plane.scale;
+    const image::Image img = render(s);
+    const Mat4 world_from_view = glm::inverse(s.camera.view_from_world());
+    const float tan_half = std::tan(radians(s.camera.fov / 2.0f));
+    int below = 0;
+    for (int y = 0; y < s.image.height; ++y) {
+        const float ndc_y = 1.0f - 2.0f * (y + 0.5f) / s.image.height;
+        const Vec3 d = Vec3(world_from_view * Vec4(0.0f, ndc_y * tan_half, -1.0f, 0.0f));
+        // Rows within a hair of the horizon may go either way.
+        if (std::abs(d.y) < 1e-4f) continue;
+        for (int x = 0; x < s.image.width; ++x) {
+            const int64_t id = decode_id(img.pixels[static_cast<size_t>(y) * 64 + x]);
+            EXPECT_EQ(id, d.y < 0.0f ? 0 : -1) << "row " << y << " column " << x;
+        }
+        below += d.y < 0.0f;
+    }
+    EXPECT_GT(below, 10);
+}
+
 TEST(Input, AMeshWithoutNormalsIsRefusedNotCrashedOn) {
     // A scene built in code may leave out the normals the loaders always make.
     scene::Scene s = unlit_scene(8, 8);

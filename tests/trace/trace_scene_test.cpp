@@ -88,6 +88,58 @@ TEST(TraceScene, SphereHitDistanceIsExact) {
     EXPECT_FALSE(ts.intersect(make_ray({3.0001f, 2, 10}, {0, 0, -1})));
 }
 
+TEST(TraceScene, InfinitePlaneIsHitAtAnyDistance) {
+    // A plane at y = -1, scaled 2 in x and z (its texture mapping), tilted by nothing: a ray
+    // from (0, 0, 0) nearly parallel to it meets it 10^8 units away, where a finite plane of
+    // the same scale ends long before.
+    scene::Scene s = base_scene();
+    scene::Object plane;
+    plane.shape = scene::ShapeKind::Plane;
+    plane.infinite = true;
+    plane.scale = {2.0f, 1.0f, 2.0f};
+    plane.translate = {0.0f, -1.0f, 0.0f};
+    plane.mesh = scene::make_plane();
+    s.objects.push_back(plane);
+    TraceScene ts(s);
+    ASSERT_NE(ts.plane(0), nullptr);
+    auto h = ts.intersect(make_ray({0, 0, 0}, {0, -1, 0}));
+    ASSERT_TRUE(h);
+    EXPECT_FLOAT_EQ(h->t, 1.0f);
+    EXPECT_TRUE(h->front_face);
+    EXPECT_NEAR(h->geometric_normal.y, 1.0f, 1e-6f);
+    EXPECT_NEAR(h->position.y, -1.0f, 1e-6f);
+    // Texture coordinates continue make_plane's: s = (x / 2 + 1) / 2, t = (1 - z / 2) / 2.
+    h = ts.intersect(make_ray({6, 0, -10}, {0, -1, 0}));
+    ASSERT_TRUE(h);
+    EXPECT_NEAR(h->uv.x, (3.0f + 1.0f) / 2.0f, 1e-5f);
+    EXPECT_NEAR(h->uv.y, (1.0f + 5.0f) / 2.0f, 1e-5f);
+    const Ray far_ray = make_ray({0, 0, 0}, {1, -1e-8f, 0});
+    h = ts.intersect(far_ray);
+    ASSERT_TRUE(h);
+    EXPECT_NEAR(h->t / 1e8f, 1.0f, 1e-3f);
+    EXPECT_NEAR(h->position.y, -1.0f, 1e-3f);
+    EXPECT_TRUE(ts.occluded(far_ray));
+    // From below: the back; upwards from above and parallel: nothing.
+    h = ts.intersect(make_ray({0, -3, 0}, {0, 1, 0}));
+    ASSERT_TRUE(h);
+    EXPECT_FALSE(h->front_face);
+    EXPECT_FALSE(ts.intersect(make_ray({0, 0, 0}, {0, 1, 0})));
+    EXPECT_FALSE(ts.intersect(make_ray({0, 0, 0}, {1, 0, 0})));
+    // Packets agree with single rays.
+    Ray rays[3] = {make_ray({0, 0, 0}, {0, -1, 0}), far_ray, make_ray({0, 0, 0}, {0, 1, 0})};
+    std::optional<SurfaceHit> hits[3];
+    ts.intersect8(rays, 3, hits);
+    ASSERT_TRUE(hits[0] && hits[1]);
+    EXPECT_FALSE(hits[2]);
+    EXPECT_EQ(hits[1]->t, ts.intersect(far_ray)->t);
+    // The finite plane of the same placement ends at |x| = 2.
+    s.objects[0].infinite = false;
+    TraceScene finite(s);
+    EXPECT_EQ(finite.plane(0), nullptr);
+    EXPECT_FALSE(finite.intersect(far_ray));
+    EXPECT_TRUE(finite.intersect(make_ray({0, 0, 0}, {0, -1, 0})));
+}
+
 TEST(TraceScene, ScaledAndRotatedSphereIsAnExactEllipsoid) {
     scene::Scene s = base_scene();
     // Radius 1 scaled (3, 1, 1), rotated 90 degrees about z: the long axis is along y.
