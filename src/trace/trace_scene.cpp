@@ -258,6 +258,11 @@ struct TraceScene::Impl {
                     const Mat3& normal_from_object);
     void add_triangles(size_t i);
     void add_plane(size_t i, const Mat4& world_from_object, const Mat3& normal_from_object);
+    /// One analytic primitive (`data`: its geometry, which Embree keeps the address of) as
+    /// Embree user geometry with id `id`.
+    void add_user_geometry(unsigned id, void* data, RTCBoundsFunction bounds,
+                           RTCIntersectFunctionN intersect, RTCOccludedFunctionN occluded,
+                           const char* what);
 
     /// The SurfaceHit of Embree's hit (tfar, geomID, primID, u, v) of `ray`.
     SurfaceHit surface_hit(const Ray& ray, float tfar, unsigned geom_id, unsigned prim_id,
@@ -453,18 +458,8 @@ void TraceScene::Impl::add_sphere(size_t i, const scene::Object& obj, const Mat4
                           Vec3(g->sphere.object_from_world[3]) == -Vec3(world_from_object[3]);
     g->transmissive = transmissive[i] != 0;
     g->geom_id = id;
-    RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
-    check("rtcNewGeometry(user)");
-    rtcSetGeometryUserPrimitiveCount(geom, 1);
-    rtcSetGeometryUserData(geom, g.get());
-    rtcSetGeometryBoundsFunction(geom, sphere_bounds, nullptr);
-    rtcSetGeometryIntersectFunction(geom, sphere_intersect);
-    rtcSetGeometryOccludedFunction(geom, sphere_occluded);
-    rtcSetGeometryMask(geom, mask_all);
-    rtcCommitGeometry(geom);
-    rtcAttachGeometryByID(rtc_scene, geom, id);
-    rtcReleaseGeometry(geom);
-    check("sphere geometry");
+    add_user_geometry(id, g.get(), sphere_bounds, sphere_intersect, sphere_occluded,
+                      "sphere geometry");
     spheres[i] = std::move(g);
 }
 
@@ -477,19 +472,25 @@ void TraceScene::Impl::add_plane(size_t i, const Mat4& world_from_object,
     g->plane.object_from_world = glm::inverse(world_from_object);
     g->transmissive = transmissive[i] != 0;
     g->geom_id = id;
+    add_user_geometry(id, g.get(), plane_bounds, plane_intersect, plane_occluded, "plane geometry");
+    planes[i] = std::move(g);
+}
+
+void TraceScene::Impl::add_user_geometry(unsigned id, void* data, RTCBoundsFunction bounds,
+                                         RTCIntersectFunctionN intersect,
+                                         RTCOccludedFunctionN occluded, const char* what) {
     RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
     check("rtcNewGeometry(user)");
     rtcSetGeometryUserPrimitiveCount(geom, 1);
-    rtcSetGeometryUserData(geom, g.get());
-    rtcSetGeometryBoundsFunction(geom, plane_bounds, nullptr);
-    rtcSetGeometryIntersectFunction(geom, plane_intersect);
-    rtcSetGeometryOccludedFunction(geom, plane_occluded);
+    rtcSetGeometryUserData(geom, data);
+    rtcSetGeometryBoundsFunction(geom, bounds, nullptr);
+    rtcSetGeometryIntersectFunction(geom, intersect);
+    rtcSetGeometryOccludedFunction(geom, occluded);
     rtcSetGeometryMask(geom, mask_all);
     rtcCommitGeometry(geom);
     rtcAttachGeometryByID(rtc_scene, geom, id);
     rtcReleaseGeometry(geom);
-    check("plane geometry");
-    planes[i] = std::move(g);
+    check(what);
 }
 
 /// Object i's world mesh as an Embree triangle geometry, three vertices per triangle: each
