@@ -36,15 +36,11 @@ Mesh make_sphere(float radius, int stacks, int slices) {
     return mesh;
 }
 
-Mesh make_plane() { return make_plane(1.0f); }
-
-Mesh make_plane(float h) {
+Mesh make_plane() {
     Mesh mesh;
-    mesh.positions = {{-h, 0, h}, {h, 0, h}, {h, 0, -h}, {-h, 0, -h}};
+    mesh.positions = {{-1, 0, 1}, {1, 0, 1}, {1, 0, -1}, {-1, 0, -1}};
     mesh.normals.assign(4, Vec3(0, 1, 0));
-    // (0, 0) at x = -1, z = +1; t grows towards -z.
-    for (const Vec3& p : mesh.positions)
-        mesh.uvs.push_back({(p.x + 1.0f) / 2.0f, (1.0f - p.z) / 2.0f});
+    mesh.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};  // (0, 0) at x = -1, z = +1; t grows towards -z
     mesh.indices = {0, 1, 2, 0, 2, 3};
     return mesh;
 }

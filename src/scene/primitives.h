@@ -14,14 +14,12 @@ Mesh make_sphere(float radius, int stacks, int slices);
 /// The square [-1, 1] x [-1, 1] in the xz-plane at y = 0, facing +y; two triangles. The texture
 /// covers it once: s along +x, t along -z.
 Mesh make_plane();
-/// The same plane over [-h, h] x [-h, h], its texture coordinates continuing the unit square's
-/// (s = (x + 1) / 2, t = (1 - z) / 2): make_plane(1) is make_plane().
-Mesh make_plane(float half_size);
 /// The plane y = 0 over [cx - h, cx + h] x [cz - h, cz + h] as a grid whose lines are at cx,
 /// cx +- r, +- 2r, +- 4r, ... (and likewise in z) up to h: cells of side r at the centre, growing
 /// geometrically outwards, so that a camera above (cx, cz) sees small triangles near it (a
 /// rasterizer's float clipping at the near plane stays exact) and few far away. The texture
-/// coordinates continue make_plane's. r > 0, h >= r.
+/// coordinates continue make_plane's unit square (s = (x + 1) / 2, t = (1 - z) / 2). r > 0,
+/// h >= r.
 Mesh make_plane_grid(float cx, float cz, float r, float h);
 /// The cube [-1, 1]^3 with a separate vertex per face, so normals are the face normals. Each
 /// face shows the whole texture upright (t up, or towards -z on the top and bottom faces).

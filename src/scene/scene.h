@@ -126,8 +126,8 @@ struct Object {
     int subdivide = 0;            ///< levels of subdivision applied after the normals
     SubdivisionScheme scheme = SubdivisionScheme::Midpoint;
     /// Plane only: the plane y = 0 of object space without end. The ray tracers intersect it
-    /// exactly, at any distance; `mesh` is then a square that reaches past the camera's far
-    /// plane (infinite_plane_half_size), for the rasterizer.
+    /// exactly, at any distance; `mesh` is then a grid that reaches past the camera's far
+    /// plane (infinite_plane_standin), for the rasterizer.
     bool infinite = false;
     Mesh mesh;  ///< object space, as rendered (normals and subdivision applied)
     Vec3 translate{0.0f};

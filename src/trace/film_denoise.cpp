@@ -11,9 +11,9 @@ constexpr int feedback_radius = 2;
 /// its albedo's noise is not propagated.
 constexpr float min_albedo = 0.02f;
 
-/// The film's mean less its paths' directly seen emission, with the film's statistics and
-/// features: what the denoiser filters.
-image::DenoiseInput input_without_emission(const Film& film) {
+}  // namespace
+
+image::DenoiseInput denoise_input(const Film& film) {
     if (!film.features) throw std::invalid_argument("denoising needs the film's feature buffers");
     image::DenoiseInput in;
     // The directly seen emission is left out, and added back after (denoise_film).
@@ -30,10 +30,6 @@ image::DenoiseInput input_without_emission(const Film& film) {
     return in;
 }
 
-}  // namespace
-
-image::DenoiseInput denoise_input(const Film& film) { return input_without_emission(film); }
-
 image::AprOptions denoiser_options(scene::Denoiser denoiser, int threads) {
     if (denoiser == scene::Denoiser::None) throw std::invalid_argument("no denoiser chosen");
     image::AprOptions o;
@@ -47,7 +43,8 @@ image::DenoiseResult denoise_film(const Film& film, scene::Denoiser denoiser, in
 }
 
 image::DenoiseResult denoise_film(const Film& film, const image::AprOptions& options) {
-    image::DenoiseResult r = image::denoise_apr(input_without_emission(film), options);
+    const image::DenoiseInput in = denoise_input(film);
+    image::DenoiseResult r = image::denoise_apr(in, options);
     // Emission back in (with the emission-only camera rays' samples, where the render took
     // them: path.h, PathOptions::emission_spp); its coverage noise joins the estimated error.
     const image::Image emission = film.feature_emission();
@@ -56,8 +53,8 @@ image::DenoiseResult denoise_film(const Film& film, const image::AprOptions& opt
     // texture or an edge in the pixel, seen by few camera rays) passes into the result unseen
     // by the fit's variance: to first order (y / albedo)^2 var(albedo) per channel. Without it
     // adaptive sampling stops such pixels at the first round.
-    const image::Image albedo = film.feature_albedo();
-    const image::Image albedo_variance = film.feature_albedo_variance();
+    const image::Image& albedo = in.albedo;
+    const image::Image& albedo_variance = in.albedo_variance;
 
     for (size_t i = 0; i < r.image.pixels.size(); ++i) {
         const Color before = r.image.pixels[i];

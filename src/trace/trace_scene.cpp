@@ -52,6 +52,35 @@ struct SphereGeometry {
     unsigned geom_id = 0;
 };
 
+/// Lane i of a user geometry's ray packet (Embree's SOA layout): its origin and direction.
+Vec3 lane_origin(RTCRayN* rays, unsigned n, unsigned i) {
+    return {RTCRayN_org_x(rays, n, i), RTCRayN_org_y(rays, n, i), RTCRayN_org_z(rays, n, i)};
+}
+Vec3 lane_direction(RTCRayN* rays, unsigned n, unsigned i) {
+    return {RTCRayN_dir_x(rays, n, i), RTCRayN_dir_y(rays, n, i), RTCRayN_dir_z(rays, n, i)};
+}
+
+/// Records lane i's hit on an analytic primitive (no barycentrics; the normal is computed in
+/// surface_hit, or given).
+void record_user_hit(const RTCIntersectFunctionNArguments* args, RTCHitN* hits, unsigned i,
+                     unsigned geom_id, const Vec3& normal) {
+    const unsigned n = args->N;
+    RTCHitN_geomID(hits, n, i) = geom_id;
+    RTCHitN_primID(hits, n, i) = args->primID;
+    RTCHitN_instID(hits, n, i, 0) = args->context->instID[0];
+    RTCHitN_u(hits, n, i) = 0.0f;
+    RTCHitN_v(hits, n, i) = 0.0f;
+    RTCHitN_Ng_x(hits, n, i) = normal.x;
+    RTCHitN_Ng_y(hits, n, i) = normal.y;
+    RTCHitN_Ng_z(hits, n, i) = normal.z;
+}
+
+void set_bounds(const RTCBoundsFunctionArguments* args, const Vec3& lo, const Vec3& hi) {
+    RTCBounds* b = args->bounds_o;
+    b->lower_x = lo.x, b->lower_y = lo.y, b->lower_z = lo.z;
+    b->upper_x = hi.x, b->upper_y = hi.y, b->upper_z = hi.z;
+}
+
 /// Per-plane data that Embree's callbacks read through the geometry's user pointer.
 struct PlaneGeometry {
     WorldPlane plane;
@@ -75,11 +104,8 @@ constexpr float plane_box_half_size = 1e12f;
 
 void plane_bounds(const RTCBoundsFunctionArguments* args) {
     const auto* g = static_cast<const PlaneGeometry*>(args->geometryUserPtr);
-    const Vec3 lo = g->plane.origin - Vec3(plane_box_half_size);
-    const Vec3 hi = g->plane.origin + Vec3(plane_box_half_size);
-    RTCBounds* b = args->bounds_o;
-    b->lower_x = lo.x, b->lower_y = lo.y, b->lower_z = lo.z;
-    b->upper_x = hi.x, b->upper_y = hi.y, b->upper_z = hi.z;
+    set_bounds(args, g->plane.origin - Vec3(plane_box_half_size),
+               g->plane.origin + Vec3(plane_box_half_size));
 }
 
 void plane_intersect(const RTCIntersectFunctionNArguments* args) {
@@ -89,20 +115,11 @@ void plane_intersect(const RTCIntersectFunctionNArguments* args) {
     RTCHitN* hits = RTCRayHitN_HitN(args->rayhit, n);
     for (unsigned i = 0; i < n; ++i) {
         if (args->valid[i] == 0) continue;
-        Vec3 o(RTCRayN_org_x(rays, n, i), RTCRayN_org_y(rays, n, i), RTCRayN_org_z(rays, n, i));
-        Vec3 d(RTCRayN_dir_x(rays, n, i), RTCRayN_dir_y(rays, n, i), RTCRayN_dir_z(rays, n, i));
-        const float t = plane_t(g->plane, o, d);
+        const float t = plane_t(g->plane, lane_origin(rays, n, i), lane_direction(rays, n, i));
         float& tfar = RTCRayN_tfar(rays, n, i);
         if (!(t >= RTCRayN_tnear(rays, n, i) && t <= tfar)) continue;
         tfar = t;
-        RTCHitN_geomID(hits, n, i) = g->geom_id;
-        RTCHitN_primID(hits, n, i) = args->primID;
-        RTCHitN_instID(hits, n, i, 0) = args->context->instID[0];
-        RTCHitN_u(hits, n, i) = 0.0f;
-        RTCHitN_v(hits, n, i) = 0.0f;
-        RTCHitN_Ng_x(hits, n, i) = g->plane.normal.x;
-        RTCHitN_Ng_y(hits, n, i) = g->plane.normal.y;
-        RTCHitN_Ng_z(hits, n, i) = g->plane.normal.z;
+        record_user_hit(args, hits, i, g->geom_id, g->plane.normal);
     }
 }
 
@@ -113,9 +130,7 @@ void plane_occluded(const RTCOccludedFunctionNArguments* args) {
     for (unsigned i = 0; i < n; ++i) {
         if (args->valid[i] == 0) continue;
         if (g->transmissive && RTCRayN_mask(rays, n, i) == mask_opaque) continue;
-        Vec3 o(RTCRayN_org_x(rays, n, i), RTCRayN_org_y(rays, n, i), RTCRayN_org_z(rays, n, i));
-        Vec3 d(RTCRayN_dir_x(rays, n, i), RTCRayN_dir_y(rays, n, i), RTCRayN_dir_z(rays, n, i));
-        const float t = plane_t(g->plane, o, d);
+        const float t = plane_t(g->plane, lane_origin(rays, n, i), lane_direction(rays, n, i));
         float& tfar = RTCRayN_tfar(rays, n, i);
         if (t >= RTCRayN_tnear(rays, n, i) && t <= tfar)
             tfar = -std::numeric_limits<float>::infinity();  // Embree's "occluded"
@@ -168,11 +183,7 @@ void sphere_bounds(const RTCBoundsFunctionArguments* args) {
     }
     // Widen by a few ulps: the transformed corners are rounded.
     Vec3 pad = 1e-6f * (glm::abs(lo) + glm::abs(hi)) + 1e-30f;
-    lo -= pad;
-    hi += pad;
-    RTCBounds* b = args->bounds_o;
-    b->lower_x = lo.x, b->lower_y = lo.y, b->lower_z = lo.z;
-    b->upper_x = hi.x, b->upper_y = hi.y, b->upper_z = hi.z;
+    set_bounds(args, lo - pad, hi + pad);
 }
 
 /// Embree calls these with N = 1 (rtcIntersect1 / rtcOccluded1) or the packet width (N = 4, 8,
@@ -185,24 +196,16 @@ void sphere_intersect(const RTCIntersectFunctionNArguments* args) {
     RTCHitN* hits = RTCRayHitN_HitN(args->rayhit, n);
     for (unsigned i = 0; i < n; ++i) {
         if (args->valid[i] == 0) continue;
-        Vec3 o(RTCRayN_org_x(rays, n, i), RTCRayN_org_y(rays, n, i), RTCRayN_org_z(rays, n, i));
-        Vec3 d(RTCRayN_dir_x(rays, n, i), RTCRayN_dir_y(rays, n, i), RTCRayN_dir_z(rays, n, i));
         double t0 = 0, t1 = 0;
-        if (!sphere_roots(*g, o, d, t0, t1)) continue;
+        if (!sphere_roots(*g, lane_origin(rays, n, i), lane_direction(rays, n, i), t0, t1))
+            continue;
         const float tnear = RTCRayN_tnear(rays, n, i);
         float& tfar = RTCRayN_tfar(rays, n, i);
         double t = t0;
         if (!(t >= tnear && t <= tfar)) t = t1;
         if (!(t >= tnear && t <= tfar)) continue;
         tfar = static_cast<float>(t);
-        RTCHitN_geomID(hits, n, i) = g->geom_id;
-        RTCHitN_primID(hits, n, i) = args->primID;
-        RTCHitN_instID(hits, n, i, 0) = args->context->instID[0];
-        RTCHitN_u(hits, n, i) = 0.0f;
-        RTCHitN_v(hits, n, i) = 0.0f;
-        RTCHitN_Ng_x(hits, n, i) = 0.0f;  // computed in intersect()
-        RTCHitN_Ng_y(hits, n, i) = 0.0f;
-        RTCHitN_Ng_z(hits, n, i) = 0.0f;
+        record_user_hit(args, hits, i, g->geom_id, Vec3(0.0f));  // the normal: in surface_hit
     }
 }
 
@@ -213,10 +216,9 @@ void sphere_occluded(const RTCOccludedFunctionNArguments* args) {
     for (unsigned i = 0; i < n; ++i) {
         if (args->valid[i] == 0) continue;
         if (g->transmissive && RTCRayN_mask(rays, n, i) == mask_opaque) continue;
-        Vec3 o(RTCRayN_org_x(rays, n, i), RTCRayN_org_y(rays, n, i), RTCRayN_org_z(rays, n, i));
-        Vec3 d(RTCRayN_dir_x(rays, n, i), RTCRayN_dir_y(rays, n, i), RTCRayN_dir_z(rays, n, i));
         double t0 = 0, t1 = 0;
-        if (!sphere_roots(*g, o, d, t0, t1)) continue;
+        if (!sphere_roots(*g, lane_origin(rays, n, i), lane_direction(rays, n, i), t0, t1))
+            continue;
         const float tnear = RTCRayN_tnear(rays, n, i);
         float& tfar = RTCRayN_tfar(rays, n, i);
         bool hit = (t0 >= tnear && t0 <= tfar) || (t1 >= tnear && t1 <= tfar);
