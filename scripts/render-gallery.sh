@@ -25,4 +25,5 @@ sheet flat-rule        flat.toml         --vary flat_rule=face,provoking
 sheet textured         textured.toml     --vary shading=flat,gouraud,phong
 sheet texture-filtering texture-filtering.toml \
   --vary material.floor.texture.min_filter=nearest,linear,linear_mipmap_linear
+sheet two-sided        two-sided.toml    --vary two_sided=false,true
 echo "render-gallery: sheets in $out"

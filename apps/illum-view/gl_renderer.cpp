@@ -111,7 +111,10 @@ struct SceneProgram {
     GLuint id = 0;
     GLint clip_from_world = -1, world_from_object = -1, normal_from_object = -1;
     GLint global_ambient = -1, eye = -1, backward = -1, terms = -1;
-    GLint ka = -1, kd = -1, ks = -1, ke = -1, shininess = -1;
+    struct MaterialLocations {
+        GLint ka = -1, kd = -1, ks = -1, ke = -1, shininess = -1;
+    };
+    MaterialLocations front, back;
     GLint texture = -1, texture_size = -1, texture_scale = -1, texture_offset = -1;
     struct LightLocations {
         GLint position, ambient, diffuse, specular, attenuation, spot_direction, spot_exponent,
@@ -153,11 +156,13 @@ SceneProgram make_scene_program(const ShaderSources& src, const ProgramKey& key)
     p.eye = loc("u_eye");
     p.backward = loc("u_backward");
     p.terms = loc("u_terms");
-    p.ka = loc("u_ka");
-    p.kd = loc("u_kd");
-    p.ks = loc("u_ks");
-    p.ke = loc("u_ke");
-    p.shininess = loc("u_shininess");
+    auto material = [&](const std::string& name) {
+        return SceneProgram::MaterialLocations{loc(name + ".ka"), loc(name + ".kd"),
+                                               loc(name + ".ks"), loc(name + ".ke"),
+                                               loc(name + ".shininess")};
+    };
+    p.front = material("u_front");
+    p.back = material("u_back");  // -1 (unused) without TWO_SIDED
     p.texture = loc("u_texture");
     p.texture_size = loc("u_texture_size");
     p.texture_scale = loc("u_texture_scale");
@@ -591,11 +596,15 @@ void GlRenderer::Impl::draw_object(ScenePass& pass, ProgramKey& key, size_t i,
     Mat3 normal_from_object = glm::transpose(glm::inverse(Mat3(world_from_object)));
     glUniformMatrix4fv(p.world_from_object, 1, GL_FALSE, glm::value_ptr(world_from_object));
     glUniformMatrix3fv(p.normal_from_object, 1, GL_FALSE, glm::value_ptr(normal_from_object));
-    uniform3(p.ka, m.ambient);
-    uniform3(p.kd, m.diffuse);
-    uniform3(p.ks, m.specular);
-    uniform3(p.ke, m.emission);
-    glUniform1f(p.shininess, m.shininess);
+    auto set_material = [](const SceneProgram::MaterialLocations& at, const scene::FaceColors& c) {
+        uniform3(at.ka, c.ambient);
+        uniform3(at.kd, c.diffuse);
+        uniform3(at.ks, c.specular);
+        uniform3(at.ke, c.emission);
+        glUniform1f(at.shininess, c.shininess);
+    };
+    set_material(p.front, m.front());
+    if (key.two_sided) set_material(p.back, m.back.value_or(m.front()));
     if (key.textured) {
         const scene::Texture& t = scene.textures[static_cast<size_t>(map.index)];
         glBindTexture(GL_TEXTURE_2D, textures[static_cast<size_t>(map.index)]);

@@ -465,6 +465,25 @@ private:
                 m_changed |= color_edit("emission", m.emission);
                 m_changed |= ImGui::SliderFloat("s", &m.shininess, 0.0f, 128.0f, "%.1f",
                                                 ImGuiSliderFlags_Logarithmic);
+                // GL_BACK: drawn on back faces with two-sided lighting on ([render] panel).
+                bool has_back = m.back.has_value();
+                if (ImGui::Checkbox("back material", &has_back)) {
+                    if (has_back) {
+                        m.back = m.front();
+                    } else {
+                        m.back.reset();
+                    }
+                    m_changed = true;
+                }
+                if (m.back && ImGui::TreeNode("back")) {
+                    m_changed |= color_edit("ka", m.back->ambient);
+                    m_changed |= color_edit("kd", m.back->diffuse);
+                    m_changed |= color_edit("ks", m.back->specular);
+                    m_changed |= color_edit("emission", m.back->emission);
+                    m_changed |= ImGui::SliderFloat("s", &m.back->shininess, 0.0f, 128.0f, "%.1f",
+                                                    ImGuiSliderFlags_Logarithmic);
+                    ImGui::TreePop();
+                }
                 if (m.texture.loaded()) ImGui::TextDisabled("texture: %s", m.texture.file.c_str());
                 ImGui::TreePop();
             }

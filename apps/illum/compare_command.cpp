@@ -373,8 +373,8 @@ void run_compare(const CompareArgs& args) {
     auto end = clock::now();
 
     auto seconds = [](auto d) { return std::chrono::duration<double>(d).count(); };
-    fmt::print(stderr, "illum: wrote {} ({}x{}, {} renders{}, {}) in {:.3f} s (render {:.3f} s)\n",
-               out.string(), sheet.width, sheet.height, cells.size(),
+    fmt::print(stderr, "illum: wrote {} ({}x{}, {} render{}{}, {}) in {:.3f} s (render {:.3f} s)\n",
+               out.string(), sheet.width, sheet.height, cells.size(), cells.size() == 1 ? "" : "s",
                args.diff ? fmt::format(", largest difference {:.3g}", worst) : "",
                scene::to_string(encoding), seconds(end - start),
                seconds(render_end - render_start));

@@ -212,6 +212,14 @@ SceneDigest scene_digest(const scene::Scene& s) {
             h.vec(t.offset);
             h.value(t.index);
             h.value(m.illum_model);
+            h.value(m.back.has_value());
+            if (m.back) {
+                h.vec(m.back->ambient);
+                h.vec(m.back->diffuse);
+                h.vec(m.back->specular);
+                h.vec(m.back->emission);
+                h.value(m.back->shininess);
+            }
         }
         d.materials = h.get();
     }

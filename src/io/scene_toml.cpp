@@ -509,12 +509,13 @@ private:
                 n = a->get(*seg.index);
                 here += fmt::format("[{}]", *seg.index);
             } else if (!n) {
-                // Optional sections may be created; a named material or a light may not, as a
-                // typo would then silently vary nothing.
-                bool creatable =
-                    i == 0 ? seg.name == "camera" || seg.name == "image" || seg.name == "render" ||
-                                 seg.name == "material"
-                           : i == 1 && path[0].name == "material" && seg.name == "default";
+                // Optional sections may be created (a material's back too); a named material
+                // or a light may not, as a typo would then silently vary nothing.
+                bool creatable = i == 0 ? seg.name == "camera" || seg.name == "image" ||
+                                              seg.name == "render" || seg.name == "material"
+                                 : i == 1
+                                     ? path[0].name == "material" && seg.name == "default"
+                                     : i == 2 && path[0].name == "material" && seg.name == "back";
                 if (!creatable) {
                     std::vector<std::string_view> have;
                     for (auto&& [k, v] : *table) {
@@ -765,6 +766,7 @@ private:
             read_color(t, "specular", m.specular);
             read_color(t, "emission", m.emission);
             read_float(t, "shininess", m.shininess, Range::at_least(0.0));
+            if (const toml::node* back = t.get("back")) parse_back(*back, t.path("back"), m);
             const toml::node* texture = t.get("texture");
             // Read by the ray tracers only (the OpenGL equation has no such terms).
             read_unit_color(t, "reflectivity", m.reflectivity);
@@ -781,6 +783,25 @@ private:
                 materials.push_back(std::move(m));
             }
         }
+    }
+
+    /// `[material.NAME.back]`: OpenGL's GL_BACK colours. A key not given keeps the front's
+    /// value, as if the front keys had set GL_FRONT_AND_BACK and these then GL_BACK.
+    void parse_back(const toml::node& n, const std::string& path, scene::Material& m) {
+        const toml::table* table = n.as_table();
+        if (!table) {
+            error(n.source(),
+                  fmt::format("{}: expected a table ([{}]), got {}", path, path, type_name(n)));
+            return;
+        }
+        Table t(*this, *table, path, "material.back");
+        scene::FaceColors back = m.front();
+        read_color(t, "ambient", back.ambient);
+        read_color(t, "diffuse", back.diffuse);
+        read_color(t, "specular", back.specular);
+        read_color(t, "emission", back.emission);
+        read_float(t, "shininess", back.shininess, Range::at_least(0.0));
+        m.back = back;
     }
 
     static std::optional<uint32_t> find_material(const std::vector<scene::Material>& materials,
@@ -1023,6 +1044,7 @@ constexpr std::string_view vocabulary_skeleton = R"([camera]
 [render]
 [[light]]
 [material.m]
+back = {}
 texture = { file = "" }
 [[object]]
 shape = "plane"

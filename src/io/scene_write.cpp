@@ -99,6 +99,14 @@ std::string to_toml(const scene::Scene& s, std::string_view comment) {
         if (m.reflectivity != Color(0.0f)) out += "reflectivity = " + array(m.reflectivity) + "\n";
         if (m.transmission != Color(0.0f)) out += "transmission = " + array(m.transmission) + "\n";
         if (m.ior != 1.0f) out += "ior = " + number(m.ior) + "\n";
+        if (m.back) {
+            out += "[material." + key(names[i]) + ".back]\n";
+            out += "ambient = " + array(m.back->ambient) + "\n";
+            out += "diffuse = " + array(m.back->diffuse) + "\n";
+            out += "specular = " + array(m.back->specular) + "\n";
+            out += "emission = " + array(m.back->emission) + "\n";
+            out += "shininess = " + number(m.back->shininess) + "\n";
+        }
         if (m.texture.has_file() && !m.texture.loaded()) {
             // A model's texture that did not load was drawn untextured: a scene file naming it
             // would not load at all.

@@ -75,16 +75,17 @@ ExplainResult explain_pixel(Rasterizer& rasterizer, const scene::Scene& scene, i
     r.back_facing = probe->back_facing;
     r.depth = probe->depth;
     r.material_index = object.material;
-    r.material = scene.materials.at(object.material);
     // The rasterizer's own helpers, so that the two cannot drift apart.
     const detail::LightingContext ctx = detail::LightingContext::from_scene(scene);
+    const bool flip = r.back_facing && ctx.two_sided;  // two-sided: back faces lit with -n
+    r.material = ctx.material(scene, object.material, flip);
+    r.back_material = flip && scene.materials.at(object.material).back.has_value();
     const detail::ObjectTransform transform(object);
     for (size_t k = 0; k < 3; ++k) {
         uint32_t v = r.vertices[k];
         r.triangle_vertices[k] = {transform.position(object.mesh.positions[v]),
                                   transform.normal(object.mesh.normals[v])};
     }
-    const bool flip = r.back_facing && ctx.two_sided;  // two-sided: back faces lit with -n
     auto evaluate = [&](SurfacePoint s) {
         if (flip) s.normal = -s.normal;
         Evaluation e;

@@ -76,7 +76,10 @@ struct ExplainResult {
     bool two_sided = false;
     bool local_viewer = false;
     uint32_t material_index = 0;
+    /// The material as the side shown is lit: the back material's colours (back_material) on a
+    /// back face with two_sided on, when the material has them.
     scene::Material material;
+    bool back_material = false;
 
     /// The world-space triangle (normals as transformed, before any two-sided flip).
     std::array<WorldVertex, 3> triangle_vertices{};

@@ -25,8 +25,16 @@ struct LightingContext {
     shading::Viewer viewer;
     std::vector<shading::PreparedLight> lights;
     bool two_sided = false;
+    /// scene::back_face_materials: what a back face is lit with (with two_sided on).
+    std::vector<scene::Material> back_materials;
 
     static LightingContext from_scene(const scene::Scene& scene);
+
+    /// The material of a triangle of material `index`, as its side `flip` (two-sided and back
+    /// facing) is lit.
+    const scene::Material& material(const scene::Scene& scene, uint32_t index, bool flip) const {
+        return flip ? back_materials[index] : scene.materials[index];
+    }
 
     Color shade(const Vec3& p, const Vec3& n, const scene::Material& m) const {
         return shading::shade(settings, p, n, viewer.view_vector(p), m, lights);

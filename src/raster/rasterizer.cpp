@@ -30,6 +30,7 @@ LightingContext LightingContext::from_scene(const scene::Scene& scene) {
     ctx.viewer = {scene.camera.eye, scene.camera.backward(), scene.render.local_viewer};
     ctx.lights = shading::prepare_lights(scene.lights);
     ctx.two_sided = scene.render.two_sided;
+    if (ctx.two_sided) ctx.back_materials = scene::back_face_materials(scene);
     return ctx;
 }
 
@@ -474,6 +475,7 @@ void Rasterizer::Impl::vertex_stage(const scene::Scene& scene, const Mat4& clip_
     for (size_t o = 0; o < scene.objects.size(); ++o) {
         const scene::Object& object = scene.objects[o];
         const scene::Material& material = scene.materials[object.material];
+        const scene::Material& back = ctx.material(scene, object.material, ctx.two_sided);
         ObjectTransform transform(object);
         size_t base = object_vertex_base[o];
         const bool textured = static_cast<bool>(object_texture[o]);
@@ -499,14 +501,14 @@ void Rasterizer::Impl::vertex_stage(const scene::Scene& scene, const Mat4& clip_
                                       vertices.front[base + i] = c.primary;
                                       vertices.front_specular[base + i] = c.secondary;
                                       if (ctx.two_sided) {
-                                          c = ctx.shade_split(p, -nrm, material);
+                                          c = ctx.shade_split(p, -nrm, back);
                                           vertices.back[base + i] = c.primary;
                                           vertices.back_specular[base + i] = c.secondary;
                                       }
                                   } else if (lit_per_vertex) {
                                       vertices.front[base + i] = ctx.shade(p, nrm, material);
                                       if (ctx.two_sided)
-                                          vertices.back[base + i] = ctx.shade(p, -nrm, material);
+                                          vertices.back[base + i] = ctx.shade(p, -nrm, back);
                                   }
                               }
                           });
@@ -677,7 +679,7 @@ void Rasterizer::Impl::resolve_tile(const scene::Scene& scene, const LightingCon
                 }
                 auto c = corners(scene, cur.object, t);
                 cur.flip = back_facing[t] && ctx.two_sided;
-                cur.material = &scene.materials[scene.objects[cur.object].material];
+                cur.material = &ctx.material(scene, scene.objects[cur.object].material, cur.flip);
                 cur.texture = object_texture[cur.object];
                 const bool textured = static_cast<bool>(cur.texture);
                 if (mode != scene::ShadingMode::Flat || textured) {

@@ -327,7 +327,8 @@ std::string explain_text(const raster::ExplainResult& r, const scene::Scene& sce
                                r.vertices[1], r.vertices[2], r.back_facing ? "back" : "front")});
     hit.row({"weights", fmt::format("{}  perspective-correct barycentrics; depth {:.6f}",
                                     vec(r.barycentric), r.depth)});
-    hit.row({"material", describe_material(r.material)});
+    hit.row({"material", describe_material(r.material) +
+                             (r.back_material ? " (its back: two-sided, back face)" : "")});
     hit.write(out, "  ");
     out += "\n" + equation(r.model, "  ") + "\n";
     out += "  " + shading_heading(r) + "\n";
@@ -438,6 +439,7 @@ std::string explain_json(const raster::ExplainResult& r, const scene::Scene& sce
          {"two_sided", json_bool(r.two_sided)},
          {"material", json_object({{"index", fmt::format("{}", r.material_index)},
                                    {"name", json_string(m.name)},
+                                   {"side", json_string(r.back_material ? "back" : "front")},
                                    {"ambient", json_vec(m.ambient)},
                                    {"diffuse", json_vec(m.diffuse)},
                                    {"specular", json_vec(m.specular)},

@@ -87,12 +87,13 @@ std::string whitted_explain_text(const WhittedExplanation& e, const scene::Scene
         const SurfaceHit& h = *n.hit;
         const scene::Object& obj = scene.objects[h.object];
         const scene::Material& m = scene.materials[h.material];
-        s += fmt::format("{}  hits object {} \"{}\" ({}{}) at t = {:.6g}, material \"{}\"\n",
+        const bool back_material = !h.front_face && scene.render.two_sided && m.back;
+        s += fmt::format("{}  hits object {} \"{}\" ({}{}) at t = {:.6g}, material \"{}\"{}\n",
                          indent, h.object, obj.name, scene::to_string(obj.shape),
                          obj.shape == scene::ShapeKind::Sphere
                              ? ", analytic"
                              : fmt::format(", triangle {}", h.primitive),
-                         h.t, m.name);
+                         h.t, m.name, back_material ? " (its back)" : "");
         s += fmt::format("{}  p = {}  n = {} ({} side)  v = {}\n", indent, vec(h.position),
                          vec(n.normal), h.front_face ? "front" : "back", vec(n.view));
         if (n.textured) {

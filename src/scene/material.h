@@ -6,6 +6,7 @@
 #include "scene/texture.h"
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 namespace illum::scene {
@@ -27,6 +28,17 @@ struct TextureMap {
     bool loaded() const { return index >= 0; }
 };
 
+/// The colours of one side of a surface in OpenGL's equation (glMaterial's GL_FRONT or GL_BACK).
+struct FaceColors {
+    Color ambient{0.2f};
+    Color diffuse{0.8f};
+    Color specular{0.0f};
+    Color emission{0.0f};
+    float shininess = 0.0f;
+
+    bool operator==(const FaceColors&) const = default;
+};
+
 struct Material {
     std::string name = "default";
     Color ambient{0.2f};     ///< ka
@@ -44,8 +56,15 @@ struct Material {
     /// glTF baseColorTexture, or the scene file's `texture`.
     TextureMap texture;
     int illum_model = -1;  ///< MTL illum as given (0..10); -1 = not given or not an MTL material
+    /// OpenGL's back material (glMaterial GL_BACK; [material.NAME.back]): the colours a back
+    /// face is lit with where render.two_sided is on. None: the back is lit as the front.
+    std::optional<FaceColors> back;
     SourceLoc loc;
 
+    FaceColors front() const { return {ambient, diffuse, specular, emission, shininess}; }
+    /// The material as its back faces are lit with two-sided lighting: `back`'s colours in
+    /// place of the front ones (everything else, the texture included, as the front).
+    Material back_face() const;
     std::string to_string() const;
 };
 

@@ -18,14 +18,44 @@ std::string Light::to_string() const {
         spot_cutoff);
 }
 
+Material Material::back_face() const {
+    Material m = *this;
+    if (back) {
+        m.ambient = back->ambient;
+        m.diffuse = back->diffuse;
+        m.specular = back->specular;
+        m.emission = back->emission;
+        m.shininess = back->shininess;
+    }
+    m.back.reset();
+    return m;
+}
+
 std::string Material::to_string() const {
+    std::string back_text;
+    if (back) {
+        back_text = fmt::format(
+            " back={{ambient={} diffuse={} specular={} emission={} shininess={:g}}}",
+            illum::to_string(back->ambient), illum::to_string(back->diffuse),
+            illum::to_string(back->specular), illum::to_string(back->emission), back->shininess);
+    }
     return fmt::format(
         "Material{{name=\"{}\" ambient={} diffuse={} specular={} emission={} shininess={:g} "
         "reflectivity={} transmission={} ior={:g} opacity={:g} texture=\"{}\" "
-        "illum_model={}}}",
+        "illum_model={}{}}}",
         name, illum::to_string(ambient), illum::to_string(diffuse), illum::to_string(specular),
         illum::to_string(emission), shininess, illum::to_string(reflectivity),
-        illum::to_string(transmission), ior, opacity, texture.file, illum_model);
+        illum::to_string(transmission), ior, opacity, texture.file, illum_model, back_text);
+}
+
+std::vector<Material> back_face_materials(const Scene& scene) {
+    std::vector<Material> out;
+    out.reserve(scene.materials.size());
+    for (const Material& m : scene.materials) {
+        out.push_back(scene.render.two_sided ? m.back_face() : m);
+        out.back().back.reset();
+    }
+    return out;
 }
 
 Vec3 Mesh::face_normal(size_t t) const {

@@ -164,4 +164,9 @@ struct Scene {
     std::string to_string() const;
 };
 
+/// Each of the scene's materials as the back side of a surface is lit, index for index:
+/// Material::back_face where render.two_sided is on (OpenGL uses GL_BACK only with two-sided
+/// lighting), else the material itself. Every renderer draws back faces with these.
+std::vector<Material> back_face_materials(const Scene& scene);
+
 }  // namespace illum::scene

@@ -97,6 +97,10 @@ public:
             m_emissive.push_back(m.emission.x > 0.0f || m.emission.y > 0.0f ||
                                  m.emission.z > 0.0f || !is_finite(m.emission));
         }
+        m_back_materials = scene::back_face_materials(m_scene);
+        for (const scene::Material& m : m_back_materials) {
+            m_back_bsdfs.push_back(shading::bsdf_from_material(m, m_scene.render.model));
+        }
         m_textures.resize(m_scene.objects.size());
         for (size_t o = 0; o < m_scene.objects.size(); ++o) {
             const scene::Object& object = m_scene.objects[o];
@@ -146,7 +150,10 @@ public:
                 features->depth = hit->t;
                 features->object = hit->object + 1;
             }
-            const scene::Material& material = m_scene.materials[hit->material];
+            // A back face scatters as the back material (with two-sided lighting; emission is
+            // the front's, from the front side only).
+            const scene::Material& material = hit->front_face ? m_scene.materials[hit->material]
+                                                              : m_back_materials[hit->material];
             // Emission: front faces only.
             if (hit->front_face && m_emissive[hit->material]) {
                 bool sampled = use_light && m_lights.is_sampled_emitter(hit->object);
@@ -168,7 +175,7 @@ public:
             if (last && !features_pending) break;
 
             uint32_t base = camera_pairs + static_cast<uint32_t>(segment - 1) * pairs_per_vertex;
-            const shading::Bsdf* bsdf = &m_bsdfs[hit->material];
+            const shading::Bsdf* bsdf = &(hit->front_face ? m_bsdfs : m_back_bsdfs)[hit->material];
             if (const ObjectTexture& tex = m_textures[hit->object]; tex.texture != nullptr) {
                 Color texel = tex.texture->sample(tex.map->sampler,
                                                   hit->uv * tex.map->scale + tex.map->offset, 0.0f);
@@ -353,6 +360,9 @@ private:
     LightSampler m_lights;
     Color m_background{0.0f};
     std::vector<shading::Bsdf> m_bsdfs;
+    /// scene::back_face_materials and their BSDFs: what a back face scatters with.
+    std::vector<scene::Material> m_back_materials;
+    std::vector<shading::Bsdf> m_back_bsdfs;
     std::vector<uint8_t> m_emissive;          ///< per material: emission > 0 (or not finite)
     std::vector<const WorldMesh*> m_meshes;   ///< per object
     std::vector<uint32_t> m_object_material;  ///< per object

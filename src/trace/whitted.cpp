@@ -27,16 +27,21 @@ struct Context {
     std::vector<shading::PreparedLight> lights;
     int max_depth = 10;
     WhittedLimits limits;
-    /// Per material: ambient, diffuse and specular all zero (and finite lights), so that every
-    /// light term of shading::light_term is exactly zero: shading reduces to the emission.
-    std::vector<uint8_t> unlit_material;
+    /// What a surface hit from behind is lit with: scene::back_face_materials (the material
+    /// itself unless render.two_sided is on and it has a back).
+    std::vector<scene::Material> back_materials;
+    /// Per material, front and back: ambient, diffuse and specular all zero (and finite
+    /// lights), so that every light term of shading::light_term is exactly zero: shading
+    /// reduces to the emission.
+    std::vector<uint8_t> unlit_front, unlit_back;
 
     Context(const TraceScene& t, const WhittedLimits& l)
         : ts(t),
           scene(t.scene()),
           lights(shading::prepare_lights(t.scene().lights)),
           max_depth(t.scene().render.max_depth),
-          limits(l) {
+          limits(l),
+          back_materials(scene::back_face_materials(t.scene())) {
         if (!(l.min_weight >= 0.0f && std::isfinite(l.min_weight)) || l.ray_budget < 0) {
             throw std::invalid_argument(
                 "Whitted limits: min_weight must be finite and >= 0, ray_budget >= 0");
@@ -55,11 +60,14 @@ struct Context {
             finite_lights = finite_lights && finite(l.ambient) && finite(l.diffuse) &&
                             finite(l.specular) && finite_attenuation;
         }
-        for (const scene::Material& m : scene.materials) {
-            bool unlit = finite_lights && m.ambient == Color(0.0f) && m.diffuse == Color(0.0f) &&
-                         m.specular == Color(0.0f);
-            unlit_material.push_back(unlit ? 1 : 0);
-        }
+        auto unlit = [&](const scene::Material& m) -> uint8_t {
+            return finite_lights && m.ambient == Color(0.0f) && m.diffuse == Color(0.0f) &&
+                           m.specular == Color(0.0f)
+                       ? 1
+                       : 0;
+        };
+        for (const scene::Material& m : scene.materials) unlit_front.push_back(unlit(m));
+        for (const scene::Material& m : back_materials) unlit_back.push_back(unlit(m));
     }
 
     /// The material's texture for this hit, or nullptr (no texture, or no uvs on the object).
@@ -162,16 +170,21 @@ Color trace_child(const Context& c, const Vec3& p, const Vec3& ng, const Vec3& d
     return radiance(c, r, segment + 1, counters, keep ? record : nullptr, weight, kind);
 }
 
-/// The side of a hit that the ray sees: both normals turned towards the ray (Whitted lights
-/// the side the ray arrives on), and the view vector.
+/// The side of a hit that the ray sees: its material (the back one, Context::back_materials,
+/// on a back face), both normals turned towards the ray (Whitted lights the side the ray
+/// arrives on), and the view vector.
 struct Frame {
     const scene::Material* m;
+    bool unlit;  ///< Context::unlit_front / unlit_back
     Vec3 ng, n, v;
 };
 
 Frame frame_of(const Context& c, const Ray& ray, const SurfaceHit& h) {
-    return {&c.scene.materials[h.material], h.front_face ? h.geometric_normal : -h.geometric_normal,
-            h.front_face ? h.shading_normal : -h.shading_normal, -ray.direction};
+    const bool front = h.front_face;
+    return {front ? &c.scene.materials[h.material] : &c.back_materials[h.material],
+            (front ? c.unlit_front : c.unlit_back)[h.material] != 0,
+            front ? h.geometric_normal : -h.geometric_normal,
+            front ? h.shading_normal : -h.shading_normal, -ray.direction};
 }
 
 /// Emission and global ambient: the whole local model of an unlit material (Context).
@@ -346,10 +359,9 @@ Color radiance(const Context& c, const Ray& ray, int segment, Counters& counters
         }
         return vis;
     };
-    shading::SplitColor split =
-        c.unlit_material[h.material] != 0
-            ? unlit_split(c, m)
-            : shading::shade_split_shadowed(c.settings, h.position, f.n, f.v, m, c.lights, visible);
+    shading::SplitColor split = f.unlit ? unlit_split(c, m)
+                                        : shading::shade_split_shadowed(c.settings, h.position, f.n,
+                                                                        f.v, m, c.lights, visible);
     return finish_hit(c, ray, segment, h, f, split, counters, record, weight, node, &light_records);
 }
 
@@ -402,7 +414,7 @@ void radiance8(const Context& c, const Ray* rays, const Color* weights, const in
         if (!hits[i]) continue;
         const SurfaceHit& h = *hits[i];
         frames[i] = frame_of(c, rays[i], h);
-        if (c.unlit_material[h.material] != 0) continue;
+        if (frames[i].unlit) continue;
         for (size_t l = 0; l < nl; ++l) {
             shading::LightTerm& t = lv.terms[i * nl + l];
             t = shading::light_term(c.settings.model, h.position, frames[i].n, frames[i].v,
@@ -451,7 +463,7 @@ void radiance8(const Context& c, const Ray* rays, const Color* weights, const in
         const Frame& f = frames[i];
         const scene::Material& m = *f.m;
         shading::SplitColor split;
-        if (c.unlit_material[h.material] != 0) {
+        if (f.unlit) {
             split = unlit_split(c, m);
         } else {
             split.primary = m.emission + c.settings.global_ambient * m.ambient;

@@ -7,7 +7,8 @@
 //   - it hits a surface with material m at p:
 //       n = the shading normal turned to face the incoming ray (by the geometric side: a
 //           surface hit from behind is lit as its back side with -n, whatever
-//           render.two_sided says; Whitted has no culling or GL two-sided rule);
+//           render.two_sided says; Whitted has no culling). m is the back material
+//           (scene::back_face_materials) on a surface hit from behind with two_sided on;
 //       v = -d (the viewer is the ray's origin: render.local_viewer is not read);
 //       local = shading::modulate(model, shading::shade_split_shadowed(...), texel): emission,
 //           global ambient and every light's ambient term always; each light's diffuse and

@@ -204,7 +204,9 @@ Scene emission_scene(ShadingMode shading) {
 }
 
 // A sphere with the cap that faces the camera cut away, so its inside (back faces) shows.
-Scene open_sphere_scene(ShadingMode shading, bool two_sided) {
+// `back_material`: the inside has OpenGL's back material (glMaterialfv GL_BACK), every colour
+// and the shininess unlike the front's.
+Scene open_sphere_scene(ShadingMode shading, bool two_sided, bool back_material = false) {
     Scene s = base_scene(shading);
     s.render.two_sided = two_sided;
     Mesh sphere = scene::make_sphere(1.0f, 24, 48);
@@ -217,7 +219,12 @@ Scene open_sphere_scene(ShadingMode shading, bool two_sided) {
             3.0f;
         if (z < 0.35f) open.indices.insert(open.indices.end(), tri, tri + 3);
     }
-    Object& o = add_object(s, "open_sphere", std::move(open), add_material(s, shiny(20.0f)));
+    scene::Material m = shiny(20.0f);
+    if (back_material) {
+        m.back = scene::FaceColors{Color(0.25f, 0.05f, 0.1f), Color(0.9f, 0.3f, 0.1f),
+                                   Color(0.2f, 0.4f, 0.9f), Color(0.02f, 0.0f, 0.06f), 6.0f};
+    }
+    Object& o = add_object(s, "open_sphere", std::move(open), add_material(s, m));
     o.rotate = Vec3(-20.0f, 25.0f, 0.0f);
     // In front of the opening, so that the inside is lit: lit front faces would need n.l > 0
     // on the outside, the back faces with two_sided on the inside.
@@ -466,6 +473,11 @@ std::vector<ConformanceScene> conformance_scenes() {
         {"two_sided", open_sphere_scene(phong, true)},
         {"two_sided_gouraud", open_sphere_scene(gouraud, true)},
         {"one_sided_gouraud", open_sphere_scene(gouraud, false)},
+        {"back_material", open_sphere_scene(phong, true, true)},
+        {"back_material_gouraud", open_sphere_scene(gouraud, true, true)},
+        {"back_material_flat", open_sphere_scene(flat, true, true)},
+        // Without two-sided lighting OpenGL never reads GL_BACK: the front colours everywhere.
+        {"back_material_one_sided", open_sphere_scene(gouraud, false, true)},
         {"ellipsoid", ellipsoid_scene(phong)},
         {"ellipsoid_gouraud", ellipsoid_scene(gouraud)},
         {"depth_flat", depth_scene(flat)},

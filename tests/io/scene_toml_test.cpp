@@ -256,6 +256,45 @@ TEST(SceneToml, MaterialsKeepFileOrder) {
     EXPECT_EQ(s.materials[2].loc.to_string(), "test.toml:2:1");
 }
 
+TEST(SceneToml, ABackMaterialKeepsTheFrontsValuesItDoesNotSet) {
+    Scene s = parse(R"(
+[material.leaf]
+ambient = [0.1, 0.2, 0.1]
+diffuse = [0.2, 0.7, 0.2]
+specular = 0.3
+shininess = 40
+[material.leaf.back]
+diffuse = [0.6, 0.6, 0.1]
+shininess = 8
+[material.plain]
+)");
+    ASSERT_EQ(s.materials.size(), 3u);
+    const scene::Material& leaf = s.materials[1];
+    ASSERT_TRUE(leaf.back.has_value());
+    EXPECT_EQ(leaf.back->diffuse, Color(0.6f, 0.6f, 0.1f));
+    EXPECT_EQ(leaf.back->shininess, 8.0f);
+    EXPECT_EQ(leaf.back->ambient, leaf.ambient);  // as GL_FRONT_AND_BACK set it
+    EXPECT_EQ(leaf.back->specular, leaf.specular);
+    EXPECT_EQ(leaf.back->emission, leaf.emission);
+    EXPECT_FALSE(s.materials[2].back.has_value());
+    // The renderers' view: the back colours only with two-sided lighting.
+    EXPECT_EQ(scene::back_face_materials(s)[1].diffuse, leaf.diffuse);
+    s.render.two_sided = true;
+    EXPECT_EQ(scene::back_face_materials(s)[1].diffuse, leaf.back->diffuse);
+    EXPECT_EQ(scene::back_face_materials(s)[2].diffuse, s.materials[2].diffuse);
+
+    // An override may give a material a back (the one optional table below a material); a
+    // misspelt material is still an error.
+    Scene o = parse_scene_with("[material.plain]\ndiffuse = 0.5\n", "test.toml", data_dir,
+                               {{"material.plain.back.diffuse", "[1, 0, 0]"}});
+    ASSERT_TRUE(o.materials[1].back.has_value());
+    EXPECT_EQ(o.materials[1].back->diffuse, Color(1.0f, 0.0f, 0.0f));
+    EXPECT_EQ(o.materials[1].back->ambient, o.materials[1].ambient);
+    EXPECT_THROW(parse_scene_with("[material.plain]\n", "test.toml", data_dir,
+                                  {{"material.plane.back.diffuse", "1"}}),
+                 InputError);
+}
+
 TEST(SceneToml, MeshWithoutMaterialUsesItsMtlMaterial) {
     Scene s = parse(R"(
 [[object]]

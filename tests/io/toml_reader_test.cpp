@@ -91,8 +91,9 @@ TEST(SceneVocabulary, EveryKindOfTableWithTheKeysItsParserReads) {
     const TableKeys& vocabulary = scene_vocabulary();
     std::vector<std::string> kinds;
     for (const auto& [kind, keys] : vocabulary) kinds.push_back(kind);
-    EXPECT_EQ(kinds, (std::vector<std::string>{"", "camera", "image", "render", "light",
-                                               "material.texture", "material", "object"}));
+    EXPECT_EQ(kinds,
+              (std::vector<std::string>{"", "camera", "image", "render", "light", "material.back",
+                                        "material.texture", "material", "object"}));
     auto keys = [&](const std::string& kind) {
         for (const auto& [k, list] : vocabulary)
             if (k == kind) return list;
@@ -102,6 +103,9 @@ TEST(SceneVocabulary, EveryKindOfTableWithTheKeysItsParserReads) {
                                                   "object"}));
     EXPECT_EQ(keys("image"),
               (std::vector<std::string>{"width", "height", "background", "encoding"}));
+    // [material.NAME.back] reads the colours of OpenGL's equation, nothing else.
+    EXPECT_EQ(keys("material.back"), (std::vector<std::string>{"ambient", "diffuse", "specular",
+                                                               "emission", "shininess"}));
     // Every key of every table is one a scene file may set: read without an unknown-key error.
     for (const auto& [kind, list] : vocabulary) {
         for (const std::string& key : list) {

@@ -218,6 +218,29 @@ TEST(Explain, TwoSidedLightingFlipsTheNormalOfABackFace) {
     }
 }
 
+TEST(Explain, ABackFaceWithTwoSidedLightingShowsTheBackMaterial) {
+    scene::Scene s = test_scene();
+    s.render.shading = ShadingMode::Phong;
+    const uint32_t wall = s.objects.back().material;
+    s.materials[wall].back = scene::FaceColors{Color(0.3f, 0.0f, 0.0f), Color(0.9f, 0.1f, 0.1f),
+                                               Color(0.5f), Color(0.05f, 0.0f, 0.0f), 7.0f};
+    for (bool two_sided : {false, true}) {
+        s.render.two_sided = two_sided;
+        ExplainResult e = explain_pixel(s, 2, 2);
+        ASSERT_EQ(e.object_name, "back wall");
+        ASSERT_TRUE(e.back_facing);
+        EXPECT_EQ(e.back_material, two_sided);
+        const scene::FaceColors expected =
+            two_sided ? *s.materials[wall].back : s.materials[wall].front();
+        EXPECT_EQ(e.material.front(), expected);
+        // The evaluation used those colours: its emission term is the back's (or front's).
+        EXPECT_EQ(e.terms.emission, expected.emission);
+        // ... and it is what the rasterizer drew.
+        const image::Image image = render(s, {1, 1});
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(e.color[k], image.at(2, 2)[k], 1e-6f);
+    }
+}
+
 TEST(Explain, BackgroundPixel) {
     scene::Scene s = test_scene();
     s.objects.pop_back();  // no wall: the corners show the background

@@ -628,6 +628,13 @@ void GlReference::draw() {
         set_rgba(GL_FRONT_AND_BACK, GL_SPECULAR, m.material.specular);
         set_rgba(GL_FRONT_AND_BACK, GL_EMISSION, m.material.emission);
         glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, m.material.shininess);
+        if (const auto& back = m.material.back) {
+            set_rgba(GL_BACK, GL_AMBIENT, back->ambient);
+            set_rgba(GL_BACK, GL_DIFFUSE, back->diffuse);
+            set_rgba(GL_BACK, GL_SPECULAR, back->specular);
+            set_rgba(GL_BACK, GL_EMISSION, back->emission);
+            glMaterialf(GL_BACK, GL_SHININESS, back->shininess);
+        }
         glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
         glVertexPointer(3, GL_FLOAT, 8 * sizeof(float), nullptr);
         glNormalPointer(GL_FLOAT, 8 * sizeof(float),

@@ -48,8 +48,7 @@ struct Comparison {
     double within = 0.0;    ///< fraction of pixels within 0.004 + 2 % of each other
 };
 
-Comparison compare(const scene::Light& light) {
-    const scene::Scene s = lit_scene(light);
+Comparison compare(const scene::Scene& s) {
     render::RenderOptions raster;
     raster.aa = 8;  // 64 samples a pixel, box-filtered: the pixel's mean, as the path tracer's
     const image::Image gl = render::render(s, render::Renderer::Raster, raster).image;
@@ -73,13 +72,16 @@ Comparison compare(const scene::Light& light) {
     return c;
 }
 
-void expect_equal_lighting(const scene::Light& light, const char* what) {
-    const Comparison c = compare(light);
+void expect_equal_lighting(const scene::Scene& s, const char* what) {
+    const Comparison c = compare(s);
     std::printf("%s: raster mean %.4f, mean |path - raster| %.5f, %.2f %% of pixels within\n", what,
                 c.mean, c.mean_abs, 100.0 * c.within);
     EXPECT_GT(c.mean, 0.02) << what;  // lit
     EXPECT_LT(c.mean_abs, 0.01 * c.mean) << what;
     EXPECT_GT(c.within, 0.98) << what;  // all but a spot's cone edge
+}
+void expect_equal_lighting(const scene::Light& light, const char* what) {
+    expect_equal_lighting(lit_scene(light), what);
 }
 
 TEST(PathLocal, PointLightWithAttenuation) {
@@ -113,6 +115,43 @@ TEST(PathLocal, DirectionalLight) {
     l.diffuse = Color(0.9f, 0.8f, 0.6f);
     l.attenuation = {0.5f, 0.3f, 0.2f};  // OpenGL ignores it for w = 0, and so does the tracer
     expect_equal_lighting(l, "directional");
+}
+
+// OpenGL's back material with two-sided lighting: the floor turned over (its front faces
+// down, the camera and the light above see its back), with back colours unlike the front's.
+// The rasterizer lights it with -n and the back colours, the path tracer scatters with the
+// back's BSDF, and the Whitted tracer (no occluder: no shadow) equals the rasterizer per pixel.
+TEST(PathLocal, BackMaterialWithTwoSidedLighting) {
+    scene::Light l;
+    l.position = {1.0f, 2.0f, 0.5f, 1.0f};
+    l.diffuse = Color(1.5f, 1.2f, 1.0f);
+    l.attenuation = {0.0f, 0.0f, 1.0f};
+    scene::Scene s = lit_scene(l);
+    scene::Mesh& m = s.objects[0].mesh;
+    m.indices = {0, 2, 1, 0, 3, 2};
+    scene::compute_normals(m, scene::NormalWeighting::Average);
+    s.materials[0].back =
+        scene::FaceColors{Color(0.0f), Color(0.1f, 0.3f, 0.7f), Color(0.0f), Color(0.0f), 0.0f};
+    s.render.two_sided = true;
+    expect_equal_lighting(s, "back material, two-sided");
+    // The back's colour, not the front's: blue over red.
+    const image::Image back = render::render(s, render::Renderer::Raster, {}).image;
+    const Color centre = back.at(back.width / 2, back.height / 2);
+    EXPECT_GT(centre.z, 2.0f * centre.x);
+
+    const image::Image whitted = render::render(s, render::Renderer::Whitted, {}).image;
+    double worst = 0.0;
+    for (size_t i = 0; i < back.pixels.size(); ++i) {
+        worst = std::max<double>(worst, max_channel(glm::abs(whitted.pixels[i] - back.pixels[i])));
+    }
+    EXPECT_LT(worst, 1e-4) << "Whitted against the rasterizer, largest channel difference";
+
+    // Two-sided lighting off: OpenGL never reads GL_BACK, nor does any renderer here. (The
+    // rasterizer then lights the back with +n, away from the light: black.)
+    s.render.two_sided = false;
+    const image::Image front_only = render::render(s, render::Renderer::Path, {}).image;
+    const Color c = front_only.at(front_only.width / 2, front_only.height / 2);
+    EXPECT_GT(c.x, c.z) << "the front's colour (0.6, 0.5, 0.4)";
 }
 
 }  // namespace

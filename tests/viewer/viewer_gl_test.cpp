@@ -72,7 +72,7 @@ std::vector<ConformanceScene> cases() {
     // The lecture's models (unclamped), on scenes that exercise each rule.
     for (const char* name :
          {"sphere_s10", "lowpoly_flat", "lowpoly_gouraud", "lecture_both", "spot_plane",
-          "local_viewer", "two_sided_gouraud", "attenuation", "emission_ambient",
+          "local_viewer", "two_sided_gouraud", "back_material", "attenuation", "emission_ambient",
           "textured_linear_gouraud", "textured_linear_phong"}) {
         out.push_back(
             with_model(conformance_scene(name), scene::IlluminationModel::Phong, "_phong"));
@@ -101,8 +101,8 @@ std::vector<ConformanceScene> cases() {
         out.push_back(std::move(cut));
     }
     // illum's own flat rule (OpenGL has none): the face normal at the centroid.
-    for (const char* name :
-         {"lowpoly_flat", "depth_flat", "two_sided_gouraud", "textured_linear_flat", "ellipsoid"}) {
+    for (const char* name : {"lowpoly_flat", "depth_flat", "two_sided_gouraud",
+                             "back_material_gouraud", "textured_linear_flat", "ellipsoid"}) {
         ConformanceScene c = conformance_scene(name);
         c.name += "_face";
         c.scene.render.shading = scene::ShadingMode::Flat;

@@ -36,22 +36,28 @@ uniform vec3 u_eye;
 uniform vec3 u_backward;  // unit, target -> eye: the infinite viewer's v
 // Per-term switches (1 = on): emission, ambient (global and per light), diffuse, specular.
 uniform vec4 u_terms;
-// The material: ka, kd, ks, emission, s.
-uniform vec3 u_ka;
-uniform vec3 u_kd;
-uniform vec3 u_ks;
-uniform vec3 u_ke;
-uniform float u_shininess;
+// One side's material (scene::FaceColors): ka, kd, ks, emission, s.
+struct Material {
+    vec3 ka;
+    vec3 kd;
+    vec3 ks;
+    vec3 ke;
+    float shininess;
+};
+// The front material, and the back one (scene::back_face_materials: the front's own colours
+// unless the material has [material.NAME.back]), read only with TWO_SIDED.
+uniform Material u_front;
+uniform Material u_back;
 
 // x^y with std::pow's (and OpenGL's) 0^0 = 1; GLSL leaves pow(0, 0) undefined.
 float power(float x, float y) { return y == 0.0 ? 1.0 : pow(x, y); }
 
-// The lit colour at world-space p with unit normal n, split as shading::shade_split splits it:
-// primary (emission, ambient, diffuse: what a GL_MODULATE texture multiplies) and secondary
-// (specular, added after the texture). Unclamped.
-void light_sum(vec3 p, vec3 n, out vec3 primary, out vec3 secondary) {
+// The lit colour at world-space p with unit normal n and material m, split as
+// shading::shade_split splits it: primary (emission, ambient, diffuse: what a GL_MODULATE
+// texture multiplies) and secondary (specular, added after the texture). Unclamped.
+void light_sum(vec3 p, vec3 n, Material m, out vec3 primary, out vec3 secondary) {
     vec3 v = LOCAL_VIEWER ? normalize(u_eye - p) : u_backward;
-    primary = u_terms.x * u_ke + u_terms.y * (u_global_ambient * u_ka);
+    primary = u_terms.x * m.ke + u_terms.y * (u_global_ambient * m.ka);
     secondary = vec3(0.0);
     for (int i = 0; i < LIGHT_COUNT; ++i) {
         vec3 l;
@@ -76,8 +82,8 @@ void light_sum(vec3 p, vec3 n, out vec3 primary, out vec3 secondary) {
         }
         float n_dot_l = dot(n, l);
         float scale = attenuation * spot;
-        primary += u_terms.y * (scale * u_lights[i].ambient * u_ka);
-        primary += u_terms.z * (scale * max(0.0, n_dot_l) * u_lights[i].diffuse * u_kd);
+        primary += u_terms.y * (scale * u_lights[i].ambient * m.ka);
+        primary += u_terms.z * (scale * max(0.0, n_dot_l) * u_lights[i].diffuse * m.kd);
         if (MODEL == MODEL_LAMBERT || !(n_dot_l > 0.0)) continue;  // f_i = 0
         float spec_cos;
         if (MODEL == MODEL_PHONG) {
@@ -89,16 +95,16 @@ void light_sum(vec3 p, vec3 n, out vec3 primary, out vec3 secondary) {
             vec3 h = len > 0.0 ? l_plus_v / len : vec3(0.0);  // h = (l + v) / |l + v|
             spec_cos = max(0.0, dot(n, h));
         }
-        secondary += u_terms.w * (scale * power(spec_cos, u_shininess) * u_lights[i].specular *
-                                  u_ks);
+        secondary += u_terms.w * (scale * power(spec_cos, m.shininess) * u_lights[i].specular *
+                                  m.ks);
     }
 }
 
 // What a renderer interpolates or uses: untextured, the one colour of shading::shade
 // (primary + secondary, clamped for opengl) in `primary`; textured, the two colours of
 // shade_split (each clamped for opengl).
-void lit(vec3 p, vec3 n, out vec3 primary, out vec3 secondary) {
-    light_sum(p, n, primary, secondary);
+void lit(vec3 p, vec3 n, Material m, out vec3 primary, out vec3 secondary) {
+    light_sum(p, n, m, primary, secondary);
     if (!TEXTURED) {
         primary += secondary;
         secondary = vec3(0.0);

@@ -25,13 +25,17 @@ uniform vec2 u_texture_offset;
 out vec4 o_color;
 
 void main() {
-    // GL_LIGHT_MODEL_TWO_SIDE: back faces lit with -n (and the back colours).
+    // GL_LIGHT_MODEL_TWO_SIDE: back faces lit with -n and the back material.
     bool flip = TWO_SIDED && !gl_FrontFacing;
     vec3 primary, secondary;
 #if SHADING == 3
     // Phong shading: the interpolated normal renormalised.
     vec3 n = normalize(v_normal);
-    lit(v_position, flip ? -n : n, primary, secondary);
+    if (flip) {
+        lit(v_position, -n, u_back, primary, secondary);
+    } else {
+        lit(v_position, n, u_front, primary, secondary);
+    }
 #else
     primary = flip ? v_back_primary : v_front_primary;
     secondary = flip ? v_back_secondary : v_front_secondary;

@@ -20,9 +20,9 @@ void main() {
     vec3 n = len > 0.0 ? c / len : vec3(0.0);
     vec3 mid = (p0 + p1 + p2) / 3.0;
     vec3 fp, fs, bp, bs;
-    lit(mid, n, fp, fs);
+    lit(mid, n, u_front, fp, fs);
     if (TWO_SIDED) {
-        lit(mid, -n, bp, bs);
+        lit(mid, -n, u_back, bp, bs);
     } else {
         bp = fp;
         bs = fs;

@@ -44,9 +44,10 @@ void main() {
     v_position = p;
     v_normal = n;
 #else
-    lit(p, n, v_front_primary, v_front_secondary);
+    lit(p, n, u_front, v_front_primary, v_front_secondary);
     if (TWO_SIDED) {
-        lit(p, -n, v_back_primary, v_back_secondary);  // back faces: lit with -n
+        // back faces: lit with -n and the back material
+        lit(p, -n, u_back, v_back_primary, v_back_secondary);
     } else {
         v_back_primary = v_front_primary;
         v_back_secondary = v_front_secondary;
