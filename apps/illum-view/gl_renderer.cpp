@@ -87,6 +87,7 @@ struct ProgramKey {
     bool textured = false;
     bool two_sided = false;
     bool local_viewer = false;
+    bool pbr = false;  ///< the object's material is glTF's metallic-roughness (scene::PbrMaterial)
 
     auto operator<=>(const ProgramKey&) const = default;
 
@@ -102,7 +103,8 @@ struct ProgramKey {
                std::to_string(std::max<size_t>(light_kinds.size(), 1)) + "] = int[](" + kinds +
                ");\nconst bool TEXTURED = " + flag(textured) +
                ";\nconst bool TWO_SIDED = " + flag(two_sided) +
-               ";\nconst bool LOCAL_VIEWER = " + flag(local_viewer) + ";\n";
+               ";\nconst bool LOCAL_VIEWER = " + flag(local_viewer) +
+               ";\nconst bool PBR = " + flag(pbr) + ";\n";
     }
 };
 
@@ -115,6 +117,7 @@ struct SceneProgram {
         GLint ka = -1, kd = -1, ks = -1, ke = -1, shininess = -1;
     };
     MaterialLocations front, back;
+    GLint pbr_base_color = -1, pbr_metallic = -1, pbr_alpha = -1;
     GLint texture = -1, texture_size = -1, texture_scale = -1, texture_offset = -1;
     struct LightLocations {
         GLint position, ambient, diffuse, specular, attenuation, spot_direction, spot_exponent,
@@ -162,7 +165,10 @@ SceneProgram make_scene_program(const ShaderSources& src, const ProgramKey& key)
                                                loc(name + ".shininess")};
     };
     p.front = material("u_front");
-    p.back = material("u_back");  // -1 (unused) without TWO_SIDED
+    p.back = material("u_back");                 // -1 (unused) without TWO_SIDED
+    p.pbr_base_color = loc("u_pbr_base_color");  // -1 (unused) without PBR
+    p.pbr_metallic = loc("u_pbr_metallic");
+    p.pbr_alpha = loc("u_pbr_alpha");
     p.texture = loc("u_texture");
     p.texture_size = loc("u_texture_size");
     p.texture_scale = loc("u_texture_scale");
@@ -592,6 +598,7 @@ void GlRenderer::Impl::draw_object(ScenePass& pass, ProgramKey& key, size_t i,
     const scene::TextureMap& map = m.texture;
     key.textured =
         map.loaded() && o.mesh.has_uvs() && static_cast<size_t>(map.index) < textures.size();
+    key.pbr = m.pbr.has_value();
     const SceneProgram& p = pass.use(programs, key);
     Mat3 normal_from_object = glm::transpose(glm::inverse(Mat3(world_from_object)));
     glUniformMatrix4fv(p.world_from_object, 1, GL_FALSE, glm::value_ptr(world_from_object));
@@ -605,6 +612,11 @@ void GlRenderer::Impl::draw_object(ScenePass& pass, ProgramKey& key, size_t i,
     };
     set_material(p.front, m.front());
     if (key.two_sided) set_material(p.back, m.back.value_or(m.front()));
+    if (m.pbr) {
+        uniform3(p.pbr_base_color, m.pbr->base_color);
+        glUniform1f(p.pbr_metallic, std::clamp(m.pbr->metallic, 0.0f, 1.0f));
+        glUniform1f(p.pbr_alpha, shading::pbr_alpha(m.pbr->roughness));
+    }
     if (key.textured) {
         const scene::Texture& t = scene.textures[static_cast<size_t>(map.index)];
         glBindTexture(GL_TEXTURE_2D, textures[static_cast<size_t>(map.index)]);

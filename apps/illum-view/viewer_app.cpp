@@ -465,6 +465,11 @@ private:
                 m_changed |= color_edit("emission", m.emission);
                 m_changed |= ImGui::SliderFloat("s", &m.shininess, 0.0f, 128.0f, "%.1f",
                                                 ImGuiSliderFlags_Logarithmic);
+                if (m.pbr) {  // glTF's metallic-roughness: these, not kd, ks and s, are lit
+                    m_changed |= color_edit("base", m.pbr->base_color);
+                    m_changed |= ImGui::SliderFloat("metallic", &m.pbr->metallic, 0.0f, 1.0f);
+                    m_changed |= ImGui::SliderFloat("roughness", &m.pbr->roughness, 0.0f, 1.0f);
+                }
                 // GL_BACK: drawn on back faces with two-sided lighting on ([render] panel).
                 bool has_back = m.back.has_value();
                 if (ImGui::Checkbox("back material", &has_back)) {

@@ -327,16 +327,20 @@ std::string texture_path(const aiMaterial& m, aiTextureType type, const fs::path
 
 Color mix(Color a, Color b, float t) { return a * (1.0f - t) + b * t; }
 
-/// glTF 2.0 pbrMetallicRoughness -> Phong (docs/import.md): kd = base (1 - metallic),
-/// ks = mix(0.04, base, metallic), s = 2 / roughness^4 - 2 (the Blinn-Phong exponent whose lobe
-/// matches a GGX/Beckmann lobe of that roughness), clamped to [1, 128]; ka = kd.
+/// glTF 2.0 pbrMetallicRoughness (docs/import.md): the material's `pbr` (glTF's BRDF in every
+/// renderer), its defaults glTF's (base 1, metallic 1, roughness 1), ka = base. The Phong
+/// fields get the nearest Blinn-Phong material, for reading only (no renderer uses them for a
+/// pbr material): kd = base (1 - metallic), ks = mix(0.04, base, metallic),
+/// s = 2 / roughness^4 - 2 (the exponent whose lobe matches a GGX/Beckmann lobe of that
+/// roughness), clamped to [1, 128].
 void convert_pbr(const aiMaterial& m, const fs::path& model, scene::Material& out) {
     Color base = get_color(m, AI_MATKEY_BASE_COLOR, Color(1.0f));
     float metallic = std::clamp(get_float(m, AI_MATKEY_METALLIC_FACTOR).value_or(1.0f), 0.0f, 1.0f);
     float roughness =
         std::clamp(get_float(m, AI_MATKEY_ROUGHNESS_FACTOR).value_or(1.0f), 0.0f, 1.0f);
+    out.pbr = scene::PbrMaterial{glm::clamp(base, Color(0.0f), Color(1.0f)), metallic, roughness};
+    out.ambient = out.pbr->base_color;
     out.diffuse = base * (1.0f - metallic);
-    out.ambient = out.diffuse;
     out.specular = mix(Color(0.04f), base, metallic);
     float r4 = roughness * roughness * roughness * roughness;
     out.shininess = r4 > 0.0f ? std::clamp(2.0f / r4 - 2.0f, 1.0f, 128.0f) : 128.0f;

@@ -212,6 +212,12 @@ SceneDigest scene_digest(const scene::Scene& s) {
             h.vec(t.offset);
             h.value(t.index);
             h.value(m.illum_model);
+            h.value(m.pbr.has_value());
+            if (m.pbr) {
+                h.vec(m.pbr->base_color);
+                h.value(m.pbr->metallic);
+                h.value(m.pbr->roughness);
+            }
             h.value(m.back.has_value());
             if (m.back) {
                 h.vec(m.back->ambient);

@@ -767,6 +767,11 @@ private:
             read_color(t, "emission", m.emission);
             read_float(t, "shininess", m.shininess, Range::at_least(0.0));
             if (const toml::node* back = t.get("back")) parse_back(*back, t.path("back"), m);
+            if (const toml::node* pbr = t.get("pbr")) {
+                parse_pbr(*pbr, t.path("pbr"), m);
+                // A pbr material's ambient reflectance is its base colour unless given.
+                if (m.pbr && !t.get("ambient")) m.ambient = m.pbr->base_color;
+            }
             const toml::node* texture = t.get("texture");
             // Read by the ray tracers only (the OpenGL equation has no such terms).
             read_unit_color(t, "reflectivity", m.reflectivity);
@@ -802,6 +807,22 @@ private:
         read_color(t, "emission", back.emission);
         read_float(t, "shininess", back.shininess, Range::at_least(0.0));
         m.back = back;
+    }
+
+    /// `[material.NAME.pbr]`: glTF's metallic-roughness parameters, with glTF's defaults.
+    void parse_pbr(const toml::node& n, const std::string& path, scene::Material& m) {
+        const toml::table* table = n.as_table();
+        if (!table) {
+            error(n.source(),
+                  fmt::format("{}: expected a table ([{}]), got {}", path, path, type_name(n)));
+            return;
+        }
+        Table t(*this, *table, path, "material.pbr");
+        scene::PbrMaterial pbr;
+        read_unit_color(t, "base_color", pbr.base_color);
+        read_float(t, "metallic", pbr.metallic, Range::closed(0.0, 1.0));
+        read_float(t, "roughness", pbr.roughness, Range::closed(0.0, 1.0));
+        m.pbr = pbr;
     }
 
     static std::optional<uint32_t> find_material(const std::vector<scene::Material>& materials,
@@ -1045,6 +1066,7 @@ constexpr std::string_view vocabulary_skeleton = R"([camera]
 [[light]]
 [material.m]
 back = {}
+pbr = {}
 texture = { file = "" }
 [[object]]
 shape = "plane"

@@ -99,6 +99,12 @@ std::string to_toml(const scene::Scene& s, std::string_view comment) {
         if (m.reflectivity != Color(0.0f)) out += "reflectivity = " + array(m.reflectivity) + "\n";
         if (m.transmission != Color(0.0f)) out += "transmission = " + array(m.transmission) + "\n";
         if (m.ior != 1.0f) out += "ior = " + number(m.ior) + "\n";
+        if (m.pbr) {
+            out += "[material." + key(names[i]) + ".pbr]\n";
+            out += "base_color = " + array(m.pbr->base_color) + "\n";
+            out += "metallic = " + number(m.pbr->metallic) + "\n";
+            out += "roughness = " + number(m.pbr->roughness) + "\n";
+        }
         if (m.back) {
             out += "[material." + key(names[i]) + ".back]\n";
             out += "ambient = " + array(m.back->ambient) + "\n";

@@ -103,9 +103,25 @@ std::string describe_light(const scene::Light& l) {
 }
 
 std::string describe_material(const scene::Material& m) {
+    if (m.pbr) {
+        return fmt::format(
+            "\"{}\": pbr (glTF metallic-roughness): base = {}, metallic = {}, roughness = {}, "
+            "ka = {}, emission = {}",
+            m.name, col(m.pbr->base_color), num(m.pbr->metallic), num(m.pbr->roughness),
+            col(m.ambient), col(m.emission));
+    }
     return fmt::format("\"{}\": ka = {}, kd = {}, ks = {}, emission = {}, s = {}", m.name,
                        col(m.ambient), col(m.diffuse), col(m.specular), col(m.emission),
                        num(m.shininess));
+}
+
+/// A pbr material's equation (shading/pbr.h), each line starting with `indent`.
+std::string pbr_equation(IlluminationModel model, const std::string& indent) {
+    return indent + "I = e + ga·ka + Σ att·spot·(La⊙ka + π·Ld⊙(base·a + b)·max(0, n·l))\n" +
+           indent + "    glTF metallic-roughness: f = base·a + b (GGX D, Smith V, Schlick S), " +
+           "h = (l + v)/|l + v|" +
+           (model == IlluminationModel::OpenGL ? "; each channel clamped to [0, 1]" : "") +
+           "; e emission, ga global ambient, ⊙ per channel\n";
 }
 
 /// The model's equation, two lines, each starting with `indent`.
@@ -138,8 +154,9 @@ void write_light(std::string& out, const scene::Light& light, size_t index,
                  const shading::LightTerm& t, const scene::Material& m, IlluminationModel model,
                  const std::string& indent) {
     out += fmt::format("{}{}: {}\n", indent, light_label(light, index), describe_light(light));
-    const bool lambert = model == IlluminationModel::Lambert;
-    const bool phong = model == IlluminationModel::Phong;
+    const bool pbr = m.pbr.has_value();  // glTF's BRDF, whatever the model
+    const bool lambert = !pbr && model == IlluminationModel::Lambert;
+    const bool phong = !pbr && model == IlluminationModel::Phong;
     const std::string lobe = phong ? "r·v" : "n·h";
     const std::string from = "← ";
     Table tab;
@@ -155,7 +172,8 @@ void write_light(std::string& out, const scene::Light& light, size_t index,
         tab.row({"h", "= (l + v)/|l + v|", "= " + vec(t.r_or_h)});
     }
     tab.row({"n·l", "", "= " + fix(t.n_dot_l),
-             lambert       ? ""
+             lambert ? ""
+             : pbr   ? (t.highlight ? "" : "n·l ≤ 0: the light adds no diffuse or specular")
              : t.highlight ? "f = 1 (n·l > 0)"
                            : "f = 0 (n·l ≤ 0: no highlight)"});
     if (!lambert) tab.row({lobe, "", "= " + fix(t.spec_cos)});
@@ -186,6 +204,28 @@ void write_light(std::string& out, const scene::Light& light, size_t index,
     const std::string scale = fmt::format("{}·{}", num(t.attenuation), num(t.spot));
     tab.row({"ambient", "= att·spot · La⊙ka", "= " + vec(t.ambient),
              fmt::format("{}{} · {} ⊙ {}", from, scale, col(light.ambient), col(m.ambient))});
+    if (pbr) {
+        if (t.highlight) {
+            const scene::PbrMaterial& p = *m.pbr;
+            const float alpha = shading::pbr_alpha(p.roughness);
+            tab.row({"D", "= α²/(π((n·h)²(α²−1) + 1)²)", "= " + fix(t.pbr.d),
+                     fmt::format("GGX, α = roughness² = {}", num(alpha))});
+            tab.row({"V", "= ½/(n·l√((n·v)²(1−α²)+α²) + n·v√((n·l)²(1−α²)+α²))",
+                     "= " + fix(t.pbr.v), "Smith, height-correlated"});
+            tab.row({"S", "= (1 − |v·h|)⁵", "= " + fix(t.pbr.s), "Schlick"});
+            tab.row({"a", "= (1−m)(1 − F)/π + m(1 − S)·D·V", "= " + fix(t.pbr.a),
+                     fmt::format("F = 0.04 + 0.96·S, m = metallic = {}", num(p.metallic))});
+            tab.row({"b", "= ((1−m)·F + m·S)·D·V", "= " + fix(t.pbr.b)});
+        }
+        // The base colour's part (what a texture modulates: the dielectric's diffuse and the
+        // metal's reflection) and the untinted rest (Fresnel), the terms' two colours.
+        tab.row({"tinted", "= att·spot · π·Ld⊙base · a · max(0, n·l)", "= " + vec(t.diffuse),
+                 fmt::format("base = {}", col(m.pbr->base_color))});
+        tab.row({"untinted", "= att·spot · π·Ld · b · max(0, n·l)", "= " + vec(t.specular)});
+        tab.row({"sum", "", "= " + vec(t.sum())});
+        tab.write(out, indent + "  ");
+        return;
+    }
     tab.row({"diffuse", "= att·spot · Ld⊙kd · max(0, n·l)", "= " + vec(t.diffuse),
              fmt::format("{}{} · {} ⊙ {} · {}", from, scale, col(light.diffuse), col(m.diffuse),
                          num(std::max(0.0f, t.n_dot_l)))});
@@ -330,7 +370,7 @@ std::string explain_text(const raster::ExplainResult& r, const scene::Scene& sce
     hit.row({"material", describe_material(r.material) +
                              (r.back_material ? " (its back: two-sided, back face)" : "")});
     hit.write(out, "  ");
-    out += "\n" + equation(r.model, "  ") + "\n";
+    out += "\n" + (r.material.pbr ? pbr_equation(r.model, "  ") : equation(r.model, "  ")) + "\n";
     out += "  " + shading_heading(r) + "\n";
 
     switch (r.shading) {

@@ -39,6 +39,16 @@ struct FaceColors {
     bool operator==(const FaceColors&) const = default;
 };
 
+/// glTF 2.0's metallic-roughness parameters (shading/pbr.h has the BRDF), with glTF's
+/// defaults.
+struct PbrMaterial {
+    Color base_color{1.0f};  ///< linear; the material's texture modulates it
+    float metallic = 1.0f;   ///< [0, 1]
+    float roughness = 1.0f;  ///< [0, 1]; alpha = roughness^2
+
+    bool operator==(const PbrMaterial&) const = default;
+};
+
 struct Material {
     std::string name = "default";
     Color ambient{0.2f};     ///< ka
@@ -59,6 +69,11 @@ struct Material {
     /// OpenGL's back material (glMaterial GL_BACK; [material.NAME.back]): the colours a back
     /// face is lit with where render.two_sided is on. None: the back is lit as the front.
     std::optional<FaceColors> back;
+    /// glTF's metallic-roughness model ([material.NAME.pbr]; glTF imports): where set, every
+    /// renderer lights the surface with shading/pbr.h's BRDF instead of render.model's lobes;
+    /// `diffuse`, `specular` and `shininess` are then not read, `ambient` (the loaders set it to
+    /// the base colour unless given) and `emission` are.
+    std::optional<PbrMaterial> pbr;
     SourceLoc loc;
 
     FaceColors front() const { return {ambient, diffuse, specular, emission, shininess}; }

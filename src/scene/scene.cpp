@@ -33,8 +33,12 @@ Material Material::back_face() const {
 
 std::string Material::to_string() const {
     std::string back_text;
+    if (pbr) {
+        back_text += fmt::format(" pbr={{base_color={} metallic={:g} roughness={:g}}}",
+                                 illum::to_string(pbr->base_color), pbr->metallic, pbr->roughness);
+    }
     if (back) {
-        back_text = fmt::format(
+        back_text += fmt::format(
             " back={{ambient={} diffuse={} specular={} emission={} shininess={:g}}}",
             illum::to_string(back->ambient), illum::to_string(back->diffuse),
             illum::to_string(back->specular), illum::to_string(back->emission), back->shininess);

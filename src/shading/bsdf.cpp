@@ -44,6 +44,13 @@ Bsdf Bsdf::blinn_phong_model(const Color& kd, const Color& ks, float shininess) 
     return b.finalize();
 }
 
+Bsdf Bsdf::pbr_model(const Color& base, float metallic, float roughness) {
+    Bsdf b;
+    b.glossy_model = GlossyModel::Pbr;
+    b.pbr = {Color(1.0f), base, metallic, pbr_alpha(roughness)};
+    return b.finalize();
+}
+
 Bsdf Bsdf::perfect_mirror(const Color& r) {
     Bsdf b;
     b.mirror = r;
@@ -59,6 +66,26 @@ Bsdf Bsdf::dielectric(float ior, const Color& tint) {
 
 Bsdf bsdf_from_material(const scene::Material& m, scene::IlluminationModel model,
                         const Color& texel) {
+    if (m.pbr) {
+        // The mirror and the dielectric first; the glTF BRDF takes what they leave.
+        Color r = glm::max(m.reflectivity, Color(0.0f));
+        Color t = glm::max(m.transmission, Color(0.0f));
+        Color sum = r + t;
+        float largest = std::max({sum.x, sum.y, sum.z});
+        if (largest > 1.0f) {
+            r /= largest;
+            t /= largest;
+        }
+        Bsdf b;
+        b.glossy_model = GlossyModel::Pbr;
+        b.pbr = {glm::max(Color(1.0f) - r - t, Color(0.0f)),
+                 glm::clamp(m.pbr->base_color * texel, Color(0.0f), Color(1.0f)),
+                 std::clamp(m.pbr->metallic, 0.0f, 1.0f), pbr_alpha(m.pbr->roughness)};
+        b.mirror = r;
+        b.transmission = t;
+        b.ior = m.ior > 0.0f ? m.ior : 1.0f;
+        return b.finalize();
+    }
     Color kd = glm::max(m.diffuse * texel, Color(0.0f));
     Color ks = glm::max(m.specular, Color(0.0f));
     Color r = glm::max(m.reflectivity, Color(0.0f));

@@ -33,13 +33,16 @@
 //   mirror          f = r delta(wi - reflect(wo)) / |cos theta_i|
 //   dielectric      smooth boundary, exact unpolarised Fresnel F (shading/optics.h):
 //                   reflect with probability F, refract (Snell) with 1 - F; tinted by t.
+//   pbr             glTF's metallic-roughness BRDF (shading/pbr.h), for a material with
+//                   `pbr` in place of the Lambert and glossy lobes.
 //
-// Sampling: Lambert by the cosine; Phong's lobe by cos^s(alpha) around the mirror direction
-// (pdf (s + 1) / (2 pi) cos^s alpha); Blinn-Phong's by cos^s(theta_h) around n for the half
-// vector (pdf_h (s + 1) / (2 pi) cos^s theta_h, pdf_wi = pdf_h / (4 wo.h)). A Bsdf picks one
-// lobe with probability proportional to the lobe's weight (the mean of its colour's channels,
-// an upper bound of its albedo) and, for the continuous lobes, returns the density of the whole
-// mixture (one-sample MIS with the balance heuristic between diffuse and glossy sampling).
+// Sampling: pbr by visible GGX normals or the cosine (PbrLobe); Lambert by the cosine; Phong's lobe
+// by cos^s(alpha) around the mirror direction (pdf (s + 1) / (2 pi) cos^s alpha); Blinn-Phong's by
+// cos^s(theta_h) around n for the half vector (pdf_h (s + 1) / (2 pi) cos^s theta_h, pdf_wi = pdf_h
+// / (4 wo.h)). A Bsdf picks one lobe with probability proportional to the lobe's weight (the mean
+// of its colour's channels, an upper bound of its albedo) and, for the continuous lobes, returns
+// the density of the whole mixture (one-sample MIS with the balance heuristic between diffuse and
+// glossy sampling).
 #pragma once
 
 #include "core/color.h"
@@ -50,6 +53,7 @@
 #include "scene/material.h"
 #include "scene/scene.h"
 #include "shading/optics.h"
+#include "shading/pbr.h"
 
 #include <algorithm>
 #include <cmath>
@@ -152,12 +156,93 @@ struct BlinnPhongLobe {
     }
 };
 
-/// The glossy lobe a material's `model` gives.
-enum class GlossyModel { None, Phong, BlinnPhong };
+/// glTF's metallic-roughness BRDF (shading/pbr.h), scaled by `weight`: its own diffuse and
+/// GGX specular parts. Sampled as a mixture of visible GGX normals (Heitz 2018, "Sampling the
+/// GGX Distribution of Visible Normals", JCGT 7(4)) and the cosine, chosen with the
+/// probability specular_probability(wo), which pdf() reads too (one-sample MIS, balance).
+struct PbrLobe {
+    Color weight{1.0f};
+    Color base{1.0f};
+    float metallic = 1.0f;
+    float alpha = 1.0f;  ///< roughness^2, >= min_pbr_alpha
+
+    /// wo and wi mirrored to z > 0 when wo is on the back side (two-sided, as every opaque
+    /// lobe); false when they are on opposite sides.
+    static bool upper(Vec3& wo, Vec3& wi) {
+        if (wo.z * wi.z <= 0.0f) return false;
+        if (wo.z < 0.0f) {
+            wo.z = -wo.z;
+            wi.z = -wi.z;
+        }
+        return true;
+    }
+    Color eval(Vec3 wo, Vec3 wi) const {
+        if (!upper(wo, wi)) return Color(0.0f);
+        Vec3 h = glm::normalize(wo + wi);
+        PbrTerms t = pbr_terms(alpha, metallic, wi.z, wo.z, h.z, glm::dot(wo, h));
+        return weight * (base * t.a + Color(t.b));
+    }
+    /// The chance of sampling the specular part: its share of the albedo estimate at wo.
+    float specular_probability(float cos_o) const {
+        const float s = schlick_weight(cos_o);
+        const float m = std::clamp(metallic, 0.0f, 1.0f);
+        const float base_mean = std::max(0.0f, channel_mean(base));
+        const float f_dielectric = 0.04f + 0.96f * s;
+        const float specular = (1.0f - m) * f_dielectric + m * (base_mean + (1.0f - base_mean) * s);
+        const float diffuse = (1.0f - m) * (1.0f - f_dielectric) * base_mean;
+        return specular + diffuse > 0.0f ? specular / (specular + diffuse) : 1.0f;
+    }
+    /// The density of wi reflected about a visible normal h: G1(wo) D(h) / (4 wo.z).
+    float specular_pdf(const Vec3& wo, const Vec3& h) const {
+        return ggx_g1(alpha, wo.z) * ggx_d(alpha, h.z) / (4.0f * wo.z);
+    }
+    float pdf(Vec3 wo, Vec3 wi) const {
+        if (!upper(wo, wi)) return 0.0f;
+        const float p = specular_probability(wo.z);
+        Vec3 h = glm::normalize(wo + wi);
+        return p * specular_pdf(wo, h) + (1.0f - p) * wi.z * inv_pi;
+    }
+    /// u_choice picks the part (specular below specular_probability), u the direction; the
+    /// result may lie under the surface (then rejected).
+    Vec3 sample_direction(Vec3 wo, float u_choice, Vec2 u) const {
+        const bool flip = wo.z < 0.0f;
+        if (flip) wo.z = -wo.z;
+        Vec3 wi;
+        if (u_choice < specular_probability(wo.z)) {
+            Vec3 h = sample_visible_normal(wo, u);
+            wi = 2.0f * glm::dot(wo, h) * h - wo;
+        } else {
+            wi = square_to_cosine_hemisphere(u);
+        }
+        if (flip) wi.z = -wi.z;
+        return wi;
+    }
+    /// Heitz 2018: a normal of the GGX distribution as seen from wo (wo.z > 0).
+    Vec3 sample_visible_normal(const Vec3& wo, Vec2 u) const {
+        // The view direction in the hemisphere configuration (alpha = 1).
+        Vec3 vh = glm::normalize(Vec3(alpha * wo.x, alpha * wo.y, wo.z));
+        float len2 = vh.x * vh.x + vh.y * vh.y;
+        Vec3 t1 = len2 > 0.0f ? Vec3(-vh.y, vh.x, 0.0f) / std::sqrt(len2) : Vec3(1.0f, 0.0f, 0.0f);
+        Vec3 t2 = glm::cross(vh, t1);
+        // A point on the projected half disk.
+        float r = std::sqrt(u.x);
+        float phi = two_pi * u.y;
+        float p1 = r * std::cos(phi), p2 = r * std::sin(phi);
+        float s = 0.5f * (1.0f + vh.z);
+        p2 = (1.0f - s) * std::sqrt(std::max(0.0f, 1.0f - p1 * p1)) + s * p2;
+        Vec3 nh = p1 * t1 + p2 * t2 + std::sqrt(std::max(0.0f, 1.0f - p1 * p1 - p2 * p2)) * vh;
+        // Back to the ellipsoid configuration.
+        return glm::normalize(Vec3(alpha * nh.x, alpha * nh.y, std::max(1e-7f, nh.z)));
+    }
+};
+
+/// The glossy lobe a material's `model` gives (Pbr: the material's `pbr`, whatever the model).
+enum class GlossyModel { None, Phong, BlinnPhong, Pbr };
 inline constexpr EnumName<GlossyModel> glossy_model_names[] = {
     {"none", GlossyModel::None},
     {"phong", GlossyModel::Phong},
     {"blinn-phong", GlossyModel::BlinnPhong},
+    {"pbr", GlossyModel::Pbr},
 };
 constexpr EnumTable<GlossyModel> names_of(GlossyModel) { return glossy_model_names; }
 inline std::string to_string(GlossyModel value) { return std::string(enum_name(value)); }
@@ -170,6 +255,7 @@ struct Bsdf {
     GlossyModel glossy_model = GlossyModel::None;
     PhongLobe phong;
     BlinnPhongLobe blinn_phong;
+    PbrLobe pbr;
     Color mirror{0.0f};        ///< perfect mirror reflectance
     Color transmission{0.0f};  ///< weight of the smooth dielectric
     float ior = 1.0f;          ///< inside (back side) over outside (front side)
@@ -180,6 +266,8 @@ struct Bsdf {
     static Bsdf lambert(const Color& kd);
     static Bsdf phong_model(const Color& kd, const Color& ks, float shininess);
     static Bsdf blinn_phong_model(const Color& kd, const Color& ks, float shininess);
+    /// glTF's metallic-roughness BRDF alone (weight 1).
+    static Bsdf pbr_model(const Color& base, float metallic, float roughness);
     static Bsdf perfect_mirror(const Color& r);
     static Bsdf dielectric(float ior, const Color& tint = Color(1.0f));
 
@@ -187,10 +275,13 @@ struct Bsdf {
     /// from_material call it, and so must anyone who changes the weights.
     Bsdf& finalize();
 
+    /// The glossy lobe's albedo estimate (its weight when lobes are chosen).
     Color glossy_ks() const {
         return glossy_model == GlossyModel::Phong        ? phong.ks
                : glossy_model == GlossyModel::BlinnPhong ? blinn_phong.ks
-                                                         : Color(0.0f);
+               : glossy_model == GlossyModel::Pbr
+                   ? pbr.weight * pbr_albedo_estimate(pbr.base, pbr.metallic)
+                   : Color(0.0f);
     }
     bool has_continuous() const { return p_diffuse + p_glossy > 0.0f; }
     bool has_delta() const { return p_mirror + p_dielectric > 0.0f; }
@@ -201,6 +292,7 @@ struct Bsdf {
         Color f = p_diffuse > 0.0f ? diffuse.eval(wo, wi) : Color(0.0f);
         if (glossy_model == GlossyModel::Phong) f += phong.eval(wo, wi);
         if (glossy_model == GlossyModel::BlinnPhong) f += blinn_phong.eval(wo, wi);
+        if (glossy_model == GlossyModel::Pbr) f += pbr.eval(wo, wi);
         return f;
     }
     /// The density with which sample() produces wi through a continuous lobe. It integrates
@@ -209,6 +301,7 @@ struct Bsdf {
         float p = p_diffuse > 0.0f ? p_diffuse * diffuse.pdf(wo, wi) : 0.0f;
         if (glossy_model == GlossyModel::Phong) p += p_glossy * phong.pdf(wo, wi);
         if (glossy_model == GlossyModel::BlinnPhong) p += p_glossy * blinn_phong.pdf(wo, wi);
+        if (glossy_model == GlossyModel::Pbr) p += p_glossy * pbr.pdf(wo, wi);
         return p;
     }
 
@@ -244,10 +337,13 @@ struct Bsdf {
         float p_continuous = p_diffuse + p_glossy;
         if (p_continuous <= 0.0f) return std::nullopt;
         // x in [0, p_continuous): diffuse below p_diffuse, else glossy.
-        Vec3 wi = x < p_diffuse || glossy_model == GlossyModel::None
-                      ? diffuse.sample_direction(wo, u)
-                  : glossy_model == GlossyModel::Phong ? phong.sample_direction(wo, u)
-                                                       : blinn_phong.sample_direction(wo, u);
+        Vec3 wi =
+            x < p_diffuse || glossy_model == GlossyModel::None ? diffuse.sample_direction(wo, u)
+            : glossy_model == GlossyModel::Phong               ? phong.sample_direction(wo, u)
+            : glossy_model == GlossyModel::Pbr
+                // The rest of the lobe choice, stretched to [0, 1), picks pbr's part.
+                ? pbr.sample_direction(wo, std::min((x - p_diffuse) / p_glossy, 0x1.fffffep-1f), u)
+                : blinn_phong.sample_direction(wo, u);
         if (wi.z * wo.z <= 0.0f) return std::nullopt;  // under the surface: no contribution
         BsdfSample s;
         s.wi = wi;

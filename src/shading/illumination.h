@@ -14,6 +14,14 @@
 //   opengl:       spec = max(0, n.h),  h as blinn-phong; each channel of I clamped to [0, 1]
 //   lambert:      no specular term
 //
+// A material with `pbr` (glTF's metallic-roughness model) replaces the diffuse and specular
+// terms in every model by the radiance of shading/pbr.h's BRDF f under a light of intensity
+// pi Ld (the path tracer's delta light):
+//   att_i spot_i pi Ld_i f(l_i, v) max(0, n.l_i),  f = base a + b,
+// the part with the base colour as the diffuse term (what a texture modulates), b as the
+// specular term; Ls_i is not read. Its ambient terms are the others' (ka: the base colour
+// unless the material sets `ambient`).
+//
 // Rules shared by all models (they are OpenGL's, kept so the models differ only in the
 // specular lobe):
 //   - l_i is the unit vector from p to a w != 0 light, or normalize(position.xyz) for w = 0.
@@ -32,6 +40,7 @@
 #include "scene/light.h"
 #include "scene/material.h"
 #include "scene/scene.h"
+#include "shading/pbr.h"
 
 #include <algorithm>
 #include <cmath>
@@ -193,9 +202,17 @@ struct LightTerm {
     Color ambient{0.0f};       ///< att spot La ka
     Color diffuse{0.0f};       ///< att spot Ld kd max(0, n.l)
     Color specular{0.0f};      ///< att spot Ls ks f_i spec_cos^s
+    /// A pbr material's BRDF terms (shading/pbr.h); diffuse is then att spot pi Ld base a n.l
+    /// and specular att spot pi Ld b n.l (Ld for both: one light intensity, as the path
+    /// tracer's), r_or_h is h and spec_cos n.h.
+    PbrTerms pbr;
 
     Color sum() const { return ambient + diffuse + specular; }
 };
+
+/// n.v for the pbr BRDF, kept above 0: an interpolated normal may face a little away from the
+/// viewer at a silhouette, where the BRDF would otherwise vanish.
+inline constexpr float min_pbr_n_dot_v = 1e-4f;
 
 /// The colour of one light at p. n and v unit length. The core of every model.
 inline LightTerm light_term(IlluminationModel model, const Vec3& p, const Vec3& n, const Vec3& v,
@@ -214,6 +231,24 @@ inline LightTerm light_term(IlluminationModel model, const Vec3& p, const Vec3& 
     t.n_dot_l = glm::dot(n, t.l);
     float scale = t.attenuation * t.spot;
     t.ambient = scale * light.ambient * m.ambient;
+    if (m.pbr) {
+        // The glTF BRDF for every model: radiance pi f Ld n.l (the delta light of intensity
+        // pi Ld that the path tracer sees), split as base * a + b.
+        t.diffuse = t.specular = Color(0.0f);
+        Vec3 l_plus_v = t.l + v;
+        float len = glm::length(l_plus_v);
+        t.r_or_h = len > 0.0f ? l_plus_v / len : Vec3(0.0f);
+        t.spec_cos = glm::max(0.0f, glm::dot(n, t.r_or_h));
+        t.highlight = t.n_dot_l > 0.0f;
+        if (!t.highlight) return t;
+        const float n_dot_v = std::max(glm::dot(n, v), min_pbr_n_dot_v);
+        t.pbr = pbr_terms(pbr_alpha(m.pbr->roughness), m.pbr->metallic, t.n_dot_l, n_dot_v,
+                          t.spec_cos, glm::dot(v, t.r_or_h));
+        const Color radiance = (scale * pi * t.n_dot_l) * light.diffuse;
+        t.diffuse = radiance * m.pbr->base_color * t.pbr.a;
+        t.specular = radiance * t.pbr.b;
+        return t;
+    }
     t.diffuse = scale * glm::max(0.0f, t.n_dot_l) * light.diffuse * m.diffuse;
     if (model == IlluminationModel::Lambert) return t;
 

@@ -233,11 +233,13 @@ public:
             rng.seek(base + 1);
             Vec2 u_dir = rng.next_2d();
             // The (lobe choice, Russian roulette) pair, drawn only where one of them is read: a
-            // BSDF with a single lobe ignores u_lobe, and roulette starts after rr_depth. (Pair
-            // values are a function of their index, so skipping one changes no other.)
+            // BSDF with a single lobe ignores u_lobe (but pbr's lobe reads it to choose its
+            // part), and roulette starts after rr_depth. (Pair values are a function of their
+            // index, so skipping one changes no other.)
             const bool roulette = segment > m_options.rr_depth;
             const bool one_lobe =
-                bsdf->p_diffuse == 1.0f || bsdf->p_glossy == 1.0f || bsdf->p_mirror == 1.0f;
+                bsdf->p_diffuse == 1.0f || bsdf->p_mirror == 1.0f ||
+                (bsdf->p_glossy == 1.0f && bsdf->glossy_model != shading::GlossyModel::Pbr);
             Vec2 u_lobe_rr(0.0f);
             if (roulette || !one_lobe) u_lobe_rr = rng.next_2d();
             float u_lobe = u_lobe_rr.x;

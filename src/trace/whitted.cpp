@@ -61,8 +61,8 @@ struct Context {
                             finite(l.specular) && finite_attenuation;
         }
         auto unlit = [&](const scene::Material& m) -> uint8_t {
-            return finite_lights && m.ambient == Color(0.0f) && m.diffuse == Color(0.0f) &&
-                           m.specular == Color(0.0f)
+            return finite_lights && !m.pbr && m.ambient == Color(0.0f) &&
+                           m.diffuse == Color(0.0f) && m.specular == Color(0.0f)
                        ? 1
                        : 0;
         };

@@ -73,13 +73,16 @@ TEST(SceneImport, GltfPartsHaveTheirNodeTransformsAndMaterials) {
     EXPECT_EQ(s.objects[2].material, 1u);
 }
 
-TEST(SceneImport, PbrMetallicRoughnessMapsToPhong) {
+TEST(SceneImport, PbrMetallicRoughnessImportsAsPbr) {
     ImportedScene imported = import_scene(data_dir / "lit.gltf");
     const scene::Material& gold = imported.scene.materials[1];
     EXPECT_EQ(gold.name, "gold");
-    // metallic 1: kd = ka = 0, ks = base; roughness 0.5: s = 2 / 0.5^4 - 2 = 30
+    ASSERT_TRUE(gold.pbr.has_value());
+    EXPECT_EQ(*gold.pbr, (scene::PbrMaterial{Color(1.0f, 0.75f, 0.25f), 1.0f, 0.5f}));
+    EXPECT_EQ(gold.ambient, gold.pbr->base_color);  // ka = base
+    // The nearest Blinn-Phong material, for reading: metallic 1: kd = 0, ks = base;
+    // roughness 0.5: s = 2 / 0.5^4 - 2 = 30
     EXPECT_EQ(gold.diffuse, Color(0.0f));
-    EXPECT_EQ(gold.ambient, Color(0.0f));
     EXPECT_EQ(gold.specular, Color(1.0f, 0.75f, 0.25f));
     EXPECT_EQ(gold.shininess, 30.0f);
     EXPECT_EQ(gold.opacity, 1.0f);
@@ -88,6 +91,8 @@ TEST(SceneImport, PbrMetallicRoughnessMapsToPhong) {
 
     const scene::Material& plastic = imported.scene.materials[2];
     EXPECT_EQ(plastic.name, "plastic");
+    ASSERT_TRUE(plastic.pbr.has_value());
+    EXPECT_EQ(*plastic.pbr, (scene::PbrMaterial{Color(0.5f), 0.0f, 1.0f}));
     // metallic 0: kd = ka = base, ks = 0.04; roughness 1: s = 0, clamped to 1
     EXPECT_EQ(plastic.diffuse, Color(0.5f));
     EXPECT_EQ(plastic.ambient, Color(0.5f));

@@ -47,6 +47,7 @@ void expect_same_material(const scene::Material& ma, const scene::Material& mb) 
     EXPECT_EQ(ma.emission, mb.emission);
     EXPECT_EQ(ma.shininess, mb.shininess);
     EXPECT_EQ(ma.back, mb.back);
+    EXPECT_EQ(ma.pbr, mb.pbr);
     EXPECT_EQ(ma.reflectivity, mb.reflectivity);
     EXPECT_EQ(ma.transmission, mb.transmission);
     EXPECT_EQ(ma.ior, mb.ior);

@@ -93,7 +93,7 @@ TEST(SceneVocabulary, EveryKindOfTableWithTheKeysItsParserReads) {
     for (const auto& [kind, keys] : vocabulary) kinds.push_back(kind);
     EXPECT_EQ(kinds,
               (std::vector<std::string>{"", "camera", "image", "render", "light", "material.back",
-                                        "material.texture", "material", "object"}));
+                                        "material.pbr", "material.texture", "material", "object"}));
     auto keys = [&](const std::string& kind) {
         for (const auto& [k, list] : vocabulary)
             if (k == kind) return list;
@@ -103,6 +103,8 @@ TEST(SceneVocabulary, EveryKindOfTableWithTheKeysItsParserReads) {
                                                   "object"}));
     EXPECT_EQ(keys("image"),
               (std::vector<std::string>{"width", "height", "background", "encoding"}));
+    EXPECT_EQ(keys("material.pbr"),
+              (std::vector<std::string>{"base_color", "metallic", "roughness"}));
     // [material.NAME.back] reads the colours of OpenGL's equation, nothing else.
     EXPECT_EQ(keys("material.back"), (std::vector<std::string>{"ambient", "diffuse", "specular",
                                                                "emission", "shininess"}));

@@ -241,6 +241,32 @@ TEST(Explain, ABackFaceWithTwoSidedLightingShowsTheBackMaterial) {
     }
 }
 
+// A pbr material: explain evaluates glTF's BRDF (its D, V and Schlick terms are kept), and the
+// colour is what the rasterizer drew.
+TEST(Explain, APbrMaterialKeepsTheTermsOfGltfsBrdf) {
+    scene::Scene s = test_scene();
+    s.render.shading = ShadingMode::Phong;
+    for (scene::Material& m : s.materials) m.pbr = scene::PbrMaterial{m.diffuse, 0.5f, 0.4f};
+    const image::Image image = render(s, {1, 1});
+    ExplainResult e = explain_pixel(s, 24, 18);
+    ASSERT_TRUE(e.hit);
+    ASSERT_TRUE(e.material.pbr.has_value());
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(e.color[k], image.at(24, 18)[k], 1e-6f);
+    ASSERT_FALSE(e.terms.lights.empty());
+    const shading::LightTerm& t = e.terms.lights[0];
+    ASSERT_TRUE(t.highlight);
+    EXPECT_GT(t.pbr.d, 0.0f);
+    EXPECT_GT(t.pbr.v, 0.0f);
+    // The light's terms are pi Ld (base a, b) n.l att spot, as shading/pbr.h defines them.
+    const scene::Light& light = s.lights[0];
+    const float scale = pi * t.n_dot_l * t.attenuation * t.spot;
+    for (int k = 0; k < 3; ++k) {
+        EXPECT_NEAR(t.diffuse[k],
+                    scale * light.diffuse[k] * e.material.pbr->base_color[k] * t.pbr.a, 1e-5f);
+        EXPECT_NEAR(t.specular[k], scale * light.diffuse[k] * t.pbr.b, 1e-5f);
+    }
+}
+
 TEST(Explain, BackgroundPixel) {
     scene::Scene s = test_scene();
     s.objects.pop_back();  // no wall: the corners show the background

@@ -41,6 +41,11 @@ std::vector<Case> continuous_cases() {
         {"blinn-phong s=1", Bsdf::blinn_phong_model(Color(0.3f), Color(0.6f), 1.0f)},
         {"blinn-phong s=20", Bsdf::blinn_phong_model(Color(0.4f), Color(0.5f), 20.0f)},
         {"blinn-phong lobe s=200", Bsdf::blinn_phong_model(Color(0.0f), Color(0.9f), 200.0f)},
+        {"pbr dielectric rough", Bsdf::pbr_model(Color(0.8f, 0.5f, 0.2f), 0.0f, 0.9f)},
+        {"pbr dielectric smooth", Bsdf::pbr_model(Color(0.3f, 0.6f, 0.9f), 0.0f, 0.2f)},
+        {"pbr metal", Bsdf::pbr_model(Color(0.95f, 0.7f, 0.3f), 1.0f, 0.4f)},
+        {"pbr half metal", Bsdf::pbr_model(Color(0.6f), 0.5f, 0.6f)},
+        {"pbr smooth metal", Bsdf::pbr_model(Color(0.9f), 1.0f, 0.15f)},
     };
 }
 
@@ -74,6 +79,9 @@ TEST_P(BsdfChi2, SamplingMatchesPdf) {
         test::Chi2Options o;
         o.samples = chi2_samples;
         o.seed = static_cast<uint32_t>(run + 1);
+        // Enough quadrature points per cell for the sharpest lobe (GGX at alpha 0.0225, a few
+        // hundredths of a radian wide; sharper lobes need finer cells than these).
+        o.sub = 32;
         auto result = test::chi2_test(
             [&](Vec2 u) -> std::optional<Vec3> {
                 auto s = c.bsdf.sample(wo, uniform(lobe_rng), u);
@@ -89,7 +97,7 @@ TEST_P(BsdfChi2, SamplingMatchesPdf) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllBsdfs, BsdfChi2, ::testing::Range(0, 8));
+INSTANTIATE_TEST_SUITE_P(AllBsdfs, BsdfChi2, ::testing::Range(0, 13));
 
 TEST(BsdfSample, WeightIsValueTimesCosineOverPdf) {
     std::mt19937 rng(7);
@@ -177,6 +185,75 @@ TEST(BsdfAlbedo, AtMostOneAndClosedFormsAtNormalIncidence) {
     EXPECT_NEAR(a.x, 0.25f, 1e-3f);
     EXPECT_NEAR(a.y, 0.5f, 1e-3f);
     EXPECT_NEAR(a.z, 0.75f, 1e-3f);
+}
+
+// glTF's BRDF. A metal is single-scattering GGX, which only loses energy: no albedo above 1 at
+// any angle. The glTF dielectric weights its diffuse part by 1 - F(v.h) (not by the specular
+// part's albedo), so its albedo exceeds 1 towards grazing angles (measured: 1.03 at 60 degrees,
+// 1.30 at 85 for a white base; docs/path-tracing.md): at most 1 up to 45 degrees from the
+// normal. A white metal at normal incidence keeps nearly all of its energy when smooth, and a
+// black dielectric reflects only its Fresnel part (about 4 % head-on).
+TEST(BsdfAlbedo, PbrAtMostOne) {
+    for (float roughness : {0.1f, 0.3f, 0.6f, 1.0f}) {
+        for (float metallic : {0.0f, 0.5f, 1.0f}) {
+            Bsdf b = Bsdf::pbr_model(Color(1.0f), metallic, roughness);
+            for (float theta : {0.0f, 30.0f, 45.0f, 60.0f, 85.0f, 135.0f, 150.0f}) {
+                const float from_normal = std::min(theta, 180.0f - theta);
+                if (metallic < 1.0f && from_normal > 45.0f) continue;
+                auto [a, se] = albedo(b, direction(theta, 20.0f), roughness < 0.3f ? 1024 : 512);
+                EXPECT_LE(a.x, 1.0f + 3.0f * se.x + 2e-3f)
+                    << "roughness " << roughness << " metallic " << metallic << " theta " << theta;
+            }
+        }
+    }
+    auto [white, se_w] = albedo(Bsdf::pbr_model(Color(1.0f), 1.0f, 0.3f), direction(0.0f), 1024);
+    EXPECT_GT(white.x, 0.95f);
+    auto [black, se_b] = albedo(Bsdf::pbr_model(Color(0.0f), 0.0f, 0.5f), direction(0.0f), 1024);
+    EXPECT_NEAR(black.x, 0.04f, 0.01f);
+}
+
+// The weak white furnace (Heitz 2014): the visible normals' density, D(h) G1(wo) (wo.h) / wo.z,
+// integrates to 1 over the half vectors; as a density of the reflected direction,
+// G1 D / (4 wo.z), it integrates to 1 over the whole sphere. This ties D and G1 together.
+TEST(PbrLobe, WeakWhiteFurnace) {
+    for (float roughness : {0.4f, 0.6f, 0.9f}) {
+        PbrLobe lobe{Color(1.0f), Color(1.0f), 1.0f, pbr_alpha(roughness)};
+        for (float theta : {0.0f, 40.0f, 75.0f}) {
+            const Vec3 wo = direction(theta, 15.0f);
+            const int n = 1024;
+            double sum = 0.0;
+            for (int i = 0; i < n; ++i) {
+                for (int j = 0; j < 2 * n; ++j) {
+                    double z = -1.0 + 2.0 * (i + 0.5) / n;
+                    double phi = 2.0 * M_PI * (j + 0.5) / (2 * n);
+                    double r = std::sqrt(1.0 - z * z);
+                    Vec3 wi(static_cast<float>(r * std::cos(phi)),
+                            static_cast<float>(r * std::sin(phi)), static_cast<float>(z));
+                    Vec3 h = glm::normalize(wo + wi);
+                    if (glm::dot(wo, h) <= 0.0f || h.z <= 0.0f) continue;
+                    sum += lobe.specular_pdf(wo, h);
+                }
+            }
+            double integral = sum * (2.0 / n) * (2.0 * M_PI / (2 * n));
+            EXPECT_NEAR(integral, 1.0, 1e-2) << "roughness " << roughness << " theta " << theta;
+        }
+    }
+}
+
+// Every sampled visible normal faces wo, and faces up.
+TEST(PbrLobe, VisibleNormalsFaceTheViewer) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> uniform(0.0f, 1.0f);
+    PbrLobe lobe{Color(1.0f), Color(1.0f), 1.0f, pbr_alpha(0.7f)};
+    for (float theta : {1.0f, 45.0f, 89.0f}) {
+        const Vec3 wo = direction(theta, 70.0f);
+        for (int i = 0; i < 10000; ++i) {
+            Vec3 h = lobe.sample_visible_normal(wo, {uniform(rng), uniform(rng)});
+            ASSERT_GE(glm::dot(h, wo), -1e-5f);
+            ASSERT_GT(h.z, 0.0f);
+            ASSERT_NEAR(glm::length(h), 1.0f, 1e-5f);
+        }
+    }
 }
 
 /// Midpoint quadrature of the pdf over the sphere in (cos theta, phi).

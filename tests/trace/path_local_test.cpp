@@ -117,6 +117,45 @@ TEST(PathLocal, DirectionalLight) {
     expect_equal_lighting(l, "directional");
 }
 
+// glTF's metallic-roughness BRDF is one equation for all three renderers: the path tracer's
+// direct light (its BSDF under a delta light) equals the rasterizer's local model (pi Ld f n.l),
+// and Whitted's equals the rasterizer's per pixel; a rough dielectric and a smoother metal.
+TEST(PathLocal, PbrMaterialUnderPointAndDirectionalLights) {
+    struct Pbr {
+        scene::PbrMaterial material;
+        const char* what;
+    };
+    const Pbr cases[] = {
+        {{Color(0.8f, 0.5f, 0.3f), 0.0f, 0.7f}, "pbr dielectric, roughness 0.7"},
+        {{Color(0.9f, 0.7f, 0.4f), 1.0f, 0.35f}, "pbr metal, roughness 0.35"},
+        {{Color(0.3f, 0.6f, 0.9f), 0.4f, 0.5f}, "pbr metallic 0.4, roughness 0.5"},
+    };
+    scene::Light point;
+    point.position = {0.5f, 1.5f, 1.5f, 1.0f};
+    point.diffuse = Color(3.0f);
+    point.attenuation = {0.0f, 0.0f, 1.0f};
+    scene::Light sun;
+    sun.position = {0.2f, 1.0f, -0.9f, 0.0f};  // its mirror direction in view: a highlight
+    sun.diffuse = Color(0.6f, 0.55f, 0.5f);
+    for (const Pbr& c : cases) {
+        for (const scene::Light& light : {point, sun}) {
+            scene::Scene s = lit_scene(light);
+            s.materials[0].pbr = c.material;
+            s.render.local_viewer = true;  // v towards the eye, as the tracers' rays have it
+            expect_equal_lighting(s, c.what);
+            const image::Image raster = render::render(s, render::Renderer::Raster, {}).image;
+            const image::Image whitted = render::render(s, render::Renderer::Whitted, {}).image;
+            double worst = 0.0, peak = 0.0;
+            for (size_t i = 0; i < raster.pixels.size(); ++i) {
+                worst = std::max<double>(
+                    worst, max_channel(glm::abs(whitted.pixels[i] - raster.pixels[i])));
+                peak = std::max<double>(peak, max_channel(raster.pixels[i]));
+            }
+            EXPECT_LT(worst, 1e-4 * (1.0 + peak)) << c.what << ": Whitted against the rasterizer";
+        }
+    }
+}
+
 // OpenGL's back material with two-sided lighting: the floor turned over (its front faces
 // down, the camera and the light above see its back), with back colours unlike the front's.
 // The rasterizer lights it with -n and the back colours, the path tracer scatters with the

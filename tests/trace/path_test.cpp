@@ -48,8 +48,25 @@ MeanEstimate image_mean(const Film& film) {
     return {sum / n, std::sqrt(var_sum) / n};
 }
 
+void expect_strategies_agree(const scene::Scene& s);
+
 TEST(PathTracer, StrategiesAgreeInExpectation) {
-    scene::Scene s = test::floor_and_area_light(16, 16);
+    expect_strategies_agree(test::floor_and_area_light(16, 16));
+}
+
+// The same with glTF's BRDF on the floor: its visible-normal sampling and its pdf agree with
+// light sampling (a smooth metal, where BSDF sampling carries the highlight, and a rough
+// dielectric).
+TEST(PathTracer, StrategiesAgreeInExpectationOnPbr) {
+    for (scene::PbrMaterial m : {scene::PbrMaterial{Color(0.9f, 0.8f, 0.6f), 1.0f, 0.3f},
+                                 scene::PbrMaterial{Color(0.5f, 0.6f, 0.7f), 0.0f, 0.8f}}) {
+        scene::Scene s = test::floor_and_area_light(16, 16);
+        s.materials[0].pbr = m;
+        expect_strategies_agree(s);
+    }
+}
+
+void expect_strategies_agree(const scene::Scene& s) {
     TraceScene ts(s);
     PathOptions o;
     o.spp = sanitized ? 64 : 256;

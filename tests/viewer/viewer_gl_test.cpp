@@ -81,6 +81,23 @@ std::vector<ConformanceScene> cases() {
         out.push_back(
             with_model(conformance_scene(name), scene::IlluminationModel::Lambert, "_lambert"));
     }
+    // glTF's metallic-roughness BRDF (shading/pbr.h in GLSL): every material made pbr, its
+    // diffuse colour as the base, in Phong, Gouraud and flat shading, textured and two-sided.
+    for (const char* name :
+         {"sphere_s10", "lecture_both", "spot_plane", "local_viewer", "lowpoly_gouraud",
+          "lowpoly_flat", "back_material", "textured_linear_phong", "textured_linear_gouraud"}) {
+        for (auto [metallic, roughness, suffix] :
+             {std::tuple{0.0f, 0.6f, "_pbr_dielectric"}, std::tuple{1.0f, 0.3f, "_pbr_metal"}}) {
+            ConformanceScene c = conformance_scene(name);
+            c.name += suffix;
+            c.scene.render.model = scene::IlluminationModel::Phong;  // unclamped
+            for (scene::Material& m : c.scene.materials) {
+                m.pbr = scene::PbrMaterial{glm::clamp(m.diffuse, Color(0.0f), Color(1.0f)),
+                                           metallic, roughness};
+            }
+            out.push_back(std::move(c));
+        }
+    }
     // The viewer culls the back faces of closed surfaces seen from outside; from inside a
     // sphere, and with the near plane cutting into one, they are what is seen.
     {

@@ -10,7 +10,9 @@
 // shading::prepare_light (unit spot direction, cos of the cut-off, w = 0 directions unit).
 //
 // Each program is specialised (gl_renderer.cpp, ProgramKey): the C++ side defines MODEL,
-// LIGHT_COUNT, LIGHT_KINDS (per light, LIGHT_* bits), TEXTURED, TWO_SIDED and LOCAL_VIEWER as
+// LIGHT_COUNT, LIGHT_KINDS (per light, LIGHT_* bits), TEXTURED, TWO_SIDED, LOCAL_VIEWER and PBR
+// (the object's material is glTF's metallic-roughness: shading/pbr.h's BRDF in place of the
+// model's diffuse and specular terms, as shading::light_term) as
 // constants before this file, so the compiler unrolls the light loop and drops the branches not
 // taken (llvmpipe runs uniform branches and dynamically indexed uniforms per fragment;
 // docs/viewer.md has the measurement). It also defines the constants these are compared with,
@@ -48,9 +50,33 @@ struct Material {
 // unless the material has [material.NAME.back]), read only with TWO_SIDED.
 uniform Material u_front;
 uniform Material u_back;
+// With PBR: glTF's metallic-roughness parameters (both sides), alpha = roughness^2.
+uniform vec3 u_pbr_base_color;
+uniform float u_pbr_metallic;
+uniform float u_pbr_alpha;
 
 // x^y with std::pow's (and OpenGL's) 0^0 = 1; GLSL leaves pow(0, 0) undefined.
 float power(float x, float y) { return y == 0.0 ? 1.0 : pow(x, y); }
+
+const float PI = 3.14159265358979;
+
+// glTF's BRDF as src/shading/pbr.h writes it, f = base * a + b: returns (a, b) for
+// n.l > 0, n.v (kept >= 1e-4), n.h and v.h.
+vec2 pbr_terms(float n_dot_l, float n_dot_v, float n_dot_h, float v_dot_h) {
+    float a2 = u_pbr_alpha * u_pbr_alpha;
+    float dd = n_dot_h * n_dot_h * (a2 - 1.0) + 1.0;
+    float d = a2 / (PI * dd * dd);  // GGX
+    float gv = n_dot_l * sqrt(n_dot_v * n_dot_v * (1.0 - a2) + a2);
+    float gl = n_dot_v * sqrt(n_dot_l * n_dot_l * (1.0 - a2) + a2);
+    float vis = gv + gl > 0.0 ? 0.5 / (gv + gl) : 0.0;  // Smith, height-correlated
+    float x = clamp(1.0 - abs(v_dot_h), 0.0, 1.0);
+    float s = x * x * x * x * x;  // Schlick
+    float m = u_pbr_metallic;
+    float f_dielectric = 0.04 + 0.96 * s;
+    float dv = d * vis;
+    return vec2((1.0 - m) * (1.0 - f_dielectric) / PI + m * (1.0 - s) * dv,
+                ((1.0 - m) * f_dielectric + m * s) * dv);
+}
 
 // The lit colour at world-space p with unit normal n and material m, split as
 // shading::shade_split splits it: primary (emission, ambient, diffuse: what a GL_MODULATE
@@ -83,6 +109,18 @@ void light_sum(vec3 p, vec3 n, Material m, out vec3 primary, out vec3 secondary)
         float n_dot_l = dot(n, l);
         float scale = attenuation * spot;
         primary += u_terms.y * (scale * u_lights[i].ambient * m.ka);
+        if (PBR) {
+            // pi Ld f n.l: the base colour's part as the diffuse term, the rest as specular.
+            if (!(n_dot_l > 0.0)) continue;
+            vec3 l_plus_v = l + v;
+            float len = length(l_plus_v);
+            vec3 h = len > 0.0 ? l_plus_v / len : vec3(0.0);
+            vec2 ab = pbr_terms(n_dot_l, max(dot(n, v), 1e-4), max(0.0, dot(n, h)), dot(v, h));
+            vec3 radiance = (scale * PI * n_dot_l) * u_lights[i].diffuse;
+            primary += u_terms.z * (radiance * u_pbr_base_color * ab.x);
+            secondary += u_terms.w * (radiance * ab.y);
+            continue;
+        }
         primary += u_terms.z * (scale * max(0.0, n_dot_l) * u_lights[i].diffuse * m.kd);
         if (MODEL == MODEL_LAMBERT || !(n_dot_l > 0.0)) continue;  // f_i = 0
         float spec_cos;
