@@ -76,6 +76,7 @@ std::string shared_constants() {
     out += "#define LIGHT_DIRECTIONAL " + std::to_string(shading::light_directional) + "\n";
     out += "#define LIGHT_ATTENUATED " + std::to_string(shading::light_attenuated) + "\n";
     out += "#define LIGHT_SPOT " + std::to_string(shading::light_spot) + "\n";
+    out += "#define LIGHT_SMOOTH_SPOT " + std::to_string(shading::light_smooth_spot) + "\n";
     return out;
 }
 
@@ -121,7 +122,7 @@ struct SceneProgram {
     GLint texture = -1, texture_size = -1, texture_scale = -1, texture_offset = -1;
     struct LightLocations {
         GLint position, ambient, diffuse, specular, attenuation, spot_direction, spot_exponent,
-            cos_cutoff;
+            cos_cutoff, spot_scale, spot_offset;
     };
     std::array<LightLocations, GlRenderer::max_lights> lights{};
 };
@@ -178,7 +179,8 @@ SceneProgram make_scene_program(const ShaderSources& src, const ProgramKey& key)
         p.lights[static_cast<size_t>(i)] = {loc(b + "position"),      loc(b + "ambient"),
                                             loc(b + "diffuse"),       loc(b + "specular"),
                                             loc(b + "attenuation"),   loc(b + "spot_direction"),
-                                            loc(b + "spot_exponent"), loc(b + "cos_cutoff")};
+                                            loc(b + "spot_exponent"), loc(b + "cos_cutoff"),
+                                            loc(b + "spot_scale"),    loc(b + "spot_offset")};
     }
     return p;
 }
@@ -568,6 +570,8 @@ struct GlRenderer::Impl::ScenePass {
             uniform3(u.spot_direction, l.spot_direction);
             glUniform1f(u.spot_exponent, l.spot_exponent);
             glUniform1f(u.cos_cutoff, l.cos_cutoff);
+            glUniform1f(u.spot_scale, l.spot_scale);
+            glUniform1f(u.spot_offset, l.spot_offset);
         }
         return p;
     }

@@ -23,6 +23,7 @@
 #include "scene/normals.h"
 
 #include <assimp/DefaultIOSystem.h>
+#include <assimp/GltfMaterial.h>
 #include <assimp/Importer.hpp>
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
@@ -327,6 +328,42 @@ std::string texture_path(const aiMaterial& m, aiTextureType type, const fs::path
 
 Color mix(Color a, Color b, float t) { return a * (1.0f - t) + b * t; }
 
+/// A glTF texture's sampler, as assimp keeps it: wrap modes, and the filters as glTF's (GL)
+/// enum values; what the file leaves out keeps illum's defaults (repeat, trilinear, linear),
+/// which are glTF's suggested ones.
+scene::TextureSampler gltf_sampler(const aiMaterial& m, aiTextureType type) {
+    scene::TextureSampler sampler;
+    auto wrap = [&](const char* key, unsigned t, unsigned index, scene::TextureWrap& out) {
+        int mode = 0;
+        if (m.Get(key, t, index, mode) != AI_SUCCESS) return;
+        switch (mode) {
+            case aiTextureMapMode_Wrap: out = scene::TextureWrap::Repeat; break;
+            case aiTextureMapMode_Clamp: out = scene::TextureWrap::ClampToEdge; break;
+            case aiTextureMapMode_Mirror: out = scene::TextureWrap::MirroredRepeat; break;
+            default: break;
+        }
+    };
+    wrap(AI_MATKEY_MAPPINGMODE_U(type, 0), sampler.wrap_s);
+    wrap(AI_MATKEY_MAPPINGMODE_V(type, 0), sampler.wrap_t);
+    int filter = 0;
+    if (m.Get(AI_MATKEY_GLTF_MAPPINGFILTER_MAG(type, 0), filter) == AI_SUCCESS) {
+        if (filter == 9728) sampler.mag_filter = scene::TextureFilter::Nearest;  // GL_NEAREST
+        if (filter == 9729) sampler.mag_filter = scene::TextureFilter::Linear;   // GL_LINEAR
+    }
+    if (m.Get(AI_MATKEY_GLTF_MAPPINGFILTER_MIN(type, 0), filter) == AI_SUCCESS) {
+        switch (filter) {
+            case 9728: sampler.min_filter = scene::TextureFilter::Nearest; break;
+            case 9729: sampler.min_filter = scene::TextureFilter::Linear; break;
+            case 9984: sampler.min_filter = scene::TextureFilter::NearestMipmapNearest; break;
+            case 9985: sampler.min_filter = scene::TextureFilter::LinearMipmapNearest; break;
+            case 9986: sampler.min_filter = scene::TextureFilter::NearestMipmapLinear; break;
+            case 9987: sampler.min_filter = scene::TextureFilter::LinearMipmapLinear; break;
+            default: break;
+        }
+    }
+    return sampler;
+}
+
 /// glTF 2.0 pbrMetallicRoughness (docs/import.md): the material's `pbr` (glTF's BRDF in every
 /// renderer), its defaults glTF's (base 1, metallic 1, roughness 1), ka = base. The Phong
 /// fields get the nearest Blinn-Phong material, for reading only (no renderer uses them for a
@@ -347,10 +384,13 @@ void convert_pbr(const aiMaterial& m, const fs::path& model, scene::Material& ou
     out.emission = get_color(m, AI_MATKEY_COLOR_EMISSIVE, Color(0.0f));
     out.opacity = std::clamp(get_float(m, AI_MATKEY_OPACITY).value_or(1.0f), 0.0f, 1.0f);
     if (auto t = get_float(m, AI_MATKEY_TRANSMISSION_FACTOR)) out.transmission = Color(*t);
-    out.texture.file = texture_path(m, aiTextureType_BASE_COLOR, model);
+    aiTextureType type = aiTextureType_BASE_COLOR;
+    out.texture.file = texture_path(m, type, model);
     if (out.texture.file.empty()) {
-        out.texture.file = texture_path(m, aiTextureType_DIFFUSE, model);
+        type = aiTextureType_DIFFUSE;
+        out.texture.file = texture_path(m, type, model);
     }
+    if (!out.texture.file.empty()) out.texture.sampler = gltf_sampler(m, type);
 }
 
 std::optional<Color> find_color(const aiMaterial& m, const char* key, unsigned type,
@@ -465,7 +505,11 @@ void convert_lights(const aiScene& scene, bool gltf2, ImportedMesh& out) {
                 light.position = Vec4(to_vec3(position), 1.0f);
                 light.spot_direction = to_vec3(direction);
                 light.spot_cutoff = std::clamp(degrees(l.mAngleOuterCone), 0.0f, 90.0f);
+                // glTF's own smooth falloff; the exponent is the nearest OpenGL spot, for
+                // reading (and for writing to an OpenGL program).
                 light.spot_exponent = spot_exponent_for(l.mAngleInnerCone, l.mAngleOuterCone);
+                light.spot_inner_cutoff =
+                    std::clamp(degrees(l.mAngleInnerCone), 0.0f, light.spot_cutoff);
                 break;
             case aiLightSource_AMBIENT:
                 light.ambient = Color(l.mColorAmbient.r, l.mColorAmbient.g, l.mColorAmbient.b);

@@ -737,6 +737,19 @@ private:
                 light.spot_cutoff = static_cast<float>(*x);
             }
         }
+        if (const toml::node* n = t.get("spot_inner_cutoff")) {
+            std::string path = t.path("spot_inner_cutoff");
+            auto x = number(*n, path);
+            const double outer = light.spot_cutoff == 180.0f ? 90.0 : light.spot_cutoff;
+            if (x && !(*x >= 0.0 && *x <= outer)) {
+                error(n->source(),
+                      fmt::format("{}: {} is out of range; allowed [0, {}] (the spot_cutoff{})",
+                                  path, format_number(*n), fmt::format("{:g}", outer),
+                                  light.spot_cutoff == 180.0f ? "'s largest" : ""));
+            } else if (x) {
+                light.spot_inner_cutoff = static_cast<float>(*x);
+            }
+        }
         return light;
     }
 

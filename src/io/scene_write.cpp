@@ -197,6 +197,9 @@ std::string to_toml(const scene::Light& l) {
         out += "spot_direction = " + array(l.spot_direction) + "\n";
         out += "spot_exponent = " + number(l.spot_exponent) + "\n";
         out += "spot_cutoff = " + number(l.spot_cutoff) + "\n";
+        if (l.has_smooth_spot()) {
+            out += "spot_inner_cutoff = " + number(l.spot_inner_cutoff) + "\n";
+        }
     }
     return out;
 }

@@ -195,6 +195,11 @@ void write_light(std::string& out, const scene::Light& light, size_t index,
             tab.row({"spot", "", "= " + fix(t.spot),
                      fmt::format("{}° off the axis: outside the {}° cutoff", num(off_axis),
                                  num(light.spot_cutoff))});
+        } else if (light.has_smooth_spot()) {
+            tab.row({"spot", "= clamp((c − cos outer)/(cos inner − cos outer))²",
+                     "= " + fix(t.spot),
+                     fmt::format("{}c = {}; glTF's falloff: {}° inner, {}° outer (cutoff)", from,
+                                 num(c), num(light.spot_inner_cutoff), num(light.spot_cutoff))});
         } else {
             tab.row({"spot", "= max(0, −l·axis)^e", "= " + fix(t.spot),
                      fmt::format("{}{}^{}; {}° off the axis: inside the {}° cutoff", from, num(c),

@@ -36,11 +36,16 @@ struct Light {
     Vec3 spot_direction{0.0f, 0.0f, -1.0f};  ///< world space; normalised when used
     float spot_exponent = 0.0f;              ///< [0, 128]
     float spot_cutoff = 180.0f;              ///< degrees: [0, 90], or 180 = not a spot
-    std::string name;                        ///< optional, for messages and `explain`
+    /// Degrees, [0, spot_cutoff], or < 0 = not given (OpenGL's c^spot_exponent). Given: the
+    /// smooth falloff of glTF's KHR_lights_punctual in place of the exponent, 1 inside this
+    /// inner cone and ((c - cos cutoff) / (cos inner - cos cutoff))^2 out to the cut-off.
+    float spot_inner_cutoff = -1.0f;
+    std::string name;  ///< optional, for messages and `explain`
     SourceLoc loc;
 
     bool is_directional() const { return position.w == 0.0f; }
     bool is_spot() const { return spot_cutoff != 180.0f; }
+    bool has_smooth_spot() const { return is_spot() && spot_inner_cutoff >= 0.0f; }
     LightKind kind() const {
         if (is_spot()) return LightKind::Spot;
         return is_directional() ? LightKind::Directional : LightKind::Point;

@@ -11,11 +11,11 @@ namespace illum::scene {
 std::string Light::to_string() const {
     return fmt::format(
         "Light{{{}name=\"{}\" position={} ambient={} diffuse={} specular={} attenuation={} "
-        "spot_direction={} spot_exponent={:g} spot_cutoff={:g}}}",
+        "spot_direction={} spot_exponent={:g} spot_cutoff={:g} spot_inner_cutoff={:g}}}",
         illum::scene::to_string(kind()) + " ", name, illum::to_string(position),
         illum::to_string(ambient), illum::to_string(diffuse), illum::to_string(specular),
-        illum::to_string(attenuation), illum::to_string(spot_direction), spot_exponent,
-        spot_cutoff);
+        illum::to_string(attenuation), illum::to_string(spot_direction), spot_exponent, spot_cutoff,
+        spot_inner_cutoff);
 }
 
 Material Material::back_face() const {

@@ -28,6 +28,7 @@
 //   - att_i = 1 / (kc + kl d + kq d^2) for w != 0 lights, d = |light - p|; 1 for w = 0 lights.
 //   - spot_i = 1 if spot_cutoff = 180; else, with c = max(0, -l_i . normalize(spot_direction)):
 //     c^spot_exponent if c >= cos(spot_cutoff), else 0. Applied to w = 0 lights too, as OpenGL.
+//     A light with spot_inner_cutoff has glTF's smooth falloff instead (spot_factor_of_cosine).
 //   - f_i = 1 if n.l_i > 0, else 0: no highlight on a surface facing away from the light.
 //   - x^0 = 1 (shininess 0 gives a constant specular term where f_i = 1, also for x = 0).
 //   - Only `opengl` clamps; the other models return unclamped (HDR) colours, and the image
@@ -65,6 +66,13 @@ struct PreparedLight {
     Vec3 spot_direction;  ///< unit
     float spot_exponent;
     float cos_cutoff;
+    /// glTF's smooth falloff (Light::spot_inner_cutoff given): the spot factor is
+    /// clamp(c spot_scale + spot_offset, 0, 1)^2, with spot_scale = 1 / (cos inner - cos cutoff)
+    /// (at most 1000, as KHR_lights_punctual's reference) and spot_offset = -cos cutoff
+    /// spot_scale.
+    bool smooth_spot;
+    float spot_scale;
+    float spot_offset;
 };
 
 /// Each kind of light is decided here, once: what follows (the equation, the path tracer's
@@ -84,6 +92,13 @@ inline PreparedLight prepare_light(const scene::Light& light) {
     p.spot_direction = glm::normalize(light.spot_direction);
     p.spot_exponent = light.spot_exponent;
     p.cos_cutoff = std::cos(radians(light.spot_cutoff));
+    p.smooth_spot = light.has_smooth_spot();
+    p.spot_scale = p.spot_offset = 0.0f;
+    if (p.smooth_spot) {
+        float cos_inner = std::cos(radians(std::min(light.spot_inner_cutoff, light.spot_cutoff)));
+        p.spot_scale = 1.0f / std::max(1e-3f, cos_inner - p.cos_cutoff);
+        p.spot_offset = -p.cos_cutoff * p.spot_scale;
+    }
     return p;
 }
 std::vector<PreparedLight> prepare_lights(std::span<const scene::Light> lights);
@@ -92,15 +107,23 @@ std::vector<PreparedLight> prepare_lights(std::span<const scene::Light> lights);
 inline constexpr int light_directional = 1;  ///< w = 0
 inline constexpr int light_attenuated = 2;   ///< attenuation != (1, 0, 0)
 inline constexpr int light_spot = 4;         ///< spot_cutoff != 180
+inline constexpr int light_smooth_spot = 8;  ///< a spot with glTF's smooth falloff
 inline int light_flags(const PreparedLight& light) {
     return (light.directional ? light_directional : 0) | (light.attenuated ? light_attenuated : 0) |
-           (light.spot ? light_spot : 0);
+           (light.spot ? light_spot : 0) |
+           (light.spot && light.smooth_spot ? light_smooth_spot : 0);
 }
 
 /// A spot's factor from c, the cosine between its axis and the ray from the light to the
-/// point: c^spot_exponent inside the cut-off (c >= cos cutoff), 0 outside.
+/// point: c^spot_exponent inside the cut-off (c >= cos cutoff), 0 outside; with glTF's smooth
+/// falloff, clamp(c spot_scale + spot_offset, 0, 1)^2 inside the cut-off.
 inline float spot_factor_of_cosine(const PreparedLight& light, float c) {
-    return c >= light.cos_cutoff ? std::pow(c, light.spot_exponent) : 0.0f;
+    if (!(c >= light.cos_cutoff)) return 0.0f;
+    if (light.smooth_spot) {
+        float t = std::clamp(c * light.spot_scale + light.spot_offset, 0.0f, 1.0f);
+        return t * t;
+    }
+    return std::pow(c, light.spot_exponent);
 }
 /// OpenGL's spot factor for the unit vector l from the point towards the light: 1 for a light
 /// that is not a spot; else spot_factor_of_cosine of c = max(0, -l . spot_direction).

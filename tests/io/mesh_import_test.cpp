@@ -428,6 +428,22 @@ TEST(MeshImportTextures, GlbEmbeddedTextureIsDecoded) {
     }
 }
 
+// The glTF sampler reaches the texture: BoxTextured.gltf's says magFilter 9729 (LINEAR),
+// minFilter 9986 (NEAREST_MIPMAP_LINEAR), wrapS 33648 (MIRRORED_REPEAT), wrapT 33071
+// (CLAMP_TO_EDGE); the material is glTF's metallic-roughness.
+TEST(MeshImportTextures, GltfSamplerIsRead) {
+    fs::path dir = testmodels_dir();
+    if (dir.empty()) GTEST_SKIP() << "assimp-testmodels is not installed";
+    ImportedMesh gltf = import_mesh(dir / "glTF2/BoxTextured-glTF/BoxTextured.gltf");
+    ASSERT_TRUE(gltf.material.has_value());
+    const scene::TextureSampler& s = gltf.material->texture.sampler;
+    EXPECT_EQ(s.mag_filter, scene::TextureFilter::Linear);
+    EXPECT_EQ(s.min_filter, scene::TextureFilter::NearestMipmapLinear);
+    EXPECT_EQ(s.wrap_s, scene::TextureWrap::MirroredRepeat);
+    EXPECT_EQ(s.wrap_t, scene::TextureWrap::ClampToEdge);
+    EXPECT_TRUE(gltf.material->pbr.has_value());
+}
+
 TEST(MeshImportTextures, GltfWithExternalTextureOnlyNamesIt) {
     fs::path dir = testmodels_dir();
     if (dir.empty()) GTEST_SKIP() << "assimp-testmodels is not installed";

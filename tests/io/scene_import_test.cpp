@@ -149,6 +149,10 @@ TEST(SceneImport, KhrLightsPunctual) {
     double e = std::log(2.0) / -std::log((std::cos(0.25) + std::cos(0.5)) / 2);
     EXPECT_NEAR(cone->spot_exponent, e, 1e-4);
     EXPECT_NEAR(cone->spot_exponent, 8.68, 0.01);
+    // ... which only an OpenGL program would read: illum draws glTF's own falloff, from the
+    // inner cone (0.25 rad) to the outer.
+    EXPECT_TRUE(cone->has_smooth_spot());
+    EXPECT_NEAR(cone->spot_inner_cutoff, 0.25 * 180 / M_PI, 1e-4);
 
     const scene::Light* sun = find_light(s, "sun_node");
     ASSERT_TRUE(sun);

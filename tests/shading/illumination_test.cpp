@@ -359,6 +359,26 @@ TEST(Spot, Exponent) {
     expect_color_near(spot_term(90.0f, 3.0f, 60.0f, point(Vec3(0, 0, 2))).ambient, Color(0.125f));
 }
 
+TEST(Spot, GltfSmoothFalloff) {
+    // KHR_lights_punctual: inner 20°, outer (cutoff) 40°; spot = ((c - cos 40°) /
+    // (cos 20° - cos 40°))^2 between them, 1 inside the inner cone, 0 beyond the cut-off; the
+    // exponent is not read.
+    scene::Light light = point(Vec3(0, 0, 2));
+    light.spot_inner_cutoff = 20.0f;
+    const double cos_in = std::cos(20.0 * M_PI / 180.0), cos_out = std::cos(40.0 * M_PI / 180.0);
+    for (float theta : {0.0f, 10.0f, 19.9f, 25.0f, 30.0f, 35.0f, 39.9f, 40.1f, 60.0f}) {
+        const double c = std::cos(theta * M_PI / 180.0);
+        const double x = std::clamp((c - cos_out) / (cos_in - cos_out), 0.0, 1.0);
+        const double expected = theta > 40.0f ? 0.0 : x * x;
+        EXPECT_NEAR(spot_term(40.0f, 50.0f, theta, light).spot, expected, 1e-5) << theta;
+    }
+    // The inner cone as wide as the cut-off: a hard edge, as KHR_lights_punctual's reference
+    // (its scale is at most 1000).
+    light.spot_inner_cutoff = 40.0f;
+    EXPECT_NEAR(spot_term(40.0f, 0.0f, 39.0f, light).spot, 1.0f, 1e-5);
+    EXPECT_EQ(spot_term(40.0f, 0.0f, 40.1f, light).spot, 0.0f);
+}
+
 TEST(Spot, AppliesToDirectionalLights) {
     // w = 0 light from +z: l = z. spot_direction (0, -1, -1) -> unit (0, -1, -1)/sqrt 2.
     // c = max(0, -l . d) = 1/sqrt 2 = cos 45°.

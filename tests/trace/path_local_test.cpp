@@ -107,6 +107,8 @@ TEST(PathLocal, SpotLightWithAttenuation) {
     l.spot_cutoff = 35.0f;
     l.spot_exponent = 6.0f;
     expect_equal_lighting(l, "spot, attenuation [1, 0.4, 0]");
+    l.spot_inner_cutoff = 15.0f;  // glTF's smooth falloff
+    expect_equal_lighting(l, "spot, glTF falloff 15 to 35 degrees");
 }
 
 TEST(PathLocal, DirectionalLight) {

@@ -81,6 +81,15 @@ std::vector<ConformanceScene> cases() {
         out.push_back(
             with_model(conformance_scene(name), scene::IlluminationModel::Lambert, "_lambert"));
     }
+    // glTF's smooth spot falloff (KHR_lights_punctual) on the spot scenes.
+    for (const char* name : {"spot_plane", "spot_plane_gouraud", "spot_directional"}) {
+        ConformanceScene c = conformance_scene(name);
+        c.name += "_smooth";
+        for (scene::Light& l : c.scene.lights) {
+            if (l.is_spot()) l.spot_inner_cutoff = 0.5f * l.spot_cutoff;
+        }
+        out.push_back(std::move(c));
+    }
     // glTF's metallic-roughness BRDF (shading/pbr.h in GLSL): every material made pbr, its
     // diffuse colour as the base, in Phong, Gouraud and flat shading, textured and two-sided.
     for (const char* name :

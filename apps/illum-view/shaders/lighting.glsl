@@ -18,7 +18,8 @@
 // docs/viewer.md has the measurement). It also defines the constants these are compared with,
 // from their C++ definitions (shared_constants): MAX_LIGHTS; MODEL_PHONG, MODEL_BLINN_PHONG,
 // MODEL_LAMBERT, MODEL_OPENGL (scene::IlluminationModel); LIGHT_DIRECTIONAL (w = 0),
-// LIGHT_ATTENUATED (attenuation != (1, 0, 0)), LIGHT_SPOT (spot_cutoff != 180)
+// LIGHT_ATTENUATED (attenuation != (1, 0, 0)), LIGHT_SPOT (spot_cutoff != 180),
+// LIGHT_SMOOTH_SPOT (a spot with spot_inner_cutoff: glTF's falloff)
 // (shading::light_flags).
 
 struct Light {
@@ -30,6 +31,8 @@ struct Light {
     vec3 spot_direction;  // unit
     float spot_exponent;
     float cos_cutoff;
+    float spot_scale;   // glTF's smooth falloff (LIGHT_SMOOTH_SPOT): clamp(c scale + offset)^2
+    float spot_offset;
 };
 
 uniform Light u_lights[MAX_LIGHTS];
@@ -104,7 +107,12 @@ void light_sum(vec3 p, vec3 n, Material m, out vec3 primary, out vec3 secondary)
         float spot = 1.0;
         if ((kind & LIGHT_SPOT) != 0) {
             float c = max(0.0, -dot(l, u_lights[i].spot_direction));
-            spot = c >= u_lights[i].cos_cutoff ? power(c, u_lights[i].spot_exponent) : 0.0;
+            if ((kind & LIGHT_SMOOTH_SPOT) != 0) {
+                float t = clamp(c * u_lights[i].spot_scale + u_lights[i].spot_offset, 0.0, 1.0);
+                spot = c >= u_lights[i].cos_cutoff ? t * t : 0.0;
+            } else {
+                spot = c >= u_lights[i].cos_cutoff ? power(c, u_lights[i].spot_exponent) : 0.0;
+            }
         }
         float n_dot_l = dot(n, l);
         float scale = attenuation * spot;
