@@ -7,6 +7,11 @@ endif()
 add_executable(raster_bench raster_bench.cpp)
 target_link_libraries(raster_bench PRIVATE illum_raster illum_gl_reference benchmark::benchmark
   illum_io illum_options)
+# The pbr scenes' peer is the viewer's GLSL program (glTF's BRDF) on llvmpipe.
+if(TARGET illum_viewer_gl)
+  target_link_libraries(raster_bench PRIVATE illum_viewer_gl)
+  target_compile_definitions(raster_bench PRIVATE ILLUM_BENCH_VIEWER)
+endif()
 # examples/bunny/bunny.toml is read from the source tree.
 target_compile_definitions(raster_bench PRIVATE ILLUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

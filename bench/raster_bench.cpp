@@ -12,6 +12,12 @@
 // clear + draw to completion (illum: the linear float image in memory; llvmpipe: glFinish, no
 // read-back). Both use the same number of threads (llvmpipe: LP_NUM_THREADS).
 //
+// (d) pbr (issue 14): scenes (a) and (b) with glTF's metallic-roughness material (base
+// (0.3, 0.8, 0.1), metallic 0.3, roughness 0.4), Phong and Gouraud shading. Its peer is the
+// viewer's GLSL program (apps/illum-view/shaders: glTF's BRDF, tested equal to the rasterizer
+// in tests/viewer) on llvmpipe, drawn into its RGBA32F framebuffer object, glFinish, no
+// read-back; built when the viewer is.
+//
 // (c) bunny_1080p (issue 3, item 6): examples/bunny/bunny.toml, the Stanford bunny from Debian's
 // glmark2-data (69,666 triangles, angle-weighted normals), loaded with io::load_scene and drawn
 // at 1920x1080 with model = opengl and flat_rule = provoking (what llvmpipe's fixed-function
@@ -24,12 +30,17 @@
 #include "raster/rasterizer.h"
 #include "scene/primitives.h"
 #include "support/gl_reference.h"
+#ifdef ILLUM_BENCH_VIEWER
+#include "gl_context.h"
+#include "gl_renderer.h"
+#endif
 
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -122,6 +133,41 @@ void bm_illum(benchmark::State& state, SceneSpec spec, scene::ShadingMode shadin
 void bm_llvmpipe(benchmark::State& state, SceneSpec spec, scene::ShadingMode shading) {
     run_llvmpipe(state, make_scene(spec, shading));
 }
+
+/// Scene (a) or (b) with glTF's metallic-roughness material.
+scene::Scene make_pbr_scene(const SceneSpec& spec, scene::ShadingMode shading) {
+    scene::Scene s = make_scene(spec, shading);
+    s.materials[0].pbr = scene::PbrMaterial{{0.3f, 0.8f, 0.1f}, 0.3f, 0.4f};
+    return s;
+}
+
+void bm_illum_pbr(benchmark::State& state, SceneSpec spec, scene::ShadingMode shading) {
+    run_illum(state, make_pbr_scene(spec, shading));
+}
+
+#ifdef ILLUM_BENCH_VIEWER
+void bm_llvmpipe_pbr(benchmark::State& state, SceneSpec spec, scene::ShadingMode shading) {
+    const scene::Scene s = make_pbr_scene(spec, shading);
+    std::unique_ptr<view::GlContext> context;
+    try {
+        context = view::GlContext::headless();
+    } catch (const std::exception& e) {
+        state.SkipWithError(("no OpenGL 3.3 context: " + std::string(e.what())).c_str());
+        return;
+    }
+    view::GlRenderer gl;
+    gl.upload(s);
+    gl.draw(s, s.image.width, s.image.height);  // warm-up: programs compiled, buffers resident
+    gl.finish();
+    for (auto _ : state) {
+        gl.draw(s, s.image.width, s.image.height);
+        gl.finish();
+    }
+    state.counters["fps"] =
+        benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+    state.SetLabel("viewer GLSL");
+}
+#endif
 
 constexpr const char* bunny_scene_file = ILLUM_SOURCE_DIR "/examples/bunny/bunny.toml";
 
@@ -229,6 +275,22 @@ int main(int argc, char** argv) {
                 ->Unit(benchmark::kMillisecond)
                 ->UseRealTime()
                 ->MinTime(2.0);
+        }
+    }
+    for (const SceneSpec& spec : {sphere1m, sphere16k}) {
+        for (ShadingMode mode : {ShadingMode::Gouraud, ShadingMode::Phong}) {
+            std::string suffix = std::string(spec.name) + "/pbr-" + scene::to_string(mode);
+            benchmark::RegisterBenchmark(("illum/" + suffix).c_str(), bm_illum_pbr, spec, mode)
+                ->Unit(benchmark::kMillisecond)
+                ->UseRealTime()
+                ->MinTime(2.0);
+#ifdef ILLUM_BENCH_VIEWER
+            benchmark::RegisterBenchmark(("llvmpipe/" + suffix).c_str(), bm_llvmpipe_pbr, spec,
+                                         mode)
+                ->Unit(benchmark::kMillisecond)
+                ->UseRealTime()
+                ->MinTime(2.0);
+#endif
         }
     }
     for (ShadingMode mode : {ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong}) {

@@ -707,6 +707,8 @@ void GlRenderer::draw(const scene::Scene& scene, int width, int height,
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
+void GlRenderer::finish() { glFinish(); }
+
 image::Image GlRenderer::read_back() {
     Impl& d = *m_impl;
     image::Image img(d.width, d.height);

@@ -58,6 +58,8 @@ public:
     void draw(const scene::Scene& scene, int width, int height, const DrawOptions& options = {});
     /// The last frame, linear, row 0 at the top (glFinish first).
     image::Image read_back();
+    /// Waits until the last frame is drawn (glFinish), without reading it back: for timing.
+    void finish();
     /// upload + draw at scene.image's size + read_back.
     image::Image render(const scene::Scene& scene, const DrawOptions& options = {});
 

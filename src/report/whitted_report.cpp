@@ -105,10 +105,15 @@ std::string whitted_explain_text(const WhittedExplanation& e, const scene::Scene
             std::string shadow = !l.shadow_ray ? "no shadow ray (no diffuse or specular term)"
                                  : l.visible   ? "shadow ray: visible"
                                                : "shadow ray: BLOCKED (ambient only)";
-            s += fmt::format("{}  {}: n.l = {:.6g}; {}; ambient {} diffuse {} specular {}{}\n",
-                             indent, light_name(scene, l.index), l.term.n_dot_l, shadow,
-                             vec(l.term.ambient), vec(l.term.diffuse), vec(l.term.specular),
-                             l.shadow_ray && !l.visible ? " (diffuse and specular dropped)" : "");
+            // A pbr material's two parts: the base colour's (tinted) and the rest (untinted).
+            const bool pbr = m.pbr.has_value();
+            s += fmt::format("{}  {}: n.l = {:.6g}; {}; ambient {} {} {} {} {}{}\n", indent,
+                             light_name(scene, l.index), l.term.n_dot_l, shadow,
+                             vec(l.term.ambient), pbr ? "tinted" : "diffuse", vec(l.term.diffuse),
+                             pbr ? "untinted" : "specular", vec(l.term.specular),
+                             l.shadow_ray && !l.visible
+                                 ? (pbr ? " (both dropped)" : " (diffuse and specular dropped)")
+                                 : "");
         }
         s += fmt::format("{}  local = {}\n", indent, vec(n.local));
         if (n.transmission != Color(0.0f)) {
