@@ -313,7 +313,7 @@ std::string stored_values(const Color& c, Encoding encoding) {
 // ---- JSON --------------------------------------------------------------------------------------
 
 std::string jlights(const std::vector<shading::LightTerm>& terms, const scene::Scene& scene,
-                    IlluminationModel model, const std::string& indent) {
+                    IlluminationModel model, bool pbr, const std::string& indent) {
     if (terms.empty()) return "[]";
     std::string out = "[";
     for (size_t i = 0; i < terms.size(); ++i) {
@@ -325,7 +325,15 @@ std::string jlights(const std::vector<shading::LightTerm>& terms, const scene::S
             {"kind", json_string(scene::to_string(light.kind()))},
             {"l", json_vec(t.l)},
         };
-        if (model == IlluminationModel::Phong) {
+        if (pbr) {  // glTF's BRDF (shading/pbr.h): diffuse is the tinted part, specular the rest
+            f.insert(f.end(), {{"h", json_vec(t.r_or_h)},
+                               {"n_dot_h", json_number(t.spec_cos)},
+                               {"pbr_d", json_number(t.pbr.d)},
+                               {"pbr_v", json_number(t.pbr.v)},
+                               {"pbr_schlick", json_number(t.pbr.s)},
+                               {"pbr_a", json_number(t.pbr.a)},
+                               {"pbr_b", json_number(t.pbr.b)}});
+        } else if (model == IlluminationModel::Phong) {
             f.push_back({"r", json_vec(t.r_or_h)});
             f.push_back({"r_dot_v", json_number(t.spec_cos)});
         } else if (model != IlluminationModel::Lambert) {
@@ -454,15 +462,16 @@ std::string explain_json(const raster::ExplainResult& r, const scene::Scene& sce
         const raster::Evaluation& e = r.evaluations[k];
         float weight =
             r.shading == ShadingMode::Gouraud ? r.barycentric[static_cast<int>(k)] : 1.0f;
-        Fields f = {{"weight", json_number(weight)},
-                    {"position", json_vec(e.point.position)},
-                    {"normal", json_vec(e.point.normal)},
-                    {"view", json_vec(e.view)},
-                    {"lights", jlights(e.breakdown.lights, scene, r.model, "      ")},
-                    {"emission", json_vec(e.breakdown.emission)},
-                    {"global_ambient", json_vec(e.breakdown.global_ambient)},
-                    {"unclamped", json_vec(e.breakdown.unclamped)},
-                    {"total", json_vec(e.breakdown.total)}};
+        Fields f = {
+            {"weight", json_number(weight)},
+            {"position", json_vec(e.point.position)},
+            {"normal", json_vec(e.point.normal)},
+            {"view", json_vec(e.view)},
+            {"lights", jlights(e.breakdown.lights, scene, r.model, m.pbr.has_value(), "      ")},
+            {"emission", json_vec(e.breakdown.emission)},
+            {"global_ambient", json_vec(e.breakdown.global_ambient)},
+            {"unclamped", json_vec(e.breakdown.unclamped)},
+            {"total", json_vec(e.breakdown.total)}};
         evaluations += (k > 0 ? ", " : "") + json_object(f, "    ", true);
     }
     evaluations += "]";
@@ -482,18 +491,23 @@ std::string explain_json(const raster::ExplainResult& r, const scene::Scene& sce
          {"flat_rule", json_string(scene::to_string(r.flat_rule))},
          {"local_viewer", json_bool(r.local_viewer)},
          {"two_sided", json_bool(r.two_sided)},
-         {"material", json_object({{"index", fmt::format("{}", r.material_index)},
-                                   {"name", json_string(m.name)},
-                                   {"side", json_string(r.back_material ? "back" : "front")},
-                                   {"ambient", json_vec(m.ambient)},
-                                   {"diffuse", json_vec(m.diffuse)},
-                                   {"specular", json_vec(m.specular)},
-                                   {"emission", json_vec(m.emission)},
-                                   {"shininess", json_number(m.shininess)}})},
+         {"material",
+          json_object({{"index", fmt::format("{}", r.material_index)},
+                       {"name", json_string(m.name)},
+                       {"side", json_string(r.back_material ? "back" : "front")},
+                       {"ambient", json_vec(m.ambient)},
+                       {"diffuse", json_vec(m.diffuse)},
+                       {"specular", json_vec(m.specular)},
+                       {"emission", json_vec(m.emission)},
+                       {"shininess", json_number(m.shininess)},
+                       {"pbr", m.pbr ? json_object({{"base_color", json_vec(m.pbr->base_color)},
+                                                    {"metallic", json_number(m.pbr->metallic)},
+                                                    {"roughness", json_number(m.pbr->roughness)}})
+                                     : "null"}})},
          {"position", json_vec(at.point.position)},
          {"normal", json_vec(at.point.normal)},
          {"view", json_vec(at.view)},
-         {"lights", jlights(r.terms.lights, scene, r.model, "  ")},
+         {"lights", jlights(r.terms.lights, scene, r.model, m.pbr.has_value(), "  ")},
          {"emission", json_vec(r.terms.emission)},
          {"global_ambient", json_vec(r.terms.global_ambient)},
          {"unclamped", json_vec(r.terms.unclamped)},
