@@ -425,8 +425,14 @@ std::string explain_text(const raster::ExplainResult& r, const scene::Scene& sce
                  fmt::format("\"{}\" at uv {}; lod {} (d uv / dx {}, d uv / dy {})", r.texture_name,
                              vec(r.uv), fix(r.lod), vec(r.duv_dx), vec(r.duv_dy))});
         tex.row({"texel", "= " + vec(r.texel)});
-        tex.row({"modulated", "primary (emission + ambient + diffuse) = " + vec(r.split.primary)});
-        tex.row({"added", "secondary (specular) = " + vec(r.split.secondary)});
+        if (r.material.pbr) {
+            tex.row({"modulated", "primary (ambient + tinted) = " + vec(r.split.primary)});
+            tex.row({"added", "secondary (emission + untinted) = " + vec(r.split.secondary)});
+        } else {
+            tex.row(
+                {"modulated", "primary (emission + ambient + diffuse) = " + vec(r.split.primary)});
+            tex.row({"added", "secondary (specular) = " + vec(r.split.secondary)});
+        }
         tex.row({"I", "= primary ⊙ texel + secondary (GL_MODULATE, separate specular)"});
         tex.write(out, "  ");
     }

@@ -315,11 +315,20 @@ struct SplitColor {
     Color secondary{0.0f};
 };
 
+/// The split colour's terms that need no light: the global ambient term in the primary colour,
+/// and the emission in the primary colour (OpenGL: a GL_MODULATE texture modulates it) or, for
+/// a pbr material, in the secondary one (glTF's emission is not the base colour's).
+inline SplitColor unlit_terms(const LightingSettings& s, const scene::Material& m) {
+    SplitColor c;
+    c.primary = s.global_ambient * m.ambient;
+    (m.pbr ? c.secondary : c.primary) += m.emission;
+    return c;
+}
+
 inline SplitColor shade_split(const LightingSettings& s, const Vec3& p, const Vec3& n,
                               const Vec3& v, const scene::Material& m,
                               std::span<const PreparedLight> lights) {
-    SplitColor c;
-    c.primary = m.emission + s.global_ambient * m.ambient;
+    SplitColor c = unlit_terms(s, m);
     for (const PreparedLight& light : lights) {
         LightTerm t = light_term(s.model, p, n, v, m, light);
         c.primary += t.ambient + t.diffuse;
@@ -341,8 +350,7 @@ template <class Visible>
 inline SplitColor shade_split_shadowed(const LightingSettings& s, const Vec3& p, const Vec3& n,
                                        const Vec3& v, const scene::Material& m,
                                        std::span<const PreparedLight> lights, Visible&& visible) {
-    SplitColor c;
-    c.primary = m.emission + s.global_ambient * m.ambient;
+    SplitColor c = unlit_terms(s, m);
     for (size_t i = 0; i < lights.size(); ++i) {
         LightTerm t = light_term(s.model, p, n, v, m, lights[i]);
         c.primary += t.ambient;

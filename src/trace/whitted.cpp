@@ -191,10 +191,10 @@ Frame frame_of(const Context& c, const Ray& ray, const SurfaceHit& h) {
 shading::SplitColor unlit_split(const Context& c, const scene::Material& m) {
     // Every light term is zero, no shadow ray is traced, and the sum is what
     // shade_split_shadowed's would be.
-    shading::SplitColor split;
-    split.primary = m.emission + c.settings.global_ambient * m.ambient;
+    shading::SplitColor split = shading::unlit_terms(c.settings, m);
     if (c.settings.model == scene::IlluminationModel::OpenGL) {
         split.primary = clamp01(split.primary);
+        split.secondary = clamp01(split.secondary);
     }
     return split;
 }
@@ -466,7 +466,7 @@ void radiance8(const Context& c, const Ray* rays, const Color* weights, const in
         if (f.unlit) {
             split = unlit_split(c, m);
         } else {
-            split.primary = m.emission + c.settings.global_ambient * m.ambient;
+            split = shading::unlit_terms(c.settings, m);
             for (size_t l = 0; l < nl; ++l) {
                 const shading::LightTerm& t = lv.terms[i * nl + l];
                 split.primary += t.ambient;

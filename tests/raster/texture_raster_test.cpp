@@ -77,6 +77,27 @@ TEST(Texture, NearestTexelPerPixelMatchesTheHandComputedMapping) {
     }
 }
 
+// glTF's emission is not the base colour's: a pbr material's texture modulates its tinted
+// terms only, so the emission-only square is the emission on every pixel it covers, in every
+// shading mode; the lecture's material (above) gets emission * texel (GL_MODULATE).
+TEST(Texture, APbrMaterialsEmissionIsNotModulated) {
+    for (auto mode :
+         {scene::ShadingMode::Flat, scene::ShadingMode::Gouraud, scene::ShadingMode::Phong}) {
+        scene::Scene s = textured_square(index_texture(4, 4), 16.0f, {});
+        s.render.shading = mode;
+        s.materials[1].pbr = scene::PbrMaterial{Color(1.0f), 0.0f, 0.5f};
+        s.materials[1].ambient = Color(0.0f);
+        s.materials[1].emission = Color(0.25f, 0.5f, 0.75f);
+        image::Image img = render(s);
+        for (auto [x, y] : {std::pair{32, 32}, std::pair{20, 44}}) {
+            for (int c = 0; c < 3; ++c) {  // Gouraud interpolates: to a few ulps
+                EXPECT_NEAR(img.at(x, y)[c], s.materials[1].emission[c], 1e-6f)
+                    << scene::to_string(mode) << " pixel " << x << "," << y;
+            }
+        }
+    }
+}
+
 TEST(Texture, WhiteTextureLeavesEveryShadingModelUnchanged) {
     // GL_MODULATE by 1 is the identity; Gouraud then interpolates primary and secondary apart,
     // which for the unclamped phong model is the same sum.

@@ -103,6 +103,7 @@ std::vector<ConformanceScene> cases() {
             for (scene::Material& m : c.scene.materials) {
                 m.pbr = scene::PbrMaterial{glm::clamp(m.diffuse, Color(0.0f), Color(1.0f)),
                                            metallic, roughness};
+                m.emission += Color(0.05f, 0.1f, 0.0f);  // added after the texture for pbr
             }
             out.push_back(std::move(c));
         }

@@ -86,8 +86,15 @@ vec2 pbr_terms(float n_dot_l, float n_dot_v, float n_dot_h, float v_dot_h) {
 // texture multiplies) and secondary (specular, added after the texture). Unclamped.
 void light_sum(vec3 p, vec3 n, Material m, out vec3 primary, out vec3 secondary) {
     vec3 v = LOCAL_VIEWER ? normalize(u_eye - p) : u_backward;
-    primary = u_terms.x * m.ke + u_terms.y * (u_global_ambient * m.ka);
+    // The emission: modulated by the texture (GL_MODULATE), or for PBR after it (glTF's
+    // emission is not the base colour's), as shading::unlit_terms.
+    primary = u_terms.y * (u_global_ambient * m.ka);
     secondary = vec3(0.0);
+    if (PBR) {
+        secondary += u_terms.x * m.ke;
+    } else {
+        primary += u_terms.x * m.ke;
+    }
     for (int i = 0; i < LIGHT_COUNT; ++i) {
         vec3 l;
         float attenuation = 1.0;
