@@ -119,7 +119,8 @@ struct SceneProgram {
     };
     MaterialLocations front, back;
     GLint pbr_base_color = -1, pbr_metallic = -1, pbr_alpha = -1;
-    GLint texture = -1, texture_size = -1, texture_scale = -1, texture_offset = -1;
+    GLint texture = -1, texture_size = -1, texture_scale = -1, texture_offset = -1,
+          texture_rotation = -1;
     struct LightLocations {
         GLint position, ambient, diffuse, specular, attenuation, spot_direction, spot_exponent,
             cos_cutoff, spot_scale, spot_offset;
@@ -173,6 +174,7 @@ SceneProgram make_scene_program(const ShaderSources& src, const ProgramKey& key)
     p.texture = loc("u_texture");
     p.texture_size = loc("u_texture_size");
     p.texture_scale = loc("u_texture_scale");
+    p.texture_rotation = loc("u_texture_rotation");
     p.texture_offset = loc("u_texture_offset");
     for (int i = 0; i < GlRenderer::max_lights; ++i) {
         std::string b = "u_lights[" + std::to_string(i) + "].";
@@ -631,6 +633,8 @@ void GlRenderer::Impl::draw_object(ScenePass& pass, ProgramKey& key, size_t i,
         glUniform2f(p.texture_size, static_cast<float>(t.width()), static_cast<float>(t.height()));
         glUniform2f(p.texture_scale, map.scale.x, map.scale.y);
         glUniform2f(p.texture_offset, map.offset.x, map.offset.y);
+        const float radians_rotation = radians(map.rotation);
+        glUniform2f(p.texture_rotation, std::cos(radians_rotation), std::sin(radians_rotation));
     } else {
         glBindTexture(GL_TEXTURE_2D, 0);
     }

@@ -328,6 +328,31 @@ std::string texture_path(const aiMaterial& m, aiTextureType type, const fs::path
 
 Color mix(Color a, Color b, float t) { return a * (1.0f - t) + b * t; }
 
+/// KHR_texture_transform (offset o, rotation r, scale s: st' = T(o) R(r) S(s) st in glTF's
+/// texture space, t down from the top) as illum's texture matrix, whose t goes up (assimp flips
+/// the coordinates, t' = 1 - t): with F(s, t) = (s, 1 - t), F(M(F(st))) is
+///   scale s, rotation r (counter-clockwise), offset (o.x + sin r s.y, 1 - cos r s.y - o.y).
+/// assimp stores it changed (rotation -r, a translation for its own convention); that change
+/// is undone first.
+void gltf_texture_transform(const aiMaterial& m, aiTextureType type, scene::TextureMap& out) {
+    aiUVTransform t;
+    if (m.Get(AI_MATKEY_UVTRANSFORM(type, 0), t) != AI_SUCCESS) return;
+    const double sx = t.mScaling.x, sy = t.mScaling.y, r = -t.mRotation;
+    const double c = std::cos(r), s = std::sin(r);
+    const double ox = t.mTranslation.x - 0.5 * sx * (-c + s + 1.0);
+    const double oy = 0.5 * sy * (s + c - 1.0) + 1.0 - sy - t.mTranslation.y;
+    const Vec2 scale(static_cast<float>(sx), static_cast<float>(sy));
+    const Vec2 offset(static_cast<float>(ox + s * sy), static_cast<float>(1.0 - c * sy - oy));
+    const float rotation = static_cast<float>(r * 180.0 / M_PI);
+    if (!std::isfinite(scale.x) || !std::isfinite(scale.y) || !std::isfinite(offset.x) ||
+        !std::isfinite(offset.y) || !std::isfinite(rotation)) {
+        return;
+    }
+    out.scale = scale;
+    out.offset = offset;
+    out.rotation = rotation;
+}
+
 /// A glTF texture's sampler, as assimp keeps it: wrap modes, and the filters as glTF's (GL)
 /// enum values; what the file leaves out keeps illum's defaults (repeat, trilinear, linear),
 /// which are glTF's suggested ones.
@@ -390,7 +415,10 @@ void convert_pbr(const aiMaterial& m, const fs::path& model, scene::Material& ou
         type = aiTextureType_DIFFUSE;
         out.texture.file = texture_path(m, type, model);
     }
-    if (!out.texture.file.empty()) out.texture.sampler = gltf_sampler(m, type);
+    if (!out.texture.file.empty()) {
+        out.texture.sampler = gltf_sampler(m, type);
+        gltf_texture_transform(m, type, out.texture);
+    }
 }
 
 std::optional<Color> find_color(const aiMaterial& m, const char* key, unsigned type,

@@ -210,6 +210,7 @@ SceneDigest scene_digest(const scene::Scene& s) {
             h.value(code(t.color_space));
             h.vec(t.scale);
             h.vec(t.offset);
+            h.value(t.rotation);
             h.value(t.index);
             h.value(m.illum_model);
             h.value(m.pbr.has_value());

@@ -405,6 +405,7 @@ private:
                 Vec2 v = tex.offset;
                 if (read_numbers(*offset, t.path("offset"), 2, false, &v.x)) tex.offset = v;
             }
+            read_float(t, "rotation", tex.rotation, Range::any());
         } else {
             error(n.source(), fmt::format("{}: expected a file name or a table ({{ file = ... }}), "
                                           "got {}",

@@ -128,6 +128,7 @@ std::string to_toml(const scene::Scene& s, std::string_view comment) {
             out += "color_space = \"" + scene::to_string(t.color_space) + "\"\n";
             out += "scale = " + array(t.scale) + "\n";
             out += "offset = " + array(t.offset) + "\n";
+            if (t.rotation != 0.0f) out += "rotation = " + number(t.rotation) + "\n";
         }
         out += "\n";
     }

@@ -66,8 +66,8 @@ struct ObjectTexture {
     /// The texture colour at texture coordinate uv, with uv's derivatives per pixel (for the
     /// mipmap level); the material's scale and offset applied first.
     Color sample(Vec2 uv, Vec2 duv_dx, Vec2 duv_dy) const {
-        return texture->sample(map->sampler, uv * map->scale + map->offset, duv_dx * map->scale,
-                               duv_dy * map->scale);
+        return texture->sample(map->sampler, map->apply(uv), map->apply_derivative(duv_dx),
+                               map->apply_derivative(duv_dy));
     }
 };
 

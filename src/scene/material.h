@@ -2,9 +2,11 @@
 #pragma once
 
 #include "core/color.h"
+#include "core/math.h"
 #include "core/source_loc.h"
 #include "scene/texture.h"
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -19,12 +21,23 @@ struct TextureMap {
     std::string file;
     TextureSampler sampler;
     ColorSpace color_space = ColorSpace::Srgb;  ///< how the file's values are decoded
-    Vec2 scale{1.0f};  ///< texture coordinates are scaled, then offset (a texture matrix)
+    /// The texture matrix: coordinates are scaled, rotated counter-clockwise by `rotation`
+    /// degrees about (0, 0), then offset (glTF's KHR_texture_transform is one).
+    Vec2 scale{1.0f};
     Vec2 offset{0.0f};
+    float rotation = 0.0f;
     int32_t index = -1;     ///< into Scene::textures; -1 = none (no file, or it failed to load)
     bool embedded = false;  ///< `file` names an image inside the model file, not a file
 
     bool has_file() const { return !file.empty(); }
+    /// The texture matrix applied to a coordinate, and to a derivative (no offset).
+    Vec2 apply(Vec2 uv) const { return apply_derivative(uv) + offset; }
+    Vec2 apply_derivative(Vec2 d) const {
+        d *= scale;
+        if (rotation == 0.0f) return d;
+        const float c = std::cos(radians(rotation)), s = std::sin(radians(rotation));
+        return {c * d.x - s * d.y, s * d.x + c * d.y};
+    }
     bool loaded() const { return index >= 0; }
 };
 

@@ -177,8 +177,7 @@ public:
             uint32_t base = camera_pairs + static_cast<uint32_t>(segment - 1) * pairs_per_vertex;
             const shading::Bsdf* bsdf = &(hit->front_face ? m_bsdfs : m_back_bsdfs)[hit->material];
             if (const ObjectTexture& tex = m_textures[hit->object]; tex.texture != nullptr) {
-                Color texel = tex.texture->sample(tex.map->sampler,
-                                                  hit->uv * tex.map->scale + tex.map->offset, 0.0f);
+                Color texel = tex.texture->sample(tex.map->sampler, tex.map->apply(hit->uv), 0.0f);
                 textured = shading::bsdf_from_material(material, m_scene.render.model, texel);
                 bsdf = &textured;
             }

@@ -338,14 +338,17 @@ Material textured_material(int32_t texture, scene::TextureSampler sampler,
 
 // A tilted square close to the camera: a 16 x 16 texture magnified (each texel ~ 12 pixels),
 // repeated 1.5 times (scale), lit by a point light with a highlight on top of the texture.
+// `rotation`: the texture matrix's (glRotatef about z, between the translation and the scale).
 ConformanceScene textured_quad_scene(std::string name, ShadingMode shading,
                                      scene::TextureSampler sampler,
-                                     scene::ColorSpace space = scene::ColorSpace::Srgb) {
+                                     scene::ColorSpace space = scene::ColorSpace::Srgb,
+                                     float rotation = 0.0f) {
     ConformanceScene c{std::move(name), base_scene(shading), {}, false};
     int32_t t = add_texture(c, cells_image(16, 16, 4), space);
     Material m = textured_material(t, sampler, space);
     m.texture.scale = Vec2(1.5f, 1.5f);
     m.texture.offset = Vec2(-0.2f, 0.1f);
+    m.texture.rotation = rotation;
     Object& quad = add_object(c.scene, "quad", make_grid(16), add_material(c.scene, m));
     quad.rotate = Vec3(70.0f, 15.0f, 0.0f);  // facing the camera, tilted back
     quad.scale = Vec3(1.3f);
@@ -411,6 +414,10 @@ std::vector<ConformanceScene> textured_conformance_scenes() {
     scenes.push_back(textured_quad_scene("textured_mirrored", gouraud, mirrored));
     scenes.push_back(
         textured_quad_scene("textured_linear_space", phong, linear, scene::ColorSpace::Linear));
+    scenes.push_back(
+        textured_quad_scene("textured_rotated", phong, linear, scene::ColorSpace::Srgb, 30.0f));
+    scenes.push_back(textured_quad_scene("textured_rotated_gouraud", gouraud, linear,
+                                         scene::ColorSpace::Srgb, -50.0f));
     scenes.push_back(textured_sphere_scene(phong));
     scenes.push_back(
         textured_floor_scene("textured_floor_trilinear", scene::TextureFilter::LinearMipmapLinear));

@@ -444,6 +444,44 @@ TEST(MeshImportTextures, GltfSamplerIsRead) {
     EXPECT_TRUE(gltf.material->pbr.has_value());
 }
 
+// KHR_texture_transform as illum's texture matrix (t up, rotation counter-clockwise): Khronos'
+// TextureTransformTest.gltf (in assimp-testmodels), whose rendered arrows point at "correct"
+// (docs/import.md). Its material "All" has offset (-0.2, -0.1), rotation 0.3 rad and scale
+// 1.5: scale 1.5, rotation 0.3 rad, offset (o.x + sin r s.y, 1 - cos r s.y - o.y).
+TEST(MeshImportTextures, GltfTextureTransformBecomesTheTextureMatrix) {
+    fs::path dir = testmodels_dir();
+    if (dir.empty()) GTEST_SKIP() << "assimp-testmodels is not installed";
+    ImportedMesh m = import_mesh(dir / "glTF2/textureTransform/TextureTransformTest.gltf");
+    auto find = [&](const std::string& name) -> const scene::Material* {
+        for (const scene::Material& mat : m.materials) {
+            if (mat.name == name) return &mat;
+        }
+        return nullptr;
+    };
+    const scene::Material* all = find("All");
+    ASSERT_NE(all, nullptr);
+    const double r = 0.3;
+    EXPECT_NEAR(all->texture.scale.x, 1.5, 1e-5);
+    EXPECT_NEAR(all->texture.scale.y, 1.5, 1e-5);
+    EXPECT_NEAR(all->texture.rotation, r * 180.0 / M_PI, 1e-4);
+    EXPECT_NEAR(all->texture.offset.x, -0.2 + std::sin(r) * 1.5, 1e-5);
+    EXPECT_NEAR(all->texture.offset.y, 1.0 - std::cos(r) * 1.5 + 0.1, 1e-5);
+    const scene::Material* v = find("Offset V");
+    ASSERT_NE(v, nullptr);
+    EXPECT_NEAR(v->texture.offset.x, 0.0, 1e-6);
+    EXPECT_NEAR(v->texture.offset.y, -0.5, 1e-6);  // t up: glTF's +0.5 down the image
+    EXPECT_EQ(v->texture.rotation, 0.0f);
+    // The matrix maps illum's coordinate of a glTF one, (s, 1 - t), to (s', 1 - t') of the
+    // glTF transform's result.
+    const Vec2 gltf(0.3f, 0.8f);
+    const double c = std::cos(r), sn = std::sin(r);
+    const double gs = 1.5 * gltf.x, gt = 1.5 * gltf.y;
+    const double ts = c * gs + sn * gt - 0.2, tt = -sn * gs + c * gt - 0.1;  // T R S
+    const Vec2 mine = all->texture.apply(Vec2(gltf.x, 1.0f - gltf.y));
+    EXPECT_NEAR(mine.x, ts, 1e-5);
+    EXPECT_NEAR(mine.y, 1.0 - tt, 1e-5);
+}
+
 TEST(MeshImportTextures, GltfWithExternalTextureOnlyNamesIt) {
     fs::path dir = testmodels_dir();
     if (dir.empty()) GTEST_SKIP() << "assimp-testmodels is not installed";

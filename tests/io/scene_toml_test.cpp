@@ -1134,7 +1134,7 @@ TEST_F(SceneTomlTextures, TextureValueErrors) {
                   "[material.m]\ntexture = { file = \"t.ppm\", sampler = \"nearest\" }\n")),
               "test.toml:2:29: error: unknown key \"sampler\" in material.m.texture; expected "
               "one of: file, wrap, wrap_s, wrap_t, min_filter, mag_filter, color_space, scale, "
-              "offset");
+              "offset, rotation");
     std::vector<std::string> errors = errors_of(
         "[material.m]\ntexture = { file = \"t.ppm\", scale = [1, \"x\"], offset = [0, inf] }\n");
     ASSERT_EQ(errors.size(), 2u) << ::testing::PrintToString(errors);

@@ -607,6 +607,7 @@ void GlReference::draw() {
         glMatrixMode(GL_TEXTURE);
         glLoadIdentity();
         glTranslatef(m.material.texture.offset.x, m.material.texture.offset.y, 0.0f);
+        glRotatef(m.material.texture.rotation, 0.0f, 0.0f, 1.0f);
         glScalef(m.material.texture.scale.x, m.material.texture.scale.y, 1.0f);
         glMatrixMode(GL_MODELVIEW);
         // Textured: the specular colour added after texturing; untextured, one colour (which

@@ -21,6 +21,7 @@ uniform sampler2D u_texture;
 uniform vec2 u_texture_size;  // level 0, texels
 uniform vec2 u_texture_scale;
 uniform vec2 u_texture_offset;
+uniform vec2 u_texture_rotation;  // (cos, sin) of the texture matrix's rotation
 
 out vec4 o_color;
 
@@ -42,7 +43,10 @@ void main() {
 #endif
     vec3 color = primary;
     if (TEXTURED) {
-        vec2 st = v_uv * u_texture_scale + u_texture_offset;
+        vec2 scaled = v_uv * u_texture_scale;
+        vec2 st = vec2(u_texture_rotation.x * scaled.x - u_texture_rotation.y * scaled.y,
+                       u_texture_rotation.y * scaled.x + u_texture_rotation.x * scaled.y) +
+                  u_texture_offset;
         // OpenGL 2.1's lambda = log2(rho), rho the larger screen axis's texel footprint, as
         // scene::Texture::lod (here from the 2x2 quad's differences).
         vec2 dx = dFdx(st) * u_texture_size, dy = dFdy(st) * u_texture_size;
