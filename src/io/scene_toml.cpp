@@ -804,15 +804,21 @@ private:
         }
     }
 
-    /// `[material.NAME.back]`: OpenGL's GL_BACK colours. A key not given keeps the front's
-    /// value, as if the front keys had set GL_FRONT_AND_BACK and these then GL_BACK.
-    void parse_back(const toml::node& n, const std::string& path, scene::Material& m) {
+    /// A material's table-valued key (`back`, `pbr`) as a table, or null after an error.
+    const toml::table* sub_table(const toml::node& n, const std::string& path) {
         const toml::table* table = n.as_table();
         if (!table) {
             error(n.source(),
                   fmt::format("{}: expected a table ([{}]), got {}", path, path, type_name(n)));
-            return;
         }
+        return table;
+    }
+
+    /// `[material.NAME.back]`: OpenGL's GL_BACK colours. A key not given keeps the front's
+    /// value, as if the front keys had set GL_FRONT_AND_BACK and these then GL_BACK.
+    void parse_back(const toml::node& n, const std::string& path, scene::Material& m) {
+        const toml::table* table = sub_table(n, path);
+        if (!table) return;
         Table t(*this, *table, path, "material.back");
         scene::FaceColors back = m.front();
         read_color(t, "ambient", back.ambient);
@@ -825,12 +831,8 @@ private:
 
     /// `[material.NAME.pbr]`: glTF's metallic-roughness parameters, with glTF's defaults.
     void parse_pbr(const toml::node& n, const std::string& path, scene::Material& m) {
-        const toml::table* table = n.as_table();
-        if (!table) {
-            error(n.source(),
-                  fmt::format("{}: expected a table ([{}]), got {}", path, path, type_name(n)));
-            return;
-        }
+        const toml::table* table = sub_table(n, path);
+        if (!table) return;
         Table t(*this, *table, path, "material.pbr");
         scene::PbrMaterial pbr;
         read_unit_color(t, "base_color", pbr.base_color);

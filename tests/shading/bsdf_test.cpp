@@ -212,6 +212,23 @@ TEST(BsdfAlbedo, PbrAtMostOne) {
     EXPECT_NEAR(black.x, 0.04f, 0.01f);
 }
 
+/// Midpoint quadrature of f over the sphere in (cos theta, phi), n x 2n cells.
+template <class F>
+double sphere_integral(F&& f, int n = 1024) {
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < 2 * n; ++j) {
+            double z = -1.0 + 2.0 * (i + 0.5) / n;
+            double phi = 2.0 * M_PI * (j + 0.5) / (2 * n);
+            double r = std::sqrt(1.0 - z * z);
+            Vec3 wi(static_cast<float>(r * std::cos(phi)), static_cast<float>(r * std::sin(phi)),
+                    static_cast<float>(z));
+            sum += f(wi);
+        }
+    }
+    return sum * (2.0 / n) * (2.0 * M_PI / (2 * n));
+}
+
 // The weak white furnace (Heitz 2014): the visible normals' density, D(h) G1(wo) (wo.h) / wo.z,
 // integrates to 1 over the half vectors; as a density of the reflected direction,
 // G1 D / (4 wo.z), it integrates to 1 over the whole sphere. This ties D and G1 together.
@@ -220,21 +237,11 @@ TEST(PbrLobe, WeakWhiteFurnace) {
         PbrLobe lobe{Color(1.0f), Color(1.0f), 1.0f, pbr_alpha(roughness)};
         for (float theta : {0.0f, 40.0f, 75.0f}) {
             const Vec3 wo = direction(theta, 15.0f);
-            const int n = 1024;
-            double sum = 0.0;
-            for (int i = 0; i < n; ++i) {
-                for (int j = 0; j < 2 * n; ++j) {
-                    double z = -1.0 + 2.0 * (i + 0.5) / n;
-                    double phi = 2.0 * M_PI * (j + 0.5) / (2 * n);
-                    double r = std::sqrt(1.0 - z * z);
-                    Vec3 wi(static_cast<float>(r * std::cos(phi)),
-                            static_cast<float>(r * std::sin(phi)), static_cast<float>(z));
-                    Vec3 h = glm::normalize(wo + wi);
-                    if (glm::dot(wo, h) <= 0.0f || h.z <= 0.0f) continue;
-                    sum += lobe.specular_pdf(wo, h);
-                }
-            }
-            double integral = sum * (2.0 / n) * (2.0 * M_PI / (2 * n));
+            const double integral = sphere_integral([&](const Vec3& wi) {
+                Vec3 h = glm::normalize(wo + wi);
+                if (glm::dot(wo, h) <= 0.0f || h.z <= 0.0f) return 0.0;
+                return static_cast<double>(lobe.specular_pdf(wo, h));
+            });
             EXPECT_NEAR(integral, 1.0, 1e-2) << "roughness " << roughness << " theta " << theta;
         }
     }
@@ -256,20 +263,9 @@ TEST(PbrLobe, VisibleNormalsFaceTheViewer) {
     }
 }
 
-/// Midpoint quadrature of the pdf over the sphere in (cos theta, phi).
+/// Midpoint quadrature of the pdf over the sphere.
 double pdf_integral(const Bsdf& b, const Vec3& wo, int n = 1024) {
-    double sum = 0.0;
-    for (int i = 0; i < n; ++i) {
-        for (int j = 0; j < 2 * n; ++j) {
-            double z = -1.0 + 2.0 * (i + 0.5) / n;
-            double phi = 2.0 * M_PI * (j + 0.5) / (2 * n);
-            double r = std::sqrt(1.0 - z * z);
-            Vec3 wi(static_cast<float>(r * std::cos(phi)), static_cast<float>(r * std::sin(phi)),
-                    static_cast<float>(z));
-            sum += b.pdf(wo, wi);
-        }
-    }
-    return sum * (2.0 / n) * (2.0 * M_PI / (2 * n));
+    return sphere_integral([&](const Vec3& wi) { return b.pdf(wo, wi); }, n);
 }
 
 TEST(BsdfPdf, IntegratesToOne) {
