@@ -77,6 +77,7 @@ std::string shared_constants() {
     out += "#define LIGHT_ATTENUATED " + std::to_string(shading::light_attenuated) + "\n";
     out += "#define LIGHT_SPOT " + std::to_string(shading::light_spot) + "\n";
     out += "#define LIGHT_SMOOTH_SPOT " + std::to_string(shading::light_smooth_spot) + "\n";
+    out += fmt::format("#define MIN_PBR_N_DOT_V {:.9g}\n", shading::min_pbr_n_dot_v);
     return out;
 }
 

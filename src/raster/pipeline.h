@@ -53,6 +53,7 @@ struct LightingContext {
 struct ObjectTexture {
     const scene::Texture* texture = nullptr;
     const scene::TextureMap* map = nullptr;
+    scene::TextureMatrix matrix;  ///< map's, worked out once (not per pixel)
 
     static ObjectTexture of(const scene::Scene& scene, const scene::Object& object) {
         const scene::TextureMap& map = scene.materials[object.material].texture;
@@ -60,14 +61,14 @@ struct ObjectTexture {
             static_cast<size_t>(map.index) >= scene.textures.size()) {
             return {};
         }
-        return {&scene.textures[static_cast<size_t>(map.index)], &map};
+        return {&scene.textures[static_cast<size_t>(map.index)], &map, map.matrix()};
     }
     explicit operator bool() const { return texture != nullptr; }
     /// The texture colour at texture coordinate uv, with uv's derivatives per pixel (for the
-    /// mipmap level); the material's scale and offset applied first.
+    /// mipmap level); the material's texture matrix applied first.
     Color sample(Vec2 uv, Vec2 duv_dx, Vec2 duv_dy) const {
-        return texture->sample(map->sampler, map->apply(uv), map->apply_derivative(duv_dx),
-                               map->apply_derivative(duv_dy));
+        return texture->sample(map->sampler, matrix.apply(uv), matrix.apply_derivative(duv_dx),
+                               matrix.apply_derivative(duv_dy));
     }
 };
 

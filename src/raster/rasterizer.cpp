@@ -851,8 +851,8 @@ std::optional<PixelProbe> Rasterizer::probe(const scene::Scene& scene, int x, in
             probe.uv = at.uv;
             probe.duv_dx = at.duv_dx;
             probe.duv_dy = at.duv_dy;
-            probe.lod = texture.texture->lod(texture.map->apply_derivative(at.duv_dx),
-                                             texture.map->apply_derivative(at.duv_dy));
+            probe.lod = texture.texture->lod(texture.matrix.apply_derivative(at.duv_dx),
+                                             texture.matrix.apply_derivative(at.duv_dy));
             probe.texel = texture.sample(at.uv, at.duv_dx, at.duv_dy);
         }
         return probe;

@@ -13,6 +13,21 @@
 
 namespace illum::scene {
 
+/// A texture matrix with its rotation's cosine and sine worked out once (TextureMap::matrix),
+/// for renderers that apply it per pixel or per hit.
+struct TextureMatrix {
+    Vec2 scale{1.0f};
+    Vec2 offset{0.0f};
+    float cos_rotation = 1.0f, sin_rotation = 0.0f;
+
+    /// A derivative of the coordinates, transformed (no offset).
+    Vec2 apply_derivative(Vec2 d) const {
+        d *= scale;
+        return {cos_rotation * d.x - sin_rotation * d.y, sin_rotation * d.x + cos_rotation * d.y};
+    }
+    Vec2 apply(Vec2 uv) const { return apply_derivative(uv) + offset; }
+};
+
 /// A material's texture: where its image comes from, how it is sampled, and (once the loader
 /// has decoded it) which of Scene::textures it is.
 struct TextureMap {
@@ -30,13 +45,8 @@ struct TextureMap {
     bool embedded = false;  ///< `file` names an image inside the model file, not a file
 
     bool has_file() const { return !file.empty(); }
-    /// The texture matrix applied to a coordinate, and to a derivative (no offset).
-    Vec2 apply(Vec2 uv) const { return apply_derivative(uv) + offset; }
-    Vec2 apply_derivative(Vec2 d) const {
-        d *= scale;
-        if (rotation == 0.0f) return d;
-        const float c = std::cos(radians(rotation)), s = std::sin(radians(rotation));
-        return {c * d.x - s * d.y, s * d.x + c * d.y};
+    TextureMatrix matrix() const {
+        return {scale, offset, std::cos(radians(rotation)), std::sin(radians(rotation))};
     }
     bool loaded() const { return index >= 0; }
 };

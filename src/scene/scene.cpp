@@ -32,13 +32,13 @@ Material Material::back_face() const {
 }
 
 std::string Material::to_string() const {
-    std::string back_text;
+    std::string extra;  // the pbr and back parts, where set
     if (pbr) {
-        back_text += fmt::format(" pbr={{base_color={} metallic={:g} roughness={:g}}}",
-                                 illum::to_string(pbr->base_color), pbr->metallic, pbr->roughness);
+        extra += fmt::format(" pbr={{base_color={} metallic={:g} roughness={:g}}}",
+                             illum::to_string(pbr->base_color), pbr->metallic, pbr->roughness);
     }
     if (back) {
-        back_text += fmt::format(
+        extra += fmt::format(
             " back={{ambient={} diffuse={} specular={} emission={} shininess={:g}}}",
             illum::to_string(back->ambient), illum::to_string(back->diffuse),
             illum::to_string(back->specular), illum::to_string(back->emission), back->shininess);
@@ -49,7 +49,7 @@ std::string Material::to_string() const {
         "illum_model={}{}}}",
         name, illum::to_string(ambient), illum::to_string(diffuse), illum::to_string(specular),
         illum::to_string(emission), shininess, illum::to_string(reflectivity),
-        illum::to_string(transmission), ior, opacity, texture.file, illum_model, back_text);
+        illum::to_string(transmission), ior, opacity, texture.file, illum_model, extra);
 }
 
 std::vector<Material> back_face_materials(const Scene& scene) {
@@ -57,7 +57,6 @@ std::vector<Material> back_face_materials(const Scene& scene) {
     out.reserve(scene.materials.size());
     for (const Material& m : scene.materials) {
         out.push_back(scene.render.two_sided ? m.back_face() : m);
-        out.back().back.reset();
     }
     return out;
 }

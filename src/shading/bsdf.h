@@ -187,7 +187,7 @@ struct PbrLobe {
         const float s = schlick_weight(cos_o);
         const float m = std::clamp(metallic, 0.0f, 1.0f);
         const float base_mean = std::max(0.0f, channel_mean(base));
-        const float f_dielectric = 0.04f + 0.96f * s;
+        const float f_dielectric = dielectric_fresnel(s);
         const float specular = (1.0f - m) * f_dielectric + m * (base_mean + (1.0f - base_mean) * s);
         const float diffuse = (1.0f - m) * (1.0f - f_dielectric) * base_mean;
         return specular + diffuse > 0.0f ? specular / (specular + diffuse) : 1.0f;

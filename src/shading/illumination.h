@@ -110,8 +110,7 @@ inline constexpr int light_spot = 4;         ///< spot_cutoff != 180
 inline constexpr int light_smooth_spot = 8;  ///< a spot with glTF's smooth falloff
 inline int light_flags(const PreparedLight& light) {
     return (light.directional ? light_directional : 0) | (light.attenuated ? light_attenuated : 0) |
-           (light.spot ? light_spot : 0) |
-           (light.spot && light.smooth_spot ? light_smooth_spot : 0);
+           (light.spot ? light_spot : 0) | (light.smooth_spot ? light_smooth_spot : 0);
 }
 
 /// A spot's factor from c, the cosine between its axis and the ray from the light to the

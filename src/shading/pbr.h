@@ -65,6 +65,10 @@ inline float schlick_weight(float v_dot_h) {
     return m2 * m2 * m;
 }
 
+/// The dielectric's Fresnel reflectance F_d = 0.04 + 0.96 S (Schlick, ior 1.5) for S =
+/// schlick_weight.
+inline float dielectric_fresnel(float s) { return 0.04f + 0.96f * s; }
+
 /// The BRDF's parts at one pair of directions: f = base * a + b (see the top of this file).
 struct PbrTerms {
     float d = 0.0f;  ///< D(h)
@@ -82,7 +86,7 @@ inline PbrTerms pbr_terms(float alpha, float metallic, float n_dot_l, float n_do
     t.v = ggx_visibility(alpha, n_dot_l, n_dot_v);
     t.s = schlick_weight(v_dot_h);
     const float m = std::clamp(metallic, 0.0f, 1.0f);
-    const float f_dielectric = 0.04f + 0.96f * t.s;
+    const float f_dielectric = dielectric_fresnel(t.s);
     const float dv = t.d * t.v;
     t.a = (1.0f - m) * (1.0f - f_dielectric) * inv_pi + m * (1.0f - t.s) * dv;
     t.b = ((1.0f - m) * f_dielectric + m * t.s) * dv;

@@ -42,6 +42,7 @@ struct Counters {
 struct ObjectTexture {
     const scene::Texture* texture = nullptr;
     const scene::TextureMap* map = nullptr;
+    scene::TextureMatrix matrix;  ///< map's, worked out once
 };
 
 inline float power_heuristic(float a, float b) {
@@ -110,7 +111,8 @@ public:
                 o < ts.object_count() && (ts.sphere(o) != nullptr || ts.plane(o) != nullptr);
             if (map.loaded() && (has_uvs || analytic) &&
                 static_cast<size_t>(map.index) < m_scene.textures.size()) {
-                m_textures[o] = {&m_scene.textures[static_cast<size_t>(map.index)], &map};
+                m_textures[o] = {&m_scene.textures[static_cast<size_t>(map.index)], &map,
+                                 map.matrix()};
             }
         }
     }
@@ -177,7 +179,8 @@ public:
             uint32_t base = camera_pairs + static_cast<uint32_t>(segment - 1) * pairs_per_vertex;
             const shading::Bsdf* bsdf = &(hit->front_face ? m_bsdfs : m_back_bsdfs)[hit->material];
             if (const ObjectTexture& tex = m_textures[hit->object]; tex.texture != nullptr) {
-                Color texel = tex.texture->sample(tex.map->sampler, tex.map->apply(hit->uv), 0.0f);
+                Color texel =
+                    tex.texture->sample(tex.map->sampler, tex.matrix.apply(hit->uv), 0.0f);
                 textured = shading::bsdf_from_material(material, m_scene.render.model, texel);
                 bsdf = &textured;
             }

@@ -220,7 +220,7 @@ Bounce bounce_of(const Context& c, const Ray& ray, const SurfaceHit& h, const Fr
     b.tex = c.texture(h, m);
     if (b.tex != nullptr) {
         // Rays have no screen-space derivatives: level of detail 0 (the finest level).
-        b.texel = b.tex->sample(m.texture.sampler, m.texture.apply(h.uv), 0.0f);
+        b.texel = b.tex->sample(m.texture.sampler, m.texture.matrix().apply(h.uv), 0.0f);
     }
     b.local = shading::modulate(c.settings.model, split, b.texel);
 

@@ -477,7 +477,7 @@ TEST(MeshImportTextures, GltfTextureTransformBecomesTheTextureMatrix) {
     const double c = std::cos(r), sn = std::sin(r);
     const double gs = 1.5 * gltf.x, gt = 1.5 * gltf.y;
     const double ts = c * gs + sn * gt - 0.2, tt = -sn * gs + c * gt - 0.1;  // T R S
-    const Vec2 mine = all->texture.apply(Vec2(gltf.x, 1.0f - gltf.y));
+    const Vec2 mine = all->texture.matrix().apply(Vec2(gltf.x, 1.0f - gltf.y));
     EXPECT_NEAR(mine.x, ts, 1e-5);
     EXPECT_NEAR(mine.y, 1.0 - tt, 1e-5);
 }

@@ -19,8 +19,8 @@
 // from their C++ definitions (shared_constants): MAX_LIGHTS; MODEL_PHONG, MODEL_BLINN_PHONG,
 // MODEL_LAMBERT, MODEL_OPENGL (scene::IlluminationModel); LIGHT_DIRECTIONAL (w = 0),
 // LIGHT_ATTENUATED (attenuation != (1, 0, 0)), LIGHT_SPOT (spot_cutoff != 180),
-// LIGHT_SMOOTH_SPOT (a spot with spot_inner_cutoff: glTF's falloff)
-// (shading::light_flags).
+// LIGHT_SMOOTH_SPOT (a spot with spot_inner_cutoff: glTF's falloff) (shading::light_flags);
+// MIN_PBR_N_DOT_V (shading::min_pbr_n_dot_v).
 
 struct Light {
     vec3 position;  // point, or unit direction towards the light (directional)
@@ -64,7 +64,7 @@ float power(float x, float y) { return y == 0.0 ? 1.0 : pow(x, y); }
 const float PI = 3.14159265358979;
 
 // glTF's BRDF as src/shading/pbr.h writes it, f = base * a + b: returns (a, b) for
-// n.l > 0, n.v (kept >= 1e-4), n.h and v.h.
+// n.l > 0, n.v (kept >= MIN_PBR_N_DOT_V), n.h and v.h.
 vec2 pbr_terms(float n_dot_l, float n_dot_v, float n_dot_h, float v_dot_h) {
     float a2 = u_pbr_alpha * u_pbr_alpha;
     float dd = n_dot_h * n_dot_h * (a2 - 1.0) + 1.0;
@@ -82,8 +82,9 @@ vec2 pbr_terms(float n_dot_l, float n_dot_v, float n_dot_h, float v_dot_h) {
 }
 
 // The lit colour at world-space p with unit normal n and material m, split as
-// shading::shade_split splits it: primary (emission, ambient, diffuse: what a GL_MODULATE
-// texture multiplies) and secondary (specular, added after the texture). Unclamped.
+// shading::shade_split splits it: primary (what a GL_MODULATE texture multiplies: emission,
+// ambient, diffuse; for PBR ambient and the base colour's part) and secondary (added after the
+// texture: specular; for PBR emission and the untinted part). Unclamped.
 void light_sum(vec3 p, vec3 n, Material m, out vec3 primary, out vec3 secondary) {
     vec3 v = LOCAL_VIEWER ? normalize(u_eye - p) : u_backward;
     // The emission: modulated by the texture (GL_MODULATE), or for PBR after it (glTF's
@@ -130,7 +131,7 @@ void light_sum(vec3 p, vec3 n, Material m, out vec3 primary, out vec3 secondary)
             vec3 l_plus_v = l + v;
             float len = length(l_plus_v);
             vec3 h = len > 0.0 ? l_plus_v / len : vec3(0.0);
-            vec2 ab = pbr_terms(n_dot_l, max(dot(n, v), 1e-4), max(0.0, dot(n, h)), dot(v, h));
+            vec2 ab = pbr_terms(n_dot_l, max(dot(n, v), MIN_PBR_N_DOT_V), max(0.0, dot(n, h)), dot(v, h));
             vec3 radiance = (scale * PI * n_dot_l) * u_lights[i].diffuse;
             primary += u_terms.z * (radiance * u_pbr_base_color * ab.x);
             secondary += u_terms.w * (radiance * ab.y);
