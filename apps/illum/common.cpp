@@ -97,6 +97,10 @@ void add_override_options(CLI::App& cmd, SceneOverrides& o) {
         cmd, "--encoding", o.encoding,
         fmt::format("PNG encoding: {} (overrides [image] encoding)", enum_choices<Encoding>()))
         ->group("Scene overrides");
+    cmd.add_flag("--shadows", o.shadows,
+                 "Shadow maps for every light (sets [render] shadows = true; the ray tracers "
+                 "always have shadows)")
+        ->group("Scene overrides");
     cmd.add_option("--aa", o.aa, "Anti-aliasing: N x N samples per pixel, box-filtered")
         ->check(CLI::Range(1, scene::max_aa))
         ->capture_default_str()
@@ -137,6 +141,7 @@ void check_flags_for_renderer(const CLI::App& cmd, render::Renderer renderer) {
     static const FlagUse uses[] = {
         {"--aa", {Renderer::Raster, Renderer::Whitted}},
         {"--shading", {Renderer::Raster}},
+        {"--shadows", {Renderer::Raster}},
         {"--spp", {Renderer::Path}},
         {"--seed", {Renderer::Path}},
         {"--time-limit", {Renderer::Path}},
@@ -173,6 +178,7 @@ std::vector<io::KeyOverride> SceneOverrides::key_overrides() const {
     if (shading) flag("render.shading", std::string(enum_name(*shading)), "--shading");
     if (model) flag("render.model", std::string(enum_name(*model)), "--model");
     if (encoding) flag("image.encoding", std::string(enum_name(*encoding)), "--encoding");
+    if (shadows) flag("render.shadows", "true", "--shadows");
     return out;
 }
 

@@ -46,6 +46,7 @@ struct SceneOverrides {
     std::optional<scene::ShadingMode> shading;
     std::optional<scene::IlluminationModel> model;
     std::optional<Encoding> encoding;
+    bool shadows = false;  ///< --shadows: render.shadows = true
     int aa = 1;
     int threads = 0;
     /// --memory-limit, in bytes (0: none); unset: the default budget (scene::memory_budget).

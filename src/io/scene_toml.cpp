@@ -677,6 +677,9 @@ private:
         read_bool(t, "local_viewer", render.local_viewer);
         read_bool(t, "two_sided", render.two_sided);
         read_enum(t, "flat_rule", render.flat_rule);
+        read_bool(t, "shadows", render.shadows);
+        read_int(t, "shadow_map_size", render.shadow_map_size, 64, 8192);
+        read_int(t, "shadow_filter", render.shadow_filter, 0, 4);
         read_int(t, "max_depth", render.max_depth, 1, 64);  // ray tracers only
         // The path tracer's.
         read_int(t, "spp", render.spp, 1, scene::max_spp);

@@ -4,6 +4,7 @@
 
 #include "core/color.h"
 #include "core/math.h"
+#include "raster/shadow_map.h"
 #include "scene/scene.h"
 #include "shading/illumination.h"
 
@@ -27,6 +28,9 @@ struct LightingContext {
     bool two_sided = false;
     /// scene::back_face_materials: what a back face is lit with (with two_sided on).
     std::vector<scene::Material> back_materials;
+    /// render.shadows: the drawn shadow maps, which scale each light's diffuse and specular
+    /// terms per pixel; null without shadows.
+    const ShadowMaps* shadows = nullptr;
 
     static LightingContext from_scene(const scene::Scene& scene);
 
@@ -36,12 +40,31 @@ struct LightingContext {
         return flip ? back_materials[index] : scene.materials[index];
     }
 
+    /// The colour at p, in shadow where the shadow maps say so.
     Color shade(const Vec3& p, const Vec3& n, const scene::Material& m) const {
+        if (shadows) return modulate(shade_split(p, n, m), Color(1.0f));
         return shading::shade(settings, p, n, viewer.view_vector(p), m, lights);
     }
     /// For textured surfaces: the part the texture modulates and the specular part.
     shading::SplitColor shade_split(const Vec3& p, const Vec3& n, const scene::Material& m) const {
+        if (shadows) {
+            return shading::shade_split_shadowed(
+                settings, p, n, viewer.view_vector(p), m, lights,
+                [&](size_t i, const shading::LightTerm&) { return shadows->visibility(i, p, n); });
+        }
         return shading::shade_split(settings, p, n, viewer.view_vector(p), m, lights);
+    }
+    /// Vertex lighting with shadows: the terms apart (shading::shade_split_apart), without
+    /// visibility; `shadowed_sum` applies a fragment's.
+    void shade_apart(const Vec3& p, const Vec3& n, const scene::Material& m,
+                     std::span<shading::SplitColor> out) const {
+        shading::shade_split_apart(settings, p, n, viewer.view_vector(p), m, lights, out);
+    }
+    /// The split colour of terms apart at a fragment at p with normal n.
+    shading::SplitColor shadowed_sum(std::span<const shading::SplitColor> terms, const Vec3& p,
+                                     const Vec3& n) const {
+        return shading::sum_apart(settings.model, terms,
+                                  [&](size_t i) { return shadows->visibility(i, p, n); });
     }
     Color modulate(const shading::SplitColor& c, const Color& texel) const {
         return shading::modulate(settings.model, c, texel);

@@ -160,6 +160,9 @@ struct Vertices {
     /// Textured objects, vertex-lit: front and back hold the part the texture modulates, these
     /// the specular part added after it. Empty when no object is textured.
     std::vector<Color> front_specular, back_specular;
+    /// Vertex-lit with shadows: per vertex, lights + 1 terms apart (shading::shade_split_apart),
+    /// lit with n and (two-sided) with -n. Empty without shadows.
+    std::vector<shading::SplitColor> front_terms, back_terms;
 };
 
 /// The triangles one task set up, and per screen tile which of them touch it, in order.
@@ -195,6 +198,7 @@ struct Rasterizer::Impl {
     std::vector<uint8_t> back_facing;            ///< per global triangle
     std::vector<Bins> bins;                      ///< per triangle task
     std::vector<ObjectTexture> object_texture;   ///< per object
+    ShadowMaps shadow_maps;                      ///< render.shadows
 
     template <typename F>
     auto in_arena(int threads, F&& f);
@@ -447,8 +451,12 @@ void Rasterizer::Impl::vertex_stage(const scene::Scene& scene, const Mat4& clip_
     vertices.clip.resize(n);
     vertices.window.resize(n);
     // Shading from the interpolated point (Phong) or the face (flat, face rule) needs the
-    // world-space attributes; vertex-lit shading needs only the colours.
-    const bool keep_attributes = !lit_per_vertex;
+    // world-space attributes; vertex-lit shading needs only the colours, unless a fragment
+    // looks up its shadows.
+    const bool shadows = scene.render.shadows;
+    const bool keep_attributes = !lit_per_vertex || shadows;
+    const bool apart = lit_per_vertex && shadows;
+    const size_t terms = ctx.lights.size() + 1;
     // Arrays this frame does not use are freed, not just emptied: a 10-million-triangle mesh
     // switching from Gouraud to Phong would otherwise keep both sets.
     auto size_or_free = [](auto& v, size_t size) {
@@ -460,16 +468,19 @@ void Rasterizer::Impl::vertex_stage(const scene::Scene& scene, const Mat4& clip_
     };
     size_or_free(vertices.position, keep_attributes ? n : 0);
     size_or_free(vertices.normal, keep_attributes ? n : 0);
-    size_or_free(vertices.front, lit_per_vertex ? n : 0);
-    size_or_free(vertices.back, lit_per_vertex && ctx.two_sided ? n : 0);
+    size_or_free(vertices.front, lit_per_vertex && !apart ? n : 0);
+    size_or_free(vertices.back, lit_per_vertex && !apart && ctx.two_sided ? n : 0);
+    size_or_free(vertices.front_terms, apart ? n * terms : 0);
+    size_or_free(vertices.back_terms, apart && ctx.two_sided ? n * terms : 0);
     object_texture.clear();
     bool any_textured = false;
     for (const scene::Object& o : scene.objects) {
         object_texture.push_back(ObjectTexture::of(scene, o));
         any_textured |= static_cast<bool>(object_texture.back());
     }
-    size_or_free(vertices.front_specular, lit_per_vertex && any_textured ? n : 0);
-    size_or_free(vertices.back_specular, lit_per_vertex && any_textured && ctx.two_sided ? n : 0);
+    size_or_free(vertices.front_specular, lit_per_vertex && !apart && any_textured ? n : 0);
+    size_or_free(vertices.back_specular,
+                 lit_per_vertex && !apart && any_textured && ctx.two_sided ? n : 0);
 
     const auto planes = frame.clip_planes();
     for (size_t o = 0; o < scene.objects.size(); ++o) {
@@ -479,39 +490,45 @@ void Rasterizer::Impl::vertex_stage(const scene::Scene& scene, const Mat4& clip_
         ObjectTransform transform(object);
         size_t base = object_vertex_base[o];
         const bool textured = static_cast<bool>(object_texture[o]);
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, object.mesh.vertex_count(), 1024),
-                          [&](const tbb::blocked_range<size_t>& r) {
-                              for (size_t i = r.begin(); i != r.end(); ++i) {
-                                  Vec3 p = transform.position(object.mesh.positions[i]);
-                                  Vec3 nrm = transform.normal(object.mesh.normals[i]);
-                                  if (keep_attributes) {
-                                      vertices.position[base + i] = p;
-                                      vertices.normal[base + i] = nrm;
-                                  }
-                                  Vec4 clip = clip_from_world * Vec4(p, 1.0f);
-                                  vertices.clip[base + i] = clip;
-                                  unsigned code = Frame::outcode(planes, clip);
-                                  WindowVertex& w = vertices.window[base + i];
-                                  if (code == 0) w = frame.to_window(clip);
-                                  w.outcode = code;
-                                  if (lit_per_vertex && textured) {
-                                      // GL_SEPARATE_SPECULAR_COLOR: the two colours interpolated
-                                      // apart.
-                                      shading::SplitColor c = ctx.shade_split(p, nrm, material);
-                                      vertices.front[base + i] = c.primary;
-                                      vertices.front_specular[base + i] = c.secondary;
-                                      if (ctx.two_sided) {
-                                          c = ctx.shade_split(p, -nrm, back);
-                                          vertices.back[base + i] = c.primary;
-                                          vertices.back_specular[base + i] = c.secondary;
-                                      }
-                                  } else if (lit_per_vertex) {
-                                      vertices.front[base + i] = ctx.shade(p, nrm, material);
-                                      if (ctx.two_sided)
-                                          vertices.back[base + i] = ctx.shade(p, -nrm, back);
-                                  }
-                              }
-                          });
+        tbb::parallel_for(
+            tbb::blocked_range<size_t>(0, object.mesh.vertex_count(), 1024),
+            [&](const tbb::blocked_range<size_t>& r) {
+                for (size_t i = r.begin(); i != r.end(); ++i) {
+                    Vec3 p = transform.position(object.mesh.positions[i]);
+                    Vec3 nrm = transform.normal(object.mesh.normals[i]);
+                    if (keep_attributes) {
+                        vertices.position[base + i] = p;
+                        vertices.normal[base + i] = nrm;
+                    }
+                    Vec4 clip = clip_from_world * Vec4(p, 1.0f);
+                    vertices.clip[base + i] = clip;
+                    unsigned code = Frame::outcode(planes, clip);
+                    WindowVertex& w = vertices.window[base + i];
+                    if (code == 0) w = frame.to_window(clip);
+                    w.outcode = code;
+                    if (apart) {
+                        size_t at = (base + i) * terms;
+                        ctx.shade_apart(p, nrm, material, {&vertices.front_terms[at], terms});
+                        if (ctx.two_sided) {
+                            ctx.shade_apart(p, -nrm, back, {&vertices.back_terms[at], terms});
+                        }
+                    } else if (lit_per_vertex && textured) {
+                        // GL_SEPARATE_SPECULAR_COLOR: the two colours interpolated
+                        // apart.
+                        shading::SplitColor c = ctx.shade_split(p, nrm, material);
+                        vertices.front[base + i] = c.primary;
+                        vertices.front_specular[base + i] = c.secondary;
+                        if (ctx.two_sided) {
+                            c = ctx.shade_split(p, -nrm, back);
+                            vertices.back[base + i] = c.primary;
+                            vertices.back_specular[base + i] = c.secondary;
+                        }
+                    } else if (lit_per_vertex) {
+                        vertices.front[base + i] = ctx.shade(p, nrm, material);
+                        if (ctx.two_sided) vertices.back[base + i] = ctx.shade(p, -nrm, back);
+                    }
+                }
+            });
     }
 }
 
@@ -661,7 +678,19 @@ void Rasterizer::Impl::resolve_tile(const scene::Scene& scene, const LightingCon
         TextureCoordinates uv;
         Color flat_specular{0.0f};
         Color specular[3]{};  // Gouraud: the vertex specular colours
+        // Shadows: the face normal (flat), and the terms apart per vertex (vertex-lit) or of
+        // the face (flat, face rule).
+        Vec3 face_normal{0.0f};
+        const shading::SplitColor* terms[3]{};
+        std::vector<shading::SplitColor> face_terms;
     } cur;
+    const bool shadows = ctx.shadows != nullptr;
+    const size_t n_terms = ctx.lights.size() + 1;
+    std::vector<shading::SplitColor> mixed;  // Gouraud with shadows: the interpolated terms
+    if (shadows) {
+        cur.face_terms.resize(n_terms);
+        mixed.resize(n_terms);
+    }
     for (int y = y0; y <= y1; ++y) {
         Color* row = &out.at(0, y);
         const uint32_t* visible = &buffer.triangle[(y - y0) * tile_size];
@@ -682,7 +711,7 @@ void Rasterizer::Impl::resolve_tile(const scene::Scene& scene, const LightingCon
                 cur.material = &ctx.material(scene, scene.objects[cur.object].material, cur.flip);
                 cur.texture = object_texture[cur.object];
                 const bool textured = static_cast<bool>(cur.texture);
-                if (mode != scene::ShadingMode::Flat || textured) {
+                if (mode != scene::ShadingMode::Flat || textured || shadows) {
                     cur.planes = weight_planes(vertices.clip[c[0]], vertices.clip[c[1]],
                                                vertices.clip[c[2]]);
                 }
@@ -692,39 +721,99 @@ void Rasterizer::Impl::resolve_tile(const scene::Scene& scene, const LightingCon
                     cur.uv = TextureCoordinates(cur.planes, uvs[c[0] - base], uvs[c[1] - base],
                                                 uvs[c[2] - base], frame.ndc_per_pixel);
                 }
-                const std::vector<Color>& lit = cur.flip ? vertices.back : vertices.front;
-                const std::vector<Color>& lit_specular =
-                    cur.flip ? vertices.back_specular : vertices.front_specular;
-                if (mode == scene::ShadingMode::Flat) {
-                    // One evaluation per triangle (recomputed, identically, in another tile).
-                    if (provoking) {
-                        // GL_FLAT: the colour computed at the triangle's last vertex.
-                        cur.flat = lit[c[2]];
-                        if (textured) cur.flat_specular = lit_specular[c[2]];
-                    } else {
-                        FacePoint f = face_point(vertices.position[c[0]], vertices.position[c[1]],
-                                                 vertices.position[c[2]]);
-                        Vec3 n = cur.flip ? -f.normal : f.normal;
-                        if (textured) {
-                            shading::SplitColor split =
-                                ctx.shade_split(f.centroid, n, *cur.material);
-                            cur.flat = split.primary;
-                            cur.flat_specular = split.secondary;
-                        } else {
-                            cur.flat = ctx.shade(f.centroid, n, *cur.material);
+                if (shadows) {
+                    for (int k = 0; k < 3; ++k) {
+                        cur.position[k] = vertices.position[c[k]];
+                        cur.normal[k] = vertices.normal[c[k]];
+                    }
+                    if (mode == scene::ShadingMode::Flat) {
+                        FacePoint f = face_point(cur.position[0], cur.position[1], cur.position[2]);
+                        cur.face_normal = cur.flip ? -f.normal : f.normal;
+                        if (!provoking) {
+                            ctx.shade_apart(f.centroid, cur.face_normal, *cur.material,
+                                            cur.face_terms);
                         }
                     }
+                    if (mode == scene::ShadingMode::Gouraud || provoking) {
+                        const auto& terms = cur.flip ? vertices.back_terms : vertices.front_terms;
+                        for (int k = 0; k < 3; ++k) cur.terms[k] = &terms[c[k] * n_terms];
+                    }
                 } else {
-                    for (int k = 0; k < 3; ++k) {
-                        if (mode == scene::ShadingMode::Gouraud) {
-                            cur.color[k] = lit[c[k]];
-                            if (textured) cur.specular[k] = lit_specular[c[k]];
+                    const std::vector<Color>& lit = cur.flip ? vertices.back : vertices.front;
+                    const std::vector<Color>& lit_specular =
+                        cur.flip ? vertices.back_specular : vertices.front_specular;
+                    if (mode == scene::ShadingMode::Flat) {
+                        // One evaluation per triangle (recomputed, identically, in another tile).
+                        if (provoking) {
+                            // GL_FLAT: the colour computed at the triangle's last vertex.
+                            cur.flat = lit[c[2]];
+                            if (textured) cur.flat_specular = lit_specular[c[2]];
                         } else {
-                            cur.position[k] = vertices.position[c[k]];
-                            cur.normal[k] = vertices.normal[c[k]];
+                            FacePoint f =
+                                face_point(vertices.position[c[0]], vertices.position[c[1]],
+                                           vertices.position[c[2]]);
+                            Vec3 n = cur.flip ? -f.normal : f.normal;
+                            if (textured) {
+                                shading::SplitColor split =
+                                    ctx.shade_split(f.centroid, n, *cur.material);
+                                cur.flat = split.primary;
+                                cur.flat_specular = split.secondary;
+                            } else {
+                                cur.flat = ctx.shade(f.centroid, n, *cur.material);
+                            }
+                        }
+                    } else {
+                        for (int k = 0; k < 3; ++k) {
+                            if (mode == scene::ShadingMode::Gouraud) {
+                                cur.color[k] = lit[c[k]];
+                                if (textured) cur.specular[k] = lit_specular[c[k]];
+                            } else {
+                                cur.position[k] = vertices.position[c[k]];
+                                cur.normal[k] = vertices.normal[c[k]];
+                            }
                         }
                     }
                 }
+            }
+            if (shadows) {
+                // Shadow maps: the visibility is looked up per pixel at the interpolated point,
+                // in every shading mode (as OpenGL's shadow-map texturing follows
+                // rasterization); vertex-lit and flat shading scale each light's terms apart.
+                Vec3 w;
+                Color texel(1.0f);
+                if (cur.texture) {
+                    TextureCoordinates::At at = cur.uv.at(cur.planes, frame.ndc_of_pixel(x, y));
+                    w = at.weights;
+                    texel = cur.texture.sample(at.uv, at.duv_dx, at.duv_dy);
+                } else {
+                    w = perspective_weights(cur.planes, frame.ndc_of_pixel(x, y));
+                }
+                Vec3 p = w.x * cur.position[0] + w.y * cur.position[1] + w.z * cur.position[2];
+                Vec3 n = cur.face_normal;
+                if (mode != scene::ShadingMode::Flat) {
+                    n = glm::normalize(w.x * cur.normal[0] + w.y * cur.normal[1] +
+                                       w.z * cur.normal[2]);
+                    if (cur.flip) n = -n;
+                }
+                shading::SplitColor lit;
+                if (mode == scene::ShadingMode::Phong) {
+                    lit = ctx.shade_split(p, n, *cur.material);
+                } else if (mode == scene::ShadingMode::Gouraud) {
+                    for (size_t k = 0; k < n_terms; ++k) {
+                        mixed[k] = {w.x * cur.terms[0][k].primary + w.y * cur.terms[1][k].primary +
+                                        w.z * cur.terms[2][k].primary,
+                                    w.x * cur.terms[0][k].secondary +
+                                        w.y * cur.terms[1][k].secondary +
+                                        w.z * cur.terms[2][k].secondary};
+                    }
+                    lit = ctx.shadowed_sum(mixed, p, n);
+                } else if (provoking) {
+                    lit = ctx.shadowed_sum({cur.terms[2], n_terms}, p, n);
+                } else {
+                    lit = ctx.shadowed_sum(cur.face_terms, p, n);
+                }
+                row[x] = ctx.modulate(lit, texel);
+                continue;
             }
             if (!cur.texture) {
                 if (mode == scene::ShadingMode::Flat) {
@@ -799,10 +888,16 @@ void Rasterizer::render_into(const scene::Scene& scene, const RasterOptions& opt
     int aa = std::max(1, options.aa);
     int width = scene.image.width * aa, height = scene.image.height * aa;
     LightingContext ctx = LightingContext::from_scene(scene);
+    if (scene.render.shadows) m_impl->shadow_maps = ShadowMaps::plan(scene, ctx.lights);
     image::Image& target = aa == 1 ? out : m_impl->supersampled;
     if (target.width != width || target.height != height) target = image::Image(width, height);
     auto stopped = [&] { return options.stop != nullptr && *options.stop != 0; };
     m_impl->in_arena(options.threads, [&] {
+        if (scene.render.shadows) {
+            m_impl->shadow_maps.draw(scene);
+            ctx.shadows = &m_impl->shadow_maps;
+            if (stopped()) return;
+        }
         m_impl->prepare(scene, width, height, ctx);
         if (stopped()) return;
         tbb::parallel_for(0, m_impl->frame.tiles_x * m_impl->frame.tiles_y, [&](int tile) {

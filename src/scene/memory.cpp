@@ -137,6 +137,14 @@ MemoryEstimate estimate_render(const Scene& scene, RenderKind kind, int aa) {
     }
     add_render_items(estimate, kind, all, spheres, scene.objects.size(), scene.image.width,
                      scene.image.height, aa);
+    if ((kind == RenderKind::Raster || kind == RenderKind::Viewer) && scene.render.shadows) {
+        // At most six views a light (a cube), 4 bytes a texel (raster/shadow_map.h).
+        uint64_t views = 0;
+        for (const Light& l : scene.lights) views += l.position.w == 0.0f ? 1 : 6;
+        uint64_t side = static_cast<uint64_t>(std::max(scene.render.shadow_map_size, 0));
+        estimate.add(fmt::format("shadow maps (up to {} views of {} x {})", views, side, side),
+                     mul(views, mul(side * side, 4)));
+    }
     return estimate;
 }
 

@@ -90,6 +90,11 @@ struct RenderSettings {
     bool local_viewer = false;   ///< GL_LIGHT_MODEL_LOCAL_VIEWER
     bool two_sided = false;      ///< GL_LIGHT_MODEL_TWO_SIDE: back faces lit with -n
     FlatRule flat_rule = FlatRule::Face;
+    /// The rasterizer and the viewer: shadow maps for every light (raster/shadow_map.h). The
+    /// ray tracers always trace shadows.
+    bool shadows = false;
+    int shadow_map_size = 2048;  ///< texels on a side of each view, [64, 8192]
+    int shadow_filter = 1;       ///< percentage-closer filter radius in texels, [0, 4]
     /// Ray tracers: at most this many ray segments per path (the camera ray counts as one);
     /// beyond, a ray returns black. [1, 64].
     int max_depth = 10;

@@ -314,6 +314,15 @@ struct SplitColor {
     Color secondary{0.0f};
 };
 
+/// OpenGL clamps both lit colours; the other models keep them unclamped.
+inline SplitColor clamp_split(IlluminationModel model, SplitColor c) {
+    if (model == IlluminationModel::OpenGL) {
+        c.primary = clamp01(c.primary);
+        c.secondary = clamp01(c.secondary);
+    }
+    return c;
+}
+
 /// The split colour's terms that need no light: the global ambient term in the primary colour,
 /// and the emission in the primary colour (OpenGL: a GL_MODULATE texture modulates it) or, for
 /// a pbr material, in the secondary one (glTF's emission is not the base colour's).
@@ -333,18 +342,16 @@ inline SplitColor shade_split(const LightingSettings& s, const Vec3& p, const Ve
         c.primary += t.ambient + t.diffuse;
         c.secondary += t.specular;
     }
-    if (s.model == IlluminationModel::OpenGL) {
-        c.primary = clamp01(c.primary);
-        c.secondary = clamp01(c.secondary);
-    }
-    return c;
+    return clamp_split(s.model, c);
 }
 
-/// shade_split with shadows, for ray tracers: light i's ambient term always counts, its diffuse
-/// and specular terms only where `visible(i, term)` is true (the Whitted rule: "diffuse and
-/// specular only where the light is visible, ambient always"). `visible` is asked only for the
-/// lights whose diffuse or specular term is non-zero, so a ray tracer traces no shadow ray
-/// towards a light behind the surface. The equation is light_term's; only the sum is masked.
+/// shade_split with shadows: light i's ambient term always counts, its diffuse and specular
+/// terms scaled by `visible(i, term)`, the fraction of the light that reaches p (a bool for a
+/// ray tracer's shadow ray, a filtered shadow-map value for the rasterizer): the Whitted rule,
+/// "diffuse and specular only where the light is visible, ambient always". `visible` is asked
+/// only for the lights whose diffuse or specular term is non-zero, so a ray tracer traces no
+/// shadow ray towards a light behind the surface. The equation is light_term's; only the sum
+/// is masked.
 template <class Visible>
 inline SplitColor shade_split_shadowed(const LightingSettings& s, const Vec3& p, const Vec3& n,
                                        const Vec3& v, const scene::Material& m,
@@ -354,16 +361,49 @@ inline SplitColor shade_split_shadowed(const LightingSettings& s, const Vec3& p,
         LightTerm t = light_term(s.model, p, n, v, m, lights[i]);
         c.primary += t.ambient;
         bool lit = t.diffuse != Color(0.0f) || t.specular != Color(0.0f);
-        if (lit && visible(i, static_cast<const LightTerm&>(t))) {
+        if (!lit) continue;
+        const float f = static_cast<float>(visible(i, static_cast<const LightTerm&>(t)));
+        if (f == 1.0f) {
             c.primary += t.diffuse;
             c.secondary += t.specular;
+        } else if (f > 0.0f) {
+            c.primary += f * t.diffuse;
+            c.secondary += f * t.specular;
         }
     }
-    if (s.model == IlluminationModel::OpenGL) {
-        c.primary = clamp01(c.primary);
-        c.secondary = clamp01(c.secondary);
+    return clamp_split(s.model, c);
+}
+
+/// shade_split's terms kept apart, for shading that scales each light by its visibility later
+/// than it evaluates the model (vertex lighting with shadow maps: the visibility is a
+/// fragment's). out[0]: the unlit terms and every light's ambient term; out[1 + i]: light i's
+/// diffuse term (primary) and specular term (secondary). out.size() == lights.size() + 1.
+inline void shade_split_apart(const LightingSettings& s, const Vec3& p, const Vec3& n,
+                              const Vec3& v, const scene::Material& m,
+                              std::span<const PreparedLight> lights, std::span<SplitColor> out) {
+    out[0] = unlit_terms(s, m);
+    for (size_t i = 0; i < lights.size(); ++i) {
+        LightTerm t = light_term(s.model, p, n, v, m, lights[i]);
+        out[0].primary += t.ambient;
+        out[i + 1] = {t.diffuse, t.specular};
     }
-    return c;
+}
+
+/// The split colour of shade_split_apart's terms (interpolated or not), light i's scaled by
+/// visible(i): shade_split_shadowed's sum. `visible` is asked only for non-zero terms.
+template <class Visible>
+inline SplitColor sum_apart(IlluminationModel model, std::span<const SplitColor> terms,
+                            Visible&& visible) {
+    SplitColor c = terms[0];
+    for (size_t i = 1; i < terms.size(); ++i) {
+        if (terms[i].primary == Color(0.0f) && terms[i].secondary == Color(0.0f)) continue;
+        const float f = static_cast<float>(visible(i - 1));
+        if (f > 0.0f) {
+            c.primary += f * terms[i].primary;
+            c.secondary += f * terms[i].secondary;
+        }
+    }
+    return clamp_split(model, c);
 }
 
 /// shade_split_shadowed with a visibility mask: visible[i] for light i (visible.size() ==
