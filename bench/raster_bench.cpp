@@ -18,6 +18,12 @@
 // in tests/viewer) on llvmpipe, drawn into its RGBA32F framebuffer object, glFinish, no
 // read-back; built when the viewer is.
 //
+// (e) shadows (issue 14): scenes (a) and (b) with a floor under the sphere and shadow maps
+// (render.shadows: a cube map for the point light, one orthographic view for the directional
+// one, 1024 x 1024 texels each, filter radius 1), Gouraud and Phong shading. Its peer is the
+// viewer's GLSL with the same shadow maps (drawn on llvmpipe every frame, as illum draws them
+// every frame), tested equal to the rasterizer in tests/viewer.
+//
 // (c) bunny_1080p (issue 3, item 6): examples/bunny/bunny.toml, the Stanford bunny from Debian's
 // glmark2-data (69,666 triangles, angle-weighted normals), loaded with io::load_scene and drawn
 // at 1920x1080 with model = opengl and flat_rule = provoking (what llvmpipe's fixed-function
@@ -145,9 +151,26 @@ void bm_illum_pbr(benchmark::State& state, SceneSpec spec, scene::ShadingMode sh
     run_illum(state, make_pbr_scene(spec, shading));
 }
 
+/// Scene (a) or (b) on a floor, with shadow maps.
+scene::Scene make_shadow_scene(const SceneSpec& spec, scene::ShadingMode shading) {
+    scene::Scene s = make_scene(spec, shading);
+    s.render.shadows = true;
+    scene::Object floor;
+    floor.shape = scene::ShapeKind::Plane;
+    floor.mesh = scene::make_plane();
+    floor.translate = {0.0f, -1.05f, 0.0f};
+    floor.scale = {4.0f, 1.0f, 4.0f};
+    s.objects.push_back(floor);
+    return s;
+}
+
+void bm_illum_shadows(benchmark::State& state, SceneSpec spec, scene::ShadingMode shading) {
+    run_illum(state, make_shadow_scene(spec, shading));
+}
+
 #ifdef ILLUM_BENCH_VIEWER
-void bm_llvmpipe_pbr(benchmark::State& state, SceneSpec spec, scene::ShadingMode shading) {
-    const scene::Scene s = make_pbr_scene(spec, shading);
+/// The viewer's GLSL on llvmpipe: draw into its framebuffer object, glFinish, no read-back.
+void run_viewer(benchmark::State& state, const scene::Scene& s) {
     std::unique_ptr<view::GlContext> context;
     try {
         context = view::GlContext::headless();
@@ -166,6 +189,14 @@ void bm_llvmpipe_pbr(benchmark::State& state, SceneSpec spec, scene::ShadingMode
     state.counters["fps"] =
         benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
     state.SetLabel("viewer GLSL");
+}
+
+void bm_llvmpipe_pbr(benchmark::State& state, SceneSpec spec, scene::ShadingMode shading) {
+    run_viewer(state, make_pbr_scene(spec, shading));
+}
+
+void bm_llvmpipe_shadows(benchmark::State& state, SceneSpec spec, scene::ShadingMode shading) {
+    run_viewer(state, make_shadow_scene(spec, shading));
 }
 #endif
 
@@ -286,6 +317,22 @@ int main(int argc, char** argv) {
                 ->MinTime(2.0);
 #ifdef ILLUM_BENCH_VIEWER
             benchmark::RegisterBenchmark(("llvmpipe/" + suffix).c_str(), bm_llvmpipe_pbr, spec,
+                                         mode)
+                ->Unit(benchmark::kMillisecond)
+                ->UseRealTime()
+                ->MinTime(2.0);
+#endif
+        }
+    }
+    for (const SceneSpec& spec : {sphere1m, sphere16k}) {
+        for (ShadingMode mode : {ShadingMode::Gouraud, ShadingMode::Phong}) {
+            std::string suffix = std::string(spec.name) + "/shadows-" + scene::to_string(mode);
+            benchmark::RegisterBenchmark(("illum/" + suffix).c_str(), bm_illum_shadows, spec, mode)
+                ->Unit(benchmark::kMillisecond)
+                ->UseRealTime()
+                ->MinTime(2.0);
+#ifdef ILLUM_BENCH_VIEWER
+            benchmark::RegisterBenchmark(("llvmpipe/" + suffix).c_str(), bm_llvmpipe_shadows, spec,
                                          mode)
                 ->Unit(benchmark::kMillisecond)
                 ->UseRealTime()

@@ -7,7 +7,8 @@ pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 
 # The GLSL sources built into the binary as raw strings.
-set(shader_files lighting.glsl scene.vert scene.geom scene.frag solid.vert solid.frag
+set(shader_files lighting.glsl scene.vert scene.geom scene.frag shadow.vert shadow.frag
+  solid.vert solid.frag
   present.vert present.frag)
 set(ILLUM_VIEW_SHADER_ENTRIES "")
 foreach(f ${shader_files})
@@ -22,7 +23,7 @@ add_library(illum_viewer_gl STATIC gl_context.cpp gl_renderer.cpp scene_load.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp)
 target_include_directories(illum_viewer_gl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(illum_viewer_gl
-  PUBLIC illum_scene illum_shading illum_image illum_io
+  PUBLIC illum_scene illum_shading illum_image illum_io illum_raster
   PRIVATE PkgConfig::EPOXY glfw fmt::fmt illum_options)
 
 # Dear ImGui: Debian's libimgui-dev ships the core library; its GLFW and OpenGL 3 backends

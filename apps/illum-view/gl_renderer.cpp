@@ -1,5 +1,6 @@
 #include "gl_renderer.h"
 
+#include "raster/shadow_map.h"
 #include "scene/normals.h"
 #include "shading/illumination.h"
 
@@ -11,7 +12,9 @@
 #include <array>
 #include <cctype>
 #include <compare>
+#include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -90,6 +93,8 @@ struct ProgramKey {
     bool two_sided = false;
     bool local_viewer = false;
     bool pbr = false;  ///< the object's material is glTF's metallic-roughness (scene::PbrMaterial)
+    bool shadows = false;   ///< SHADOWS: render.shadows (raster/shadow_map.h)
+    int shadow_filter = 0;  ///< SHADOW_FILTER: render.shadow_filter
 
     auto operator<=>(const ProgramKey&) const = default;
 
@@ -106,7 +111,13 @@ struct ProgramKey {
                ");\nconst bool TEXTURED = " + flag(textured) +
                ";\nconst bool TWO_SIDED = " + flag(two_sided) +
                ";\nconst bool LOCAL_VIEWER = " + flag(local_viewer) +
-               ";\nconst bool PBR = " + flag(pbr) + ";\n";
+               ";\nconst bool PBR = " + flag(pbr) + ";\n#define SHADOWS " + (shadows ? "1" : "0") +
+               "\n#define SHADOW_FILTER " + std::to_string(shadow_filter) +
+               fmt::format(
+                   "\n#define SHADOW_NORMAL_OFFSET_TEXELS {:.9g}\n"
+                   "#define SHADOW_DEPTH_BIAS_TEXELS {:.9g}\n",
+                   raster::shadow_normal_offset_texels(shadow_filter),
+                   raster::shadow_depth_bias_texels);
     }
 };
 
@@ -127,6 +138,8 @@ struct SceneProgram {
             cos_cutoff, spot_scale, spot_offset;
     };
     std::array<LightLocations, GlRenderer::max_lights> lights{};
+    GLint shadow_maps = -1, shadow_views = -1, shadow_size = -1;  // -1 without SHADOWS
+    std::array<GLint, GlRenderer::max_lights> shadow_first{}, shadow_count{};
 };
 
 SceneProgram make_scene_program(const ShaderSources& src, const ProgramKey& key) {
@@ -145,8 +158,10 @@ SceneProgram make_scene_program(const ShaderSources& src, const ProgramKey& key)
                 GL_GEOMETRY_SHADER, header + lighting + "#line 1\n" + source_of(src, "scene.geom"),
                 label + "scene.geom (after lighting.glsl)"));
         }
+        // The shadow lookups are the fragment stage's alone.
         shaders.push_back(compile(GL_FRAGMENT_SHADER,
-                                  header + lighting + "#line 1\n" + source_of(src, "scene.frag"),
+                                  header + "#define FRAGMENT_STAGE 1\n#line 1\n" + lighting +
+                                      "#line 1\n" + source_of(src, "scene.frag"),
                                   label + "scene.frag (after lighting.glsl)"));
     } catch (...) {
         for (GLuint s : shaders) glDeleteShader(s);
@@ -184,7 +199,12 @@ SceneProgram make_scene_program(const ShaderSources& src, const ProgramKey& key)
                                             loc(b + "attenuation"),   loc(b + "spot_direction"),
                                             loc(b + "spot_exponent"), loc(b + "cos_cutoff"),
                                             loc(b + "spot_scale"),    loc(b + "spot_offset")};
+        p.shadow_first[static_cast<size_t>(i)] = loc("u_shadow_first[" + std::to_string(i) + "]");
+        p.shadow_count[static_cast<size_t>(i)] = loc("u_shadow_count[" + std::to_string(i) + "]");
     }
+    p.shadow_maps = loc("u_shadow_maps");
+    p.shadow_views = loc("u_shadow_views");
+    p.shadow_size = loc("u_shadow_size");
     return p;
 }
 
@@ -192,8 +212,10 @@ struct Programs {
     ShaderSources sources;
     /// The specialised scene programs made so far; more are compiled as draw meets them.
     std::map<ProgramKey, SceneProgram> scene;
-    GLuint solid = 0, present = 0;
+    GLuint solid = 0, present = 0, shadow = 0;
     GLint solid_clip_from_world = -1, solid_world_from_object = -1, solid_color = -1;
+    GLint shadow_map_from_world = -1, shadow_world_from_object = -1, shadow_perspective = -1,
+          shadow_near = -1;
     GLint present_frame = -1, present_srgb = -1;
 
     const SceneProgram& scene_program(const ProgramKey& key) {
@@ -207,7 +229,8 @@ struct Programs {
         scene.clear();
         if (solid != 0) glDeleteProgram(solid);
         if (present != 0) glDeleteProgram(present);
-        solid = present = 0;
+        if (shadow != 0) glDeleteProgram(shadow);
+        solid = present = shadow = 0;
     }
 };
 
@@ -232,6 +255,10 @@ Programs make_programs(const ShaderSources& src) {
             {compile(GL_VERTEX_SHADER, header + source_of(src, "present.vert"), "present.vert"),
              compile(GL_FRAGMENT_SHADER, header + source_of(src, "present.frag"), "present.frag")},
             "the present program");
+        p.shadow = link(
+            {compile(GL_VERTEX_SHADER, header + source_of(src, "shadow.vert"), "shadow.vert"),
+             compile(GL_FRAGMENT_SHADER, header + source_of(src, "shadow.frag"), "shadow.frag")},
+            "the shadow program");
     } catch (...) {
         p.destroy();
         throw;
@@ -241,6 +268,10 @@ Programs make_programs(const ShaderSources& src) {
     p.solid_color = glGetUniformLocation(p.solid, "u_color");
     p.present_frame = glGetUniformLocation(p.present, "u_frame");
     p.present_srgb = glGetUniformLocation(p.present, "u_srgb");
+    p.shadow_map_from_world = glGetUniformLocation(p.shadow, "u_map_from_world");
+    p.shadow_world_from_object = glGetUniformLocation(p.shadow, "u_world_from_object");
+    p.shadow_perspective = glGetUniformLocation(p.shadow, "u_perspective");
+    p.shadow_near = glGetUniformLocation(p.shadow, "u_near");
     return p;
 }
 
@@ -312,6 +343,9 @@ struct GlRenderer::Impl {
     void draw_object(ScenePass& pass, ProgramKey& key, size_t i, const Mat4& view_from_world);
     void draw_overlays(const scene::Scene& scene, const DrawOptions& options,
                        const Mat4& clip_from_world, size_t n);
+    /// render.shadows: draws every view of `maps` (planned, not drawn) into shadow_maps and
+    /// their projections into shadow_views.
+    void draw_shadow_maps(const scene::Scene& scene, const raster::ShadowMaps& maps);
 
     Programs programs;
     std::vector<GpuMesh> meshes;
@@ -320,6 +354,19 @@ struct GlRenderer::Impl {
     GLuint fbo = 0, color = 0, depth = 0;
     GLuint empty_vao = 0;  ///< for the present pass (core profile draws need a VAO)
     int width = 0, height = 0;
+    /// Shadow maps: an R32F array texture (a layer a view), its framebuffer, and the views'
+    /// projections (5 RGBA32F texels a view: map_from_world's columns, then perspective,
+    /// near, texel_scale).
+    GLuint shadow_maps = 0, shadow_fbo = 0, shadow_views = 0;
+    int shadow_size = 0, shadow_layers = 0;
+
+    void free_shadows() {
+        if (shadow_maps != 0) glDeleteTextures(1, &shadow_maps);
+        if (shadow_views != 0) glDeleteTextures(1, &shadow_views);
+        if (shadow_fbo != 0) glDeleteFramebuffers(1, &shadow_fbo);
+        shadow_maps = shadow_views = shadow_fbo = 0;
+        shadow_size = shadow_layers = 0;
+    }
 
     void free_scene() {
         for (GpuMesh& m : meshes) {
@@ -413,6 +460,7 @@ GlRenderer::~GlRenderer() {
     d.programs.destroy();
     glDeleteSamplers(1, &d.sampler);
     glDeleteVertexArrays(1, &d.empty_vao);
+    d.free_shadows();
     if (d.fbo != 0) {
         glDeleteFramebuffers(1, &d.fbo);
         glDeleteTextures(1, &d.color);
@@ -533,7 +581,27 @@ ProgramKey scene_program_key(const scene::RenderSettings& r,
         key.light_kinds.push_back(shading::light_flags(l));
     key.two_sided = r.two_sided;
     key.local_viewer = r.local_viewer;
+    key.shadows = r.shadows;
+    key.shadow_filter = r.shadows ? r.shadow_filter : 0;
     return key;
+}
+
+/// Vertex-lit shading with shadows interpolates each light's two terms apart, for each side:
+/// refused, with the reason, where that is more than this OpenGL's fragment stage takes.
+void check_shadow_varyings(const ProgramKey& key) {
+    if (key.shading == 3) return;
+    GLint most = 0;
+    glGetIntegerv(GL_MAX_FRAGMENT_INPUT_COMPONENTS, &most);
+    const int sides = key.two_sided ? 2 : 1;
+    const int lights = static_cast<int>(key.light_kinds.size());
+    const int needed = sides * 3 * (2 + 2 * lights) + 8;  // + position, normal, uv
+    if (needed > most) {
+        throw std::invalid_argument(fmt::format(
+            "shadows with {} shading and {} lights{} need {} interpolated values in the "
+            "viewer, more than this OpenGL's {}: use phong shading, fewer lights{}",
+            key.shading == 2 ? "gouraud" : "flat", lights, key.two_sided ? ", two-sided" : "",
+            needed, most, key.two_sided ? " or one-sided lighting" : ""));
+    }
 }
 
 }  // namespace
@@ -546,6 +614,7 @@ struct GlRenderer::Impl::ScenePass {
     /// The derived constants from shading::prepare_light, so that both renderers start from
     /// the same numbers.
     std::vector<shading::PreparedLight> lights;
+    const raster::ShadowMaps* shadows = nullptr;  ///< render.shadows: the planned views
     const SceneProgram* current = nullptr;
 
     /// Binds the program for `key` and, when it changes, sets the frame's uniforms.
@@ -575,6 +644,16 @@ struct GlRenderer::Impl::ScenePass {
             glUniform1f(u.cos_cutoff, l.cos_cutoff);
             glUniform1f(u.spot_scale, l.spot_scale);
             glUniform1f(u.spot_offset, l.spot_offset);
+            if (shadows) {
+                const raster::LightShadow& ls = shadows->lights()[i];
+                glUniform1i(p.shadow_first[i], ls.first_view);
+                glUniform1i(p.shadow_count[i], ls.view_count);
+            }
+        }
+        if (shadows) {
+            glUniform1i(p.shadow_maps, 1);
+            glUniform1i(p.shadow_views, 2);
+            glUniform1i(p.shadow_size, shadows->size());
         }
         return p;
     }
@@ -643,6 +722,87 @@ void GlRenderer::Impl::draw_object(ScenePass& pass, ProgramKey& key, size_t i,
     glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
 }
 
+void GlRenderer::Impl::draw_shadow_maps(const scene::Scene& scene, const raster::ShadowMaps& maps) {
+    const int size = maps.size();
+    const int layers = std::max<int>(1, static_cast<int>(maps.views().size()));
+    if (shadow_maps == 0 || shadow_size != size || shadow_layers != layers) {
+        GLint max_layers = 0, max_size = 0;
+        glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &max_layers);
+        glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
+        if (layers > max_layers || size > max_size) {
+            throw std::runtime_error(fmt::format(
+                "render.shadow_map_size: {} shadow views of {} x {} exceed this OpenGL's array "
+                "textures ({} layers of {} x {} at most)",
+                layers, size, size, max_layers, max_size, max_size));
+        }
+        free_shadows();
+        glGenTextures(1, &shadow_maps);
+        glBindTexture(GL_TEXTURE_2D_ARRAY, shadow_maps);
+        glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_R32F, size, size, layers, 0, GL_RED, GL_FLOAT,
+                     nullptr);
+        glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAX_LEVEL, 0);
+        glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
+        glGenTextures(1, &shadow_views);
+        glGenFramebuffers(1, &shadow_fbo);
+        shadow_size = size;
+        shadow_layers = layers;
+    }
+    std::vector<float> views;
+    for (const raster::ShadowView& v : maps.views()) {
+        const float* m = glm::value_ptr(v.map_from_world);
+        views.insert(views.end(), m, m + 16);
+        views.insert(views.end(), {v.perspective ? 1.0f : 0.0f, v.near, v.texel_scale, 0.0f});
+    }
+    views.resize(std::max<size_t>(views.size(), 20), 0.0f);
+    glBindTexture(GL_TEXTURE_2D, shadow_views);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, 5, layers, 0, GL_RGBA, GL_FLOAT, views.data());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
+    glBindTexture(GL_TEXTURE_2D, 0);
+
+    // Each view: cleared to "nothing" (the largest float; the rasterizer's +infinity compares
+    // the same with every finite depth), then every opaque object's depths kept at their
+    // minimum by GL_MIN blending, both faces, no depth buffer.
+    glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbo);
+    glViewport(0, 0, size, size);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    glEnable(GL_BLEND);
+    glBlendEquation(GL_MIN);
+    glBlendFunc(GL_ONE, GL_ONE);
+    glUseProgram(programs.shadow);
+    const GLfloat nothing[4] = {std::numeric_limits<float>::max(), 0.0f, 0.0f, 1.0f};
+    for (size_t v = 0; v < maps.views().size(); ++v) {
+        const raster::ShadowView& view = maps.views()[v];
+        glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, shadow_maps, 0,
+                                  static_cast<GLint>(v));
+        glClearBufferfv(GL_COLOR, 0, nothing);
+        glUniformMatrix4fv(programs.shadow_map_from_world, 1, GL_FALSE,
+                           glm::value_ptr(view.map_from_world));
+        glUniform1i(programs.shadow_perspective, view.perspective ? 1 : 0);
+        glUniform1f(programs.shadow_near, view.near);
+        for (size_t i = 0; i < std::min(scene.objects.size(), meshes.size()); ++i) {
+            const scene::Object& o = scene.objects[i];
+            if (meshes[i].index_count == 0 || o.material >= scene.materials.size()) continue;
+            // The casters are the rasterizer's: opaque materials (raster/shadow_map.h).
+            if (scene.materials[o.material].transmission != Color(0.0f)) continue;
+            Mat4 world_from_object = o.world_from_object();
+            glUniformMatrix4fv(programs.shadow_world_from_object, 1, GL_FALSE,
+                               glm::value_ptr(world_from_object));
+            glBindVertexArray(meshes[i].vao);
+            glDrawElements(GL_TRIANGLES, meshes[i].index_count, GL_UNSIGNED_INT, nullptr);
+        }
+    }
+    glBlendEquation(GL_FUNC_ADD);
+    glDisable(GL_BLEND);
+    glBindVertexArray(0);
+    glUseProgram(0);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
 void GlRenderer::Impl::draw_overlays(const scene::Scene& scene, const DrawOptions& options,
                                      const Mat4& clip_from_world, size_t n) {
     glUseProgram(programs.solid);
@@ -683,6 +843,14 @@ void GlRenderer::draw(const scene::Scene& scene, int width, int height,
                                     std::to_string(max_lights));
     }
     Impl& d = *m_impl;
+    std::vector<shading::PreparedLight> lights = shading::prepare_lights(scene.lights);
+    ProgramKey key = scene_program_key(scene.render, lights);
+    std::optional<raster::ShadowMaps> shadows;
+    if (key.shadows) {
+        check_shadow_varyings(key);
+        shadows = raster::ShadowMaps::plan(scene, lights);  // throws before anything is drawn
+        d.draw_shadow_maps(scene, *shadows);
+    }
     d.resize(width, height);
     glBindFramebuffer(GL_FRAMEBUFFER, d.fbo);
     begin_scene_pass(scene, width, height);
@@ -691,8 +859,13 @@ void GlRenderer::draw(const scene::Scene& scene, int width, int height,
     float aspect = static_cast<float>(width) / static_cast<float>(height);
     Impl::ScenePass pass{scene, options,
                          scene.camera.clip_from_view(aspect) * scene.camera.view_from_world(),
-                         shading::prepare_lights(scene.lights)};
-    ProgramKey key = scene_program_key(scene.render, pass.lights);
+                         std::move(lights), shadows ? &*shadows : nullptr};
+    if (shadows) {
+        glActiveTexture(GL_TEXTURE1);
+        glBindTexture(GL_TEXTURE_2D_ARRAY, d.shadow_maps);
+        glActiveTexture(GL_TEXTURE2);
+        glBindTexture(GL_TEXTURE_2D, d.shadow_views);
+    }
 
     size_t n = std::min(scene.objects.size(), d.meshes.size());
     glActiveTexture(GL_TEXTURE0);
@@ -702,6 +875,13 @@ void GlRenderer::draw(const scene::Scene& scene, int width, int height,
     for (size_t i = 0; i < n; ++i) d.draw_object(pass, key, i, view_from_world);
     glBindTexture(GL_TEXTURE_2D, 0);
     glBindSampler(0, 0);
+    if (shadows) {
+        glActiveTexture(GL_TEXTURE1);
+        glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
+        glActiveTexture(GL_TEXTURE2);
+        glBindTexture(GL_TEXTURE_2D, 0);
+        glActiveTexture(GL_TEXTURE0);
+    }
     glDisable(GL_CULL_FACE);
 
     if (options.wireframe || options.normals) {

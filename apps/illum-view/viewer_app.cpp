@@ -362,6 +362,19 @@ private:
         m_changed |= ImGui::Checkbox("two-sided", &r.two_sided);
         ImGui::SameLine();
         m_changed |= ImGui::Checkbox("local viewer", &r.local_viewer);
+        m_changed |= ImGui::Checkbox("shadows", &r.shadows);
+        if (r.shadows) {
+            ImGui::SameLine();
+            ImGui::SetNextItemWidth(90.0f);
+            m_changed |= ImGui::SliderInt("filter", &r.shadow_filter, 0, 4);
+            static const int sizes[] = {256, 512, 1024, 2048, 4096};
+            int at = 0;
+            while (at < 4 && sizes[at] < r.shadow_map_size) ++at;
+            if (ImGui::SliderInt("shadow map", &at, 0, 4, std::to_string(sizes[at]).c_str())) {
+                r.shadow_map_size = sizes[at];
+                m_changed = true;
+            }
+        }
         m_changed |= enum_combo("encoding", m_scene.image.encoding);
         m_changed |= color_edit("background", m_scene.image.background);
         m_changed |= ImGui::SliderFloat("fov", &m_scene.camera.fov, 5.0f, 120.0f);

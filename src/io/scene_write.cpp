@@ -219,10 +219,10 @@ std::string to_toml(const scene::RenderSettings& r) {
         "\"{}\"\nsampler = \"{}\"\ntonemap = \"{}\"\nexposure = {}\ntarget_error = {}\ndenoise = "
         "\"{}\"\n",
         scene::to_string(r.shading), scene::to_string(r.model), array(r.global_ambient),
-        r.local_viewer, r.two_sided, scene::to_string(r.flat_rule), r.shadows,
-        r.shadow_map_size, r.shadow_filter, r.max_depth, r.spp, r.seed,
-        to_string(r.filter), to_string(r.sampler), to_string(r.tonemap), number(r.exposure),
-        number(r.target_error), scene::to_string(r.denoise));
+        r.local_viewer, r.two_sided, scene::to_string(r.flat_rule), r.shadows, r.shadow_map_size,
+        r.shadow_filter, r.max_depth, r.spp, r.seed, to_string(r.filter), to_string(r.sampler),
+        to_string(r.tonemap), number(r.exposure), number(r.target_error),
+        scene::to_string(r.denoise));
 }
 
 }  // namespace illum::io

@@ -726,13 +726,10 @@ void Rasterizer::Impl::resolve_tile(const scene::Scene& scene, const LightingCon
                         cur.position[k] = vertices.position[c[k]];
                         cur.normal[k] = vertices.normal[c[k]];
                     }
-                    if (mode == scene::ShadingMode::Flat) {
+                    if (mode == scene::ShadingMode::Flat && !provoking) {
                         FacePoint f = face_point(cur.position[0], cur.position[1], cur.position[2]);
                         cur.face_normal = cur.flip ? -f.normal : f.normal;
-                        if (!provoking) {
-                            ctx.shade_apart(f.centroid, cur.face_normal, *cur.material,
-                                            cur.face_terms);
-                        }
+                        ctx.shade_apart(f.centroid, cur.face_normal, *cur.material, cur.face_terms);
                     }
                     if (mode == scene::ShadingMode::Gouraud || provoking) {
                         const auto& terms = cur.flip ? vertices.back_terms : vertices.front_terms;
@@ -789,8 +786,10 @@ void Rasterizer::Impl::resolve_tile(const scene::Scene& scene, const LightingCon
                     w = perspective_weights(cur.planes, frame.ndc_of_pixel(x, y));
                 }
                 Vec3 p = w.x * cur.position[0] + w.y * cur.position[1] + w.z * cur.position[2];
+                // The normal the light's visibility is looked up with (its normal offset): the
+                // face's with the face rule, else the interpolated one (as the viewer's GLSL).
                 Vec3 n = cur.face_normal;
-                if (mode != scene::ShadingMode::Flat) {
+                if (mode != scene::ShadingMode::Flat || provoking) {
                     n = glm::normalize(w.x * cur.normal[0] + w.y * cur.normal[1] +
                                        w.z * cur.normal[2]);
                     if (cur.flip) n = -n;
@@ -888,7 +887,11 @@ void Rasterizer::render_into(const scene::Scene& scene, const RasterOptions& opt
     int aa = std::max(1, options.aa);
     int width = scene.image.width * aa, height = scene.image.height * aa;
     LightingContext ctx = LightingContext::from_scene(scene);
-    if (scene.render.shadows) m_impl->shadow_maps = ShadowMaps::plan(scene, ctx.lights);
+    if (scene.render.shadows) {
+        ShadowMaps planned = ShadowMaps::plan(scene, ctx.lights);
+        planned.reuse_storage(std::move(m_impl->shadow_maps));
+        m_impl->shadow_maps = std::move(planned);
+    }
     image::Image& target = aa == 1 ? out : m_impl->supersampled;
     if (target.width != width || target.height != height) target = image::Image(width, height);
     auto stopped = [&] { return options.stop != nullptr && *options.stop != 0; };

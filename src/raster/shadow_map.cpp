@@ -199,20 +199,36 @@ void draw_rows(const DepthTriangle& t, int row0, int row1, int size, float* dept
         eb[k] = sign * (t.x[j] - t.x[i]);
         ec[k] = sign * (t.x[i] * t.y[j] - t.x[j] * t.y[i]);
     }
+    // 1 / w and d / w are linear in the map: their planes, from the weights e_k / |area|.
+    float iw_a = 0.0f, iw_b = 0.0f, iw_c = 0.0f, dw_a = 0.0f, dw_b = 0.0f, dw_c = 0.0f;
+    for (int k = 0; k < 3; ++k) {
+        float iw = t.inv_w[k] * inv_area, dw = t.d_w[k] * inv_area;
+        iw_a += ea[k] * iw;
+        iw_b += eb[k] * iw;
+        iw_c += ec[k] * iw;
+        dw_a += ea[k] * dw;
+        dw_b += eb[k] * dw;
+        dw_c += ec[k] * dw;
+    }
+    const float px0 = static_cast<float>(x0) + 0.5f;
     for (int y = y0; y <= y1; ++y) {
         float py = static_cast<float>(y) + 0.5f;
         float* row = depth + static_cast<size_t>(y) * static_cast<size_t>(size);
+        float e0 = ea[0] * px0 + eb[0] * py + ec[0];
+        float e1 = ea[1] * px0 + eb[1] * py + ec[1];
+        float e2 = ea[2] * px0 + eb[2] * py + ec[2];
+        float iw = iw_a * px0 + iw_b * py + iw_c;
+        float dw = dw_a * px0 + dw_b * py + dw_c;
         for (int x = x0; x <= x1; ++x) {
-            float px = static_cast<float>(x) + 0.5f;
-            float e0 = ea[0] * px + eb[0] * py + ec[0];
-            float e1 = ea[1] * px + eb[1] * py + ec[1];
-            float e2 = ea[2] * px + eb[2] * py + ec[2];
-            if (e0 < 0.0f || e1 < 0.0f || e2 < 0.0f) continue;
-            float b0 = e0 * inv_area, b1 = e1 * inv_area, b2 = e2 * inv_area;
-            float inv_w = b0 * t.inv_w[0] + b1 * t.inv_w[1] + b2 * t.inv_w[2];
-            float d_w = b0 * t.d_w[0] + b1 * t.d_w[1] + b2 * t.d_w[2];
-            float d = d_w / inv_w;
-            if (d < row[x]) row[x] = d;
+            if (e0 >= 0.0f && e1 >= 0.0f && e2 >= 0.0f) {
+                float d = dw / iw;
+                if (d < row[x]) row[x] = d;
+            }
+            e0 += ea[0];
+            e1 += ea[1];
+            e2 += ea[2];
+            iw += iw_a;
+            dw += dw_a;
         }
     }
 }
@@ -292,8 +308,12 @@ ShadowMaps ShadowMaps::plan(const scene::Scene& scene,
 
 void ShadowMaps::draw(const scene::Scene& scene) {
     const size_t texels = static_cast<size_t>(m_size) * static_cast<size_t>(m_size);
-    m_depth.assign(m_views.size() * texels, infinity);
     if (m_views.empty()) return;
+    // Not initialised here: each band clears its own rows, in parallel (first touch included).
+    if (m_capacity < m_views.size() * texels) {
+        m_capacity = m_views.size() * texels;
+        m_depth.reset(new float[m_capacity]);
+    }
     // World-space positions of the casters, once for every view.
     std::vector<Vec3> world;
     struct Caster {
@@ -354,9 +374,12 @@ void ShadowMaps::draw(const scene::Scene& scene) {
                 base += count;
             }
         });
-        float* depth = m_depth.data() + v * texels;
+        float* depth = m_depth.get() + v * texels;
         tbb::parallel_for(0, n_bands, [&](int band) {
             int row0 = band * band_rows, row1 = std::min(m_size, row0 + band_rows) - 1;
+            std::fill(depth + static_cast<size_t>(row0) * static_cast<size_t>(m_size),
+                      depth + static_cast<size_t>(row1 + 1) * static_cast<size_t>(m_size),
+                      infinity);
             for (size_t task = 0; task < n_tasks; ++task) {
                 for (uint32_t k : bands[task][static_cast<size_t>(band)]) {
                     draw_rows(triangles[task][k], row0, row1, m_size, depth);
@@ -385,7 +408,7 @@ float ShadowMaps::visibility(size_t light, const Vec3& p, const Vec3& n) const {
     const float sx = (c.x / c.w * 0.5f + 0.5f) * size - 0.5f;
     const float sy = (c.y / c.w * 0.5f + 0.5f) * size - 0.5f;
     if (!std::isfinite(sx) || !std::isfinite(sy)) return 1.0f;
-    const float* map = m_depth.data() + static_cast<size_t>(v) * m_size * m_size;
+    const float* map = m_depth.get() + static_cast<size_t>(v) * m_size * m_size;
     auto lit = [&](int i, int j) -> float {
         if (i < 0 || j < 0 || i >= m_size || j >= m_size) return 1.0f;
         return depth <= map[static_cast<size_t>(j) * m_size + i] ? 1.0f : 0.0f;

@@ -23,6 +23,7 @@
 #include "shading/illumination.h"
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -71,6 +72,13 @@ public:
 
     /// Draws every view's depths from the scene's opaque objects (in parallel on oneTBB).
     void draw(const scene::Scene& scene);
+    /// Takes `old`'s depth storage, to draw into it when it is large enough: repeated frames
+    /// then reuse their memory (as an OpenGL texture is reused).
+    void reuse_storage(ShadowMaps&& old) {
+        m_depth = std::move(old.m_depth);
+        m_capacity = old.m_capacity;
+        old.m_capacity = 0;
+    }
 
     /// The fraction of light `light` that reaches point p with unit normal n (the normal offset
     /// goes along whichever of n and -n faces the light): 1 lit, 0 in shadow, between at a
@@ -91,7 +99,7 @@ public:
     /// View v's depths, row 0 at y = -1, size * size floats (+infinity where nothing is).
     std::span<const float> depths(size_t v) const {
         size_t n = static_cast<size_t>(m_size) * static_cast<size_t>(m_size);
-        return {m_depth.data() + v * n, n};
+        return {m_depth.get() + v * n, n};
     }
 
 private:
@@ -99,7 +107,8 @@ private:
     int m_filter = 0;
     std::vector<ShadowView> m_views;
     std::vector<LightShadow> m_lights;
-    std::vector<float> m_depth;
+    std::unique_ptr<float[]> m_depth;  ///< views * size * size, filled by `draw`
+    size_t m_capacity = 0;
 };
 
 /// The bias rule's constants (above), in texels.

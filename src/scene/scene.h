@@ -93,7 +93,7 @@ struct RenderSettings {
     /// The rasterizer and the viewer: shadow maps for every light (raster/shadow_map.h). The
     /// ray tracers always trace shadows.
     bool shadows = false;
-    int shadow_map_size = 2048;  ///< texels on a side of each view, [64, 8192]
+    int shadow_map_size = 1024;  ///< texels on a side of each view, [64, 8192]
     int shadow_filter = 1;       ///< percentage-closer filter radius in texels, [0, 4]
     /// Ray tracers: at most this many ray segments per path (the camera ray counts as one);
     /// beyond, a ray returns black. [1, 64].

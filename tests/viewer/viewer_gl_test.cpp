@@ -8,6 +8,7 @@
 #include "gl_context.h"
 #include "gl_renderer.h"
 #include "image/encode.h"
+#include "io/scene_toml.h"
 #include "raster/rasterizer.h"
 
 #include <epoxy/gl.h>
@@ -126,6 +127,48 @@ std::vector<ConformanceScene> cases() {
         cut.scene.camera.near = 2.2f;  // the plane z = 0.8 cuts a hole in the unit sphere
         cut.scene.render.two_sided = true;
         out.push_back(std::move(cut));
+    }
+    // Shadow maps (raster/shadow_map.h in GLSL): the example's point, spot and directional
+    // lights in every shading mode, two-sided, textured-free and pbr, with every filter.
+    {
+        const scene::Scene shadows =
+            io::load_scene(std::string(ILLUM_SOURCE_DIR) + "/examples/lecture/shadows.toml");
+        auto add = [&](const char* name, auto&& change) {
+            ConformanceScene c{name, shadows};
+            c.scene.image.width = 320;
+            c.scene.image.height = 240;
+            change(c.scene);
+            out.push_back(std::move(c));
+        };
+        using scene::ShadingMode;
+        add("shadows_phong", [](scene::Scene&) {});
+        add("shadows_gouraud", [](scene::Scene& s) { s.render.shading = ShadingMode::Gouraud; });
+        add("shadows_flat_face", [](scene::Scene& s) {
+            s.render.shading = ShadingMode::Flat;
+            s.render.flat_rule = scene::FlatRule::Face;
+        });
+        add("shadows_flat_provoking", [](scene::Scene& s) {
+            s.render.shading = ShadingMode::Flat;
+            s.render.flat_rule = scene::FlatRule::Provoking;
+        });
+        add("shadows_gouraud_two_sided_opengl", [](scene::Scene& s) {
+            s.render.shading = ShadingMode::Gouraud;
+            s.render.two_sided = true;
+            s.render.model = scene::IlluminationModel::OpenGL;
+        });
+        add("shadows_filter0_wide_spot", [](scene::Scene& s) {
+            s.render.shadow_filter = 0;
+            s.lights[1].spot_cutoff = 75.0f;  // a cube map for a spot
+        });
+        add("shadows_filter4_small_map", [](scene::Scene& s) {
+            s.render.shadow_filter = 4;
+            s.render.shadow_map_size = 128;
+        });
+        add("shadows_pbr", [](scene::Scene& s) {
+            for (scene::Material& m : s.materials)
+                m.pbr =
+                    scene::PbrMaterial{glm::clamp(m.diffuse, Color(0.0f), Color(1.0f)), 0.5f, 0.4f};
+        });
     }
     // illum's own flat rule (OpenGL has none): the face normal at the centroid.
     for (const char* name : {"lowpoly_flat", "depth_flat", "two_sided_gouraud",

@@ -10,10 +10,23 @@ in vec3 v_normal;
 #else
 #define LIT flat
 #endif
+#if SHADOWS
+// The terms apart (lit_apart), and where and with which normal to look the shadows up: the
+// face normal with the `face` rule, else the interpolated one (as src/raster).
+LIT in vec3 v_front_terms[TERMS];
+LIT in vec3 v_back_terms[TERMS];
+in vec3 v_position;
+#if SHADING == 0
+flat in vec3 v_face_normal;
+#else
+in vec3 v_normal;
+#endif
+#else
 LIT in vec3 v_front_primary;
 LIT in vec3 v_front_secondary;
 LIT in vec3 v_back_primary;
 LIT in vec3 v_back_secondary;
+#endif
 #endif
 in vec2 v_uv;
 
@@ -36,6 +49,17 @@ void main() {
         lit(v_position, -n, u_back, primary, secondary);
     } else {
         lit(v_position, n, u_front, primary, secondary);
+    }
+#elif SHADOWS
+#if SHADING == 0
+    vec3 n = v_face_normal;
+#else
+    vec3 n = normalize(v_normal);
+#endif
+    if (flip) {
+        sum_apart(v_back_terms, v_position, -n, primary, secondary);
+    } else {
+        sum_apart(v_front_terms, v_position, n, primary, secondary);
     }
 #else
     primary = flip ? v_back_primary : v_front_primary;
