@@ -26,4 +26,6 @@ sheet textured         textured.toml     --vary shading=flat,gouraud,phong
 sheet texture-filtering texture-filtering.toml \
   --vary material.floor.texture.min_filter=nearest,linear,linear_mipmap_linear
 sheet two-sided        two-sided.toml    --vary two_sided=false,true
+sheet shadows          shadows.toml      --vary shadows=false,true --vary shading=flat,gouraud,phong \
+  --width 320 --height 240
 echo "render-gallery: sheets in $out"

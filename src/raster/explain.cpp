@@ -44,6 +44,66 @@ shading::Breakdown blend(const std::vector<Evaluation>& e, const Vec3& w) {
 
 }  // namespace
 
+namespace {
+
+/// render.shadows: the pixel's colour as the rasterizer computes it with shadow maps (the same
+/// helpers, in the same order), and the terms scaled by each light's visibility.
+void shadow_pixel(const scene::Scene& scene, detail::LightingContext ctx, ExplainResult& r) {
+    ShadowMaps maps = ShadowMaps::plan(scene, ctx.lights);
+    maps.draw(scene);
+    ctx.shadows = &maps;
+    r.shadows = true;
+    const bool face_rule =
+        r.shading == scene::ShadingMode::Flat && r.flat_rule == scene::FlatRule::Face;
+    const Vec3 p = r.pixel.point.position;
+    // The normal of the lookup's offset: the face's with the face rule, else the pixel's.
+    const Vec3 n = face_rule ? r.evaluations[0].point.normal : r.pixel.point.normal;
+    const size_t n_terms = ctx.lights.size() + 1;
+    r.visibility.clear();
+    for (size_t i = 0; i < ctx.lights.size(); ++i) r.visibility.push_back(maps.visibility(i, p, n));
+
+    shading::SplitColor lit;
+    if (r.shading == scene::ShadingMode::Phong) {
+        lit = ctx.shade_split(p, n, r.material);
+    } else {
+        auto apart = [&](const Evaluation& e) {
+            std::vector<shading::SplitColor> t(n_terms);
+            ctx.shade_apart(e.point.position, e.point.normal, r.material, t);
+            return t;
+        };
+        std::vector<shading::SplitColor> terms;
+        if (r.shading == scene::ShadingMode::Gouraud) {
+            const auto t0 = apart(r.evaluations[0]), t1 = apart(r.evaluations[1]),
+                       t2 = apart(r.evaluations[2]);
+            const Vec3& w = r.barycentric;
+            for (size_t k = 0; k < n_terms; ++k) {
+                terms.push_back(
+                    {w.x * t0[k].primary + w.y * t1[k].primary + w.z * t2[k].primary,
+                     w.x * t0[k].secondary + w.y * t1[k].secondary + w.z * t2[k].secondary});
+            }
+        } else {
+            terms = apart(r.evaluations[0]);
+        }
+        lit = ctx.shadowed_sum(terms, p, n);
+    }
+    r.split = lit;
+    r.color = ctx.modulate(lit, r.textured ? r.texel : Color(1.0f));
+    // The terms as shown: each light's diffuse and specular part times its visibility.
+    shading::Breakdown& b = r.terms;
+    b.unclamped = b.emission + b.global_ambient;
+    for (size_t i = 0; i < b.lights.size(); ++i) {
+        shading::LightTerm& t = b.lights[i];
+        if (t.diffuse != Color(0.0f) || t.specular != Color(0.0f)) {
+            t.diffuse *= r.visibility[i];
+            t.specular *= r.visibility[i];
+        }
+        b.unclamped += t.sum();
+    }
+    b.total = r.model == scene::IlluminationModel::OpenGL ? clamp01(b.unclamped) : b.unclamped;
+}
+
+}  // namespace
+
 ExplainResult explain_pixel(Rasterizer& rasterizer, const scene::Scene& scene, int x, int y,
                             const RasterOptions& options) {
     if (x < 0 || y < 0 || x >= scene.image.width || y >= scene.image.height) {
@@ -149,6 +209,7 @@ ExplainResult explain_pixel(Rasterizer& rasterizer, const scene::Scene& scene, i
         }
         r.color = ctx.modulate(r.split, r.texel);
     }
+    if (scene.render.shadows) shadow_pixel(scene, ctx, r);
     return r;
 }
 ExplainResult explain_pixel(const scene::Scene& scene, int x, int y, const RasterOptions& options) {

@@ -18,7 +18,9 @@
 //   - two_sided: a back-facing triangle is lit with -n (every normal above negated);
 //   - textured: the lit colour is split (shading::shade_split; gouraud interpolates both parts)
 //     and the texel, sampled at the pixel, modulates the primary part (shading::modulate);
-//   - v = shading::Viewer{camera.eye, camera.backward(), render.local_viewer}.view_vector(p).
+//   - v = shading::Viewer{camera.eye, camera.backward(), render.local_viewer}.view_vector(p);
+//   - shadows: each light's diffuse and specular terms scaled by its visibility at the pixel,
+//     the terms kept apart per light for gouraud and flat (raster/shadow_map.h).
 #pragma once
 
 #include "core/color.h"
@@ -105,6 +107,14 @@ struct ExplainResult {
     float lod = 0.0f;  ///< OpenGL's lambda
     Color texel{1.0f};
     shading::SplitColor split;  ///< for gouraud, the barycentric blend of the vertices' splits
+
+    /// render.shadows: per light, the fraction of it that reaches the pixel's point through its
+    /// shadow map (ShadowMaps::visibility at pixel.point, with the face normal under the flat
+    /// face rule). Each light's diffuse and specular terms in `terms` (and `split`) are then
+    /// scaled by it, and `total` is their sum, clamped at the pixel for opengl; the
+    /// evaluations keep the unshadowed terms the rasterizer interpolates.
+    bool shadows = false;
+    std::vector<float> visibility;
 };
 
 /// Explains pixel (x, y) of `scene` rendered with `options` (anti-aliasing is ignored: the

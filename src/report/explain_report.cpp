@@ -354,6 +354,15 @@ std::string jlights(const std::vector<shading::LightTerm>& terms, const scene::S
     return out + "\n" + indent + "]";
 }
 
+/// render.shadows: each light's visibility at the pixel; [] without shadows.
+std::string jvisibility(const std::vector<float>& visibility) {
+    std::string out = "[";
+    for (size_t i = 0; i < visibility.size(); ++i) {
+        out += (i > 0 ? ", " : "") + json_number(visibility[i]);
+    }
+    return out + "]";
+}
+
 }  // namespace
 
 std::string explain_text(const raster::ExplainResult& r, const scene::Scene& scene,
@@ -416,6 +425,25 @@ std::string explain_text(const raster::ExplainResult& r, const scene::Scene& sce
             blend.write(out, "  ");
             break;
         }
+    }
+
+    if (r.shadows) {
+        out += "\n  shadow maps (render.shadows): each light's diffuse and specular terms times the\n"
+               "  fraction of it that reaches p, looked up per pixel\n";
+        Table sh;
+        for (size_t i = 0; i < r.visibility.size(); ++i) {
+            const float f = r.visibility[i];
+            sh.row({light_label(scene.lights[i], i), "visibility = " + fix(f),
+                    f == 1.0f   ? "lit"
+                    : f == 0.0f ? "in shadow"
+                                : "at a filtered shadow edge"});
+        }
+        sh.write(out, "    ");
+        Table sum;
+        sum.row({"I", "= " + vec(r.terms.total),
+                 r.model == IlluminationModel::OpenGL ? "the shadowed terms' sum, clamped"
+                                                      : "the shadowed terms' sum"});
+        sum.write(out, "  ");
     }
 
     if (r.textured) {
@@ -497,6 +525,8 @@ std::string explain_json(const raster::ExplainResult& r, const scene::Scene& sce
          {"flat_rule", json_string(scene::to_string(r.flat_rule))},
          {"local_viewer", json_bool(r.local_viewer)},
          {"two_sided", json_bool(r.two_sided)},
+         {"shadows", json_bool(r.shadows)},
+         {"visibility", jvisibility(r.visibility)},
          {"material",
           json_object({{"index", fmt::format("{}", r.material_index)},
                        {"name", json_string(m.name)},

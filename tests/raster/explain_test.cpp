@@ -136,6 +136,52 @@ TEST(Explain, FinalColourEqualsTheRenderedPixel) {
     }
 }
 
+TEST(Explain, WithShadowMapsTheFinalColourEqualsTheRenderedPixel) {
+    // The ball shadows the wall (lit from behind the camera, seen two-sided) in every mode.
+    const Config configs[] = {
+        {ShadingMode::Phong, FlatRule::Face, IlluminationModel::Phong, true, false},
+        {ShadingMode::Phong, FlatRule::Face, IlluminationModel::OpenGL, true, true},
+        {ShadingMode::Gouraud, FlatRule::Face, IlluminationModel::OpenGL, true, false},
+        {ShadingMode::Gouraud, FlatRule::Face, IlluminationModel::BlinnPhong, true, true},
+        {ShadingMode::Flat, FlatRule::Face, IlluminationModel::Phong, true, false},
+        {ShadingMode::Flat, FlatRule::Provoking, IlluminationModel::OpenGL, true, false},
+    };
+    for (const Config& c : configs) {
+        scene::Scene s = test_scene();
+        s.render.shading = c.shading;
+        s.render.flat_rule = c.rule;
+        s.render.model = c.model;
+        s.render.two_sided = c.two_sided;
+        s.render.local_viewer = c.local_viewer;
+        s.render.shadows = true;
+        s.render.shadow_map_size = 256;
+        Rasterizer r;
+        image::Image img = r.render(s, {2, 1});
+        int shadowed = 0;
+        for (int y = 0; y < s.image.height; ++y) {
+            for (int x = 0; x < s.image.width; ++x) {
+                ExplainResult e = explain_pixel(r, s, x, y, {2, 1});
+                const Color& px = img.at(x, y);
+                for (int k = 0; k < 3; ++k) {
+                    ASSERT_NEAR(e.color[k], px[k], 1e-6f * std::max(1.0f, std::abs(px[k])))
+                        << label(c) << " pixel " << x << "," << y << " channel " << k;
+                }
+                if (!e.hit) continue;
+                ASSERT_TRUE(e.shadows);
+                ASSERT_EQ(e.visibility.size(), s.lights.size());
+                for (int k = 0; k < 3; ++k) {
+                    EXPECT_NEAR(e.terms.total[k], e.color[k], 1e-5f) << label(c);
+                }
+                for (size_t i = 0; i < e.visibility.size(); ++i) {
+                    const shading::LightTerm& t = e.terms.lights[i];
+                    shadowed += e.visibility[i] < 1.0f && t.n_dot_l > 0.0f;
+                }
+            }
+        }
+        EXPECT_GT(shadowed, 20) << label(c) << ": the ball's shadow should fall on the wall";
+    }
+}
+
 TEST(Explain, ColourMatchesWithAntiAliasingOffAndOneThread) {
     // The options' thread count changes nothing; aa is ignored by explain (the centre sample).
     scene::Scene s = test_scene();
