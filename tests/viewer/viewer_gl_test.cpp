@@ -164,6 +164,20 @@ std::vector<ConformanceScene> cases() {
             s.render.shadow_filter = 4;
             s.render.shadow_map_size = 128;
         });
+        {
+            // A textured floor: the texel modulates the shadowed primary colour.
+            std::string text = io::read_scene_text(std::string(ILLUM_SOURCE_DIR) +
+                                                   "/examples/lecture/shadows.toml");
+            text.replace(text.find("[material.floor]"), 16,
+                         "[material.floor]\ntexture = \"../textures/uv-grid.png\"");
+            ConformanceScene c{"shadows_textured_gouraud",
+                               io::parse_scene(text, "shadows.toml",
+                                               std::string(ILLUM_SOURCE_DIR) + "/examples/lecture")};
+            c.scene.image.width = 320;
+            c.scene.image.height = 240;
+            c.scene.render.shading = ShadingMode::Gouraud;
+            out.push_back(std::move(c));
+        }
         add("shadows_pbr", [](scene::Scene& s) {
             for (scene::Material& m : s.materials)
                 m.pbr =
