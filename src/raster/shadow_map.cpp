@@ -17,6 +17,10 @@ namespace {
 
 constexpr float infinity = std::numeric_limits<float>::infinity();
 
+/// The most triangle draws (views x shadow-casting triangles) one frame's maps may take:
+/// about a minute on two cores; beyond, the render is refused before any is drawn.
+constexpr int64_t max_shadow_triangle_draws = int64_t{1} << 31;
+
 /// Rows of the map one task draws.
 constexpr int band_rows = 16;
 
@@ -292,6 +296,20 @@ ShadowMaps ShadowMaps::plan(const scene::Scene& scene,
         s.view_count = static_cast<int>(maps.m_views.size()) - s.first_view;
         view_count += s.view_count;
         maps.m_lights.push_back(s);
+    }
+    // Every view draws every caster: bounded before any is drawn, as the memory is.
+    int64_t casters = 0;
+    for (const scene::Object& o : scene.objects) {
+        if (casts_shadow(scene, o)) casters += static_cast<int64_t>(o.mesh.triangle_count());
+    }
+    if (view_count > 0 && casters > max_shadow_triangle_draws / view_count) {
+        throw std::invalid_argument(
+            "render.shadows: " + std::to_string(view_count) + " shadow views of " +
+            std::to_string(casters) + " shadow-casting triangles are " +
+            std::to_string(view_count * casters) + " triangle draws a frame; at most " +
+            std::to_string(max_shadow_triangle_draws) +
+            " (2^31) are allowed (a point light has 6 views): fewer lights or triangles, or "
+            "render.shadows off");
     }
     const int64_t bytes = view_count * int64_t{size} * int64_t{size} * 4;
     if (bytes > max_shadow_map_bytes) {

@@ -86,6 +86,17 @@ std::string label(const Config& c) {
            (c.local_viewer ? "/local" : "");
 }
 
+/// test_scene() with c's settings.
+scene::Scene configured(const Config& c) {
+    scene::Scene s = test_scene();
+    s.render.shading = c.shading;
+    s.render.flat_rule = c.rule;
+    s.render.model = c.model;
+    s.render.two_sided = c.two_sided;
+    s.render.local_viewer = c.local_viewer;
+    return s;
+}
+
 TEST(Explain, FinalColourEqualsTheRenderedPixel) {
     const Config configs[] = {
         {ShadingMode::Phong, FlatRule::Face, IlluminationModel::Phong, false, false},
@@ -100,12 +111,7 @@ TEST(Explain, FinalColourEqualsTheRenderedPixel) {
         {ShadingMode::Flat, FlatRule::Provoking, IlluminationModel::Phong, true, true},
     };
     for (const Config& c : configs) {
-        scene::Scene s = test_scene();
-        s.render.shading = c.shading;
-        s.render.flat_rule = c.rule;
-        s.render.model = c.model;
-        s.render.two_sided = c.two_sided;
-        s.render.local_viewer = c.local_viewer;
+        scene::Scene s = configured(c);
         Rasterizer r;
         image::Image img = r.render(s, {2, 1});
         int hits = 0, back_faces = 0;
@@ -147,12 +153,7 @@ TEST(Explain, WithShadowMapsTheFinalColourEqualsTheRenderedPixel) {
         {ShadingMode::Flat, FlatRule::Provoking, IlluminationModel::OpenGL, true, false},
     };
     for (const Config& c : configs) {
-        scene::Scene s = test_scene();
-        s.render.shading = c.shading;
-        s.render.flat_rule = c.rule;
-        s.render.model = c.model;
-        s.render.two_sided = c.two_sided;
-        s.render.local_viewer = c.local_viewer;
+        scene::Scene s = configured(c);
         s.render.shadows = true;
         s.render.shadow_map_size = 256;
         Rasterizer r;
