@@ -180,10 +180,12 @@ void run_viewer(benchmark::State& state, const scene::Scene& s) {
     }
     view::GlRenderer gl;
     gl.upload(s);
-    gl.draw(s, s.image.width, s.image.height);  // warm-up: programs compiled, buffers resident
+    view::DrawOptions options;
+    options.reuse_shadow_maps = false;                   // drawn every frame, as illum draws them
+    gl.draw(s, s.image.width, s.image.height, options);  // warm-up: programs compiled
     gl.finish();
     for (auto _ : state) {
-        gl.draw(s, s.image.width, s.image.height);
+        gl.draw(s, s.image.width, s.image.height, options);
         gl.finish();
     }
     state.counters["fps"] =

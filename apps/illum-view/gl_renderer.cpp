@@ -345,7 +345,7 @@ struct GlRenderer::Impl {
                        const Mat4& clip_from_world, size_t n);
     /// render.shadows: draws every view of `maps` (planned, not drawn) into shadow_maps and
     /// their projections into shadow_views.
-    void draw_shadow_maps(const scene::Scene& scene, const raster::ShadowMaps& maps);
+    void draw_shadow_maps(const scene::Scene& scene, const raster::ShadowMaps& maps, bool reuse);
 
     Programs programs;
     std::vector<GpuMesh> meshes;
@@ -359,6 +359,9 @@ struct GlRenderer::Impl {
     /// near, texel_scale).
     GLuint shadow_maps = 0, shadow_fbo = 0, shadow_views = 0;
     int shadow_size = 0, shadow_layers = 0;
+    /// What the maps drawn last depend on (DrawOptions::reuse_shadow_maps): the views'
+    /// texels, then per object its world_from_object and whether it casts; cleared by upload.
+    std::vector<float> shadow_inputs;
 
     void free_shadows() {
         if (shadow_maps != 0) glDeleteTextures(1, &shadow_maps);
@@ -366,6 +369,7 @@ struct GlRenderer::Impl {
         if (shadow_fbo != 0) glDeleteFramebuffers(1, &shadow_fbo);
         shadow_maps = shadow_views = shadow_fbo = 0;
         shadow_size = shadow_layers = 0;
+        shadow_inputs.clear();
     }
 
     void free_scene() {
@@ -484,6 +488,7 @@ void GlRenderer::upload(const scene::Scene& scene) {
     }
     Impl& d = *m_impl;
     d.free_scene();
+    d.shadow_inputs.clear();  // new geometry: the maps are drawn again
     for (const scene::Texture& t : scene.textures) {
         GLuint id = 0;
         glGenTextures(1, &id);
@@ -722,7 +727,8 @@ void GlRenderer::Impl::draw_object(ScenePass& pass, ProgramKey& key, size_t i,
     glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
 }
 
-void GlRenderer::Impl::draw_shadow_maps(const scene::Scene& scene, const raster::ShadowMaps& maps) {
+void GlRenderer::Impl::draw_shadow_maps(const scene::Scene& scene, const raster::ShadowMaps& maps,
+                                        bool reuse) {
     const int size = maps.size();
     const int layers = std::max<int>(1, static_cast<int>(maps.views().size()));
     if (shadow_maps == 0 || shadow_size != size || shadow_layers != layers) {
@@ -756,6 +762,19 @@ void GlRenderer::Impl::draw_shadow_maps(const scene::Scene& scene, const raster:
         views.insert(views.end(), {v.perspective ? 1.0f : 0.0f, v.near, v.texel_scale, 0.0f});
     }
     views.resize(std::max<size_t>(views.size(), 20), 0.0f);
+    std::vector<float> inputs = views;
+    inputs.push_back(static_cast<float>(size));
+    for (size_t i = 0; i < std::min(scene.objects.size(), meshes.size()); ++i) {
+        const scene::Object& o = scene.objects[i];
+        const Mat4 m = o.world_from_object();
+        inputs.insert(inputs.end(), glm::value_ptr(m), glm::value_ptr(m) + 16);
+        const bool casts = o.material < scene.materials.size() &&
+                           scene.materials[o.material].transmission == Color(0.0f);
+        inputs.push_back(casts ? 1.0f : 0.0f);
+    }
+    // (Compared bit for bit: a NaN never equals itself, so it redraws, which is safe.)
+    if (reuse && inputs == shadow_inputs) return;
+    shadow_inputs = std::move(inputs);
     glBindTexture(GL_TEXTURE_2D, shadow_views);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, 5, layers, 0, GL_RGBA, GL_FLOAT, views.data());
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
@@ -849,7 +868,7 @@ void GlRenderer::draw(const scene::Scene& scene, int width, int height,
     if (key.shadows) {
         check_shadow_varyings(key);
         shadows = raster::ShadowMaps::plan(scene, lights);  // throws before anything is drawn
-        d.draw_shadow_maps(scene, *shadows);
+        d.draw_shadow_maps(scene, *shadows, options.reuse_shadow_maps);
     }
     d.resize(width, height);
     glBindFramebuffer(GL_FRAMEBUFFER, d.fbo);

@@ -34,6 +34,11 @@ struct DrawOptions {
     bool wireframe = false;      ///< triangle edges over the shaded surface
     bool normals = false;        ///< vertex normals as lines
     float normal_length = 0.1f;  ///< world units (before the object's scale)
+    /// Shadows: keep the last frame's shadow maps when nothing they depend on (lights, the
+    /// shadow settings, geometry, transforms, which materials cast) has changed, as when only
+    /// the camera moves. Off: drawn every frame (for timing against the rasterizer, which
+    /// draws them every frame).
+    bool reuse_shadow_maps = true;
 };
 
 class GlRenderer {

@@ -138,9 +138,22 @@ void apply_classic_material(const ClassicMaterialKeys& keys, scene::Material& ou
         out.opacity = std::clamp(1.0f - *tr, 0.0f, 1.0f);
     }
     out.texture.file = keys.texture;
+    const Color base = out.diffuse;  // Kd, before illum 0 moves it to the emission
     if (keys.illum) {
         out.illum_model = *keys.illum;
         apply_illum(out.illum_model, out, finite(keys.transmission_filter).value_or(Color(1.0f)));
+    }
+    auto roughness = finite(keys.roughness), metallic = finite(keys.metallic);
+    if ((roughness || metallic) && out.illum_model != 0) {
+        float r = 1.0f;
+        if (roughness) {
+            r = *roughness;
+        } else if (auto ns = finite(keys.shininess)) {
+            r = 1.0f - std::sqrt(std::clamp(*ns, 0.0f, 1000.0f) / 1000.0f);  // Blender's rule
+        }
+        out.pbr = scene::PbrMaterial{base, std::clamp(metallic.value_or(0.0f), 0.0f, 1.0f),
+                                     std::clamp(r, 0.0f, 1.0f)};
+        if (!finite(keys.ambient)) out.ambient = base;
     }
 }
 

@@ -76,10 +76,17 @@ struct ClassicMaterialKeys {
     std::optional<Color> transmission_filter;  ///< Tf, for illum 6 and 7 (1 1 1 when absent)
     std::optional<int> illum;                  ///< MTL illum 0..10
     std::string texture;  ///< map_Kd (or the format's diffuse texture), already resolved
+    /// MTL's PBR extension (Exocortex's, which Blender writes and reads): Pr and Pm. Either
+    /// makes the material glTF's metallic-roughness model (scene::PbrMaterial).
+    std::optional<float> roughness;  ///< Pr
+    std::optional<float> metallic;   ///< Pm
 };
 
 /// Sets `out`'s fields from the keys given; what the file leaves out keeps `out`'s value
-/// (OpenGL's defaults for a fresh scene::Material). illum is applied last (apply_illum).
+/// (OpenGL's defaults for a fresh scene::Material). illum is applied after the colours
+/// (apply_illum), then Pr / Pm: base colour Kd, metallic Pm (0 without), roughness Pr (without,
+/// Blender's rule from Ns: 1 - sqrt(Ns / 1000), Ns in [0, 1000]; 1 without either), both
+/// clamped to [0, 1]; ambient the base colour unless Ka is given. Not with illum 0 (unlit).
 void apply_classic_material(const ClassicMaterialKeys& keys, scene::Material& out);
 
 /// MTL's illum 0..10 (the MTL specification's table, docs/import.md), applied after the

@@ -287,6 +287,10 @@ public:
                 keys.dissolve = one_number(first == "-halo" ? args : rest);  // halo: not read
             } else if (iequals(key, "Tr")) {
                 keys.transparency = one_number(rest);
+            } else if (iequals(key, "Pr")) {
+                keys.roughness = one_number(rest);
+            } else if (iequals(key, "Pm")) {
+                keys.metallic = one_number(rest);
             } else if (iequals(key, "illum")) {
                 std::string_view args = rest;
                 std::string_view word = next_word(args);
@@ -305,7 +309,7 @@ public:
                 if (!file.empty())
                     keys.texture = rules::resolve_model_file(std::string(file), path);
             }
-            // Other keys (map_Ks, bump, Pr, ...) are not read.
+            // Other keys (map_Ks, bump, map_Pr, ...) are not read.
         }
     }
 

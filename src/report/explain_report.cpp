@@ -428,8 +428,9 @@ std::string explain_text(const raster::ExplainResult& r, const scene::Scene& sce
     }
 
     if (r.shadows) {
-        out += "\n  shadow maps (render.shadows): each light's diffuse and specular terms times the\n"
-               "  fraction of it that reaches p, looked up per pixel\n";
+        out +=
+            "\n  shadow maps (render.shadows): each light's diffuse and specular terms times the\n"
+            "  fraction of it that reaches p, looked up per pixel\n";
         Table sh;
         for (size_t i = 0; i < r.visibility.size(); ++i) {
             const float f = r.visibility[i];

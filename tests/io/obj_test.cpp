@@ -496,6 +496,9 @@ TEST(ObjMaterials, EveryKey) {
     EXPECT_EQ(all.transmission, Color(0.0f));  // Tf counts for illum 6 and 7 only
     // The last word, backslashes read as folder separators (no such file as written).
     EXPECT_EQ(all.texture.file, (out_dir / "keys/tex/wood.png").string());
+    // MTL's PBR extension: Pr alone makes a dielectric of base Kd.
+    ASSERT_TRUE(all.pbr.has_value());
+    EXPECT_EQ(*all.pbr, (scene::PbrMaterial{Color(0.5f), 0.0f, 0.5f}));
     // What the file leaves out keeps OpenGL's defaults.
     const scene::Material& bare = material_named(m, "bare");
     scene::Material defaults;
@@ -507,6 +510,40 @@ TEST(ObjMaterials, EveryKey) {
     ASSERT_EQ(m.triangle_material.size(), 2u);
     EXPECT_EQ(m.triangle_material[0], 1u);
     EXPECT_EQ(m.triangle_material[1], 2u);
+}
+
+TEST(ObjMaterials, PbrExtensionKeys) {
+    // Exocortex's PBR extension as Blender writes it: Pr roughness, Pm metallic.
+    write_file("pbr.mtl",
+               "newmtl metal\nKd 0.9 0.6 0.2\nPr 0.25\nPm 1\n"
+               "newmtl from_ns\nKd 0.5\nKa 0.1\nNs 250\nPm 0.5\n"  // Blender: 1 - sqrt(Ns/1000)
+               "newmtl clamped\nKd 0.5\nPr 2\nPm -1\n"
+               "newmtl unlit\nKd 0.5\nPr 0.5\nillum 0\n"
+               "newmtl phong\nKd 0.5\nNs 250\n");
+    ImportedMesh m = load("pbr.obj",
+                          "mtllib pbr.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"
+                          "usemtl metal\nf 1 2 3\nusemtl from_ns\nf 1 3 2\n"
+                          "usemtl clamped\nf 1 2 3\nusemtl unlit\nf 1 3 2\n"
+                          "usemtl phong\nf 1 2 3\n");
+    EXPECT_TRUE(m.warnings.empty()) << all_warnings(m);
+    const scene::Material& metal = material_named(m, "metal");
+    ASSERT_TRUE(metal.pbr.has_value());
+    EXPECT_EQ(*metal.pbr, (scene::PbrMaterial{Color(0.9f, 0.6f, 0.2f), 1.0f, 0.25f}));
+    EXPECT_EQ(metal.ambient, Color(0.9f, 0.6f, 0.2f));  // no Ka: the base colour, as glTF's
+    const scene::Material& from_ns = material_named(m, "from_ns");
+    ASSERT_TRUE(from_ns.pbr.has_value());
+    EXPECT_FLOAT_EQ(from_ns.pbr->roughness, 0.5f);  // 1 - sqrt(250 / 1000)
+    EXPECT_EQ(from_ns.pbr->metallic, 0.5f);
+    EXPECT_EQ(from_ns.ambient, Color(0.1f));  // Ka given: kept
+    const scene::Material& clamped = material_named(m, "clamped");
+    ASSERT_TRUE(clamped.pbr.has_value());
+    EXPECT_EQ(clamped.pbr->roughness, 1.0f);
+    EXPECT_EQ(clamped.pbr->metallic, 0.0f);
+    // illum 0 is MTL's constant colour: it stays unlit.
+    EXPECT_FALSE(material_named(m, "unlit").pbr.has_value());
+    EXPECT_EQ(material_named(m, "unlit").emission, Color(0.5f));
+    // Without Pr and Pm a material keeps the Phong model.
+    EXPECT_FALSE(material_named(m, "phong").pbr.has_value());
 }
 
 TEST(ObjMaterials, IllumModels) {

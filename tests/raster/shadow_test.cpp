@@ -20,6 +20,14 @@
 namespace illum::raster {
 namespace {
 
+// Under the thread sanitizer (10 to 20 times slower) one shading mode and the small maps: the
+// threads are the same.
+#if defined(__SANITIZE_THREAD__)
+constexpr bool thread_sanitized = true;
+#else
+constexpr bool thread_sanitized = false;
+#endif
+
 /// A floor, a sphere and a turned box under one light (`light`: the [[light]] table's keys),
 /// with only global ambient besides: a shadowed pixel is ambient only.
 std::string shadow_scene(const std::string& light, const std::string& render = "") {
@@ -163,6 +171,7 @@ const Case cases[] = {
 TEST(ShadowMap, AgreesWithWhittedShadowRays) {
     for (const Case& c : cases) {
         for (const char* shading : {"phong", "gouraud", "flat"}) {
+            if (thread_sanitized && std::string(shading) != "gouraud") continue;
             Agreement a = raster_against_whitted(c.name, c.light, shading);
             std::printf("%-12s %-8s agree %.4f of %zu pixels (%zu shadowed)\n", c.name, shading,
                         a.fraction(), a.compared, a.shadowed);
@@ -264,6 +273,7 @@ void expect_no_acne(const std::string& objects, const std::string& light, float 
                     std::initializer_list<int> sizes) {
     for (int filter : {0, 1, 4}) {
         for (int size : sizes) {
+            if (thread_sanitized && (filter == 1 || size > 256)) continue;
             std::string settings = "shadows = true\nshadow_filter = " + std::to_string(filter) +
                                    "\nshadow_map_size = " + std::to_string(size) + "\n";
             image::Image a = render(bare_scene(objects, light, settings));

@@ -170,9 +170,10 @@ std::vector<ConformanceScene> cases() {
                                                    "/examples/lecture/shadows.toml");
             text.replace(text.find("[material.floor]"), 16,
                          "[material.floor]\ntexture = \"../textures/uv-grid.png\"");
-            ConformanceScene c{"shadows_textured_gouraud",
-                               io::parse_scene(text, "shadows.toml",
-                                               std::string(ILLUM_SOURCE_DIR) + "/examples/lecture")};
+            ConformanceScene c{
+                "shadows_textured_gouraud",
+                io::parse_scene(text, "shadows.toml",
+                                std::string(ILLUM_SOURCE_DIR) + "/examples/lecture")};
             c.scene.image.width = 320;
             c.scene.image.height = 240;
             c.scene.render.shading = ShadingMode::Gouraud;
@@ -244,6 +245,38 @@ TEST_P(ViewerMatchesRasterizer, Scene) {
 
 INSTANTIATE_TEST_SUITE_P(Scenes, ViewerMatchesRasterizer, ::testing::ValuesIn(case_names()),
                          [](const auto& info) { return info.param; });
+
+// The viewer keeps its shadow maps while only the camera moves (DrawOptions::reuse_shadow_maps)
+// and draws them again when a light, an object's transform or a caster changes: each frame of
+// such a sequence, drawn without a new upload, equals the rasterizer's render of it.
+TEST(ViewerShadows, ReusedMapsFollowEveryChange) {
+    Gl& g = gl();
+    if (!g.renderer) GTEST_SKIP() << "no OpenGL 3.3 context: " << g.why_not;
+    scene::Scene s =
+        io::load_scene(std::string(ILLUM_SOURCE_DIR) + "/examples/lecture/shadows.toml");
+    s.image.width = 240;
+    s.image.height = 180;
+    g.renderer->upload(s);
+    auto expect_matches = [&](const char* what) {
+        g.renderer->draw(s, s.image.width, s.image.height);
+        Comparison cmp = compare_unorm8(quantize_unorm8(g.renderer->read_back()),
+                                        quantize_unorm8(raster::render(s)));
+        EXPECT_GE(cmp.fraction_within, viewer_required_fraction) << what << ": " << cmp.to_string();
+    };
+    expect_matches("first frame");
+    s.camera.eye = Vec3(1.0f, 3.0f, 7.0f);
+    expect_matches("camera moved (maps kept)");
+    s.lights[0].position.x -= 1.5f;
+    expect_matches("point light moved");
+    s.objects[1].translate.x += 0.6f;
+    expect_matches("ball moved");
+    for (scene::Material& m : s.materials) {
+        if (m.name == "blue") m.transmission = Color(1.0f);  // the box turns to glass
+    }
+    expect_matches("box no longer casts");
+    s.render.shadow_map_size = 512;
+    expect_matches("map size changed");
+}
 
 // A shader that does not compile is reported with the driver's log, and the renderer keeps
 // drawing with the programs it had (issue 5, item 7).
