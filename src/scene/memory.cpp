@@ -144,6 +144,15 @@ MemoryEstimate estimate_render(const Scene& scene, RenderKind kind, int aa) {
         uint64_t side = static_cast<uint64_t>(std::max(scene.render.shadow_map_size, 0));
         estimate.add(fmt::format("shadow maps (up to {} views of {} x {})", views, side, side),
                      mul(views, mul(side * side, 4)));
+        // Vertex-lit shading keeps each light's two terms apart per vertex (and per side).
+        if (kind == RenderKind::Raster && scene.render.shading != ShadingMode::Phong) {
+            const uint64_t sides = scene.render.two_sided ? 2 : 1;
+            const uint64_t per_vertex =
+                mul(sides, mul(scene.lights.size() + 1, 2 * sizeof(float) * 3));
+            estimate.add(fmt::format("the rasterizer's per-light vertex terms ({} lights)",
+                                     scene.lights.size()),
+                         mul(all.vertices, per_vertex));
+        }
     }
     return estimate;
 }
