@@ -3,6 +3,7 @@
 // rendered pixel.
 #include "raster/explain.h"
 
+#include "core/sanitizers.h"
 #include "raster/rasterizer.h"
 #include "raster_test_util.h"
 #include "scene/primitives.h"
@@ -158,9 +159,12 @@ TEST(Explain, WithShadowMapsTheFinalColourEqualsTheRenderedPixel) {
         s.render.shadow_map_size = 256;
         Rasterizer r;
         image::Image img = r.render(s, {2, 1});
+        // Every pixel draws the shadow maps again: every other one, and (under the thread
+        // sanitizer) every fourth.
+        const int step = under_thread_sanitizer ? 4 : 2;
         int shadowed = 0;
-        for (int y = 0; y < s.image.height; ++y) {
-            for (int x = 0; x < s.image.width; ++x) {
+        for (int y = 0; y < s.image.height; y += step) {
+            for (int x = 0; x < s.image.width; x += step) {
                 ExplainResult e = explain_pixel(r, s, x, y, {2, 1});
                 const Color& px = img.at(x, y);
                 for (int k = 0; k < 3; ++k) {

@@ -3,6 +3,7 @@
 // every shading mode, the lit / shadowed classification of each pixel agrees on at least 99 %
 // of the pixels outside a 2-pixel band around the tracer's shadow edges (issue 14, item 5).
 // Also the maps' own depths against the analytic distance, and the bias rule on a lit plane.
+#include "core/sanitizers.h"
 #include "io/image_io.h"
 #include "io/scene_toml.h"
 #include "raster/rasterizer.h"
@@ -20,13 +21,8 @@
 namespace illum::raster {
 namespace {
 
-// Under the thread sanitizer (10 to 20 times slower) one shading mode and the small maps: the
+// Under the thread sanitizer (under_thread_sanitizer) one shading mode and the small maps: the
 // threads are the same.
-#if defined(__SANITIZE_THREAD__)
-constexpr bool thread_sanitized = true;
-#else
-constexpr bool thread_sanitized = false;
-#endif
 
 /// A floor, a sphere and a turned box under one light (`light`: the [[light]] table's keys),
 /// with only global ambient besides: a shadowed pixel is ambient only.
@@ -171,7 +167,7 @@ const Case cases[] = {
 TEST(ShadowMap, AgreesWithWhittedShadowRays) {
     for (const Case& c : cases) {
         for (const char* shading : {"phong", "gouraud", "flat"}) {
-            if (thread_sanitized && std::string(shading) != "gouraud") continue;
+            if (under_thread_sanitizer && std::string(shading) != "gouraud") continue;
             Agreement a = raster_against_whitted(c.name, c.light, shading);
             std::printf("%-12s %-8s agree %.4f of %zu pixels (%zu shadowed)\n", c.name, shading,
                         a.fraction(), a.compared, a.shadowed);
@@ -273,7 +269,7 @@ void expect_no_acne(const std::string& objects, const std::string& light, float 
                     std::initializer_list<int> sizes) {
     for (int filter : {0, 1, 4}) {
         for (int size : sizes) {
-            if (thread_sanitized && (filter == 1 || size > 256)) continue;
+            if (under_thread_sanitizer && (filter == 1 || size > 256)) continue;
             std::string settings = "shadows = true\nshadow_filter = " + std::to_string(filter) +
                                    "\nshadow_map_size = " + std::to_string(size) + "\n";
             image::Image a = render(bare_scene(objects, light, settings));

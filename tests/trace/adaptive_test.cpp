@@ -2,6 +2,7 @@
 // features against the scene's own values, samples sent where the noise is, the same image at
 // any thread count, and the denoised Cornell box against Cycles' converged reference with its
 // error falling as the samples grow.
+#include "core/sanitizers.h"
 #include "image/metrics.h"
 #include "io/image_io.h"
 #include "io/load_any.h"
@@ -25,13 +26,8 @@ constexpr bool sanitized = true;
 constexpr bool sanitized = false;
 #endif
 // The quality tests render 256 x 256 images at up to 256 spp: minutes under the thread
-// sanitizer, which checks nothing there that Adaptive.TheSameAtAnyThreadCountAndPassSplit and
-// Apr.TheSameAtAnyThreadCount do not.
-#if defined(__SANITIZE_THREAD__)
-constexpr bool thread_sanitized = true;
-#else
-constexpr bool thread_sanitized = false;
-#endif
+// sanitizer (under_thread_sanitizer), which checks nothing there that
+// Adaptive.TheSameAtAnyThreadCountAndPassSplit and Apr.TheSameAtAnyThreadCount do not.
 
 TEST(Features, AreTheFirstSurfacesValues) {
     // The floor (albedo 0.5, normal +y) fills the centre of the image; the light is out of view.
@@ -213,7 +209,7 @@ scene::Scene* DenoisedCornell::scene_ = nullptr;
 image::Image* DenoisedCornell::reference_ = nullptr;
 
 TEST_F(DenoisedCornell, ErrorFallsAsSamplesGrowAndBeatsMonteCarlo) {
-    if (thread_sanitized) GTEST_SKIP() << "an image-quality test: too slow under TSan";
+    if (under_thread_sanitizer) GTEST_SKIP() << "an image-quality test: too slow under TSan";
     TraceScene ts(*scene_);
     PathOptions o;
     o.max_depth = scene_->render.max_depth;
@@ -248,7 +244,7 @@ TEST_F(DenoisedCornell, LightEdgesAreSampledApart) {
     // The light's edge is the one part of a pixel APR cannot smooth: emitted light is added
     // back as sampled. The emission-only camera rays sample it apart, at the edges alone; the
     // paths stay as they were.
-    if (thread_sanitized) GTEST_SKIP() << "an image-quality test: too slow under TSan";
+    if (under_thread_sanitizer) GTEST_SKIP() << "an image-quality test: too slow under TSan";
     TraceScene ts(*scene_);
     PathOptions o;
     o.max_depth = scene_->render.max_depth;
@@ -291,7 +287,7 @@ TEST_F(DenoisedCornell, LightEdgesAreSampledApart) {
 class DenoisedScenes : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(DenoisedScenes, ErrorFallsAsSamplesGrowAndTheMeanStays) {
-    if (thread_sanitized) GTEST_SKIP() << "an image-quality test: too slow under TSan";
+    if (under_thread_sanitizer) GTEST_SKIP() << "an image-quality test: too slow under TSan";
     const std::filesystem::path root(ILLUM_SOURCE_DIR);
     const std::string name = GetParam();
     scene::Scene s =

@@ -2,6 +2,7 @@
 // (max_depth 2, delta lights only, no ambient) of a Lambertian scene must equal the rasterizer's
 // diffuse term, kd Ld f_att spot max(n.l, 0) per pixel (Phong shading), for point, spot and
 // directional lights with OpenGL's attenuation (docs/path-tracing.md, "Lights").
+#include "core/sanitizers.h"
 #include "path_test_util.h"
 #include "render/render.h"
 #include "scene/normals.h"
@@ -17,14 +18,6 @@
 
 namespace illum::trace {
 namespace {
-
-// Under the thread sanitizer (minutes per render here) the pbr test takes one material and one
-// light: its threads are the other tests' threads.
-#if defined(__SANITIZE_THREAD__)
-constexpr bool thread_sanitized = true;
-#else
-constexpr bool thread_sanitized = false;
-#endif
 
 /// A floor (kd 0.6, 0.5, 0.4) at 96 x 72, seen from above at an angle, filling the view; no
 /// ambient anywhere, one light, nothing to cast a shadow (the rasterizer has none).
@@ -150,10 +143,10 @@ TEST(PathLocal, PbrMaterialUnderPointAndDirectionalLights) {
     scene::Light sun;
     sun.position = {0.2f, 1.0f, -0.9f, 0.0f};  // its mirror direction in view: a highlight
     sun.diffuse = Color(0.6f, 0.55f, 0.5f);
-    const size_t n_cases = thread_sanitized ? 1 : std::size(cases);
+    const size_t n_cases = under_thread_sanitizer ? 1 : std::size(cases);
     for (const Pbr& c : std::span(cases, n_cases)) {
         for (const scene::Light& light :
-             thread_sanitized ? std::vector{point} : std::vector{point, sun}) {
+             under_thread_sanitizer ? std::vector{point} : std::vector{point, sun}) {
             scene::Scene s = lit_scene(light);
             s.materials[0].pbr = c.material;
             s.render.local_viewer = true;  // v towards the eye, as the tracers' rays have it
