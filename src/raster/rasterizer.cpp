@@ -513,8 +513,7 @@ void Rasterizer::Impl::vertex_stage(const scene::Scene& scene, const Mat4& clip_
                             ctx.shade_apart(p, -nrm, back, {&vertices.back_terms[at], terms});
                         }
                     } else if (lit_per_vertex && textured) {
-                        // GL_SEPARATE_SPECULAR_COLOR: the two colours interpolated
-                        // apart.
+                        // GL_SEPARATE_SPECULAR_COLOR: the two colours interpolated apart.
                         shading::SplitColor c = ctx.shade_split(p, nrm, material);
                         vertices.front[base + i] = c.primary;
                         vertices.front_specular[base + i] = c.secondary;
