@@ -13,7 +13,10 @@
 // LIGHT_COUNT, LIGHT_KINDS (per light, LIGHT_* bits), TEXTURED, TWO_SIDED, LOCAL_VIEWER and PBR
 // (the object's material is glTF's metallic-roughness: shading/pbr.h's BRDF in place of the
 // model's diffuse and specular terms, as shading::light_term) as
-// constants before this file, so the compiler unrolls the light loop and drops the branches not
+// constants before this file (and SHADOWS, SHADOW_FILTER, SHADOW_NORMAL_OFFSET_TEXELS,
+// SHADOW_DEPTH_BIAS_TEXELS for render.shadows: raster/shadow_map.h's filter radius and bias rule;
+// FRAGMENT_STAGE in the fragment shader alone, where the shadow lookups are), so the compiler
+// unrolls the light loop and drops the branches not
 // taken (llvmpipe runs uniform branches and dynamically indexed uniforms per fragment;
 // docs/viewer.md has the measurement). It also defines the constants these are compared with,
 // from their C++ definitions (shared_constants): MAX_LIGHTS; MODEL_PHONG, MODEL_BLINN_PHONG,
