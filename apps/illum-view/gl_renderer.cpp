@@ -602,10 +602,11 @@ void check_shadow_varyings(const ProgramKey& key) {
     const int needed = sides * 3 * (2 + 2 * lights) + 8;  // + position, normal, uv
     if (needed > most) {
         throw std::invalid_argument(fmt::format(
-            "shadows with {} shading and {} lights{} need {} interpolated values in the "
-            "viewer, more than this OpenGL's {}: use phong shading, fewer lights{}",
-            key.shading == 2 ? "gouraud" : "flat", lights, key.two_sided ? ", two-sided" : "",
-            needed, most, key.two_sided ? " or one-sided lighting" : ""));
+            "shadows with {} shading, {} lights{} need {} interpolated values a fragment in "
+            "the viewer, more than this OpenGL's {}: use phong shading, fewer lights{}",
+            key.shading == 2 ? "gouraud" : "flat", lights,
+            key.two_sided ? " and two-sided lighting" : "", needed, most,
+            key.two_sided ? " or one-sided lighting" : ""));
     }
 }
 
