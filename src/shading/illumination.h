@@ -362,11 +362,9 @@ inline SplitColor shade_split_shadowed(const LightingSettings& s, const Vec3& p,
         c.primary += t.ambient;
         bool lit = t.diffuse != Color(0.0f) || t.specular != Color(0.0f);
         if (!lit) continue;
+        // f = 1 (a tracer's visible light) scales exactly: x * 1 is x.
         const float f = static_cast<float>(visible(i, static_cast<const LightTerm&>(t)));
-        if (f == 1.0f) {
-            c.primary += t.diffuse;
-            c.secondary += t.specular;
-        } else if (f > 0.0f) {
+        if (f > 0.0f) {
             c.primary += f * t.diffuse;
             c.secondary += f * t.specular;
         }

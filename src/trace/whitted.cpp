@@ -34,6 +34,9 @@ struct Context {
     /// lights), so that every light term of shading::light_term is exactly zero: shading
     /// reduces to the emission.
     std::vector<uint8_t> unlit_front, unlit_back;
+    /// Per material, its texture matrix (the back shares the front's texture), worked out once
+    /// rather than per hit.
+    std::vector<scene::TextureMatrix> texture_matrices;
 
     Context(const TraceScene& t, const WhittedLimits& l)
         : ts(t),
@@ -68,6 +71,8 @@ struct Context {
         };
         for (const scene::Material& m : scene.materials) unlit_front.push_back(unlit(m));
         for (const scene::Material& m : back_materials) unlit_back.push_back(unlit(m));
+        for (const scene::Material& m : scene.materials)
+            texture_matrices.push_back(m.texture.matrix());
     }
 
     /// The material's texture for this hit, or nullptr (no texture, or no uvs on the object).
@@ -220,7 +225,8 @@ Bounce bounce_of(const Context& c, const Ray& ray, const SurfaceHit& h, const Fr
     b.tex = c.texture(h, m);
     if (b.tex != nullptr) {
         // Rays have no screen-space derivatives: level of detail 0 (the finest level).
-        b.texel = b.tex->sample(m.texture.sampler, m.texture.matrix().apply(h.uv), 0.0f);
+        b.texel =
+            b.tex->sample(m.texture.sampler, c.texture_matrices[h.material].apply(h.uv), 0.0f);
     }
     b.local = shading::modulate(c.settings.model, split, b.texel);
 
